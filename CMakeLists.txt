@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(cinemesh VERSION 0.1.0 DESCRIPTION "Multi-drone aerial cinematography" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every executable of the project lands in <build dir>/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(CINEMESH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(CINEMESH_BUILD_TESTS "Build the unit and system tests" ON)
+set(CINEMESH_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address;undefined' or 'thread'")
+
+# Warnings for the project's own targets; third-party headers come in as SYSTEM
+# includes through their imported targets, so they stay quiet.
+add_library(cinemesh_warnings INTERFACE)
+target_compile_options(cinemesh_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
+  -Wimplicit-fallthrough -Wcast-qual -Wformat=2
+  $<$<BOOL:${CINEMESH_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(CINEMESH_SANITIZE)
+  list(JOIN CINEMESH_SANITIZE "," sanitizers)
+  add_compile_options(-fsanitize=${sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${sanitizers})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+if(CINEMESH_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(common)
+add_subdirectory(master)
+add_subdirectory(cli)
+if(CINEMESH_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

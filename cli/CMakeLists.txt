@@ -1,0 +1,11 @@
+# The `cinemesh` command: every user-facing subcommand.
+add_executable(cinemesh
+  bench_command.cpp
+  main.cpp
+  plan_command.cpp
+  scenario_lookup.cpp)
+target_link_libraries(cinemesh PRIVATE
+  cinemesh_planner cinemesh_render CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
+target_compile_definitions(cinemesh PRIVATE
+  CINEMESH_VERSION="${PROJECT_VERSION}"
+  CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -1,0 +1,24 @@
+#pragma once
+// Subcommands of the `cinemesh` tool. Each registers its options on the app and
+// returns the function that runs it once the command line is parsed.
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace cinemesh::cli {
+
+using Runner = std::function<int()>;
+
+/// `cinemesh plan`: one plan at an instant, or a previsualization of the whole shoot.
+Runner add_plan_command(CLI::App& app);
+
+/// `cinemesh bench planner`: the planner benchmark (the paper's Table I and more).
+Runner add_bench_command(CLI::App& app);
+
+/// A scenario given as a path, or as the name of a shipped one ("suburban").
+std::filesystem::path resolve_scenario(const std::string& name_or_path);
+
+}  // namespace cinemesh::cli

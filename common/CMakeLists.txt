@@ -1,0 +1,21 @@
+# cinemesh_common: geometry, scenarios, actor scripts, occupancy and distance fields.
+add_library(cinemesh_common
+  src/actor_script.cpp
+  src/obstacles.cpp
+  src/occupancy_grid.cpp
+  src/scenario.cpp
+  src/yaml_fields.cpp)
+target_include_directories(cinemesh_common PUBLIC include)
+target_link_libraries(cinemesh_common
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp cinemesh_warnings)
+
+
+# cinemesh_render: top-down pictures (OpenCV), kept apart so the lean libraries stay OpenCV-free.
+add_library(cinemesh_render src/topdown_canvas.cpp)
+target_include_directories(cinemesh_render PUBLIC include)
+target_link_libraries(cinemesh_render PUBLIC cinemesh_common opencv_core PRIVATE opencv_imgproc opencv_imgcodecs cinemesh_warnings)
+
+if(CINEMESH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// Every parameter of the centralized viewpoint planner, with the defaults the
+/// scenario loader uses when a key is absent.
+
+#include "cinemesh/common/geometry.hpp"
+
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace cinemesh {
+
+/// The actor-centred spherical lattice and its time expansion (paper, Sec. IV-A).
+struct LatticeConfig {
+  int n_theta = 16;                         ///< Yaw values over [0, 2 pi) around the actor.
+  int n_phi = 6;                            ///< Polar angles from the vertical over [phi_min, phi_max].
+  int n_rho = 6;                            ///< Distances over [rho_min, rho_max].
+  double rho_min = 2.0;                     ///< Closest camera distance [m].
+  double rho_max = 7.0;                     ///< Farthest camera distance [m].
+  double phi_min = 0.0;                     ///< Polar angle of the top ring [rad] (0 = overhead).
+  double phi_max = std::numbers::pi / 2.0;  ///< Polar angle of the lowest ring [rad] (pi/2 = actor height).
+  int steps = 5;                            ///< Planned time steps after the current one.
+  double step_dt = 2.0;                     ///< Time between steps [s].
+  int neighbour_radius = 1;                 ///< Largest index change per step along each lattice axis.
+};
+
+/// Relative weights lambda of the cost terms.
+struct CostWeights {
+  double diversity = 1.0;   ///< Shot diversity: cameras too close to each other.
+  double collision = 10.0;  ///< Inter-drone collision.
+  double visibility = 1.0;  ///< Another drone inside a camera's field of view.
+  double obstacle = 1.0;    ///< Occupancy near the camera [per m^3].
+  double occlusion = 5.0;   ///< Mean occupancy on the camera-actor segment.
+  double prior = 1.0;       ///< Cinematography prior.
+};
+
+/// A ready-made cinematography prior: a per-cell user cost in [0, 1] times its weight.
+struct PriorSpec {
+  enum class Kind {
+    NoOverhead,         ///< Cost falls linearly from 1 overhead to 0 at `max_phi` from the vertical.
+    ActionLine,         ///< The 180-degree rule: cost 1 on the far side of the actor's line of motion.
+    PreferredDistance,  ///< Cost grows linearly with |rho - distance| over the lattice's distance range.
+    Region,             ///< Cost 1 inside ranges of theta, phi and rho (a hand-drawn region).
+  };
+  Kind kind = Kind::NoOverhead;
+  double weight = 1.0;                          ///< Multiplies the prior's cost.
+  double max_phi = deg_to_rad(30.0);            ///< NoOverhead: angle from vertical where the cost reaches 0.
+  int side = 1;                                 ///< ActionLine: +1 keeps cameras left of the actor, -1 right.
+  double distance = 4.0;                        ///< PreferredDistance [m].
+  double theta_from = 0.0, theta_to = 0.0;      ///< Region: yaw range relative to the actor's heading [rad].
+  double phi_from = 0.0, phi_to = 0.0;          ///< Region: polar range [rad].
+  double rho_from = 0.0, rho_to = 0.0;          ///< Region: distance range [m].
+};
+
+/// All parameters of the centralized planner.
+struct PlannerConfig {
+  LatticeConfig lattice;
+  CostWeights weights;
+  double diversity_d_min = 2.0;          ///< Diversity cost is 1 below this camera-camera distance [m].
+  double diversity_d_max = 6.0;          ///< ... and 0 beyond this one [m].
+  double collision_d_min = 1.0;          ///< Collision cost is 1 below this distance [m].
+  double collision_d_max = 2.0;          ///< ... and 0 beyond this one [m].
+  double fov_horizontal = deg_to_rad(80.0);  ///< Camera field of view (Bebop 2: about 80 x 50 degrees).
+  double fov_vertical = deg_to_rad(50.0);
+  double obstacle_radius = 1.0;          ///< r_max: occupancy is summed within this radius of a cell [m].
+  double occlusion_step = 0.0;           ///< Sampling step along camera-actor segments [m]; 0 = voxel size.
+  double min_altitude = 1.5;             ///< Cells lower than this are no-fly [m].
+  std::vector<PriorSpec> priors;         ///< Cinematography priors, summed.
+  bool refine = false;                   ///< Iterated refinement after the greedy pass.
+  int refine_max_rounds = 10;            ///< Cap on refinement rounds.
+};
+
+/// Half-angle of the camera cone used for inter-drone visibility: the diagonal field of view.
+inline double diagonal_half_fov(const PlannerConfig& config) {
+  const double th = std::tan(config.fov_horizontal / 2.0);
+  const double tv = std::tan(config.fov_vertical / 2.0);
+  return std::atan(std::sqrt(th * th + tv * tv));
+}
+
+}  // namespace cinemesh

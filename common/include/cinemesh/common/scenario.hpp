@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// Scenario files: the world, its obstacles, the actor's script, the drones and
+/// the planner parameters. YAML, validated on load; the format is documented in
+/// `scenarios/README.md`.
+
+#include "cinemesh/common/obstacles.hpp"
+#include "cinemesh/common/planner_config.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cinemesh {
+
+/// An invalid scenario or config file. what() reads "FILE:LINE:COL: KEY: REASON".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, std::string key, std::string reason, int line = -1, int column = -1);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  std::string key_;
+  std::string reason_;
+};
+
+/// The volume the world occupies and how finely it is rasterized.
+struct WorldSpec {
+  AlignedBox bounds{Vec3(-20.0, -20.0, 0.0), Vec3(20.0, 20.0, 12.0)};
+  double resolution = 0.25;  ///< Voxel edge [m].
+};
+
+/// One leg of a scripted walk.
+struct ActorLeg {
+  Vec2 to = Vec2::Zero();  ///< Where the leg ends (ground plane) [m].
+  double speed = 1.4;      ///< Walking speed on the leg [m/s].
+  double pause = 0.0;      ///< Time standing still at the end of the leg [s].
+};
+
+/// Seeded random running with abrupt turns, like a soccer player.
+struct ErraticSpec {
+  std::uint64_t seed = 1;
+  double min_speed = 1.0, max_speed = 5.0;        ///< [m/s]
+  double min_interval = 0.8, max_interval = 3.0;  ///< Time between abrupt turns [s].
+  Vec2 region_min{-15.0, -10.0};                  ///< The actor stays inside this rectangle.
+  Vec2 region_max{15.0, 10.0};
+};
+
+/// The actor: a person of given height, walking a script or moving erratically.
+struct ActorSpec {
+  enum class Mode { Script, Erratic };
+  Mode mode = Mode::Script;
+  double height = 1.8;            ///< [m]; the planner centres its lattice at half this height.
+  double radius = 0.3;            ///< [m]
+  Vec2 start = Vec2::Zero();      ///< Start position on the ground [m].
+  double start_heading = 0.0;     ///< [rad], ENU yaw; used until the actor first moves.
+  std::vector<ActorLeg> path;     ///< Script mode: the legs, walked in order.
+  ErraticSpec erratic;            ///< Erratic mode parameters.
+};
+
+/// The drone team.
+struct DronesSpec {
+  int count = 3;             ///< Drones flying by default.
+  std::vector<Vec3> starts;  ///< Hover positions after take-off; may be fewer than the drones flown.
+};
+
+/// A whole scenario.
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source;       ///< File it was read from (for messages).
+  WorldSpec world;
+  std::vector<Obstacle> obstacles;
+  ActorSpec actor;
+  DronesSpec drones;
+  PlannerConfig planner;
+  double duration = 0.0;    ///< Length of the shoot [s]; defaults to the end of the actor's script.
+};
+
+/// Reads and validates a scenario file. Throws ScenarioError naming file, key and reason.
+Scenario load_scenario(const std::filesystem::path& file);
+
+/// Parses scenario YAML text; @p source names it in errors.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
+
+/// Start positions for @p count drones: the scenario's list, then further ones spaced on a
+/// ring of 6 m around the actor's start at 3 m height, in the order the list leaves off.
+std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count);
+
+}  // namespace cinemesh

@@ -1,0 +1,299 @@
+#include "cinemesh/common/scenario.hpp"
+
+#include "cinemesh/common/actor_script.hpp"
+#include "yaml_fields.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace cinemesh {
+namespace {
+
+using detail::YamlFields;
+
+constexpr double kFar = 1.0e4;          // largest coordinate accepted [m]
+constexpr double kMaxVoxels = 64.0e6;   // a larger world grid is almost surely a typo
+
+std::string location(int line, int column) {
+  if (line < 0) return "";
+  return ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+void require_inside(YamlFields& fields, const std::string& key, const Vec3& p, const AlignedBox& bounds) {
+  if (!bounds.contains(p)) {
+    std::ostringstream out;
+    out << "point (" << p.x() << ", " << p.y() << ", " << p.z() << ") lies outside world.bounds";
+    fields.fail(key, out.str());
+  }
+}
+
+WorldSpec read_world(YamlFields world) {
+  WorldSpec spec;
+  YamlFields bounds = world.mapping("bounds");
+  if (!world.has("bounds")) world.fail("bounds", "required key is missing (min: [x, y, z], max: [x, y, z])");
+  spec.bounds.min = bounds.vec3("min");
+  spec.bounds.max = bounds.vec3("max");
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!(spec.bounds.min[axis] < spec.bounds.max[axis])) bounds.fail("max", "each coordinate must exceed min's");
+    if (std::abs(spec.bounds.min[axis]) > kFar || std::abs(spec.bounds.max[axis]) > kFar) {
+      bounds.fail("max", "coordinates beyond 10 km are not supported");
+    }
+  }
+  if (spec.bounds.min.z() > 0.0) bounds.fail("min", "the world must include the ground (min z <= 0)");
+  bounds.reject_unknown_keys();
+  spec.resolution = world.number("resolution", spec.resolution, 0.05, 5.0);
+  const Vec3 extent = spec.bounds.max - spec.bounds.min;
+  const double voxels = std::ceil(extent.x() / spec.resolution) * std::ceil(extent.y() / spec.resolution) *
+                        std::ceil(extent.z() / spec.resolution);
+  if (voxels > kMaxVoxels) {
+    world.fail("resolution", "the world would need " + std::to_string(static_cast<long long>(voxels)) +
+                                 " voxels (limit 64 million): use a coarser resolution or smaller bounds");
+  }
+  world.reject_unknown_keys();
+  return spec;
+}
+
+Obstacle read_obstacle(YamlFields& o) {
+  Obstacle obstacle;
+  obstacle.kind = o.required_choice("type", {"box", "cylinder", "tree", "wall"});
+  obstacle.occupancy = o.number("occupancy", 1.0, 0.01, 1.0);
+  if (obstacle.kind == "box") {
+    OrientedBox box;
+    box.center = o.vec3("center");
+    const Vec3 size = o.vec3("size");
+    if ((size.array() <= 0.0).any()) o.fail("size", "every edge must be positive");
+    box.half_size = size / 2.0;
+    box.yaw = o.degrees("yaw_deg", 0.0, -360.0, 360.0);
+    obstacle.parts.emplace_back(box);
+  } else if (obstacle.kind == "cylinder") {
+    const Vec2 base = o.vec2("base");
+    VerticalCylinder cylinder;
+    cylinder.radius = o.required_number("radius", 0.01, 100.0);
+    cylinder.height = o.required_number("height", 0.01, 1000.0);
+    cylinder.base = Vec3(base.x(), base.y(), o.number("base_z", 0.0, -kFar, kFar));
+    obstacle.parts.emplace_back(cylinder);
+  } else if (obstacle.kind == "tree") {
+    const Vec2 base = o.vec2("base");
+    VerticalCylinder trunk;
+    trunk.radius = o.number("trunk_radius", 0.15, 0.01, 5.0);
+    trunk.height = o.required_number("trunk_height", 0.1, 100.0);
+    trunk.base = Vec3(base.x(), base.y(), 0.0);
+    Sphere crown;
+    crown.radius = o.required_number("crown_radius", 0.1, 50.0);
+    crown.center = Vec3(base.x(), base.y(), trunk.height);
+    obstacle.parts.emplace_back(trunk);
+    obstacle.parts.emplace_back(crown);
+  } else {  // wall: a thin box between two ground points
+    const Vec2 from = o.vec2("from");
+    const Vec2 to = o.vec2("to");
+    const double length = (to - from).norm();
+    if (length < 1e-6) o.fail("to", "a wall needs two distinct end points");
+    OrientedBox box;
+    const double thickness = o.number("thickness", 0.3, 0.01, 50.0);
+    const double height = o.required_number("height", 0.01, 1000.0);
+    const Vec2 mid = (from + to) / 2.0;
+    box.center = Vec3(mid.x(), mid.y(), height / 2.0);
+    box.half_size = Vec3(length / 2.0, thickness / 2.0, height / 2.0);
+    box.yaw = std::atan2(to.y() - from.y(), to.x() - from.x());
+    obstacle.parts.emplace_back(box);
+  }
+  o.reject_unknown_keys();
+  return obstacle;
+}
+
+ActorSpec read_actor(YamlFields actor, const AlignedBox& bounds) {
+  ActorSpec spec;
+  spec.height = actor.number("height", spec.height, 0.2, 5.0);
+  spec.radius = actor.number("radius", spec.radius, 0.05, 5.0);
+  spec.start = actor.vec2("start");
+  require_inside(actor, "start", Vec3(spec.start.x(), spec.start.y(), bounds.min.z()), bounds);
+  spec.start_heading = actor.degrees("start_heading_deg", 0.0, -360.0, 360.0);
+  const bool scripted = actor.has("path");
+  const bool erratic = actor.has("erratic");
+  if (scripted == erratic) actor.fail("path", "give exactly one of 'path' (scripted walk) or 'erratic'");
+  if (scripted) {
+    spec.mode = ActorSpec::Mode::Script;
+    for (YamlFields& leg_fields : actor.list_of_mappings("path")) {
+      ActorLeg leg;
+      leg.to = leg_fields.vec2("to");
+      require_inside(leg_fields, "to", Vec3(leg.to.x(), leg.to.y(), bounds.min.z()), bounds);
+      leg.speed = leg_fields.number("speed", leg.speed, 0.05, 15.0);
+      leg.pause = leg_fields.number("pause", 0.0, 0.0, 3600.0);
+      leg_fields.reject_unknown_keys();
+      spec.path.push_back(leg);
+    }
+    if (spec.path.empty()) actor.fail("path", "needs at least one leg ({to: [x, y], speed: m/s})");
+  } else {
+    spec.mode = ActorSpec::Mode::Erratic;
+    YamlFields e = actor.mapping("erratic");
+    ErraticSpec& r = spec.erratic;
+    r.seed = static_cast<std::uint64_t>(e.integer("seed", 1, 0, 2147483647));
+    std::tie(r.min_speed, r.max_speed) = e.range("speed", {r.min_speed, r.max_speed}, 0.05, 15.0);
+    std::tie(r.min_interval, r.max_interval) = e.range("turn_interval", {r.min_interval, r.max_interval}, 0.1, 60.0);
+    YamlFields region = e.mapping("region");
+    if (!e.has("region")) e.fail("region", "required key is missing (min: [x, y], max: [x, y])");
+    r.region_min = region.vec2("min");
+    r.region_max = region.vec2("max");
+    if (!(r.region_min.array() < r.region_max.array()).all()) region.fail("max", "each coordinate must exceed min's");
+    require_inside(region, "min", Vec3(r.region_min.x(), r.region_min.y(), bounds.min.z()), bounds);
+    require_inside(region, "max", Vec3(r.region_max.x(), r.region_max.y(), bounds.min.z()), bounds);
+    if (!(spec.start.array() >= r.region_min.array()).all() || !(spec.start.array() <= r.region_max.array()).all()) {
+      actor.fail("start", "the erratic actor must start inside erratic.region");
+    }
+    region.reject_unknown_keys();
+    e.reject_unknown_keys();
+  }
+  actor.reject_unknown_keys();
+  return spec;
+}
+
+PriorSpec read_prior(YamlFields& p) {
+  PriorSpec prior;
+  const std::string type = p.required_choice("type", {"no_overhead", "action_line", "preferred_distance", "region"});
+  prior.weight = p.number("weight", 1.0, 0.0, 1.0e6);
+  if (type == "no_overhead") {
+    prior.kind = PriorSpec::Kind::NoOverhead;
+    prior.max_phi = p.degrees("max_phi_deg", prior.max_phi, 0.1, 90.0);
+  } else if (type == "action_line") {
+    prior.kind = PriorSpec::Kind::ActionLine;
+    prior.side = p.choice("side", "left", {"left", "right"}) == "left" ? 1 : -1;
+  } else if (type == "preferred_distance") {
+    prior.kind = PriorSpec::Kind::PreferredDistance;
+    prior.distance = p.required_number("distance", 0.1, 1000.0);
+  } else {
+    prior.kind = PriorSpec::Kind::Region;
+    const auto theta = p.range("theta_deg", {-180.0, 180.0}, -360.0, 360.0);
+    const auto phi = p.range("phi_deg", {0.0, 90.0}, 0.0, 180.0);
+    const auto rho = p.range("rho", {0.0, 1000.0}, 0.0, 1000.0);
+    prior.theta_from = deg_to_rad(theta.first);
+    prior.theta_to = deg_to_rad(theta.second);
+    prior.phi_from = deg_to_rad(phi.first);
+    prior.phi_to = deg_to_rad(phi.second);
+    prior.rho_from = rho.first;
+    prior.rho_to = rho.second;
+  }
+  p.reject_unknown_keys();
+  return prior;
+}
+
+PlannerConfig read_planner(YamlFields planner) {
+  PlannerConfig config;
+  {
+    YamlFields l = planner.mapping("lattice");
+    LatticeConfig& lattice = config.lattice;
+    lattice.n_theta = l.integer("n_theta", lattice.n_theta, 3, 256);
+    lattice.n_phi = l.integer("n_phi", lattice.n_phi, 1, 128);
+    lattice.n_rho = l.integer("n_rho", lattice.n_rho, 1, 128);
+    std::tie(lattice.rho_min, lattice.rho_max) = l.range("rho", {lattice.rho_min, lattice.rho_max}, 0.1, 500.0);
+    const auto phi = l.range("phi_deg", {rad_to_deg(lattice.phi_min), rad_to_deg(lattice.phi_max)}, 0.0, 90.0);
+    lattice.phi_min = deg_to_rad(phi.first);
+    lattice.phi_max = deg_to_rad(phi.second);
+    lattice.steps = l.integer("steps", lattice.steps, 1, 100);
+    lattice.step_dt = l.number("step_dt", lattice.step_dt, 0.05, 60.0);
+    lattice.neighbour_radius = l.integer("neighbour_radius", lattice.neighbour_radius, 1, 8);
+    l.reject_unknown_keys();
+  }
+  {
+    YamlFields w = planner.mapping("weights");
+    CostWeights& weights = config.weights;
+    weights.diversity = w.number("diversity", weights.diversity, 0.0, 1.0e6);
+    weights.collision = w.number("collision", weights.collision, 0.0, 1.0e6);
+    weights.visibility = w.number("visibility", weights.visibility, 0.0, 1.0e6);
+    weights.obstacle = w.number("obstacle", weights.obstacle, 0.0, 1.0e6);
+    weights.occlusion = w.number("occlusion", weights.occlusion, 0.0, 1.0e6);
+    weights.prior = w.number("prior", weights.prior, 0.0, 1.0e6);
+    w.reject_unknown_keys();
+  }
+  std::tie(config.diversity_d_min, config.diversity_d_max) =
+      planner.range("diversity_distance", {config.diversity_d_min, config.diversity_d_max}, 0.0, 1000.0);
+  std::tie(config.collision_d_min, config.collision_d_max) =
+      planner.range("collision_distance", {config.collision_d_min, config.collision_d_max}, 0.0, 1000.0);
+  config.fov_horizontal = planner.degrees("fov_horizontal_deg", config.fov_horizontal, 1.0, 170.0);
+  config.fov_vertical = planner.degrees("fov_vertical_deg", config.fov_vertical, 1.0, 170.0);
+  config.obstacle_radius = planner.number("obstacle_radius", config.obstacle_radius, 0.0, 20.0);
+  config.occlusion_step = planner.number("occlusion_step", config.occlusion_step, 0.0, 5.0);
+  if (config.occlusion_step > 0.0 && config.occlusion_step < 0.01) {
+    planner.fail("occlusion_step", "must be 0 (the voxel size) or at least 0.01 m");
+  }
+  config.min_altitude = planner.number("min_altitude", config.min_altitude, 0.0, 500.0);
+  config.refine = planner.boolean("refine", config.refine);
+  config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
+  for (YamlFields& prior : planner.list_of_mappings("priors")) config.priors.push_back(read_prior(prior));
+  planner.reject_unknown_keys();
+  return config;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::string file, std::string key, std::string reason, int line, int column)
+    : std::runtime_error(file + location(line, column) + ": " + key + ": " + reason),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      reason_(std::move(reason)) {}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source, "(syntax)", e.msg, e.mark.line >= 0 ? e.mark.line + 1 : -1,
+                        e.mark.column >= 0 ? e.mark.column + 1 : -1);
+  }
+  if (!root || root.IsNull()) throw ScenarioError(source, "(top level)", "the file is empty");
+  auto file = std::make_shared<const std::string>(source);
+  YamlFields top(root, "", file);
+
+  Scenario scenario;
+  scenario.source = source;
+  scenario.name = top.text("name", "");
+  if (scenario.name.empty()) top.fail("name", "required key is missing (the scenario's name)");
+  scenario.description = top.text("description", "");
+  if (!top.has("world")) top.fail("world", "required key is missing (bounds and resolution)");
+  scenario.world = read_world(top.mapping("world"));
+  for (YamlFields& o : top.list_of_mappings("obstacles")) scenario.obstacles.push_back(read_obstacle(o));
+  if (!top.has("actor")) top.fail("actor", "required key is missing (start and path or erratic)");
+  scenario.actor = read_actor(top.mapping("actor"), scenario.world.bounds);
+  {
+    YamlFields d = top.mapping("drones");
+    scenario.drones.count = d.integer("count", scenario.drones.count, 1, 16);
+    scenario.drones.starts = d.list_of_vec3("start");
+    for (std::size_t i = 0; i < scenario.drones.starts.size(); ++i) {
+      require_inside(d, "start", scenario.drones.starts[i], scenario.world.bounds);
+    }
+    d.reject_unknown_keys();
+  }
+  scenario.planner = read_planner(top.mapping("planner"));
+
+  const double script_end = ActorScript(scenario.actor, 0.0).end_time();
+  const bool erratic = scenario.actor.mode == ActorSpec::Mode::Erratic;
+  if (erratic && !top.has("duration")) top.fail("duration", "required for an erratic actor (seconds)");
+  scenario.duration = top.number("duration", script_end, 0.1, 86400.0);
+  top.reject_unknown_keys();
+  return scenario;
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ScenarioError(file.string(), "(file)", "cannot open the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), file.string());
+}
+
+std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count) {
+  std::vector<Vec3> starts(scenario.drones.starts.begin(),
+                           scenario.drones.starts.begin() +
+                               std::min<std::size_t>(scenario.drones.starts.size(), static_cast<std::size_t>(count)));
+  const Vec2 center = scenario.actor.start;
+  for (int i = static_cast<int>(starts.size()); i < count; ++i) {
+    // Golden-angle spacing keeps any number of extra drones apart on the ring.
+    const double angle = scenario.actor.start_heading + std::numbers::pi + i * 2.39996322972865332;
+    Vec3 p(center.x() + 6.0 * std::cos(angle), center.y() + 6.0 * std::sin(angle), 3.0);
+    p = p.cwiseMax(scenario.world.bounds.min).cwiseMin(scenario.world.bounds.max);
+    starts.push_back(p);
+  }
+  return starts;
+}
+
+}  // namespace cinemesh

@@ -1,0 +1,17 @@
+# cinemesh_planner: the master's centralized viewpoint planners.
+add_library(cinemesh_planner
+  src/cost_model.cpp
+  src/cost_terms.cpp
+  src/exact_planner.cpp
+  src/greedy_planner.cpp
+  src/lattice_dp.cpp
+  src/plan.cpp
+  src/planning_world.cpp
+  src/reference_planner.cpp
+  src/spherical_lattice.cpp)
+target_include_directories(cinemesh_planner PUBLIC include)
+target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+
+if(CINEMESH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// Cost maps of the greedy and exact planners: per-step unary costs of every cell
+/// and pairwise costs between cells, evaluated without |S| x |S| tables.
+
+#include "cinemesh/master/cost_terms.hpp"
+#include "cinemesh/master/plan.hpp"
+#include "cinemesh/master/planning_world.hpp"
+#include "cinemesh/master/spherical_lattice.hpp"
+
+#include <vector>
+
+namespace cinemesh {
+
+/// Cost maps for one planning instant.
+///
+/// Unary terms (obstacle, occlusion, prior, no-fly) depend on where the actor is;
+/// they are rebuilt by update() once per plan, one cumulative sum per (theta, phi)
+/// ray. Pair terms (diversity, collision, visibility) depend only on the relative
+/// geometry of two cells at the same step, so they are computed in the actor frame
+/// from the lattice offsets, against the cells other drones already hold.
+class CostModel {
+ public:
+  CostModel(const SphericalLattice& lattice, const PlannerConfig& config);
+
+  /// Rebuilds the unary maps for steps 1..T around @p actor (steps + 1 states).
+  void update(const PlanningWorld& world, const std::vector<ActorState>& actor);
+
+  const SphericalLattice& lattice() const { return lattice_; }
+  const PlannerConfig& config() const { return config_; }
+
+  /// Weighted unary cost of @p cell at @p step (1..T) as a contiguous map over cells.
+  const float* unary(int step) const { return &unary_[(step - 1) * static_cast<std::size_t>(lattice_.size())]; }
+
+  /// Weighted pair cost of two drones in cells @p a and @p b at the same step.
+  float pair(int a, int b) const;
+  /// costs[s] += pair(s, @p other) for every cell s.
+  void add_pair_costs(int other, float* costs) const;
+
+  /// Every term of the plan given by @p paths (one cell per step 0..T for each drone).
+  CostBreakdown evaluate(const std::vector<std::vector<int>>& paths) const;
+
+  /// Bytes held by the maps.
+  std::size_t memory_bytes() const;
+
+ private:
+  struct PairTerms {
+    float diversity, collision, visibility;
+  };
+  PairTerms pair_terms(int a, int b) const;
+
+  const SphericalLattice& lattice_;
+  PlannerConfig config_;
+  float cos_half_fov_;
+  std::vector<float> prior_;      // per cell, weighted
+  std::vector<float> unary_;      // steps x cells, weighted total
+  std::vector<float> obstacle_;   // steps x cells, weighted (kept for evaluate())
+  std::vector<float> occlusion_;  // steps x cells, weighted
+  std::vector<char> no_fly_;      // steps x cells
+  std::vector<Vec3> ray_dirs_;    // per (theta, phi) ray, actor frame
+};
+
+}  // namespace cinemesh

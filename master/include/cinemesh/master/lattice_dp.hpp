@@ -1,0 +1,57 @@
+#pragma once
+/// @file
+/// Backward-induction dynamic programming over a time-expanded lattice whose steps
+/// may change every coordinate by at most a radius (a box neighbourhood).
+///
+/// The box neighbourhood makes "min over the neighbours" separable: one 1-D min
+/// filter per axis instead of (2r+1)^d comparisons per cell. The same code serves
+/// one drone's lattice (3 axes) and the exact planner's product lattice (3n axes).
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace cinemesh {
+
+/// Shape of a flattened N-D grid: axis 0 is the fastest in memory.
+struct GridShape {
+  std::vector<int> dims;    ///< Extent per axis.
+  std::vector<bool> wraps;  ///< Whether the axis is cyclic (yaw).
+  std::size_t size() const;
+};
+
+/// out[i] = min of in[j] over all j whose every coordinate differs from i's by at
+/// most @p radius (cyclically on wrapping axes). @p scratch needs shape.size() floats.
+void neighbourhood_min(const GridShape& shape, int radius, const float* in, float* out, float* scratch);
+
+/// Calls @p visit for every grid index one step away from @p index (itself included).
+void for_each_neighbour(const GridShape& shape, int radius, std::size_t index,
+                        const std::function<void(std::size_t)>& visit);
+
+/// Cost-to-go over steps 1..T and the optimal path from a given start.
+class LatticeDP {
+ public:
+  LatticeDP(GridShape shape, int radius, int steps);
+
+  /// Backward induction: @p step_costs(t) points at the cost map of step t (1..T).
+  /// V_T = C_T, V_t = C_t + min over neighbours of V_{t+1}. It is called once per
+  /// step, from T down to 1, and its pointer need only stay valid until the next call.
+  void solve(const std::function<const float*(int)>& step_costs);
+
+  /// Path from @p start: at each step the neighbour with the least cost-to-go
+  /// (ties: lowest index). Returns T + 1 indices, the first being @p start.
+  std::vector<std::size_t> path_from(std::size_t start) const;
+
+  /// Cost-to-go map of step @p t (1..T).
+  const float* cost_to_go(int t) const { return &value_[(t - 1) * shape_.size()]; }
+  std::size_t memory_bytes() const { return (value_.capacity() + buffer_.capacity()) * sizeof(float); }
+
+ private:
+  GridShape shape_;
+  int radius_;
+  int steps_;
+  std::vector<float> value_;   // steps x size
+  std::vector<float> buffer_;  // 2 x size: min result and filter scratch
+};
+
+}  // namespace cinemesh

@@ -1,0 +1,105 @@
+#include "cinemesh/master/greedy_planner.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cinemesh {
+
+GridShape lattice_shape(const SphericalLattice& lattice) {
+  return GridShape{{lattice.n_theta(), lattice.n_phi(), lattice.n_rho()}, {true, false, false}};
+}
+
+Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,
+               const std::vector<std::vector<int>>& paths, const CostBreakdown& costs) {
+  Plan plan;
+  plan.costs = costs;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    DronePlan drone;
+    drone.id = static_cast<int>(i);
+    drone.cells = paths[i];
+    for (std::size_t step = 0; step < paths[i].size(); ++step) {
+      drone.positions.push_back(lattice.world_position(paths[i][step], input.actor[step]));
+    }
+    plan.drones.push_back(std::move(drone));
+  }
+  return plan;
+}
+
+GreedyPlanner::GreedyPlanner(const PlannerConfig& config, const PlanningWorld& world)
+    : config_(config),
+      world_(world),
+      lattice_(config.lattice),
+      costs_(lattice_, config_),
+      dp_(lattice_shape(lattice_), config.lattice.neighbour_radius, config.lattice.steps),
+      step_costs_(static_cast<std::size_t>(config.lattice.steps) * lattice_.size()) {}
+
+std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self) {
+  const int steps = lattice_.steps();
+  const std::size_t n = static_cast<std::size_t>(lattice_.size());
+  for (int step = 1; step <= steps; ++step) {
+    float* cost = &step_costs_[(step - 1) * n];
+    std::copy_n(costs_.unary(step), n, cost);
+    for (std::size_t j = 0; j < paths.size(); ++j) {
+      if (j != self) costs_.add_pair_costs(paths[j][step], cost);
+    }
+  }
+  dp_.solve([&](int step) { return &step_costs_[(step - 1) * n]; });
+  const std::vector<std::size_t> path = dp_.path_from(static_cast<std::size_t>(start));
+  return {path.begin(), path.end()};
+}
+
+double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, std::size_t self) const {
+  double cost = 0.0;
+  for (int step = 1; step <= lattice_.steps(); ++step) {
+    const int s = paths[self][step];
+    cost += costs_.unary(step)[s];
+    for (std::size_t j = 0; j < paths.size(); ++j) {
+      if (j != self) cost += costs_.pair(s, paths[j][step]);
+    }
+  }
+  return cost;
+}
+
+Plan GreedyPlanner::plan(const PlanningInput& input) {
+  if (input.drones.empty()) throw std::invalid_argument("nothing to plan: no drones");
+  costs_.update(world_, input.actor);
+  std::vector<int> starts;
+  for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
+
+  // Algorithm 1: each drone sees only those planned before it.
+  std::vector<std::vector<int>> paths;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    paths.push_back(plan_one(starts[i], paths, paths.size()));
+  }
+
+  int improving_rounds = 0;
+  if (config_.refine && paths.size() > 1) {
+    for (int round = 0; round < config_.refine_max_rounds; ++round) {
+      bool improved = false;
+      for (std::size_t i = 0; i < paths.size(); ++i) {
+        std::vector<int> candidate = plan_one(starts[i], paths, i);
+        const double before = marginal_cost(paths, i);
+        std::swap(paths[i], candidate);
+        const double after = marginal_cost(paths, i);
+        if (after < before - 1e-4 * std::max(1.0, before)) {
+          improved = true;
+        } else {
+          std::swap(paths[i], candidate);  // keep the old path: no real gain
+        }
+      }
+      if (!improved) break;
+      ++improving_rounds;
+    }
+  }
+
+  Plan plan = make_plan(lattice_, input, paths, costs_.evaluate(paths));
+  plan.refine_rounds = improving_rounds;
+  return plan;
+}
+
+std::size_t GreedyPlanner::memory_bytes() const {
+  return costs_.memory_bytes() + dp_.memory_bytes() + step_costs_.capacity() * sizeof(float) +
+         3 * lattice_.size() * sizeof(float);
+}
+
+}  // namespace cinemesh

@@ -1,0 +1,152 @@
+#include "cinemesh/master/lattice_dp.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace cinemesh {
+
+std::size_t GridShape::size() const {
+  std::size_t n = 1;
+  for (int d : dims) n *= static_cast<std::size_t>(d);
+  return n;
+}
+
+namespace {
+
+// 1-D min filter along one axis of stride `stride` and length `n`, for all lines at once.
+void min_along_axis(const float* in, float* out, std::size_t total, std::size_t stride, int n, bool wrap,
+                    int radius) {
+  const std::size_t block = stride * static_cast<std::size_t>(n);
+  const int reach = wrap ? std::min(radius, n / 2) : radius;
+  for (std::size_t base = 0; base < total; base += block) {
+    const float* src = in + base;
+    float* dst = out + base;
+    if (stride == 1) {
+      for (int l = 0; l < n; ++l) {
+        float m = src[l];
+        for (int d = 1; d <= reach; ++d) {
+          int lo = l - d;
+          int hi = l + d;
+          if (wrap) {
+            lo = lo < 0 ? lo + n : lo;
+            hi = hi >= n ? hi - n : hi;
+          }
+          if (lo >= 0) m = std::min(m, src[lo]);
+          if (hi < n) m = std::min(m, src[hi]);
+        }
+        dst[l] = m;
+      }
+      continue;
+    }
+    for (int l = 0; l < n; ++l) {
+      float* row = dst + static_cast<std::size_t>(l) * stride;
+      std::copy_n(src + static_cast<std::size_t>(l) * stride, stride, row);
+      for (int d = -reach; d <= reach; ++d) {
+        if (d == 0) continue;
+        int other = l + d;
+        if (wrap) other = (other % n + n) % n;
+        if (other < 0 || other >= n) continue;
+        const float* neighbour = src + static_cast<std::size_t>(other) * stride;
+        for (std::size_t x = 0; x < stride; ++x) row[x] = std::min(row[x], neighbour[x]);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void neighbourhood_min(const GridShape& shape, int radius, const float* in, float* out, float* scratch) {
+  const std::size_t total = shape.size();
+  const std::size_t axes = shape.dims.size();
+  // Ping-pong between out and scratch so that the last pass writes into out.
+  float* targets[2] = {out, scratch};
+  int target = axes % 2 == 1 ? 0 : 1;
+  const float* source = in;
+  std::size_t stride = 1;
+  for (std::size_t axis = 0; axis < axes; ++axis) {
+    min_along_axis(source, targets[target], total, stride, shape.dims[axis], shape.wraps[axis], radius);
+    source = targets[target];
+    target ^= 1;
+    stride *= static_cast<std::size_t>(shape.dims[axis]);
+  }
+  if (axes == 0) std::copy_n(in, total, out);
+}
+
+void for_each_neighbour(const GridShape& shape, int radius, std::size_t index,
+                        const std::function<void(std::size_t)>& visit) {
+  const std::size_t axes = shape.dims.size();
+  std::vector<int> coordinate(axes);
+  std::vector<std::size_t> strides(axes);
+  std::size_t rest = index;
+  std::size_t stride = 1;
+  for (std::size_t a = 0; a < axes; ++a) {
+    coordinate[a] = static_cast<int>(rest % shape.dims[a]);
+    rest /= shape.dims[a];
+    strides[a] = stride;
+    stride *= static_cast<std::size_t>(shape.dims[a]);
+  }
+  // Per axis, the distinct coordinates one step reaches (wrapping axes shorter than the window repeat).
+  std::vector<std::vector<int>> reach(axes);
+  for (std::size_t a = 0; a < axes; ++a) {
+    const int n = shape.dims[a];
+    for (int d = -radius; d <= radius; ++d) {
+      int c = coordinate[a] + d;
+      if (shape.wraps[a]) c = (c % n + n) % n;
+      if (c < 0 || c >= n) continue;
+      if (std::find(reach[a].begin(), reach[a].end(), c) == reach[a].end()) reach[a].push_back(c);
+    }
+  }
+  std::vector<std::size_t> pick(axes, 0);
+  while (true) {
+    std::size_t neighbour = 0;
+    for (std::size_t a = 0; a < axes; ++a) neighbour += static_cast<std::size_t>(reach[a][pick[a]]) * strides[a];
+    visit(neighbour);
+    std::size_t a = 0;
+    while (a < axes && ++pick[a] == reach[a].size()) pick[a++] = 0;
+    if (a == axes) break;
+  }
+}
+
+LatticeDP::LatticeDP(GridShape shape, int radius, int steps)
+    : shape_(std::move(shape)), radius_(radius), steps_(steps) {
+  if (shape_.dims.size() != shape_.wraps.size() || shape_.dims.empty()) {
+    throw std::invalid_argument("grid shape needs one wrap flag per axis");
+  }
+  if (radius < 1 || steps < 1) throw std::invalid_argument("DP needs radius >= 1 and steps >= 1");
+  value_.resize(static_cast<std::size_t>(steps) * shape_.size());
+  buffer_.resize(2 * shape_.size());
+}
+
+void LatticeDP::solve(const std::function<const float*(int)>& step_costs) {
+  const std::size_t n = shape_.size();
+  float* best_next = buffer_.data();
+  float* scratch = buffer_.data() + n;
+  std::copy_n(step_costs(steps_), n, &value_[(steps_ - 1) * n]);
+  for (int t = steps_ - 1; t >= 1; --t) {
+    neighbourhood_min(shape_, radius_, &value_[t * n], best_next, scratch);
+    const float* cost = step_costs(t);
+    float* value = &value_[(t - 1) * n];
+    for (std::size_t i = 0; i < n; ++i) value[i] = cost[i] + best_next[i];
+  }
+}
+
+std::vector<std::size_t> LatticeDP::path_from(std::size_t start) const {
+  std::vector<std::size_t> path{start};
+  for (int t = 1; t <= steps_; ++t) {
+    const float* value = cost_to_go(t);
+    std::size_t best = std::numeric_limits<std::size_t>::max();
+    float best_value = std::numeric_limits<float>::infinity();
+    for_each_neighbour(shape_, radius_, path.back(), [&](std::size_t candidate) {
+      const float v = value[candidate];
+      if (v < best_value || (v == best_value && candidate < best)) {
+        best_value = v;
+        best = candidate;
+      }
+    });
+    path.push_back(best);
+  }
+  return path;
+}
+
+}  // namespace cinemesh
