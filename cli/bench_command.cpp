@@ -258,7 +258,7 @@ int run_bench(const BenchOptions& options) {
   const auto load_start = Clock::now();
   const PlanningWorld world = PlanningWorld::from_scenario(scenario);
   const double world_ms = std::chrono::duration<double, std::milli>(Clock::now() - load_start).count();
-  print(fmt::format("\nworld fields (occupancy, obstacle field, free distance) built once at load: {:.0f} ms, {:.1f} MB\n",
+  print(fmt::format("\nworld fields (occupancy, obstacle field, sight field) built once at load: {:.0f} ms, {:.1f} MB\n",
                     world_ms, world.memory_bytes() / 1.0e6));
 
   print("\nplanning time against team size, lattice (16,6,6), 5 steps\n  drones   median ms\n");

@@ -11,6 +11,9 @@ add_library(cinemesh_planner
   src/spherical_lattice.cpp)
 target_include_directories(cinemesh_planner PUBLIC include)
 target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+# The all-cells cost loops vectorize only when sqrt need not set errno and float
+# operations may be executed unconditionally; nothing here reads errno or FP traps.
+target_compile_options(cinemesh_planner PRIVATE -fno-math-errno -fno-trapping-math)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

@@ -6,12 +6,17 @@
 
 namespace cinemesh {
 
+int occupancy_level(double p) {
+  if (!(p > 0.0)) return 0;
+  return std::clamp(static_cast<int>(std::lround(p * kOccupancyLevels)), 1, kOccupancyLevels);
+}
+
 OccupancyGrid rasterize(const std::vector<Obstacle>& obstacles, const AlignedBox& bounds,
                         double resolution) {
   OccupancyGrid grid(bounds, resolution, 0.0F);
   const auto& dims = grid.dims();
   for (const Obstacle& obstacle : obstacles) {
-    const auto occupancy = static_cast<float>(obstacle.occupancy);
+    const float occupancy = static_cast<float>(occupancy_level(obstacle.occupancy)) / kOccupancyLevels;
     for (const ConvexPart& part : obstacle.parts) {
       const AlignedBox box = bounding_box(part);
       VoxelIndex lo;

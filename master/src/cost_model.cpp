@@ -11,8 +11,18 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
   for (int s = 0; s < lattice.size(); ++s) {
     prior_[s] = static_cast<float>(config.weights.prior * prior_cost(lattice, s, config.priors));
   }
+  pair_weights_ = {static_cast<float>(config.weights.diversity),  static_cast<float>(config.diversity_d_min),
+                   static_cast<float>(config.diversity_d_max),    static_cast<float>(config.weights.collision),
+                   static_cast<float>(config.collision_d_min),    static_cast<float>(config.collision_d_max),
+                   static_cast<float>(config.weights.visibility)};
+  for (int s = 0; s < lattice.size(); ++s) {
+    const float x = lattice.offsets_x()[s];
+    const float y = lattice.offsets_y()[s];
+    const float z = lattice.offsets_z()[s];
+    offset_norm2_.push_back(x * x + y * y + z * z);
+  }
   for (int ip = 0; ip < lattice.n_phi(); ++ip) {
-    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip));
+    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip).cast<float>());
   }
   const std::size_t maps = static_cast<std::size_t>(lattice.steps()) * lattice.size();
   unary_.resize(maps);
@@ -28,60 +38,62 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
                                 std::to_string(actor.size()));
   }
   const OccupancyGrid& occupancy = world.occupancy();
-  const VoxelGrid<float>& obstacle_field = world.obstacle_field();
-  const VoxelGrid<float>& free_distance = world.free_distance();
-  const float h = static_cast<float>(config_.occlusion_step > 0.0 ? config_.occlusion_step : occupancy.resolution());
+  const float* obstacle_field = world.obstacle_field().data().data();
+  const std::int8_t* sight = world.sight_field().data().data();
+  const float resolution = static_cast<float>(occupancy.resolution());
+  // A cell whose voxel is farther than r_max from every occupied voxel has no obstacle cost.
+  const int clear_of_obstacles = static_cast<int>(config_.obstacle_radius / occupancy.resolution() + 1e-6);
+  const float h = occlusion_step(config_, occupancy);
   // A sample this much closer to a free voxel's centre than the nearest occupied
   // voxel centre cannot fall into an occupied voxel (voxel half-diagonal, twice).
   const float skip_margin = static_cast<float>(std::sqrt(3.0) * occupancy.resolution());
+  const float inverse_h = 1.0F / h;
   const float w_obstacle = static_cast<float>(config_.weights.obstacle);
   const float w_occlusion = static_cast<float>(config_.weights.occlusion);
   const float min_altitude = static_cast<float>(config_.min_altitude);
   const int n_theta = lattice_.n_theta();
   const int n_phi = lattice_.n_phi();
   const int n_rho = lattice_.n_rho();
-  std::vector<float> rhos(n_rho);
-  for (int ir = 0; ir < n_rho; ++ir) rhos[ir] = static_cast<float>(lattice_.rho(ir));
+  if (samples_before_.empty()) {
+    for (int ir = 0; ir < n_rho; ++ir) {
+      rhos_.push_back(static_cast<float>(lattice_.rho(ir)));
+      samples_before_.push_back(occlusion_samples_before(rhos_.back(), h));
+    }
+  }
 
   for (int step = 1; step <= steps; ++step) {
     const ActorState& a = actor[step];
-    const float ax = static_cast<float>(a.position.x());
-    const float ay = static_cast<float>(a.position.y());
-    const float az = static_cast<float>(a.position.z());
     const std::size_t base = static_cast<std::size_t>(step - 1) * lattice_.size();
+    const float cos_heading = static_cast<float>(std::cos(a.heading));
+    const float sin_heading = static_cast<float>(std::sin(a.heading));
     for (int ip = 0; ip < n_phi; ++ip) {
       for (int it = 0; it < n_theta; ++it) {
-        const Vec3 d = rotate_yaw(ray_dirs_[ip * n_theta + it], a.heading);
-        const float dx = static_cast<float>(d.x());
-        const float dy = static_cast<float>(d.y());
-        const float dz = static_cast<float>(d.z());
-        float accumulated = 0.0F;
+        const Eigen::Vector3f d = heading_rotated(ray_dirs_[ip * n_theta + it], cos_heading, sin_heading);
+        const VoxelRay ray = VoxelRay::make(occupancy, a.position, d.x(), d.y(), d.z());
+        int accumulated = 0;  // occupancy levels summed along the segment
         int k = 0;
         for (int ir = 0; ir < n_rho; ++ir) {
-          const float rho = rhos[ir];
-          const int samples = occlusion_samples_before(rho, h);
+          const int samples = samples_before_[ir];
           while (k < samples) {
-            const float s = (static_cast<float>(k) + 0.5F) * h;
-            const float x = ax + s * dx;
-            const float y = ay + s * dy;
-            const float z = az + s * dz;
-            const float occupied = occupancy.value_at(x, y, z, 0.0F);
-            if (occupied > 0.0F) {
-              accumulated += occupied;
+            const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
+            const int value = voxel < 0 ? -1 : sight[voxel];
+            if (value > 0) {
+              accumulated += value;
               ++k;
               continue;
             }
-            // Free sample: every sample within the free distance is free too; skip them.
-            const float clearance = free_distance.value_at(x, y, z, 0.0F) - skip_margin;
-            k += std::max(1, static_cast<int>(clearance / h));
+            // Free sample: every sample within its free distance is free too; skip them.
+            const float clearance = static_cast<float>(-value) * resolution - skip_margin;
+            k += std::max(1, static_cast<int>(clearance * inverse_h));
           }
-          const float x = ax + rho * dx;
-          const float y = ay + rho * dy;
-          const float z = az + rho * dz;
+          const float rho = rhos_[ir];
+          const std::ptrdiff_t voxel = ray.voxel(rho);
+          const bool near_obstacle = voxel >= 0 && sight[voxel] > -clear_of_obstacles - 1;
+          const float obstacle = near_obstacle ? w_obstacle * obstacle_field[voxel] : 0.0F;
+          const float occupancy_sum = static_cast<float>(accumulated) / static_cast<float>(kOccupancyLevels);
+          const float occlusion = w_occlusion * occupancy_sum * h / rho;
+          const bool no_fly = ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(sight[voxel]);
           const std::size_t index = base + (static_cast<std::size_t>(ir) * n_phi + ip) * n_theta + it;
-          const float obstacle = w_obstacle * obstacle_field.value_at(x, y, z, 0.0F);
-          const float occlusion = w_occlusion * accumulated * h / rho;
-          const bool no_fly = is_no_fly(world, x, y, z, min_altitude);
           obstacle_[index] = obstacle;
           occlusion_[index] = occlusion;
           no_fly_[index] = no_fly ? 1 : 0;
@@ -93,22 +105,14 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
 }
 
 CostModel::PairTerms CostModel::pair_terms(int a, int b) const {
-  const auto& x = lattice_.offsets_x();
-  const auto& y = lattice_.offsets_y();
-  const auto& z = lattice_.offsets_z();
-  const Eigen::Vector3f pa(x[a], y[a], z[a]);
-  const Eigen::Vector3f pb(x[b], y[b], z[b]);
-  const Eigen::Vector3f actor = Eigen::Vector3f::Zero();
+  const Eigen::Vector3f pa(lattice_.offsets_x()[a], lattice_.offsets_y()[a], lattice_.offsets_z()[a]);
+  const Eigen::Vector3f pb(lattice_.offsets_x()[b], lattice_.offsets_y()[b], lattice_.offsets_z()[b]);
   const float d = (pa - pb).norm();
+  const Eigen::Vector3f actor = Eigen::Vector3f::Zero();
   PairTerms terms{};
-  terms.diversity = static_cast<float>(config_.weights.diversity) *
-                    distance_falloff(d, static_cast<float>(config_.diversity_d_min),
-                                     static_cast<float>(config_.diversity_d_max));
-  terms.collision = static_cast<float>(config_.weights.collision) *
-                    distance_falloff(d, static_cast<float>(config_.collision_d_min),
-                                     static_cast<float>(config_.collision_d_max));
-  terms.visibility = static_cast<float>(config_.weights.visibility) *
-                     (sees(pa, pb, actor, cos_half_fov_) + sees(pb, pa, actor, cos_half_fov_));
+  terms.diversity = pair_weights_.diversity * distance_falloff(d, pair_weights_.diversity_min, pair_weights_.diversity_max);
+  terms.collision = pair_weights_.collision * distance_falloff(d, pair_weights_.collision_min, pair_weights_.collision_max);
+  terms.visibility = pair_weights_.visibility * (sees(pa, pb, actor, cos_half_fov_) + sees(pb, pa, actor, cos_half_fov_));
   return terms;
 }
 
@@ -118,22 +122,17 @@ float CostModel::pair(int a, int b) const {
 }
 
 void CostModel::add_pair_costs(int other, float* costs) const {
-  // The same arithmetic as pair_terms(), branch-free over all cells so it vectorizes.
+  // pair_terms() for every cell at once: branch-free, so that it vectorizes.
   const float* x = lattice_.offsets_x().data();
   const float* y = lattice_.offsets_y().data();
   const float* z = lattice_.offsets_z().data();
+  const float* norm2 = offset_norm2_.data();
   const float ox = x[other];
   const float oy = y[other];
   const float oz = z[other];
-  const float o2 = ox * ox + oy * oy + oz * oz;
+  const float o2 = norm2[other];
   const float c2 = cos_half_fov_ * cos_half_fov_;
-  const float w_div = static_cast<float>(config_.weights.diversity);
-  const float w_col = static_cast<float>(config_.weights.collision);
-  const float w_vis = static_cast<float>(config_.weights.visibility);
-  const float div_min = static_cast<float>(config_.diversity_d_min);
-  const float div_max = static_cast<float>(config_.diversity_d_max);
-  const float col_min = static_cast<float>(config_.collision_d_min);
-  const float col_max = static_cast<float>(config_.collision_d_max);
+  const PairWeights w = pair_weights_;
   const int n = lattice_.size();
   for (int s = 0; s < n; ++s) {
     const float vx = ox - x[s];
@@ -141,16 +140,17 @@ void CostModel::add_pair_costs(int other, float* costs) const {
     const float vz = oz - z[s];
     const float v2 = vx * vx + vy * vy + vz * vz;
     const float d = std::sqrt(v2);
-    const float s2 = x[s] * x[s] + y[s] * y[s] + z[s] * z[s];
-    // Camera s looks at the actor (origin) along -p_s; is the other drone in its cone?
+    // Camera s looks at the actor (origin) along -p_s: is the other drone in its cone?
     const float along_s = -(x[s] * vx + y[s] * vy + z[s] * vz);
-    // Camera "other" looks along -p_o at -v.
+    // The other camera looks along -p_o, at -v.
     const float along_o = ox * vx + oy * vy + oz * vz;
+    // Bitwise & and | on purpose: no short-circuit branches in the vectorized loop.
     const bool coincide = v2 <= 1e-12F;
-    const float seen_by_s = (coincide || (along_s > 0.0F && along_s * along_s >= c2 * s2 * v2)) ? 1.0F : 0.0F;
-    const float seen_by_o = (coincide || (along_o > 0.0F && along_o * along_o >= c2 * o2 * v2)) ? 1.0F : 0.0F;
-    costs[s] += w_div * distance_falloff(d, div_min, div_max) + w_col * distance_falloff(d, col_min, col_max) +
-                w_vis * (seen_by_s + seen_by_o);
+    const bool in_cone_s = (along_s > 0.0F) & (along_s * along_s >= c2 * norm2[s] * v2);
+    const bool in_cone_o = (along_o > 0.0F) & (along_o * along_o >= c2 * o2 * v2);
+    const float seen = static_cast<float>(coincide | in_cone_s) + static_cast<float>(coincide | in_cone_o);
+    costs[s] += w.diversity * distance_falloff(d, w.diversity_min, w.diversity_max) +
+                w.collision * distance_falloff(d, w.collision_min, w.collision_max) + w.visibility * seen;
   }
 }
 
@@ -178,7 +178,7 @@ CostBreakdown CostModel::evaluate(const std::vector<std::vector<int>>& paths) co
 
 std::size_t CostModel::memory_bytes() const {
   return (prior_.capacity() + unary_.capacity() + obstacle_.capacity() + occlusion_.capacity()) * sizeof(float) +
-         no_fly_.capacity() + ray_dirs_.capacity() * sizeof(Vec3);
+         no_fly_.capacity() + ray_dirs_.capacity() * sizeof(Eigen::Vector3f);
 }
 
 }  // namespace cinemesh

@@ -5,12 +5,6 @@
 
 namespace cinemesh {
 
-bool is_no_fly(const PlanningWorld& world, float x, float y, float z, float min_altitude) {
-  if (z < min_altitude) return true;
-  const float occupied = world.occupancy().value_at(x, y, z, -1.0F);
-  return occupied < 0.0F || occupied >= 0.5F;  // -1: outside the grid
-}
-
 double prior_cost(const SphericalLattice& lattice, int index, const std::vector<PriorSpec>& priors) {
   const LatticeCell cell = lattice.cell(index);
   const double theta = lattice.theta(cell.theta);

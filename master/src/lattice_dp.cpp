@@ -17,28 +17,35 @@ namespace {
 // 1-D min filter along one axis of stride `stride` and length `n`, for all lines at once.
 void min_along_axis(const float* in, float* out, std::size_t total, std::size_t stride, int n, bool wrap,
                     int radius) {
-  const std::size_t block = stride * static_cast<std::size_t>(n);
   const int reach = wrap ? std::min(radius, n / 2) : radius;
+  if (stride == 1) {
+    // The fastest axis: treat the whole array as one line (vectorizes), then redo the
+    // first and last `reach` elements of every line, whose windows wrap or stop at the edge.
+    std::copy_n(in, total, out);
+    for (int d = 1; d <= reach; ++d) {
+      for (std::size_t i = static_cast<std::size_t>(d); i + d < total; ++i) {
+        out[i] = std::min(out[i], std::min(in[i - d], in[i + d]));
+      }
+    }
+    const int edge = std::min(reach, n);
+    for (std::size_t base = 0; base < total; base += static_cast<std::size_t>(n)) {
+      for (int l = 0; l < n; ++l) {
+        if (l == edge && n - reach > edge) l = n - reach;  // jump over the interior
+        float m = in[base + l];
+        for (int d = -reach; d <= reach; ++d) {
+          int other = l + d;
+          if (wrap) other = (other + n) % n;
+          if (other >= 0 && other < n) m = std::min(m, in[base + other]);
+        }
+        out[base + l] = m;
+      }
+    }
+    return;
+  }
+  const std::size_t block = stride * static_cast<std::size_t>(n);
   for (std::size_t base = 0; base < total; base += block) {
     const float* src = in + base;
     float* dst = out + base;
-    if (stride == 1) {
-      for (int l = 0; l < n; ++l) {
-        float m = src[l];
-        for (int d = 1; d <= reach; ++d) {
-          int lo = l - d;
-          int hi = l + d;
-          if (wrap) {
-            lo = lo < 0 ? lo + n : lo;
-            hi = hi >= n ? hi - n : hi;
-          }
-          if (lo >= 0) m = std::min(m, src[lo]);
-          if (hi < n) m = std::min(m, src[hi]);
-        }
-        dst[l] = m;
-      }
-      continue;
-    }
     for (int l = 0; l < n; ++l) {
       float* row = dst + static_cast<std::size_t>(l) * stride;
       std::copy_n(src + static_cast<std::size_t>(l) * stride, stride, row);
@@ -73,45 +80,10 @@ void neighbourhood_min(const GridShape& shape, int radius, const float* in, floa
   if (axes == 0) std::copy_n(in, total, out);
 }
 
-void for_each_neighbour(const GridShape& shape, int radius, std::size_t index,
-                        const std::function<void(std::size_t)>& visit) {
-  const std::size_t axes = shape.dims.size();
-  std::vector<int> coordinate(axes);
-  std::vector<std::size_t> strides(axes);
-  std::size_t rest = index;
-  std::size_t stride = 1;
-  for (std::size_t a = 0; a < axes; ++a) {
-    coordinate[a] = static_cast<int>(rest % shape.dims[a]);
-    rest /= shape.dims[a];
-    strides[a] = stride;
-    stride *= static_cast<std::size_t>(shape.dims[a]);
-  }
-  // Per axis, the distinct coordinates one step reaches (wrapping axes shorter than the window repeat).
-  std::vector<std::vector<int>> reach(axes);
-  for (std::size_t a = 0; a < axes; ++a) {
-    const int n = shape.dims[a];
-    for (int d = -radius; d <= radius; ++d) {
-      int c = coordinate[a] + d;
-      if (shape.wraps[a]) c = (c % n + n) % n;
-      if (c < 0 || c >= n) continue;
-      if (std::find(reach[a].begin(), reach[a].end(), c) == reach[a].end()) reach[a].push_back(c);
-    }
-  }
-  std::vector<std::size_t> pick(axes, 0);
-  while (true) {
-    std::size_t neighbour = 0;
-    for (std::size_t a = 0; a < axes; ++a) neighbour += static_cast<std::size_t>(reach[a][pick[a]]) * strides[a];
-    visit(neighbour);
-    std::size_t a = 0;
-    while (a < axes && ++pick[a] == reach[a].size()) pick[a++] = 0;
-    if (a == axes) break;
-  }
-}
-
 LatticeDP::LatticeDP(GridShape shape, int radius, int steps)
     : shape_(std::move(shape)), radius_(radius), steps_(steps) {
-  if (shape_.dims.size() != shape_.wraps.size() || shape_.dims.empty()) {
-    throw std::invalid_argument("grid shape needs one wrap flag per axis");
+  if (shape_.dims.size() != shape_.wraps.size() || shape_.dims.empty() || shape_.dims.size() > kMaxGridAxes) {
+    throw std::invalid_argument("grid shape needs 1 to 12 axes, each with a wrap flag");
   }
   if (radius < 1 || steps < 1) throw std::invalid_argument("DP needs radius >= 1 and steps >= 1");
   value_.resize(static_cast<std::size_t>(steps) * shape_.size());

@@ -62,31 +62,28 @@ float ReferencePlanner::pair(std::size_t a, std::size_t b) const {
 void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
   const OccupancyGrid& occupancy = world_.occupancy();
   const double res = occupancy.resolution();
-  const float h = static_cast<float>(config_.occlusion_step > 0.0 ? config_.occlusion_step : res);
+  const float h = occlusion_step(config_, occupancy);
   const double voxel_volume = res * res * res;
+  const auto& dims = occupancy.dims();
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
   for (int step = 1; step <= lattice_.steps(); ++step) {
     const ActorState& a = actor[step];
-    const float ax = static_cast<float>(a.position.x());
-    const float ay = static_cast<float>(a.position.y());
-    const float az = static_cast<float>(a.position.z());
+    const float cos_heading = static_cast<float>(std::cos(a.heading));
+    const float sin_heading = static_cast<float>(std::sin(a.heading));
     for (std::size_t s = 0; s < n; ++s) {
       const LatticeCell cell = lattice_.cell(static_cast<int>(s));
-      const Vec3 d = rotate_yaw(lattice_.ray_direction(cell.theta, cell.phi), a.heading);
-      const float dx = static_cast<float>(d.x());
-      const float dy = static_cast<float>(d.y());
-      const float dz = static_cast<float>(d.z());
+      const Eigen::Vector3f d =
+          heading_rotated(lattice_.ray_direction(cell.theta, cell.phi).cast<float>(), cos_heading, sin_heading);
+      const VoxelRay ray = VoxelRay::make(occupancy, a.position, d.x(), d.y(), d.z());
       const float rho = static_cast<float>(lattice_.rho(cell.rho));
-      const float x = ax + rho * dx;
-      const float y = ay + rho * dy;
-      const float z = az + rho * dz;
 
-      // Obstacle: occupancy summed over the ball of radius r_max around the cell.
+      // Obstacle: occupancy summed over the ball of radius r_max around the cell's voxel.
       double near = 0.0;
-      const int ci = static_cast<int>(std::floor((x - static_cast<float>(occupancy.origin().x())) / static_cast<float>(res)));
-      const int cj = static_cast<int>(std::floor((y - static_cast<float>(occupancy.origin().y())) / static_cast<float>(res)));
-      const int ck = static_cast<int>(std::floor((z - static_cast<float>(occupancy.origin().z())) / static_cast<float>(res)));
-      if (occupancy.in_grid(ci, cj, ck)) {
+      const std::ptrdiff_t center = ray.voxel(rho);
+      if (center >= 0) {
+        const int ci = static_cast<int>(center % dims[0]);
+        const int cj = static_cast<int>((center / dims[0]) % dims[1]);
+        const int ck = static_cast<int>(center / (static_cast<std::ptrdiff_t>(dims[0]) * dims[1]));
         for (const auto& o : ball_) {
           const int i = ci + o[0];
           const int j = cj + o[1];
@@ -98,13 +95,13 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
       float accumulated = 0.0F;
       const int samples = occlusion_samples_before(rho, h);
       for (int k = 0; k < samples; ++k) {
-        const float t = (static_cast<float>(k) + 0.5F) * h;
-        accumulated += occupancy.value_at(ax + t * dx, ay + t * dy, az + t * dz, 0.0F);
+        const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
+        if (voxel >= 0) accumulated += occupancy.data()[static_cast<std::size_t>(voxel)];
       }
       const std::size_t index = static_cast<std::size_t>(step - 1) * n + s;
       obstacle_[index] = static_cast<float>(config_.weights.obstacle) * static_cast<float>(near * voxel_volume);
       occlusion_[index] = static_cast<float>(config_.weights.occlusion) * accumulated * h / rho;
-      no_fly_[index] = is_no_fly(world_, x, y, z, static_cast<float>(config_.min_altitude)) ? kNoFlyCost : 0.0F;
+      no_fly_[index] = is_no_fly(world_, ray, rho, static_cast<float>(config_.min_altitude)) ? kNoFlyCost : 0.0F;
       unary_[index] = obstacle_[index] + occlusion_[index] + prior_[s] + no_fly_[index];
     }
   }

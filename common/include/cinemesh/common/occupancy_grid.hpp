@@ -9,11 +9,18 @@
 
 namespace cinemesh {
 
-/// Occupancy probability in [0, 1] per voxel.
+/// Occupancy probability in [0, 1] per voxel, in steps of 1 / kOccupancyLevels.
 using OccupancyGrid = VoxelGrid<float>;
 
+/// Occupancy is quantized to this many levels above 0, so that it also fits
+/// exactly into one signed byte (the planner's compact sight field).
+inline constexpr int kOccupancyLevels = 127;
+
+/// Nearest representable occupancy level of probability @p p (at least one level when p > 0).
+int occupancy_level(double p);
+
 /// Rasterizes @p obstacles into a grid over @p bounds: a voxel takes the highest
-/// occupancy of the obstacles that contain its centre, 0 elsewhere.
+/// occupancy of the obstacles that contain its centre (quantized), 0 elsewhere.
 OccupancyGrid rasterize(const std::vector<Obstacle>& obstacles, const AlignedBox& bounds,
                         double resolution);
 

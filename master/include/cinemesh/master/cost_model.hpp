@@ -49,15 +49,25 @@ class CostModel {
   };
   PairTerms pair_terms(int a, int b) const;
 
+  struct PairWeights {
+    float diversity, diversity_min, diversity_max;
+    float collision, collision_min, collision_max;
+    float visibility;
+  };
+
   const SphericalLattice& lattice_;
   PlannerConfig config_;
   float cos_half_fov_;
+  PairWeights pair_weights_{};
+  std::vector<float> offset_norm2_;  // |offset|^2 per cell
   std::vector<float> prior_;      // per cell, weighted
   std::vector<float> unary_;      // steps x cells, weighted total
   std::vector<float> obstacle_;   // steps x cells, weighted (kept for evaluate())
   std::vector<float> occlusion_;  // steps x cells, weighted
   std::vector<char> no_fly_;      // steps x cells
-  std::vector<Vec3> ray_dirs_;    // per (theta, phi) ray, actor frame
+  std::vector<Eigen::Vector3f> ray_dirs_;  // per (theta, phi) ray, actor frame
+  std::vector<float> rhos_;                // per distance index [m]
+  std::vector<int> samples_before_;        // occlusion samples closer than each distance
 };
 
 }  // namespace cinemesh

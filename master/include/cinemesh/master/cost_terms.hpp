@@ -7,6 +7,8 @@
 #include "cinemesh/master/spherical_lattice.hpp"
 
 #include <algorithm>
+#include <cstddef>
+#include <cstdint>
 
 namespace cinemesh {
 
@@ -20,11 +22,11 @@ inline constexpr float kNoFlyCost = 1.0e4F;
 /// The paper prints the middle case as d / (d_max - d_min), which rises with
 /// distance and contradicts its own text ("prevents ... close to each other");
 /// the decreasing form (d_max - d) / (d_max - d_min) is used instead.
+/// Needs d_min < d_max (the scenario loader enforces it). Branch-free, so that the
+/// cost loops over all cells vectorize.
 template <typename Real>
 Real distance_falloff(Real d, Real d_min, Real d_max) {
-  if (d < d_min) return Real(1);
-  if (d >= d_max) return Real(0);
-  return (d_max - d) / (d_max - d_min);
+  return std::min(Real(1), std::max(Real(0), (d_max - d) / (d_max - d_min)));
 }
 
 /// Binary inter-drone visibility V(camera -> other): 1 when @p other lies inside the
@@ -45,15 +47,66 @@ Real sees(const Vector& camera, const Vector& other, const Vector& actor, Real c
 /// Occlusion is sampled along the camera-actor segment at distances (k + 1/2) h from
 /// the actor; this is the number of samples closer than @p rho.
 inline int occlusion_samples_before(float rho, float h) {
-  int k = static_cast<int>(rho / h - 0.5F);
-  while (k > 0 && (static_cast<float>(k - 1) + 0.5F) * h >= rho) --k;
+  int k = 0;
   while ((static_cast<float>(k) + 0.5F) * h < rho) ++k;
-  return std::max(k, 0);
+  return k;
 }
 
-/// True for a camera position a drone must not take: lower than @p min_altitude,
-/// outside the world, or in a voxel at least half likely occupied.
-bool is_no_fly(const PlanningWorld& world, float x, float y, float z, float min_altitude);
+/// Sampling step along camera-actor segments [m]: the configured one, or the voxel size.
+inline float occlusion_step(const PlannerConfig& config, const OccupancyGrid& grid) {
+  return static_cast<float>(config.occlusion_step > 0.0 ? config.occlusion_step : grid.resolution());
+}
+
+/// True when a sight-field value marks a cell as no-fly: at least half likely occupied.
+inline bool is_no_fly_sight(std::int8_t sight) { return 2 * sight >= kOccupancyLevels; }
+
+/// A ray from the actor along a lattice direction, in the voxel coordinates that all
+/// of a PlanningWorld's grids share. Both the fast and the reference planner read
+/// the world through this, so they compute bit-identical unary costs.
+struct VoxelRay {
+  float u0, v0, w0;  ///< The actor, in voxels from the grid origin.
+  float du, dv, dw;  ///< The direction, in voxels per metre.
+  float z0, dz;      ///< World height of the actor [m] and its change per metre along the ray.
+  int nx, ny, nz;    ///< Grid extent.
+
+  /// Ray from @p actor along the world direction (@p x, @p y, @p z) (unit length).
+  static VoxelRay make(const OccupancyGrid& grid, const Vec3& actor, float x, float y, float z) {
+    const float inverse = static_cast<float>(1.0 / grid.resolution());
+    const auto& dims = grid.dims();
+    return {static_cast<float>((actor.x() - grid.origin().x()) / grid.resolution()),
+            static_cast<float>((actor.y() - grid.origin().y()) / grid.resolution()),
+            static_cast<float>((actor.z() - grid.origin().z()) / grid.resolution()),
+            x * inverse, y * inverse, z * inverse, static_cast<float>(actor.z()), z, dims[0], dims[1], dims[2]};
+  }
+
+  /// Flat index of the voxel at distance @p s [m] along the ray, or -1 outside the grid.
+  std::ptrdiff_t voxel(float s) const {
+    // +8 / -8 turns truncation into floor for everything above -8 voxels; lower is outside anyway.
+    const int i = static_cast<int>(u0 + s * du + 8.0F) - 8;
+    const int j = static_cast<int>(v0 + s * dv + 8.0F) - 8;
+    const int k = static_cast<int>(w0 + s * dw + 8.0F) - 8;
+    const bool inside = (static_cast<unsigned>(i) < static_cast<unsigned>(nx)) &
+                        (static_cast<unsigned>(j) < static_cast<unsigned>(ny)) &
+                        (static_cast<unsigned>(k) < static_cast<unsigned>(nz));
+    if (!inside) return -1;
+    return (static_cast<std::ptrdiff_t>(k) * ny + j) * nx + i;
+  }
+
+  /// World height of the point at distance @p s [m].
+  float height(float s) const { return z0 + s * dz; }
+};
+
+/// World direction of a lattice ray (actor frame @p d) for an actor heading with the given cosine and sine.
+inline Eigen::Vector3f heading_rotated(const Eigen::Vector3f& d, float cos_heading, float sin_heading) {
+  return {cos_heading * d.x() - sin_heading * d.y(), sin_heading * d.x() + cos_heading * d.y(), d.z()};
+}
+
+/// True for the camera position at distance @p rho along @p ray that a drone must not
+/// take: lower than @p min_altitude, outside the world, or at least half likely occupied.
+inline bool is_no_fly(const PlanningWorld& world, const VoxelRay& ray, float rho, float min_altitude) {
+  const std::ptrdiff_t voxel = ray.voxel(rho);
+  return ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(world.sight_field().data()[voxel]);
+}
 
 /// The summed cinematography priors of one lattice cell, unweighted by lambda_prior.
 double prior_cost(const SphericalLattice& lattice, int cell, const std::vector<PriorSpec>& priors);

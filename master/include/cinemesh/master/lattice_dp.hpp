@@ -7,6 +7,8 @@
 /// filter per axis instead of (2r+1)^d comparisons per cell. The same code serves
 /// one drone's lattice (3 axes) and the exact planner's product lattice (3n axes).
 
+#include <algorithm>
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <vector>
@@ -24,9 +26,52 @@ struct GridShape {
 /// most @p radius (cyclically on wrapping axes). @p scratch needs shape.size() floats.
 void neighbourhood_min(const GridShape& shape, int radius, const float* in, float* out, float* scratch);
 
-/// Calls @p visit for every grid index one step away from @p index (itself included).
-void for_each_neighbour(const GridShape& shape, int radius, std::size_t index,
-                        const std::function<void(std::size_t)>& visit);
+/// Most axes a GridShape may have (four drones' product lattice).
+inline constexpr std::size_t kMaxGridAxes = 12;
+
+/// Calls @p visit for every grid index one step away from @p index (itself included),
+/// each once. Allocates nothing: it runs on every step of every extracted path.
+template <typename Visit>
+void for_each_neighbour(const GridShape& shape, int radius, std::size_t index, Visit&& visit) {
+  const std::size_t axes = shape.dims.size();
+  std::array<int, kMaxGridAxes> low{};
+  std::array<int, kMaxGridAxes> count{};
+  std::array<int, kMaxGridAxes> offset{};
+  std::array<std::size_t, kMaxGridAxes> strides{};
+  std::size_t rest = index;
+  std::size_t stride = 1;
+  for (std::size_t a = 0; a < axes; ++a) {
+    const int n = shape.dims[a];
+    const int coordinate = static_cast<int>(rest % static_cast<std::size_t>(n));
+    rest /= static_cast<std::size_t>(n);
+    strides[a] = stride;
+    stride *= static_cast<std::size_t>(n);
+    if (shape.wraps[a] && 2 * radius + 1 >= n) {
+      low[a] = 0;  // the window covers the whole cycle
+      count[a] = n;
+    } else if (shape.wraps[a]) {
+      low[a] = coordinate - radius;
+      count[a] = 2 * radius + 1;
+    } else {
+      low[a] = std::max(0, coordinate - radius);
+      count[a] = std::min(n - 1, coordinate + radius) - low[a] + 1;
+    }
+  }
+  while (true) {
+    std::size_t neighbour = 0;
+    for (std::size_t a = 0; a < axes; ++a) {
+      int c = low[a] + offset[a];
+      const int n = shape.dims[a];
+      if (c < 0) c += n;
+      if (c >= n) c -= n;
+      neighbour += static_cast<std::size_t>(c) * strides[a];
+    }
+    visit(neighbour);
+    std::size_t a = 0;
+    while (a < axes && ++offset[a] == count[a]) offset[a++] = 0;
+    if (a == axes) break;
+  }
+}
 
 /// Cost-to-go over steps 1..T and the optimal path from a given start.
 class LatticeDP {

@@ -1,0 +1,158 @@
+#include "cinemesh/common/actor_script.hpp"
+#include "cinemesh/common/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace cinemesh {
+namespace {
+
+const std::string kValid = R"(name: test
+world:
+  bounds: {min: [-10, -10, 0], max: [10, 10, 8]}
+  resolution: 0.5
+obstacles:
+  - {type: box, center: [3, 3, 1], size: [1, 1, 2]}
+  - {type: tree, base: [-3, 2], trunk_height: 2, crown_radius: 1}
+actor:
+  start: [0, 0]
+  path:
+    - {to: [5, 0], speed: 1.0}
+drones:
+  count: 2
+  start: [[-2, -2, 2], [-2, 2, 2]]
+planner:
+  lattice: {n_theta: 8}
+  weights: {collision: 4}
+)";
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string text = kValid;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Scenario, ParsesValuesAndAppliesDefaults) {
+  const Scenario s = parse_scenario(kValid, "test.yaml");
+  EXPECT_EQ(s.name, "test");
+  EXPECT_DOUBLE_EQ(s.world.resolution, 0.5);
+  ASSERT_EQ(s.obstacles.size(), 2U);
+  EXPECT_EQ(s.obstacles[1].parts.size(), 2U);  // trunk and crown
+  EXPECT_EQ(s.planner.lattice.n_theta, 8);
+  EXPECT_EQ(s.planner.lattice.n_phi, 6);  // default
+  EXPECT_DOUBLE_EQ(s.planner.weights.collision, 4.0);
+  EXPECT_DOUBLE_EQ(s.planner.weights.diversity, 1.0);
+  EXPECT_DOUBLE_EQ(s.duration, 5.0);  // the end of the script
+  EXPECT_EQ(s.drones.count, 2);
+}
+
+TEST(Scenario, ExtraDronesStartOnARingAroundTheActor) {
+  const Scenario s = parse_scenario(kValid, "test.yaml");
+  const auto starts = drone_start_positions(s, 5);
+  ASSERT_EQ(starts.size(), 5U);
+  EXPECT_EQ(starts[1], Vec3(-2, 2, 2));
+  for (std::size_t i = 2; i < starts.size(); ++i) {
+    EXPECT_NEAR((starts[i] - Vec3(0, 0, 3)).norm(), 6.0, 1e-9);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GT((starts[i] - starts[j]).norm(), 1.0);
+  }
+}
+
+struct BadCase {
+  std::string from;
+  std::string to;
+  std::string expected;  // substring of the message: key and reason
+};
+
+void PrintTo(const BadCase& c, std::ostream* out) { *out << "expects \"" << c.expected << "\""; }
+
+class InvalidScenario : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(InvalidScenario, FailsNamingFileKeyAndReason) {
+  const BadCase& c = GetParam();
+  const std::string text = c.from.empty() ? c.to : replaced(c.from, c.to);
+  try {
+    parse_scenario(text, "bad.yaml");
+    FAIL() << "accepted: " << c.expected;
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("bad.yaml", 0), 0U) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Keys, InvalidScenario,
+    ::testing::Values(
+        BadCase{"name: test", "name: test\ntitle: x", "title: unknown key"},
+        BadCase{"name: test\n", "", "name: required key is missing"},
+        BadCase{"resolution: 0.5", "resolution: fine", "world.resolution: expected a number, got 'fine'"},
+        BadCase{"resolution: 0.5", "resolution: 0.01", "world.resolution: expected a number in [0.05, 5]"},
+        BadCase{"resolution: 0.5", "resolution: .nan", "world.resolution: expected a finite number"},
+        BadCase{"resolution: 0.5", "resolution: 0.5\n  resolutoin: 1", "world.resolutoin: unknown key"},
+        BadCase{"min: [-10, -10, 0]", "min: [-10, -10, 1]", "world.bounds.min: the world must include the ground"},
+        BadCase{"max: [10, 10, 8]", "max: [10, -20, 8]", "world.bounds.max: each coordinate must exceed min's"},
+        BadCase{"min: [-10, -10, 0]", "min: [-10, -10]", "world.bounds.min: expected a list of 3 numbers"},
+        BadCase{"type: box", "type: pyramid", "obstacles[0].type: expected one of box, cylinder, tree, wall"},
+        BadCase{"size: [1, 1, 2]", "size: [1, -1, 2]", "obstacles[0].size: every edge must be positive"},
+        BadCase{"trunk_height: 2, ", "", "obstacles[1].trunk_height: required key is missing"},
+        BadCase{"start: [0, 0]", "start: [50, 0]", "actor.start: point (50, 0, 0) lies outside world.bounds"},
+        BadCase{"{to: [5, 0], speed: 1.0}", "{to: [5, 0], speed: 0}", "actor.path[0].speed: expected a number in"},
+        BadCase{"  path:\n", "  erratic: {region: {min: [-1, -1], max: [1, 1]}}\n  path:\n",
+                "actor.path: give exactly one of 'path' (scripted walk) or 'erratic'"},
+        BadCase{"  path:\n    - {to: [5, 0], speed: 1.0}\n", "  erratic: {region: {min: [-1, -1], max: [1, 1]}}\n",
+                "duration: required for an erratic actor"},
+        BadCase{"count: 2", "count: 0", "drones.count: expected an integer in [1, 16]"},
+        BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2], [-2, 2, 2]]", "drones.start[0]: expected a point [x, y, z]"},
+        BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-2, 2, 20]]", "drones.start: point (-2, 2, 20) lies outside"},
+        BadCase{"{n_theta: 8}", "{n_theta: 2}", "planner.lattice.n_theta: expected an integer in [3, 256]"},
+        BadCase{"{n_theta: 8}", "{n_theta: 8.5}", "planner.lattice.n_theta: expected an integer, got '8.5'"},
+        BadCase{"{n_theta: 8}", "{rho: [7, 2]}", "planner.lattice.rho: expected [low, high] within"},
+        BadCase{"{collision: 4}", "{colision: 4}", "planner.weights.colision: unknown key"},
+        BadCase{"{collision: 4}", "{collision: -1}", "planner.weights.collision: expected a number in [0, 1e+06]"},
+        BadCase{"  weights: {collision: 4}\n", "  priors: [{type: dutch_angle}]\n",
+                "planner.priors[0].type: expected one of no_overhead, action_line, preferred_distance, region"},
+        BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line, side: up}]\n",
+                "planner.priors[0].side: expected one of left, right, got 'up'"},
+        BadCase{"  weights: {collision: 4}\n", "  refine: maybe\n", "planner.refine: expected true or false"},
+        BadCase{"", "name: [unclosed", "(syntax)"},
+        BadCase{"", "", "the file is empty"}),
+    [](const ::testing::TestParamInfo<BadCase>& param) { return "case" + std::to_string(param.index); });
+
+TEST(Scenario, ErrorsCarryTheLine) {
+  try {
+    parse_scenario(replaced("resolution: 0.5", "resolution: fine"), "bad.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("bad.yaml:4:", 0), 0U) << e.what();
+    EXPECT_EQ(e.key(), "world.resolution");
+  }
+}
+
+TEST(Scenario, MissingFileIsAClearError) {
+  EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), ScenarioError);
+}
+
+TEST(Scenario, EveryShippedScenarioLoadsAndHasItsFeatures) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(CINEMESH_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    const Scenario s = load_scenario(entry.path());
+    EXPECT_EQ(s.name + ".yaml", entry.path().filename().string());
+    EXPECT_GT(s.duration, 10.0) << s.name;
+    EXPECT_GE(s.drones.count, 2) << s.name;
+    const ActorScript script(s.actor, s.duration);
+    for (double t = 0.0; t <= s.duration; t += 0.5) {
+      EXPECT_TRUE(s.world.bounds.contains(script.state_at(t).position)) << s.name << " at " << t;
+    }
+  }
+  EXPECT_EQ(count, 5);
+  EXPECT_EQ(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/soccer.yaml").actor.mode, ActorSpec::Mode::Erratic);
+  EXPECT_GE(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/suburban.yaml").obstacles.size(), 41U);
+}
+
+}  // namespace
+}  // namespace cinemesh
