@@ -1,0 +1,238 @@
+#include "cinemesh/master/exact_planner.hpp"
+#include "cinemesh/master/greedy_planner.hpp"
+#include "cinemesh/master/reference_planner.hpp"
+
+#include "test_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <limits>
+
+namespace cinemesh {
+namespace {
+
+using test::random_input;
+using test::small_world;
+
+std::vector<std::vector<int>> paths_of(const Plan& plan) {
+  std::vector<std::vector<int>> paths;
+  for (const DronePlan& d : plan.drones) paths.push_back(d.cells);
+  return paths;
+}
+
+void expect_neighbour_steps(const SphericalLattice& lattice, const Plan& plan) {
+  for (const DronePlan& d : plan.drones) {
+    ASSERT_EQ(d.cells.size(), static_cast<std::size_t>(lattice.steps()) + 1);
+    for (std::size_t t = 1; t < d.cells.size(); ++t) {
+      EXPECT_TRUE(lattice.are_neighbours(d.cells[t - 1], d.cells[t])) << "drone " << d.id << " step " << t;
+    }
+  }
+}
+
+TEST(GreedyPlanner, EqualsExactForOneDrone) {
+  const Scenario s = small_world();
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner greedy(s.planner, world);
+  ExactPlanner exact(s.planner, world, 1);
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const PlanningInput input = random_input(s, seed, 1);
+    const Plan g = greedy.plan(input);
+    const Plan e = exact.plan(input);
+    EXPECT_EQ(paths_of(g), paths_of(e)) << "seed " << seed;
+    EXPECT_NEAR(g.costs.total(), e.costs.total(), 1e-4);
+  }
+}
+
+TEST(ExactPlanner, NeverWorseThanGreedyOrRefined) {
+  const Scenario s = small_world();
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner greedy(s.planner, world);
+  PlannerConfig refined_config = s.planner;
+  refined_config.refine = true;
+  GreedyPlanner refined(refined_config, world);
+  ExactPlanner exact(s.planner, world, 2);
+  int strictly_better = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const PlanningInput input = random_input(s, seed, 2);
+    const double g = greedy.plan(input).costs.total();
+    const Plan r = refined.plan(input);
+    const Plan e = exact.plan(input);
+    EXPECT_LE(e.costs.total(), g + 1e-4) << "seed " << seed;
+    EXPECT_LE(e.costs.total(), r.costs.total() + 1e-4) << "seed " << seed;
+    EXPECT_LE(r.costs.total(), g + 1e-4) << "seed " << seed;  // refinement never makes it worse
+    expect_neighbour_steps(SphericalLattice(s.planner.lattice), e);
+    expect_neighbour_steps(SphericalLattice(s.planner.lattice), r);
+    if (e.costs.total() < g - 1e-3) ++strictly_better;
+  }
+  EXPECT_GT(strictly_better, 0);  // the greedy gap exists on these cases
+}
+
+TEST(ExactPlanner, ThreeDronesOnATinyLattice) {
+  const Scenario s = small_world("{n_theta: 4, n_phi: 2, n_rho: 2, steps: 2}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner greedy(s.planner, world);
+  ExactPlanner exact(s.planner, world, 3);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const PlanningInput input = random_input(s, seed, 3);
+    EXPECT_LE(exact.plan(input).costs.total(), greedy.plan(input).costs.total() + 1e-4);
+  }
+}
+
+TEST(ExactPlanner, MatchesEnumerationOfAllJointPaths) {
+  const Scenario s = small_world("{n_theta: 4, n_phi: 2, n_rho: 2, steps: 2}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  const SphericalLattice lattice(s.planner.lattice);
+  ExactPlanner exact(s.planner, world, 2);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const PlanningInput input = random_input(s, seed, 2);
+    CostModel model(lattice, s.planner);
+    model.update(world, input.actor);
+    const int a0 = lattice.nearest_cell(input.drones[0], input.actor[0]);
+    const int b0 = lattice.nearest_cell(input.drones[1], input.actor[0]);
+    double best = std::numeric_limits<double>::infinity();
+    for (int a1 : lattice.neighbours(a0))
+      for (int a2 : lattice.neighbours(a1))
+        for (int b1 : lattice.neighbours(b0))
+          for (int b2 : lattice.neighbours(b1)) best = std::min(best, model.evaluate({{a0, a1, a2}, {b0, b1, b2}}).total());
+    EXPECT_NEAR(exact.plan(input).costs.total(), best, 1e-3 * std::max(1.0, best)) << "seed " << seed;
+  }
+}
+
+TEST(ExactPlanner, RefusesProductsTooLargeToHold) {
+  const Scenario s = small_world("{}");  // 576 cells: 576^3 joint states
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  EXPECT_THROW(ExactPlanner(s.planner, world, 3), std::invalid_argument);
+}
+
+TEST(GreedyPlanner, PathsMoveBetweenNeighboursAndStartAtTheDronesCells) {
+  const Scenario s = small_world("{n_theta: 16, n_phi: 6, n_rho: 6, steps: 5, neighbour_radius: 2}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  const SphericalLattice lattice(s.planner.lattice);
+  GreedyPlanner planner(s.planner, world);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const PlanningInput input = random_input(s, seed, 4);
+    const Plan plan = planner.plan(input);
+    expect_neighbour_steps(lattice, plan);
+    for (std::size_t i = 0; i < plan.drones.size(); ++i) {
+      EXPECT_EQ(plan.drones[i].cells.front(), lattice.nearest_cell(input.drones[i], input.actor[0]));
+      for (std::size_t t = 0; t < plan.drones[i].cells.size(); ++t) {
+        EXPECT_LT((plan.drones[i].positions[t] - lattice.world_position(plan.drones[i].cells[t], input.actor[t])).norm(),
+                  1e-9);
+      }
+    }
+  }
+}
+
+TEST(GreedyPlanner, IsDeterministic) {
+  const Scenario s = small_world("{}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner a(s.planner, world);
+  GreedyPlanner b(s.planner, world);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const PlanningInput input = random_input(s, seed, 3);
+    const Plan first = a.plan(input);
+    a.plan(random_input(s, seed + 100, 3));  // state from another plan must not leak
+    const Plan again = a.plan(input);
+    const Plan fresh = b.plan(input);
+    EXPECT_EQ(paths_of(first), paths_of(again));
+    EXPECT_EQ(paths_of(first), paths_of(fresh));
+    EXPECT_EQ(first.costs.total(), again.costs.total());
+    EXPECT_EQ(first.costs.total(), fresh.costs.total());
+  }
+}
+
+TEST(ReferencePlanner, AgreesWithTheFastPlanner) {
+  for (const char* lattice : {"{}", "{n_theta: 8, n_phi: 3, n_rho: 5, steps: 3}"}) {
+    const Scenario s = small_world(lattice);
+    const PlanningWorld world = PlanningWorld::from_scenario(s);
+    GreedyPlanner fast(s.planner, world);
+    ReferencePlanner reference(s.planner, world);
+    int identical = 0;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      const PlanningInput input = random_input(s, seed, 3);
+      const Plan f = fast.plan(input);
+      const Plan r = reference.plan(input);
+      EXPECT_NEAR(f.costs.total(), r.costs.total(), 1e-3 * std::max(1.0, r.costs.total())) << "seed " << seed;
+      EXPECT_NEAR(f.costs.obstacle, r.costs.obstacle, 1e-3 * std::max(1.0, r.costs.obstacle));
+      EXPECT_NEAR(f.costs.occlusion, r.costs.occlusion, 1e-3 * std::max(1.0, r.costs.occlusion));
+      if (paths_of(f) == paths_of(r)) ++identical;
+    }
+    EXPECT_GE(identical, 9) << "float ties may split at most one case";
+  }
+}
+
+// The same scene turned by 90 degrees and moved by whole voxels.
+Scenario transformed_world(bool transform) {
+  const auto p = [&](double x, double y) {
+    const double tx = transform ? -y + 2.0 : x;
+    const double ty = transform ? x - 1.5 : y;
+    return "[" + std::to_string(tx) + ", " + std::to_string(ty) + "]";
+  };
+  const double yaw = transform ? 90.0 : 0.0;
+  const std::string obstacles = "\n  - {type: box, center: " + p(2.6, 1.1).insert(p(2.6, 1.1).size() - 1, ", 1.5") +
+                                ", size: [0.9, 2.3, 3.0], yaw_deg: " + std::to_string(yaw) + "}" +
+                                "\n  - {type: tree, base: " + p(-2.1, 2.9) +
+                                ", trunk_height: 2.5, crown_radius: 1.3, occupancy: 0.7}" +
+                                "\n  - {type: wall, from: " + p(-3.1, -2.6) + ", to: " + p(1.9, -3.3) +
+                                ", thickness: 0.4, height: 4.1}\n";
+  Scenario s = small_world("{}", obstacles);
+  if (transform) {
+    s.world.bounds.min = Vec3(-8.0, -11.5, 0.0);
+    s.world.bounds.max = Vec3(12.0, 8.5, 9.0);
+  }
+  return s;
+}
+
+TEST(GreedyPlanner, InvariantWhenWorldAndActorMoveTogether) {
+  const Scenario original = transformed_world(false);
+  const Scenario moved = transformed_world(true);
+  const PlanningWorld world_a = PlanningWorld::from_scenario(original);
+  const PlanningWorld world_b = PlanningWorld::from_scenario(moved);
+  GreedyPlanner a(original.planner, world_a);
+  GreedyPlanner b(moved.planner, world_b);
+  const auto move = [](Vec3 v) { return Vec3(-v.y() + 2.0, v.x() - 1.5, v.z()); };
+  int near_obstacles = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    PlanningInput input = random_input(original, seed, 3);
+    PlanningInput turned = input;
+    for (ActorState& state : turned.actor) {
+      state.position = move(state.position);
+      state.heading += std::numbers::pi / 2;
+    }
+    for (Vec3& drone : turned.drones) drone = move(drone);
+    const Plan pa = a.plan(input);
+    const Plan pb = b.plan(turned);
+    EXPECT_EQ(paths_of(pa), paths_of(pb)) << "seed " << seed;
+    EXPECT_NEAR(pa.costs.total(), pb.costs.total(), 1e-3 * std::max(1.0, pa.costs.total()));
+    if (pa.costs.obstacle + pa.costs.occlusion + pa.costs.no_fly > 0.0) ++near_obstacles;
+  }
+  EXPECT_GE(near_obstacles, 2);  // the obstacles shaped some of these plans
+}
+
+TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {
+  const Scenario s = load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/suburban.yaml");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner planner(s.planner, world);
+  const ActorScript script(s.actor, s.duration);
+  for (double t = 5.0; t <= 25.0; t += 5.0) {
+    PlanningInput input;
+    input.actor = actor_forecast(script, t, s.planner.lattice.steps, s.planner.lattice.step_dt);
+    for (int i = 0; i < 3; ++i) {
+      input.drones.push_back(input.actor[0].position + Vec3(-3.0 + i, -3.0 - i, 2.0));
+    }
+    const Plan plan = planner.plan(input);
+    EXPECT_EQ(plan.costs.no_fly, 0.0) << "t = " << t;
+    for (const DronePlan& d : plan.drones) {
+      for (std::size_t step = 1; step < d.positions.size(); ++step) {
+        const Vec3& p = d.positions[step];
+        // Trunks at y = 2.5, crowns 1 m wide from 2 to 4 m up: keep out of the band.
+        const bool in_crowns = std::abs(p.y() - 2.5) < 1.0 && p.z() > 2.0 && p.z() < 4.0;
+        EXPECT_FALSE(in_crowns) << "t = " << t << " drone " << d.id << " at " << p.transpose();
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cinemesh
