@@ -149,7 +149,8 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
   std::vector<std::vector<Vec3>> sampled_viewpoints(drones);
   std::vector<double> planning_ms;
   std::vector<double> totals;
-  double closest_pair = std::numeric_limits<double>::infinity();
+  double closest_pair = std::numeric_limits<double>::infinity();          // as flown between plans
+  double closest_planned = std::numeric_limits<double>::infinity();       // planned waypoints, same step
   int no_fly_plans = 0;
   nlohmann::json steps = nlohmann::json::array();
 
@@ -168,6 +169,14 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
     planning_ms.push_back(milliseconds_since(start));
     totals.push_back(plan.costs.total());
     if (plan.costs.no_fly > 0.0) ++no_fly_plans;
+    for (int step = 1; step <= config.lattice.steps; ++step) {
+      for (int i = 0; i < drones; ++i) {
+        for (int j = i + 1; j < drones; ++j) {
+          closest_planned = std::min(
+              closest_planned, (plan.drones[i].positions[step] - plan.drones[j].positions[step]).norm());
+        }
+      }
+    }
     actor_path.push_back(input.actor.front().position);
     for (int i = 0; i < drones; ++i) {
       flown[i].push_back(positions[i]);
@@ -200,7 +209,8 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
                                   {"max_ms", percentile(planning_ms, 1.0)},
                                   {"mean_total", std::accumulate(totals.begin(), totals.end(), 0.0) / plans},
                                   {"plans_with_no_fly_cells", no_fly_plans},
-                                  {"closest_drone_pair_m", drones > 1 ? closest_pair : 0.0}};
+                                  {"closest_drone_pair_m", drones > 1 ? closest_pair : 0.0},
+                                  {"closest_planned_pair_m", drones > 1 ? closest_planned : 0.0}};
   const nlohmann::json document = {{"scenario", scenario.name},
                                    {"source", scenario.source},
                                    {"planner", planner_name(options)},
@@ -233,10 +243,12 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
   canvas.save(out_dir / "plan.png");
 
   std::cout << fmt::format(
-      "previz done: {} plans, planning median {:.3f} ms, p90 {:.3f} ms, max {:.3f} ms; closest drone pair {:.2f} m; "
+      "previz done: {} plans, planning median {:.3f} ms, p90 {:.3f} ms, max {:.3f} ms\n"
+      "closest drone pair: {:.2f} m between planned waypoints, {:.2f} m as flown between plans; "
       "{} plans touched no-fly cells\nwrote {} and {}\n",
       plans, summary["median_ms"].get<double>(), summary["p90_ms"].get<double>(), summary["max_ms"].get<double>(),
-      drones > 1 ? closest_pair : 0.0, no_fly_plans, json_file.string(), (out_dir / "plan.png").string());
+      drones > 1 ? closest_planned : 0.0, drones > 1 ? closest_pair : 0.0, no_fly_plans, json_file.string(),
+      (out_dir / "plan.png").string());
   return 0;
 }
 

@@ -1,5 +1,6 @@
 #include "cinemesh/common/obstacles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cinemesh {
@@ -20,6 +21,32 @@ struct ContainsVisitor {
   }
   bool operator()(const Sphere& sphere) const {
     return (p - sphere.center).squaredNorm() <= sphere.radius * sphere.radius;
+  }
+};
+
+struct ClosestPointVisitor {
+  const Vec3& p;
+
+  Vec3 operator()(const OrientedBox& box) const {
+    const Vec3 local = rotate_yaw(p - box.center, -box.yaw);
+    const Vec3 clamped = local.cwiseMax(-box.half_size).cwiseMin(box.half_size);
+    return box.center + rotate_yaw(clamped, box.yaw);
+  }
+  Vec3 operator()(const VerticalCylinder& cylinder) const {
+    Vec3 q = p;
+    q.z() = std::clamp(p.z(), cylinder.base.z(), cylinder.base.z() + cylinder.height);
+    const Vec2 radial(p.x() - cylinder.base.x(), p.y() - cylinder.base.y());
+    const double r = radial.norm();
+    if (r > cylinder.radius) {
+      q.x() = cylinder.base.x() + radial.x() * cylinder.radius / r;
+      q.y() = cylinder.base.y() + radial.y() * cylinder.radius / r;
+    }
+    return q;
+  }
+  Vec3 operator()(const Sphere& sphere) const {
+    const Vec3 offset = p - sphere.center;
+    const double r = offset.norm();
+    return r <= sphere.radius ? p : Vec3(sphere.center + offset * (sphere.radius / r));
   }
 };
 
@@ -44,6 +71,8 @@ struct BoundsVisitor {
 }  // namespace
 
 bool contains(const ConvexPart& part, const Vec3& p) { return std::visit(ContainsVisitor{p}, part); }
+
+Vec3 closest_point(const ConvexPart& part, const Vec3& p) { return std::visit(ClosestPointVisitor{p}, part); }
 
 AlignedBox bounding_box(const ConvexPart& part) { return std::visit(BoundsVisitor{}, part); }
 

@@ -17,6 +17,7 @@ OccupancyGrid rasterize(const std::vector<Obstacle>& obstacles, const AlignedBox
   const auto& dims = grid.dims();
   for (const Obstacle& obstacle : obstacles) {
     const float occupancy = static_cast<float>(occupancy_level(obstacle.occupancy)) / kOccupancyLevels;
+    const double half_voxel = resolution / 2.0;
     for (const ConvexPart& part : obstacle.parts) {
       const AlignedBox box = bounding_box(part);
       VoxelIndex lo;
@@ -30,7 +31,11 @@ OccupancyGrid rasterize(const std::vector<Obstacle>& obstacles, const AlignedBox
         for (int j = lo[1]; j <= hi[1]; ++j) {
           for (int i = lo[0]; i <= hi[0]; ++i) {
             float& cell = grid.at(i, j, k);
-            if (cell < occupancy && contains(part, grid.center(i, j, k))) cell = occupancy;
+            if (cell >= occupancy) continue;
+            // Occupied when the part reaches into the voxel (its nearest point lies
+            // strictly inside the cube), so thin posts and branches are not lost.
+            const Vec3 center = grid.center(i, j, k);
+            if ((closest_point(part, center) - center).cwiseAbs().maxCoeff() < half_voxel) cell = occupancy;
           }
         }
       }

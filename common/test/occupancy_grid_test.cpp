@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace cinemesh {
 namespace {
@@ -100,6 +101,29 @@ TEST(OccupancyWithinRadius, OneVoxelGivesItsVolumeAroundIt) {
   EXPECT_FLOAT_EQ(field.at(3, 3, 3), 0.125F);
   EXPECT_FLOAT_EQ(field.at(5, 3, 3), 0.125F);  // 1.0 m away: inside
   EXPECT_FLOAT_EQ(field.at(5, 4, 3), 0.0F);    // 1.12 m away: outside
+}
+
+}  // namespace
+}  // namespace cinemesh
+
+namespace cinemesh {
+namespace {
+
+TEST(Rasterize, ThinPostsAreKept) {
+  // A 0.24 m post centred on a voxel corner touches four voxels, none at its centre.
+  Obstacle post{"cylinder", {VerticalCylinder{Vec3(5.0, -4.0, 0.0), 0.12, 4.0}}, 1.0};
+  const OccupancyGrid grid = rasterize({post}, {Vec3(0, -8, 0), Vec3(8, 0, 6)}, 0.25);
+  int occupied = 0;
+  for (float v : grid.data()) occupied += v > 0.0F ? 1 : 0;
+  EXPECT_EQ(occupied, 4 * 16);
+}
+
+TEST(ClosestPoint, OnEachShape) {
+  EXPECT_LT((closest_point(Sphere{Vec3(0, 0, 0), 1.0}, Vec3(3, 0, 0)) - Vec3(1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((closest_point(VerticalCylinder{Vec3(0, 0, 0), 1.0, 2.0}, Vec3(0, 3, 5)) - Vec3(0, 1, 2)).norm(), 1e-12);
+  const OrientedBox turned{Vec3(0, 0, 0), Vec3(2, 0.5, 1), std::numbers::pi / 2};
+  EXPECT_LT((closest_point(turned, Vec3(3, 0, 0)) - Vec3(0.5, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((closest_point(turned, Vec3(0.1, 0.2, 0.3)) - Vec3(0.1, 0.2, 0.3)).norm(), 1e-12);
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ using ConvexPart = std::variant<OrientedBox, VerticalCylinder, Sphere>;
 /// True when @p p is inside or on the surface of @p part.
 bool contains(const ConvexPart& part, const Vec3& p);
 
+/// The point of @p part nearest to @p p (@p p itself when inside).
+Vec3 closest_point(const ConvexPart& part, const Vec3& p);
+
 /// Smallest axis-aligned box enclosing @p part.
 AlignedBox bounding_box(const ConvexPart& part);
 

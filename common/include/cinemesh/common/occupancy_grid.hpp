@@ -20,7 +20,7 @@ inline constexpr int kOccupancyLevels = 127;
 int occupancy_level(double p);
 
 /// Rasterizes @p obstacles into a grid over @p bounds: a voxel takes the highest
-/// occupancy of the obstacles that contain its centre (quantized), 0 elsewhere.
+/// occupancy (quantized) of the obstacles that reach into it, 0 elsewhere.
 OccupancyGrid rasterize(const std::vector<Obstacle>& obstacles, const AlignedBox& bounds,
                         double resolution);
 

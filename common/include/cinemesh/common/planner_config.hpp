@@ -59,8 +59,8 @@ struct PlannerConfig {
   CostWeights weights;
   double diversity_d_min = 2.0;          ///< Diversity cost is 1 below this camera-camera distance [m].
   double diversity_d_max = 6.0;          ///< ... and 0 beyond this one [m].
-  double collision_d_min = 1.0;          ///< Collision cost is 1 below this distance [m].
-  double collision_d_max = 2.0;          ///< ... and 0 beyond this one [m].
+  double collision_d_min = 1.5;          ///< Collision cost is 1 below this distance [m].
+  double collision_d_max = 3.0;          ///< ... and 0 beyond this one [m].
   double fov_horizontal = deg_to_rad(80.0);  ///< Camera field of view (Bebop 2: about 80 x 50 degrees).
   double fov_vertical = deg_to_rad(50.0);
   double obstacle_radius = 1.0;          ///< r_max: occupancy is summed within this radius of a cell [m].

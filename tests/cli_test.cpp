@@ -1,0 +1,167 @@
+// Runs the `cinemesh` executable and checks what a user (or a script) gets back.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+CommandResult run(const std::string& arguments) {
+  const std::filesystem::path err_file =
+      std::filesystem::temp_directory_path() / ("cinemesh_cli_test_" + std::to_string(::getpid()) + ".err");
+  const std::string command = std::string(CINEMESH_BIN) + " " + arguments + " 2>" + err_file.string();
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_file);
+  result.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_file);
+  return result;
+}
+
+std::filesystem::path fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cinemesh_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(CinemeshPlan, JsonHasEveryDronesCellsPositionsAndCosts) {
+  const CommandResult r = run("plan --scenario suburban --time 8 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["drones"].size(), 3U);
+  for (const auto& drone : j["drones"]) {
+    ASSERT_EQ(drone["cells"].size(), 6U);  // the current cell and 5 steps
+    ASSERT_EQ(drone["positions"].size(), 6U);
+    for (const auto& cell : drone["cells"]) {
+      EXPECT_GE(cell[0].get<int>(), 0);
+      EXPECT_LT(cell[0].get<int>(), 16);
+      EXPECT_LT(cell[1].get<int>(), 6);
+      EXPECT_LT(cell[2].get<int>(), 6);
+    }
+  }
+  double sum = 0.0;
+  for (const char* term : {"diversity", "collision", "visibility", "obstacle", "occlusion", "prior", "no_fly"}) {
+    ASSERT_TRUE(j["costs"].contains(term)) << term;
+    sum += j["costs"][term].get<double>();
+  }
+  EXPECT_NEAR(j["total"].get<double>(), sum, 1e-6 * std::max(1.0, sum));
+  EXPECT_GT(j["planning_ms"].get<double>(), 0.0);
+  EXPECT_EQ(j["planner"], "greedy");
+}
+
+TEST(CinemeshPlan, ExactIsNoWorseThanGreedyAndRefined) {
+  const CommandResult greedy = run("plan --scenario open-field --drones 2 --time 20 --json");
+  const CommandResult refined = run("plan --scenario open-field --drones 2 --time 20 --refine --json");
+  const CommandResult exact = run("plan --scenario open-field --drones 2 --time 20 --exact --json");
+  ASSERT_EQ(greedy.exit_code, 0) << greedy.err;
+  ASSERT_EQ(refined.exit_code, 0) << refined.err;
+  ASSERT_EQ(exact.exit_code, 0) << exact.err;
+  const double g = nlohmann::json::parse(greedy.out)["total"];
+  const double r = nlohmann::json::parse(refined.out)["total"];
+  const double e = nlohmann::json::parse(exact.out)["total"];
+  EXPECT_LE(e, r + 1e-4);
+  EXPECT_LE(r, g + 1e-4);
+}
+
+TEST(CinemeshPlan, HumanOutputNamesTheTermsAndTheTime) {
+  const CommandResult r = run("plan --scenario narrow-gap --drones 4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("drone 3"), std::string::npos);
+  EXPECT_NE(r.out.find("occlusion"), std::string::npos);
+  EXPECT_NE(r.out.find("planning time"), std::string::npos);
+}
+
+TEST(CinemeshPlan, PrevizWritesPlanJsonAndPicture) {
+  const auto dir = fresh_dir("previz");
+  const CommandResult r = run("plan --scenario narrow-gap --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("previz: t ="), std::string::npos) << "progress is shown";
+  ASSERT_TRUE(std::filesystem::exists(dir / "plan.png"));
+  EXPECT_GT(std::filesystem::file_size(dir / "plan.png"), 10000U);
+  std::ifstream in(dir / "plan.json");
+  const auto j = nlohmann::json::parse(in);
+  const int plans = j["summary"]["plans"];
+  EXPECT_EQ(plans, static_cast<int>(j["plans"].size()));
+  EXPECT_EQ(plans, 126);  // 25 s of script, a plan every 0.2 s
+  EXPECT_EQ(j["plans"][10]["drones"].size(), 3U);
+  EXPECT_EQ(j["summary"]["plans_with_no_fly_cells"].get<int>(), 0);
+  // Planned waypoints keep the collision distance (1.5 m by default); between plans the
+  // previz only interpolates (the onboard local planner keeps drones apart in flight).
+  EXPECT_GE(j["summary"]["closest_planned_pair_m"].get<double>(), 1.5);
+  EXPECT_GT(j["summary"]["closest_drone_pair_m"].get<double>(), 0.0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CinemeshPlan, InvalidScenarioNamesFileKeyAndReason) {
+  const auto dir = fresh_dir("bad");
+  std::filesystem::create_directories(dir);
+  std::ifstream good(std::string(CINEMESH_SCENARIO_DIR) + "/open-field.yaml");
+  std::string text((std::istreambuf_iterator<char>(good)), std::istreambuf_iterator<char>());
+  text.replace(text.find("resolution: 0.25"), 16, "resolution: -1");
+  std::ofstream(dir / "bad.yaml") << text;
+  const CommandResult r = run("plan --scenario " + (dir / "bad.yaml").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("bad.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("world.resolution: expected a number in [0.05, 5], got '-1'"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CinemeshPlan, UnknownScenarioAndBadOptionsFailClearly) {
+  const CommandResult missing = run("plan --scenario no-such-place");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("no shipped scenario of that name"), std::string::npos) << missing.err;
+  const CommandResult late = run("plan --scenario suburban --time 999");
+  EXPECT_EQ(late.exit_code, 1);
+  EXPECT_NE(late.err.find("past the end of the scenario"), std::string::npos) << late.err;
+  const CommandResult too_many = run("plan --scenario suburban --exact");  // 3 drones: 576^3 joint states
+  EXPECT_EQ(too_many.exit_code, 1);
+  EXPECT_NE(too_many.err.find("joint states"), std::string::npos) << too_many.err;
+  EXPECT_NE(run("plan --scenario suburban --exact --refine").exit_code, 0);
+  EXPECT_NE(run("plan").exit_code, 0);
+}
+
+TEST(CinemeshBench, QuickPlannerBenchReportsEverySection) {
+  const CommandResult r = run("bench planner --quick --json --seeds 10");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["table"].size(), 3U);
+  for (const auto& row : j["table"]) {
+    EXPECT_EQ(row["drones"], 3);
+    EXPECT_EQ(row["horizon"], 5);
+    for (const char* planner : {"cinemesh", "reference"}) {
+      EXPECT_GT(row[planner]["median_ms"].get<double>(), 0.0);
+      EXPECT_GE(row[planner]["p90_ms"].get<double>(), row[planner]["median_ms"].get<double>());
+      EXPECT_GT(row[planner]["peak_mb"].get<double>(), 1.0);
+    }
+    EXPECT_EQ(row["states"].get<int>(), row["lattice"][0].get<int>() * row["lattice"][1].get<int>() *
+                                            row["lattice"][2].get<int>() * 5);
+  }
+  EXPECT_EQ(j["drones_scaling"].size(), 4U);
+  EXPECT_EQ(j["horizon_scaling"].size(), 5U);
+  EXPECT_GT(j["exact"]["time_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["greedy_gap"]["seeds"], 10);
+  EXPECT_GE(j["greedy_gap"]["mean_ratio"].get<double>(), 1.0);
+  EXPECT_GE(j["greedy_gap"]["worst_ratio"].get<double>(), j["greedy_gap"]["mean_ratio"].get<double>());
+  EXPECT_GE(j["greedy_gap"]["refined_mean_ratio"].get<double>(), 1.0);
+}
+
+}  // namespace
