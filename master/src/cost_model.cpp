@@ -1,6 +1,7 @@
 #include "cinemesh/master/cost_model.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cinemesh {
@@ -47,57 +48,75 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
   // A sample this much closer to a free voxel's centre than the nearest occupied
   // voxel centre cannot fall into an occupied voxel (voxel half-diagonal, twice).
   const float skip_margin = static_cast<float>(std::sqrt(3.0) * occupancy.resolution());
-  const float inverse_h = 1.0F / h;
   const float w_obstacle = static_cast<float>(config_.weights.obstacle);
-  const float w_occlusion = static_cast<float>(config_.weights.occlusion);
   const float min_altitude = static_cast<float>(config_.min_altitude);
   const int n_theta = lattice_.n_theta();
   const int n_phi = lattice_.n_phi();
   const int n_rho = lattice_.n_rho();
   if (samples_before_.empty()) {
     for (int ir = 0; ir < n_rho; ++ir) {
-      rhos_.push_back(static_cast<float>(lattice_.rho(ir)));
-      samples_before_.push_back(occlusion_samples_before(rhos_.back(), h));
+      const float rho = static_cast<float>(lattice_.rho(ir));
+      rhos_.push_back(rho);
+      samples_before_.push_back(occlusion_samples_before(rho, h));
+      // Mean occupancy on the segment: levels summed x h / (rho x levels), times lambda.
+      occlusion_factor_.push_back(static_cast<float>(config_.weights.occlusion) * h /
+                                  (rho * static_cast<float>(kOccupancyLevels)));
+    }
+    // Samples a free voxel lets a ray skip, by its sight value (minus whole voxels of clearance).
+    for (int voxels = 0; voxels <= kOccupancyLevels; ++voxels) {
+      const float clearance = static_cast<float>(voxels) * resolution - skip_margin;
+      skip_samples_.push_back(std::max(1, static_cast<int>(clearance / h)));
     }
   }
+  std::vector<float>& ray_obstacle = ray_scratch_obstacle_;
+  std::vector<float>& ray_occlusion = ray_scratch_occlusion_;
+  std::vector<char>& ray_no_fly = ray_scratch_no_fly_;
+  ray_obstacle.resize(n_rho);
+  ray_occlusion.resize(n_rho);
+  ray_no_fly.resize(n_rho);
 
   for (int step = 1; step <= steps; ++step) {
     const ActorState& a = actor[step];
     const std::size_t base = static_cast<std::size_t>(step - 1) * lattice_.size();
     const float cos_heading = static_cast<float>(std::cos(a.heading));
     const float sin_heading = static_cast<float>(std::sin(a.heading));
+    Eigen::Vector3f previous_direction = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
     for (int ip = 0; ip < n_phi; ++ip) {
       for (int it = 0; it < n_theta; ++it) {
         const Eigen::Vector3f d = heading_rotated(ray_dirs_[ip * n_theta + it], cos_heading, sin_heading);
-        const VoxelRay ray = VoxelRay::make(occupancy, a.position, d.x(), d.y(), d.z());
-        int accumulated = 0;  // occupancy levels summed along the segment
-        int k = 0;
-        for (int ir = 0; ir < n_rho; ++ir) {
-          const int samples = samples_before_[ir];
-          while (k < samples) {
-            const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
-            const int value = voxel < 0 ? -1 : sight[voxel];
-            if (value > 0) {
-              accumulated += value;
-              ++k;
-              continue;
+        // Rays of one ring share a direction at the pole (phi = 0): march them once.
+        if (d != previous_direction) {
+          previous_direction = d;
+          const VoxelRay ray = VoxelRay::make(occupancy, a.position, d.x(), d.y(), d.z());
+          int accumulated = 0;  // occupancy levels summed along the segment
+          int k = 0;
+          for (int ir = 0; ir < n_rho; ++ir) {
+            const int samples = samples_before_[ir];
+            while (k < samples) {
+              const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
+              const int value = voxel < 0 ? -1 : sight[voxel];
+              if (value > 0) {
+                accumulated += value;
+                ++k;
+              } else {
+                k += skip_samples_[-value];  // every sample within the free distance is free too
+              }
             }
-            // Free sample: every sample within its free distance is free too; skip them.
-            const float clearance = static_cast<float>(-value) * resolution - skip_margin;
-            k += std::max(1, static_cast<int>(clearance * inverse_h));
+            const float rho = rhos_[ir];
+            const std::ptrdiff_t voxel = ray.voxel(rho);
+            const bool near_obstacle = voxel >= 0 && sight[voxel] > -clear_of_obstacles - 1;
+            ray_obstacle[ir] = near_obstacle ? w_obstacle * obstacle_field[voxel] : 0.0F;
+            ray_occlusion[ir] = static_cast<float>(accumulated) * occlusion_factor_[ir];
+            ray_no_fly[ir] = ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(sight[voxel]);
           }
-          const float rho = rhos_[ir];
-          const std::ptrdiff_t voxel = ray.voxel(rho);
-          const bool near_obstacle = voxel >= 0 && sight[voxel] > -clear_of_obstacles - 1;
-          const float obstacle = near_obstacle ? w_obstacle * obstacle_field[voxel] : 0.0F;
-          const float occupancy_sum = static_cast<float>(accumulated) / static_cast<float>(kOccupancyLevels);
-          const float occlusion = w_occlusion * occupancy_sum * h / rho;
-          const bool no_fly = ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(sight[voxel]);
-          const std::size_t index = base + (static_cast<std::size_t>(ir) * n_phi + ip) * n_theta + it;
-          obstacle_[index] = obstacle;
-          occlusion_[index] = occlusion;
-          no_fly_[index] = no_fly ? 1 : 0;
-          unary_[index] = obstacle + occlusion + prior_[index - base] + (no_fly ? kNoFlyCost : 0.0F);
+        }
+        for (int ir = 0; ir < n_rho; ++ir) {
+          const std::size_t cell = (static_cast<std::size_t>(ir) * n_phi + ip) * n_theta + it;
+          const std::size_t index = base + cell;
+          obstacle_[index] = ray_obstacle[ir];
+          occlusion_[index] = ray_occlusion[ir];
+          no_fly_[index] = ray_no_fly[ir];
+          unary_[index] = ray_obstacle[ir] + ray_occlusion[ir] + prior_[cell] + (ray_no_fly[ir] ? kNoFlyCost : 0.0F);
         }
       }
     }

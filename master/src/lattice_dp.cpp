@@ -1,6 +1,7 @@
 #include "cinemesh/master/lattice_dp.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -103,17 +104,35 @@ void LatticeDP::solve(const std::function<const float*(int)>& step_costs) {
   }
 }
 
+int index_distance(const GridShape& shape, std::size_t a, std::size_t b) {
+  int distance = 0;
+  for (std::size_t axis = 0; axis < shape.dims.size(); ++axis) {
+    const auto n = static_cast<std::size_t>(shape.dims[axis]);
+    int d = std::abs(static_cast<int>(a % n) - static_cast<int>(b % n));
+    if (shape.wraps[axis]) d = std::min(d, shape.dims[axis] - d);
+    distance += d;
+    a /= n;
+    b /= n;
+  }
+  return distance;
+}
+
 std::vector<std::size_t> LatticeDP::path_from(std::size_t start) const {
   std::vector<std::size_t> path{start};
   for (int t = 1; t <= steps_; ++t) {
     const float* value = cost_to_go(t);
+    const std::size_t from = path.back();
     std::size_t best = std::numeric_limits<std::size_t>::max();
     float best_value = std::numeric_limits<float>::infinity();
-    for_each_neighbour(shape_, radius_, path.back(), [&](std::size_t candidate) {
+    int best_move = std::numeric_limits<int>::max();
+    for_each_neighbour(shape_, radius_, from, [&](std::size_t candidate) {
       const float v = value[candidate];
-      if (v < best_value || (v == best_value && candidate < best)) {
+      if (v > best_value) return;
+      const int move = index_distance(shape_, from, candidate);
+      if (v < best_value || move < best_move || (move == best_move && candidate < best)) {
         best_value = v;
         best = candidate;
+        best_move = move;
       }
     });
     path.push_back(best);

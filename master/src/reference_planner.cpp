@@ -133,14 +133,20 @@ Plan ReferencePlanner::plan(const PlanningInput& input) {
       }
     }
     // Optimal_Path(V, S_i^0)
+    // Ties: the least move, then the lowest index (as LatticeDP::path_from).
+    const GridShape shape = lattice_shape(lattice_);
     std::vector<int> path{lattice_.nearest_cell(position, input.actor.front())};
     for (int step = 1; step <= steps; ++step) {
       int best = -1;
       float best_value = std::numeric_limits<float>::infinity();
-      for (int next : neighbours_[path.back()]) {  // ascending: ties go to the lowest index
-        if (value[(step - 1) * n + next] < best_value) {
-          best_value = value[(step - 1) * n + next];
+      int best_move = std::numeric_limits<int>::max();
+      for (int next : neighbours_[path.back()]) {  // ascending index
+        const float v = value[(step - 1) * n + next];
+        const int move = index_distance(shape, static_cast<std::size_t>(path.back()), static_cast<std::size_t>(next));
+        if (v < best_value || (v == best_value && move < best_move)) {
+          best_value = v;
           best = next;
+          best_move = move;
         }
       }
       path.push_back(best);

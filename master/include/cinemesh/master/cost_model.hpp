@@ -68,6 +68,10 @@ class CostModel {
   std::vector<Eigen::Vector3f> ray_dirs_;  // per (theta, phi) ray, actor frame
   std::vector<float> rhos_;                // per distance index [m]
   std::vector<int> samples_before_;        // occlusion samples closer than each distance
+  std::vector<float> occlusion_factor_;    // per distance: summed levels -> weighted mean occupancy
+  std::vector<int> skip_samples_;          // by whole voxels of clearance: samples a free voxel skips
+  std::vector<float> ray_scratch_obstacle_, ray_scratch_occlusion_;  // one ray's cells
+  std::vector<char> ray_scratch_no_fly_;
 };
 
 }  // namespace cinemesh

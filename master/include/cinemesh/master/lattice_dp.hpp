@@ -73,6 +73,9 @@ void for_each_neighbour(const GridShape& shape, int radius, std::size_t index, V
   }
 }
 
+/// Number of axis steps between grid indices @p a and @p b (L1 over the axes, cyclic on wrapping ones).
+int index_distance(const GridShape& shape, std::size_t a, std::size_t b);
+
 /// Cost-to-go over steps 1..T and the optimal path from a given start.
 class LatticeDP {
  public:
@@ -83,8 +86,10 @@ class LatticeDP {
   /// step, from T down to 1, and its pointer need only stay valid until the next call.
   void solve(const std::function<const float*(int)>& step_costs);
 
-  /// Path from @p start: at each step the neighbour with the least cost-to-go
-  /// (ties: lowest index). Returns T + 1 indices, the first being @p start.
+  /// Path from @p start: at each step the neighbour with the least cost-to-go.
+  /// Among equally good neighbours the one that moves least wins (a drone does not
+  /// wander when nothing is gained), then the lowest index. Returns T + 1 indices,
+  /// the first being @p start.
   std::vector<std::size_t> path_from(std::size_t start) const;
 
   /// Cost-to-go map of step @p t (1..T).
