@@ -32,7 +32,8 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
   no_fly_.resize(maps);
 }
 
-void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>& actor) {
+void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>& actor,
+                       const std::vector<int>& starts) {
   const int steps = lattice_.steps();
   if (static_cast<int>(actor.size()) != steps + 1) {
     throw std::invalid_argument("cost model needs " + std::to_string(steps + 1) + " actor states, got " +
@@ -75,22 +76,43 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
   ray_occlusion.resize(n_rho);
   ray_no_fly.resize(n_rho);
 
+  const GridShape shape = lattice_.shape();
+  const int n_rays = n_theta * n_phi;
   for (int step = 1; step <= steps; ++step) {
     const ActorState& a = actor[step];
     const std::size_t base = static_cast<std::size_t>(step - 1) * lattice_.size();
     const float cos_heading = static_cast<float>(std::cos(a.heading));
     const float sin_heading = static_cast<float>(std::sin(a.heading));
+    // Which rays, and which distances on them, some drone can reach at this step.
+    ray_rho_lo_.assign(n_rays, n_rho);
+    ray_rho_hi_.assign(n_rays, -1);
+    for (int start : starts) {
+      const GridRegion reach = reachable_region(shape, static_cast<std::size_t>(start),
+                                                config_.lattice.neighbour_radius, step);
+      for (int dp = 0; dp < reach[1].count; ++dp) {
+        for (int dt = 0; dt < reach[0].count; ++dt) {
+          const int ray = (reach[1].start + dp) * n_theta + (reach[0].start + dt) % n_theta;
+          ray_rho_lo_[ray] = std::min(ray_rho_lo_[ray], reach[2].start);
+          ray_rho_hi_[ray] = std::max(ray_rho_hi_[ray], reach[2].start + reach[2].count - 1);
+        }
+      }
+    }
     Eigen::Vector3f previous_direction = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+    int previous_hi = -1;
     for (int ip = 0; ip < n_phi; ++ip) {
       for (int it = 0; it < n_theta; ++it) {
+        const int lo = ray_rho_lo_[ip * n_theta + it];
+        const int hi = ray_rho_hi_[ip * n_theta + it];
+        if (hi < 0) continue;  // no drone reaches this ray now
         const Eigen::Vector3f d = heading_rotated(ray_dirs_[ip * n_theta + it], cos_heading, sin_heading);
         // Rays of one ring share a direction at the pole (phi = 0): march them once.
-        if (d != previous_direction) {
+        if (d != previous_direction || hi > previous_hi) {
           previous_direction = d;
+          previous_hi = hi;
           const VoxelRay ray = VoxelRay::make(occupancy, a.position, d.x(), d.y(), d.z());
           int accumulated = 0;  // occupancy levels summed along the segment
           int k = 0;
-          for (int ir = 0; ir < n_rho; ++ir) {
+          for (int ir = 0; ir <= hi; ++ir) {
             const int samples = samples_before_[ir];
             while (k < samples) {
               const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
@@ -110,7 +132,7 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
             ray_no_fly[ir] = ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(sight[voxel]);
           }
         }
-        for (int ir = 0; ir < n_rho; ++ir) {
+        for (int ir = lo; ir <= hi; ++ir) {
           const std::size_t cell = (static_cast<std::size_t>(ir) * n_phi + ip) * n_theta + it;
           const std::size_t index = base + cell;
           obstacle_[index] = ray_obstacle[ir];
@@ -140,7 +162,7 @@ float CostModel::pair(int a, int b) const {
   return t.diversity + t.collision + t.visibility;
 }
 
-void CostModel::add_pair_costs(int other, float* costs) const {
+void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::size_t end) const {
   // pair_terms() for every cell at once: branch-free, so that it vectorizes.
   const float* x = lattice_.offsets_x().data();
   const float* y = lattice_.offsets_y().data();
@@ -152,8 +174,7 @@ void CostModel::add_pair_costs(int other, float* costs) const {
   const float o2 = norm2[other];
   const float c2 = cos_half_fov_ * cos_half_fov_;
   const PairWeights w = pair_weights_;
-  const int n = lattice_.size();
-  for (int s = 0; s < n; ++s) {
+  for (std::size_t s = begin; s < end; ++s) {
     const float vx = ox - x[s];
     const float vy = oy - y[s];
     const float vz = oz - z[s];

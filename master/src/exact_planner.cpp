@@ -24,7 +24,7 @@ std::size_t joint_states(int cells, int drones) {
 GridShape product_shape(const SphericalLattice& lattice, int drones) {
   if (drones < 1) throw std::invalid_argument("exact planner needs at least one drone");
   joint_states(lattice.size(), drones);
-  const GridShape one = lattice_shape(lattice);
+  const GridShape one = lattice.shape();
   GridShape shape;
   for (int i = 0; i < drones; ++i) {
     shape.dims.insert(shape.dims.end(), one.dims.begin(), one.dims.end());
@@ -53,20 +53,30 @@ ExactPlanner::ExactPlanner(const PlannerConfig& config, const PlanningWorld& wor
 }
 
 void ExactPlanner::fill_joint_costs(int step, float* joint) const {
-  // joint[s_0 + S s_1 + S^2 s_2 ...] = sum_i U(s_i) + sum_{i<j} P(s_i, s_j); drone 0 is the fastest axis.
+  // joint[s_0 + S s_1 + S^2 s_2 ...] = sum_i U(s_i) + sum_{i<j} P(s_i, s_j), drone 0 the fastest
+  // axis, on the joint cells reachable at this step: the product of each drone's reachable cells.
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
   const float* unary = costs_.unary(step);
+  const GridRegion& region = dp_.region(step);
+  const GridShape one = lattice_.shape();
+  std::vector<std::vector<std::size_t>> cells(drones_);
+  for (int i = 0; i < drones_; ++i) {
+    const GridRegion own(region.begin() + 3 * i, region.begin() + 3 * i + 3);
+    for_each_run(one, own, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t s = begin; s < end; ++s) cells[i].push_back(s);
+    });
+  }
   std::vector<std::size_t> chosen(drones_);
   auto fill = [&](auto&& self, int level, std::size_t offset, std::size_t scale, float partial) -> void {
     if (level < 0) {
       joint[offset] = partial;
       return;
     }
-    for (std::size_t s = 0; s < n; ++s) {
+    for (std::size_t s : cells[level]) {
       float added = unary[s];
       for (int k = level + 1; k < drones_; ++k) added += pair_table_[chosen[k] * n + s];
       chosen[level] = s;
-      self(self, level - 1, offset + s * scale / n, scale / n, partial + added);
+      self(self, level - 1, offset + s * (scale / n), scale / n, partial + added);
     }
   };
   std::size_t top_scale = 1;
@@ -79,19 +89,21 @@ Plan ExactPlanner::plan(const PlanningInput& input) {
     throw std::invalid_argument("exact planner built for " + std::to_string(drones_) + " drones, asked for " +
                                 std::to_string(input.drones.size()));
   }
-  costs_.update(world_, input.actor);
-  dp_.solve([&](int step) {
-    fill_joint_costs(step, joint_costs_.data());
-    return joint_costs_.data();
-  });
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
+  std::vector<int> starts;
   std::size_t start = 0;
   std::size_t scale = 1;
   for (const Vec3& p : input.drones) {
-    start += static_cast<std::size_t>(lattice_.nearest_cell(p, input.actor.front())) * scale;
+    starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
+    start += static_cast<std::size_t>(starts.back()) * scale;
     scale *= n;
   }
-  const std::vector<std::size_t> joint_path = dp_.path_from(start);
+  costs_.update(world_, input.actor, starts);
+  dp_.solve(start, [&](int step) {
+    fill_joint_costs(step, joint_costs_.data());
+    return joint_costs_.data();
+  });
+  const std::vector<std::size_t> joint_path = dp_.path();
   std::vector<std::vector<int>> paths(drones_);
   for (std::size_t joint : joint_path) {
     for (int i = 0; i < drones_; ++i) {

@@ -5,10 +5,6 @@
 
 namespace cinemesh {
 
-GridShape lattice_shape(const SphericalLattice& lattice) {
-  return GridShape{{lattice.n_theta(), lattice.n_phi(), lattice.n_rho()}, {true, false, false}};
-}
-
 Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,
                const std::vector<std::vector<int>>& paths, const CostBreakdown& costs) {
   Plan plan;
@@ -30,21 +26,25 @@ GreedyPlanner::GreedyPlanner(const PlannerConfig& config, const PlanningWorld& w
       world_(world),
       lattice_(config.lattice),
       costs_(lattice_, config_),
-      dp_(lattice_shape(lattice_), config.lattice.neighbour_radius, config.lattice.steps),
+      dp_(lattice_.shape(), config.lattice.neighbour_radius, config.lattice.steps),
       step_costs_(static_cast<std::size_t>(config.lattice.steps) * lattice_.size()) {}
 
 std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self) {
-  const int steps = lattice_.steps();
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
-  for (int step = 1; step <= steps; ++step) {
+  const GridShape shape = lattice_.shape();
+  // Cost maps only where this drone can be at each step: that is all the DP reads.
+  dp_.solve(static_cast<std::size_t>(start), [&](int step) {
     float* cost = &step_costs_[(step - 1) * n];
-    std::copy_n(costs_.unary(step), n, cost);
-    for (std::size_t j = 0; j < paths.size(); ++j) {
-      if (j != self) costs_.add_pair_costs(paths[j][step], cost);
-    }
-  }
-  dp_.solve([&](int step) { return &step_costs_[(step - 1) * n]; });
-  const std::vector<std::size_t> path = dp_.path_from(static_cast<std::size_t>(start));
+    const float* unary = costs_.unary(step);
+    for_each_run(shape, dp_.region(step), [&](std::size_t begin, std::size_t end) {
+      std::copy(unary + begin, unary + end, cost + begin);
+      for (std::size_t j = 0; j < paths.size(); ++j) {
+        if (j != self) costs_.add_pair_costs(paths[j][step], cost, begin, end);
+      }
+    });
+    return cost;
+  });
+  const std::vector<std::size_t> path = dp_.path();
   return {path.begin(), path.end()};
 }
 
@@ -62,9 +62,9 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
 
 Plan GreedyPlanner::plan(const PlanningInput& input) {
   if (input.drones.empty()) throw std::invalid_argument("nothing to plan: no drones");
-  costs_.update(world_, input.actor);
   std::vector<int> starts;
   for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
+  costs_.update(world_, input.actor, starts);
 
   // Algorithm 1: each drone sees only those planned before it.
   std::vector<std::vector<int>> paths;

@@ -13,6 +13,36 @@ std::size_t GridShape::size() const {
   return n;
 }
 
+GridRegion whole_grid(const GridShape& shape) {
+  GridRegion region;
+  for (int n : shape.dims) region.push_back({0, n});
+  return region;
+}
+
+namespace {
+
+AxisRange range_around(int center, int reach, int n, bool wraps) {
+  if (wraps) {
+    if (2 * reach + 1 >= n) return {0, n};
+    return {((center - reach) % n + n) % n, 2 * reach + 1};
+  }
+  const int lo = std::max(0, center - reach);
+  const int hi = std::min(n - 1, center + reach);
+  return {lo, hi - lo + 1};
+}
+
+}  // namespace
+
+GridRegion reachable_region(const GridShape& shape, std::size_t index, int radius, int steps) {
+  GridRegion region;
+  for (std::size_t a = 0; a < shape.dims.size(); ++a) {
+    const auto n = static_cast<std::size_t>(shape.dims[a]);
+    region.push_back(range_around(static_cast<int>(index % n), radius * steps, shape.dims[a], shape.wraps[a]));
+    index /= n;
+  }
+  return region;
+}
+
 namespace {
 
 // 1-D min filter along one axis of stride `stride` and length `n`, for all lines at once.
@@ -81,29 +111,6 @@ void neighbourhood_min(const GridShape& shape, int radius, const float* in, floa
   if (axes == 0) std::copy_n(in, total, out);
 }
 
-LatticeDP::LatticeDP(GridShape shape, int radius, int steps)
-    : shape_(std::move(shape)), radius_(radius), steps_(steps) {
-  if (shape_.dims.size() != shape_.wraps.size() || shape_.dims.empty() || shape_.dims.size() > kMaxGridAxes) {
-    throw std::invalid_argument("grid shape needs 1 to 12 axes, each with a wrap flag");
-  }
-  if (radius < 1 || steps < 1) throw std::invalid_argument("DP needs radius >= 1 and steps >= 1");
-  value_.resize(static_cast<std::size_t>(steps) * shape_.size());
-  buffer_.resize(2 * shape_.size());
-}
-
-void LatticeDP::solve(const std::function<const float*(int)>& step_costs) {
-  const std::size_t n = shape_.size();
-  float* best_next = buffer_.data();
-  float* scratch = buffer_.data() + n;
-  std::copy_n(step_costs(steps_), n, &value_[(steps_ - 1) * n]);
-  for (int t = steps_ - 1; t >= 1; --t) {
-    neighbourhood_min(shape_, radius_, &value_[t * n], best_next, scratch);
-    const float* cost = step_costs(t);
-    float* value = &value_[(t - 1) * n];
-    for (std::size_t i = 0; i < n; ++i) value[i] = cost[i] + best_next[i];
-  }
-}
-
 int index_distance(const GridShape& shape, std::size_t a, std::size_t b) {
   int distance = 0;
   for (std::size_t axis = 0; axis < shape.dims.size(); ++axis) {
@@ -117,8 +124,49 @@ int index_distance(const GridShape& shape, std::size_t a, std::size_t b) {
   return distance;
 }
 
-std::vector<std::size_t> LatticeDP::path_from(std::size_t start) const {
-  std::vector<std::size_t> path{start};
+LatticeDP::LatticeDP(GridShape shape, int radius, int steps)
+    : shape_(std::move(shape)), radius_(radius), steps_(steps) {
+  if (shape_.dims.size() != shape_.wraps.size() || shape_.dims.empty() || shape_.dims.size() > kMaxGridAxes) {
+    throw std::invalid_argument("grid shape needs 1 to 12 axes, each with a wrap flag");
+  }
+  if (radius < 1 || radius > 8 || steps < 1) throw std::invalid_argument("DP needs radius 1..8 and steps >= 1");
+  value_.resize(static_cast<std::size_t>(steps) * shape_.size());
+  buffer_.resize(2 * shape_.size());
+}
+
+std::vector<GridRegion> LatticeDP::regions_from(std::size_t start) const {
+  std::vector<GridRegion> regions;
+  for (int t = 1; t <= steps_; ++t) regions.push_back(reachable_region(shape_, start, radius_, t));
+  return regions;
+}
+
+void LatticeDP::solve(std::size_t start, const std::function<const float*(int)>& step_costs) {
+  const std::size_t n = shape_.size();
+  float* best_next = buffer_.data();
+  float* scratch = buffer_.data() + n;
+  regions_ = regions_from(start);
+  start_ = start;
+  {
+    const float* cost = step_costs(steps_);
+    float* value = &value_[(steps_ - 1) * n];
+    for_each_run(shape_, regions_[steps_ - 1],
+                 [&](std::size_t begin, std::size_t end) { std::copy(cost + begin, cost + end, value + begin); });
+  }
+  for (int t = steps_ - 1; t >= 1; --t) {
+    const GridRegion& region = regions_[t - 1];
+    // The filter runs over the whole grid (cheaper than clipping it at these sizes);
+    // outside the region it reads stale but finite values that no path uses.
+    neighbourhood_min(shape_, radius_, &value_[t * n], best_next, scratch);
+    const float* cost = step_costs(t);
+    float* value = &value_[(t - 1) * n];
+    for_each_run(shape_, region, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) value[i] = cost[i] + best_next[i];
+    });
+  }
+}
+
+std::vector<std::size_t> LatticeDP::path() const {
+  std::vector<std::size_t> path{start_};
   for (int t = 1; t <= steps_; ++t) {
     const float* value = cost_to_go(t);
     const std::size_t from = path.back();

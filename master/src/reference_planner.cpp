@@ -134,7 +134,7 @@ Plan ReferencePlanner::plan(const PlanningInput& input) {
     }
     // Optimal_Path(V, S_i^0)
     // Ties: the least move, then the lowest index (as LatticeDP::path_from).
-    const GridShape shape = lattice_shape(lattice_);
+    const GridShape shape = lattice_.shape();
     std::vector<int> path{lattice_.nearest_cell(position, input.actor.front())};
     for (int step = 1; step <= steps; ++step) {
       int best = -1;

@@ -93,8 +93,8 @@ struct WallFixture : ::testing::Test {
   }
   CostBreakdown evaluate_cell(const SphericalLattice& lattice, const LatticeCell& cell) {
     CostModel model(lattice, config);
-    model.update(world, input.actor);
     const int index = lattice.index(cell);
+    model.update(world, input.actor, {index});
     return model.evaluate({{index, index}});
   }
   PlanningWorld world;
@@ -162,7 +162,7 @@ TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
   EXPECT_NEAR(model.pair(front, behind), 1.0 + 10.0 * 0.5 + 3.0 * 1.0, 1e-5);
   // The vectorized row is the same function.
   std::vector<float> row(lattice.size(), 0.0F);
-  model.add_pair_costs(front, row.data());
+  model.add_pair_costs(front, row.data(), 0, row.size());
   for (int s = 0; s < lattice.size(); ++s) EXPECT_NEAR(row[s], model.pair(s, front), 1e-5);
 }
 

@@ -60,6 +60,32 @@ TEST(NeighbourhoodMin, MatchesBruteForceOnManyShapes) {
   }
 }
 
+TEST(GridRegion, ReachableRegionsAndTheirRuns) {
+  const GridShape shape{{9, 5, 4}, {true, false, false}};
+  const GridRegion reach = reachable_region(shape, 0, 1, 2);  // cell (0, 0, 0), two steps
+  EXPECT_EQ(reach[0].start, 7);  // yaw wraps: 7, 8, 0, 1, 2
+  EXPECT_EQ(reach[0].count, 5);
+  EXPECT_EQ(reach[1].start, 0);
+  EXPECT_EQ(reach[1].count, 3);
+  std::vector<std::size_t> cells;
+  for_each_run(shape, reach, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) cells.push_back(i);
+  });
+  std::vector<std::size_t> expected;
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    if (one_step(shape, 2, 0, i)) expected.push_back(i);
+  }
+  std::sort(cells.begin(), cells.end());
+  EXPECT_EQ(cells, expected);
+  std::size_t runs = 0;
+  for_each_run(shape, whole_grid(shape), [&](std::size_t begin, std::size_t end) {
+    ++runs;
+    EXPECT_EQ(begin, 0U);
+    EXPECT_EQ(end, shape.size());
+  });
+  EXPECT_EQ(runs, 1U);  // a whole grid is one run
+}
+
 TEST(ForEachNeighbour, VisitsEachNeighbourOnce) {
   const GridShape shape{{3, 4, 2, 5}, {true, false, false, true}};
   for (int radius : {1, 2}) {
@@ -97,9 +123,9 @@ TEST(LatticeDP, IsOptimalAgainstEnumerationOnTinyRandomLattices) {
     std::vector<std::vector<float>> costs;
     for (int t = 0; t < steps; ++t) costs.push_back(random_values(shape.size(), seed * 100 + t));
     LatticeDP dp(shape, radius, steps);
-    dp.solve([&](int t) { return costs[t - 1].data(); });
     const std::size_t start = seed % shape.size();
-    const auto path = dp.path_from(start);
+    dp.solve(start, [&](int t) { return costs[t - 1].data(); });
+    const auto path = dp.path();
     ASSERT_EQ(path.size(), static_cast<std::size_t>(steps) + 1);
     EXPECT_EQ(path.front(), start);
     float cost = 0.0F;
@@ -113,6 +139,7 @@ TEST(LatticeDP, IsOptimalAgainstEnumerationOnTinyRandomLattices) {
 
 TEST(LatticeDP, RejectsBadShapes) {
   EXPECT_THROW(LatticeDP(GridShape{{3}, {true, false}}, 1, 2), std::invalid_argument);
+  EXPECT_THROW(LatticeDP(GridShape{{3, 4}, {true}}, 1, 2), std::invalid_argument);
   EXPECT_THROW(LatticeDP(GridShape{{3}, {true}}, 0, 2), std::invalid_argument);
 }
 

@@ -86,10 +86,10 @@ TEST(ExactPlanner, MatchesEnumerationOfAllJointPaths) {
   ExactPlanner exact(s.planner, world, 2);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     const PlanningInput input = random_input(s, seed, 2);
-    CostModel model(lattice, s.planner);
-    model.update(world, input.actor);
     const int a0 = lattice.nearest_cell(input.drones[0], input.actor[0]);
     const int b0 = lattice.nearest_cell(input.drones[1], input.actor[0]);
+    CostModel model(lattice, s.planner);
+    model.update(world, input.actor, {a0, b0});
     double best = std::numeric_limits<double>::infinity();
     for (int a1 : lattice.neighbours(a0))
       for (int a2 : lattice.neighbours(a1))

@@ -4,6 +4,7 @@
 /// and pairwise costs between cells, evaluated without |S| x |S| tables.
 
 #include "cinemesh/master/cost_terms.hpp"
+#include "cinemesh/master/lattice_dp.hpp"
 #include "cinemesh/master/plan.hpp"
 #include "cinemesh/master/planning_world.hpp"
 #include "cinemesh/master/spherical_lattice.hpp"
@@ -23,8 +24,10 @@ class CostModel {
  public:
   CostModel(const SphericalLattice& lattice, const PlannerConfig& config);
 
-  /// Rebuilds the unary maps for steps 1..T around @p actor (steps + 1 states).
-  void update(const PlanningWorld& world, const std::vector<ActorState>& actor);
+  /// Rebuilds the unary maps for steps 1..T around @p actor (steps + 1 states), for
+  /// the cells that drones starting in @p starts can reach (see LatticeDP::solve);
+  /// other cells keep stale values that no path reads.
+  void update(const PlanningWorld& world, const std::vector<ActorState>& actor, const std::vector<int>& starts);
 
   const SphericalLattice& lattice() const { return lattice_; }
   const PlannerConfig& config() const { return config_; }
@@ -34,8 +37,8 @@ class CostModel {
 
   /// Weighted pair cost of two drones in cells @p a and @p b at the same step.
   float pair(int a, int b) const;
-  /// costs[s] += pair(s, @p other) for every cell s.
-  void add_pair_costs(int other, float* costs) const;
+  /// costs[s] += pair(s, @p other) for every cell s in [@p begin, @p end).
+  void add_pair_costs(int other, float* costs, std::size_t begin, std::size_t end) const;
 
   /// Every term of the plan given by @p paths (one cell per step 0..T for each drone).
   CostBreakdown evaluate(const std::vector<std::vector<int>>& paths) const;
@@ -72,6 +75,7 @@ class CostModel {
   std::vector<int> skip_samples_;          // by whole voxels of clearance: samples a free voxel skips
   std::vector<float> ray_scratch_obstacle_, ray_scratch_occlusion_;  // one ray's cells
   std::vector<char> ray_scratch_no_fly_;
+  std::vector<int> ray_rho_lo_, ray_rho_hi_;  // per ray at one step: the distance indices needed
 };
 
 }  // namespace cinemesh

@@ -43,9 +43,6 @@ class GreedyPlanner {
   std::vector<float> step_costs_;  // steps x cells, this drone's cost maps
 };
 
-/// Shape of one drone's lattice for LatticeDP: (theta wraps, phi, rho).
-GridShape lattice_shape(const SphericalLattice& lattice);
-
 /// Turns per-drone cell paths into a Plan with world positions and @p costs.
 Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,
                const std::vector<std::vector<int>>& paths, const CostBreakdown& costs);

@@ -22,12 +22,62 @@ struct GridShape {
   std::size_t size() const;
 };
 
+/// Most axes a GridShape may have (four drones' product lattice).
+inline constexpr std::size_t kMaxGridAxes = 12;
+
+/// `count` consecutive coordinates of one axis from `start`, cyclic on wrapping axes.
+struct AxisRange {
+  int start = 0;
+  int count = 0;
+};
+
+/// A box of a grid: one range per axis.
+using GridRegion = std::vector<AxisRange>;
+
+/// The whole grid as a region.
+GridRegion whole_grid(const GridShape& shape);
+
+/// The cells @p steps steps can reach from @p index: each coordinate within
+/// steps x radius (clamped at edges, cyclic on wrapping axes).
+GridRegion reachable_region(const GridShape& shape, std::size_t index, int radius, int steps);
+
+/// Calls @p run(begin, end) for every run of consecutive flat indices [begin, end) in
+/// @p region, in increasing order. Leading axes the region covers whole merge into
+/// longer runs (a whole grid is one run).
+template <typename Run>
+void for_each_run(const GridShape& shape, const GridRegion& region, Run&& run) {
+  const std::size_t axes = shape.dims.size();
+  std::size_t inner = 1;  // length of one step along the run axis
+  std::size_t k = 0;      // the run axis: the first one not covered whole
+  while (k < axes && region[k].count == shape.dims[k]) inner *= static_cast<std::size_t>(shape.dims[k++]);
+  if (k == axes) {
+    run(std::size_t{0}, inner);
+    return;
+  }
+  const int n = shape.dims[k];
+  const int first = region[k].start;
+  const int last = first + region[k].count;  // may pass the end of a wrapping axis
+  std::array<int, kMaxGridAxes> offset{};
+  while (true) {
+    std::size_t base = 0;
+    std::size_t stride = inner * static_cast<std::size_t>(n);
+    for (std::size_t a = k + 1; a < axes; ++a) {
+      int c = region[a].start + offset[a];
+      if (c >= shape.dims[a]) c -= shape.dims[a];
+      base += static_cast<std::size_t>(c) * stride;
+      stride *= static_cast<std::size_t>(shape.dims[a]);
+    }
+    run(base + static_cast<std::size_t>(first) * inner, base + static_cast<std::size_t>(std::min(last, n)) * inner);
+    if (last > n) run(base, base + static_cast<std::size_t>(last - n) * inner);
+    std::size_t a = k + 1;
+    while (a < axes && ++offset[a] == region[a].count) offset[a++] = 0;
+    if (a >= axes) break;
+  }
+}
+
 /// out[i] = min of in[j] over all j whose every coordinate differs from i's by at
 /// most @p radius (cyclically on wrapping axes). @p scratch needs shape.size() floats.
 void neighbourhood_min(const GridShape& shape, int radius, const float* in, float* out, float* scratch);
-
-/// Most axes a GridShape may have (four drones' product lattice).
-inline constexpr std::size_t kMaxGridAxes = 12;
 
 /// Calls @p visit for every grid index one step away from @p index (itself included),
 /// each once. Allocates nothing: it runs on every step of every extracted path.
@@ -84,13 +134,21 @@ class LatticeDP {
   /// Backward induction: @p step_costs(t) points at the cost map of step t (1..T).
   /// V_T = C_T, V_t = C_t + min over neighbours of V_{t+1}. It is called once per
   /// step, from T down to 1, and its pointer need only stay valid until the next call.
-  void solve(const std::function<const float*(int)>& step_costs);
+  /// Only the cells reachable from @p start are computed (and only they need costs):
+  /// a path from there never visits any other.
+  void solve(std::size_t start, const std::function<const float*(int)>& step_costs);
 
-  /// Path from @p start: at each step the neighbour with the least cost-to-go.
-  /// Among equally good neighbours the one that moves least wins (a drone does not
-  /// wander when nothing is gained), then the lowest index. Returns T + 1 indices,
-  /// the first being @p start.
-  std::vector<std::size_t> path_from(std::size_t start) const;
+  /// Cells reachable from the start of the last solve() at step @p t (1..T).
+  const GridRegion& region(int t) const { return regions_[t - 1]; }
+
+  /// The regions solve(@p start, ...) will use, per step 1..T.
+  std::vector<GridRegion> regions_from(std::size_t start) const;
+
+  /// The optimal path from the start of the last solve(): at each step the neighbour
+  /// with the least cost-to-go. Among equally good neighbours the one that moves
+  /// least wins (a drone does not wander when nothing is gained), then the lowest
+  /// index. Returns T + 1 indices, the first being the start.
+  std::vector<std::size_t> path() const;
 
   /// Cost-to-go map of step @p t (1..T).
   const float* cost_to_go(int t) const { return &value_[(t - 1) * shape_.size()]; }
@@ -102,6 +160,8 @@ class LatticeDP {
   int steps_;
   std::vector<float> value_;   // steps x size
   std::vector<float> buffer_;  // 2 x size: min result and filter scratch
+  std::vector<GridRegion> regions_;
+  std::size_t start_ = 0;
 };
 
 }  // namespace cinemesh

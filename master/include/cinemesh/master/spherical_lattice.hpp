@@ -9,6 +9,7 @@
 
 #include "cinemesh/common/actor_script.hpp"
 #include "cinemesh/common/planner_config.hpp"
+#include "cinemesh/master/lattice_dp.hpp"
 
 #include <array>
 #include <vector>
@@ -58,6 +59,9 @@ class SphericalLattice {
   const std::vector<float>& offsets_x() const { return x_; }
   const std::vector<float>& offsets_y() const { return y_; }
   const std::vector<float>& offsets_z() const { return z_; }
+
+  /// The lattice as a grid for LatticeDP: axes (theta, wrapping), phi, rho.
+  GridShape shape() const { return {{n_theta(), n_phi(), n_rho()}, {true, false, false}}; }
 
   /// True when one step may move from @p a to @p b (every index changes by at most the radius; yaw wraps).
   bool are_neighbours(int a, int b) const;
