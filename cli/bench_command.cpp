@@ -6,6 +6,7 @@
 // resident memory (VmHWM) belongs to that planner alone.
 
 #include "commands.hpp"
+#include "statistics.hpp"
 
 #include "cinemesh/common/seeded_random.hpp"
 #include "cinemesh/master/exact_planner.hpp"
@@ -47,15 +48,6 @@ struct Timing {
   int runs = 0;
   std::string skipped;      // why it was not measured, if it was not
 };
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(position);
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (position - static_cast<double>(lo)) * (values[hi] - values[lo]);
-}
 
 double peak_resident_mb() {
   std::ifstream status("/proc/self/status");

@@ -1,6 +1,7 @@
 // `cinemesh plan`: plans at one instant, or re-plans along the whole script (previz).
 
 #include "commands.hpp"
+#include "statistics.hpp"
 
 #include "cinemesh/common/topdown_canvas.hpp"
 #include "cinemesh/master/exact_planner.hpp"
@@ -125,15 +126,6 @@ int plan_once(const PlanOptions& options, const Scenario& scenario, const Planne
       "prior {:.3f}  no-fly {:.0f}\ntotal {:.3f}\nplanning time {:.3f} ms\n",
       c.diversity, c.collision, c.visibility, c.obstacle, c.occlusion, c.prior, c.no_fly, c.total(), planning_ms);
   return 0;
-}
-
-double percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(position);
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (position - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
 int previsualize(const PlanOptions& options, const Scenario& scenario, const PlannerConfig& config,

@@ -1,0 +1,19 @@
+#pragma once
+// Summary statistics of timing samples, for the commands' reports.
+
+#include <algorithm>
+#include <vector>
+
+namespace cinemesh::cli {
+
+/// The @p q quantile (0..1) of @p values, interpolated between neighbours; 0 for no values.
+inline double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(position);
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  return values[lo] + (position - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+}  // namespace cinemesh::cli
