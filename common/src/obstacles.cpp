@@ -6,24 +6,6 @@
 namespace cinemesh {
 namespace {
 
-struct ContainsVisitor {
-  const Vec3& p;
-
-  bool operator()(const OrientedBox& box) const {
-    const Vec3 local = rotate_yaw(p - box.center, -box.yaw);
-    return (local.cwiseAbs().array() <= box.half_size.array()).all();
-  }
-  bool operator()(const VerticalCylinder& cylinder) const {
-    if (p.z() < cylinder.base.z() || p.z() > cylinder.base.z() + cylinder.height) return false;
-    const double dx = p.x() - cylinder.base.x();
-    const double dy = p.y() - cylinder.base.y();
-    return dx * dx + dy * dy <= cylinder.radius * cylinder.radius;
-  }
-  bool operator()(const Sphere& sphere) const {
-    return (p - sphere.center).squaredNorm() <= sphere.radius * sphere.radius;
-  }
-};
-
 struct ClosestPointVisitor {
   const Vec3& p;
 
@@ -69,8 +51,6 @@ struct BoundsVisitor {
 };
 
 }  // namespace
-
-bool contains(const ConvexPart& part, const Vec3& p) { return std::visit(ContainsVisitor{p}, part); }
 
 Vec3 closest_point(const ConvexPart& part, const Vec3& p) { return std::visit(ClosestPointVisitor{p}, part); }
 

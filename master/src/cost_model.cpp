@@ -1,5 +1,7 @@
 #include "cinemesh/master/cost_model.hpp"
 
+#include "cinemesh/master/vector_clones.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -162,6 +164,7 @@ float CostModel::pair(int a, int b) const {
   return t.diversity + t.collision + t.visibility;
 }
 
+CINEMESH_VECTOR_CLONES
 void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::size_t end) const {
   // pair_terms() for every cell at once: branch-free, so that it vectorizes.
   const float* x = lattice_.offsets_x().data();

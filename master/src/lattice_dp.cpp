@@ -1,5 +1,7 @@
 #include "cinemesh/master/lattice_dp.hpp"
 
+#include "cinemesh/master/vector_clones.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
@@ -11,12 +13,6 @@ std::size_t GridShape::size() const {
   std::size_t n = 1;
   for (int d : dims) n *= static_cast<std::size_t>(d);
   return n;
-}
-
-GridRegion whole_grid(const GridShape& shape) {
-  GridRegion region;
-  for (int n : shape.dims) region.push_back({0, n});
-  return region;
 }
 
 namespace {
@@ -46,6 +42,7 @@ GridRegion reachable_region(const GridShape& shape, std::size_t index, int radiu
 namespace {
 
 // 1-D min filter along one axis of stride `stride` and length `n`, for all lines at once.
+CINEMESH_VECTOR_CLONES
 void min_along_axis(const float* in, float* out, std::size_t total, std::size_t stride, int n, bool wrap,
                     int radius) {
   const int reach = wrap ? std::min(radius, n / 2) : radius;

@@ -78,7 +78,7 @@ TEST(GridRegion, ReachableRegionsAndTheirRuns) {
   std::sort(cells.begin(), cells.end());
   EXPECT_EQ(cells, expected);
   std::size_t runs = 0;
-  for_each_run(shape, whole_grid(shape), [&](std::size_t begin, std::size_t end) {
+  for_each_run(shape, GridRegion{{0, 9}, {0, 5}, {0, 4}}, [&](std::size_t begin, std::size_t end) {
     ++runs;
     EXPECT_EQ(begin, 0U);
     EXPECT_EQ(end, shape.size());

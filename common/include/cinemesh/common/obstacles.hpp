@@ -37,9 +37,6 @@ struct Sphere {
 /// One convex piece of an obstacle.
 using ConvexPart = std::variant<OrientedBox, VerticalCylinder, Sphere>;
 
-/// True when @p p is inside or on the surface of @p part.
-bool contains(const ConvexPart& part, const Vec3& p);
-
 /// The point of @p part nearest to @p p (@p p itself when inside).
 Vec3 closest_point(const ConvexPart& part, const Vec3& p);
 

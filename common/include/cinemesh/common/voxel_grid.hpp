@@ -4,7 +4,6 @@
 
 #include "cinemesh/common/geometry.hpp"
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -34,7 +33,6 @@ class VoxelGrid {
       dims_[axis] = static_cast<int>(std::ceil(extent / resolution - 1e-9));
     }
     data_.assign(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2], fill);
-    cache_float_geometry();
   }
 
   /// Same geometry as @p other, every voxel set to @p fill.
@@ -45,7 +43,6 @@ class VoxelGrid {
     grid.resolution_ = other.resolution();
     grid.dims_ = other.dims();
     grid.data_.assign(other.size(), fill);
-    grid.cache_float_geometry();
     return grid;
   }
 
@@ -87,38 +84,14 @@ class VoxelGrid {
     return v ? at((*v)[0], (*v)[1], (*v)[2]) : outside;
   }
 
-  /// Same as value_at() for float coordinates; the planner's hot loops use this one.
-  T value_at(float x, float y, float z, T outside) const {
-    const float u = (x - origin_f_[0]) * inverse_resolution_f_;
-    const float v = (y - origin_f_[1]) * inverse_resolution_f_;
-    const float w = (z - origin_f_[2]) * inverse_resolution_f_;
-    // Range-check in floats first: then truncation equals floor.
-    if (!(u >= 0.0F && v >= 0.0F && w >= 0.0F && u < dims_f_[0] && v < dims_f_[1] && w < dims_f_[2])) return outside;
-    const int i = std::min(static_cast<int>(u), dims_[0] - 1);
-    const int j = std::min(static_cast<int>(v), dims_[1] - 1);
-    const int k = std::min(static_cast<int>(w), dims_[2] - 1);
-    return data_[flat(i, j, k)];
-  }
-
   std::vector<T>& data() { return data_; }
   const std::vector<T>& data() const { return data_; }
 
  private:
-  void cache_float_geometry() {
-    for (int axis = 0; axis < 3; ++axis) {
-      origin_f_[axis] = static_cast<float>(origin_[axis]);
-      dims_f_[axis] = static_cast<float>(dims_[axis]);
-    }
-    inverse_resolution_f_ = static_cast<float>(1.0 / resolution_);
-  }
-
   Vec3 origin_ = Vec3::Zero();
   double resolution_ = 1.0;
   VoxelIndex dims_{0, 0, 0};
   std::vector<T> data_;
-  std::array<float, 3> origin_f_{0.0F, 0.0F, 0.0F};
-  std::array<float, 3> dims_f_{0.0F, 0.0F, 0.0F};
-  float inverse_resolution_f_ = 1.0F;
 };
 
 }  // namespace cinemesh

@@ -34,9 +34,6 @@ struct AxisRange {
 /// A box of a grid: one range per axis.
 using GridRegion = std::vector<AxisRange>;
 
-/// The whole grid as a region.
-GridRegion whole_grid(const GridShape& shape);
-
 /// The cells @p steps steps can reach from @p index: each coordinate within
 /// steps x radius (clamped at edges, cyclic on wrapping axes).
 GridRegion reachable_region(const GridShape& shape, std::size_t index, int radius, int steps);
