@@ -42,8 +42,8 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
                                 std::to_string(actor.size()));
   }
   const OccupancyGrid& occupancy = world.occupancy();
-  const float* obstacle_field = world.obstacle_field().data().data();
-  const std::int8_t* sight = world.sight_field().data().data();
+  const VoxelGrid<float>& obstacle_field = world.obstacle_field();
+  const SightField& sight = world.sight_field();
   const float resolution = static_cast<float>(occupancy.resolution());
   // A cell whose voxel is farther than r_max from every occupied voxel has no obstacle cost.
   const int clear_of_obstacles = static_cast<int>(config_.obstacle_radius / occupancy.resolution() + 1e-6);
@@ -117,8 +117,10 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
           for (int ir = 0; ir <= hi; ++ir) {
             const int samples = samples_before_[ir];
             while (k < samples) {
-              const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
-              const int value = voxel < 0 ? -1 : sight[voxel];
+              int vi = 0;
+              int vj = 0;
+              int vk = 0;
+              const int value = ray.voxel((static_cast<float>(k) + 0.5F) * h, vi, vj, vk) ? sight.at(vi, vj, vk) : -1;
               if (value > 0) {
                 accumulated += value;
                 ++k;
@@ -127,11 +129,15 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
               }
             }
             const float rho = rhos_[ir];
-            const std::ptrdiff_t voxel = ray.voxel(rho);
-            const bool near_obstacle = voxel >= 0 && sight[voxel] > -clear_of_obstacles - 1;
-            ray_obstacle[ir] = near_obstacle ? w_obstacle * obstacle_field[voxel] : 0.0F;
+            int ci = 0;
+            int cj = 0;
+            int ck = 0;
+            const bool inside = ray.voxel(rho, ci, cj, ck);
+            const std::int8_t cell_sight = inside ? sight.at(ci, cj, ck) : std::int8_t{kOccupancyLevels};
+            const bool near_obstacle = inside && cell_sight > -clear_of_obstacles - 1;
+            ray_obstacle[ir] = near_obstacle ? w_obstacle * obstacle_field.at(ci, cj, ck) : 0.0F;
             ray_occlusion[ir] = static_cast<float>(accumulated) * occlusion_factor_[ir];
-            ray_no_fly[ir] = ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(sight[voxel]);
+            ray_no_fly[ir] = ray.height(rho) < min_altitude || !inside || is_no_fly_sight(cell_sight);
           }
         }
         for (int ir = lo; ir <= hi; ++ir) {

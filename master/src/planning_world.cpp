@@ -4,22 +4,37 @@
 
 namespace cinemesh {
 
+SightField::SightField(const OccupancyGrid& occupancy) {
+  const auto& dims = occupancy.dims();
+  bricks_x_ = static_cast<std::size_t>((dims[0] + 3) / 4);
+  bricks_y_ = static_cast<std::size_t>((dims[1] + 3) / 4);
+  const auto bricks_z = static_cast<std::size_t>((dims[2] + 3) / 4);
+  data_.assign(bricks_x_ * bricks_y_ * bricks_z * 64, static_cast<std::int8_t>(-kOccupancyLevels));
+  const VoxelGrid<float> distance = distance_to_occupied(occupancy);
+  const double voxels_per_metre = 1.0 / occupancy.resolution();
+  for (int k = 0; k < dims[2]; ++k) {
+    for (int j = 0; j < dims[1]; ++j) {
+      for (int i = 0; i < dims[0]; ++i) {
+        const float occupied = occupancy.at(i, j, k);
+        const int value =
+            occupied > 0.0F ? occupancy_level(occupied)
+                            : -std::clamp(static_cast<int>(distance.at(i, j, k) * voxels_per_metre + 1e-6), 1,
+                                          kOccupancyLevels);
+        const std::size_t brick =
+            (static_cast<std::size_t>(k >> 2) * bricks_y_ + static_cast<std::size_t>(j >> 2)) * bricks_x_ +
+            static_cast<std::size_t>(i >> 2);
+        data_[brick * 64 + static_cast<std::size_t>(((k & 3) << 4) | ((j & 3) << 2) | (i & 3))] =
+            static_cast<std::int8_t>(value);
+      }
+    }
+  }
+}
+
 PlanningWorld::PlanningWorld(OccupancyGrid occupancy, double obstacle_radius)
     : occupancy_(std::move(occupancy)),
       obstacle_radius_(obstacle_radius),
       obstacle_field_(occupancy_within_radius(occupancy_, obstacle_radius)),
-      sight_field_(VoxelGrid<std::int8_t>::like(occupancy_)) {
-  const VoxelGrid<float> distance = distance_to_occupied(occupancy_);
-  const double voxels_per_metre = 1.0 / occupancy_.resolution();
-  for (std::size_t i = 0; i < sight_field_.size(); ++i) {
-    const float occupied = occupancy_.data()[i];
-    const int value = occupied > 0.0F
-                          ? occupancy_level(occupied)
-                          : -std::clamp(static_cast<int>(distance.data()[i] * voxels_per_metre + 1e-6), 1,
-                                        kOccupancyLevels);
-    sight_field_.data()[i] = static_cast<std::int8_t>(value);
-  }
-}
+      sight_field_(occupancy_) {}
 
 PlanningWorld PlanningWorld::from_scenario(const Scenario& scenario) {
   return PlanningWorld(rasterize(scenario.obstacles, scenario.world.bounds, scenario.world.resolution),

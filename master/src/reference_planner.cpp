@@ -64,7 +64,6 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
   const double res = occupancy.resolution();
   const float h = occlusion_step(config_, occupancy);
   const double voxel_volume = res * res * res;
-  const auto& dims = occupancy.dims();
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
   for (int step = 1; step <= lattice_.steps(); ++step) {
     const ActorState& a = actor[step];
@@ -79,11 +78,10 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
 
       // Obstacle: occupancy summed over the ball of radius r_max around the cell's voxel.
       double near = 0.0;
-      const std::ptrdiff_t center = ray.voxel(rho);
-      if (center >= 0) {
-        const int ci = static_cast<int>(center % dims[0]);
-        const int cj = static_cast<int>((center / dims[0]) % dims[1]);
-        const int ck = static_cast<int>(center / (static_cast<std::ptrdiff_t>(dims[0]) * dims[1]));
+      int ci = 0;
+      int cj = 0;
+      int ck = 0;
+      if (ray.voxel(rho, ci, cj, ck)) {
         for (const auto& o : ball_) {
           const int i = ci + o[0];
           const int j = cj + o[1];
@@ -95,8 +93,10 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
       float accumulated = 0.0F;
       const int samples = occlusion_samples_before(rho, h);
       for (int k = 0; k < samples; ++k) {
-        const std::ptrdiff_t voxel = ray.voxel((static_cast<float>(k) + 0.5F) * h);
-        if (voxel >= 0) accumulated += occupancy.data()[static_cast<std::size_t>(voxel)];
+        int i = 0;
+        int j = 0;
+        int l = 0;
+        if (ray.voxel((static_cast<float>(k) + 0.5F) * h, i, j, l)) accumulated += occupancy.at(i, j, l);
       }
       const std::size_t index = static_cast<std::size_t>(step - 1) * n + s;
       obstacle_[index] = static_cast<float>(config_.weights.obstacle) * static_cast<float>(near * voxel_volume);

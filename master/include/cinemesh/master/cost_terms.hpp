@@ -79,17 +79,15 @@ struct VoxelRay {
             x * inverse, y * inverse, z * inverse, static_cast<float>(actor.z()), z, dims[0], dims[1], dims[2]};
   }
 
-  /// Flat index of the voxel at distance @p s [m] along the ray, or -1 outside the grid.
-  std::ptrdiff_t voxel(float s) const {
+  /// The voxel at distance @p s [m] along the ray; false outside the grid.
+  bool voxel(float s, int& i, int& j, int& k) const {
     // +8 / -8 turns truncation into floor for everything above -8 voxels; lower is outside anyway.
-    const int i = static_cast<int>(u0 + s * du + 8.0F) - 8;
-    const int j = static_cast<int>(v0 + s * dv + 8.0F) - 8;
-    const int k = static_cast<int>(w0 + s * dw + 8.0F) - 8;
-    const bool inside = (static_cast<unsigned>(i) < static_cast<unsigned>(nx)) &
-                        (static_cast<unsigned>(j) < static_cast<unsigned>(ny)) &
-                        (static_cast<unsigned>(k) < static_cast<unsigned>(nz));
-    if (!inside) return -1;
-    return (static_cast<std::ptrdiff_t>(k) * ny + j) * nx + i;
+    i = static_cast<int>(u0 + s * du + 8.0F) - 8;
+    j = static_cast<int>(v0 + s * dv + 8.0F) - 8;
+    k = static_cast<int>(w0 + s * dw + 8.0F) - 8;
+    return (static_cast<unsigned>(i) < static_cast<unsigned>(nx)) &
+           (static_cast<unsigned>(j) < static_cast<unsigned>(ny)) &
+           (static_cast<unsigned>(k) < static_cast<unsigned>(nz));
   }
 
   /// World height of the point at distance @p s [m].
@@ -104,8 +102,10 @@ inline Eigen::Vector3f heading_rotated(const Eigen::Vector3f& d, float cos_headi
 /// True for the camera position at distance @p rho along @p ray that a drone must not
 /// take: lower than @p min_altitude, outside the world, or at least half likely occupied.
 inline bool is_no_fly(const PlanningWorld& world, const VoxelRay& ray, float rho, float min_altitude) {
-  const std::ptrdiff_t voxel = ray.voxel(rho);
-  return ray.height(rho) < min_altitude || voxel < 0 || is_no_fly_sight(world.sight_field().data()[voxel]);
+  int i = 0;
+  int j = 0;
+  int k = 0;
+  return ray.height(rho) < min_altitude || !ray.voxel(rho, i, j, k) || is_no_fly_sight(world.sight_field().at(i, j, k));
 }
 
 /// The summed cinematography priors of one lattice cell, unweighted by lambda_prior.
