@@ -56,7 +56,12 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
   const int n_theta = lattice_.n_theta();
   const int n_phi = lattice_.n_phi();
   const int n_rho = lattice_.n_rho();
-  if (samples_before_.empty()) {
+  if (prepared_resolution_ != occupancy.resolution()) {  // per-world tables, built on first use
+    prepared_resolution_ = occupancy.resolution();
+    rhos_.clear();
+    samples_before_.clear();
+    occlusion_factor_.clear();
+    skip_samples_.clear();
     for (int ir = 0; ir < n_rho; ++ir) {
       const float rho = static_cast<float>(lattice_.rho(ir));
       rhos_.push_back(rho);

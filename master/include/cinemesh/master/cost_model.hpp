@@ -69,6 +69,7 @@ class CostModel {
   std::vector<float> occlusion_;  // steps x cells, weighted
   std::vector<char> no_fly_;      // steps x cells
   std::vector<Eigen::Vector3f> ray_dirs_;  // per (theta, phi) ray, actor frame
+  double prepared_resolution_ = 0.0;       // voxel size the tables below were built for
   std::vector<float> rhos_;                // per distance index [m]
   std::vector<int> samples_before_;        // occlusion samples closer than each distance
   std::vector<float> occlusion_factor_;    // per distance: summed levels -> weighted mean occupancy
