@@ -253,25 +253,26 @@ int run_bench(const BenchOptions& options) {
   print(fmt::format("\nworld fields (occupancy, obstacle field, sight field) built once at load: {:.0f} ms, {:.1f} MB\n",
                     world_ms, world.memory_bytes() / 1.0e6));
 
-  print("\nplanning time against team size, lattice (16,6,6), 5 steps\n  drones   median ms\n");
-  nlohmann::json drones_scaling = nlohmann::json::array();
-  for (int drones = 1; drones <= (options.quick ? 4 : 10); ++drones) {
-    const PlannerConfig config = with_lattice(base, 16, 6, 6, kHorizon);
-    GreedyPlanner planner(config, world);
-    const Timing t = time_plans(planner, bench_inputs(scenario, config.lattice, drones), min_seconds / 2, 20);
-    print(fmt::format("  {:>6}   {:>9.4f}\n", drones, t.median_ms));
-    drones_scaling.push_back({{"drones", drones}, {"median_ms", t.median_ms}});
-  }
-
-  print("\nplanning time against horizon, lattice (16,6,6), 3 drones\n  steps    median ms\n");
-  nlohmann::json horizon_scaling = nlohmann::json::array();
-  for (int steps = 1; steps <= (options.quick ? 5 : 20); ++steps) {
-    const PlannerConfig config = with_lattice(base, 16, 6, 6, steps);
-    GreedyPlanner planner(config, world);
-    const Timing t = time_plans(planner, bench_inputs(scenario, config.lattice, kDrones), min_seconds / 2, 20);
-    print(fmt::format("  {:>6}   {:>9.4f}\n", steps, t.median_ms));
-    horizon_scaling.push_back({{"horizon", steps}, {"median_ms", t.median_ms}});
-  }
+  // Planning time on the paper's lattice as one of team size or horizon varies.
+  const auto scaling = [&](const std::string& key, int last, int fixed_drones, int fixed_steps) {
+    const bool by_drones = key == "drones";
+    print(fmt::format("\nplanning time against {}, lattice (16,6,6), {}\n  {:>6}   median ms\n",
+                      by_drones ? "team size" : "horizon",
+                      by_drones ? fmt::format("{} steps", fixed_steps) : fmt::format("{} drones", fixed_drones),
+                      by_drones ? "drones" : "steps"));
+    nlohmann::json rows = nlohmann::json::array();
+    for (int value = 1; value <= last; ++value) {
+      const int drones = by_drones ? value : fixed_drones;
+      const PlannerConfig config = with_lattice(base, 16, 6, 6, by_drones ? fixed_steps : value);
+      GreedyPlanner planner(config, world);
+      const Timing t = time_plans(planner, bench_inputs(scenario, config.lattice, drones), min_seconds / 2, 20);
+      print(fmt::format("  {:>6}   {:>9.4f}\n", value, t.median_ms));
+      rows.push_back({{key, value}, {"median_ms", t.median_ms}});
+    }
+    return rows;
+  };
+  const nlohmann::json drones_scaling = scaling("drones", options.quick ? 4 : 10, 0, kHorizon);
+  const nlohmann::json horizon_scaling = scaling("horizon", options.quick ? 5 : 20, kDrones, 0);
 
   // Exact joint planner: 2 drones on the paper's lattice (quick mode: a coarser one).
   const Discretization exact_lattice = options.quick ? Discretization{8, 4, 4} : Discretization{16, 6, 6};
