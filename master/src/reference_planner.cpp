@@ -101,7 +101,10 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
       const std::size_t index = static_cast<std::size_t>(step - 1) * n + s;
       obstacle_[index] = static_cast<float>(config_.weights.obstacle) * static_cast<float>(near * voxel_volume);
       occlusion_[index] = static_cast<float>(config_.weights.occlusion) * accumulated * h / rho;
-      no_fly_[index] = is_no_fly(world_, ray, rho, static_cast<float>(config_.min_altitude)) ? kNoFlyCost : 0.0F;
+      const bool inside = ray.voxel(rho, ci, cj, ck);
+      const std::int8_t sight = inside ? world_.sight_field().at(ci, cj, ck) : std::int8_t{0};
+      const bool no_fly = is_no_fly(ray.height(rho), inside, sight, static_cast<float>(config_.min_altitude));
+      no_fly_[index] = no_fly ? kNoFlyCost : 0.0F;
       unary_[index] = obstacle_[index] + occlusion_[index] + prior_[s] + no_fly_[index];
     }
   }

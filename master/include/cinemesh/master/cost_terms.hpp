@@ -99,13 +99,10 @@ inline Eigen::Vector3f heading_rotated(const Eigen::Vector3f& d, float cos_headi
   return {cos_heading * d.x() - sin_heading * d.y(), sin_heading * d.x() + cos_heading * d.y(), d.z()};
 }
 
-/// True for the camera position at distance @p rho along @p ray that a drone must not
-/// take: lower than @p min_altitude, outside the world, or at least half likely occupied.
-inline bool is_no_fly(const PlanningWorld& world, const VoxelRay& ray, float rho, float min_altitude) {
-  int i = 0;
-  int j = 0;
-  int k = 0;
-  return ray.height(rho) < min_altitude || !ray.voxel(rho, i, j, k) || is_no_fly_sight(world.sight_field().at(i, j, k));
+/// True for a camera position a drone must not take: lower than @p min_altitude,
+/// outside the world (@p inside false), or at least half likely occupied (@p sight).
+inline bool is_no_fly(float height, bool inside, std::int8_t sight, float min_altitude) {
+  return height < min_altitude || !inside || is_no_fly_sight(sight);
 }
 
 /// The summed cinematography priors of one lattice cell, unweighted by lambda_prior.

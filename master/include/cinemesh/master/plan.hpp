@@ -40,10 +40,6 @@ struct Plan {
   int refine_rounds = 0;  ///< Refinement rounds that improved the plan (0 without refinement).
 };
 
-}  // namespace cinemesh
-
-namespace cinemesh {
-
 /// The actor at @p t and at each of the next @p steps steps of @p dt seconds, from its script
 /// (the ground-truth forecast; the master's own forecast replaces it once perception exists).
 std::vector<ActorState> actor_forecast(const ActorScript& script, double t, int steps, double dt);
