@@ -126,12 +126,11 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
               int vj = 0;
               int vk = 0;
               const int value = ray.voxel((static_cast<float>(k) + 0.5F) * h, vi, vj, vk) ? sight.at(vi, vj, vk) : -1;
-              if (value > 0) {
-                accumulated += value;
-                ++k;
-              } else {
-                k += skip_samples_[-value];  // every sample within the free distance is free too
-              }
+              // Branch-free (occupied or not is unpredictable): an occupied sample adds its
+              // level and steps once (skip_samples_[0] is 1); a free one skips every sample
+              // within its free distance.
+              accumulated += std::max(value, 0);
+              k += skip_samples_[std::max(-value, 0)];
             }
             const float rho = rhos_[ir];
             int ci = 0;
