@@ -4,6 +4,7 @@ add_library(cinemesh_common
   src/obstacles.cpp
   src/occupancy_grid.cpp
   src/scenario.cpp
+  src/signed_distance_field.cpp
   src/yaml_fields.cpp)
 target_include_directories(cinemesh_common PUBLIC include)
 target_link_libraries(cinemesh_common
