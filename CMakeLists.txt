@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(master)
+add_subdirectory(onboard)
 add_subdirectory(cli)
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,0 +1,8 @@
+# cinemesh_arsdk: the Bebop 2's ARSDK3 frame and command codec (shared with the HIL emulator).
+add_library(cinemesh_arsdk src/arsdk_codec.cpp)
+target_include_directories(cinemesh_arsdk PUBLIC include)
+target_link_libraries(cinemesh_arsdk PRIVATE cinemesh_warnings)
+
+if(CINEMESH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
