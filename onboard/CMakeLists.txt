@@ -3,6 +3,11 @@ add_library(cinemesh_arsdk src/arsdk_codec.cpp)
 target_include_directories(cinemesh_arsdk PUBLIC include)
 target_link_libraries(cinemesh_arsdk PRIVATE cinemesh_warnings)
 
+# cinemesh_tracker: trajectory sampling and the 50 Hz PID tracker producing PCMD.
+add_library(cinemesh_tracker src/tracker.cpp)
+target_include_directories(cinemesh_tracker PUBLIC include)
+target_link_libraries(cinemesh_tracker PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
