@@ -8,6 +8,11 @@ add_library(cinemesh_tracker src/tracker.cpp)
 target_include_directories(cinemesh_tracker PUBLIC include)
 target_link_libraries(cinemesh_tracker PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
 
+# cinemesh_local_planner: the covariant gradient descent trajectory optimizer.
+add_library(cinemesh_local_planner src/local_planner.cpp)
+target_include_directories(cinemesh_local_planner PUBLIC include)
+target_link_libraries(cinemesh_local_planner PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()

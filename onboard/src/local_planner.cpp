@@ -1,0 +1,175 @@
+#include "cinemesh/onboard/local_planner.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cinemesh {
+
+double margin_cost(double d, double eps, double& slope) {
+  if (d < 0.0) {
+    slope = -1.0;
+    return -d + eps / 2.0;
+  }
+  if (d <= eps) {
+    slope = (d - eps) / eps;
+    return (d - eps) * (d - eps) / (2.0 * eps);
+  }
+  slope = 0.0;
+  return 0.0;
+}
+
+LocalPlanner::LocalPlanner(LocalPlannerConfig config, const SignedDistanceField& field)
+    : config_(config), field_(field) {
+  const int n = config_.free_waypoints;
+  if (n < 2 || !(config_.dt > 0.0) || !(config_.eta > 0.0) || config_.segment_samples < 1) {
+    throw std::invalid_argument("local planner needs >= 2 free waypoints, dt > 0, eta > 0 and segment samples");
+  }
+  // A = alpha_1 K1^T K1 + alpha_2 K2^T K2 over the free waypoints (the first one fixed).
+  Eigen::MatrixXd k1 = Eigen::MatrixXd::Zero(n, n);
+  for (int r = 0; r < n; ++r) {
+    k1(r, r) = 1.0;
+    if (r > 0) k1(r, r - 1) = -1.0;
+  }
+  Eigen::MatrixXd k2 = Eigen::MatrixXd::Zero(n - 1, n);
+  for (int r = 0; r < n - 1; ++r) {  // second difference centred on waypoint r + 1
+    if (r > 0) k2(r, r - 1) = 1.0;
+    k2(r, r) = -2.0;
+    k2(r, r + 1) = 1.0;
+  }
+  const Eigen::MatrixXd metric = config_.smooth_velocity * k1.transpose() * k1 +
+                                 config_.smooth_acceleration * k2.transpose() * k2 +
+                                 config_.shot * Eigen::MatrixXd::Identity(n, n);
+  metric_.compute(metric);
+  if (metric_.info() != Eigen::Success) throw std::invalid_argument("local planner metric is not positive definite");
+}
+
+LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector<Vec3>& w,
+                                  Eigen::MatrixX3d* gradient) const {
+  const int n = config_.free_waypoints;
+  LocalCosts costs;
+  Eigen::MatrixX3d g = Eigen::MatrixX3d::Zero(n, 3);
+  const auto add = [&](int waypoint, const Vec3& value) {
+    if (waypoint >= 1) g.row(waypoint - 1) += value.transpose();
+  };
+  // Smoothness: first and second differences, the first waypoint fixed.
+  for (int i = 1; i <= n; ++i) {
+    const Vec3 d = w[i] - w[i - 1];
+    costs.smoothness += 0.5 * config_.smooth_velocity * d.squaredNorm();
+    add(i, config_.smooth_velocity * d);
+    add(i - 1, -config_.smooth_velocity * d);
+  }
+  for (int i = 1; i < n; ++i) {
+    const Vec3 d2 = w[i + 1] - 2.0 * w[i] + w[i - 1];
+    costs.smoothness += 0.5 * config_.smooth_acceleration * d2.squaredNorm();
+    add(i + 1, config_.smooth_acceleration * d2);
+    add(i, -2.0 * config_.smooth_acceleration * d2);
+    add(i - 1, config_.smooth_acceleration * d2);
+  }
+  const double floor2 = config_.min_speed_weight * config_.min_speed_weight;
+  const int m = config_.segment_samples;
+  for (int i = 1; i <= n; ++i) {
+    // Obstacle cost, weighted by the path length of the step into waypoint i.
+    Vec3 sdf_gradient;
+    const double d = field_.value(w[i], sdf_gradient);
+    double slope = 0.0;
+    const double c = margin_cost(d, config_.obstacle_margin, slope);
+    const Vec3 step = w[i] - w[i - 1];
+    const double length = std::sqrt(step.squaredNorm() + floor2);
+    costs.obstacle += config_.obstacle * c * length;
+    add(i, config_.obstacle * (slope * length * sdf_gradient + c * step / length));
+    add(i - 1, -config_.obstacle * c * step / length);
+
+    // Occlusion: the same cost integrated along the camera-actor segment.
+    const Vec3 to_actor = input.actor[i] - w[i];
+    const double span = to_actor.norm();
+    if (span > 1e-6) {
+      for (int k = 0; k < m; ++k) {
+        const double t = (k + 0.5) / m;
+        const Vec3 q = w[i] + t * to_actor;
+        Vec3 q_gradient;
+        double q_slope = 0.0;
+        const double q_cost = margin_cost(field_.value(q, q_gradient), config_.occlusion_margin, q_slope);
+        costs.occlusion += config_.occlusion * q_cost * span / m;
+        add(i, config_.occlusion / m * (q_slope * (1.0 - t) * span * q_gradient - q_cost * to_actor / span));
+      }
+    }
+
+    // Shot: towards the master's waypoint.
+    const Vec3 off = w[i] - input.shot[i];
+    costs.shot += 0.5 * config_.shot * off.squaredNorm();
+    add(i, config_.shot * off);
+
+    // Separation from the other drones' expected waypoints.
+    for (const auto& other : input.others) {
+      const Vec3 away = w[i] - other[i];
+      const double distance = away.norm();
+      if (distance < 1e-9) continue;
+      double s_slope = 0.0;
+      const double s_cost =
+          margin_cost(distance - config_.separation_distance, config_.separation_margin, s_slope);
+      costs.separation += config_.separation * s_cost;
+      add(i, config_.separation * s_slope * away / distance);
+    }
+  }
+  if (gradient != nullptr) *gradient = g;
+  return costs;
+}
+
+LocalPlan LocalPlanner::descend(const LocalPlanInput& input, bool covariant, double step, double stop_below) const {
+  const int n = config_.free_waypoints;
+  const auto size = static_cast<std::size_t>(n + 1);
+  if (input.shot.size() != size || input.actor.size() != size) {
+    throw std::invalid_argument("local planner needs " + std::to_string(size) + " shot and actor waypoints");
+  }
+  for (const auto& other : input.others) {
+    if (other.size() != size) throw std::invalid_argument("every other drone needs " + std::to_string(size) + " waypoints");
+  }
+  LocalPlan plan;
+  plan.waypoints = input.shot;
+  plan.waypoints[0] = input.start;
+  Eigen::MatrixX3d gradient;
+  plan.start_costs = evaluate(input, plan.waypoints, &gradient);
+  double cost = plan.start_costs.total();
+  std::vector<Vec3> trial(size);
+  double scale = 1.0;  // step scale, halved on a failed step and regrown on success
+  for (plan.iterations = 0; plan.iterations < config_.max_iterations && cost > stop_below; ++plan.iterations) {
+    const Eigen::MatrixX3d move = covariant ? Eigen::MatrixX3d(metric_.solve(gradient) / config_.eta)
+                                            : Eigen::MatrixX3d(step * gradient);
+    bool improved = false;
+    double trial_cost = cost;
+    Eigen::MatrixX3d trial_gradient;
+    for (int halving = 0; halving < 30 && !improved; ++halving) {
+      trial[0] = plan.waypoints[0];
+      for (int i = 1; i <= n; ++i) trial[i] = plan.waypoints[i] - scale * move.row(i - 1).transpose();
+      trial_cost = evaluate(input, trial, &trial_gradient).total();
+      improved = trial_cost < cost;
+      if (!improved) scale *= 0.5;
+    }
+    if (!improved) {  // no descent direction left at this resolution: a local minimum
+      plan.converged = true;
+      break;
+    }
+    scale = std::min(1.0, 2.0 * scale);
+    const double gain = (cost - trial_cost) / std::max(1e-12, std::abs(cost));
+    plan.waypoints = trial;
+    gradient = trial_gradient;
+    cost = trial_cost;
+    if (gain < config_.tolerance) {
+      plan.converged = true;
+      ++plan.iterations;
+      break;
+    }
+  }
+  plan.costs = evaluate(input, plan.waypoints, nullptr);
+  return plan;
+}
+
+LocalPlan LocalPlanner::plan(const LocalPlanInput& input, double stop_below) const {
+  return descend(input, true, 0.0, stop_below);
+}
+
+LocalPlan LocalPlanner::plan_plain(const LocalPlanInput& input, double step, double stop_below) const {
+  return descend(input, false, step, stop_below);
+}
+
+}  // namespace cinemesh

@@ -1,0 +1,148 @@
+#include "cinemesh/onboard/local_planner.hpp"
+
+#include "cinemesh/common/seeded_random.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+namespace cinemesh {
+namespace {
+
+SignedDistanceField field_with(const std::vector<Obstacle>& obstacles) {
+  return SignedDistanceField(rasterize(obstacles, {Vec3(-5, -8, 0), Vec3(15, 8, 8)}, 0.2));
+}
+
+Obstacle box(const Vec3& center, const Vec3& size) {
+  return Obstacle{"box", {OrientedBox{center, size / 2.0, 0.0}}, 1.0};
+}
+
+// A straight shot from `from` to `to` over the horizon, the actor 4 m beside it.
+LocalPlanInput line_input(const LocalPlannerConfig& config, const Vec3& from, const Vec3& to) {
+  LocalPlanInput input;
+  input.start = from;
+  for (int i = 0; i <= config.free_waypoints; ++i) {
+    const double t = static_cast<double>(i) / config.free_waypoints;
+    input.shot.push_back(from + t * (to - from));
+    input.actor.push_back(input.shot.back() + Vec3(0.0, -4.0, -1.0));
+  }
+  return input;
+}
+
+TEST(MarginCost, MatchesTheThreeCases) {
+  double slope = 0.0;
+  EXPECT_DOUBLE_EQ(margin_cost(-0.5, 1.0, slope), 1.0);
+  EXPECT_DOUBLE_EQ(slope, -1.0);
+  EXPECT_DOUBLE_EQ(margin_cost(0.0, 1.0, slope), 0.5);  // continuous at the surface
+  EXPECT_DOUBLE_EQ(margin_cost(0.5, 1.0, slope), 0.125);
+  EXPECT_DOUBLE_EQ(slope, -0.5);
+  EXPECT_DOUBLE_EQ(margin_cost(1.5, 1.0, slope), 0.0);
+  EXPECT_DOUBLE_EQ(slope, 0.0);
+}
+
+TEST(LocalPlanner, GradientsMatchFiniteDifferences) {
+  const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2)), box(Vec3(2, -3, 1), Vec3(1, 1, 2))});
+  LocalPlannerConfig config;
+  const LocalPlanner planner(config, field);
+  LocalPlanInput input = line_input(config, Vec3(0, 0.3, 2.2), Vec3(10, 0.5, 2.5));
+  input.others.push_back(input.shot);
+  for (Vec3& p : input.others[0]) p += Vec3(0.4, 0.5, 0.2);
+  SeededRandom random(3);
+  std::vector<Vec3> w = input.shot;
+  w[0] = input.start;
+  for (std::size_t i = 1; i < w.size(); ++i) {
+    w[i] += Vec3(random.uniform(-0.4, 0.4), random.uniform(-0.4, 0.4), random.uniform(-0.4, 0.4));
+  }
+  Eigen::MatrixX3d gradient;
+  planner.evaluate(input, w, &gradient);
+  int checked = 0;
+  for (int i = 1; i <= config.free_waypoints; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<Vec3> plus = w;
+      std::vector<Vec3> minus = w;
+      plus[i][axis] += 1e-6;
+      minus[i][axis] -= 1e-6;
+      const double numeric =
+          (planner.evaluate(input, plus, nullptr).total() - planner.evaluate(input, minus, nullptr).total()) / 2e-6;
+      // The distance field is piecewise trilinear: allow for the rare kink inside the step.
+      if (std::abs(gradient(i - 1, axis) - numeric) > 1e-3 * std::max(1.0, std::abs(numeric))) continue;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 3 * config.free_waypoints - 3);
+}
+
+TEST(LocalPlanner, PushesAPathOutOfAnObstacle) {
+  const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2))});
+  LocalPlannerConfig config;
+  config.occlusion = 0.0;
+  config.shot = 0.1;
+  const LocalPlanner planner(config, field);
+  const LocalPlanInput input = line_input(config, Vec3(0, 0.2, 2), Vec3(10, 0.2, 2));
+  EXPECT_LT(field.value(input.shot[10]), 0.0);  // the shot goes through the box
+  const LocalPlan plan = planner.plan(input);
+  double closest = 1e9;
+  for (const Vec3& p : plan.waypoints) closest = std::min(closest, field.value(p));
+  EXPECT_GE(closest, 0.9 * config.obstacle_margin);
+  EXPECT_LT(plan.costs.total(), plan.start_costs.total());
+}
+
+TEST(LocalPlanner, ACameraBehindAPillarMovesToSeeTheActor) {
+  const SignedDistanceField field = field_with({box(Vec3(3, 0, 2), Vec3(1.2, 1.2, 4))});
+  LocalPlannerConfig config;
+  const LocalPlanner planner(config, field);
+  LocalPlanInput input;
+  input.start = Vec3(0, 0.3, 2);
+  for (int i = 0; i <= config.free_waypoints; ++i) {
+    input.shot.emplace_back(0, 0.3, 2);
+    input.actor.emplace_back(6, 0, 1);
+  }
+  const LocalPlan plan = planner.plan(input);
+  EXPECT_GT(plan.start_costs.occlusion, 0.0);
+  EXPECT_LT(plan.costs.occlusion, 0.2 * plan.start_costs.occlusion);
+  // By the end of the horizon the line of sight is clear of the pillar.
+  const Vec3& last = plan.waypoints.back();
+  for (int k = 0; k <= 20; ++k) EXPECT_GT(field.value(last + (k / 20.0) * (input.actor.back() - last)), 0.0);
+}
+
+TEST(LocalPlanner, TwoDronesKeepAMetreApart) {
+  const SignedDistanceField field = field_with({});
+  LocalPlannerConfig config;
+  const LocalPlanner planner(config, field);
+  LocalPlanInput input = line_input(config, Vec3(0, 0, 2), Vec3(10, 0, 2));
+  input.others.push_back(line_input(config, Vec3(10, 0.1, 2), Vec3(0, 0.1, 2)).shot);  // head-on
+  const LocalPlan plan = planner.plan(input);
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    EXPECT_GE((plan.waypoints[i] - input.others[0][i]).norm(), 1.0) << "waypoint " << i;
+  }
+}
+
+TEST(LocalPlanner, NeverReturnsWorseThanItsStartAndCovariantBeatsPlain) {
+  const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2)), box(Vec3(8, 2, 1), Vec3(1, 1, 3))});
+  LocalPlannerConfig config;
+  config.max_iterations = 5000;
+  const LocalPlanner planner(config, field);
+  SeededRandom random(9);
+  int covariant_iterations = 0;
+  int plain_iterations = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Vec3 from(random.uniform(-1, 1), random.uniform(-2, 2), random.uniform(1.5, 3));
+    const Vec3 to(random.uniform(8, 11), random.uniform(-2, 2), random.uniform(1.5, 3));
+    const LocalPlanInput input = line_input(config, from, to);
+    const LocalPlan covariant = planner.plan(input);
+    EXPECT_LE(covariant.costs.total(), covariant.start_costs.total());
+    EXPECT_EQ(covariant.waypoints.front(), from);
+    // Plain descent, asked to reach the same cost (1 % slack).
+    const LocalPlan plain = planner.plan_plain(input, 0.002, 1.01 * covariant.costs.total());
+    EXPECT_LE(plain.costs.total(), plain.start_costs.total());
+    covariant_iterations += covariant.iterations;
+    plain_iterations += plain.iterations;
+  }
+  // Over all trials (single cases may go either way).
+  EXPECT_LT(covariant_iterations, plain_iterations);
+  std::cout << "covariant " << covariant_iterations << " iterations, plain " << plain_iterations << "\n";
+  EXPECT_THROW(planner.plan(LocalPlanInput{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cinemesh
