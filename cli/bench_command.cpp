@@ -378,7 +378,14 @@ Runner add_bench_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   planner->add_option("--seeds", options->seeds, "Random instants for the greedy gap (default 200)")
       ->check(CLI::Range(1, 100000));
-  return [options]() { return run_bench(*options); };
+  auto local = std::make_shared<BenchOptions>();
+  CLI::App* local_planner = bench->add_subcommand(
+      "local-planner", "Onboard optimizer on forest and narrow-gap (covariant vs plain descent) and the tracker step");
+  local_planner->add_flag("--json", local->json, "Print the results as JSON on stdout");
+  local_planner->add_flag("--quick", local->quick, "Fewer replans (a smoke run, not for figures)");
+  return [options, local, planner]() {
+    return planner->parsed() ? run_bench(*options) : run_local_planner_bench(local->json, local->quick);
+  };
 }
 
 }  // namespace cinemesh::cli

@@ -18,6 +18,9 @@ Runner add_plan_command(CLI::App& app);
 /// `cinemesh bench planner`: the planner benchmark (the paper's Table I and more).
 Runner add_bench_command(CLI::App& app);
 
+/// `cinemesh bench local-planner`: the onboard optimizer and tracker timings.
+int run_local_planner_bench(bool json, bool quick);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

@@ -165,3 +165,24 @@ TEST(CinemeshBench, QuickPlannerBenchReportsEverySection) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CinemeshBench, QuickLocalPlannerBenchReportsBothScenariosAndTheTracker) {
+  const CommandResult r = run("bench local-planner --quick --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["scenarios"].size(), 2U);
+  for (const auto& s : j["scenarios"]) {
+    for (const char* method : {"covariant", "plain"}) {
+      EXPECT_GT(s[method]["median_ms"].get<double>(), 0.0);
+      EXPECT_GE(s[method]["p99_ms"].get<double>(), s[method]["median_ms"].get<double>());
+      EXPECT_GE(s[method]["iterations"].get<double>(), 1.0);
+    }
+    // Covariant descent needs far fewer iterations than plain descent to the same cost.
+    EXPECT_LT(s["covariant"]["iterations"].get<double>(), s["plain"]["iterations"].get<double>());
+  }
+  EXPECT_GT(j["tracker_step_us"].get<double>(), 0.0);
+}
+
+}  // namespace
