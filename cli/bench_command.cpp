@@ -30,8 +30,6 @@
 namespace cinemesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct BenchOptions {
   bool json = false;
   bool quick = false;
@@ -138,7 +136,7 @@ Timing time_plans(Planner& planner, const std::vector<PlanningInput>& inputs, do
     const PlanningInput& input = inputs[times.size() % inputs.size()];
     const auto t0 = Clock::now();
     const Plan plan = planner.plan(input);
-    times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    times.push_back(milliseconds_since(t0));
     if (plan.drones.empty()) throw std::runtime_error("planner returned no drones");
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     if (static_cast<int>(times.size()) >= min_runs && elapsed >= min_seconds) break;
@@ -249,7 +247,7 @@ int run_bench(const BenchOptions& options) {
   // The remaining sections share one world in this process.
   const auto load_start = Clock::now();
   const PlanningWorld world = PlanningWorld::from_scenario(scenario);
-  const double world_ms = std::chrono::duration<double, std::milli>(Clock::now() - load_start).count();
+  const double world_ms = milliseconds_since(load_start);
   print(fmt::format("\nworld fields (occupancy, obstacle field, sight field) built once at load: {:.0f} ms, {:.1f} MB\n",
                     world_ms, world.memory_bytes() / 1.0e6));
 

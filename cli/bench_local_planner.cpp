@@ -18,12 +18,6 @@
 namespace cinemesh::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double elapsed_ms(Clock::time_point since) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
-}
-
 // The master's 2 s waypoints of one drone, resampled every dt along a straight line per leg.
 std::vector<Vec3> resample(const std::vector<Vec3>& coarse, double coarse_dt, double dt, int count) {
   std::vector<Vec3> fine;
@@ -87,11 +81,11 @@ int run_local_planner_bench(bool json, bool quick) {
       for (int i = 0; i < count; ++i) input.actor.push_back(script.state_at(t + i * config.dt).position);
       auto start = Clock::now();
       const LocalPlan result = planner.plan(input);
-      covariant.ms.push_back(elapsed_ms(start));
+      covariant.ms.push_back(milliseconds_since(start));
       covariant.iterations.push_back(result.iterations);
       start = Clock::now();
       const LocalPlan slow = planner.plan_plain(input, 0.002, 1.01 * result.costs.total());
-      plain.ms.push_back(elapsed_ms(start));
+      plain.ms.push_back(milliseconds_since(start));
       plain.iterations.push_back(slow.iterations);
     }
     const nlohmann::json c = summary(covariant);
@@ -118,7 +112,7 @@ int run_local_planner_bench(bool json, bool quick) {
     in.position = Vec3(0.01 * (i % 997), 0.0, 2.9);
     checksum += tracker.step(in, 0.02).pitch;
   }
-  const double step_us = elapsed_ms(start) * 1000.0 / steps;
+  const double step_us = milliseconds_since(start) * 1000.0 / steps;
   if (json) {
     std::cout << nlohmann::json{{"scenarios", scenarios}, {"tracker_step_us", step_us}, {"checksum", checksum}}.dump(2)
               << "\n";

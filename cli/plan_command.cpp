@@ -32,12 +32,6 @@ struct PlanOptions {
   double replan_period = 0.2;
 };
 
-using Clock = std::chrono::steady_clock;
-
-double milliseconds_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
 /// Greedy (optionally refined) or exact, behind one call.
 class AnyPlanner {
  public:

@@ -1,10 +1,18 @@
 #pragma once
-// Summary statistics of timing samples, for the commands' reports.
+// Timing and summary statistics of timing samples, for the commands' reports.
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 namespace cinemesh::cli {
+
+using Clock = std::chrono::steady_clock;
+
+/// Milliseconds elapsed since @p start.
+inline double milliseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 /// The @p q quantile (0..1) of @p values, interpolated between neighbours; 0 for no values.
 inline double percentile(std::vector<double> values, double q) {
