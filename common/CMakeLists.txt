@@ -11,6 +11,10 @@ target_link_libraries(cinemesh_common
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp cinemesh_warnings)
 
+# cinemesh_net: IPv4 UDP/TCP sockets for the Bebop link (onboard) and its emulator (hil).
+add_library(cinemesh_net src/net.cpp)
+target_include_directories(cinemesh_net PUBLIC include)
+target_link_libraries(cinemesh_net PRIVATE cinemesh_warnings)
 
 # cinemesh_render: top-down pictures (OpenCV), kept apart so the lean libraries stay OpenCV-free.
 add_library(cinemesh_render src/topdown_canvas.cpp)

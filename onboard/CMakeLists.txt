@@ -1,7 +1,14 @@
 # cinemesh_arsdk: the Bebop 2's ARSDK3 frame and command codec (shared with the HIL emulator).
-add_library(cinemesh_arsdk src/arsdk_codec.cpp)
+add_library(cinemesh_arsdk src/arsdk_codec.cpp src/arsdk_session.cpp)
 target_include_directories(cinemesh_arsdk PUBLIC include)
 target_link_libraries(cinemesh_arsdk PRIVATE cinemesh_warnings)
+
+# cinemesh_autopilot: the Autopilot interface and the Bebop 2 over ARSDK3 (TCP discovery, UDP link).
+add_library(cinemesh_autopilot src/bebop_autopilot.cpp)
+target_include_directories(cinemesh_autopilot PUBLIC include)
+target_link_libraries(cinemesh_autopilot
+  PUBLIC cinemesh_arsdk cinemesh_net cinemesh_common
+  PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
 
 # cinemesh_tracker: trajectory sampling and the 50 Hz PID tracker producing PCMD.
 add_library(cinemesh_tracker src/tracker.cpp)

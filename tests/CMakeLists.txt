@@ -6,3 +6,8 @@ target_compile_definitions(cli_tests PRIVATE
   CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(cli_tests cinemesh)
 gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300)
+
+# The onboard Bebop link against the drone side the HIL bench serves, on loopback.
+add_executable(bebop_link_tests bebop_link_test.cpp)
+target_link_libraries(bebop_link_tests PRIVATE cinemesh_autopilot cinemesh_bebop_link GTest::gtest_main cinemesh_warnings)
+gtest_discover_tests(bebop_link_tests PROPERTIES TIMEOUT 60)

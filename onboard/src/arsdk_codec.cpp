@@ -159,6 +159,12 @@ std::vector<std::uint8_t> encode_altitude(double altitude) {
   return w.take();
 }
 
+std::vector<std::uint8_t> encode_battery(std::uint8_t percent) {
+  Writer w(command::kBatteryStateChanged);
+  w.u8(percent);
+  return w.take();
+}
+
 std::optional<Pcmd> decode_pcmd(std::span<const std::uint8_t> payload) {
   Reader r(payload, command::kPcmd, 9);
   if (!r.ok()) return std::nullopt;
@@ -213,6 +219,14 @@ std::optional<double> decode_altitude(std::span<const std::uint8_t> payload) {
   Reader r(payload, command::kAltitudeChanged, 8);
   if (!r.ok()) return std::nullopt;
   return r.f64();
+}
+
+std::optional<std::uint8_t> decode_battery(std::span<const std::uint8_t> payload) {
+  Reader r(payload, command::kBatteryStateChanged, 1);
+  if (!r.ok()) return std::nullopt;
+  const std::uint8_t percent = r.u8();
+  if (percent > 100) return std::nullopt;
+  return percent;
 }
 
 }  // namespace cinemesh::arsdk

@@ -74,6 +74,8 @@ struct CommandId {
 };
 
 namespace command {
+inline constexpr CommandId kAllStates{0, 4, 0};              ///< common.Common.AllStates: ask for every state.
+inline constexpr CommandId kBatteryStateChanged{0, 5, 1};    ///< common.CommonState: u8 percent.
 inline constexpr CommandId kFlatTrim{1, 0, 0};
 inline constexpr CommandId kTakeOff{1, 0, 1};
 inline constexpr CommandId kPcmd{1, 0, 2};
@@ -138,6 +140,7 @@ std::vector<std::uint8_t> encode_flying_state(FlyingState state);
 std::vector<std::uint8_t> encode_vector3(CommandId id, const Vector3Event& value);
 std::vector<std::uint8_t> encode_position(const Position& position);
 std::vector<std::uint8_t> encode_altitude(double altitude);
+std::vector<std::uint8_t> encode_battery(std::uint8_t percent);
 
 /// The command id of a payload, if it has the 4 bytes of one.
 std::optional<CommandId> command_of(std::span<const std::uint8_t> payload);
@@ -149,5 +152,7 @@ std::optional<FlyingState> decode_flying_state(std::span<const std::uint8_t> pay
 std::optional<Vector3Event> decode_vector3(CommandId id, std::span<const std::uint8_t> payload);
 std::optional<Position> decode_position(std::span<const std::uint8_t> payload);
 std::optional<double> decode_altitude(std::span<const std::uint8_t> payload);
+/// Battery percentage; values above 100 are malformed.
+std::optional<std::uint8_t> decode_battery(std::span<const std::uint8_t> payload);
 
 }  // namespace cinemesh::arsdk

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// The drone's side of the Bebop 2 ARSDK3 link, as the HIL bench serves it: a
+/// discovery TCP listener answering the controller's JSON handshake, and the UDP
+/// link (acks, resends, pings) to the controller that connected. Commands from the
+/// controller reach a handler; events go back acknowledged (buffer 126) or not (127).
+/// The Bebop emulator is this plus flight dynamics; tests use it as a fake drone.
+
+#include "cinemesh/common/net.hpp"
+#include "cinemesh/onboard/arsdk_session.hpp"
+
+#include <atomic>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace cinemesh::hil {
+
+/// Where the emulated drone listens.
+struct BebopLinkConfig {
+  std::string address = "127.0.0.1";  ///< Interface to listen on (loopback for the bench).
+  std::uint16_t discovery_port = 0;   ///< TCP discovery port (a real Bebop: 44444); 0: any free port.
+  std::uint16_t c2d_port = 0;         ///< UDP port for the controller's frames (a real Bebop: 54321); 0: any.
+  arsdk::SessionConfig session;
+};
+
+/// Counters of the server's side.
+struct BebopLinkStatistics {
+  arsdk::SessionStatistics session;
+  std::uint64_t handshakes = 0;           ///< Controllers accepted.
+  std::uint64_t rejected_handshakes = 0;  ///< Discovery requests that were not valid JSON with a d2c_port.
+  std::uint64_t foreign_datagrams = 0;    ///< UDP from another address than the controller's.
+  std::uint64_t dropped_outgoing = 0;     ///< Datagrams the outgoing filter dropped.
+};
+
+/// One emulated drone's network side. Threads: one for discovery, one for UDP.
+class BebopLinkServer {
+ public:
+  using Clock = arsdk::Session::Clock;
+  /// Receives each command frame from the controller (delivered once, even if resent).
+  using CommandHandler = std::function<void(const arsdk::Frame& frame, Clock::time_point received)>;
+  /// Returns false to drop an outgoing datagram (loss injection in tests and fault runs).
+  using OutgoingFilter = std::function<bool(std::span<const std::uint8_t> datagram)>;
+
+  BebopLinkServer(BebopLinkConfig config, CommandHandler on_command);
+  ~BebopLinkServer();
+  BebopLinkServer(const BebopLinkServer&) = delete;
+  BebopLinkServer& operator=(const BebopLinkServer&) = delete;
+
+  std::uint16_t discovery_port() const { return discovery_port_; }
+  std::uint16_t c2d_port() const { return c2d_port_; }
+  /// The controller's UDP endpoint, once one has connected.
+  std::optional<net::Endpoint> controller() const;
+
+  /// Sends an event payload to the controller (no controller yet: dropped).
+  void send_event(std::vector<std::uint8_t> payload, bool acknowledged);
+  /// Sends raw bytes as one datagram to the controller (malformed-input tests).
+  void send_raw(std::vector<std::uint8_t> datagram);
+  void set_outgoing_filter(OutgoingFilter filter);
+
+  BebopLinkStatistics statistics() const;
+
+ private:
+  void serve_discovery();
+  void serve_link();
+  void flush(Clock::time_point now);
+
+  BebopLinkConfig config_;
+  CommandHandler on_command_;
+  net::TcpListener listener_;
+  net::UdpSocket socket_;
+  std::uint16_t discovery_port_ = 0;
+  std::uint16_t c2d_port_ = 0;
+  mutable std::mutex mutex_;  // guards the session, the controller, the filter and the counters
+  arsdk::Session session_;
+  std::optional<net::Endpoint> controller_;
+  OutgoingFilter filter_;
+  BebopLinkStatistics statistics_;
+  std::atomic<bool> running_{true};
+  std::thread discovery_thread_;
+  std::thread link_thread_;
+};
+
+}  // namespace cinemesh::hil
