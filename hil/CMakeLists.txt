@@ -4,3 +4,12 @@ target_include_directories(cinemesh_bebop_link PUBLIC include)
 target_link_libraries(cinemesh_bebop_link
   PUBLIC cinemesh_arsdk cinemesh_net
   PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
+
+# cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
+add_library(cinemesh_hil src/bebop_emulator.cpp)
+target_include_directories(cinemesh_hil PUBLIC include)
+target_link_libraries(cinemesh_hil PUBLIC cinemesh_bebop_link cinemesh_common PRIVATE cinemesh_warnings)
+
+if(CINEMESH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()
