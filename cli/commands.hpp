@@ -21,6 +21,9 @@ Runner add_bench_command(CLI::App& app);
 /// `cinemesh bench local-planner`: the onboard optimizer and tracker timings.
 int run_local_planner_bench(bool json, bool quick);
 
+/// `cinemesh bebop ADDRESS ACTION` (fly a Bebop by hand) and `cinemesh bebop-emulator`.
+Runner add_bebop_commands(CLI::App& app);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

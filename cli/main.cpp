@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("cinemesh ") + CINEMESH_VERSION);
   const cinemesh::cli::Runner plan = cinemesh::cli::add_plan_command(app);
   const cinemesh::cli::Runner bench = cinemesh::cli::add_bench_command(app);
+  const cinemesh::cli::Runner bebop = cinemesh::cli::add_bebop_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("plan")) return plan();
     if (app.got_subcommand("bench")) return bench();
+    if (app.got_subcommand("bebop") || app.got_subcommand("bebop-emulator")) return bebop();
   } catch (const cinemesh::ScenarioError& e) {
     std::cerr << "cinemesh: invalid scenario: " << e.what() << "\n";
     return 2;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -183,6 +184,85 @@ TEST(CinemeshBench, QuickLocalPlannerBenchReportsBothScenariosAndTheTracker) {
     EXPECT_LT(s["covariant"]["iterations"].get<double>(), s["plain"]["iterations"].get<double>());
   }
   EXPECT_GT(j["tracker_step_us"].get<double>(), 0.0);
+}
+
+/// A `cinemesh` process left running (an emulator) whose first stdout line is read; stopped on destruction.
+class Background {
+ public:
+  explicit Background(const std::string& arguments) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(fds[1], STDOUT_FILENO);
+      close(fds[0]);
+      close(fds[1]);
+      execl("/bin/sh", "sh", "-c", ("exec " + std::string(CINEMESH_BIN) + " " + arguments).c_str(), nullptr);
+      _exit(127);
+    }
+    close(fds[1]);
+    out_ = fdopen(fds[0], "r");
+  }
+  ~Background() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_ != nullptr) fclose(out_);
+  }
+  std::string first_line() {
+    std::array<char, 512> line{};
+    return out_ != nullptr && fgets(line.data(), line.size(), out_) != nullptr ? std::string(line.data()) : std::string();
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* out_ = nullptr;
+};
+
+TEST(CinemeshBebop, FliesTheEmulatorByHand) {
+  Background emulator("bebop-emulator --port 0 --for 60 --status-every 0");
+  const std::string banner = emulator.first_line();
+  const auto colon = banner.rfind(':');
+  ASSERT_NE(colon, std::string::npos) << "banner: " << banner;
+  const std::string address = "127.0.0.1:" + std::to_string(std::stoi(banner.substr(colon + 1)));
+
+  CommandResult r = run("bebop " + address + " status --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["flying_state"], "landed");
+  EXPECT_EQ(j["battery_percent"], 100);
+  EXPECT_TRUE(j["link"]["connected"].get<bool>());
+
+  r = run("bebop " + address + " takeoff");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("hovering"), std::string::npos) << r.out;
+
+  r = run("bebop " + address + " pcmd 0 0 0 60 --for 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["altitude"].get<double>(), 1.3) << "climbed on gaz";
+  EXPECT_GE(j["link"]["pcmd_sent"].get<int>(), 15);
+
+  r = run("bebop " + address + " land");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("landed"), std::string::npos) << r.out;
+}
+
+TEST(CinemeshBebop, BadArgumentsAndUnreachableDronesFailClearly) {
+  CommandResult r = run("bebop 127.0.0.1:9 pcmd 1 2 3");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("four values"), std::string::npos) << r.err;
+  r = run("bebop 127.0.0.1:9 pcmd 0 0 0 101");
+  EXPECT_NE(r.err.find("outside -100..100"), std::string::npos) << r.err;
+  r = run("bebop 127.0.0.1:9 hover");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("hover"), std::string::npos) << r.err;
+  r = run("bebop 192.168.42:x status");
+  EXPECT_NE(r.err.find("port must be a number"), std::string::npos) << r.err;
+  r = run("bebop 127.0.0.1:9 status");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("Connection refused"), std::string::npos) << r.err;
 }
 
 }  // namespace
