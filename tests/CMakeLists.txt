@@ -11,3 +11,8 @@ gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300)
 add_executable(bebop_link_tests bebop_link_test.cpp)
 target_link_libraries(bebop_link_tests PRIVATE cinemesh_autopilot cinemesh_bebop_link GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(bebop_link_tests PROPERTIES TIMEOUT 60)
+
+# The onboard loop flying the emulator's flight model in-process, on a simulated clock.
+add_executable(closed_loop_tests closed_loop_test.cpp)
+target_link_libraries(closed_loop_tests PRIVATE cinemesh_flight cinemesh_hil GTest::gtest_main cinemesh_warnings)
+gtest_discover_tests(closed_loop_tests)

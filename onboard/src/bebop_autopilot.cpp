@@ -274,6 +274,7 @@ void BebopAutopilot::handle(const arsdk::Frame& frame, Clock::time_point now) {
         Vec3 local = gps_to_local(config_.origin, gps->latitude, gps->longitude, gps->altitude);
         if (telemetry_.altitude) local.z() = *telemetry_.altitude;
         telemetry_.position = local;
+        ++telemetry_.position_fixes;
       }
     } else {
       decoded = false;
@@ -291,6 +292,7 @@ void BebopAutopilot::handle(const arsdk::Frame& frame, Clock::time_point now) {
   } else if (*id == command::kAltitudeChanged) {
     if (const auto altitude = arsdk::decode_altitude(frame.payload); altitude && std::isfinite(*altitude)) {
       telemetry_.altitude = *altitude;
+      ++telemetry_.altitude_updates;
       if (telemetry_.position) telemetry_.position->z() = *altitude;
     } else {
       decoded = false;

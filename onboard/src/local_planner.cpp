@@ -68,16 +68,22 @@ LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector
   const double floor2 = config_.min_speed_weight * config_.min_speed_weight;
   const int m = config_.segment_samples;
   for (int i = 1; i <= n; ++i) {
-    // Obstacle cost, weighted by the path length of the step into waypoint i.
-    Vec3 sdf_gradient;
-    const double d = field_.value(w[i], sdf_gradient);
-    double slope = 0.0;
-    const double c = margin_cost(d, config_.obstacle_margin, slope);
+    // Obstacle cost integrated along the step into waypoint i (so that a fast step
+    // cannot hop over a thin wall), weighted by the step's length.
     const Vec3 step = w[i] - w[i - 1];
     const double length = std::sqrt(step.squaredNorm() + floor2);
-    costs.obstacle += config_.obstacle * c * length;
-    add(i, config_.obstacle * (slope * length * sdf_gradient + c * step / length));
-    add(i - 1, -config_.obstacle * c * step / length);
+    const int samples = config_.obstacle_samples;
+    for (int k = 0; k < samples; ++k) {
+      const double s = (k + 1.0) / samples;  // the last sample is waypoint i itself
+      Vec3 sdf_gradient;
+      double slope = 0.0;
+      const double c = margin_cost(field_.value(w[i - 1] + s * step, sdf_gradient), config_.obstacle_margin, slope);
+      if (c == 0.0) continue;
+      const double weight = config_.obstacle / samples;
+      costs.obstacle += weight * c * length;
+      add(i, weight * (slope * s * length * sdf_gradient + c * step / length));
+      add(i - 1, weight * (slope * (1.0 - s) * length * sdf_gradient - c * step / length));
+    }
 
     // Occlusion: the same cost integrated along the camera-actor segment.
     const Vec3 to_actor = input.actor[i] - w[i];

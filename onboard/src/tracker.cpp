@@ -68,7 +68,8 @@ TrackerCommand Tracker::step(const TrackerInput& in, double dt) {
   out.velocity_command = command;
 
   // Velocity loop to tilt: acceleration demand along the drone's forward and right axes.
-  const Vec3 acceleration = config_.velocity_gain * (command - in.velocity);
+  // Drag is fed forward so that a steady velocity needs no velocity error.
+  const Vec3 acceleration = config_.velocity_gain * (command - in.velocity) + config_.drag * command;
   const double forward = std::cos(in.yaw) * acceleration.x() + std::sin(in.yaw) * acceleration.y();
   const double right = std::sin(in.yaw) * acceleration.x() - std::cos(in.yaw) * acceleration.y();
   out.pitch = percent(std::atan(forward / kGravity) / config_.max_tilt);

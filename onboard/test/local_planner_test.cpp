@@ -40,6 +40,24 @@ TEST(MarginCost, MatchesTheThreeCases) {
   EXPECT_DOUBLE_EQ(slope, 0.0);
 }
 
+TEST(LocalPlanner, AStepCannotHopOverAThinWall) {
+  // Waypoints 2 m apart on either side of a 0.2 m wall, each 1 m clear of it: the
+  // cost along the step sees the wall even though neither waypoint is near it.
+  const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(0.2, 10, 4))});
+  LocalPlannerConfig config;
+  config.free_waypoints = 2;
+  const LocalPlanner planner(config, field);
+  LocalPlanInput input;
+  input.start = Vec3(3.5, 0, 2);
+  input.shot = {Vec3(3.5, 0, 2), Vec3(6.5, 0, 2), Vec3(8.5, 0, 2)};
+  input.actor = {Vec3(3.5, 5, 2), Vec3(6.5, 5, 2), Vec3(8.5, 5, 2)};
+  const LocalCosts crossing = planner.evaluate(input, input.shot, nullptr);
+  EXPECT_GT(crossing.obstacle, 1.0);
+  std::vector<Vec3> beside = input.shot;
+  for (Vec3& p : beside) p.x() -= 6.0;  // the same steps, far from the wall
+  EXPECT_DOUBLE_EQ(planner.evaluate(input, beside, nullptr).obstacle, 0.0);
+}
+
 TEST(LocalPlanner, GradientsMatchFiniteDifferences) {
   const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2)), box(Vec3(2, -3, 1), Vec3(1, 1, 2))});
   LocalPlannerConfig config;
@@ -78,11 +96,17 @@ TEST(LocalPlanner, PushesAPathOutOfAnObstacle) {
   config.occlusion = 0.0;
   config.shot = 0.1;
   const LocalPlanner planner(config, field);
-  const LocalPlanInput input = line_input(config, Vec3(0, 0.2, 2), Vec3(10, 0.2, 2));
+  // Off the box's centre line: in its middle the inside distance pushes only along
+  // the path, a saddle no gradient method leaves (the master's plan avoids it).
+  const LocalPlanInput input = line_input(config, Vec3(0, 0.5, 2), Vec3(10, 0.5, 2));
   EXPECT_LT(field.value(input.shot[10]), 0.0);  // the shot goes through the box
   const LocalPlan plan = planner.plan(input);
-  double closest = 1e9;
-  for (const Vec3& p : plan.waypoints) closest = std::min(closest, field.value(p));
+  double closest = 1e9;  // along the whole path, not only at the waypoints
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    for (int k = 0; k <= 10; ++k) {
+      closest = std::min(closest, field.value(plan.waypoints[i - 1] + 0.1 * k * (plan.waypoints[i] - plan.waypoints[i - 1])));
+    }
+  }
   EXPECT_GE(closest, 0.9 * config.obstacle_margin);
   EXPECT_LT(plan.costs.total(), plan.start_costs.total());
 }

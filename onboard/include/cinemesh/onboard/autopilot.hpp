@@ -50,6 +50,8 @@ struct Telemetry {
   std::optional<double> altitude;   ///< Above the take-off point [m].
   std::optional<int> battery_percent;
   std::optional<Clock::time_point> updated;  ///< When the last telemetry event arrived.
+  std::uint64_t position_fixes = 0;     ///< PositionChanged events so far (to tell a new fix from an old one).
+  std::uint64_t altitude_updates = 0;   ///< AltitudeChanged events so far.
 };
 
 /// Link health, for status displays and failsafes.

@@ -28,6 +28,7 @@ struct LocalPlannerConfig {
   double separation_margin = 0.5;  ///< ... with the cost starting this much farther [m].
   double min_speed_weight = 0.25;  ///< Path-length weight floor [m per step], so hovering still counts.
   int segment_samples = 10;        ///< Samples on each camera-actor segment.
+  int obstacle_samples = 3;        ///< Obstacle samples along each step (the last at the waypoint).
   double eta = 4.0;                ///< Step 1/eta of the covariant update.
   int max_iterations = 100;        ///< Iteration cap.
   double tolerance = 1e-4;         ///< Stop when an iteration improves the cost by less (relative).

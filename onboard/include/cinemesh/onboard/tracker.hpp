@@ -41,6 +41,7 @@ struct TrackerConfig {
   double integral_zone = 0.5;                   ///< Integrate only within this position error [m] (anti-windup).
   double max_speed = 5.0;                       ///< Horizontal velocity command bound [m/s].
   double velocity_gain = 2.0;                   ///< Velocity error [m/s] -> acceleration [m/s^2].
+  double drag = 0.35;                           ///< The airframe's linear drag [1/s], fed forward (Bebop 2).
   double max_tilt = deg_to_rad(20.0);           ///< The Bebop's max tilt setting (PCMD 100 %).
   double max_vertical_speed = 1.5;              ///< The Bebop's max vertical speed setting [m/s].
   double max_rotation_speed = deg_to_rad(100.0);///< The Bebop's max rotation speed setting [rad/s].

@@ -1,0 +1,100 @@
+#pragma once
+/// @file
+/// The onboard loop as a plain library, driven by its caller's clock: the state
+/// estimate from the autopilot's telemetry, the local planner re-run at 5 Hz on the
+/// master's latest shot waypoints, the actor forecast and the other drones'
+/// expected trajectories, and the 50 Hz tracker producing the piloting command and
+/// gimbal tilt. The DDS node (and the in-process tests) feed it and forward its output.
+
+#include "cinemesh/onboard/autopilot.hpp"
+#include "cinemesh/onboard/local_planner.hpp"
+#include "cinemesh/onboard/tracker.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace cinemesh {
+
+/// Where the drone is, as the onboard stack believes.
+struct DroneEstimate {
+  Vec3 position = Vec3::Zero();  ///< ENU [m].
+  Vec3 velocity = Vec3::Zero();  ///< ENU [m/s].
+  double yaw = 0.0;              ///< ENU heading [rad].
+};
+
+/// Fuses the Bebop's telemetry (GPS at 1 Hz; speed, attitude and altitude at 5 Hz)
+/// into a 50 Hz estimate: each new fix resets the position, the reported velocity
+/// carries it forward in between.
+class StateEstimator {
+ public:
+  /// The estimate at @p now [s], or nothing until position, velocity and attitude were reported.
+  std::optional<DroneEstimate> update(const Telemetry& telemetry, double now);
+
+ private:
+  std::optional<DroneEstimate> estimate_;
+  std::uint64_t position_fixes_ = 0;
+  std::uint64_t altitude_updates_ = 0;
+  double last_time_ = 0.0;
+};
+
+/// Rates and parts of the onboard loop.
+struct FlightControllerConfig {
+  LocalPlannerConfig local;
+  TrackerConfig tracker;
+  double replan_period = 0.2;          ///< Local replanning period [s] (5 Hz).
+  double restart_distance = 1.0;       ///< Replan from the drone, not the reference, when this far off it [m].
+};
+
+/// One tick's output.
+struct FlightCommand {
+  PilotingCommand piloting;
+  double gimbal_tilt_deg = 0.0;
+  bool replanned = false;  ///< The local trajectory was re-optimized this tick.
+};
+
+/// Counters for logs and status.
+struct FlightControllerStatistics {
+  std::uint64_t ticks = 0;
+  std::uint64_t replans = 0;
+  double last_replan_ms = 0.0;
+  LocalCosts last_costs;
+  int last_iterations = 0;
+};
+
+class FlightController {
+ public:
+  /// @p field must outlive the controller.
+  FlightController(FlightControllerConfig config, const SignedDistanceField& field);
+
+  /// The master's waypoints for this drone (one every 2 s from the plan's time).
+  void set_shot(Trajectory shot);
+  /// The actor's forecast (every 0.5 s from its time).
+  void set_actor_forecast(Trajectory forecast);
+  /// The other drones' latest expected trajectories.
+  void set_others(std::vector<Trajectory> others);
+
+  /// Runs one control tick at @p now [s]; replans when replan_period has passed.
+  /// Without a shot yet, it holds the position where it first ticked.
+  FlightCommand tick(double now, const DroneEstimate& state, double dt);
+
+  /// The trajectory being flown (what the other drones should expect of this one).
+  const Trajectory& trajectory() const { return trajectory_; }
+  const FlightControllerStatistics& statistics() const { return statistics_; }
+  /// Forgets the trajectory and the tracker's integral (after take-off, a failsafe).
+  void reset();
+
+ private:
+  void replan(double now, const DroneEstimate& state);
+
+  FlightControllerConfig config_;
+  LocalPlanner planner_;
+  Tracker tracker_;
+  std::optional<Trajectory> shot_;
+  std::optional<Trajectory> forecast_;
+  std::vector<Trajectory> others_;
+  Trajectory trajectory_;
+  std::optional<double> last_replan_;
+  FlightControllerStatistics statistics_;
+};
+
+}  // namespace cinemesh

@@ -1,0 +1,100 @@
+#include "cinemesh/onboard/flight_controller.hpp"
+
+#include <chrono>
+
+namespace cinemesh {
+
+std::optional<DroneEstimate> StateEstimator::update(const Telemetry& telemetry, double now) {
+  if (!telemetry.position || !telemetry.velocity || !telemetry.attitude) return estimate_;
+  const double dt = estimate_ ? std::max(0.0, now - last_time_) : 0.0;
+  last_time_ = now;
+  if (!estimate_) {
+    estimate_ = DroneEstimate{*telemetry.position, *telemetry.velocity, telemetry.attitude->z()};
+    position_fixes_ = telemetry.position_fixes;
+    altitude_updates_ = telemetry.altitude_updates;
+    return estimate_;
+  }
+  DroneEstimate& e = *estimate_;
+  e.velocity = *telemetry.velocity;
+  e.yaw = telemetry.attitude->z();
+  e.position += e.velocity * dt;  // dead reckoning between reports
+  if (telemetry.position_fixes != position_fixes_) {
+    e.position.head<2>() = telemetry.position->head<2>();
+    position_fixes_ = telemetry.position_fixes;
+  }
+  if (telemetry.altitude && telemetry.altitude_updates != altitude_updates_) {
+    e.position.z() = *telemetry.altitude;
+    altitude_updates_ = telemetry.altitude_updates;
+  }
+  return estimate_;
+}
+
+FlightController::FlightController(FlightControllerConfig config, const SignedDistanceField& field)
+    : config_(config), planner_(config.local, field), tracker_(config.tracker) {}
+
+void FlightController::set_shot(Trajectory shot) { shot_ = std::move(shot); }
+void FlightController::set_actor_forecast(Trajectory forecast) { forecast_ = std::move(forecast); }
+void FlightController::set_others(std::vector<Trajectory> others) { others_ = std::move(others); }
+
+void FlightController::reset() {
+  trajectory_ = Trajectory();
+  last_replan_.reset();
+  tracker_.reset();
+}
+
+void FlightController::replan(double now, const DroneEstimate& state) {
+  const LocalPlannerConfig& local = config_.local;
+  const auto count = static_cast<std::size_t>(local.free_waypoints + 1);
+  LocalPlanInput input;
+  // Start from the reference being flown, so consecutive plans join up; from the
+  // drone itself when it is far off (after a gust, a take-off, a failsafe).
+  input.start = state.position;
+  if (!trajectory_.empty() && (trajectory_.position(now) - state.position).norm() < config_.restart_distance) {
+    input.start = trajectory_.position(now);
+  }
+  input.shot.reserve(count);
+  input.actor.reserve(count);
+  input.others.assign(others_.size(), {});
+  for (std::size_t i = 0; i < count; ++i) {
+    const double t = now + static_cast<double>(i) * local.dt;
+    input.shot.push_back(i == 0 ? input.start : shot_->position(t));
+    input.actor.push_back(forecast_->position(t));
+    for (std::size_t j = 0; j < others_.size(); ++j) input.others[j].push_back(others_[j].position(t));
+  }
+  const auto started = std::chrono::steady_clock::now();
+  LocalPlan plan = planner_.plan(input);
+  statistics_.last_replan_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  statistics_.last_costs = plan.costs;
+  statistics_.last_iterations = plan.iterations;
+  ++statistics_.replans;
+  trajectory_ = Trajectory(now, local.dt, std::move(plan.waypoints));
+  last_replan_ = now;
+}
+
+FlightCommand FlightController::tick(double now, const DroneEstimate& state, double dt) {
+  FlightCommand out;
+  ++statistics_.ticks;
+  const bool due = !last_replan_ || now - *last_replan_ >= config_.replan_period - 1e-9;
+  if (shot_ && forecast_ && due) {
+    replan(now, state);
+    out.replanned = true;
+  } else if (trajectory_.empty()) {
+    trajectory_ = Trajectory(now, 1.0, {state.position});  // nothing to film yet: hold here
+  }
+  TrackerInput in;
+  in.position = state.position;
+  in.velocity = state.velocity;
+  in.yaw = state.yaw;
+  in.target_position = trajectory_.position(now);
+  in.target_velocity = trajectory_.velocity(now);
+  // Face the actor; with no forecast yet, keep the heading.
+  in.actor = forecast_ ? forecast_->position(now)
+                       : Vec3(state.position + Vec3(std::cos(state.yaw), std::sin(state.yaw), 0.0));
+  const TrackerCommand command = tracker_.step(in, dt);
+  out.piloting = PilotingCommand{command.roll, command.pitch, command.yaw, command.gaz};
+  out.gimbal_tilt_deg = command.gimbal_tilt_deg;
+  return out;
+}
+
+}  // namespace cinemesh
