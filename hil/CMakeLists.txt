@@ -6,9 +6,11 @@ target_link_libraries(cinemesh_bebop_link
   PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
 
 # cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
-add_library(cinemesh_hil src/bebop_emulator.cpp)
+add_library(cinemesh_hil src/bebop_emulator.cpp src/camera_renderer.cpp src/ground_truth.cpp)
 target_include_directories(cinemesh_hil PUBLIC include)
-target_link_libraries(cinemesh_hil PUBLIC cinemesh_bebop_link cinemesh_common PRIVATE cinemesh_warnings)
+target_link_libraries(cinemesh_hil
+  PUBLIC cinemesh_bebop_link cinemesh_common opencv_core
+  PRIVATE ccd opencv_imgproc cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

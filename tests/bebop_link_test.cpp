@@ -36,7 +36,6 @@ class FakeDrone {
   BebopConfig autopilot_config() const {
     BebopConfig config;
     config.drone = net::Endpoint{"127.0.0.1", server_.discovery_port()};
-    config.d2c_port = 0;
     config.session.ack_timeout = 40ms;
     config.connect_timeout = 1000ms;
     return config;

@@ -149,7 +149,6 @@ TEST(BebopEmulator, TheOnboardAutopilotFliesItOverLoopback) {
   BebopEmulator emulator({}, Vec3(5.0, -2.0, 0.0), 0.0, origin);
   BebopConfig config;
   config.drone = net::Endpoint{"127.0.0.1", emulator.discovery_port()};
-  config.d2c_port = 0;
   config.origin = origin;
   BebopAutopilot autopilot(config);
   RealTimeClock clock(emulator);

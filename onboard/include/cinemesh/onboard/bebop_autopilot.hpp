@@ -21,7 +21,9 @@ namespace cinemesh {
 struct BebopConfig {
   net::Endpoint drone{"192.168.42.1", 44444};           ///< The drone's discovery (TCP) endpoint.
   std::string controller_name = "cinemesh";
-  std::uint16_t d2c_port = 43210;                       ///< Our UDP port for the drone's frames; 0: any free port.
+  /// Our UDP port for the drone's frames, told to it in the handshake; 0 (default):
+  /// any free port, so that several controllers share a host (ARSDK's apps use 43210).
+  std::uint16_t d2c_port = 0;
   std::chrono::milliseconds connect_timeout{3000};      ///< For the TCP handshake.
   std::chrono::milliseconds pcmd_period{50};            ///< PCMD resend period (the Bebop expects 50 ms).
   std::chrono::milliseconds ping_period{1000};          ///< Our pings, for the round trip.

@@ -1,0 +1,224 @@
+#include "cinemesh/hil/camera_renderer.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace cinemesh::hil {
+namespace {
+
+constexpr int kShift = 4;  // sub-pixel bits for OpenCV's polygon fill
+constexpr double kScale = 1 << kShift;
+constexpr int kCylinderSides = 12;
+constexpr double kDrawDistance = 150.0;  // bodies farther than this are not drawn [m]
+const cv::Scalar kTrunk{40, 70, 100};
+
+cv::Scalar shade(const cv::Scalar& colour, const Vec3& normal) {
+  const Vec3 light = Vec3(0.3, 0.5, 0.8).normalized();
+  const double k = 0.55 + 0.45 * std::max(0.0, normal.dot(light));
+  return {colour[0] * k, colour[1] * k, colour[2] * k};
+}
+
+}  // namespace
+
+double CameraModel::fx() const { return width / 2.0 / std::tan(horizontal_fov / 2.0); }
+double CameraModel::fy() const { return height / 2.0 / std::tan(vertical_fov / 2.0); }
+
+CameraFrame::CameraFrame(const CameraPose& pose) : origin(pose.position) {
+  const double heading = pose.yaw - pose.pan;  // pan right turns clockwise
+  forward = Vec3(std::cos(pose.tilt) * std::cos(heading), std::cos(pose.tilt) * std::sin(heading), std::sin(pose.tilt));
+  right = Vec3(std::sin(heading), -std::cos(heading), 0.0);
+  down = forward.cross(right);
+}
+
+Vec3 CameraFrame::to_camera(const Vec3& world) const {
+  const Vec3 d = world - origin;
+  return {d.dot(right), d.dot(down), d.dot(forward)};
+}
+
+std::optional<cv::Point2d> project(const CameraModel& model, const CameraPose& pose, const Vec3& world) {
+  const Vec3 c = CameraFrame(pose).to_camera(world);
+  if (c.z() < model.near) return std::nullopt;
+  return cv::Point2d(model.width / 2.0 + model.fx() * c.x() / c.z(), model.height / 2.0 + model.fy() * c.y() / c.z());
+}
+
+bool in_view(const CameraModel& model, const CameraPose& pose, const Vec3& world) {
+  const auto pixel = project(model, pose, world);
+  return pixel && pixel->x >= 0.0 && pixel->x < model.width && pixel->y >= 0.0 && pixel->y < model.height;
+}
+
+namespace {
+
+// Clips a polygon in camera coordinates to z >= near (Sutherland-Hodgman, one plane).
+std::vector<Vec3> clip_near(const std::vector<Vec3>& polygon, double near) {
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i];
+    const Vec3& b = polygon[(i + 1) % polygon.size()];
+    const bool a_in = a.z() >= near;
+    const bool b_in = b.z() >= near;
+    if (a_in) out.push_back(a);
+    if (a_in != b_in) out.push_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
+  }
+  return out;
+}
+
+// Fills a convex polygon given in camera coordinates.
+void fill(const CameraModel& model, const std::vector<Vec3>& camera_polygon, const cv::Scalar& colour, cv::Mat& image) {
+  const std::vector<Vec3> clipped = clip_near(camera_polygon, model.near);
+  if (clipped.size() < 3) return;
+  std::vector<cv::Point> points;
+  points.reserve(clipped.size());
+  const double fx = model.fx(), fy = model.fy();
+  for (const Vec3& c : clipped) {
+    const double u = std::clamp(model.width / 2.0 + fx * c.x() / c.z(), -1e5, 1e5);
+    const double v = std::clamp(model.height / 2.0 + fy * c.y() / c.z(), -1e5, 1e5);
+    points.emplace_back(static_cast<int>(std::lround(u * kScale)), static_cast<int>(std::lround(v * kScale)));
+  }
+  cv::fillConvexPoly(image, points, colour, cv::LINE_8, kShift);
+}
+
+}  // namespace
+
+CameraRenderer::Solid CameraRenderer::box_solid(const OrientedBox& box, const cv::Scalar& colour) {
+  Solid solid;
+  solid.centre = box.center;
+  solid.colour = colour;
+  const auto corner = [&](double sx, double sy, double sz) {
+    return Vec3(box.center + rotate_yaw(Vec3(sx * box.half_size.x(), sy * box.half_size.y(), sz * box.half_size.z()), box.yaw));
+  };
+  const auto axis = [&](const Vec3& v) { return rotate_yaw(v, box.yaw); };
+  // Each face's corners counter-clockwise seen from outside.
+  solid.faces.push_back({{corner(1, -1, -1), corner(1, 1, -1), corner(1, 1, 1), corner(1, -1, 1)}, axis(Vec3::UnitX())});
+  solid.faces.push_back({{corner(-1, 1, -1), corner(-1, -1, -1), corner(-1, -1, 1), corner(-1, 1, 1)}, axis(-Vec3::UnitX())});
+  solid.faces.push_back({{corner(1, 1, -1), corner(-1, 1, -1), corner(-1, 1, 1), corner(1, 1, 1)}, axis(Vec3::UnitY())});
+  solid.faces.push_back({{corner(-1, -1, -1), corner(1, -1, -1), corner(1, -1, 1), corner(-1, -1, 1)}, axis(-Vec3::UnitY())});
+  solid.faces.push_back({{corner(-1, -1, 1), corner(1, -1, 1), corner(1, 1, 1), corner(-1, 1, 1)}, Vec3::UnitZ()});
+  solid.faces.push_back({{corner(-1, 1, -1), corner(1, 1, -1), corner(1, -1, -1), corner(-1, -1, -1)}, -Vec3::UnitZ()});
+  return solid;
+}
+
+CameraRenderer::Solid CameraRenderer::cylinder_solid(const VerticalCylinder& cylinder, const cv::Scalar& colour) {
+  Solid solid;
+  solid.centre = cylinder.base + Vec3(0, 0, cylinder.height / 2.0);
+  solid.colour = colour;
+  std::vector<Vec3> top, bottom;
+  for (int k = 0; k < kCylinderSides; ++k) {
+    const double a0 = 2.0 * std::numbers::pi * k / kCylinderSides;
+    const double a1 = 2.0 * std::numbers::pi * (k + 1) / kCylinderSides;
+    const Vec3 p0 = cylinder.base + cylinder.radius * Vec3(std::cos(a0), std::sin(a0), 0.0);
+    const Vec3 p1 = cylinder.base + cylinder.radius * Vec3(std::cos(a1), std::sin(a1), 0.0);
+    const Vec3 up(0, 0, cylinder.height);
+    const double mid = (a0 + a1) / 2.0;
+    solid.faces.push_back({{p0, p1, p1 + up, p0 + up}, Vec3(std::cos(mid), std::sin(mid), 0.0)});
+    top.push_back(p0 + up);
+    bottom.insert(bottom.begin(), p0);
+  }
+  solid.faces.push_back({top, Vec3::UnitZ()});
+  solid.faces.push_back({bottom, -Vec3::UnitZ()});
+  return solid;
+}
+
+CameraRenderer::CameraRenderer(CameraModel model, const std::vector<Obstacle>& obstacles) : model_(model) {
+  for (const Obstacle& obstacle : obstacles) {
+    const bool tree = obstacle.kind == "tree";
+    for (const ConvexPart& part : obstacle.parts) {
+      if (const auto* box = std::get_if<OrientedBox>(&part)) {
+        world_.push_back(box_solid(*box, palette::kObstacle));
+      } else if (const auto* cylinder = std::get_if<VerticalCylinder>(&part)) {
+        world_.push_back(cylinder_solid(*cylinder, tree ? kTrunk : palette::kObstacle));
+      } else if (const auto* sphere = std::get_if<Sphere>(&part)) {
+        Solid solid;
+        solid.centre = sphere->center;
+        solid.colour = tree || obstacle.occupancy < 1.0 ? palette::kFoliage : palette::kObstacle;
+        solid.sphere = *sphere;
+        world_.push_back(solid);
+      }
+    }
+  }
+}
+
+void CameraRenderer::draw_ground(const CameraFrame& frame, cv::Mat& image) const {
+  const Vec3& c = frame.origin;
+  constexpr double kExtent = 400.0;
+  const std::vector<Vec3> ground{Vec3(c.x() - kExtent, c.y() - kExtent, 0), Vec3(c.x() + kExtent, c.y() - kExtent, 0),
+                                 Vec3(c.x() + kExtent, c.y() + kExtent, 0), Vec3(c.x() - kExtent, c.y() + kExtent, 0)};
+  std::vector<Vec3> camera_ground;
+  for (const Vec3& p : ground) camera_ground.push_back(frame.to_camera(p));
+  fill(model_, camera_ground, palette::kGround, image);
+  // A 5 m grid, so that motion shows in the video.
+  constexpr double kSpacing = 5.0;
+  constexpr double kReach = 60.0;
+  const double fx = model_.fx(), fy = model_.fy();
+  const auto line = [&](const Vec3& a, const Vec3& b) {
+    Vec3 ca = frame.to_camera(a), cb = frame.to_camera(b);
+    if (ca.z() < model_.near && cb.z() < model_.near) return;
+    if (ca.z() < model_.near) ca = ca + (model_.near - ca.z()) / (cb.z() - ca.z()) * (cb - ca);
+    if (cb.z() < model_.near) cb = cb + (model_.near - cb.z()) / (ca.z() - cb.z()) * (ca - cb);
+    const auto pixel = [&](const Vec3& p) {
+      return cv::Point(static_cast<int>(std::lround(std::clamp(model_.width / 2.0 + fx * p.x() / p.z(), -1e5, 1e5) * kScale)),
+                       static_cast<int>(std::lround(std::clamp(model_.height / 2.0 + fy * p.y() / p.z(), -1e5, 1e5) * kScale)));
+    };
+    cv::line(image, pixel(ca), pixel(cb), palette::kGrid, 1, cv::LINE_8, kShift);
+  };
+  const double x0 = std::floor((c.x() - kReach) / kSpacing) * kSpacing;
+  const double y0 = std::floor((c.y() - kReach) / kSpacing) * kSpacing;
+  for (double x = x0; x <= c.x() + kReach; x += kSpacing) line(Vec3(x, c.y() - kReach, 0), Vec3(x, c.y() + kReach, 0));
+  for (double y = y0; y <= c.y() + kReach; y += kSpacing) line(Vec3(c.x() - kReach, y, 0), Vec3(c.x() + kReach, y, 0));
+}
+
+void CameraRenderer::draw(const Solid& solid, const CameraFrame& frame, cv::Mat& image) const {
+  if (solid.sphere) {
+    const Vec3 c = frame.to_camera(solid.sphere->center);
+    if (c.z() < model_.near + solid.sphere->radius) return;  // the camera is inside or right at it
+    const cv::Point2d centre(model_.width / 2.0 + model_.fx() * c.x() / c.z(), model_.height / 2.0 + model_.fy() * c.y() / c.z());
+    const double radius = model_.fx() * solid.sphere->radius / std::sqrt(c.z() * c.z() - solid.sphere->radius * solid.sphere->radius);
+    if (std::abs(centre.x) > 1e5 || std::abs(centre.y) > 1e5 || radius > 1e5) return;
+    cv::circle(image, cv::Point(static_cast<int>(centre.x * kScale), static_cast<int>(centre.y * kScale)),
+               static_cast<int>(radius * kScale), shade(solid.colour, Vec3::UnitZ() * 0.6), cv::FILLED, cv::LINE_8, kShift);
+    return;
+  }
+  std::vector<Vec3> camera_face;
+  for (const Face& face : solid.faces) {
+    const Vec3 centre = std::accumulate(face.corners.begin(), face.corners.end(), Vec3(Vec3::Zero())) /
+                        static_cast<double>(face.corners.size());
+    if (face.normal.dot(centre - frame.origin) >= 0.0) continue;  // a back face
+    camera_face.clear();
+    for (const Vec3& p : face.corners) camera_face.push_back(frame.to_camera(p));
+    fill(model_, camera_face, solid.flat ? solid.colour : shade(solid.colour, face.normal), image);
+  }
+}
+
+void CameraRenderer::render(const CameraPose& pose, const DynamicScene& scene, cv::Mat& image) const {
+  if (image.rows != model_.height || image.cols != model_.width || image.type() != CV_8UC3) {
+    image.create(model_.height, model_.width, CV_8UC3);
+  }
+  image.setTo(palette::kSky);
+  const CameraFrame frame(pose);
+  draw_ground(frame, image);
+
+  // Painter's order: far bodies first. The static ones are kept; the moving ones are added per frame.
+  std::vector<Solid> moving;
+  moving.push_back(cylinder_solid(VerticalCylinder{scene.actor_base, scene.actor_radius, scene.actor_height}, palette::kActor));
+  moving.back().flat = true;  // one exact colour, for detection
+  for (const Vec3& drone : scene.drones) {
+    moving.push_back(box_solid(OrientedBox{drone, Vec3(0.18, 0.18, 0.05), 0.0}, palette::kDrone));
+  }
+  std::vector<std::pair<double, const Solid*>> order;
+  order.reserve(world_.size() + moving.size());
+  const auto consider = [&](const Solid& solid) {
+    const Vec3 c = frame.to_camera(solid.centre);
+    const double distance = c.norm();
+    // Behind the camera and not large enough to reach into view: skip.
+    if (distance > kDrawDistance || (c.z() < -8.0)) return;
+    order.emplace_back(distance, &solid);
+  };
+  for (const Solid& solid : world_) consider(solid);
+  for (const Solid& solid : moving) consider(solid);
+  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [distance, solid] : order) draw(*solid, frame, image);
+}
+
+}  // namespace cinemesh::hil

@@ -1,0 +1,106 @@
+// The camera renderer: projection of known points, and what the pixels show.
+
+#include "cinemesh/hil/camera_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cinemesh::hil {
+namespace {
+
+bool is(const cv::Mat& image, int u, int v, const cv::Scalar& colour, double tolerance = 1.0) {
+  const cv::Vec3b p = image.at<cv::Vec3b>(v, u);
+  return std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
+         std::abs(p[2] - colour[2]) <= tolerance;
+}
+
+TEST(Projection, KnownPointsLandOnTheExpectedPixels) {
+  const CameraModel model;
+  const CameraPose pose{Vec3(0, 0, 2), 0.0, 0.0, 0.0};  // at 2 m facing +x, level
+  const auto centre = project(model, pose, Vec3(10, 0, 2));
+  ASSERT_TRUE(centre);
+  EXPECT_NEAR(centre->x, 320.0, 1e-9);
+  EXPECT_NEAR(centre->y, 180.0, 1e-9);
+  // 1 m to the left (+y) at 10 m: fx * 0.1 left of centre; 1 m up: fy * 0.1 above.
+  const auto left_up = project(model, pose, Vec3(10, 1, 3));
+  ASSERT_TRUE(left_up);
+  EXPECT_NEAR(left_up->x, 320.0 - model.fx() * 0.1, 1e-9);
+  EXPECT_NEAR(left_up->y, 180.0 - model.fy() * 0.1, 1e-9);
+  EXPECT_NEAR(model.fx(), 320.0 / std::tan(deg_to_rad(40.0)), 1e-9);
+  // The image edge is the half field of view.
+  const auto edge = project(model, pose, Vec3(10, -10 * std::tan(deg_to_rad(40.0)), 2));
+  EXPECT_NEAR(edge->x, 640.0, 1e-9);
+  EXPECT_FALSE(project(model, pose, Vec3(-1, 0, 2))) << "behind";
+  EXPECT_FALSE(in_view(model, pose, Vec3(10, 10, 2))) << "outside the 80 degree field";
+}
+
+TEST(Projection, GimbalTiltAndPanMoveTheView) {
+  const CameraModel model;
+  // Tilted 30 degrees down, a point 30 degrees below the horizon is at the centre.
+  const CameraPose down{Vec3(0, 0, 5), 0.0, deg_to_rad(-30.0), 0.0};
+  const auto p = project(model, down, Vec3(10, 0, 5 - 10 * std::tan(deg_to_rad(30.0))));
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x, 320.0, 1e-6);
+  EXPECT_NEAR(p->y, 180.0, 1e-6);
+  // Facing north (yaw 90 deg) and panned 90 deg right: looking east.
+  const CameraPose panned{Vec3(0, 0, 2), deg_to_rad(90.0), 0.0, deg_to_rad(90.0)};
+  const auto q = project(model, panned, Vec3(10, 0, 2));
+  ASSERT_TRUE(q);
+  EXPECT_NEAR(q->x, 320.0, 1e-6);
+}
+
+TEST(CameraRenderer, SkyGroundActorAndDepthOrder) {
+  const CameraModel model;
+  // A grey box 20 m ahead, 4 m wide, 6 m tall; the actor 10 m ahead, in front of it.
+  const std::vector<Obstacle> world{Obstacle{"box", {OrientedBox{Vec3(20, 0, 3), Vec3(0.5, 2, 3), 0.0}}, 1.0}};
+  const CameraRenderer renderer(model, world);
+  const CameraPose pose{Vec3(0, 0, 1.5), 0.0, 0.0, 0.0};
+  DynamicScene scene;
+  scene.actor_base = Vec3(10, 0, 0);
+  cv::Mat image;
+  renderer.render(pose, scene, image);
+  ASSERT_EQ(image.cols, 640);
+  ASSERT_EQ(image.rows, 360);
+  EXPECT_TRUE(is(image, 5, 5, palette::kSky)) << "top-left is sky";
+  // Straight down below the horizon, far from the box: ground (or a grid line).
+  const cv::Vec3b ground = image.at<cv::Vec3b>(350, 5);
+  EXPECT_GT(ground[1], ground[0]) << "ground is green";
+  // The actor's middle (0.9 m high at 10 m) is at the centre column, in the actor's colour.
+  const auto actor = project(model, pose, Vec3(10, 0, 0.9));
+  const cv::Vec3b a = image.at<cv::Vec3b>(static_cast<int>(actor->y), static_cast<int>(actor->x));
+  EXPECT_GT(a[2], 150) << "red channel of the actor";
+  EXPECT_LT(a[1], 80);
+  // Beside the actor but on the box: grey.
+  const auto box = project(model, pose, Vec3(19.5, 1.5, 3.0));
+  const cv::Vec3b b = image.at<cv::Vec3b>(static_cast<int>(box->y), static_cast<int>(box->x));
+  EXPECT_NEAR(b[0], b[1], 15) << "grey: channels alike";
+  EXPECT_GT(b[0], 70);
+
+  // Move the actor behind the box: it disappears from the image.
+  scene.actor_base = Vec3(30, 0, 0);
+  renderer.render(pose, scene, image);
+  int actor_pixels = 0;
+  for (int v = 0; v < image.rows; ++v) {
+    for (int u = 0; u < image.cols; ++u) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(v, u);
+      if (p[2] > 150 && p[1] < 80 && p[0] < 80) ++actor_pixels;
+    }
+  }
+  EXPECT_EQ(actor_pixels, 0) << "hidden behind the box";
+}
+
+TEST(CameraRenderer, OtherDronesAppearAndAnEmptyViewIsSkyAndGround) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  const CameraPose pose{Vec3(0, 0, 3), 0.0, 0.0, 0.0};
+  DynamicScene scene;
+  scene.actor_base = Vec3(-10, 0, 0);  // behind the camera
+  scene.drones.push_back(Vec3(5, 0, 3));
+  cv::Mat image;
+  renderer.render(pose, scene, image);
+  EXPECT_TRUE(is(image, 320, 180, palette::kDrone, 40.0)) << "the drone 5 m ahead at the centre";
+  scene.drones.clear();
+  renderer.render(pose, scene, image);
+  EXPECT_TRUE(is(image, 320, 100, palette::kSky));
+}
+
+}  // namespace
+}  // namespace cinemesh::hil
