@@ -24,6 +24,9 @@ int run_local_planner_bench(bool json, bool quick);
 /// `cinemesh bebop ADDRESS ACTION` (fly a Bebop by hand) and `cinemesh bebop-emulator`.
 Runner add_bebop_commands(CLI::App& app);
 
+/// `cinemesh fly`: the whole stack in one process on the HIL bench; exit 3 when something collided.
+Runner add_fly_command(CLI::App& app);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

@@ -6,11 +6,16 @@ target_link_libraries(cinemesh_bebop_link
   PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
 
 # cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
-add_library(cinemesh_hil src/bebop_emulator.cpp src/camera_renderer.cpp src/ground_truth.cpp)
+add_library(cinemesh_hil src/bebop_emulator.cpp src/bench.cpp src/camera_renderer.cpp src/ground_truth.cpp)
 target_include_directories(cinemesh_hil PUBLIC include)
 target_link_libraries(cinemesh_hil
-  PUBLIC cinemesh_bebop_link cinemesh_common opencv_core
-  PRIVATE ccd opencv_imgproc cinemesh_warnings)
+  PUBLIC cinemesh_bebop_link cinemesh_common opencv_core opencv_videoio nlohmann_json::nlohmann_json
+  PRIVATE cinemesh_render ccd opencv_imgproc cinemesh_warnings)
+
+# cinemesh_hil_flight: the whole stack in one process on the bench's clock (deterministic).
+add_library(cinemesh_hil_flight src/in_process_flight.cpp)
+target_include_directories(cinemesh_hil_flight PUBLIC include)
+target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight PRIVATE cinemesh_planner cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

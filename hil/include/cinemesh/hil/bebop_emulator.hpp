@@ -11,6 +11,7 @@
 
 #include "cinemesh/common/geodesy.hpp"
 #include "cinemesh/common/geometry.hpp"
+#include "cinemesh/hil/airframe.hpp"
 #include "cinemesh/hil/bebop_link_server.hpp"
 #include "cinemesh/onboard/arsdk_codec.hpp"
 
@@ -35,19 +36,6 @@ struct BebopModel {
   double flight_time = 1500.0;                     ///< A full battery's hover time [s] (about 25 min).
   double attitude_rate = 5.0;                      ///< AttitudeChanged, SpeedChanged, AltitudeChanged [Hz].
   double position_rate = 1.0;                      ///< PositionChanged (GPS) [Hz].
-};
-
-/// Ground truth of one emulated drone.
-struct BebopState {
-  arsdk::FlyingState flying_state = arsdk::FlyingState::Landed;
-  Vec3 position = Vec3::Zero();  ///< ENU [m], z above the ground.
-  Vec3 velocity = Vec3::Zero();  ///< ENU [m/s].
-  double forward_tilt = 0.0;     ///< Nose-down tilt [rad] (positive accelerates forward).
-  double right_tilt = 0.0;       ///< Right-down tilt [rad] (positive accelerates right).
-  double yaw = 0.0;              ///< ENU heading [rad].
-  double camera_tilt = 0.0;      ///< Gimbal tilt [rad], [-83, 17] deg, positive up.
-  double camera_pan = 0.0;       ///< Gimbal pan [rad], [-35, 35] deg, positive right.
-  double battery = 100.0;        ///< [%].
 };
 
 /// The flight model alone (no link, no clock): deterministic, stepped by its owner.
@@ -88,22 +76,22 @@ struct BebopEmulatorStatistics {
 };
 
 /// The flight model behind a Bebop's ARSDK3 link, with telemetry at the Bebop's rates.
-class BebopEmulator {
+class BebopEmulator final : public Airframe {
  public:
   /// A landed drone at @p start facing @p yaw; its link listens at once.
   BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link = {});
 
   std::uint16_t discovery_port() const { return link_.discovery_port(); }
   /// Advances the flight by @p dt seconds to @p time (the bench's clock) and sends the telemetry due.
-  void step(double time, double dt);
-  BebopState state() const;
+  void step(double time, double dt) override;
+  BebopState state() const override;
   BebopEmulatorStatistics statistics() const;
   BebopLinkServer& link() { return link_; }
 
   /// Stops (or restarts) telemetry, as a frozen sensor link would (fault injection).
   void freeze_telemetry(bool frozen);
   /// A crash: motors cut (the bench calls this on a collision).
-  void crash();
+  void crash() override;
 
  private:
   void on_command(const arsdk::Frame& frame);

@@ -1,0 +1,95 @@
+// `cinemesh fly`: the whole stack in one process on the HIL bench (lock-step).
+
+#include "commands.hpp"
+
+#include "cinemesh/common/scenario.hpp"
+#include "cinemesh/hil/in_process_flight.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+
+namespace cinemesh::cli {
+namespace {
+
+struct FlyOptions {
+  std::string scenario = "suburban";
+  int drones = 0;
+  double duration = 0.0;
+  std::string out = "out/fly";
+  bool no_video = false;
+  bool no_render = false;
+  bool json = false;
+};
+
+int run_fly(const FlyOptions& o) {
+  const Scenario scenario = load_scenario(resolve_scenario(o.scenario));
+  hil::FlightOptions options;
+  options.drones = o.drones;
+  options.duration = o.duration;
+  options.bench.render = !o.no_render;
+  const std::filesystem::path out(o.out);
+  if (!o.no_video && !o.no_render) options.bench.video_dir = out;
+  const double total = options.duration > 0.0 ? std::min(options.duration, scenario.duration) : scenario.duration;
+  options.progress = [&](const hil::Bench& bench) {
+    if (o.json) return;
+    const hil::BenchMetrics m = bench.metrics();
+    std::cerr << fmt::format("\r  t {:5.1f} s  shoot {:5.1f}/{:.1f} s  in frame {:5.1f}%  collisions {}  {:4.1f}x real time ",
+                             bench.time(), bench.script_time(), total, m.actor_in_frame_pct, m.collisions.size(),
+                             m.sim_speed)
+              << std::flush;
+  };
+  if (!o.json) {
+    std::cerr << fmt::format("fly: {} with {} drones, {:.0f} s of script, lock-step in one process -> {}/\n",
+                             scenario.name, o.drones > 0 ? o.drones : scenario.drones.count, total, out.string());
+  }
+  const hil::FlightReport report = hil::fly_in_process(scenario, options, out);
+  const hil::BenchMetrics& m = report.metrics;
+  if (o.json) {
+    nlohmann::json j = hil::to_json(m);
+    j["plans"] = report.plans;
+    j["plan_median_ms"] = report.plan_median_ms;
+    j["local_replans"] = report.local_replans;
+    j["local_replan_median_ms"] = report.local_replan_median_ms;
+    j["all_landed"] = report.all_landed;
+    std::cout << j.dump(2) << std::endl;
+  } else {
+    std::cerr << "\n";
+    std::cout << fmt::format(
+        "shoot {:.1f} s in {:.1f} s simulated ({:.1f}x real time), all landed: {}\n"
+        "actor in frame {:.1f}%, occluded {:.1f}%, another drone in frame {:.1f}%\n"
+        "collisions {}, closest drone pair {:.2f} m, closest obstacle {}\n"
+        "camera separation {:.1f} deg, tracking RMS {:.2f} m\n"
+        "{} plans (median {:.3f} ms), {} local replans (median {:.3f} ms)\n"
+        "wrote {}/metrics.json, topdown.png{}\n",
+        m.filmed_s, m.duration_s, m.sim_speed, report.all_landed ? "yes" : "no", m.actor_in_frame_pct,
+        m.actor_occluded_pct, m.inter_drone_visibility_pct, m.collisions.size(), m.min_drone_drone_m,
+        m.min_drone_obstacle_m < 1e8 ? fmt::format("{:.2f} m", m.min_drone_obstacle_m) : std::string("none"),
+        m.mean_camera_separation_deg, m.tracking_rms_m, report.plans, report.plan_median_ms,
+        report.local_replans, report.local_replan_median_ms, out.string(),
+        options.bench.video_dir.empty() ? "" : ", camera-N.mp4");
+    for (const hil::Collision& c : m.collisions) {
+      std::cout << fmt::format("  collision at {:.2f} s: drone {} with {}\n", c.time, c.drone, c.with);
+    }
+  }
+  return m.collisions.empty() && report.all_landed ? 0 : 3;
+}
+
+}  // namespace
+
+Runner add_fly_command(CLI::App& app) {
+  auto options = std::make_shared<FlyOptions>();
+  CLI::App* cmd = app.add_subcommand("fly", "Fly a shoot with the whole stack in one process on the HIL bench (lock-step)");
+  cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one")->capture_default_str();
+  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
+  cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--out", options->out, "Output folder: metrics.json, topdown.png, camera-N.mp4")->capture_default_str();
+  cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
+  cmd->add_flag("--no-render", options->no_render, "Judge from geometry only: no camera images at all");
+  cmd->add_flag("--json", options->json, "Print metrics.json (and the planner figures) on stdout");
+  return [options]() { return run_fly(*options); };
+}
+
+}  // namespace cinemesh::cli

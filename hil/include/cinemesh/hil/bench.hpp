@@ -1,0 +1,152 @@
+#pragma once
+/// @file
+/// The HIL bench: it owns simulated time, the world and the actor, steps every
+/// drone's airframe, renders each camera at a fixed rate, and judges the flight
+/// with ground truth: collisions (the drone crashes), clearances, whether the
+/// actor is in frame or occluded, other drones in frame, shot diversity and
+/// tracking error. What flies the airframes is not its business: in-process
+/// controllers (lock-step by construction) or the onboard processes over ARSDK3.
+
+#include "cinemesh/common/actor_script.hpp"
+#include "cinemesh/common/scenario.hpp"
+#include "cinemesh/hil/bebop_emulator.hpp"
+#include "cinemesh/hil/camera_renderer.hpp"
+#include "cinemesh/hil/ground_truth.hpp"
+#include "cinemesh/onboard/autopilot.hpp"
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+namespace cinemesh::hil {
+
+/// The flight model as an Airframe, flown directly by an in-process controller,
+/// with telemetry sampled as the Bebop would send it.
+class LocalAirframe final : public Airframe {
+ public:
+  LocalAirframe(const BebopModel& model, const Vec3& start, double yaw) : model_(model, start, yaw) {}
+  void step(double time, double dt) override;
+  BebopState state() const override { return model_.state(); }
+  void crash() override { model_.emergency(); }
+  BebopFlightModel& model() { return model_; }
+  /// The telemetry a controller has by now: GPS at the model's position rate, speed,
+  /// attitude and altitude at its attitude rate, flying state and battery at once.
+  const Telemetry& telemetry() const { return telemetry_; }
+
+ private:
+  BebopFlightModel model_;
+  Telemetry telemetry_;
+  double next_attitude_ = 0.0;
+  double next_position_ = 0.0;
+};
+
+/// Rates and rules of the bench.
+struct BenchConfig {
+  double physics_dt = 0.005;          ///< Flight model step [s].
+  double frame_rate = 15.0;           ///< Camera frames per simulated second.
+  double drone_radius = 0.25;         ///< A Bebop 2 fits in a 0.25 m sphere.
+  double visible_drone_range = 40.0;  ///< Another drone farther than this is a speck, not "in frame" [m].
+  bool crash_on_collision = true;     ///< A drone that hits something cuts its motors.
+  bool render = true;                 ///< Render camera images (off: metrics from geometry only).
+  std::filesystem::path video_dir;    ///< If set, each camera's video is written there (camera-N.mp4).
+  CameraModel camera;
+};
+
+/// One collision, from its first contact.
+struct Collision {
+  double time = 0.0;
+  int drone = 0;
+  std::string with;  ///< "tree #3", "drone 2", "actor".
+  Vec3 position = Vec3::Zero();  ///< Where the drone was.
+};
+
+/// The run's figures (see metrics.json in hil/README.md).
+struct BenchMetrics {
+  double duration_s = 0.0;                 ///< Simulated time of the shoot (from the take-off to the end).
+  double filmed_s = 0.0;                   ///< Simulated time with drones airborne and filming.
+  double actor_in_frame_pct = 0.0;         ///< Of airborne camera frames, the actor's centre inside the image.
+  double actor_occluded_pct = 0.0;         ///< Of airborne camera frames, the actor in view but hidden by an obstacle.
+  double inter_drone_visibility_pct = 0.0; ///< Of airborne camera frames, another drone visible in the image.
+  std::vector<Collision> collisions;
+  double min_drone_drone_m = 1e9;
+  double min_drone_obstacle_m = 1e9;
+  double mean_camera_separation_deg = 0.0; ///< Angle at the actor between each pair of cameras, averaged.
+  double tracking_rms_m = 0.0;             ///< Drone vs its controller's reference while filming.
+  double sim_speed = 0.0;                  ///< Simulated seconds per wall second.
+  std::uint64_t frames = 0;                ///< Camera frames rendered.
+  std::vector<double> drone_in_frame_pct;  ///< Per camera.
+  std::vector<double> drone_tracking_rms_m;
+};
+
+nlohmann::json to_json(const BenchMetrics& metrics);
+
+class Bench {
+ public:
+  /// The bench for @p scenario with these airframes (one per drone, in order).
+  Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> airframes, BenchConfig config = {});
+  ~Bench();
+
+  /// Advances simulated time by one physics step: airframes, actor, ground truth, cameras.
+  void step();
+  double time() const { return time_; }
+
+  /// The actor's script starts now (when the team is up); before, the actor stands at its start.
+  void start_shoot();
+  /// The shoot is over: the actor stays where its script ended, nothing more is judged but contacts.
+  void stop_shoot();
+  bool shooting() const { return shoot_start_.has_value() && !shoot_end_; }
+  /// Time into the actor's script [s] (0 before the shoot).
+  double script_time() const;
+  ActorState actor() const;
+  const ActorScript& script() const { return script_; }
+
+  /// Where drone @p i's controller wants it now (for the tracking error); nothing: not counted.
+  void set_reference(int i, std::optional<Vec3> reference);
+
+  int drone_count() const { return static_cast<int>(airframes_.size()); }
+  Airframe& airframe(int i) { return *airframes_[static_cast<std::size_t>(i)]; }
+  const Airframe& airframe(int i) const { return *airframes_[static_cast<std::size_t>(i)]; }
+  /// Drone @p i's latest camera image (empty until its first frame).
+  const cv::Mat& frame(int i) const { return frames_[static_cast<std::size_t>(i)]; }
+  CameraPose camera_pose(int i) const;
+
+  /// The figures so far.
+  BenchMetrics metrics() const;
+  /// Writes metrics.json and topdown.png into @p dir (closes the videos).
+  void write_outputs(const std::filesystem::path& dir);
+
+ private:
+  void judge_contacts();
+  void shoot_frames();
+
+  const Scenario& scenario_;
+  BenchConfig config_;
+  ActorScript script_;
+  GroundTruth truth_;
+  CameraRenderer renderer_;
+  std::vector<std::unique_ptr<Airframe>> airframes_;
+  std::vector<cv::Mat> frames_;
+  std::vector<cv::VideoWriter> videos_;
+  std::vector<std::optional<Vec3>> references_;
+  std::vector<std::vector<Vec3>> paths_;  ///< For topdown.png, sampled every frame.
+  std::vector<Vec3> actor_path_;
+  double time_ = 0.0;
+  double next_frame_ = 0.0;
+  std::optional<double> shoot_start_;
+  std::optional<double> shoot_end_;
+  std::chrono::steady_clock::time_point wall_start_;
+  // Accumulators.
+  std::vector<std::uint64_t> airborne_frames_, in_frame_, occluded_, sees_drone_;
+  std::vector<double> tracking_squared_;
+  std::vector<std::uint64_t> tracking_samples_;
+  double separation_sum_ = 0.0;
+  std::uint64_t separation_samples_ = 0;
+  std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
+  BenchMetrics metrics_;
+};
+
+}  // namespace cinemesh::hil

@@ -1,0 +1,268 @@
+#include "cinemesh/hil/bench.hpp"
+
+#include "cinemesh/common/occupancy_grid.hpp"
+#include "cinemesh/common/topdown_canvas.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace cinemesh::hil {
+namespace {
+
+bool airborne(const BebopState& s) {
+  return s.flying_state == arsdk::FlyingState::Hovering || s.flying_state == arsdk::FlyingState::Flying;
+}
+
+double percent(std::uint64_t part, std::uint64_t whole) {
+  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+}
+
+}  // namespace
+
+void LocalAirframe::step(double time, double dt) {
+  model_.step(dt);
+  const BebopState& s = model_.state();
+  const BebopModel& m = model_.model();
+  telemetry_.flying_state = s.flying_state;
+  telemetry_.battery_percent = static_cast<int>(std::ceil(s.battery));
+  if (time + 1e-9 >= next_attitude_) {
+    telemetry_.velocity = s.velocity;
+    telemetry_.attitude = Vec3(s.right_tilt, -s.forward_tilt, s.yaw);
+    telemetry_.altitude = s.position.z();
+    ++telemetry_.altitude_updates;
+    next_attitude_ += 1.0 / m.attitude_rate;
+  }
+  if (time + 1e-9 >= next_position_) {
+    telemetry_.position = s.position;
+    ++telemetry_.position_fixes;
+    next_position_ += 1.0 / m.position_rate;
+  }
+}
+
+nlohmann::json to_json(const BenchMetrics& m) {
+  nlohmann::json collisions = nlohmann::json::array();
+  for (const Collision& c : m.collisions) collisions.push_back(
+      {{"time_s", c.time}, {"drone", c.drone}, {"with", c.with}, {"position", {c.position.x(), c.position.y(), c.position.z()}}});
+  const auto finite_or_null = [](double v) { return v < 1e8 ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"duration_s", m.duration_s},
+          {"filmed_s", m.filmed_s},
+          {"actor_in_frame_pct", m.actor_in_frame_pct},
+          {"actor_occluded_pct", m.actor_occluded_pct},
+          {"inter_drone_visibility_pct", m.inter_drone_visibility_pct},
+          {"collisions", collisions},
+          {"min_drone_drone_m", finite_or_null(m.min_drone_drone_m)},
+          {"min_drone_obstacle_m", finite_or_null(m.min_drone_obstacle_m)},
+          {"mean_camera_separation_deg", m.mean_camera_separation_deg},
+          {"tracking_rms_m", m.tracking_rms_m},
+          {"sim_speed", m.sim_speed},
+          {"frames", m.frames},
+          {"per_camera", [&] {
+             nlohmann::json cameras = nlohmann::json::array();
+             for (std::size_t i = 0; i < m.drone_in_frame_pct.size(); ++i) {
+               cameras.push_back({{"drone", i},
+                                  {"actor_in_frame_pct", m.drone_in_frame_pct[i]},
+                                  {"tracking_rms_m", m.drone_tracking_rms_m[i]}});
+             }
+             return cameras;
+           }()}};
+}
+
+Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> airframes, BenchConfig config)
+    : scenario_(scenario),
+      config_(std::move(config)),
+      script_(scenario.actor, scenario.duration),
+      truth_(scenario.obstacles),
+      renderer_(config_.camera, scenario.obstacles),
+      airframes_(std::move(airframes)),
+      wall_start_(std::chrono::steady_clock::now()) {
+  const std::size_t n = airframes_.size();
+  frames_.resize(n);
+  videos_.resize(n);
+  references_.resize(n);
+  paths_.resize(n);
+  airborne_frames_.assign(n, 0);
+  in_frame_.assign(n, 0);
+  occluded_.assign(n, 0);
+  sees_drone_.assign(n, 0);
+  tracking_squared_.assign(n, 0.0);
+  tracking_samples_.assign(n, 0);
+  touching_.resize(n);
+  if (!config_.video_dir.empty()) std::filesystem::create_directories(config_.video_dir);
+}
+
+Bench::~Bench() = default;
+
+void Bench::start_shoot() {
+  if (!shoot_start_) shoot_start_ = time_;
+}
+
+void Bench::stop_shoot() {
+  if (shooting()) shoot_end_ = time_;
+}
+
+double Bench::script_time() const {
+  if (!shoot_start_) return 0.0;
+  return (shoot_end_ ? *shoot_end_ : time_) - *shoot_start_;
+}
+
+ActorState Bench::actor() const { return script_.state_at(script_time()); }
+
+void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = reference; }
+
+CameraPose Bench::camera_pose(int i) const {
+  const BebopState s = airframes_[static_cast<std::size_t>(i)]->state();
+  return CameraPose{s.position, s.yaw, s.camera_tilt, s.camera_pan};
+}
+
+void Bench::step() {
+  time_ += config_.physics_dt;
+  for (auto& airframe : airframes_) airframe->step(time_, config_.physics_dt);
+  judge_contacts();
+  if (time_ + 1e-9 >= next_frame_) {
+    shoot_frames();
+    next_frame_ += 1.0 / config_.frame_rate;
+  }
+}
+
+void Bench::judge_contacts() {
+  const ActorState actor = this->actor();
+  const VerticalCylinder actor_body{actor.position - Vec3(0, 0, scenario_.actor.height / 2.0), scenario_.actor.radius,
+                                    scenario_.actor.height};
+  std::vector<BebopState> states;
+  for (const auto& airframe : airframes_) states.push_back(airframe->state());
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const BebopState& s = states[i];
+    std::vector<std::string> contacts;
+    // On the ground (landed or crashed) a drone touches nothing the bench cares about.
+    if (s.position.z() > 0.05) {
+      const Sphere body{s.position, config_.drone_radius};
+      metrics_.min_drone_obstacle_m = std::min(metrics_.min_drone_obstacle_m, truth_.nearest_obstacle(body).distance);
+      contacts = truth_.collisions(body);
+      for (std::size_t j = 0; j < states.size(); ++j) {
+        if (j == i || states[j].position.z() <= 0.05) continue;
+        const double d = (s.position - states[j].position).norm() - 2.0 * config_.drone_radius;
+        if (j > i) metrics_.min_drone_drone_m = std::min(metrics_.min_drone_drone_m, d);
+        if (d < 0.0) contacts.push_back("drone " + std::to_string(j));
+      }
+      if (intersects(actor_body, body)) contacts.push_back("actor");
+    }
+    for (const std::string& with : contacts) {
+      const bool new_contact = std::find(touching_[i].begin(), touching_[i].end(), with) == touching_[i].end();
+      if (!new_contact) continue;
+      metrics_.collisions.push_back(Collision{time_, static_cast<int>(i), with, s.position});
+      if (config_.crash_on_collision) airframes_[i]->crash();
+    }
+    touching_[i] = std::move(contacts);
+    if (references_[i] && airborne(s) && shooting()) {
+      tracking_squared_[i] += (s.position - *references_[i]).squaredNorm();
+      ++tracking_samples_[i];
+    }
+  }
+}
+
+void Bench::shoot_frames() {
+  const ActorState actor = this->actor();
+  const Vec3 actor_base = actor.position - Vec3(0, 0, scenario_.actor.height / 2.0);
+  std::vector<BebopState> states;
+  for (const auto& airframe : airframes_) states.push_back(airframe->state());
+  actor_path_.push_back(actor.position);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    paths_[i].push_back(states[i].position);
+    const CameraPose pose{states[i].position, states[i].yaw, states[i].camera_tilt, states[i].camera_pan};
+    DynamicScene scene;
+    scene.actor_base = actor_base;
+    scene.actor_height = scenario_.actor.height;
+    scene.actor_radius = scenario_.actor.radius;
+    for (std::size_t j = 0; j < states.size(); ++j) {
+      if (j != i) scene.drones.push_back(states[j].position);
+    }
+    if (config_.render) {
+      renderer_.render(pose, scene, frames_[i]);
+      ++metrics_.frames;
+      if (!config_.video_dir.empty()) {
+        if (!videos_[i].isOpened()) {
+          const std::filesystem::path file = config_.video_dir / ("camera-" + std::to_string(i) + ".mp4");
+          videos_[i].open(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), config_.frame_rate,
+                          cv::Size(config_.camera.width, config_.camera.height));
+          if (!videos_[i].isOpened()) throw std::runtime_error("cannot write video " + file.string());
+        }
+        videos_[i].write(frames_[i]);
+      }
+    }
+    if (!airborne(states[i]) || !shooting()) continue;
+    ++airborne_frames_[i];
+    if (in_view(config_.camera, pose, actor.position)) {
+      ++in_frame_[i];
+      if (truth_.occluded(pose.position, actor.position)) ++occluded_[i];
+    }
+    for (std::size_t j = 0; j < states.size(); ++j) {
+      if (j == i) continue;
+      const Vec3& other = states[j].position;
+      if ((other - pose.position).norm() <= config_.visible_drone_range && in_view(config_.camera, pose, other) &&
+          !truth_.occluded(pose.position, other)) {
+        ++sees_drone_[i];
+        break;
+      }
+    }
+    for (std::size_t j = i + 1; j < states.size(); ++j) {
+      if (!airborne(states[j])) continue;
+      const Vec3 a = states[i].position - actor.position;
+      const Vec3 b = states[j].position - actor.position;
+      if (a.norm() < 1e-6 || b.norm() < 1e-6) continue;
+      separation_sum_ += rad_to_deg(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)));
+      ++separation_samples_;
+    }
+  }
+}
+
+BenchMetrics Bench::metrics() const {
+  BenchMetrics m = metrics_;
+  m.duration_s = time_;
+  m.filmed_s = script_time();
+  std::uint64_t frames = 0, in_frame = 0, occluded = 0, sees = 0, samples = 0;
+  double squared = 0.0;
+  for (std::size_t i = 0; i < airframes_.size(); ++i) {
+    frames += airborne_frames_[i];
+    in_frame += in_frame_[i];
+    occluded += occluded_[i];
+    sees += sees_drone_[i];
+    squared += tracking_squared_[i];
+    samples += tracking_samples_[i];
+    m.drone_in_frame_pct.push_back(percent(in_frame_[i], airborne_frames_[i]));
+    m.drone_tracking_rms_m.push_back(
+        tracking_samples_[i] == 0 ? 0.0 : std::sqrt(tracking_squared_[i] / static_cast<double>(tracking_samples_[i])));
+  }
+  m.actor_in_frame_pct = percent(in_frame, frames);
+  m.actor_occluded_pct = percent(occluded, frames);
+  m.inter_drone_visibility_pct = percent(sees, frames);
+  m.tracking_rms_m = samples == 0 ? 0.0 : std::sqrt(squared / static_cast<double>(samples));
+  m.mean_camera_separation_deg = separation_samples_ == 0 ? 0.0 : separation_sum_ / static_cast<double>(separation_samples_);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  m.sim_speed = wall > 0.0 ? time_ / wall : 0.0;
+  return m;
+}
+
+void Bench::write_outputs(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  for (cv::VideoWriter& video : videos_) video.release();
+  std::ofstream(dir / "metrics.json") << to_json(metrics()).dump(2) << "\n";
+  TopDownCanvas canvas(scenario_.world.bounds);
+  canvas.draw_occupancy(rasterize(scenario_.obstacles, scenario_.world.bounds, scenario_.world.resolution));
+  canvas.draw_path(actor_path_, cv::Scalar(0, 0, 0), 3);
+  canvas.add_legend("actor", cv::Scalar(0, 0, 0));
+  for (std::size_t i = 0; i < paths_.size(); ++i) {
+    const cv::Scalar colour = TopDownCanvas::palette(static_cast<int>(i));
+    canvas.draw_path(paths_[i], colour, 2);
+    if (!paths_[i].empty()) canvas.draw_ring(paths_[i].back(), colour);
+    canvas.add_legend("drone " + std::to_string(i), colour);
+  }
+  for (const Collision& c : metrics_.collisions) canvas.draw_dot(c.position, cv::Scalar(0, 0, 255), 6);
+  if (!metrics_.collisions.empty()) canvas.add_legend("collision", cv::Scalar(0, 0, 255));
+  canvas.set_title(scenario_.name + ": flown paths (HIL bench)");
+  canvas.save(dir / "topdown.png");
+}
+
+}  // namespace cinemesh::hil

@@ -1,0 +1,213 @@
+#include "cinemesh/hil/in_process_flight.hpp"
+
+#include "cinemesh/common/signed_distance_field.hpp"
+#include "cinemesh/master/greedy_planner.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+
+namespace cinemesh::hil {
+namespace {
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+  return values[values.size() / 2];
+}
+
+bool all_in(const Bench& bench, std::initializer_list<arsdk::FlyingState> states, int drones) {
+  for (int i = 0; i < drones; ++i) {
+    const arsdk::FlyingState s = bench.airframe(i).state().flying_state;
+    if (std::find(states.begin(), states.end(), s) == states.end()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& options, const std::filesystem::path& out_dir) {
+  using arsdk::FlyingState;
+  const int n = options.drones > 0 ? options.drones : scenario.drones.count;
+  const double shoot_duration = options.duration > 0.0 ? std::min(options.duration, scenario.duration) : scenario.duration;
+  const PlannerConfig& planner_config = scenario.planner;
+
+  // The master's world and planner; each drone's own distance field (the same map).
+  const PlanningWorld world = PlanningWorld::from_scenario(scenario);
+  GreedyPlanner planner(planner_config, world);
+  const SignedDistanceField field(world.occupancy());
+
+  const std::vector<Vec3> starts = drone_start_positions(scenario, n);
+  const Vec3 actor_start(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2.0);
+  std::vector<std::unique_ptr<Airframe>> airframes;
+  std::vector<LocalAirframe*> drones;
+  for (const Vec3& start : starts) {
+    const Vec3 to_actor = actor_start - start;
+    auto airframe = std::make_unique<LocalAirframe>(BebopModel{}, start, std::atan2(to_actor.y(), to_actor.x()));
+    drones.push_back(airframe.get());
+    airframes.push_back(std::move(airframe));
+  }
+  Bench bench(scenario, std::move(airframes), options.bench);
+  std::vector<std::unique_ptr<FlightController>> controllers;
+  std::vector<StateEstimator> estimators(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(options.onboard, field));
+
+  FlightReport report;
+  std::vector<double> plan_ms, replan_ms;
+  const int physics_per_tick = std::max(1, static_cast<int>(std::lround(options.control_period / options.bench.physics_dt)));
+  const int ticks_per_plan = std::max(1, static_cast<int>(std::lround(options.plan_period / options.control_period)));
+  const auto forecast_trajectory = [&](double t) {
+    std::vector<Vec3> points;
+    const LocalPlannerConfig& local = options.onboard.local;
+    for (int k = 0; k <= local.free_waypoints; ++k) points.push_back(bench.script().state_at(t + k * local.dt).position);
+    return Trajectory(bench.time(), local.dt, std::move(points));
+  };
+  // Phases: take off; climb to the start positions; film; return to the start positions
+  // (they were clear for the take-off); land.
+  enum class Phase { Climb, Shoot, Return, Land };
+  Phase phase = Phase::Climb;
+  double phase_start = 0.0;
+  const auto hold_starts = [&] {
+    for (int i = 0; i < n; ++i) {
+      controllers[i]->set_shot(Trajectory(bench.time(), 1.0, {starts[i]}));
+      controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
+      controllers[i]->set_others({});
+    }
+  };
+  const auto at_starts = [&] {
+    for (int i = 0; i < n; ++i) {
+      if ((drones[i]->state().position - starts[i]).norm() > 0.5) return false;
+    }
+    return true;
+  };
+  // Return to launch as autopilots do it: climb to a return height above every
+  // obstacle (one metre more per drone, so that crossing paths pass apart), fly
+  // over, descend. The local planners keep flying, clear of each other.
+  double obstacle_top = 0.0;
+  for (const Obstacle& obstacle : scenario.obstacles) {
+    for (const ConvexPart& part : obstacle.parts) obstacle_top = std::max(obstacle_top, bounding_box(part).max.z());
+  }
+  const auto return_to_starts = [&] {
+    for (int i = 0; i < n; ++i) {
+      const Vec3 from = drones[i]->state().position;
+      const double height = std::min(obstacle_top + 1.5 + i, scenario.world.bounds.max.z() - 0.5);
+      std::vector<Vec3> path{from};
+      const auto go = [&](const Vec3& to, double speed) {
+        const Vec3 start = path.back();
+        const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
+        for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
+      };
+      // Climb where the column above is clear (under a tree crown, first slide out towards the start).
+      const Vec3 toward = Vec3(starts[i].x() - from.x(), starts[i].y() - from.y(), 0.0);
+      for (double slide = 0.0; slide <= toward.norm(); slide += 0.5) {
+        const Vec3 foot = from + (toward.norm() > 1e-6 ? Vec3(toward.normalized() * slide) : Vec3::Zero());
+        bool clear = true;
+        for (double z = from.z(); z <= height && clear; z += 0.5) clear = field.value(Vec3(foot.x(), foot.y(), z)) > 1.0;
+        if (clear) {
+          go(foot, 1.0);
+          break;
+        }
+      }
+      go(Vec3(path.back().x(), path.back().y(), std::max(from.z(), height)), 1.0);
+      go(Vec3(starts[i].x(), starts[i].y(), std::max(from.z(), height)), 2.0);
+      go(starts[i], 1.0);
+      controllers[i]->set_shot(Trajectory(bench.time(), 0.5, std::move(path)));
+      controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
+    }
+  };
+  for (LocalAirframe* drone : drones) drone->model().take_off();
+  hold_starts();
+  constexpr double kPhaseTimeout = 20.0;  // a phase that does not finish in this long is cut short
+  double next_progress = 1.0;
+  std::uint64_t tick = 0;
+  for (;;) {
+    const double t = bench.time();
+    const bool up = all_in(bench, {FlyingState::Hovering, FlyingState::Flying}, n);
+    if (phase == Phase::Climb && ((up && at_starts()) || t - phase_start > kPhaseTimeout)) {
+      bench.start_shoot();
+      phase = Phase::Shoot;
+      phase_start = t;
+    } else if (phase == Phase::Shoot && bench.script_time() >= shoot_duration) {
+      bench.stop_shoot();
+      return_to_starts();
+      phase = Phase::Return;
+      phase_start = t;
+    } else if (phase == Phase::Return && (at_starts() || t - phase_start > 3.0 * kPhaseTimeout)) {
+      for (LocalAirframe* drone : drones) drone->model().land();
+      phase = Phase::Land;
+      phase_start = t;
+    } else if (phase == Phase::Land) {
+      if (all_in(bench, {FlyingState::Landed}, n)) report.all_landed = true;
+      if (report.all_landed || all_in(bench, {FlyingState::Landed, FlyingState::Emergency}, n) ||
+          t - phase_start > kPhaseTimeout) {
+        break;
+      }
+    }
+    const bool landing = phase == Phase::Land;
+
+    // The master at 5 Hz, on the actor's script (perception replaces it in issue 6).
+    if (phase == Phase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
+      PlanningInput input;
+      input.actor = actor_forecast(bench.script(), bench.script_time(), planner_config.lattice.steps,
+                                   planner_config.lattice.step_dt);
+      for (LocalAirframe* drone : drones) input.drones.push_back(drone->state().position);
+      const auto started = std::chrono::steady_clock::now();
+      const Plan plan = planner.plan(input);
+      plan_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+      const Trajectory forecast = forecast_trajectory(bench.script_time());
+      for (const DronePlan& drone_plan : plan.drones) {
+        FlightController& controller = *controllers[static_cast<std::size_t>(drone_plan.id)];
+        controller.set_shot(Trajectory(t, planner_config.lattice.step_dt, drone_plan.positions));
+        controller.set_actor_forecast(forecast);
+        std::vector<Trajectory> others;
+        for (int j = 0; j < n; ++j) {
+          if (j != drone_plan.id && !controllers[j]->trajectory().empty()) others.push_back(controllers[j]->trajectory());
+        }
+        controller.set_others(std::move(others));
+      }
+    }
+    // Outside the shoot the drones still keep clear of each other's trajectories.
+    if (phase == Phase::Return && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
+      for (int i = 0; i < n; ++i) {
+        std::vector<Trajectory> others;
+        for (int j = 0; j < n; ++j) {
+          if (j != i && !controllers[j]->trajectory().empty()) others.push_back(controllers[j]->trajectory());
+        }
+        controllers[i]->set_others(std::move(others));
+      }
+    }
+    // Each drone's onboard tick.
+    for (int i = 0; i < n; ++i) {
+      const std::optional<DroneEstimate> estimate = estimators[i].update(drones[i]->telemetry(), t);
+      const BebopState s = drones[i]->state();
+      const bool flying = s.flying_state == FlyingState::Hovering || s.flying_state == FlyingState::Flying;
+      if (!estimate || !flying || landing) {
+        bench.set_reference(i, std::nullopt);
+        continue;
+      }
+      const FlightCommand command = controllers[i]->tick(t, *estimate, options.control_period);
+      if (command.replanned) replan_ms.push_back(controllers[i]->statistics().last_replan_ms);
+      drones[i]->model().set_pcmd(arsdk::Pcmd{1, command.piloting.roll, command.piloting.pitch, command.piloting.yaw,
+                                              command.piloting.gaz, 0});
+      drones[i]->model().set_camera(command.gimbal_tilt_deg, 0.0);
+      bench.set_reference(i, controllers[i]->trajectory().position(t));
+    }
+    for (int k = 0; k < physics_per_tick; ++k) bench.step();
+    ++tick;
+    if (options.progress && bench.time() >= next_progress) {
+      options.progress(bench);
+      next_progress += 1.0;
+    }
+  }
+  report.metrics = bench.metrics();
+  report.plans = plan_ms.size();
+  report.plan_median_ms = median(plan_ms);
+  for (const auto& controller : controllers) report.local_replans += controller->statistics().replans;
+  report.local_replan_median_ms = median(replan_ms);
+  if (!out_dir.empty()) bench.write_outputs(out_dir);
+  return report;
+}
+
+}  // namespace cinemesh::hil
