@@ -1,6 +1,6 @@
 # Whole-program tests: the `cinemesh` command as a user runs it.
 add_executable(cli_tests cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main cinemesh_warnings)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json opencv_videoio GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(cli_tests PRIVATE
   CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
   CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -263,6 +264,39 @@ TEST(CinemeshBebop, BadArgumentsAndUnreachableDronesFailClearly) {
   r = run("bebop 127.0.0.1:9 status");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("Connection refused"), std::string::npos) << r.err;
+}
+
+TEST(CinemeshFly, AShortFlightWritesMetricsPictureAndVideos) {
+  const auto dir = fresh_dir("fly");
+  const CommandResult r = run("fly --scenario open-field --drones 2 --duration 3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("all landed: yes"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("real time"), std::string::npos) << "progress on stderr";
+  std::ifstream metrics_file(dir / "metrics.json");
+  ASSERT_TRUE(metrics_file.good());
+  const auto m = nlohmann::json::parse(metrics_file);
+  for (const char* key : {"duration_s", "actor_in_frame_pct", "actor_occluded_pct", "inter_drone_visibility_pct",
+                          "collisions", "min_drone_drone_m", "min_drone_obstacle_m", "mean_camera_separation_deg",
+                          "tracking_rms_m", "sim_speed"}) {
+    EXPECT_TRUE(m.contains(key)) << key;
+  }
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_GT(m["actor_in_frame_pct"].get<double>(), 90.0);
+  EXPECT_GT(std::filesystem::file_size(dir / "topdown.png"), 1000U);
+  for (const char* video : {"camera-0.mp4", "camera-1.mp4"}) {
+    cv::VideoCapture capture((dir / video).string());
+    ASSERT_TRUE(capture.isOpened()) << video;
+    EXPECT_GT(capture.get(cv::CAP_PROP_FRAME_COUNT), 15.0 * m["duration_s"].get<double>() - 2.0) << "15 frames per second";
+  }
+}
+
+TEST(CinemeshFly, BadScenarioAndOptionsFailClearly) {
+  CommandResult r = run("fly --scenario no-such-place");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no-such-place"), std::string::npos) << r.err;
+  r = run("fly --drones 0");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--drones"), std::string::npos) << r.err;
 }
 
 }  // namespace

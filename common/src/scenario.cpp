@@ -261,6 +261,18 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     for (std::size_t i = 0; i < scenario.drones.starts.size(); ++i) {
       require_inside(d, "start", scenario.drones.starts[i], scenario.world.bounds);
     }
+    if (d.has("dynamics")) {
+      YamlFields y = d.mapping("dynamics");
+      DroneDynamicsSpec& dyn = scenario.drones.dynamics;
+      dyn.max_tilt = deg_to_rad(y.number("max_tilt_deg", rad_to_deg(dyn.max_tilt), 5.0, 30.0));
+      dyn.max_vertical_speed = y.number("max_vertical_speed", dyn.max_vertical_speed, 0.5, 2.5);
+      dyn.max_rotation_speed =
+          deg_to_rad(y.number("max_rotation_speed_deg", rad_to_deg(dyn.max_rotation_speed), 10.0, 200.0));
+      dyn.drag = y.number("drag", dyn.drag, 0.01, 5.0);
+      dyn.attitude_time_constant = y.number("attitude_time_constant", dyn.attitude_time_constant, 0.01, 2.0);
+      dyn.vertical_time_constant = y.number("vertical_time_constant", dyn.vertical_time_constant, 0.01, 2.0);
+      y.reject_unknown_keys();
+    }
     d.reject_unknown_keys();
   }
   scenario.planner = read_planner(top.mapping("planner"));

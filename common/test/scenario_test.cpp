@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace cinemesh {
@@ -47,6 +48,24 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(s.planner.weights.diversity, 1.0);
   EXPECT_DOUBLE_EQ(s.duration, 5.0);  // the end of the script
   EXPECT_EQ(s.drones.count, 2);
+}
+
+TEST(Scenario, DroneDynamicsDefaultToTheBebopAndCanBeSet) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto defaults_file = dir / "cinemesh_dynamics_default.yaml";
+  std::ofstream(defaults_file) << kValid;
+  const Scenario defaults = load_scenario(defaults_file);
+  EXPECT_NEAR(rad_to_deg(defaults.drones.dynamics.max_tilt), 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(defaults.drones.dynamics.max_vertical_speed, 1.5);
+  const auto set_file = dir / "cinemesh_dynamics_set.yaml";
+  std::ofstream(set_file) << replaced("count: 2", "count: 2\n  dynamics: {max_tilt_deg: 12, max_vertical_speed: 1, drag: 0.5}");
+  const Scenario set = load_scenario(set_file);
+  EXPECT_NEAR(rad_to_deg(set.drones.dynamics.max_tilt), 12.0, 1e-9);
+  EXPECT_DOUBLE_EQ(set.drones.dynamics.max_vertical_speed, 1.0);
+  EXPECT_DOUBLE_EQ(set.drones.dynamics.drag, 0.5);
+  EXPECT_NEAR(rad_to_deg(set.drones.dynamics.max_rotation_speed), 100.0, 1e-9) << "unset keys keep the default";
+  std::filesystem::remove(defaults_file);
+  std::filesystem::remove(set_file);
 }
 
 TEST(Scenario, ExtraDronesStartOnARingAroundTheActor) {
@@ -107,6 +126,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"count: 2", "count: 0", "drones.count: expected an integer in [1, 16]"},
         BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2], [-2, 2, 2]]", "drones.start[0]: expected a point [x, y, z]"},
         BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-2, 2, 20]]", "drones.start: point (-2, 2, 20) lies outside"},
+        BadCase{"count: 2", "count: 2\n  dynamics: {max_tilt_deg: 45}", "drones.dynamics.max_tilt_deg: expected a number in [5, 30]"},
+        BadCase{"count: 2", "count: 2\n  dynamics: {max_speed: 3}", "drones.dynamics.max_speed: unknown key"},
         BadCase{"{n_theta: 8}", "{n_theta: 2}", "planner.lattice.n_theta: expected an integer in [3, 256]"},
         BadCase{"{n_theta: 8}", "{n_theta: 8.5}", "planner.lattice.n_theta: expected an integer, got '8.5'"},
         BadCase{"{n_theta: 8}", "{rho: [7, 2]}", "planner.lattice.rho: expected [low, high] within"},

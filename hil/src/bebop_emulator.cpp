@@ -22,6 +22,17 @@ bool airborne(arsdk::FlyingState state) {
 
 }  // namespace
 
+BebopModel bebop_model_for(const DroneDynamicsSpec& dynamics) {
+  BebopModel model;
+  model.max_tilt = dynamics.max_tilt;
+  model.max_vertical_speed = dynamics.max_vertical_speed;
+  model.max_rotation_speed = dynamics.max_rotation_speed;
+  model.drag = dynamics.drag;
+  model.attitude_time_constant = dynamics.attitude_time_constant;
+  model.vertical_time_constant = dynamics.vertical_time_constant;
+  return model;
+}
+
 BebopFlightModel::BebopFlightModel(BebopModel model, Vec3 start, double yaw) : model_(model) {
   state_.position = Vec3(start.x(), start.y(), 0.0);
   state_.yaw = yaw;

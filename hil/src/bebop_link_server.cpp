@@ -1,5 +1,7 @@
 #include "cinemesh/hil/bebop_link_server.hpp"
 
+#include "cinemesh/common/seeded_random.hpp"
+
 #include <nlohmann/json.hpp>
 
 namespace cinemesh::hil {
@@ -51,6 +53,12 @@ void BebopLinkServer::send_raw(std::vector<std::uint8_t> datagram) {
 void BebopLinkServer::set_outgoing_filter(OutgoingFilter filter) {
   std::lock_guard lock(mutex_);
   filter_ = std::move(filter);
+}
+
+BebopLinkServer::OutgoingFilter BebopLinkServer::drop_fraction(double fraction, std::uint64_t seed) {
+  return [fraction, random = SeededRandom(seed)](std::span<const std::uint8_t>) mutable {
+    return random.uniform(0.0, 1.0) >= fraction;
+  };
 }
 
 BebopLinkStatistics BebopLinkServer::statistics() const {

@@ -45,14 +45,21 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   std::vector<LocalAirframe*> drones;
   for (const Vec3& start : starts) {
     const Vec3 to_actor = actor_start - start;
-    auto airframe = std::make_unique<LocalAirframe>(BebopModel{}, start, std::atan2(to_actor.y(), to_actor.x()));
+    auto airframe = std::make_unique<LocalAirframe>(bebop_model_for(scenario.drones.dynamics), start,
+                                                    std::atan2(to_actor.y(), to_actor.x()));
     drones.push_back(airframe.get());
     airframes.push_back(std::move(airframe));
   }
   Bench bench(scenario, std::move(airframes), options.bench);
   std::vector<std::unique_ptr<FlightController>> controllers;
   std::vector<StateEstimator> estimators(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(options.onboard, field));
+  // The onboard tracker knows the limits its Bebop was set to.
+  FlightControllerConfig onboard = options.onboard;
+  onboard.tracker.max_tilt = scenario.drones.dynamics.max_tilt;
+  onboard.tracker.max_vertical_speed = scenario.drones.dynamics.max_vertical_speed;
+  onboard.tracker.max_rotation_speed = scenario.drones.dynamics.max_rotation_speed;
+  onboard.tracker.drag = scenario.drones.dynamics.drag;
+  for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(onboard, field));
 
   FlightReport report;
   std::vector<double> plan_ms, replan_ms;

@@ -168,15 +168,24 @@ TEST(BebopEmulator, TheOnboardAutopilotFliesItOverLoopback) {
   ASSERT_EQ(autopilot.land().get(), CommandOutcome::Acknowledged);
 }
 
+// A hand-made controller: the JSON handshake, then raw UDP.
+struct RawController {
+  net::UdpSocket socket = net::UdpSocket::bind("127.0.0.1", 0);
+  net::Endpoint drone;
+  explicit RawController(std::uint16_t discovery_port) {
+    const net::TcpStream discovery = net::TcpStream::connect({"127.0.0.1", discovery_port}, 1000ms);
+    discovery.write_all(nlohmann::json{{"d2c_port", socket.local_port()}, {"controller_type", "test"}}.dump() + '\0');
+    const nlohmann::json answer = nlohmann::json::parse(discovery.read_message(1000ms));
+    EXPECT_EQ(answer.at("status"), 0);
+    drone = net::Endpoint{"127.0.0.1", answer.at("c2d_port").get<std::uint16_t>()};
+  }
+};
+
 TEST(BebopEmulator, BadCommandsAreCountedAndIgnored) {
   BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{});
-  // A hand-made controller: the JSON handshake, then raw frames.
-  const net::UdpSocket socket = net::UdpSocket::bind("127.0.0.1", 0);
-  const net::TcpStream discovery = net::TcpStream::connect({"127.0.0.1", emulator.discovery_port()}, 1000ms);
-  discovery.write_all(nlohmann::json{{"d2c_port", socket.local_port()}, {"controller_type", "test"}}.dump() + '\0');
-  const nlohmann::json answer = nlohmann::json::parse(discovery.read_message(1000ms));
-  ASSERT_EQ(answer.at("status"), 0);
-  const net::Endpoint drone{"127.0.0.1", answer.at("c2d_port").get<std::uint16_t>()};
+  RawController controller(emulator.discovery_port());
+  const net::UdpSocket& socket = controller.socket;
+  const net::Endpoint& drone = controller.drone;
   std::vector<std::uint8_t> takeoff_with_junk = arsdk::encode_command(arsdk::command::kTakeOff);
   takeoff_with_junk.push_back(1);
   std::vector<std::uint8_t> short_pcmd = arsdk::encode_pcmd({});
@@ -193,6 +202,48 @@ TEST(BebopEmulator, BadCommandsAreCountedAndIgnored) {
   EXPECT_EQ(statistics.unknown_commands, 1U);
   EXPECT_EQ(emulator.link().statistics().session.malformed_datagrams, 1U);
   EXPECT_EQ(emulator.state().flying_state, FlyingState::Landed) << "a malformed TakeOff does not take off";
+}
+
+
+TEST(BebopEmulator, AcksTakeOffWithTheGoldenFrameWithinATick) {
+  BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{});
+  RawController controller(emulator.discovery_port());
+  // TakeOff on buffer 11, sequence 0: the codec tests' golden frame.
+  const std::vector<std::uint8_t> takeoff{0x04, 0x0B, 0x00, 0x0B, 0x00, 0x00, 0x00, 0x01, 0x00, 0x01, 0x00};
+  const auto sent = std::chrono::steady_clock::now();
+  controller.socket.send_to(takeoff, controller.drone);
+  // Its ack: type 1 on buffer 128 + 11 = 139, the ack buffer's own sequence 0, payload the acked sequence.
+  const std::vector<std::uint8_t> golden_ack{0x01, 0x8B, 0x00, 0x08, 0x00, 0x00, 0x00, 0x00};
+  std::optional<net::Datagram> reply;
+  for (int i = 0; i < 20 && !reply; ++i) {
+    reply = controller.socket.receive(100ms);
+    if (reply && reply->bytes != golden_ack) reply.reset();  // events (flying state) may come first
+  }
+  ASSERT_TRUE(reply.has_value()) << "no ack";
+  EXPECT_LT(std::chrono::steady_clock::now() - sent, 50ms) << "acked within a tick of the link (10 ms) on loopback";
+  emulator.step(0.005, 0.005);
+  EXPECT_EQ(emulator.state().flying_state, FlyingState::TakingOff);
+}
+
+TEST(BebopEmulator, FaultHooksFreezeTelemetryAndDropFrames) {
+  BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{});
+  RawController controller(emulator.discovery_port());
+  const auto drain = [&] {
+    int datagrams = 0;
+    while (controller.socket.receive(30ms)) ++datagrams;
+    return datagrams;
+  };
+  for (int i = 1; i <= 200; ++i) emulator.step(i * 0.005, 0.005);  // 1 s: 5 attitude rounds, a GPS fix
+  EXPECT_GE(drain(), 15);
+  emulator.freeze_telemetry(true);
+  for (int i = 201; i <= 400; ++i) emulator.step(i * 0.005, 0.005);
+  EXPECT_EQ(drain(), 0) << "frozen";
+  emulator.freeze_telemetry(false);
+  emulator.link().set_outgoing_filter(BebopLinkServer::drop_fraction(0.5, 7));
+  for (int i = 401; i <= 2400; ++i) emulator.step(i * 0.005, 0.005);  // 10 s: about 160 datagrams
+  const int received = drain();
+  const auto dropped = emulator.link().statistics().dropped_outgoing;
+  EXPECT_NEAR(static_cast<double>(dropped) / static_cast<double>(dropped + static_cast<std::uint64_t>(received)), 0.5, 0.12);
 }
 
 }  // namespace

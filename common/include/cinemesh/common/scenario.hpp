@@ -63,10 +63,22 @@ struct ActorSpec {
   ErraticSpec erratic;            ///< Erratic mode parameters.
 };
 
+/// The drones' flight limits and response (Parrot Bebop 2 defaults). The limits are
+/// the Bebop's piloting settings, within the ranges its controller may set.
+struct DroneDynamicsSpec {
+  double max_tilt = deg_to_rad(20.0);            ///< [rad], 5-30 deg: PCMD roll/pitch 100 %.
+  double max_vertical_speed = 1.5;               ///< [m/s], 0.5-2.5: PCMD gaz 100 %.
+  double max_rotation_speed = deg_to_rad(100.0); ///< [rad/s], 10-200 deg/s: PCMD yaw 100 %.
+  double drag = 0.35;                            ///< Linear drag [1/s].
+  double attitude_time_constant = 0.15;          ///< Tilt response lag [s].
+  double vertical_time_constant = 0.25;          ///< Climb-rate response lag [s].
+};
+
 /// The drone team.
 struct DronesSpec {
   int count = 3;             ///< Drones flying by default.
   std::vector<Vec3> starts;  ///< Hover positions after take-off; may be fewer than the drones flown.
+  DroneDynamicsSpec dynamics;
 };
 
 /// A whole scenario.

@@ -11,6 +11,7 @@
 
 #include "cinemesh/common/geodesy.hpp"
 #include "cinemesh/common/geometry.hpp"
+#include "cinemesh/common/scenario.hpp"
 #include "cinemesh/hil/airframe.hpp"
 #include "cinemesh/hil/bebop_link_server.hpp"
 #include "cinemesh/onboard/arsdk_codec.hpp"
@@ -37,6 +38,9 @@ struct BebopModel {
   double attitude_rate = 5.0;                      ///< AttitudeChanged, SpeedChanged, AltitudeChanged [Hz].
   double position_rate = 1.0;                      ///< PositionChanged (GPS) [Hz].
 };
+
+/// The flight model of a scenario's drones (its dynamics; Bebop 2 defaults elsewhere).
+BebopModel bebop_model_for(const DroneDynamicsSpec& dynamics);
 
 /// The flight model alone (no link, no clock): deterministic, stepped by its owner.
 class BebopFlightModel {

@@ -58,6 +58,8 @@ class BebopLinkServer {
   /// Sends raw bytes as one datagram to the controller (malformed-input tests).
   void send_raw(std::vector<std::uint8_t> datagram);
   void set_outgoing_filter(OutgoingFilter filter);
+  /// A filter that drops each datagram with probability @p fraction (seeded: repeatable).
+  static OutgoingFilter drop_fraction(double fraction, std::uint64_t seed);
 
   BebopLinkStatistics statistics() const;
 
