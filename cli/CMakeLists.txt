@@ -2,6 +2,7 @@
 add_executable(cinemesh
   bebop_command.cpp
   bench_command.cpp
+  bench_hil.cpp
   bench_local_planner.cpp
   fly_command.cpp
   main.cpp

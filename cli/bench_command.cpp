@@ -381,8 +381,15 @@ Runner add_bench_command(CLI::App& app) {
       "local-planner", "Onboard optimizer on forest and narrow-gap (covariant vs plain descent) and the tracker step");
   local_planner->add_flag("--json", local->json, "Print the results as JSON on stdout");
   local_planner->add_flag("--quick", local->quick, "Fewer replans (a smoke run, not for figures)");
-  return [options, local, planner]() {
-    return planner->parsed() ? run_bench(*options) : run_local_planner_bench(local->json, local->quick);
+  auto hil = std::make_shared<BenchOptions>();
+  CLI::App* hil_bench = bench->add_subcommand(
+      "hil", "HIL bench speed: the whole stack flown in lock-step, with and without cameras and videos");
+  hil_bench->add_flag("--json", hil->json, "Print the results as JSON on stdout");
+  hil_bench->add_flag("--quick", hil->quick, "A 4 s shoot and fewer frames (a smoke run, not for figures)");
+  return [options, local, hil, planner, hil_bench]() {
+    if (planner->parsed()) return run_bench(*options);
+    if (hil_bench->parsed()) return run_hil_bench(hil->json, hil->quick);
+    return run_local_planner_bench(local->json, local->quick);
   };
 }
 

@@ -27,6 +27,9 @@ Runner add_bebop_commands(CLI::App& app);
 /// `cinemesh fly`: the whole stack in one process on the HIL bench; exit 3 when something collided.
 Runner add_fly_command(CLI::App& app);
 
+/// `cinemesh bench hil`: the bench's speed with and without cameras, and the renderer's frame time.
+int run_hil_bench(bool json, bool quick);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

@@ -21,6 +21,7 @@ struct FlyOptions {
   bool no_video = false;
   bool no_render = false;
   bool json = false;
+  bool realtime = false;
 };
 
 int run_fly(const FlyOptions& o) {
@@ -29,6 +30,7 @@ int run_fly(const FlyOptions& o) {
   options.drones = o.drones;
   options.duration = o.duration;
   options.bench.render = !o.no_render;
+  options.realtime = o.realtime;
   const std::filesystem::path out(o.out);
   if (!o.no_video && !o.no_render) options.bench.video_dir = out;
   const double total = options.duration > 0.0 ? std::min(options.duration, scenario.duration) : scenario.duration;
@@ -41,8 +43,9 @@ int run_fly(const FlyOptions& o) {
               << std::flush;
   };
   if (!o.json) {
-    std::cerr << fmt::format("fly: {} with {} drones, {:.0f} s of script, lock-step in one process -> {}/\n",
-                             scenario.name, o.drones > 0 ? o.drones : scenario.drones.count, total, out.string());
+    std::cerr << fmt::format("fly: {} with {} drones, {:.0f} s of script, {} in one process -> {}/\n", scenario.name,
+                             o.drones > 0 ? o.drones : scenario.drones.count, total, o.realtime ? "real time" : "lock-step",
+                             out.string());
   }
   const hil::FlightReport report = hil::fly_in_process(scenario, options, out);
   const hil::BenchMetrics& m = report.metrics;
@@ -89,6 +92,7 @@ Runner add_fly_command(CLI::App& app) {
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
   cmd->add_flag("--no-render", options->no_render, "Judge from geometry only: no camera images at all");
   cmd->add_flag("--json", options->json, "Print metrics.json (and the planner figures) on stdout");
+  cmd->add_flag("--realtime", options->realtime, "Pace the flight to the wall clock (default: lock-step, as fast as it goes)");
   return [options]() { return run_fly(*options); };
 }
 

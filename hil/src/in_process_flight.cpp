@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <thread>
 
 namespace cinemesh::hil {
 namespace {
@@ -129,6 +130,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   constexpr double kPhaseTimeout = 20.0;  // a phase that does not finish in this long is cut short
   double next_progress = 1.0;
   std::uint64_t tick = 0;
+  const auto wall_start = std::chrono::steady_clock::now();
   for (;;) {
     const double t = bench.time();
     const bool up = all_in(bench, {FlyingState::Hovering, FlyingState::Flying}, n);
@@ -203,6 +205,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
     }
     for (int k = 0; k < physics_per_tick; ++k) bench.step();
     ++tick;
+    if (options.realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
     if (options.progress && bench.time() >= next_progress) {
       options.progress(bench);
       next_progress += 1.0;

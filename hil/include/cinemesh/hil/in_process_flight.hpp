@@ -19,6 +19,7 @@ struct FlightOptions {
   double duration = 0.0;        ///< Seconds of the actor's script to film; 0: the whole script.
   double plan_period = 0.2;     ///< The master's replanning period [s].
   double control_period = 0.02; ///< The onboard tick [s] (50 Hz).
+  bool realtime = false;        ///< Pace simulated time to the wall clock (demos); default lock-step, as fast as it goes.
   BenchConfig bench;
   FlightControllerConfig onboard;
   /// Called about once per simulated second with the bench (progress display).
