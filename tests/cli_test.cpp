@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -244,6 +245,12 @@ TEST(CinemeshBebop, FliesTheEmulatorByHand) {
   j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["altitude"].get<double>(), 1.3) << "climbed on gaz";
   EXPECT_GE(j["link"]["pcmd_sent"].get<int>(), 15);
+
+  r = run("bebop " + address + " pcmd 0 60 0 0 --for 1.5 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  const auto& v = j["velocity_enu"];
+  EXPECT_GT(std::hypot(v[0].get<double>(), v[1].get<double>()), 1.0) << "moving forward on pitch";
 
   r = run("bebop " + address + " land");
   ASSERT_EQ(r.exit_code, 0) << r.err;
