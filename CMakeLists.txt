@@ -20,8 +20,8 @@ set(CINEMESH_SANITIZE "" CACHE STRING "Sanitizers to build with: '', 'address;un
 # includes through their imported targets, so they stay quiet.
 add_library(cinemesh_warnings INTERFACE)
 target_compile_options(cinemesh_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual
-  -Wimplicit-fallthrough -Wcast-qual -Wformat=2
+  -Wall -Wextra -Wpedantic -Wshadow -Wimplicit-fallthrough -Wcast-qual -Wformat=2
+  $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Woverloaded-virtual>
   $<$<BOOL:${CINEMESH_WARNINGS_AS_ERRORS}>:-Werror>)
 
 if(CINEMESH_SANITIZE)
@@ -37,6 +37,7 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(ccd REQUIRED)
+find_package(CycloneDDS REQUIRED)
 
 if(CINEMESH_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,180 @@
+#pragma once
+/// @file
+/// A small RAII layer over the Cyclone DDS C API: participant, typed topic,
+/// writer, reader and waitset, with QoS built by name. Every failing call throws
+/// DdsError carrying the DDS return code's text. Messages are the C types idlc
+/// generates from common/idl/cinemesh.idl; MessageTraits names each one's
+/// descriptor.
+
+#include "cinemesh_messages.h"
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <functional>
+#include <vector>
+#include <stdexcept>
+#include <string>
+
+namespace cinemesh::dds {
+
+/// A DDS call failed: what() names the call and DDS's reason.
+class DdsError : public std::runtime_error {
+ public:
+  DdsError(const std::string& call, dds_return_t code);
+  dds_return_t code() const { return code_; }
+
+ private:
+  dds_return_t code_;
+};
+
+/// Throws DdsError if @p result (an entity or return code) is negative; returns it otherwise.
+dds_entity_t check(dds_entity_t result, const char* call);
+
+/// The idlc descriptor of each message type.
+template <typename T>
+struct MessageTraits;
+#define CINEMESH_MESSAGE(type)                                                      \
+  template <>                                                                       \
+  struct MessageTraits<cinemesh_msg_##type> {                                       \
+    static const dds_topic_descriptor_t* descriptor() { return &cinemesh_msg_##type##_desc; } \
+  }
+CINEMESH_MESSAGE(SimClock);
+CINEMESH_MESSAGE(TickDone);
+CINEMESH_MESSAGE(ActorForecast);
+CINEMESH_MESSAGE(DroneState);
+CINEMESH_MESSAGE(Plan);
+CINEMESH_MESSAGE(ExpectedTrajectory);
+CINEMESH_MESSAGE(Heartbeat);
+CINEMESH_MESSAGE(DirectorCut);
+#undef CINEMESH_MESSAGE
+
+/// An owned DDS entity, deleted on destruction.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  Entity(Entity&& other) noexcept : handle_(other.handle_) { other.handle_ = 0; }
+  Entity& operator=(Entity&& other) noexcept;
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  ~Entity();
+  dds_entity_t get() const { return handle_; }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+/// QoS policies, set by name.
+class Qos {
+ public:
+  Qos();
+  ~Qos();
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  Qos& reliable();
+  Qos& best_effort();
+  Qos& transient_local();  ///< Late joiners get the last samples.
+  Qos& keep_last(int depth);
+  Qos& deadline(std::chrono::milliseconds period);
+  Qos& liveliness_automatic(std::chrono::milliseconds lease);
+  Qos& exclusive_ownership(int strength);
+  const dds_qos_t* get() const { return qos_; }
+
+ private:
+  dds_qos_t* qos_;
+};
+
+/// A domain participant. The configuration comes from CYCLONEDDS_URI (the
+/// project's loopback config in every test and run).
+class Participant {
+ public:
+  explicit Participant(dds_domainid_t domain);
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+/// A typed topic.
+template <typename T>
+class Topic {
+ public:
+  Topic(const Participant& participant, const std::string& name, const Qos& qos)
+      : entity_(check(dds_create_topic(participant.get(), MessageTraits<T>::descriptor(), name.c_str(), qos.get(), nullptr),
+                      "dds_create_topic")) {}
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+template <typename T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
+  void write(const T& sample) const { check(dds_write(entity_.get(), &sample), "dds_write"); }
+  /// Readers currently matched (0 until discovery found one).
+  int matched() const {
+    dds_publication_matched_status_t status{};
+    check(dds_get_publication_matched_status(entity_.get(), &status), "dds_get_publication_matched_status");
+    return static_cast<int>(status.current_count);
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_reader(participant.get(), topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
+
+  /// Takes every available sample and hands each valid one to @p handle (the sample
+  /// is DDS's loan: copy what you keep). Returns how many were handled.
+  int take(const std::function<void(const T&)>& handle) const {
+    constexpr int kBatch = 16;
+    int handled = 0;
+    for (;;) {
+      void* samples[kBatch] = {};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = dds_take(entity_.get(), samples, infos, kBatch, kBatch);
+      check(n, "dds_take");
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (infos[i].valid_data) {
+          handle(*static_cast<const T*>(samples[i]));
+          ++handled;
+        }
+      }
+      if (n > 0) check(dds_return_loan(entity_.get(), samples, n), "dds_return_loan");
+      if (n < kBatch) return handled;
+    }
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+/// Waits for data on attached readers.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  /// Wakes the waitset when @p reader has data.
+  template <typename T>
+  void attach(const Reader<T>& reader) {
+    attach_entity(reader.get());
+  }
+  /// Blocks up to @p timeout; true when something is ready.
+  bool wait(std::chrono::milliseconds timeout) const;
+
+ private:
+  void attach_entity(dds_entity_t reader);
+  Entity entity_;
+  std::vector<Entity> conditions_;
+};
+
+}  // namespace cinemesh::dds

@@ -1,0 +1,79 @@
+// The DDS layer on loopback (the project's loopback-only configuration).
+
+#include "cinemesh/common/dds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
+#include <unistd.h>
+
+namespace cinemesh::dds {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Every DDS test runs on loopback only, in a domain of its own.
+class DdsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { setenv("CYCLONEDDS_URI", "file://" CINEMESH_DDS_CONFIG, 1); }
+  static dds_domainid_t fresh_domain() { return static_cast<dds_domainid_t>(100 + ::getpid() % 100); }
+};
+
+TEST_F(DdsTest, APlanCrossesBetweenTwoParticipants) {
+  const dds_domainid_t domain = fresh_domain();
+  const Participant master(domain);
+  const Participant onboard(domain);
+  Qos qos;
+  qos.reliable().transient_local().keep_last(1);
+  const Topic<cinemesh_msg_Plan> master_topic(master, "cinemesh/plan", qos);
+  const Topic<cinemesh_msg_Plan> onboard_topic(onboard, "cinemesh/plan", qos);
+  const Writer<cinemesh_msg_Plan> writer(master, master_topic, qos);
+  const Reader<cinemesh_msg_Plan> reader(onboard, onboard_topic, qos);
+  WaitSet waitset(onboard);
+  waitset.attach(reader);
+  for (int i = 0; i < 200 && writer.matched() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(writer.matched(), 1) << "discovery over loopback";
+
+  cinemesh_msg_Vector3 points[3] = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}};
+  cinemesh_msg_DroneWaypoints drone{};
+  drone.drone = 2;
+  drone.waypoints._buffer = points;
+  drone.waypoints._length = 3;
+  drone.waypoints._maximum = 3;
+  cinemesh_msg_Plan plan{};
+  plan.master = 0;
+  plan.counter = 41;
+  plan.stamp = 12.5;
+  plan.step_dt = 2.0;
+  plan.drones._buffer = &drone;
+  plan.drones._length = 1;
+  plan.drones._maximum = 1;
+  writer.write(plan);
+
+  ASSERT_TRUE(waitset.wait(2000ms));
+  int received = 0;
+  reader.take([&](const cinemesh_msg_Plan& got) {
+    ++received;
+    EXPECT_EQ(got.counter, 41U);
+    EXPECT_DOUBLE_EQ(got.stamp, 12.5);
+    ASSERT_EQ(got.drones._length, 1U);
+    EXPECT_EQ(got.drones._buffer[0].drone, 2);
+    ASSERT_EQ(got.drones._buffer[0].waypoints._length, 3U);
+    EXPECT_DOUBLE_EQ(got.drones._buffer[0].waypoints._buffer[2].z, 9.0);
+  });
+  EXPECT_EQ(received, 1);
+}
+
+TEST_F(DdsTest, ErrorsNameTheCallAndTheReason) {
+  try {
+    const Participant participant(static_cast<dds_domainid_t>(100000));  // far past the port range
+    FAIL() << "a participant on domain 100000";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("dds_create_participant failed"), std::string::npos) << e.what();
+    EXPECT_LT(e.code(), 0);
+  }
+}
+
+}  // namespace
+}  // namespace cinemesh::dds
