@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// The DDS messages as plain C++ values, and the gate every received sample
+/// passes: a sample with a non-finite number, an out-of-range id, too many or too
+/// few points, a bad time step or a stale stamp is rejected with the reason, and
+/// counted; it never reaches a planner. Outgoing values become idlc's C structs
+/// through small owning holders (the C structs point into their buffers).
+
+#include "cinemesh/common/geometry.hpp"
+#include "cinemesh_messages.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cinemesh::msg {
+
+/// What a receiver accepts.
+struct Limits {
+  int max_drones = 16;                 ///< Drone ids are 0..max_drones-1.
+  double max_age = 2.0;                ///< Stamps older than this (against the receiver's clock) are stale [s].
+  double max_future = 0.5;             ///< Stamps this far ahead of the receiver's clock are rejected [s].
+  double max_coordinate = 10000.0;     ///< |x|, |y|, |z| bound [m]: anything beyond is garbage.
+};
+
+struct DroneState {
+  int drone = 0;
+  double stamp = 0.0;
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double yaw = 0.0;
+  int flying_state = 0;
+  int battery_percent = 0;
+};
+
+struct Plan {
+  int master = 0;
+  std::uint32_t counter = 0;
+  double stamp = 0.0;
+  double step_dt = 2.0;
+  double total_cost = 0.0;
+  std::map<int, std::vector<Vec3>> drones;  ///< Each drone's waypoints, one per step from the stamp.
+};
+
+/// A trajectory or a forecast: points every dt from the stamp.
+struct TimedPoints {
+  int id = 0;  ///< The drone (trajectories) or the source camera, -1 for the master's fusion (forecasts).
+  double stamp = 0.0;
+  double dt = 0.5;
+  double heading = 0.0;  ///< Forecasts only.
+  std::vector<Vec3> points;
+};
+
+/// Conversions from received samples: the value, or nothing with @p why set.
+std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why);
+std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why);
+std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
+                                  std::string& why);
+std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
+                                  std::string& why);
+
+/// Counts rejected samples by topic and reason, for logs and status.
+class Rejections {
+ public:
+  void add(const std::string& topic, const std::string& reason) { ++counts_[topic + ": " + reason]; ++total_; }
+  std::uint64_t total() const { return total_; }
+  const std::map<std::string, std::uint64_t>& counts() const { return counts_; }
+
+ private:
+  std::map<std::string, std::uint64_t> counts_;
+  std::uint64_t total_ = 0;
+};
+
+/// Outgoing samples: each holder owns the buffers its C struct points into.
+cinemesh_msg_DroneState to_message(const DroneState& value);
+
+class PlanMessage {
+ public:
+  explicit PlanMessage(const Plan& plan);
+  PlanMessage(const PlanMessage&) = delete;
+  PlanMessage& operator=(const PlanMessage&) = delete;
+  const cinemesh_msg_Plan& get() const { return message_; }
+
+ private:
+  std::vector<std::vector<cinemesh_msg_Vector3>> points_;
+  std::vector<cinemesh_msg_DroneWaypoints> drones_;
+  cinemesh_msg_Plan message_{};
+};
+
+class TrajectoryMessage {
+ public:
+  explicit TrajectoryMessage(const TimedPoints& trajectory);
+  TrajectoryMessage(const TrajectoryMessage&) = delete;
+  TrajectoryMessage& operator=(const TrajectoryMessage&) = delete;
+  const cinemesh_msg_ExpectedTrajectory& get() const { return message_; }
+
+ private:
+  std::vector<cinemesh_msg_Vector3> points_;
+  cinemesh_msg_ExpectedTrajectory message_{};
+};
+
+class ForecastMessage {
+ public:
+  explicit ForecastMessage(const TimedPoints& forecast);
+  ForecastMessage(const ForecastMessage&) = delete;
+  ForecastMessage& operator=(const ForecastMessage&) = delete;
+  const cinemesh_msg_ActorForecast& get() const { return message_; }
+
+ private:
+  std::vector<cinemesh_msg_Vector3> points_;
+  cinemesh_msg_ActorForecast message_{};
+};
+
+}  // namespace cinemesh::msg

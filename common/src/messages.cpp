@@ -1,0 +1,170 @@
+#include "cinemesh/common/messages.hpp"
+
+#include <cmath>
+
+namespace cinemesh::msg {
+namespace {
+
+constexpr std::size_t kMaxTimedPoints = 64;    // the IDL's bounds
+constexpr std::size_t kMaxPlanWaypoints = 32;
+constexpr std::size_t kMaxPlanDrones = 16;
+
+// Each check sets `why` and returns false on the first problem found.
+class Gate {
+ public:
+  Gate(double now, const Limits& limits, std::string& why) : now_(now), limits_(limits), why_(why) {}
+
+  bool finite(double v, const char* field) { return ok(std::isfinite(v), std::string(field) + " is not finite"); }
+  bool point(const cinemesh_msg_Vector3& v, const std::string& field) {
+    const bool finite_values = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    if (!ok(finite_values, field + " is not finite")) return false;
+    const double m = limits_.max_coordinate;
+    return ok(std::abs(v.x) <= m && std::abs(v.y) <= m && std::abs(v.z) <= m, field + " is out of range");
+  }
+  bool drone_id(long id, const char* field) {
+    return ok(id >= 0 && id < limits_.max_drones,
+              std::string(field) + " " + std::to_string(id) + " is not in 0.." + std::to_string(limits_.max_drones - 1));
+  }
+  bool stamp(double stamp) {
+    if (!finite(stamp, "stamp")) return false;
+    if (!ok(stamp >= now_ - limits_.max_age, "stale stamp (" + std::to_string(now_ - stamp) + " s old)")) return false;
+    return ok(stamp <= now_ + limits_.max_future, "stamp " + std::to_string(stamp - now_) + " s in the future");
+  }
+  bool step(double dt, const char* field) {
+    return ok(std::isfinite(dt) && dt > 0.0 && dt <= 10.0, std::string(field) + " must be in (0, 10] s");
+  }
+  bool count(std::size_t n, std::size_t low, std::size_t high, const char* field) {
+    return ok(n >= low && n <= high, std::string(field) + " has " + std::to_string(n) + " entries, expected " +
+                                         std::to_string(low) + ".." + std::to_string(high));
+  }
+
+ private:
+  bool ok(bool condition, const std::string& reason) {
+    if (!condition) why_ = reason;
+    return condition;
+  }
+  double now_;
+  const Limits& limits_;
+  std::string& why_;
+};
+
+Vec3 vec(const cinemesh_msg_Vector3& v) { return {v.x, v.y, v.z}; }
+cinemesh_msg_Vector3 vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+template <typename Sequence>
+bool points(Gate& gate, const Sequence& sequence, std::size_t low, std::size_t high, const char* field,
+            std::vector<Vec3>& out) {
+  if (!gate.count(sequence._length, low, high, field)) return false;
+  for (std::uint32_t i = 0; i < sequence._length; ++i) {
+    if (!gate.point(sequence._buffer[i], std::string(field) + "[" + std::to_string(i) + "]")) return false;
+    out.push_back(vec(sequence._buffer[i]));
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why) {
+  Gate gate(now, limits, why);
+  if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp) || !gate.point(m.position, "position") ||
+      !gate.point(m.velocity, "velocity") || !gate.finite(m.yaw, "yaw")) {
+    return std::nullopt;
+  }
+  if (m.flying_state < 0 || m.flying_state > 8) {
+    why = "flying_state " + std::to_string(m.flying_state) + " is not an ARSDK3 flying state";
+    return std::nullopt;
+  }
+  return DroneState{m.drone, m.stamp, vec(m.position), vec(m.velocity), m.yaw, m.flying_state, m.battery_percent};
+}
+
+std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why) {
+  Gate gate(now, limits, why);
+  if (!gate.stamp(m.stamp) || !gate.step(m.step_dt, "step_dt") || !gate.finite(m.total_cost, "total_cost") ||
+      !gate.count(m.drones._length, 1, kMaxPlanDrones, "drones")) {
+    return std::nullopt;
+  }
+  Plan plan{m.master, m.counter, m.stamp, m.step_dt, m.total_cost, {}};
+  for (std::uint32_t i = 0; i < m.drones._length; ++i) {
+    const cinemesh_msg_DroneWaypoints& d = m.drones._buffer[i];
+    std::vector<Vec3> waypoints;
+    if (!gate.drone_id(d.drone, "drones[].drone") || !points(gate, d.waypoints, 1, kMaxPlanWaypoints, "waypoints", waypoints)) {
+      return std::nullopt;
+    }
+    if (!plan.drones.emplace(d.drone, std::move(waypoints)).second) {
+      why = "drone " + std::to_string(d.drone) + " appears twice";
+      return std::nullopt;
+    }
+  }
+  return plan;
+}
+
+std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
+                                  std::string& why) {
+  Gate gate(now, limits, why);
+  TimedPoints out{m.drone, m.stamp, m.dt, 0.0, {}};
+  if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp) || !gate.step(m.dt, "dt") ||
+      !points(gate, m.waypoints, 1, kMaxTimedPoints, "waypoints", out.points)) {
+    return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
+                                  std::string& why) {
+  Gate gate(now, limits, why);
+  TimedPoints out{m.source, m.stamp, m.dt, m.heading, {}};
+  if (m.source < -1 || m.source >= limits.max_drones) {
+    why = "source " + std::to_string(m.source) + " is neither -1 (fusion) nor a camera id";
+    return std::nullopt;
+  }
+  if (!gate.stamp(m.stamp) || !gate.step(m.dt, "dt") || !gate.finite(m.heading, "heading") ||
+      !points(gate, m.positions, 1, kMaxTimedPoints, "positions", out.points)) {
+    return std::nullopt;
+  }
+  return out;
+}
+
+cinemesh_msg_DroneState to_message(const DroneState& v) {
+  return {v.drone, v.stamp, vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent};
+}
+
+PlanMessage::PlanMessage(const Plan& plan) {
+  points_.reserve(plan.drones.size());
+  for (const auto& [drone, waypoints] : plan.drones) {
+    std::vector<cinemesh_msg_Vector3>& buffer = points_.emplace_back();
+    for (const Vec3& p : waypoints) buffer.push_back(vec(p));
+    cinemesh_msg_DroneWaypoints d{};
+    d.drone = drone;
+    d.waypoints._buffer = buffer.data();
+    d.waypoints._length = d.waypoints._maximum = static_cast<std::uint32_t>(buffer.size());
+    drones_.push_back(d);
+  }
+  message_.master = plan.master;
+  message_.counter = plan.counter;
+  message_.stamp = plan.stamp;
+  message_.step_dt = plan.step_dt;
+  message_.total_cost = plan.total_cost;
+  message_.drones._buffer = drones_.data();
+  message_.drones._length = message_.drones._maximum = static_cast<std::uint32_t>(drones_.size());
+}
+
+TrajectoryMessage::TrajectoryMessage(const TimedPoints& trajectory) {
+  for (const Vec3& p : trajectory.points) points_.push_back(vec(p));
+  message_.drone = trajectory.id;
+  message_.stamp = trajectory.stamp;
+  message_.dt = trajectory.dt;
+  message_.waypoints._buffer = points_.data();
+  message_.waypoints._length = message_.waypoints._maximum = static_cast<std::uint32_t>(points_.size());
+}
+
+ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
+  for (const Vec3& p : forecast.points) points_.push_back(vec(p));
+  message_.source = forecast.id;
+  message_.stamp = forecast.stamp;
+  message_.dt = forecast.dt;
+  message_.heading = forecast.heading;
+  message_.positions._buffer = points_.data();
+  message_.positions._length = message_.positions._maximum = static_cast<std::uint32_t>(points_.size());
+}
+
+}  // namespace cinemesh::msg

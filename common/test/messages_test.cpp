@@ -1,0 +1,114 @@
+// The gate of every received DDS sample: good ones pass whole, bad ones are named.
+
+#include "cinemesh/common/messages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace cinemesh::msg {
+namespace {
+
+const Limits kLimits;
+constexpr double kNow = 100.0;
+
+TEST(Messages, APlanRoundTripsThroughItsCStruct) {
+  Plan plan;
+  plan.master = 1;
+  plan.counter = 7;
+  plan.stamp = 99.9;
+  plan.step_dt = 2.0;
+  plan.total_cost = 3.5;
+  plan.drones[0] = {Vec3(1, 2, 3), Vec3(4, 5, 6)};
+  plan.drones[2] = {Vec3(-1, -2, 3)};
+  const PlanMessage message(plan);
+  std::string why;
+  const std::optional<Plan> back = accept(message.get(), kNow, kLimits, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->counter, 7U);
+  ASSERT_EQ(back->drones.size(), 2U);
+  EXPECT_TRUE(back->drones.at(0)[1].isApprox(Vec3(4, 5, 6)));
+  EXPECT_TRUE(back->drones.at(2)[0].isApprox(Vec3(-1, -2, 3)));
+}
+
+TEST(Messages, BadPlansAreRejectedWithTheReason) {
+  Plan plan;
+  plan.stamp = kNow;
+  plan.drones[0] = {Vec3(1, 2, 3)};
+  const auto reason = [&](const Plan& p) {
+    const PlanMessage message(p);
+    std::string why;
+    EXPECT_FALSE(accept(message.get(), kNow, kLimits, why).has_value());
+    return why;
+  };
+  Plan nan_point = plan;
+  nan_point.drones[0][0].y() = std::nan("");
+  EXPECT_EQ(reason(nan_point), "waypoints[0] is not finite");
+  Plan far = plan;
+  far.drones[0][0].x() = 1e7;
+  EXPECT_EQ(reason(far), "waypoints[0] is out of range");
+  Plan stale = plan;
+  stale.stamp = kNow - 5.0;
+  EXPECT_NE(reason(stale).find("stale stamp"), std::string::npos);
+  Plan future = plan;
+  future.stamp = kNow + 3.0;
+  EXPECT_NE(reason(future).find("in the future"), std::string::npos);
+  Plan bad_id = plan;
+  bad_id.drones[40] = {Vec3(0, 0, 1)};
+  EXPECT_EQ(reason(bad_id), "drones[].drone 40 is not in 0..15");
+  Plan empty = plan;
+  empty.drones.clear();
+  EXPECT_EQ(reason(empty), "drones has 0 entries, expected 1..16");
+  Plan zero_step = plan;
+  zero_step.step_dt = 0.0;
+  EXPECT_EQ(reason(zero_step), "step_dt must be in (0, 10] s");
+  Plan no_waypoints = plan;
+  no_waypoints.drones[0].clear();
+  EXPECT_EQ(reason(no_waypoints), "waypoints has 0 entries, expected 1..32");
+}
+
+TEST(Messages, DroneStatesTrajectoriesAndForecasts) {
+  DroneState state{3, kNow, Vec3(1, 2, 3), Vec3(0.5, 0, 0), 0.3, 2, 80};
+  std::string why;
+  const auto back = accept(to_message(state), kNow, kLimits, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->drone, 3);
+  EXPECT_TRUE(back->velocity.isApprox(Vec3(0.5, 0, 0)));
+  state.flying_state = 12;
+  EXPECT_FALSE(accept(to_message(state), kNow, kLimits, why));
+  EXPECT_EQ(why, "flying_state 12 is not an ARSDK3 flying state");
+  state.flying_state = 2;
+  state.yaw = INFINITY;
+  EXPECT_FALSE(accept(to_message(state), kNow, kLimits, why));
+  EXPECT_EQ(why, "yaw is not finite");
+
+  TimedPoints trajectory{1, kNow, 0.5, 0.0, std::vector<Vec3>(21, Vec3(1, 1, 3))};
+  EXPECT_TRUE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why)) << why;
+  trajectory.dt = -0.5;
+  EXPECT_FALSE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why));
+  EXPECT_EQ(why, "dt must be in (0, 10] s");
+  trajectory.dt = 0.5;
+  trajectory.points.resize(65, Vec3::Zero());
+  EXPECT_FALSE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why));
+  EXPECT_EQ(why, "waypoints has 65 entries, expected 1..64");
+
+  TimedPoints forecast{-1, kNow, 0.5, 1.0, {Vec3(0, 0, 0.9), Vec3(0.7, 0, 0.9)}};
+  const auto fused = accept(ForecastMessage(forecast).get(), kNow, kLimits, why);
+  ASSERT_TRUE(fused) << why;
+  EXPECT_DOUBLE_EQ(fused->heading, 1.0);
+  forecast.id = -2;
+  EXPECT_FALSE(accept(ForecastMessage(forecast).get(), kNow, kLimits, why));
+  EXPECT_NE(why.find("source -2"), std::string::npos);
+}
+
+TEST(Messages, RejectionsAreCountedByTopicAndReason) {
+  Rejections rejections;
+  rejections.add("plan", "stale stamp");
+  rejections.add("plan", "stale stamp");
+  rejections.add("drone_state", "yaw is not finite");
+  EXPECT_EQ(rejections.total(), 3U);
+  EXPECT_EQ(rejections.counts().at("plan: stale stamp"), 2U);
+}
+
+}  // namespace
+}  // namespace cinemesh::msg
