@@ -126,7 +126,13 @@ void UdpSocket::send_to(std::span<const std::uint8_t> bytes, const Endpoint& to)
 }
 
 std::optional<Datagram> UdpSocket::receive(std::chrono::milliseconds timeout) const {
-  if (!wait_for(fd_.get(), POLLIN, timeout)) return std::nullopt;
+  if (!wait_readable(timeout)) return std::nullopt;
+  return try_receive();
+}
+
+bool UdpSocket::wait_readable(std::chrono::milliseconds timeout) const { return wait_for(fd_.get(), POLLIN, timeout); }
+
+std::optional<Datagram> UdpSocket::try_receive() const {
   Datagram datagram;
   datagram.bytes.resize(65536);
   sockaddr_in from{};

@@ -156,6 +156,11 @@ BebopEmulatorStatistics BebopEmulator::statistics() const {
   return statistics_;
 }
 
+std::optional<std::uint32_t> BebopEmulator::last_pcmd_stamp() const {
+  std::lock_guard lock(mutex_);
+  return last_pcmd_stamp_;
+}
+
 void BebopEmulator::freeze_telemetry(bool frozen) {
   std::lock_guard lock(mutex_);
   telemetry_frozen_ = frozen;
@@ -184,6 +189,7 @@ void BebopEmulator::on_command(const arsdk::Frame& frame) {
   if (is(command::kPcmd)) {
     if (const auto pcmd = arsdk::decode_pcmd(frame.payload)) {
       flight_.set_pcmd(*pcmd);
+      last_pcmd_stamp_ = pcmd->timestamp_and_sequence & 0xFFFFFFU;
       ++statistics_.pcmd_received;
     } else {
       ++statistics_.malformed_commands;

@@ -107,17 +107,30 @@ void BebopLinkServer::serve_discovery() {
 
 void BebopLinkServer::serve_link() {
   while (running_) {
-    std::optional<net::Datagram> datagram = socket_.receive(kPollWait);
+    if (socket_.wait_readable(kPollWait)) {
+      std::lock_guard receiving(receive_mutex_);
+      process_queued();
+    }
+    std::lock_guard lock(mutex_);
+    flush(Clock::now());  // resends of unacknowledged events
+  }
+}
+
+void BebopLinkServer::drain() {
+  std::lock_guard receiving(receive_mutex_);
+  process_queued();
+}
+
+void BebopLinkServer::process_queued() {
+  while (std::optional<net::Datagram> datagram = socket_.try_receive()) {
     std::vector<arsdk::Frame> commands;
-    Clock::time_point now = Clock::now();
+    const Clock::time_point now = Clock::now();
     {
       std::lock_guard lock(mutex_);
-      if (datagram) {
-        if (controller_ && datagram->sender.address == controller_->address) {
-          commands = session_.receive(datagram->bytes, now);
-        } else {
-          ++statistics_.foreign_datagrams;
-        }
+      if (controller_ && datagram->sender.address == controller_->address) {
+        commands = session_.receive(datagram->bytes, now);
+      } else {
+        ++statistics_.foreign_datagrams;
       }
       flush(now);
     }

@@ -90,38 +90,12 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
     }
     return true;
   };
-  // Return to launch as autopilots do it: climb to a return height above every
-  // obstacle (one metre more per drone, so that crossing paths pass apart), fly
-  // over, descend. The local planners keep flying, clear of each other.
-  double obstacle_top = 0.0;
-  for (const Obstacle& obstacle : scenario.obstacles) {
-    for (const ConvexPart& part : obstacle.parts) obstacle_top = std::max(obstacle_top, bounding_box(part).max.z());
-  }
+  // Return to launch over the obstacles; the local planners keep flying, clear of each other.
   const auto return_to_starts = [&] {
     for (int i = 0; i < n; ++i) {
-      const Vec3 from = drones[i]->state().position;
-      const double height = std::min(obstacle_top + 1.5 + i, scenario.world.bounds.max.z() - 0.5);
-      std::vector<Vec3> path{from};
-      const auto go = [&](const Vec3& to, double speed) {
-        const Vec3 start = path.back();
-        const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
-        for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
-      };
-      // Climb where the column above is clear (under a tree crown, first slide out towards the start).
-      const Vec3 toward = Vec3(starts[i].x() - from.x(), starts[i].y() - from.y(), 0.0);
-      for (double slide = 0.0; slide <= toward.norm(); slide += 0.5) {
-        const Vec3 foot = from + (toward.norm() > 1e-6 ? Vec3(toward.normalized() * slide) : Vec3::Zero());
-        bool clear = true;
-        for (double z = from.z(); z <= height && clear; z += 0.5) clear = field.value(Vec3(foot.x(), foot.y(), z)) > 1.0;
-        if (clear) {
-          go(foot, 1.0);
-          break;
-        }
-      }
-      go(Vec3(path.back().x(), path.back().y(), std::max(from.z(), height)), 1.0);
-      go(Vec3(starts[i].x(), starts[i].y(), std::max(from.z(), height)), 2.0);
-      go(starts[i], 1.0);
-      controllers[i]->set_shot(Trajectory(bench.time(), 0.5, std::move(path)));
+      const double height = return_height(scenario.obstacles, i, scenario.world.bounds.max.z() - 0.5);
+      controllers[i]->set_shot(
+          Trajectory(bench.time(), 0.5, return_to_launch_path(drones[i]->state().position, starts[i], height, field)));
       controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
     }
   };

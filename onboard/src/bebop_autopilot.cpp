@@ -200,9 +200,21 @@ void BebopAutopilot::run() {
       if (const auto deadline = session_.next_deadline()) next = std::min(next, *deadline);
       wait = std::clamp(std::chrono::ceil<std::chrono::milliseconds>(next - now), std::chrono::milliseconds(0), kMaxPollWait);
     }
-    // Only this thread receives, and the socket outlives it (disconnect joins first).
-    std::optional<net::Datagram> datagram = socket_->receive(wait);
-    if (!datagram) continue;
+    // The socket outlives this thread (disconnect joins first).
+    if (!socket_->wait_readable(wait)) continue;
+    std::lock_guard receiving(receive_mutex_);
+    process_queued();
+  }
+}
+
+void BebopAutopilot::drain() {
+  if (!running_) return;
+  std::lock_guard receiving(receive_mutex_);
+  process_queued();
+}
+
+void BebopAutopilot::process_queued() {
+  while (std::optional<net::Datagram> datagram = socket_->try_receive()) {
     std::lock_guard lock(mutex_);
     const Clock::time_point now = Clock::now();
     if (datagram->sender.address != c2d_.address) {
@@ -214,16 +226,33 @@ void BebopAutopilot::run() {
   }
 }
 
+void BebopAutopilot::send_piloting_now(const PilotingCommand& command, std::uint32_t stamp_ms) {
+  std::lock_guard lock(mutex_);
+  piloting_ = command;
+  pcmd_stamp_ms_ = stamp_ms;
+  if (!socket_) return;
+  const Clock::time_point now = Clock::now();
+  send_pcmd(now);
+  next_pcmd_ = now + config_.pcmd_period;  // the resends go on from this one
+  flush(now);
+}
+
+void BebopAutopilot::send_pcmd(Clock::time_point now) {
+  const auto ms = pcmd_stamp_ms_ ? *pcmd_stamp_ms_
+                                 : static_cast<std::uint32_t>(
+                                       std::chrono::duration_cast<std::chrono::milliseconds>(now - started_).count());
+  const arsdk::Pcmd pcmd{static_cast<std::uint8_t>(piloting_.roll != 0 || piloting_.pitch != 0 ? 1 : 0),
+                         piloting_.roll, piloting_.pitch, piloting_.yaw, piloting_.gaz,
+                         // timestampAndSeqNum: milliseconds in the low 24 bits, a sequence number in the high 8.
+                         (ms & 0xFFFFFFU) | (static_cast<std::uint32_t>(pcmd_sequence_++) << 24)};
+  session_.send(arsdk::buffer::kCommandNoAck, arsdk::encode_pcmd(pcmd));
+  ++pcmd_sent_;
+}
+
 void BebopAutopilot::send_periodic(Clock::time_point now) {
   if (now >= next_pcmd_) {
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now - started_).count();
-    arsdk::Pcmd pcmd{static_cast<std::uint8_t>(piloting_.roll != 0 || piloting_.pitch != 0 ? 1 : 0),
-                     piloting_.roll, piloting_.pitch, piloting_.yaw, piloting_.gaz,
-                     // timestampAndSeqNum: milliseconds in the low 24 bits, a sequence number in the high 8.
-                     (static_cast<std::uint32_t>(ms) & 0xFFFFFFU) | (static_cast<std::uint32_t>(pcmd_sequence_++) << 24)};
-    session_.send(arsdk::buffer::kCommandNoAck, arsdk::encode_pcmd(pcmd));
-    ++pcmd_sent_;
-    // Keep the 50 ms cadence, but do not burst to catch up after a stall.
+    send_pcmd(now);
+    // Keep the 50 ms cadence, without bursts to catch up after a stall.
     next_pcmd_ = std::max(next_pcmd_ + config_.pcmd_period, now);
   }
   if (camera_ && (camera_dirty_ || now >= next_camera_)) {

@@ -1,6 +1,8 @@
 #include "cinemesh/onboard/flight_controller.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace cinemesh {
 
@@ -27,6 +29,39 @@ std::optional<DroneEstimate> StateEstimator::update(const Telemetry& telemetry, 
     altitude_updates_ = telemetry.altitude_updates;
   }
   return estimate_;
+}
+
+std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, double height,
+                                        const SignedDistanceField& field) {
+  std::vector<Vec3> path{from};
+  const auto go = [&](const Vec3& to, double speed) {
+    const Vec3 start = path.back();
+    const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
+    for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
+  };
+  const Vec3 toward(launch.x() - from.x(), launch.y() - from.y(), 0.0);
+  for (double slide = 0.0; slide <= toward.norm(); slide += 0.5) {
+    const Vec3 foot = from + (toward.norm() > 1e-6 ? Vec3(toward.normalized() * slide) : Vec3::Zero());
+    bool clear = true;
+    for (double z = from.z(); z <= height && clear; z += 0.5) clear = field.value(Vec3(foot.x(), foot.y(), z)) > 1.0;
+    if (clear) {
+      go(foot, 1.0);
+      break;
+    }
+  }
+  const double cruise = std::max(from.z(), height);
+  go(Vec3(path.back().x(), path.back().y(), cruise), 1.0);
+  go(Vec3(launch.x(), launch.y(), cruise), 2.0);
+  go(launch, 1.0);
+  return path;
+}
+
+double return_height(const std::vector<Obstacle>& obstacles, int index, double ceiling) {
+  double top = 0.0;
+  for (const Obstacle& obstacle : obstacles) {
+    for (const ConvexPart& part : obstacle.parts) top = std::max(top, bounding_box(part).max.z());
+  }
+  return std::min(top + 1.5 + index, ceiling);
 }
 
 FlightController::FlightController(FlightControllerConfig config, const SignedDistanceField& field)

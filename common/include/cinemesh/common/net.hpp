@@ -68,6 +68,10 @@ class UdpSocket {
   void send_to(std::span<const std::uint8_t> bytes, const Endpoint& to) const;
   /// Waits up to @p timeout for one datagram.
   std::optional<Datagram> receive(std::chrono::milliseconds timeout) const;
+  /// Waits up to @p timeout until a datagram is queued (without taking it).
+  bool wait_readable(std::chrono::milliseconds timeout) const;
+  /// Takes one queued datagram, if any, without waiting.
+  std::optional<Datagram> try_receive() const;
   int fd() const { return fd_.get(); }
 
  private:

@@ -91,6 +91,8 @@ class BebopEmulator final : public Airframe {
   BebopState state() const override;
   BebopEmulatorStatistics statistics() const;
   BebopLinkServer& link() { return link_; }
+  /// The timestamp (low 24 bits, ms) of the last PCMD received; nothing before the first.
+  std::optional<std::uint32_t> last_pcmd_stamp() const;
 
   /// Stops (or restarts) telemetry, as a frozen sensor link would (fault injection).
   void freeze_telemetry(bool frozen);
@@ -106,6 +108,7 @@ class BebopEmulator final : public Airframe {
   mutable std::mutex mutex_;  // guards everything below but link_
   BebopFlightModel flight_;
   std::optional<arsdk::FlyingState> reported_state_;
+  std::optional<std::uint32_t> last_pcmd_stamp_;
   double next_attitude_report_ = 0.0;
   double next_position_report_ = 0.0;
   int reported_battery_ = -1;

@@ -62,10 +62,14 @@ class BebopLinkServer {
   static OutgoingFilter drop_fraction(double fraction, std::uint64_t seed);
 
   BebopLinkStatistics statistics() const;
+  /// Hands every datagram already queued from the controller to the handler before
+  /// returning (lock-step: the commands of a tick are in before the bench steps).
+  void drain();
 
  private:
   void serve_discovery();
   void serve_link();
+  void process_queued();  // with receive_mutex_ held
   void flush(Clock::time_point now);
 
   BebopLinkConfig config_;
@@ -74,6 +78,7 @@ class BebopLinkServer {
   net::UdpSocket socket_;
   std::uint16_t discovery_port_ = 0;
   std::uint16_t c2d_port_ = 0;
+  std::mutex receive_mutex_;  // one thread takes and handles datagrams at a time (link thread or drain)
   mutable std::mutex mutex_;  // guards the session, the controller, the filter and the counters
   arsdk::Session session_;
   std::optional<net::Endpoint> controller_;

@@ -52,6 +52,13 @@ class BebopAutopilot final : public Autopilot {
   Telemetry telemetry() const override;
   LinkStatus link_status() const override;
 
+  /// Lock-step (HIL): sets the piloting command and sends it at once, stamped with
+  /// @p stamp_ms (the bench's tick) instead of the wall clock; the 50 ms resends keep it.
+  void send_piloting_now(const PilotingCommand& command, std::uint32_t stamp_ms);
+  /// Processes every datagram already queued from the drone before returning
+  /// (lock-step: the telemetry of the last tick is in before the next is computed).
+  void drain();
+
   /// The UDP port the drone sends to (known once connected).
   std::uint16_t d2c_port() const;
 
@@ -59,6 +66,8 @@ class BebopAutopilot final : public Autopilot {
   using Clock = arsdk::Session::Clock;
 
   void run();
+  void process_queued();  // with receive_mutex_ held
+  void send_pcmd(Clock::time_point now);
   std::future<CommandOutcome> send_acknowledged(std::uint8_t buffer, std::vector<std::uint8_t> payload);
   void handle(const arsdk::Frame& frame, Clock::time_point now);
   void send_periodic(Clock::time_point now);
@@ -73,6 +82,8 @@ class BebopAutopilot final : public Autopilot {
   std::map<std::uint64_t, std::promise<CommandOutcome>> pending_;
   PilotingCommand piloting_;
   std::uint8_t pcmd_sequence_ = 0;
+  std::optional<std::uint32_t> pcmd_stamp_ms_;  ///< Lock-step: the bench's tick instead of the wall clock.
+  std::mutex receive_mutex_;  // one thread takes and processes datagrams at a time (I/O thread or drain)
   std::optional<arsdk::CameraOrientation> camera_;
   bool camera_dirty_ = false;
   Clock::time_point started_{};

@@ -37,6 +37,16 @@ class StateEstimator {
   double last_time_ = 0.0;
 };
 
+/// Return to launch as autopilots fly it, as waypoints every 0.5 s: where the column
+/// above is clear (from under a tree crown, first slide towards @p launch), climb
+/// to @p height at 1 m/s, fly over at 2 m/s, descend to @p launch at 1 m/s.
+std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, double height,
+                                        const SignedDistanceField& field);
+
+/// The return height of drone @p index: 1.5 m over the highest obstacle, one metre
+/// more per drone so that crossing paths pass apart, below @p ceiling.
+double return_height(const std::vector<Obstacle>& obstacles, int index, double ceiling);
+
 /// Rates and parts of the onboard loop.
 struct FlightControllerConfig {
   LocalPlannerConfig local;
