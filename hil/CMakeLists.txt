@@ -6,7 +6,7 @@ target_link_libraries(cinemesh_bebop_link
   PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
 
 # cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
-add_library(cinemesh_hil src/bebop_emulator.cpp src/bench.cpp src/camera_renderer.cpp src/ground_truth.cpp)
+add_library(cinemesh_hil src/bebop_emulator.cpp src/bench.cpp src/camera_renderer.cpp src/ground_truth.cpp src/mission.cpp)
 target_include_directories(cinemesh_hil PUBLIC include)
 target_link_libraries(cinemesh_hil
   PUBLIC cinemesh_bebop_link cinemesh_common opencv_core opencv_videoio nlohmann_json::nlohmann_json

@@ -1,4 +1,5 @@
 #include "cinemesh/hil/in_process_flight.hpp"
+#include "cinemesh/hil/mission.hpp"
 
 #include "cinemesh/common/signed_distance_field.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
@@ -17,14 +18,6 @@ double median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
   return values[values.size() / 2];
-}
-
-bool all_in(const Bench& bench, std::initializer_list<arsdk::FlyingState> states, int drones) {
-  for (int i = 0; i < drones; ++i) {
-    const arsdk::FlyingState s = bench.airframe(i).state().flying_state;
-    if (std::find(states.begin(), states.end(), s) == states.end()) return false;
-  }
-  return true;
 }
 
 }  // namespace
@@ -74,21 +67,13 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   };
   // Phases: take off; climb to the start positions; film; return to the start positions
   // (they were clear for the take-off); land.
-  enum class Phase { Climb, Shoot, Return, Land };
-  Phase phase = Phase::Climb;
-  double phase_start = 0.0;
+  Mission mission(starts, shoot_duration);
   const auto hold_starts = [&] {
     for (int i = 0; i < n; ++i) {
       controllers[i]->set_shot(Trajectory(bench.time(), 1.0, {starts[i]}));
       controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
       controllers[i]->set_others({});
     }
-  };
-  const auto at_starts = [&] {
-    for (int i = 0; i < n; ++i) {
-      if ((drones[i]->state().position - starts[i]).norm() > 0.5) return false;
-    }
-    return true;
   };
   // Return to launch over the obstacles; the local planners keep flying, clear of each other.
   const auto return_to_starts = [&] {
@@ -101,33 +86,19 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   };
   for (LocalAirframe* drone : drones) drone->model().take_off();
   hold_starts();
-  constexpr double kPhaseTimeout = 20.0;  // a phase that does not finish in this long is cut short
   double next_progress = 1.0;
   std::uint64_t tick = 0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (;;) {
-    const double t = bench.time();
-    const bool up = all_in(bench, {FlyingState::Hovering, FlyingState::Flying}, n);
-    if (phase == Phase::Climb && ((up && at_starts()) || t - phase_start > kPhaseTimeout)) {
-      bench.start_shoot();
-      phase = Phase::Shoot;
-      phase_start = t;
-    } else if (phase == Phase::Shoot && bench.script_time() >= shoot_duration) {
-      bench.stop_shoot();
-      return_to_starts();
-      phase = Phase::Return;
-      phase_start = t;
-    } else if (phase == Phase::Return && (at_starts() || t - phase_start > 3.0 * kPhaseTimeout)) {
-      for (LocalAirframe* drone : drones) drone->model().land();
-      phase = Phase::Land;
-      phase_start = t;
-    } else if (phase == Phase::Land) {
-      if (all_in(bench, {FlyingState::Landed}, n)) report.all_landed = true;
-      if (report.all_landed || all_in(bench, {FlyingState::Landed, FlyingState::Emergency}, n) ||
-          t - phase_start > kPhaseTimeout) {
-        break;
+    if (mission.update(bench)) {
+      if (mission.phase() == Phase::Return) return_to_starts();
+      if (mission.phase() == Phase::Land) {
+        for (LocalAirframe* drone : drones) drone->model().land();
       }
     }
+    if (mission.phase() == Phase::Done) break;
+    const double t = bench.time();
+    const Phase phase = mission.phase();
     const bool landing = phase == Phase::Land;
 
     // The master at 5 Hz, on the actor's script (perception replaces it in issue 6).
@@ -185,6 +156,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       next_progress += 1.0;
     }
   }
+  report.all_landed = mission.all_landed();
   report.metrics = bench.metrics();
   report.plans = plan_ms.size();
   report.plan_median_ms = median(plan_ms);
