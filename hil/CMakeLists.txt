@@ -20,3 +20,7 @@ target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight PR
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+# cinemesh-hil: the bench as a DDS node (emulators on loopback, clock, judge, outputs).
+add_executable(cinemesh-hil node/hil_main.cpp)
+target_link_libraries(cinemesh-hil PRIVATE cinemesh_hil cinemesh_tracker cinemesh_dds CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json cinemesh_warnings)

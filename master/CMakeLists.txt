@@ -18,3 +18,7 @@ target_compile_options(cinemesh_planner PRIVATE -fno-math-errno -fno-trapping-ma
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+# cinemesh-master: the planner as a DDS node.
+add_executable(cinemesh-master node/master_main.cpp)
+target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)

@@ -28,3 +28,7 @@ target_link_libraries(cinemesh_flight PUBLIC cinemesh_local_planner cinemesh_tra
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+# cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
+add_executable(cinemesh-onboard node/onboard_main.cpp)
+target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// The distributed flight's topics on one participant, each with its QoS
+/// (docs/dds.md gives the table and the reasons). Every node makes one Topics and
+/// the readers and writers it needs from it.
+
+#include "cinemesh/common/dds.hpp"
+
+namespace cinemesh::dds {
+
+/// TickDone's drone id for the master (onboard nodes use their drone index).
+inline constexpr int kMasterTickId = -1;
+
+struct Topics {
+  explicit Topics(dds_domainid_t domain);
+
+  Participant participant;
+  Qos clock_qos, tick_qos, actor_qos, state_qos, plan_qos, trajectory_qos, heartbeat_qos;
+  Topic<cinemesh_msg_SimClock> clock;
+  Topic<cinemesh_msg_TickDone> tick_done;
+  Topic<cinemesh_msg_ActorForecast> actor;
+  Topic<cinemesh_msg_DroneState> drone_state;
+  Topic<cinemesh_msg_Plan> plan;
+  Topic<cinemesh_msg_ExpectedTrajectory> trajectory;
+  Topic<cinemesh_msg_Heartbeat> heartbeat;
+};
+
+}  // namespace cinemesh::dds

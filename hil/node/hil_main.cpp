@@ -1,0 +1,168 @@
+// cinemesh-hil: the HIL bench as a process. It serves one emulated Bebop 2 per
+// drone on loopback (discovery port --port-base + i), owns simulated time and
+// the mission, publishes the clock over DDS and, in lock-step, advances only when
+// the master and every drone answered the tick; it judges the flight and writes
+// metrics.json, topdown.png and the camera videos.
+
+#include "cinemesh/common/messages.hpp"
+#include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/topics.hpp"
+#include "cinemesh/hil/bench.hpp"
+#include "cinemesh/hil/mission.hpp"
+#include "cinemesh/onboard/tracker.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <thread>
+
+using namespace cinemesh;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cinemesh-hil: the HIL bench (Bebop 2 emulators, world, actor, cameras, judge) over DDS"};
+  NodeOptions node;
+  node.add_to(app);
+  std::string out = "out/run";
+  int port_base = 44500;
+  double duration = 0.0;
+  bool realtime = false;
+  bool video = true;
+  double tick_timeout = 5.0;
+  app.add_option("--out", out, "Output folder")->capture_default_str();
+  app.add_option("--port-base", port_base, "Drone i's emulator listens on 127.0.0.1:(port-base + i)")
+      ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  app.add_option("--duration", duration, "Seconds of script to film (default: all)")->check(CLI::PositiveNumber);
+  app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
+  app.add_flag("!--no-video", video, "Do not write the camera videos");
+  app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, [](int) { g_stop = 1; });
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
+  try {
+    node.apply();
+    const Scenario scenario = load_scenario(node.scenario);
+    const int n = node.drones > 0 ? node.drones : scenario.drones.count;
+    const double shoot = duration > 0.0 ? std::min(duration, scenario.duration) : scenario.duration;
+    const std::vector<Vec3> starts = drone_start_positions(scenario, n);
+    const Vec3 actor_start(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
+
+    std::vector<std::unique_ptr<hil::Airframe>> airframes;
+    std::vector<hil::BebopEmulator*> emulators;
+    for (int i = 0; i < n; ++i) {
+      hil::BebopLinkConfig link;
+      link.discovery_port = static_cast<std::uint16_t>(port_base + i);
+      const Vec3 to_actor = actor_start - starts[static_cast<std::size_t>(i)];
+      auto emulator = std::make_unique<hil::BebopEmulator>(hil::bebop_model_for(scenario.drones.dynamics),
+                                                           starts[static_cast<std::size_t>(i)],
+                                                           std::atan2(to_actor.y(), to_actor.x()), GeoOrigin{}, link);
+      emulators.push_back(emulator.get());
+      airframes.push_back(std::move(emulator));
+    }
+    hil::BenchConfig config;
+    if (video) config.video_dir = out;
+    hil::Bench bench(scenario, std::move(airframes), config);
+    hil::Mission mission(starts, shoot);
+
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    const dds::Reader<cinemesh_msg_TickDone> answers(topics.participant, topics.tick_done, topics.tick_qos);
+    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory,
+                                                                    topics.trajectory_qos);
+    dds::WaitSet waitset(topics.participant);
+    waitset.attach(answers);
+    std::cout << "bench ready: " << n << " emulators on 127.0.0.1:" << port_base << ".." << port_base + n - 1
+              << ", domain " << node.domain << std::endl;
+
+    const double dt = 0.02;  // the onboard tick
+    const int physics_per_tick = static_cast<int>(std::lround(dt / config.physics_dt));
+    std::set<int> expected;
+    for (int i = 0; i < n; ++i) expected.insert(i);
+    expected.insert(dds::kMasterTickId);
+    std::map<int, Trajectory> references;
+    std::uint64_t late_ticks = 0;
+    const auto wall_start = std::chrono::steady_clock::now();
+    double next_progress = 1.0;
+    for (std::uint64_t tick = 0; !g_stop; ++tick) {
+      if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
+      const cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase())};
+      clock.write(now);
+      if (mission.phase() == hil::Phase::Done) break;
+      // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
+      std::set<int> answered;
+      const auto deadline = std::chrono::steady_clock::now() +
+                            std::chrono::duration<double>(tick == 0 ? 60.0 : tick_timeout);
+      auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+      while (!realtime && answered.size() < expected.size() && !g_stop) {
+        if (std::chrono::steady_clock::now() > deadline) {
+          ++late_ticks;
+          spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
+          break;
+        }
+        waitset.wait(std::chrono::milliseconds(20));
+        answers.take([&](const cinemesh_msg_TickDone& m) {
+          if (m.tick == tick && expected.count(m.drone) != 0) answered.insert(m.drone);
+        });
+        if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
+          clock.write(now);
+          resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
+        }
+      }
+      trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+        std::string why;
+        if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
+          references.insert_or_assign(t->id, Trajectory(t->stamp, t->dt, t->points));
+        }
+      });
+      for (hil::BebopEmulator* emulator : emulators) emulator->link().drain();  // this tick's PCMDs
+      for (int i = 0; i < n; ++i) {
+        const auto found = references.find(i);
+        bench.set_reference(i, found != references.end() && mission.phase() == hil::Phase::Shoot
+                                   ? std::optional<Vec3>(found->second.position(bench.time()))
+                                   : std::nullopt);
+      }
+      for (int k = 0; k < physics_per_tick; ++k) bench.step();
+      if (realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
+      if (bench.time() >= next_progress) {
+        const hil::BenchMetrics m = bench.metrics();
+        std::cout << fmt::format("t {:6.1f} s  {:<8} shoot {:5.1f}/{:.1f} s  in frame {:5.1f}%  collisions {}  {:4.1f}x",
+                                 bench.time(), hil::to_string(mission.phase()), bench.script_time(), shoot,
+                                 m.actor_in_frame_pct, m.collisions.size(), m.sim_speed)
+                  << std::endl;
+        next_progress += 1.0;
+      }
+    }
+    // Tell everyone it is over, a few times (a node may be between waits).
+    for (int k = 0; k < 5; ++k) {
+      clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt,
+                                        bench.script_time(), static_cast<int>(hil::Phase::Done)});
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    bench.write_outputs(out);
+    nlohmann::json metrics = hil::to_json(bench.metrics());
+    metrics["drones"] = n;
+    metrics["scenario"] = scenario.name;
+    metrics["mode"] = realtime ? "realtime" : "lockstep";
+    metrics["late_ticks"] = late_ticks;
+    metrics["all_landed"] = mission.all_landed();
+    std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
+    spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
+    return g_stop ? 130 : 0;
+  } catch (const std::exception& e) {
+    spdlog::error("bench: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,86 @@
+// cinemesh-master: the master drone's process. On every bench clock tick it takes
+// the drones' states; during the shoot it re-plans the team at 5 Hz (greedy
+// planner on the actor's forecast) and publishes the plan and the forecast, then
+// answers the tick.
+
+#include "cinemesh/common/messages.hpp"
+#include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/topics.hpp"
+#include "cinemesh/master/greedy_planner.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+
+using namespace cinemesh;
+
+int main(int argc, char** argv) {
+  CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
+  NodeOptions node;
+  node.add_to(app);
+  double plan_period = 0.2;
+  app.add_option("--plan-period", plan_period, "Re-planning period [s] (simulated)")->check(CLI::Range(0.02, 5.0));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    node.apply();
+    const Scenario scenario = load_scenario(node.scenario);
+    const int n = node.drones > 0 ? node.drones : scenario.drones.count;
+    const PlanningWorld world = PlanningWorld::from_scenario(scenario);
+    GreedyPlanner planner(scenario.planner, world);
+    const ActorScript script(scenario.actor, scenario.duration);
+
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
+    const dds::Writer<cinemesh_msg_Plan> plans(topics.participant, topics.plan, topics.plan_qos);
+    const dds::Writer<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, topics.actor_qos);
+    const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
+    dds::WaitSet waitset(topics.participant);
+    waitset.attach(clock);
+    spdlog::info("master: {} drones on domain {}, planning every {:.2f} s", n, node.domain, plan_period);
+
+    std::map<int, msg::DroneState> latest;
+    msg::Rejections rejected;
+    std::optional<std::uint64_t> last_tick;
+    std::uint32_t counter = 0;
+    double next_plan = 0.0;
+    for (;;) {
+      waitset.wait(std::chrono::milliseconds(500));
+      std::optional<cinemesh_msg_SimClock> tick;
+      clock.take([&](const cinemesh_msg_SimClock& c) { tick = c; });
+      if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
+      last_tick = tick->tick;
+      states.take([&](const cinemesh_msg_DroneState& m) {
+        std::string why;
+        if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) latest[s->drone] = *s;
+        else rejected.add("drone_state", why);
+      });
+      if (tick->phase == 2 && tick->time + 1e-9 >= next_plan && static_cast<int>(latest.size()) == n) {
+        next_plan = tick->time + plan_period;
+        PlanningInput input;
+        input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
+                                     scenario.planner.lattice.step_dt);
+        for (int i = 0; i < n; ++i) input.drones.push_back(latest.at(i).position);
+        const Plan plan = planner.plan(input);
+        msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}};
+        for (const DronePlan& d : plan.drones) out.drones[d.id] = d.positions;
+        const msg::PlanMessage plan_message(out);
+        plans.write(plan_message.get());
+        // The actor's forecast for the local planners: every 0.5 s over 10 s, from the script.
+        msg::TimedPoints forecast{-1, tick->time, 0.5, input.actor.front().heading, {}};
+        for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
+        const msg::ForecastMessage forecast_message(forecast);
+        forecasts.write(forecast_message.get());
+      }
+      done.write(cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick});
+      if (tick->phase == 5) break;
+    }
+    spdlog::info("master: done after {} plans; {} rejected samples", counter, rejected.total());
+    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("master: rejected {} x {}", count, reason);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("master: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,186 @@
+// cinemesh-onboard --drone N: one drone's companion-computer process. It flies its
+// Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every bench
+// clock tick: takes in the telemetry, the master's plan and forecast and the other
+// drones' expected trajectories, runs the FlightController (local replans at
+// 5 Hz, tracking at 50 Hz) or the mission phase's manoeuvre, sends the piloting
+// command, publishes its state and trajectory, and answers the tick.
+
+#include "cinemesh/common/messages.hpp"
+#include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/occupancy_grid.hpp"
+#include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/topics.hpp"
+#include "cinemesh/onboard/bebop_autopilot.hpp"
+#include "cinemesh/onboard/flight_controller.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <map>
+#include <thread>
+
+using namespace cinemesh;
+
+namespace {
+
+enum Phase { kTakeOff = 0, kClimb = 1, kShoot = 2, kReturn = 3, kLand = 4, kDone = 5 };
+
+Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp, t.dt, t.points); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cinemesh-onboard: one drone's local planner, tracker and Bebop link, over DDS"};
+  NodeOptions node;
+  node.add_to(app);
+  int drone = 0;
+  std::string bebop = "192.168.42.1:44444";
+  double connect_timeout = 10.0;
+  app.add_option("--drone", drone, "This drone's index in the team")->required()->check(CLI::Range(0, 15));
+  app.add_option("--bebop", bebop, "The Bebop's discovery endpoint IPv4[:PORT]")->capture_default_str();
+  app.add_option("--connect-timeout", connect_timeout, "Keep trying to reach the Bebop this long [s]")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  const std::string name = "onboard " + std::to_string(drone);
+  try {
+    node.apply();
+    const Scenario scenario = load_scenario(node.scenario);
+    const int n = node.drones > 0 ? node.drones : scenario.drones.count;
+    if (drone >= n) throw std::runtime_error("--drone " + std::to_string(drone) + " is not in a team of " + std::to_string(n));
+    const Vec3 launch = drone_start_positions(scenario, n)[static_cast<std::size_t>(drone)];
+    const SignedDistanceField field(rasterize(scenario.obstacles, scenario.world.bounds, scenario.world.resolution));
+    FlightControllerConfig config;
+    config.tracker.max_tilt = scenario.drones.dynamics.max_tilt;
+    config.tracker.max_vertical_speed = scenario.drones.dynamics.max_vertical_speed;
+    config.tracker.max_rotation_speed = scenario.drones.dynamics.max_rotation_speed;
+    config.tracker.drag = scenario.drones.dynamics.drag;
+    FlightController controller(config, field);
+    StateEstimator estimator;
+
+    BebopAutopilot autopilot(bebop_config_for(bebop));
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(connect_timeout);
+    for (;;) {
+      try {
+        autopilot.connect();
+        break;
+      } catch (const AutopilotError& e) {
+        if (std::chrono::steady_clock::now() > give_up) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    }
+    spdlog::info("{}: connected to the Bebop at {}", name, bebop);
+
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, topics.plan_qos);
+    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, topics.actor_qos);
+    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory,
+                                                                    topics.trajectory_qos);
+    const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
+    const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory,
+                                                                topics.trajectory_qos);
+    const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
+    dds::WaitSet waitset(topics.participant);
+    waitset.attach(clock);
+
+    msg::Rejections rejected;
+    std::map<int, Trajectory> others;
+    std::optional<std::uint64_t> last_tick;
+    int phase = -1;
+    bool took_off = false;
+    bool landing = false;
+    for (;;) {
+      waitset.wait(std::chrono::milliseconds(500));
+      std::optional<cinemesh_msg_SimClock> tick;
+      clock.take([&](const cinemesh_msg_SimClock& c) { tick = c; });
+      if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
+      last_tick = tick->tick;
+      const double t = tick->time;
+      autopilot.drain();  // the telemetry of the bench's last step
+      const msg::Limits limits;
+      plans.take([&](const cinemesh_msg_Plan& m) {
+        std::string why;
+        const auto plan = msg::accept(m, t, limits, why);
+        if (!plan) return rejected.add("plan", why);
+        if (phase != kShoot) return;
+        const auto mine = plan->drones.find(drone);
+        if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
+        controller.set_shot(Trajectory(plan->stamp, plan->step_dt, mine->second));
+      });
+      forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
+        std::string why;
+        const auto forecast = msg::accept(m, t, limits, why);
+        if (!forecast) return rejected.add("actor", why);
+        if (forecast->id == -1) controller.set_actor_forecast(trajectory_of(*forecast));
+      });
+      trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+        std::string why;
+        const auto trajectory = msg::accept(m, t, limits, why);
+        if (!trajectory) return rejected.add("trajectory", why);
+        if (trajectory->id != drone) others.insert_or_assign(trajectory->id, trajectory_of(*trajectory));
+      });
+      std::vector<Trajectory> other_list;
+      for (const auto& [id, trajectory] : others) other_list.push_back(trajectory);
+      controller.set_others(std::move(other_list));
+
+      const Telemetry telemetry = autopilot.telemetry();
+      const std::optional<DroneEstimate> estimate = estimator.update(telemetry, t);
+      if (tick->phase != phase) {
+        phase = tick->phase;
+        spdlog::info("{}: t {:.2f} s phase {}", name, t, phase);
+        if (estimate && (phase == kClimb || phase == kTakeOff)) {
+          controller.set_shot(Trajectory(t, 1.0, {launch}));
+          controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
+        }
+        if (estimate && phase == kReturn) {
+          const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);
+          controller.set_shot(Trajectory(t, 0.5, return_to_launch_path(estimate->position, launch, height, field)));
+        }
+      }
+      const bool landed = telemetry.flying_state == arsdk::FlyingState::Landed;
+      if (phase == kTakeOff && landed && !took_off) {
+        autopilot.take_off();
+        took_off = true;
+        controller.set_shot(Trajectory(t, 1.0, {launch}));
+      }
+      if (phase == kLand && !landing) {
+        autopilot.land();
+        landing = true;
+      }
+      const bool flying = telemetry.flying_state == arsdk::FlyingState::Hovering ||
+                          telemetry.flying_state == arsdk::FlyingState::Flying;
+      PilotingCommand command;
+      if (estimate && flying && !landing) {
+        const FlightCommand out = controller.tick(t, *estimate, tick->dt);
+        command = out.piloting;
+        autopilot.set_camera_orientation(out.gimbal_tilt_deg, 0.0);
+        if (out.replanned) {
+          const Trajectory& mine = controller.trajectory();
+          msg::TimedPoints points{drone, t, 0.5, 0.0, {}};
+          for (int k = 0; k <= config.local.free_waypoints; ++k) points.points.push_back(mine.position(t + 0.5 * k));
+          const msg::TrajectoryMessage message(points);
+          expected.write(message.get());
+        }
+      }
+      autopilot.send_piloting_now(command, static_cast<std::uint32_t>(std::llround(t * 1000.0)));
+      if (estimate) {
+        msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
+                              static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
+                              telemetry.battery_percent.value_or(0)};
+        states.write(msg::to_message(state));
+      }
+      done.write(cinemesh_msg_TickDone{drone, tick->tick});
+      if (phase == kDone) break;
+    }
+    const LinkStatus link = autopilot.link_status();
+    spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
+                 controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
+                 link.unknown_commands);
+    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
+    autopilot.disconnect();
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", name, e.what());
+    return 1;
+  }
+}
