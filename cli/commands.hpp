@@ -30,6 +30,9 @@ Runner add_fly_command(CLI::App& app);
 /// `cinemesh bench hil`: the bench's speed with and without cameras, and the renderer's frame time.
 int run_hil_bench(bool json, bool quick);
 
+/// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
+Runner add_run_command(CLI::App& app);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

@@ -26,7 +26,8 @@ using namespace cinemesh;
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
+// First Ctrl-C: land now; the second: stop at once.
+volatile std::sig_atomic_t g_interrupts = 0;
 
 }  // namespace
 
@@ -50,8 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = 1; });
-  std::signal(SIGTERM, [](int) { g_stop = 1; });
+  std::signal(SIGINT, [](int) { g_interrupts = g_interrupts + 1; });
+  std::signal(SIGTERM, [](int) { g_interrupts = g_interrupts + 1; });
+  const auto stopped = [] { return g_interrupts >= 2; };
   try {
     node.apply();
     const Scenario scenario = load_scenario(node.scenario);
@@ -96,7 +98,11 @@ int main(int argc, char** argv) {
     std::uint64_t late_ticks = 0;
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
-    for (std::uint64_t tick = 0; !g_stop; ++tick) {
+    for (std::uint64_t tick = 0; !stopped(); ++tick) {
+      if (g_interrupts == 1 && mission.phase() != hil::Phase::Land && mission.phase() != hil::Phase::Done) {
+        spdlog::warn("bench: interrupted: landing every drone (interrupt again to stop at once)");
+        mission.land_now(bench);
+      }
       if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
       const cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase())};
       clock.write(now);
@@ -106,7 +112,7 @@ int main(int argc, char** argv) {
       const auto deadline = std::chrono::steady_clock::now() +
                             std::chrono::duration<double>(tick == 0 ? 60.0 : tick_timeout);
       auto resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
-      while (!realtime && answered.size() < expected.size() && !g_stop) {
+      while (!realtime && answered.size() < expected.size() && !stopped()) {
         if (std::chrono::steady_clock::now() > deadline) {
           ++late_ticks;
           spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
@@ -160,7 +166,7 @@ int main(int argc, char** argv) {
     metrics["all_landed"] = mission.all_landed();
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
-    return g_stop ? 130 : 0;
+    return g_interrupts > 0 ? 130 : 0;
   } catch (const std::exception& e) {
     spdlog::error("bench: {}", e.what());
     return 1;

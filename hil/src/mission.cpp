@@ -35,6 +35,12 @@ void Mission::enter(Phase next, double time) {
   phase_start_ = time;
 }
 
+void Mission::land_now(Bench& bench) {
+  if (phase_ == Phase::Land || phase_ == Phase::Done) return;
+  bench.stop_shoot();
+  enter(Phase::Land, bench.time());
+}
+
 bool Mission::update(Bench& bench) {
   const double t = bench.time();
   const bool late = t - phase_start_ > phase_timeout_;

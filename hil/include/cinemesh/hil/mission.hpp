@@ -23,6 +23,8 @@ class Mission {
   /// bench's shoot); true when the phase changed.
   bool update(Bench& bench);
   Phase phase() const { return phase_; }
+  /// Ends the shoot early (Ctrl-C): the drones land where they are.
+  void land_now(Bench& bench);
   const std::vector<Vec3>& starts() const { return starts_; }
   /// Every drone landed at the end (not crashed, not cut short).
   bool all_landed() const { return all_landed_; }

@@ -1,0 +1,244 @@
+// `cinemesh run`: the distributed flight. Starts cinemesh-hil (the bench), then
+// cinemesh-master and one cinemesh-onboard per drone, each a process of its own
+// that talks to the others only over DDS (and ARSDK3 to its emulated Bebop), on
+// a loopback-only DDS configuration and a fresh domain; shows the bench's
+// progress; stops them cleanly; writes report.md beside the bench's outputs.
+
+#include "commands.hpp"
+#include "dds_config.hpp"
+#include "statistics.hpp"
+
+#include "cinemesh/common/net.hpp"
+#include "cinemesh/common/scenario.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+namespace cinemesh::cli {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct RunOptions {
+  std::string scenario = "suburban";
+  int drones = 0;
+  std::string out = "out/run";
+  bool realtime = false;
+  bool lockstep = false;  // the default; the flag is there to say it
+  double duration = 0.0;
+  bool no_video = false;
+};
+
+volatile std::sig_atomic_t g_interrupted = 0;
+
+/// A child process with its output in a log file.
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  int exit_code = -1;
+};
+
+Child spawn(const std::string& name, const std::filesystem::path& program, const std::vector<std::string>& arguments,
+            const std::filesystem::path& log) {
+  std::vector<std::string> argv_storage{program.string()};
+  argv_storage.insert(argv_storage.end(), arguments.begin(), arguments.end());
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed for " + name);
+  if (pid == 0) {
+    setpgid(0, 0);  // the launcher forwards signals itself
+    FILE* out = std::fopen(log.c_str(), "w");
+    if (out != nullptr) {
+      dup2(fileno(out), STDOUT_FILENO);
+      dup2(fileno(out), STDERR_FILENO);
+    }
+    std::vector<char*> argv;
+    for (std::string& a : argv_storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(program.c_str(), argv.data());
+    std::perror(("exec " + program.string()).c_str());
+    _exit(127);
+  }
+  return Child{name, pid, -1};
+}
+
+bool reap(Child& child, bool block) {
+  if (child.exit_code >= 0 || child.pid <= 0) return true;
+  int status = 0;
+  const pid_t r = waitpid(child.pid, &status, block ? 0 : WNOHANG);
+  if (r != child.pid) return false;
+  child.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return true;
+}
+
+/// A discovery port base with @p count free ports on loopback.
+int free_port_base(int count) {
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    const int base = 20000 + static_cast<int>((static_cast<unsigned>(getpid()) * 7919U + attempt * 104729U) % 30000U);
+    bool free = true;
+    for (int i = 0; i < count && free; ++i) {
+      try {
+        net::TcpListener::listen("127.0.0.1", static_cast<std::uint16_t>(base + i));
+      } catch (const net::NetError&) {
+        free = false;
+      }
+    }
+    if (free) return base;
+  }
+  throw std::runtime_error("no free block of loopback ports for the emulators");
+}
+
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_report(const std::filesystem::path& out, const nlohmann::json& m, const std::vector<Child>& children,
+                  double wall_s) {
+  std::ofstream r(out / "report.md");
+  r << "# cinemesh run: " << m.value("scenario", "?") << ", " << m.value("drones", 0) << " drones ("
+    << m.value("mode", "?") << ")\n\n";
+  r << "![flown paths](topdown.png)\n\n";
+  r << "| figure | value |\n|---|---|\n";
+  const auto row = [&](const char* label, const std::string& value) { r << "| " << label << " | " << value << " |\n"; };
+  const auto number = [&](const char* key, const char* unit) {
+    return m.contains(key) && m[key].is_number() ? fmt::format("{:.2f}{}", m[key].get<double>(), unit) : std::string("-");
+  };
+  row("shoot filmed", number("filmed_s", " s"));
+  row("simulated", number("duration_s", " s"));
+  row("wall time", fmt::format("{:.1f} s", wall_s));
+  row("collisions", std::to_string(m.value("collisions", nlohmann::json::array()).size()));
+  row("closest drone pair (surfaces)", number("min_drone_drone_m", " m"));
+  row("closest obstacle (surface)", number("min_drone_obstacle_m", " m"));
+  row("actor in frame", number("actor_in_frame_pct", " %"));
+  row("actor occluded", number("actor_occluded_pct", " %"));
+  row("another drone in frame", number("inter_drone_visibility_pct", " %"));
+  row("camera separation at the actor", number("mean_camera_separation_deg", " deg"));
+  row("tracking error RMS", number("tracking_rms_m", " m"));
+  row("late lock-step ticks", std::to_string(m.value("late_ticks", 0)));
+  row("all landed", m.value("all_landed", false) ? "yes" : "no");
+  r << "\n## Cameras\n\n";
+  for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
+  r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";
+  for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.name << ".log) |\n";
+}
+
+int run_distributed(const RunOptions& o) {
+  const std::filesystem::path scenario_file = resolve_scenario(o.scenario);
+  const Scenario scenario = load_scenario(scenario_file);  // fail here, clearly, before any process starts
+  const int n = o.drones > 0 ? o.drones : scenario.drones.count;
+  const std::filesystem::path out(o.out);
+  const std::filesystem::path logs = out / "logs";
+  std::filesystem::create_directories(logs);
+  const std::filesystem::path dds_config = std::filesystem::absolute(out / "cyclonedds.xml");
+  std::ofstream(dds_config) << kLoopbackDdsConfig;
+  const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
+  const int domain = 1 + static_cast<int>(static_cast<unsigned>(getpid()) % 200U);
+  const int port_base = free_port_base(n);
+  const std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
+                                        std::to_string(n), "--domain", std::to_string(domain), "--dds-config",
+                                        dds_config.string()};
+  std::cerr << fmt::format("run: {} with {} drones, {} processes on DDS domain {} (loopback only), {} -> {}/\n",
+                           scenario.name, n, n + 2, domain, o.realtime ? "real time" : "lock-step", out.string());
+  const auto start = Clock::now();
+  std::vector<Child> children;
+  std::vector<std::string> bench_args = common;
+  for (const std::string& a : {std::string("--out"), out.string(), std::string("--port-base"), std::to_string(port_base)}) {
+    bench_args.push_back(a);
+  }
+  if (o.realtime) bench_args.emplace_back("--realtime");
+  if (o.duration > 0.0) bench_args.insert(bench_args.end(), {"--duration", fmt::format("{}", o.duration)});
+  if (o.no_video) bench_args.emplace_back("--no-video");
+  children.push_back(spawn("hil", bin / "cinemesh-hil", bench_args, logs / "hil.log"));
+  // The bench listens for the drones before they are started.
+  const auto ready_deadline = Clock::now() + 20s;
+  while (read_file(logs / "hil.log").find("bench ready") == std::string::npos) {
+    if (reap(children[0], false) || Clock::now() > ready_deadline) {
+      throw std::runtime_error("the bench did not start; see " + (logs / "hil.log").string() + ":\n" +
+                               read_file(logs / "hil.log"));
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  children.push_back(spawn("master", bin / "cinemesh-master", common, logs / "master.log"));
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i)});
+    children.push_back(spawn(fmt::format("onboard-{}", i), bin / "cinemesh-onboard", args, logs / fmt::format("onboard-{}.log", i)));
+  }
+  std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
+  int forwarded = 0;
+  std::size_t shown = 0;
+  while (!reap(children[0], false)) {
+    if (g_interrupted > forwarded) {
+      kill(children[0].pid, SIGINT);  // the bench lands the drones, then ends the run
+      forwarded = g_interrupted;
+    }
+    // Show the bench's progress lines.
+    const std::string log = read_file(logs / "hil.log");
+    for (std::size_t at = log.find('\n', shown); at != std::string::npos; at = log.find('\n', shown)) {
+      const std::string line = log.substr(shown, at - shown);
+      if (line.rfind("t ", 0) == 0) std::cerr << "\r  " << line << "   " << std::flush;
+      shown = at + 1;
+    }
+    // A node that died early leaves the bench waiting: say so.
+    for (std::size_t i = 1; i < children.size(); ++i) {
+      if (children[i].exit_code < 0 && reap(children[i], false) && children[i].exit_code != 0) {
+        std::cerr << fmt::format("\nrun: {} exited with {}; see {}\n", children[i].name, children[i].exit_code,
+                                 (logs / (children[i].name + ".log")).string());
+      }
+    }
+    std::this_thread::sleep_for(100ms);
+  }
+  std::cerr << "\n";
+  // The bench is done: the others end on its last clock; give them a moment, then stop them.
+  const auto stop_deadline = Clock::now() + 5s;
+  for (Child& c : children) {
+    while (!reap(c, false) && Clock::now() < stop_deadline) std::this_thread::sleep_for(20ms);
+    if (!reap(c, false)) {
+      kill(c.pid, SIGTERM);
+      reap(c, true);
+    }
+  }
+  const double wall = milliseconds_since(start) / 1000.0;
+  nlohmann::json metrics;
+  if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
+  if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
+  write_report(out, metrics, children, wall);
+  bool processes_ok = true;
+  for (const Child& c : children) processes_ok = processes_ok && (c.exit_code == 0 || (c.name == "hil" && c.exit_code == 130));
+  std::cout << fmt::format(
+      "{}: {} drones, shoot {:.1f} s in {:.1f} s simulated, {:.1f} s wall; collisions {}; actor in frame {:.1f}%; "
+      "all landed: {}; processes: {}\nwrote {}/metrics.json, report.md, topdown.png, camera-N.mp4, logs/\n",
+      scenario.name, n, metrics.value("filmed_s", 0.0), metrics.value("duration_s", 0.0), wall,
+      metrics["collisions"].size(), metrics.value("actor_in_frame_pct", 0.0), metrics.value("all_landed", false) ? "yes" : "no",
+      processes_ok ? "all exited cleanly" : "some failed (see report.md)", out.string());
+  if (!processes_ok) return 1;
+  return metrics["collisions"].empty() && metrics.value("all_landed", false) ? 0 : 3;
+}
+
+}  // namespace
+
+Runner add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "The distributed flight: bench, master and one onboard process per drone over DDS (loopback only)");
+  cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one")->capture_default_str();
+  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
+  cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
+  auto* realtime = cmd->add_flag("--realtime", options->realtime, "Free-running real time");
+  cmd->add_flag("--lockstep", options->lockstep, "Lock-step: time advances when every node answered the tick (the default)")
+      ->excludes(realtime);
+  cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
+  return [options]() { return run_distributed(*options); };
+}
+
+}  // namespace cinemesh::cli
