@@ -306,4 +306,56 @@ TEST(CinemeshFly, BadScenarioAndOptionsFailClearly) {
   EXPECT_NE(r.err.find("--drones"), std::string::npos) << r.err;
 }
 
+TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
+  const auto dir = fresh_dir("run");
+  const CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.err.find("loopback only"), std::string::npos) << r.err;
+  std::ifstream metrics_file(dir / "metrics.json");
+  ASSERT_TRUE(metrics_file.good());
+  const auto m = nlohmann::json::parse(metrics_file);
+  EXPECT_EQ(m["drones"], 2);
+  EXPECT_EQ(m["scenario"], "open-field");
+  EXPECT_EQ(m["mode"], "lockstep");
+  EXPECT_EQ(m["late_ticks"], 0) << "every node answered every tick";
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_GT(m["actor_in_frame_pct"].get<double>(), 90.0);
+  EXPECT_GT(m["filmed_s"].get<double>(), 2.9);
+  for (const char* file : {"report.md", "topdown.png", "camera-0.mp4", "camera-1.mp4", "cyclonedds.xml", "logs/hil.log",
+                           "logs/master.log", "logs/onboard-0.log", "logs/onboard-1.log"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+  }
+  std::ifstream config(dir / "cyclonedds.xml");
+  const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+}
+
+TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
+  const std::filesystem::path bin = std::filesystem::path(CINEMESH_BIN).parent_path();
+  const auto node = [&](const std::string& command) {
+    const std::string line = (bin / command).string() + " 2>&1";
+    FILE* pipe = popen(line.c_str(), "r");
+    std::string out;
+    std::array<char, 512> buffer{};
+    while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) out += buffer.data();
+    const int status = pclose(pipe);
+    return std::make_pair(WEXITSTATUS(status), out);
+  };
+  const std::string scenario = std::string(CINEMESH_SCENARIO_DIR) + "/open-field.yaml";
+  auto [code, out] = node("cinemesh-onboard --scenario " + scenario);
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("--drone is required"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-onboard --scenario " + scenario + " --drones 2 --drone 5 --bebop 127.0.0.1:9");
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("not in a team of 2"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-master --scenario /no/such.yaml");
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("such.yaml"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-hil --scenario " + scenario + " --domain 999");
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("--domain"), std::string::npos) << out;
+}
+
 }  // namespace
