@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -53,7 +54,8 @@ Child spawn(const std::string& name, const std::filesystem::path& program, const
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed for " + name);
   if (pid == 0) {
-    setpgid(0, 0);  // the launcher forwards signals itself
+    setpgid(0, 0);                   // the launcher forwards Ctrl-C itself
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // and if the launcher dies, its flight ends too
     FILE* out = std::fopen(log.c_str(), "w");
     if (out != nullptr) {
       dup2(fileno(out), STDOUT_FILENO);

@@ -358,4 +358,17 @@ TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
   EXPECT_NE(out.find("--domain"), std::string::npos) << out;
 }
 
+TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
+  nlohmann::json runs[2];
+  for (int k = 0; k < 2; ++k) {
+    const auto dir = fresh_dir("run_repeat_" + std::to_string(k));
+    const CommandResult r = run("run --scenario narrow-gap --drones 2 --duration 3 --no-video --out " + dir.string());
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    std::ifstream in(dir / "metrics.json");
+    runs[k] = nlohmann::json::parse(in);
+    runs[k].erase("sim_speed");  // wall-clock dependent
+  }
+  EXPECT_EQ(runs[0], runs[1]) << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
+}
+
 }  // namespace

@@ -101,7 +101,7 @@ std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits&
 std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
                                   std::string& why) {
   Gate gate(now, limits, why);
-  TimedPoints out{m.drone, m.stamp, m.dt, 0.0, {}};
+  TimedPoints out{m.drone, m.counter, m.stamp, m.dt, 0.0, {}};
   if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp) || !gate.step(m.dt, "dt") ||
       !points(gate, m.waypoints, 1, kMaxTimedPoints, "waypoints", out.points)) {
     return std::nullopt;
@@ -112,7 +112,7 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, doub
 std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
                                   std::string& why) {
   Gate gate(now, limits, why);
-  TimedPoints out{m.source, m.stamp, m.dt, m.heading, {}};
+  TimedPoints out{m.source, m.counter, m.stamp, m.dt, m.heading, {}};
   if (m.source < -1 || m.source >= limits.max_drones) {
     why = "source " + std::to_string(m.source) + " is neither -1 (fusion) nor a camera id";
     return std::nullopt;
@@ -151,6 +151,7 @@ PlanMessage::PlanMessage(const Plan& plan) {
 TrajectoryMessage::TrajectoryMessage(const TimedPoints& trajectory) {
   for (const Vec3& p : trajectory.points) points_.push_back(vec(p));
   message_.drone = trajectory.id;
+  message_.counter = trajectory.counter;
   message_.stamp = trajectory.stamp;
   message_.dt = trajectory.dt;
   message_.waypoints._buffer = points_.data();
@@ -160,6 +161,7 @@ TrajectoryMessage::TrajectoryMessage(const TimedPoints& trajectory) {
 ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
   for (const Vec3& p : forecast.points) points_.push_back(vec(p));
   message_.source = forecast.id;
+  message_.counter = forecast.counter;
   message_.stamp = forecast.stamp;
   message_.dt = forecast.dt;
   message_.heading = forecast.heading;

@@ -82,7 +82,7 @@ TEST(Messages, DroneStatesTrajectoriesAndForecasts) {
   EXPECT_FALSE(accept(to_message(state), kNow, kLimits, why));
   EXPECT_EQ(why, "yaw is not finite");
 
-  TimedPoints trajectory{1, kNow, 0.5, 0.0, std::vector<Vec3>(21, Vec3(1, 1, 3))};
+  TimedPoints trajectory{1, 4, kNow, 0.5, 0.0, std::vector<Vec3>(21, Vec3(1, 1, 3))};
   EXPECT_TRUE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why)) << why;
   trajectory.dt = -0.5;
   EXPECT_FALSE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why));
@@ -92,10 +92,11 @@ TEST(Messages, DroneStatesTrajectoriesAndForecasts) {
   EXPECT_FALSE(accept(TrajectoryMessage(trajectory).get(), kNow, kLimits, why));
   EXPECT_EQ(why, "waypoints has 65 entries, expected 1..64");
 
-  TimedPoints forecast{-1, kNow, 0.5, 1.0, {Vec3(0, 0, 0.9), Vec3(0.7, 0, 0.9)}};
+  TimedPoints forecast{-1, 9, kNow, 0.5, 1.0, {Vec3(0, 0, 0.9), Vec3(0.7, 0, 0.9)}};
   const auto fused = accept(ForecastMessage(forecast).get(), kNow, kLimits, why);
   ASSERT_TRUE(fused) << why;
   EXPECT_DOUBLE_EQ(fused->heading, 1.0);
+  EXPECT_EQ(fused->counter, 9U);
   forecast.id = -2;
   EXPECT_FALSE(accept(ForecastMessage(forecast).get(), kNow, kLimits, why));
   EXPECT_NE(why.find("source -2"), std::string::npos);

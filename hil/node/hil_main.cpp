@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) {
       hil::BebopLinkConfig link;
       link.discovery_port = static_cast<std::uint16_t>(port_base + i);
+      link.paced = !realtime;  // lock-step: acknowledged events move only with the bench's steps
       const Vec3 to_actor = actor_start - starts[static_cast<std::size_t>(i)];
       auto emulator = std::make_unique<hil::BebopEmulator>(hil::bebop_model_for(scenario.drones.dynamics),
                                                            starts[static_cast<std::size_t>(i)],
@@ -95,6 +96,9 @@ int main(int argc, char** argv) {
     for (int i = 0; i < n; ++i) expected.insert(i);
     expected.insert(dds::kMasterTickId);
     std::map<int, Trajectory> references;
+    // The lock-step data barrier: samples each node had written at its last answer ([0] master, [1 + i] drone i).
+    std::vector<std::uint32_t> published(static_cast<std::size_t>(n) + 1, 0);
+    std::map<int, std::uint32_t> reference_counters;
     std::uint64_t late_ticks = 0;
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
@@ -104,7 +108,9 @@ int main(int argc, char** argv) {
         mission.land_now(bench);
       }
       if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
-      const cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase())};
+      cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase()), {}};
+      now.published._buffer = published.data();
+      now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());
       clock.write(now);
       if (mission.phase() == hil::Phase::Done) break;
       // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
@@ -120,19 +126,37 @@ int main(int argc, char** argv) {
         }
         waitset.wait(std::chrono::milliseconds(20));
         answers.take([&](const cinemesh_msg_TickDone& m) {
-          if (m.tick == tick && expected.count(m.drone) != 0) answered.insert(m.drone);
+          if (m.tick != tick || expected.count(m.drone) == 0) return;
+          answered.insert(m.drone);
+          published[static_cast<std::size_t>(m.drone + 1)] = m.published;
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
           clock.write(now);
           resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
         }
       }
-      trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
-        std::string why;
-        if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
-          references.insert_or_assign(t->id, Trajectory(t->stamp, t->dt, t->points));
+      // The drones' trajectories of this tick (the tracking references), up to what they said they wrote.
+      const auto take_trajectories = [&] {
+        trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+          std::string why;
+          if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
+            reference_counters[t->id] = std::max(reference_counters[t->id], t->counter);
+            references.insert_or_assign(t->id, Trajectory(t->stamp, t->dt, t->points));
+          }
+        });
+      };
+      const auto have_trajectories = [&] {
+        for (int i = 0; i < n; ++i) {
+          if (reference_counters[i] < published[static_cast<std::size_t>(i) + 1]) return false;
         }
-      });
+        return true;
+      };
+      take_trajectories();
+      const auto data_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (!realtime && !have_trajectories() && std::chrono::steady_clock::now() < data_deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        take_trajectories();
+      }
       for (hil::BebopEmulator* emulator : emulators) emulator->link().drain();  // this tick's PCMDs
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);
@@ -154,7 +178,7 @@ int main(int argc, char** argv) {
     // Tell everyone it is over, a few times (a node may be between waits).
     for (int k = 0; k < 5; ++k) {
       clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt,
-                                        bench.script_time(), static_cast<int>(hil::Phase::Done)});
+                                        bench.script_time(), static_cast<int>(hil::Phase::Done), {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     bench.write_outputs(out);

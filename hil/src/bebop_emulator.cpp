@@ -219,6 +219,7 @@ void BebopEmulator::step(double time, double dt) {
   flight_.step(dt);
   report_flying_state();
   send_telemetry(time);
+  link_.pump();
 }
 
 void BebopEmulator::send_telemetry(double time) {

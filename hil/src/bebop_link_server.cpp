@@ -42,7 +42,12 @@ void BebopLinkServer::send_event(std::vector<std::uint8_t> payload, bool acknowl
   } else {
     session_.send(arsdk::buffer::kEvent, std::move(payload));
   }
-  flush(Clock::now());
+  flush(Clock::now(), !config_.paced);
+}
+
+void BebopLinkServer::pump() {
+  std::lock_guard lock(mutex_);
+  flush(Clock::now(), true);
 }
 
 void BebopLinkServer::send_raw(std::vector<std::uint8_t> datagram) {
@@ -112,7 +117,7 @@ void BebopLinkServer::serve_link() {
       process_queued();
     }
     std::lock_guard lock(mutex_);
-    flush(Clock::now());  // resends of unacknowledged events
+    flush(Clock::now(), !config_.paced);  // resends of unacknowledged events (paced: replies only)
   }
 }
 
@@ -132,15 +137,15 @@ void BebopLinkServer::process_queued() {
       } else {
         ++statistics_.foreign_datagrams;
       }
-      flush(now);
+      flush(now, !config_.paced);
     }
     // Outside the lock: the handler answers with send_event().
     for (const arsdk::Frame& frame : commands) on_command_(frame, now);
   }
 }
 
-void BebopLinkServer::flush(Clock::time_point now) {
-  std::vector<std::vector<std::uint8_t>> outgoing = session_.take_outgoing(now);
+void BebopLinkServer::flush(Clock::time_point now, bool everything) {
+  std::vector<std::vector<std::uint8_t>> outgoing = everything ? session_.take_outgoing(now) : session_.take_queued();
   session_.take_completions();  // events nobody waits on; failures are in the statistics
   if (!controller_) return;
   for (const std::vector<std::uint8_t>& bytes : outgoing) {

@@ -221,6 +221,7 @@ TEST(BebopEmulator, AcksTakeOffWithTheGoldenFrameWithinATick) {
   }
   ASSERT_TRUE(reply.has_value()) << "no ack";
   EXPECT_LT(std::chrono::steady_clock::now() - sent, 50ms) << "acked within a tick of the link (10 ms) on loopback";
+  emulator.link().drain();  // the ack goes out before the command runs: let the handler finish
   emulator.step(0.005, 0.005);
   EXPECT_EQ(emulator.state().flying_state, FlyingState::TakingOff);
 }

@@ -43,20 +43,45 @@ int main(int argc, char** argv) {
     std::map<int, msg::DroneState> latest;
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
+    double last_time = 0.0;
     std::uint32_t counter = 0;
     double next_plan = 0.0;
+    dds::WaitSet state_waitset(topics.participant);
+    state_waitset.attach(states);
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
-      clock.take([&](const cinemesh_msg_SimClock& c) { tick = c; });
+      clock.take([&](const cinemesh_msg_SimClock& c) {
+        tick = c;
+        tick->published = {};  // DDS's loan: not kept past take()
+      });
       if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
       last_tick = tick->tick;
-      states.take([&](const cinemesh_msg_DroneState& m) {
-        std::string why;
-        if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) latest[s->drone] = *s;
-        else rejected.add("drone_state", why);
-      });
-      if (tick->phase == 2 && tick->time + 1e-9 >= next_plan && static_cast<int>(latest.size()) == n) {
+      const auto take_states = [&] {
+        states.take([&](const cinemesh_msg_DroneState& m) {
+          std::string why;
+          if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) latest[s->drone] = *s;
+          else rejected.add("drone_state", why);
+        });
+      };
+      take_states();
+      const bool plan_due = tick->phase == 2 && tick->time + 1e-9 >= next_plan;
+      // Lock-step barrier: plan on every drone's state of the last tick.
+      const auto have_last_states = [&] {
+        if (static_cast<int>(latest.size()) < n) return false;
+        for (const auto& [id, s] : latest) {
+          if (s.stamp + 1e-9 < last_time) return false;
+        }
+        return true;
+      };
+      const auto barrier_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (plan_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
+        state_waitset.wait(std::chrono::milliseconds(20));
+        take_states();
+      }
+      if (plan_due && !have_last_states()) spdlog::warn("master: tick {}: planning without every drone's last state", tick->tick);
+      last_time = tick->time;
+      if (plan_due && static_cast<int>(latest.size()) == n) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
         input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
@@ -68,12 +93,12 @@ int main(int argc, char** argv) {
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());
         // The actor's forecast for the local planners: every 0.5 s over 10 s, from the script.
-        msg::TimedPoints forecast{-1, tick->time, 0.5, input.actor.front().heading, {}};
+        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}};
         for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      done.write(cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick});
+      done.write(cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter});
       if (tick->phase == 5) break;
     }
     spdlog::info("master: done after {} plans; {} rejected samples", counter, rejected.total());

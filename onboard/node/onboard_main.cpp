@@ -82,9 +82,15 @@ int main(int argc, char** argv) {
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
+    dds::WaitSet data_waitset(topics.participant);  // the lock-step data barrier
+    data_waitset.attach(plans);
+    data_waitset.attach(forecasts);
+    data_waitset.attach(trajectories);
 
     msg::Rejections rejected;
     std::map<int, Trajectory> others;
+    std::uint32_t plan_counter = 0, forecast_counter = 0, written = 0;
+    std::map<int, std::uint32_t> trajectory_counters;
     std::optional<std::uint64_t> last_tick;
     int phase = -1;
     bool took_off = false;
@@ -92,33 +98,62 @@ int main(int argc, char** argv) {
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
-      clock.take([&](const cinemesh_msg_SimClock& c) { tick = c; });
+      std::vector<std::uint32_t> published;  // the sample's sequence is DDS's loan: copy it
+      clock.take([&](const cinemesh_msg_SimClock& c) {
+        if (c.published._length > 18) return rejected.add("clock", "more published counts than nodes");
+        tick = c;
+        tick->published = {};
+        published.assign(c.published._buffer, c.published._buffer + c.published._length);
+      });
       if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
       last_tick = tick->tick;
       const double t = tick->time;
       autopilot.drain();  // the telemetry of the bench's last step
       const msg::Limits limits;
-      plans.take([&](const cinemesh_msg_Plan& m) {
-        std::string why;
-        const auto plan = msg::accept(m, t, limits, why);
-        if (!plan) return rejected.add("plan", why);
-        if (phase != kShoot) return;
-        const auto mine = plan->drones.find(drone);
-        if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
-        controller.set_shot(Trajectory(plan->stamp, plan->step_dt, mine->second));
-      });
-      forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
-        std::string why;
-        const auto forecast = msg::accept(m, t, limits, why);
-        if (!forecast) return rejected.add("actor", why);
-        if (forecast->id == -1) controller.set_actor_forecast(trajectory_of(*forecast));
-      });
-      trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
-        std::string why;
-        const auto trajectory = msg::accept(m, t, limits, why);
-        if (!trajectory) return rejected.add("trajectory", why);
-        if (trajectory->id != drone) others.insert_or_assign(trajectory->id, trajectory_of(*trajectory));
-      });
+      const auto take_data = [&] {
+        plans.take([&](const cinemesh_msg_Plan& m) {
+          std::string why;
+          const auto plan = msg::accept(m, t, limits, why);
+          if (!plan) return rejected.add("plan", why);
+          plan_counter = std::max(plan_counter, plan->counter);
+          if (phase != kShoot && tick->phase != kShoot) return;
+          const auto mine = plan->drones.find(drone);
+          if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
+          controller.set_shot(Trajectory(plan->stamp, plan->step_dt, mine->second));
+        });
+        forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
+          std::string why;
+          const auto forecast = msg::accept(m, t, limits, why);
+          if (!forecast) return rejected.add("actor", why);
+          if (forecast->id != -1) return;
+          forecast_counter = std::max(forecast_counter, forecast->counter);
+          controller.set_actor_forecast(trajectory_of(*forecast));
+        });
+        trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+          std::string why;
+          const auto trajectory = msg::accept(m, t, limits, why);
+          if (!trajectory) return rejected.add("trajectory", why);
+          if (trajectory->id == drone) return;
+          trajectory_counters[trajectory->id] = std::max(trajectory_counters[trajectory->id], trajectory->counter);
+          others.insert_or_assign(trajectory->id, trajectory_of(*trajectory));
+        });
+      };
+      // Lock-step: hold everything the others wrote before they answered the last tick.
+      const auto barrier_met = [&] {
+        if (!published.empty() && (plan_counter < published[0] || forecast_counter < published[0])) return false;
+        for (std::size_t j = 1; j < published.size(); ++j) {
+          const int other = static_cast<int>(j) - 1;
+          if (other != drone && trajectory_counters[other] < published[j]) return false;
+        }
+        return true;
+      };
+      take_data();
+      const auto barrier_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      while (!barrier_met() && std::chrono::steady_clock::now() < barrier_deadline) {
+        data_waitset.wait(std::chrono::milliseconds(20));
+        take_data();
+      }
+      if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
       std::vector<Trajectory> other_list;
       for (const auto& [id, trajectory] : others) other_list.push_back(trajectory);
       controller.set_others(std::move(other_list));
@@ -156,7 +191,7 @@ int main(int argc, char** argv) {
         autopilot.set_camera_orientation(out.gimbal_tilt_deg, 0.0);
         if (out.replanned) {
           const Trajectory& mine = controller.trajectory();
-          msg::TimedPoints points{drone, t, 0.5, 0.0, {}};
+          msg::TimedPoints points{drone, ++written, t, 0.5, 0.0, {}};
           for (int k = 0; k <= config.local.free_waypoints; ++k) points.points.push_back(mine.position(t + 0.5 * k));
           const msg::TrajectoryMessage message(points);
           expected.write(message.get());
@@ -169,7 +204,7 @@ int main(int argc, char** argv) {
                               telemetry.battery_percent.value_or(0)};
         states.write(msg::to_message(state));
       }
-      done.write(cinemesh_msg_TickDone{drone, tick->tick});
+      done.write(cinemesh_msg_TickDone{drone, tick->tick, written});
       if (phase == kDone) break;
     }
     const LinkStatus link = autopilot.link_status();

@@ -136,6 +136,8 @@ std::vector<std::vector<std::uint8_t>> Session::take_outgoing(Clock::time_point 
   return std::exchange(outgoing_, {});
 }
 
+std::vector<std::vector<std::uint8_t>> Session::take_queued() { return std::exchange(outgoing_, {}); }
+
 std::vector<Completion> Session::take_completions() { return std::exchange(completions_, {}); }
 
 std::optional<Session::Clock::time_point> Session::next_deadline() const {

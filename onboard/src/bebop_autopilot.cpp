@@ -234,6 +234,12 @@ void BebopAutopilot::send_piloting_now(const PilotingCommand& command, std::uint
   const Clock::time_point now = Clock::now();
   send_pcmd(now);
   next_pcmd_ = now + config_.pcmd_period;  // the resends go on from this one
+  if (camera_ && camera_dirty_) {
+    // A new gimbal orientation goes with this tick's PCMD, not at the I/O thread's next wake-up.
+    session_.send(arsdk::buffer::kCommandNoAck, arsdk::encode_camera_orientation(*camera_));
+    camera_dirty_ = false;
+    next_camera_ = now + config_.camera_resend_period;
+  }
   flush(now);
 }
 

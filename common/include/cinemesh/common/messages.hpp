@@ -47,6 +47,7 @@ struct Plan {
 /// A trajectory or a forecast: points every dt from the stamp.
 struct TimedPoints {
   int id = 0;  ///< The drone (trajectories) or the source camera, -1 for the master's fusion (forecasts).
+  std::uint32_t counter = 0;  ///< Increases by one per sample of this id.
   double stamp = 0.0;
   double dt = 0.5;
   double heading = 0.0;  ///< Forecasts only.

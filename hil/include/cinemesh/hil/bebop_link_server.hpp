@@ -23,6 +23,9 @@ struct BebopLinkConfig {
   std::uint16_t discovery_port = 0;   ///< TCP discovery port (a real Bebop: 44444); 0: any free port.
   std::uint16_t c2d_port = 0;         ///< UDP port for the controller's frames (a real Bebop: 54321); 0: any.
   arsdk::SessionConfig session;
+  /// Lock-step: acknowledged events start (and resend) only on pump(), called by
+  /// the bench's step, never when an ack happens to arrive between steps.
+  bool paced = false;
 };
 
 /// Counters of the server's side.
@@ -62,6 +65,8 @@ class BebopLinkServer {
   static OutgoingFilter drop_fraction(double fraction, std::uint64_t seed);
 
   BebopLinkStatistics statistics() const;
+  /// Sends what is due, acknowledged events included (paced mode: once per step).
+  void pump();
   /// Hands every datagram already queued from the controller to the handler before
   /// returning (lock-step: the commands of a tick are in before the bench steps).
   void drain();
@@ -70,7 +75,7 @@ class BebopLinkServer {
   void serve_discovery();
   void serve_link();
   void process_queued();  // with receive_mutex_ held
-  void flush(Clock::time_point now);
+  void flush(Clock::time_point now, bool everything);
 
   BebopLinkConfig config_;
   CommandHandler on_command_;

@@ -72,6 +72,9 @@ class Session {
 
   /// The datagrams due at @p now: acks, pongs, queued frames, first sends and resends.
   std::vector<std::vector<std::uint8_t>> take_outgoing(Clock::time_point now);
+  /// Only what is queued already (acks, pongs, unacknowledged frames), without
+  /// starting or resending acknowledged frames: for an owner that paces those itself.
+  std::vector<std::vector<std::uint8_t>> take_queued();
 
   /// Completions since the last call.
   std::vector<Completion> take_completions();
