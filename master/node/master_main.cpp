@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     std::map<int, msg::DroneState> latest;
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
+    cinemesh_msg_TickDone last_answer{};
     double last_time = 0.0;
     std::uint32_t counter = 0;
     double next_plan = 0.0;
@@ -55,7 +56,12 @@ int main(int argc, char** argv) {
         tick = c;
         tick->published = {};  // DDS's loan: not kept past take()
       });
-      if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
+      if (!tick) continue;
+      if (last_tick && tick->tick <= *last_tick) {
+        // The bench sends a tick again when an answer is missing: answer again.
+        if (tick->tick == *last_tick) done.write(last_answer);
+        continue;
+      }
       last_tick = tick->tick;
       const auto take_states = [&] {
         states.take([&](const cinemesh_msg_DroneState& m) {
@@ -98,7 +104,8 @@ int main(int argc, char** argv) {
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      done.write(cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter});
+      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter};
+      done.write(last_answer);
       if (tick->phase == 5) break;
     }
     spdlog::info("master: done after {} plans; {} rejected samples", counter, rejected.total());

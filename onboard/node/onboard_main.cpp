@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
     std::uint32_t plan_counter = 0, forecast_counter = 0, written = 0;
     std::map<int, std::uint32_t> trajectory_counters;
     std::optional<std::uint64_t> last_tick;
+    cinemesh_msg_TickDone last_answer{};
     int phase = -1;
     bool took_off = false;
     bool landing = false;
@@ -105,7 +106,12 @@ int main(int argc, char** argv) {
         tick->published = {};
         published.assign(c.published._buffer, c.published._buffer + c.published._length);
       });
-      if (!tick || (last_tick && tick->tick <= *last_tick)) continue;
+      if (!tick) continue;
+      if (last_tick && tick->tick <= *last_tick) {
+        // The bench sends a tick again when an answer is missing: answer again.
+        if (tick->tick == *last_tick) done.write(last_answer);
+        continue;
+      }
       last_tick = tick->tick;
       const double t = tick->time;
       autopilot.drain();  // the telemetry of the bench's last step
@@ -204,7 +210,8 @@ int main(int argc, char** argv) {
                               telemetry.battery_percent.value_or(0)};
         states.write(msg::to_message(state));
       }
-      done.write(cinemesh_msg_TickDone{drone, tick->tick, written});
+      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written};
+      done.write(last_answer);
       if (phase == kDone) break;
     }
     const LinkStatus link = autopilot.link_status();
