@@ -62,6 +62,15 @@ bool points(Gate& gate, const Sequence& sequence, std::size_t low, std::size_t h
   return true;
 }
 
+// Copies @p points into @p buffer and points the C @p sequence at it.
+template <typename Sequence>
+void point_sequence_at(const std::vector<Vec3>& points, std::vector<cinemesh_msg_Vector3>& buffer, Sequence& sequence) {
+  buffer.clear();
+  for (const Vec3& p : points) buffer.push_back(vec(p));
+  sequence._buffer = buffer.data();
+  sequence._length = sequence._maximum = static_cast<std::uint32_t>(buffer.size());
+}
+
 }  // namespace
 
 std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why) {
@@ -131,12 +140,9 @@ cinemesh_msg_DroneState to_message(const DroneState& v) {
 PlanMessage::PlanMessage(const Plan& plan) {
   points_.reserve(plan.drones.size());
   for (const auto& [drone, waypoints] : plan.drones) {
-    std::vector<cinemesh_msg_Vector3>& buffer = points_.emplace_back();
-    for (const Vec3& p : waypoints) buffer.push_back(vec(p));
     cinemesh_msg_DroneWaypoints d{};
     d.drone = drone;
-    d.waypoints._buffer = buffer.data();
-    d.waypoints._length = d.waypoints._maximum = static_cast<std::uint32_t>(buffer.size());
+    point_sequence_at(waypoints, points_.emplace_back(), d.waypoints);
     drones_.push_back(d);
   }
   message_.master = plan.master;
@@ -149,24 +155,20 @@ PlanMessage::PlanMessage(const Plan& plan) {
 }
 
 TrajectoryMessage::TrajectoryMessage(const TimedPoints& trajectory) {
-  for (const Vec3& p : trajectory.points) points_.push_back(vec(p));
   message_.drone = trajectory.id;
   message_.counter = trajectory.counter;
   message_.stamp = trajectory.stamp;
   message_.dt = trajectory.dt;
-  message_.waypoints._buffer = points_.data();
-  message_.waypoints._length = message_.waypoints._maximum = static_cast<std::uint32_t>(points_.size());
+  point_sequence_at(trajectory.points, points_, message_.waypoints);
 }
 
 ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
-  for (const Vec3& p : forecast.points) points_.push_back(vec(p));
   message_.source = forecast.id;
   message_.counter = forecast.counter;
   message_.stamp = forecast.stamp;
   message_.dt = forecast.dt;
   message_.heading = forecast.heading;
-  message_.positions._buffer = points_.data();
-  message_.positions._length = message_.positions._maximum = static_cast<std::uint32_t>(points_.size());
+  point_sequence_at(forecast.points, points_, message_.positions);
 }
 
 }  // namespace cinemesh::msg
