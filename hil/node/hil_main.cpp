@@ -26,7 +26,7 @@ using namespace cinemesh;
 
 namespace {
 
-// First Ctrl-C: land now; the second: stop at once.
+// First Ctrl-C: land now; the second, or SIGTERM: stop at once.
 volatile std::sig_atomic_t g_interrupts = 0;
 
 }  // namespace
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_interrupts = g_interrupts + 1; });
-  std::signal(SIGTERM, [](int) { g_interrupts = g_interrupts + 1; });
+  std::signal(SIGTERM, [](int) { g_interrupts = 2; });
   const auto stopped = [] { return g_interrupts >= 2; };
   try {
     node.apply();
@@ -100,6 +100,8 @@ int main(int argc, char** argv) {
     std::vector<std::uint32_t> published(static_cast<std::size_t>(n) + 1, 0);
     std::map<int, std::uint32_t> reference_counters;
     std::uint64_t late_ticks = 0;
+    int consecutive_late = 0;  // nodes gone: end the run rather than wait forever
+    bool nodes_lost = false;
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
@@ -122,6 +124,10 @@ int main(int argc, char** argv) {
         if (std::chrono::steady_clock::now() > deadline) {
           ++late_ticks;
           spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
+          if (++consecutive_late >= 3) {
+            spdlog::error("bench: no answer from some node for 3 ticks: ending the run");
+            nodes_lost = true;
+          }
           break;
         }
         waitset.wait(std::chrono::milliseconds(20));
@@ -135,6 +141,8 @@ int main(int argc, char** argv) {
           resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
         }
       }
+      if (nodes_lost) break;
+      if (answered.size() == expected.size()) consecutive_late = 0;
       // The drones' trajectories of this tick (the tracking references), up to what they said they wrote.
       const auto take_trajectories = [&] {
         trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
@@ -188,8 +196,10 @@ int main(int argc, char** argv) {
     metrics["mode"] = realtime ? "realtime" : "lockstep";
     metrics["late_ticks"] = late_ticks;
     metrics["all_landed"] = mission.all_landed();
+    metrics["nodes_lost"] = nodes_lost;
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
+    if (nodes_lost) return 4;
     return g_interrupts > 0 ? 130 : 0;
   } catch (const std::exception& e) {
     spdlog::error("bench: {}", e.what());

@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
-    const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
+    // A short history: in lock-step the plan uses each drone's state of the last tick
+    // exactly, and a drone may already have written this tick's.
+    dds::Qos history;
+    history.reliable().keep_last(8);
+    const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, history);
     const dds::Writer<cinemesh_msg_Plan> plans(topics.participant, topics.plan, topics.plan_qos);
     const dds::Writer<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, topics.actor_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
@@ -40,11 +44,11 @@ int main(int argc, char** argv) {
     waitset.attach(clock);
     spdlog::info("master: {} drones on domain {}, planning every {:.2f} s", n, node.domain, plan_period);
 
-    std::map<int, msg::DroneState> latest;
+    std::map<int, std::map<double, msg::DroneState>> received;  // per drone, by stamp (a few)
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
-    double last_time = 0.0;
+    double last_time = 0.0;  // the previous tick's time
     std::uint32_t counter = 0;
     double next_plan = 0.0;
     dds::WaitSet state_waitset(topics.participant);
@@ -66,17 +70,31 @@ int main(int argc, char** argv) {
       const auto take_states = [&] {
         states.take([&](const cinemesh_msg_DroneState& m) {
           std::string why;
-          if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) latest[s->drone] = *s;
-          else rejected.add("drone_state", why);
+          if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) {
+            auto& by_stamp = received[s->drone];
+            by_stamp.insert_or_assign(s->stamp, *s);
+            while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
+          } else {
+            rejected.add("drone_state", why);
+          }
         });
       };
       take_states();
+      const double previous_time = last_time;
+      last_time = tick->time;
       const bool plan_due = tick->phase == 2 && tick->time + 1e-9 >= next_plan;
       // Lock-step barrier: plan on every drone's state of the last tick.
+      // Each drone's newest state from before this tick (the last tick's, once it is in).
+      const auto state_before = [&](int drone) -> const msg::DroneState* {
+        const auto found = received.find(drone);
+        if (found == received.end()) return nullptr;
+        auto after = found->second.upper_bound(previous_time + 1e-9);
+        return after == found->second.begin() ? nullptr : &std::prev(after)->second;
+      };
       const auto have_last_states = [&] {
-        if (static_cast<int>(latest.size()) < n) return false;
-        for (const auto& [id, s] : latest) {
-          if (s.stamp + 1e-9 < last_time) return false;
+        for (int i = 0; i < n; ++i) {
+          const msg::DroneState* s = state_before(i);
+          if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
         }
         return true;
       };
@@ -86,13 +104,14 @@ int main(int argc, char** argv) {
         take_states();
       }
       if (plan_due && !have_last_states()) spdlog::warn("master: tick {}: planning without every drone's last state", tick->tick);
-      last_time = tick->time;
-      if (plan_due && static_cast<int>(latest.size()) == n) {
+      bool all_known = true;
+      for (int i = 0; i < n; ++i) all_known = all_known && state_before(i) != nullptr;
+      if (plan_due && all_known) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
         input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
                                      scenario.planner.lattice.step_dt);
-        for (int i = 0; i < n; ++i) input.drones.push_back(latest.at(i).position);
+        for (int i = 0; i < n; ++i) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner.plan(input);
         msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}};
         for (const DronePlan& d : plan.drones) out.drones[d.id] = d.positions;

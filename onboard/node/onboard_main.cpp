@@ -72,10 +72,15 @@ int main(int argc, char** argv) {
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
-    const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, topics.plan_qos);
-    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, topics.actor_qos);
-    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory,
-                                                                    topics.trajectory_qos);
+    // Lock-step picks the exact samples the others wrote before the last tick's answer,
+    // so the readers keep a short history (the others may already be writing this tick's).
+    // (Durability as each topic's writer has it: a transient-local reader never matches a volatile writer.)
+    dds::Qos history, recent;
+    history.reliable().transient_local().keep_last(8);
+    recent.reliable().keep_last(8);
+    const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, history);
+    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, recent);
+    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
     const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory,
                                                                 topics.trajectory_qos);
@@ -88,9 +93,23 @@ int main(int argc, char** argv) {
     data_waitset.attach(trajectories);
 
     msg::Rejections rejected;
-    std::map<int, Trajectory> others;
-    std::uint32_t plan_counter = 0, forecast_counter = 0, written = 0;
-    std::map<int, std::uint32_t> trajectory_counters;
+    // Received samples by counter (a few of each), and what the controller was last given.
+    std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
+    std::map<int, std::map<std::uint32_t, Trajectory>> trajectory_history;
+    std::uint32_t applied_plan = 0, applied_forecast = 0, written = 0;
+    const auto remember = [](auto& history_by_counter, std::uint32_t counter, Trajectory value) {
+      history_by_counter.insert_or_assign(counter, std::move(value));
+      while (history_by_counter.size() > 16) history_by_counter.erase(history_by_counter.begin());
+    };
+    // The sample with exactly the wanted counter (lock-step); 0: the newest (real time).
+    const auto pick = [](const std::map<std::uint32_t, Trajectory>& history_by_counter,
+                         std::uint32_t wanted) -> std::optional<std::pair<std::uint32_t, Trajectory>> {
+      if (history_by_counter.empty()) return std::nullopt;
+      if (wanted == 0) return *history_by_counter.rbegin();
+      const auto found = history_by_counter.find(wanted);
+      if (found == history_by_counter.end()) return std::nullopt;
+      return *found;
+    };
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
     int phase = -1;
@@ -121,35 +140,30 @@ int main(int argc, char** argv) {
           std::string why;
           const auto plan = msg::accept(m, t, limits, why);
           if (!plan) return rejected.add("plan", why);
-          plan_counter = std::max(plan_counter, plan->counter);
-          if (phase != kShoot && tick->phase != kShoot) return;
           const auto mine = plan->drones.find(drone);
           if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
-          controller.set_shot(Trajectory(plan->stamp, plan->step_dt, mine->second));
+          remember(plan_history, plan->counter, Trajectory(plan->stamp, plan->step_dt, mine->second));
         });
         forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
           std::string why;
           const auto forecast = msg::accept(m, t, limits, why);
           if (!forecast) return rejected.add("actor", why);
-          if (forecast->id != -1) return;
-          forecast_counter = std::max(forecast_counter, forecast->counter);
-          controller.set_actor_forecast(trajectory_of(*forecast));
+          if (forecast->id == -1) remember(forecast_history, forecast->counter, trajectory_of(*forecast));
         });
         trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
           std::string why;
           const auto trajectory = msg::accept(m, t, limits, why);
           if (!trajectory) return rejected.add("trajectory", why);
-          if (trajectory->id == drone) return;
-          trajectory_counters[trajectory->id] = std::max(trajectory_counters[trajectory->id], trajectory->counter);
-          others.insert_or_assign(trajectory->id, trajectory_of(*trajectory));
+          if (trajectory->id != drone) remember(trajectory_history[trajectory->id], trajectory->counter, trajectory_of(*trajectory));
         });
       };
-      // Lock-step: hold everything the others wrote before they answered the last tick.
+      // Lock-step: what the others wrote before they answered the last tick, exactly.
+      const auto wanted = [&](std::size_t j) { return j < published.size() ? published[j] : 0U; };
       const auto barrier_met = [&] {
-        if (!published.empty() && (plan_counter < published[0] || forecast_counter < published[0])) return false;
+        if (wanted(0) != 0 && (!plan_history.count(wanted(0)) || !forecast_history.count(wanted(0)))) return false;
         for (std::size_t j = 1; j < published.size(); ++j) {
           const int other = static_cast<int>(j) - 1;
-          if (other != drone && trajectory_counters[other] < published[j]) return false;
+          if (other != drone && wanted(j) != 0 && !trajectory_history[other].count(wanted(j))) return false;
         }
         return true;
       };
@@ -160,8 +174,23 @@ int main(int argc, char** argv) {
         take_data();
       }
       if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
+      if (const auto plan = pick(plan_history, wanted(0)); plan && plan->first > applied_plan) {
+        applied_plan = plan->first;
+        if (phase == kShoot || tick->phase == kShoot) controller.set_shot(plan->second);
+      }
+      if (const auto forecast = pick(forecast_history, wanted(0)); forecast && forecast->first > applied_forecast) {
+        applied_forecast = forecast->first;
+        controller.set_actor_forecast(forecast->second);
+      }
       std::vector<Trajectory> other_list;
-      for (const auto& [id, trajectory] : others) other_list.push_back(trajectory);
+      for (const auto& [id, by_counter] : trajectory_history) {
+        const std::size_t j = static_cast<std::size_t>(id) + 1;
+        if (const auto chosen = pick(by_counter, wanted(j))) {
+          other_list.push_back(chosen->second);
+        } else if (auto older = by_counter.lower_bound(wanted(j)); older != by_counter.begin()) {
+          other_list.push_back(std::prev(older)->second);  // the barrier timed out: the newest before it
+        }
+      }
       controller.set_others(std::move(other_list));
 
       const Telemetry telemetry = autopilot.telemetry();
