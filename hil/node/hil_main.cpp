@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
         return true;
       };
       take_trajectories();
-      const auto data_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      const auto data_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
       while (!realtime && !have_trajectories() && std::chrono::steady_clock::now() < data_deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         take_trajectories();

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
         }
         return true;
       };
-      const auto barrier_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      const auto barrier_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
       while (plan_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();

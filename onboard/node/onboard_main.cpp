@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
         return true;
       };
       take_data();
-      const auto barrier_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+      const auto barrier_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
       while (!barrier_met() && std::chrono::steady_clock::now() < barrier_deadline) {
         data_waitset.wait(std::chrono::milliseconds(20));
         take_data();

@@ -11,6 +11,11 @@ namespace cinemesh::dds {
 /// TickDone's drone id for the master (onboard nodes use their drone index).
 inline constexpr int kMasterTickId = -1;
 
+/// How long a lock-step node waits for the samples the barrier names before going on
+/// with the newest it has. A dead node does not hold it (its last samples arrived
+/// before its last answer): only lost samples or a starved machine do.
+inline constexpr std::chrono::seconds kBarrierTimeout{10};
+
 struct Topics {
   explicit Topics(dds_domainid_t domain);
 
