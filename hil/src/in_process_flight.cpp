@@ -47,12 +47,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   Bench bench(scenario, std::move(airframes), options.bench);
   std::vector<std::unique_ptr<FlightController>> controllers;
   std::vector<StateEstimator> estimators(static_cast<std::size_t>(n));
-  // The onboard tracker knows the limits its Bebop was set to.
-  FlightControllerConfig onboard = options.onboard;
-  onboard.tracker.max_tilt = scenario.drones.dynamics.max_tilt;
-  onboard.tracker.max_vertical_speed = scenario.drones.dynamics.max_vertical_speed;
-  onboard.tracker.max_rotation_speed = scenario.drones.dynamics.max_rotation_speed;
-  onboard.tracker.drag = scenario.drones.dynamics.drag;
+  const FlightControllerConfig onboard = flight_config_for(scenario.drones.dynamics, options.onboard);
   for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(onboard, field));
 
   FlightReport report;
@@ -74,6 +69,14 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
       controllers[i]->set_others({});
     }
+  };
+  // Every other drone's current trajectory, for drone i to keep clear of.
+  const auto trajectories_but = [&](int i) {
+    std::vector<Trajectory> others;
+    for (int j = 0; j < n; ++j) {
+      if (j != i && !controllers[j]->trajectory().empty()) others.push_back(controllers[j]->trajectory());
+    }
+    return others;
   };
   // Return to launch over the obstacles; the local planners keep flying, clear of each other.
   const auto return_to_starts = [&] {
@@ -115,22 +118,12 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
         FlightController& controller = *controllers[static_cast<std::size_t>(drone_plan.id)];
         controller.set_shot(Trajectory(t, planner_config.lattice.step_dt, drone_plan.positions));
         controller.set_actor_forecast(forecast);
-        std::vector<Trajectory> others;
-        for (int j = 0; j < n; ++j) {
-          if (j != drone_plan.id && !controllers[j]->trajectory().empty()) others.push_back(controllers[j]->trajectory());
-        }
-        controller.set_others(std::move(others));
+        controller.set_others(trajectories_but(drone_plan.id));
       }
     }
     // Outside the shoot the drones still keep clear of each other's trajectories.
     if (phase == Phase::Return && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
-      for (int i = 0; i < n; ++i) {
-        std::vector<Trajectory> others;
-        for (int j = 0; j < n; ++j) {
-          if (j != i && !controllers[j]->trajectory().empty()) others.push_back(controllers[j]->trajectory());
-        }
-        controllers[i]->set_others(std::move(others));
-      }
+      for (int i = 0; i < n; ++i) controllers[i]->set_others(trajectories_but(i));
     }
     // Each drone's onboard tick.
     for (int i = 0; i < n; ++i) {

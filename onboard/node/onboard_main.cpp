@@ -49,11 +49,7 @@ int main(int argc, char** argv) {
     if (drone >= n) throw std::runtime_error("--drone " + std::to_string(drone) + " is not in a team of " + std::to_string(n));
     const Vec3 launch = drone_start_positions(scenario, n)[static_cast<std::size_t>(drone)];
     const SignedDistanceField field(rasterize(scenario.obstacles, scenario.world.bounds, scenario.world.resolution));
-    FlightControllerConfig config;
-    config.tracker.max_tilt = scenario.drones.dynamics.max_tilt;
-    config.tracker.max_vertical_speed = scenario.drones.dynamics.max_vertical_speed;
-    config.tracker.max_rotation_speed = scenario.drones.dynamics.max_rotation_speed;
-    config.tracker.drag = scenario.drones.dynamics.drag;
+    const FlightControllerConfig config = flight_config_for(scenario.drones.dynamics);
     FlightController controller(config, field);
     StateEstimator estimator;
 

@@ -64,6 +64,14 @@ double return_height(const std::vector<Obstacle>& obstacles, int index, double c
   return std::min(top + 1.5 + index, ceiling);
 }
 
+FlightControllerConfig flight_config_for(const DroneDynamicsSpec& dynamics, FlightControllerConfig base) {
+  base.tracker.max_tilt = dynamics.max_tilt;
+  base.tracker.max_vertical_speed = dynamics.max_vertical_speed;
+  base.tracker.max_rotation_speed = dynamics.max_rotation_speed;
+  base.tracker.drag = dynamics.drag;
+  return base;
+}
+
 FlightController::FlightController(FlightControllerConfig config, const SignedDistanceField& field)
     : config_(config), planner_(config.local, field), tracker_(config.tracker) {}
 

@@ -6,6 +6,7 @@
 /// expected trajectories, and the 50 Hz tracker producing the piloting command and
 /// gimbal tilt. The DDS node (and the in-process tests) feed it and forward its output.
 
+#include "cinemesh/common/scenario.hpp"
 #include "cinemesh/onboard/autopilot.hpp"
 #include "cinemesh/onboard/local_planner.hpp"
 #include "cinemesh/onboard/tracker.hpp"
@@ -54,6 +55,9 @@ struct FlightControllerConfig {
   double replan_period = 0.2;          ///< Local replanning period [s] (5 Hz).
   double restart_distance = 1.0;       ///< Replan from the drone, not the reference, when this far off it [m].
 };
+
+/// @p base with the tracker set to the limits the drones' Bebops are set to.
+FlightControllerConfig flight_config_for(const DroneDynamicsSpec& dynamics, FlightControllerConfig base = {});
 
 /// One tick's output.
 struct FlightCommand {
