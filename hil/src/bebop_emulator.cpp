@@ -70,7 +70,7 @@ void BebopFlightModel::step(double dt) {
   BebopState& s = state_;
   const Vec3 forward(std::cos(s.yaw), std::sin(s.yaw), 0.0);
   const Vec3 right(std::sin(s.yaw), -std::cos(s.yaw), 0.0);
-  const bool piloted = s.flying_state == FlyingState::Hovering || s.flying_state == FlyingState::Flying;
+  const bool piloted = arsdk::piloted(s.flying_state);
   const bool pcmd_fresh = piloted && pcmd_age_ < model_.pcmd_timeout;
 
   // Tilt: PCMD's roll/pitch when used, otherwise the autopilot brakes to a hover.

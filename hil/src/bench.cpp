@@ -13,7 +13,7 @@ namespace cinemesh::hil {
 namespace {
 
 bool airborne(const BebopState& s) {
-  return s.flying_state == arsdk::FlyingState::Hovering || s.flying_state == arsdk::FlyingState::Flying;
+  return arsdk::piloted(s.flying_state);
 }
 
 double percent(std::uint64_t part, std::uint64_t whole) {

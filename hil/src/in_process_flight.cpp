@@ -129,7 +129,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
     for (int i = 0; i < n; ++i) {
       const std::optional<DroneEstimate> estimate = estimators[i].update(drones[i]->telemetry(), t);
       const BebopState s = drones[i]->state();
-      const bool flying = s.flying_state == FlyingState::Hovering || s.flying_state == FlyingState::Flying;
+      const bool flying = arsdk::piloted(s.flying_state);
       if (!estimate || !flying || landing) {
         bench.set_reference(i, std::nullopt);
         continue;

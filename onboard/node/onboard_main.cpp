@@ -213,8 +213,7 @@ int main(int argc, char** argv) {
         autopilot.land();
         landing = true;
       }
-      const bool flying = telemetry.flying_state == arsdk::FlyingState::Hovering ||
-                          telemetry.flying_state == arsdk::FlyingState::Flying;
+      const bool flying = telemetry.flying_state && arsdk::piloted(*telemetry.flying_state);
       PilotingCommand command;
       if (estimate && flying && !landing) {
         const FlightCommand out = controller.tick(t, *estimate, tick->dt);

@@ -102,6 +102,9 @@ enum class FlyingState : std::uint32_t {
   EmergencyLanding = 8,
 };
 
+/// Whether a drone in @p state flies on PCMD (hovering or flying).
+constexpr bool piloted(FlyingState state) { return state == FlyingState::Hovering || state == FlyingState::Flying; }
+
 /// Piloting command: percentages of the configured limits, resent every 50 ms.
 struct Pcmd {
   std::uint8_t flag = 0;  ///< 1: roll and pitch are used.
