@@ -211,6 +211,7 @@ PlannerConfig read_planner(YamlFields planner) {
       planner.range("collision_distance", {config.collision_d_min, config.collision_d_max}, 0.0, 1000.0);
   config.fov_horizontal = planner.degrees("fov_horizontal_deg", config.fov_horizontal, 1.0, 170.0);
   config.fov_vertical = planner.degrees("fov_vertical_deg", config.fov_vertical, 1.0, 170.0);
+  config.visibility_margin = planner.degrees("visibility_margin_deg", config.visibility_margin, 0.0, 30.0);
   config.obstacle_radius = planner.number("obstacle_radius", config.obstacle_radius, 0.0, 20.0);
   config.occlusion_step = planner.number("occlusion_step", config.occlusion_step, 0.0, 5.0);
   if (config.occlusion_step > 0.0 && config.occlusion_step < 0.01) {

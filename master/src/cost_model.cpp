@@ -9,7 +9,10 @@
 namespace cinemesh {
 
 CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& config)
-    : lattice_(lattice), config_(config), cos_half_fov_(static_cast<float>(std::cos(diagonal_half_fov(config)))) {
+    : lattice_(lattice),
+      config_(config),
+      tan_half_h_(static_cast<float>(visibility_tangents(config).horizontal)),
+      tan_half_v_(static_cast<float>(visibility_tangents(config).vertical)) {
   prior_.resize(lattice.size());
   for (int s = 0; s < lattice.size(); ++s) {
     prior_[s] = static_cast<float>(config.weights.prior * prior_cost(lattice, s, config.priors));
@@ -19,10 +22,16 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
                    static_cast<float>(config.collision_d_min),    static_cast<float>(config.collision_d_max),
                    static_cast<float>(config.weights.visibility)};
   for (int s = 0; s < lattice.size(); ++s) {
-    const float x = lattice.offsets_x()[s];
-    const float y = lattice.offsets_y()[s];
-    const float z = lattice.offsets_z()[s];
-    offset_norm2_.push_back(x * x + y * y + z * z);
+    const Eigen::Vector3f camera(lattice.offsets_x()[s], lattice.offsets_y()[s], lattice.offsets_z()[s]);
+    const CameraAxes<Eigen::Vector3f> axes = camera_axes(camera, Eigen::Vector3f::Zero().eval());
+    forward_x_.push_back(axes.forward.x());
+    forward_y_.push_back(axes.forward.y());
+    forward_z_.push_back(axes.forward.z());
+    right_x_.push_back(axes.right.x());
+    right_y_.push_back(axes.right.y());
+    up_x_.push_back(axes.up.x());
+    up_y_.push_back(axes.up.y());
+    up_z_.push_back(axes.up.z());
   }
   for (int ip = 0; ip < lattice.n_phi(); ++ip) {
     for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip).cast<float>());
@@ -165,7 +174,7 @@ CostModel::PairTerms CostModel::pair_terms(int a, int b) const {
   PairTerms terms{};
   terms.diversity = pair_weights_.diversity * distance_falloff(d, pair_weights_.diversity_min, pair_weights_.diversity_max);
   terms.collision = pair_weights_.collision * distance_falloff(d, pair_weights_.collision_min, pair_weights_.collision_max);
-  terms.visibility = pair_weights_.visibility * (sees(pa, pb, actor, cos_half_fov_) + sees(pb, pa, actor, cos_half_fov_));
+  terms.visibility = pair_weights_.visibility * (sees(pa, pb, actor, tan_half_h_, tan_half_v_) + sees(pb, pa, actor, tan_half_h_, tan_half_v_));
   return terms;
 }
 
@@ -180,28 +189,44 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
   const float* x = lattice_.offsets_x().data();
   const float* y = lattice_.offsets_y().data();
   const float* z = lattice_.offsets_z().data();
-  const float* norm2 = offset_norm2_.data();
   const float ox = x[other];
   const float oy = y[other];
   const float oz = z[other];
-  const float o2 = norm2[other];
-  const float c2 = cos_half_fov_ * cos_half_fov_;
+  // The other camera's axes.
+  const float ofx = forward_x_[other], ofy = forward_y_[other], ofz = forward_z_[other];
+  const float orx = right_x_[other], ory = right_y_[other];
+  const float oux = up_x_[other], ouy = up_y_[other], ouz = up_z_[other];
+  const float th = tan_half_h_;
+  const float tv = tan_half_v_;
   const PairWeights w = pair_weights_;
+  const float* fx = forward_x_.data();
+  const float* fy = forward_y_.data();
+  const float* fz = forward_z_.data();
+  const float* rx = right_x_.data();
+  const float* ry = right_y_.data();
+  const float* ux = up_x_.data();
+  const float* uy = up_y_.data();
+  const float* uz = up_z_.data();
   for (std::size_t s = begin; s < end; ++s) {
+    // v: from camera s to the other drone, in the actor frame.
     const float vx = ox - x[s];
     const float vy = oy - y[s];
     const float vz = oz - z[s];
     const float v2 = vx * vx + vy * vy + vz * vz;
     const float d = std::sqrt(v2);
-    // Camera s looks at the actor (origin) along -p_s: is the other drone in its cone?
-    const float along_s = -(x[s] * vx + y[s] * vy + z[s] * vz);
-    // The other camera looks along -p_o, at -v.
-    const float along_o = ox * vx + oy * vy + oz * vz;
+    // Is the other drone inside camera s's image?
+    const float along_s = fx[s] * vx + fy[s] * vy + fz[s] * vz;
+    const float right_s = rx[s] * vx + ry[s] * vy;
+    const float up_s = ux[s] * vx + uy[s] * vy + uz[s] * vz;
+    // Is camera s inside the other's image? It sees along -v.
+    const float along_o = -(ofx * vx + ofy * vy + ofz * vz);
+    const float right_o = -(orx * vx + ory * vy);
+    const float up_o = -(oux * vx + ouy * vy + ouz * vz);
     // Bitwise & and | on purpose: no short-circuit branches in the vectorized loop.
     const bool coincide = v2 <= 1e-12F;
-    const bool in_cone_s = (along_s > 0.0F) & (along_s * along_s >= c2 * norm2[s] * v2);
-    const bool in_cone_o = (along_o > 0.0F) & (along_o * along_o >= c2 * o2 * v2);
-    const float seen = static_cast<float>(coincide | in_cone_s) + static_cast<float>(coincide | in_cone_o);
+    const bool in_s = (along_s > 0.0F) & (std::abs(right_s) <= th * along_s) & (std::abs(up_s) <= tv * along_s);
+    const bool in_o = (along_o > 0.0F) & (std::abs(right_o) <= th * along_o) & (std::abs(up_o) <= tv * along_o);
+    const float seen = static_cast<float>(coincide | in_s) + static_cast<float>(coincide | in_o);
     costs[s] += w.diversity * distance_falloff(d, w.diversity_min, w.diversity_max) +
                 w.collision * distance_falloff(d, w.collision_min, w.collision_max) + w.visibility * seen;
   }

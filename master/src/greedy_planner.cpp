@@ -13,7 +13,10 @@ Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,
     DronePlan drone;
     drone.id = static_cast<int>(i);
     drone.cells = paths[i];
-    for (std::size_t step = 0; step < paths[i].size(); ++step) {
+    // Step 0 is where the drone is, not its nearest cell: two drones close together can
+    // share a cell, and a shot that started from it would fly them through each other.
+    drone.positions.push_back(input.drones[i]);
+    for (std::size_t step = 1; step < paths[i].size(); ++step) {
       drone.positions.push_back(lattice.world_position(paths[i][step], input.actor[step]));
     }
     plan.drones.push_back(std::move(drone));

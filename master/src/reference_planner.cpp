@@ -14,7 +14,9 @@ ReferencePlanner::ReferencePlanner(const PlannerConfig& config, const PlanningWo
   diversity_.resize(n * n);
   collision_.resize(n * n);
   visible_.resize(n * n);
-  const float cos_half_fov = static_cast<float>(std::cos(diagonal_half_fov(config)));
+  const ViewTangents view = visibility_tangents(config);
+  const auto tan_h = static_cast<float>(view.horizontal);
+  const auto tan_v = static_cast<float>(view.vertical);
   const Eigen::Vector3f actor = Eigen::Vector3f::Zero();
   for (std::size_t a = 0; a < n; ++a) {
     const Eigen::Vector3f pa = lattice_.offset(static_cast<int>(a)).cast<float>();
@@ -25,7 +27,7 @@ ReferencePlanner::ReferencePlanner(const PlannerConfig& config, const PlanningWo
                                                static_cast<float>(config.diversity_d_max));
       collision_[a * n + b] = distance_falloff(d, static_cast<float>(config.collision_d_min),
                                                static_cast<float>(config.collision_d_max));
-      visible_[a * n + b] = sees(pa, pb, actor, cos_half_fov) > 0.5F ? 1 : 0;
+      visible_[a * n + b] = sees(pa, pb, actor, tan_h, tan_v) > 0.5F ? 1 : 0;
     }
   }
   for (std::size_t s = 0; s < n; ++s) neighbours_.push_back(lattice_.neighbours(static_cast<int>(s)));

@@ -17,23 +17,40 @@ TEST(DistanceFalloff, DecreasesFromOneToZero) {
   EXPECT_DOUBLE_EQ(distance_falloff(9.0, 2.0, 6.0), 0.0);
 }
 
-TEST(Visibility, ConeAlongTheLineToTheActor) {
-  const PlannerConfig config;
-  EXPECT_NEAR(rad_to_deg(diagonal_half_fov(config)), 43.83, 0.01);  // Bebop 2: 80 x 50 degrees
-  const double c = std::cos(diagonal_half_fov(config));
+TEST(Visibility, LevelFrustumLookingAtTheActor) {
+  PlannerConfig config;
+  config.visibility_margin = 0.0;
+  const ViewTangents view = visibility_tangents(config);  // Bebop 2: 80 x 50 degrees
+  EXPECT_NEAR(view.horizontal, std::tan(deg_to_rad(40.0)), 1e-12);
+  EXPECT_NEAR(view.vertical, std::tan(deg_to_rad(25.0)), 1e-12);
   const Vec3 actor = Vec3::Zero();
   const Vec3 camera(5.0, 0.0, 0.0);
-  EXPECT_EQ(sees(camera, Vec3(-3.0, 0.0, 0.0), actor, c), 1.0);  // behind the actor, in the shot
-  EXPECT_EQ(sees(camera, Vec3(4.0, -0.5, 0.0), actor, c), 1.0);  // between camera and actor
-  EXPECT_EQ(sees(camera, Vec3(5.0, 5.0, 0.0), actor, c), 0.0);   // beside the camera
-  EXPECT_EQ(sees(camera, Vec3(8.0, 0.0, 0.0), actor, c), 0.0);   // behind the camera
-  const auto at_angle = [&](double degrees) -> Vec3 {
-    const double a = deg_to_rad(degrees);
-    return camera + 3.0 * Vec3(-std::cos(a), std::sin(a), 0.0);
+  const auto seen = [&](const Vec3& other) { return sees(camera, other, actor, view.horizontal, view.vertical); };
+  EXPECT_EQ(seen(Vec3(-3.0, 0.0, 0.0)), 1.0);  // behind the actor, in the shot
+  EXPECT_EQ(seen(Vec3(4.0, -0.5, 0.0)), 1.0);  // between camera and actor
+  EXPECT_EQ(seen(Vec3(5.0, 5.0, 0.0)), 0.0);   // beside the camera
+  EXPECT_EQ(seen(Vec3(8.0, 0.0, 0.0)), 0.0);   // behind the camera
+  EXPECT_EQ(seen(camera), 1.0);
+  // The image is wider than it is tall: 39 degrees to the side is in, 26 degrees up is out.
+  const auto at = [&](double yaw_deg, double pitch_deg) -> Vec3 {
+    const double yaw = deg_to_rad(yaw_deg);
+    const double pitch = deg_to_rad(pitch_deg);
+    return camera + 3.0 * Vec3(-std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), std::sin(pitch));
   };
-  EXPECT_EQ(sees(camera, at_angle(43.0), actor, c), 1.0);
-  EXPECT_EQ(sees(camera, at_angle(44.5), actor, c), 0.0);
-  EXPECT_EQ(sees(camera, camera, actor, c), 1.0);
+  EXPECT_EQ(seen(at(39.0, 0.0)), 1.0);
+  EXPECT_EQ(seen(at(-39.0, 0.0)), 1.0);
+  EXPECT_EQ(seen(at(41.0, 0.0)), 0.0);
+  EXPECT_EQ(seen(at(0.0, 24.0)), 1.0);
+  EXPECT_EQ(seen(at(0.0, -26.0)), 0.0);
+  // A camera above the actor pitches down: a drone level with it, beyond the actor, is
+  // above the image; one as far below the axis is in it only within 25 degrees.
+  const Vec3 high(4.0, 0.0, 3.0);  // looks down 36.9 degrees
+  EXPECT_EQ(sees(high, Vec3(-4.0, 0.0, 3.0), actor, view.horizontal, view.vertical), 0.0);
+  EXPECT_EQ(sees(high, Vec3(-4.0, 0.0, -3.0), actor, view.horizontal, view.vertical), 1.0);
+  // The margin widens the image on every side.
+  config.visibility_margin = deg_to_rad(3.0);
+  const ViewTangents wide = visibility_tangents(config);
+  EXPECT_EQ(sees(camera, at(41.0, 0.0), actor, wide.horizontal, wide.vertical), 1.0);
 }
 
 TEST(Priors, ReadyMadePriorsOnCells) {
@@ -147,13 +164,15 @@ TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
   config.diversity_d_max = 6.0;
   config.collision_d_min = 1.0;
   config.collision_d_max = 3.0;
+  config.visibility_margin = 0.0;
   const SphericalLattice lattice(config.lattice);
   CostModel model(lattice, config);
   // Opposite sides at 2 m: 4 m apart; each sees the other behind the actor.
   const int front = lattice.index({0, 0, 0});
   const int back = lattice.index({2, 0, 0});
   EXPECT_NEAR(model.pair(front, back), 1.0 * 0.5 + 10.0 * 0.0 + 3.0 * 2.0, 1e-5);
-  // At right angles: 2.83 m apart, neither in the other's 42.8-degree cone.
+  // At right angles: 2.83 m apart, each 45 degrees off the other's axis, outside its
+  // 40-degree half image.
   const int side = lattice.index({1, 0, 0});
   const double d = 2.0 * std::sqrt(2.0);
   EXPECT_NEAR(model.pair(front, side), (6.0 - d) / 4.0 + 10.0 * (3.0 - d) / 2.0, 1e-5);

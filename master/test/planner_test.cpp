@@ -116,7 +116,9 @@ TEST(GreedyPlanner, PathsMoveBetweenNeighboursAndStartAtTheDronesCells) {
     expect_neighbour_steps(lattice, plan);
     for (std::size_t i = 0; i < plan.drones.size(); ++i) {
       EXPECT_EQ(plan.drones[i].cells.front(), lattice.nearest_cell(input.drones[i], input.actor[0]));
-      for (std::size_t t = 0; t < plan.drones[i].cells.size(); ++t) {
+      // The shot starts at the drone itself, then goes through its cells.
+      EXPECT_EQ(plan.drones[i].positions.front(), input.drones[i]);
+      for (std::size_t t = 1; t < plan.drones[i].cells.size(); ++t) {
         EXPECT_LT((plan.drones[i].positions[t] - lattice.world_position(plan.drones[i].cells[t], input.actor[t])).norm(),
                   1e-9);
       }

@@ -105,17 +105,27 @@ LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector
     costs.shot += 0.5 * config_.shot * off.squaredNorm();
     add(i, config_.shot * off);
 
-    // Separation from the other drones' expected waypoints.
-    for (const auto& other : input.others) {
-      const Vec3 away = w[i] - other[i];
-      const double distance = away.norm();
-      if (distance < 1e-9) continue;
-      double s_slope = 0.0;
-      const double s_cost =
-          margin_cost(distance - config_.separation_distance, config_.separation_margin, s_slope);
-      costs.separation += config_.separation * s_cost;
-      add(i, config_.separation * s_slope * away / distance);
-    }
+    // Keeping clear of the other drones' expected trajectories and of the actor's
+    // forecast, sampled along the step like the obstacle cost: two drones that swap
+    // heights within one step are apart at both of its ends.
+    const auto keep_away = [&](const std::vector<Vec3>& from, double clearance, double margin) {
+      for (int k = 0; k < samples; ++k) {
+        const double s = (k + 1.0) / samples;
+        const Vec3 away = (w[i - 1] + s * step) - (from[i - 1] + s * (from[i] - from[i - 1]));
+        const double distance = away.norm();
+        if (distance < 1e-9) continue;
+        double k_slope = 0.0;
+        const double k_cost = margin_cost(distance - clearance, margin, k_slope);
+        if (k_cost == 0.0) continue;
+        const double weight = config_.separation / samples;
+        costs.separation += weight * k_cost;
+        const Vec3 push = weight * k_slope * away / distance;
+        add(i, s * push);
+        add(i - 1, (1.0 - s) * push);
+      }
+    };
+    for (const auto& other : input.others) keep_away(other, config_.separation_distance, config_.separation_margin);
+    keep_away(input.actor, config_.actor_clearance, config_.separation_margin);
   }
   if (gradient != nullptr) *gradient = g;
   return costs;

@@ -63,6 +63,9 @@ struct PlannerConfig {
   double collision_d_max = 3.0;          ///< ... and 0 beyond this one [m].
   double fov_horizontal = deg_to_rad(80.0);  ///< Camera field of view (Bebop 2: about 80 x 50 degrees).
   double fov_vertical = deg_to_rad(50.0);
+  /// Widens the field of view on every side for the inter-drone visibility term, so that
+  /// tracking error and the drone's own size do not bring a neighbour into the shot [rad].
+  double visibility_margin = deg_to_rad(6.0);
   double obstacle_radius = 1.0;          ///< r_max: occupancy is summed within this radius of a cell [m].
   double occlusion_step = 0.0;           ///< Sampling step along camera-actor segments [m]; 0 = voxel size.
   double min_altitude = 1.5;             ///< Cells lower than this are no-fly [m].
@@ -71,11 +74,16 @@ struct PlannerConfig {
   int refine_max_rounds = 10;            ///< Cap on refinement rounds.
 };
 
-/// Half-angle of the camera cone used for inter-drone visibility: the diagonal field of view.
-inline double diagonal_half_fov(const PlannerConfig& config) {
-  const double th = std::tan(config.fov_horizontal / 2.0);
-  const double tv = std::tan(config.fov_vertical / 2.0);
-  return std::atan(std::sqrt(th * th + tv * tv));
+/// Tangents of the half-angles of the image the inter-drone visibility term tests:
+/// the camera's field of view widened by the visibility margin.
+struct ViewTangents {
+  double horizontal;
+  double vertical;
+};
+
+inline ViewTangents visibility_tangents(const PlannerConfig& config) {
+  return {std::tan(config.fov_horizontal / 2.0 + config.visibility_margin),
+          std::tan(config.fov_vertical / 2.0 + config.visibility_margin)};
 }
 
 }  // namespace cinemesh

@@ -60,9 +60,11 @@ class CostModel {
 
   const SphericalLattice& lattice_;
   PlannerConfig config_;
-  float cos_half_fov_;
+  float tan_half_h_, tan_half_v_;  // visibility frustum
   PairWeights pair_weights_{};
-  std::vector<float> offset_norm2_;  // |offset|^2 per cell
+  // Per cell, the axes of a camera there looking at the actor (forward, right, up;
+  // right is horizontal), for the vectorized visibility test.
+  std::vector<float> forward_x_, forward_y_, forward_z_, right_x_, right_y_, up_x_, up_y_, up_z_;
   std::vector<float> prior_;      // per cell, weighted
   std::vector<float> unary_;      // steps x cells, weighted total
   std::vector<float> obstacle_;   // steps x cells, weighted (kept for evaluate())

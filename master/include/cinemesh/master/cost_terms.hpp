@@ -7,6 +7,7 @@
 #include "cinemesh/master/spherical_lattice.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -29,18 +30,37 @@ Real distance_falloff(Real d, Real d_min, Real d_max) {
   return std::min(Real(1), std::max(Real(0), (d_max - d) / (d_max - d_min)));
 }
 
+/// Unit axes of a camera that looks at a target with a level horizon, as the Bebop's
+/// camera does (the drone yaws, the gimbal pitches, nothing rolls). Straight above or
+/// below the target the yaw is arbitrary: the right axis is then +x.
+template <typename Vector>
+struct CameraAxes {
+  Vector forward, right, up;
+};
+
+template <typename Vector>
+CameraAxes<Vector> camera_axes(const Vector& camera, const Vector& target) {
+  using Real = typename Vector::Scalar;
+  CameraAxes<Vector> axes;
+  axes.forward = (target - camera).normalized();
+  const Real horizontal = std::hypot(axes.forward.x(), axes.forward.y());
+  axes.right = horizontal > Real(1e-6) ? Vector(axes.forward.y() / horizontal, -axes.forward.x() / horizontal, Real(0))
+                                       : Vector(Real(1), Real(0), Real(0));
+  axes.up = axes.right.cross(axes.forward);
+  return axes;
+}
+
 /// Binary inter-drone visibility V(camera -> other): 1 when @p other lies inside the
-/// cone of half-angle acos(@p cos_half_fov) whose apex is @p camera and whose axis
-/// points at @p actor; also 1 when the two coincide.
+/// image of a camera at @p camera looking at @p actor (a level frustum whose half-angle
+/// tangents are @p tan_h and @p tan_v); also 1 when the two coincide.
 template <typename Vector, typename Real>
-Real sees(const Vector& camera, const Vector& other, const Vector& actor, Real cos_half_fov) {
-  const Vector axis = actor - camera;
+Real sees(const Vector& camera, const Vector& other, const Vector& actor, Real tan_h, Real tan_v) {
   const Vector to_other = other - camera;
-  const Real along = axis.dot(to_other);
-  const Real axis2 = axis.squaredNorm();
-  const Real other2 = to_other.squaredNorm();
-  if (other2 <= Real(1e-12)) return Real(1);
-  const bool inside = along > Real(0) && along * along >= cos_half_fov * cos_half_fov * axis2 * other2;
+  if (to_other.squaredNorm() <= Real(1e-12)) return Real(1);
+  const CameraAxes<Vector> axes = camera_axes(camera, actor);
+  const Real along = axes.forward.dot(to_other);
+  const bool inside = along > Real(0) && std::abs(axes.right.dot(to_other)) <= tan_h * along &&
+                      std::abs(axes.up.dot(to_other)) <= tan_v * along;
   return inside ? Real(1) : Real(0);
 }
 

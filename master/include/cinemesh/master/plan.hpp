@@ -30,7 +30,7 @@ struct CostBreakdown {
 struct DronePlan {
   int id = 0;                  ///< Position of the drone in PlanningInput::drones.
   std::vector<int> cells;      ///< Lattice cell per step, the first being the current one.
-  std::vector<Vec3> positions; ///< World position per step.
+  std::vector<Vec3> positions; ///< World position per step: the drone's own now, then its cells'.
 };
 
 /// A plan for the whole team.

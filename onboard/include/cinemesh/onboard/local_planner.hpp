@@ -21,10 +21,11 @@ struct LocalPlannerConfig {
   double obstacle = 100.0;         ///< lambda of the obstacle cost.
   double occlusion = 20.0;         ///< lambda of the occlusion cost.
   double shot = 1.0;               ///< lambda_shot: pull towards the master's waypoints.
-  double separation = 20.0;        ///< lambda of keeping clear of the other drones.
+  double separation = 20.0;        ///< lambda of keeping clear of the other drones and the actor.
   double obstacle_margin = 1.0;    ///< epsilon: obstacle cost starts this far from a surface [m].
   double occlusion_margin = 0.5;   ///< epsilon on the camera-actor segment [m].
-  double separation_distance = 1.0;///< Stay at least this far from other drones' waypoints [m].
+  double separation_distance = 1.5;///< Stay at least this far from other drones' waypoints [m].
+  double actor_clearance = 1.5;    ///< ... and from the actor's forecast (a runner can turn into us) [m].
   double separation_margin = 0.5;  ///< ... with the cost starting this much farther [m].
   double min_speed_weight = 0.25;  ///< Path-length weight floor [m per step], so hovering still counts.
   int segment_samples = 10;        ///< Samples on each camera-actor segment.
