@@ -125,11 +125,37 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("camera separation at the actor", number("mean_camera_separation_deg", " deg"));
   row("tracking error RMS", number("tracking_rms_m", " m"));
   row("late lock-step ticks", std::to_string(m.value("late_ticks", 0)));
+  row("flight speed", number("sim_speed", " x real time"));
+  const auto latency = [&](const char* key) {
+    if (!m.contains(key) || !m[key].is_object()) return std::string("-");
+    return fmt::format("p50 {:.2f} ms, p99 {:.2f} ms", m[key].value("p50", 0.0), m[key].value("p99", 0.0));
+  };
+  row("plan age at the drones", latency("plan_age_ms"));
+  row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
   r << "\n## Cameras\n\n";
   for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
   r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";
   for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.name << ".log) |\n";
+}
+
+/// Adds the drones' latency figures (from their --report files) to the bench's metrics.
+void add_latency_figures(nlohmann::json& metrics, const std::filesystem::path& logs, int drones) {
+  std::vector<double> plan_age, obs_to_pcmd;
+  for (int i = 0; i < drones; ++i) {
+    std::ifstream in(logs / fmt::format("onboard-{}.json", i));
+    if (!in) continue;  // that drone failed; its log says why
+    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+    if (!report.is_object()) continue;
+    for (double v : report.value("plan_age_ms", std::vector<double>{})) plan_age.push_back(v);
+    for (double v : report.value("obs_to_pcmd_ms", std::vector<double>{})) obs_to_pcmd.push_back(v);
+  }
+  const auto summary = [](const std::vector<double>& samples) {
+    if (samples.empty()) return nlohmann::json(nullptr);
+    return nlohmann::json{{"p50", percentile(samples, 0.5)}, {"p99", percentile(samples, 0.99)}, {"samples", samples.size()}};
+  };
+  metrics["plan_age_ms"] = summary(plan_age);
+  metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
 }
 
 int run_distributed(const RunOptions& o) {
@@ -171,7 +197,8 @@ int run_distributed(const RunOptions& o) {
   children.push_back(spawn("master", bin / "cinemesh-master", common, logs / "master.log"));
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
-    args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i)});
+    args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i),
+                             "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
     children.push_back(spawn(fmt::format("onboard-{}", i), bin / "cinemesh-onboard", args, logs / fmt::format("onboard-{}.log", i)));
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
@@ -212,6 +239,8 @@ int run_distributed(const RunOptions& o) {
   nlohmann::json metrics;
   if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
+  add_latency_figures(metrics, logs, n);
+  std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
   for (const Child& c : children) processes_ok = processes_ok && (c.exit_code == 0 || (c.name == "hil" && c.exit_code == 130));

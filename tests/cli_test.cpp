@@ -322,6 +322,13 @@ TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_GT(m["actor_in_frame_pct"].get<double>(), 90.0);
   EXPECT_GT(m["filmed_s"].get<double>(), 2.9);
+  // Latency figures from the drones' reports: a plan every 0.2 s of the 3 s shoot, per drone.
+  for (const char* key : {"plan_age_ms", "obs_to_pcmd_ms"}) {
+    ASSERT_TRUE(m[key].is_object()) << key;
+    EXPECT_GE(m[key]["samples"].get<int>(), 2 * 10) << key;
+    EXPECT_GT(m[key]["p50"].get<double>(), 0.0) << key;
+    EXPECT_GE(m[key]["p99"].get<double>(), m[key]["p50"].get<double>()) << key;
+  }
   for (const char* file : {"report.md", "topdown.png", "camera-0.mp4", "camera-1.mp4", "cyclonedds.xml", "logs/hil.log",
                            "logs/master.log", "logs/onboard-0.log", "logs/onboard-1.log"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
@@ -366,7 +373,7 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
     ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
     std::ifstream in(dir / "metrics.json");
     runs[k] = nlohmann::json::parse(in);
-    runs[k].erase("sim_speed");  // wall-clock dependent
+    for (const char* wall_clock_dependent : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) runs[k].erase(wall_clock_dependent);
   }
   EXPECT_EQ(runs[0], runs[1]) << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
 }

@@ -1,5 +1,6 @@
 #include "cinemesh/common/messages.hpp"
 
+#include <chrono>
 #include <cmath>
 
 namespace cinemesh::msg {
@@ -92,7 +93,8 @@ std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits&
       !gate.count(m.drones._length, 1, kMaxPlanDrones, "drones")) {
     return std::nullopt;
   }
-  Plan plan{m.master, m.counter, m.stamp, m.step_dt, m.total_cost, {}};
+  if (!gate.finite(m.wall_stamp, "wall_stamp")) return std::nullopt;
+  Plan plan{m.master, m.counter, m.stamp, m.step_dt, m.total_cost, {}, m.wall_stamp};
   for (std::uint32_t i = 0; i < m.drones._length; ++i) {
     const cinemesh_msg_DroneWaypoints& d = m.drones._buffer[i];
     std::vector<Vec3> waypoints;
@@ -110,8 +112,9 @@ std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits&
 std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
                                   std::string& why) {
   Gate gate(now, limits, why);
-  TimedPoints out{m.drone, m.counter, m.stamp, m.dt, 0.0, {}};
+  TimedPoints out{m.drone, m.counter, m.stamp, m.dt, 0.0, {}, m.wall_stamp};
   if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp) || !gate.step(m.dt, "dt") ||
+      !gate.finite(m.wall_stamp, "wall_stamp") ||
       !points(gate, m.waypoints, 1, kMaxTimedPoints, "waypoints", out.points)) {
     return std::nullopt;
   }
@@ -121,16 +124,20 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, doub
 std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
                                   std::string& why) {
   Gate gate(now, limits, why);
-  TimedPoints out{m.source, m.counter, m.stamp, m.dt, m.heading, {}};
+  TimedPoints out{m.source, m.counter, m.stamp, m.dt, m.heading, {}, m.wall_stamp};
   if (m.source < -1 || m.source >= limits.max_drones) {
     why = "source " + std::to_string(m.source) + " is neither -1 (fusion) nor a camera id";
     return std::nullopt;
   }
   if (!gate.stamp(m.stamp) || !gate.step(m.dt, "dt") || !gate.finite(m.heading, "heading") ||
-      !points(gate, m.positions, 1, kMaxTimedPoints, "positions", out.points)) {
+      !gate.finite(m.wall_stamp, "wall_stamp") || !points(gate, m.positions, 1, kMaxTimedPoints, "positions", out.points)) {
     return std::nullopt;
   }
   return out;
+}
+
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 cinemesh_msg_DroneState to_message(const DroneState& v) {
@@ -150,6 +157,7 @@ PlanMessage::PlanMessage(const Plan& plan) {
   message_.stamp = plan.stamp;
   message_.step_dt = plan.step_dt;
   message_.total_cost = plan.total_cost;
+  message_.wall_stamp = plan.wall_stamp;
   message_.drones._buffer = drones_.data();
   message_.drones._length = message_.drones._maximum = static_cast<std::uint32_t>(drones_.size());
 }
@@ -159,6 +167,7 @@ TrajectoryMessage::TrajectoryMessage(const TimedPoints& trajectory) {
   message_.counter = trajectory.counter;
   message_.stamp = trajectory.stamp;
   message_.dt = trajectory.dt;
+  message_.wall_stamp = trajectory.wall_stamp;
   point_sequence_at(trajectory.points, points_, message_.waypoints);
 }
 
@@ -168,6 +177,7 @@ ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
   message_.stamp = forecast.stamp;
   message_.dt = forecast.dt;
   message_.heading = forecast.heading;
+  message_.wall_stamp = forecast.wall_stamp;
   point_sequence_at(forecast.points, points_, message_.positions);
 }
 

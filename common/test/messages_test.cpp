@@ -21,11 +21,13 @@ TEST(Messages, APlanRoundTripsThroughItsCStruct) {
   plan.total_cost = 3.5;
   plan.drones[0] = {Vec3(1, 2, 3), Vec3(4, 5, 6)};
   plan.drones[2] = {Vec3(-1, -2, 3)};
+  plan.wall_stamp = 1.7e9;
   const PlanMessage message(plan);
   std::string why;
   const std::optional<Plan> back = accept(message.get(), kNow, kLimits, why);
   ASSERT_TRUE(back) << why;
   EXPECT_EQ(back->counter, 7U);
+  EXPECT_EQ(back->wall_stamp, 1.7e9);
   ASSERT_EQ(back->drones.size(), 2U);
   EXPECT_TRUE(back->drones.at(0)[1].isApprox(Vec3(4, 5, 6)));
   EXPECT_TRUE(back->drones.at(2)[0].isApprox(Vec3(-1, -2, 3)));
@@ -62,6 +64,9 @@ TEST(Messages, BadPlansAreRejectedWithTheReason) {
   Plan zero_step = plan;
   zero_step.step_dt = 0.0;
   EXPECT_EQ(reason(zero_step), "step_dt must be in (0, 10] s");
+  Plan bad_wall_clock = plan;
+  bad_wall_clock.wall_stamp = INFINITY;
+  EXPECT_EQ(reason(bad_wall_clock), "wall_stamp is not finite");
   Plan no_waypoints = plan;
   no_waypoints.drones[0].clear();
   EXPECT_EQ(reason(no_waypoints), "waypoints has 0 entries, expected 1..32");

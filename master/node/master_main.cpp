@@ -109,16 +109,18 @@ int main(int argc, char** argv) {
       if (plan_due && all_known) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
+        const double observed = msg::wall_seconds();  // the actor as the script has it now
         input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
                                      scenario.planner.lattice.step_dt);
         for (int i = 0; i < n; ++i) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner.plan(input);
-        msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}};
+        msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};
         for (const DronePlan& d : plan.drones) out.drones[d.id] = d.positions;
+        out.wall_stamp = msg::wall_seconds();
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());
         // The actor's forecast for the local planners: every 0.5 s over 10 s, from the script.
-        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}};
+        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}, observed};
         for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());

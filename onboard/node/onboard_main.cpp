@@ -13,9 +13,11 @@
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <thread>
 
@@ -36,10 +38,13 @@ int main(int argc, char** argv) {
   int drone = 0;
   std::string bebop = "192.168.42.1:44444";
   double connect_timeout = 10.0;
+  std::string report;
   app.add_option("--drone", drone, "This drone's index in the team")->required()->check(CLI::Range(0, 15));
   app.add_option("--bebop", bebop, "The Bebop's discovery endpoint IPv4[:PORT]")->capture_default_str();
   app.add_option("--connect-timeout", connect_timeout, "Keep trying to reach the Bebop this long [s]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--report", report,
+                 "Write this drone's latency samples and rejected-sample counts here (JSON) when it ends");
   CLI11_PARSE(app, argc, argv);
   const std::string name = "onboard " + std::to_string(drone);
   try {
@@ -93,6 +98,11 @@ int main(int argc, char** argv) {
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
     std::map<int, std::map<std::uint32_t, Trajectory>> trajectory_history;
     std::uint32_t applied_plan = 0, applied_forecast = 0, written = 0;
+    // Latency figures [ms]: a plan's age when it arrives; an actor observation to the
+    // first PCMD flown on a replan that used it.
+    std::vector<double> plan_age_ms, obs_to_pcmd_ms;
+    std::map<std::uint32_t, double> forecast_observed;  // wall stamp by forecast counter
+    std::optional<double> observation_in_flight;
     const auto remember = [](auto& history_by_counter, std::uint32_t counter, Trajectory value) {
       history_by_counter.insert_or_assign(counter, std::move(value));
       while (history_by_counter.size() > 16) history_by_counter.erase(history_by_counter.begin());
@@ -139,12 +149,16 @@ int main(int argc, char** argv) {
           const auto mine = plan->drones.find(drone);
           if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
           remember(plan_history, plan->counter, Trajectory(plan->stamp, plan->step_dt, mine->second));
+          if (plan->wall_stamp > 0.0) plan_age_ms.push_back(1000.0 * (msg::wall_seconds() - plan->wall_stamp));
         });
         forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
           std::string why;
           const auto forecast = msg::accept(m, t, limits, why);
           if (!forecast) return rejected.add("actor", why);
-          if (forecast->id == -1) remember(forecast_history, forecast->counter, trajectory_of(*forecast));
+          if (forecast->id != -1) return;
+          remember(forecast_history, forecast->counter, trajectory_of(*forecast));
+          forecast_observed.insert_or_assign(forecast->counter, forecast->wall_stamp);
+          while (forecast_observed.size() > 16) forecast_observed.erase(forecast_observed.begin());
         });
         trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
           std::string why;
@@ -177,6 +191,10 @@ int main(int argc, char** argv) {
       if (const auto forecast = pick(forecast_history, wanted(0)); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
+        if (const auto observed = forecast_observed.find(forecast->first);
+            observed != forecast_observed.end() && observed->second > 0.0) {
+          observation_in_flight = observed->second;
+        }
       }
       std::vector<Trajectory> other_list;
       for (const auto& [id, by_counter] : trajectory_history) {
@@ -215,19 +233,25 @@ int main(int argc, char** argv) {
       }
       const bool flying = telemetry.flying_state && arsdk::piloted(*telemetry.flying_state);
       PilotingCommand command;
+      bool replanned = false;
       if (estimate && flying && !landing) {
         const FlightCommand out = controller.tick(t, *estimate, tick->dt);
         command = out.piloting;
         autopilot.set_camera_orientation(out.gimbal_tilt_deg, 0.0);
+        replanned = out.replanned;
         if (out.replanned) {
           const Trajectory& mine = controller.trajectory();
-          msg::TimedPoints points{drone, ++written, t, 0.5, 0.0, {}};
+          msg::TimedPoints points{drone, ++written, t, 0.5, 0.0, {}, msg::wall_seconds()};
           for (int k = 0; k <= config.local.free_waypoints; ++k) points.points.push_back(mine.position(t + 0.5 * k));
           const msg::TrajectoryMessage message(points);
           expected.write(message.get());
         }
       }
       autopilot.send_piloting_now(command, static_cast<std::uint32_t>(std::llround(t * 1000.0)));
+      if (replanned && observation_in_flight) {
+        obs_to_pcmd_ms.push_back(1000.0 * (msg::wall_seconds() - *observation_in_flight));
+        observation_in_flight.reset();
+      }
       if (estimate) {
         msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
                               static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
@@ -244,6 +268,18 @@ int main(int argc, char** argv) {
                  link.unknown_commands);
     for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
     autopilot.disconnect();
+    if (!report.empty()) {
+      nlohmann::json rejected_counts = nlohmann::json::object();
+      for (const auto& [reason, count] : rejected.counts()) rejected_counts[reason] = count;
+      std::ofstream out(report);
+      out << nlohmann::json{{"drone", drone},
+                            {"plan_age_ms", plan_age_ms},
+                            {"obs_to_pcmd_ms", obs_to_pcmd_ms},
+                            {"rejected", rejected_counts}}
+                 .dump(1)
+          << "\n";
+      if (!out) throw std::runtime_error("cannot write the report " + report);
+    }
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", name, e.what());

@@ -42,6 +42,7 @@ struct Plan {
   double step_dt = 2.0;
   double total_cost = 0.0;
   std::map<int, std::vector<Vec3>> drones;  ///< Each drone's waypoints, one per step from the stamp.
+  double wall_stamp = 0.0;                  ///< Wall clock when planned (Unix s), for latency figures.
 };
 
 /// A trajectory or a forecast: points every dt from the stamp.
@@ -52,7 +53,12 @@ struct TimedPoints {
   double dt = 0.5;
   double heading = 0.0;  ///< Forecasts only.
   std::vector<Vec3> points;
+  double wall_stamp = 0.0;  ///< Wall clock when written (Unix s; a forecast's: its observation), for latency figures.
 };
+
+/// The wall clock as Unix seconds: what wall_stamp fields hold. Only latency figures
+/// compare it across processes (on one machine, or NTP-synchronized ones).
+double wall_seconds();
 
 /// Conversions from received samples: the value, or nothing with @p why set.
 std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why);
