@@ -16,3 +16,30 @@ gtest_discover_tests(bebop_link_tests PROPERTIES TIMEOUT 60)
 add_executable(closed_loop_tests closed_loop_test.cpp)
 target_link_libraries(closed_loop_tests PRIVATE cinemesh_flight cinemesh_hil GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(closed_loop_tests)
+
+# The distributed flight as a whole (each case runs `cinemesh run` or scripts/mesh-run).
+add_executable(flight_suite_tests flight_suite_test.cpp)
+target_link_libraries(flight_suite_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main cinemesh_warnings)
+target_compile_definitions(flight_suite_tests PRIVATE
+  CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
+  CINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cinemesh-onboard)
+# The mesh: root and network namespaces (skipped, saying why, without them).
+add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.*)
+set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
+# The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
+# targets. Label `suite`; the cases that do not meet every target yet also carry
+# `gap` (see docs/targets.md) and are left out of the default test presets.
+# Measured on the release build; see docs/targets.md for what each misses.
+set(CINEMESH_SUITE_GAPS open-field.5 suburban.5 forest.3 forest.5 soccer.2 soccer.3 soccer.5)
+foreach(scenario open-field narrow-gap suburban forest soccer)
+  foreach(drones 2 3 5)
+    string(REPLACE "-" "_" case "${scenario}_${drones}")
+    add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})
+    set(labels suite)
+    if("${scenario}.${drones}" IN_LIST CINEMESH_SUITE_GAPS)
+      list(APPEND labels gap)
+    endif()
+    set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS "${labels}" TIMEOUT 600)
+  endforeach()
+endforeach()

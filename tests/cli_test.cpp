@@ -1,5 +1,7 @@
 // Runs the `cinemesh` executable and checks what a user (or a script) gets back.
 
+#include "command_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
@@ -16,35 +18,9 @@
 
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-CommandResult run(const std::string& arguments) {
-  const std::filesystem::path err_file =
-      std::filesystem::temp_directory_path() / ("cinemesh_cli_test_" + std::to_string(::getpid()) + ".err");
-  const std::string command = std::string(CINEMESH_BIN) + " " + arguments + " 2>" + err_file.string();
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_file);
-  result.err.assign(std::istreambuf_iterator<char>(err), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_file);
-  return result;
-}
-
-std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cinemesh_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using cinemesh::testing::CommandResult;
+using cinemesh::testing::fresh_dir;
+using cinemesh::testing::run;
 
 TEST(CinemeshPlan, JsonHasEveryDronesCellsPositionsAndCosts) {
   const CommandResult r = run("plan --scenario suburban --time 8 --json");

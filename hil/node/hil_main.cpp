@@ -37,13 +37,17 @@ int main(int argc, char** argv) {
   node.add_to(app);
   std::string out = "out/run";
   int port_base = 44500;
+  std::string listen = "127.0.0.1";
   double duration = 0.0;
   bool realtime = false;
   bool video = true;
   double tick_timeout = 5.0;
   app.add_option("--out", out, "Output folder")->capture_default_str();
-  app.add_option("--port-base", port_base, "Drone i's emulator listens on 127.0.0.1:(port-base + i)")
+  app.add_option("--port-base", port_base, "Drone i's emulator listens on LISTEN:(port-base + i)")
       ->check(CLI::Range(1024, 65000))
+      ->capture_default_str();
+  app.add_option("--listen", listen, "IPv4 address the emulators listen on (a mesh test's bench address)")
+      ->check(CLI::ValidIPV4)
       ->capture_default_str();
   app.add_option("--duration", duration, "Seconds of script to film (default: all)")->check(CLI::PositiveNumber);
   app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
@@ -66,6 +70,7 @@ int main(int argc, char** argv) {
     std::vector<hil::BebopEmulator*> emulators;
     for (int i = 0; i < n; ++i) {
       hil::BebopLinkConfig link;
+      link.address = listen;
       link.discovery_port = static_cast<std::uint16_t>(port_base + i);
       link.paced = !realtime;  // lock-step: acknowledged events move only with the bench's steps
       const Vec3 to_actor = actor_start - starts[static_cast<std::size_t>(i)];
@@ -87,7 +92,7 @@ int main(int argc, char** argv) {
                                                                     topics.trajectory_qos);
     dds::WaitSet waitset(topics.participant);
     waitset.attach(answers);
-    std::cout << "bench ready: " << n << " emulators on 127.0.0.1:" << port_base << ".." << port_base + n - 1
+    std::cout << "bench ready: " << n << " emulators on " << listen << ":" << port_base << ".." << port_base + n - 1
               << ", domain " << node.domain << std::endl;
 
     const double dt = 0.02;  // the onboard tick

@@ -55,6 +55,7 @@ nlohmann::json to_json(const BenchMetrics& m) {
           {"collisions", collisions},
           {"min_drone_drone_m", finite_or_null(m.min_drone_drone_m)},
           {"min_drone_obstacle_m", finite_or_null(m.min_drone_obstacle_m)},
+          {"safety_margin_m", m.safety_margin_m},
           {"mean_camera_separation_deg", m.mean_camera_separation_deg},
           {"tracking_rms_m", m.tracking_rms_m},
           {"sim_speed", m.sim_speed},
@@ -222,6 +223,7 @@ BenchMetrics Bench::metrics() const {
   BenchMetrics m = metrics_;
   m.duration_s = time_;
   m.filmed_s = script_time();
+  m.safety_margin_m = config_.safety_margin;
   std::uint64_t frames = 0, in_frame = 0, occluded = 0, sees = 0, samples = 0;
   double squared = 0.0;
   for (std::size_t i = 0; i < airframes_.size(); ++i) {

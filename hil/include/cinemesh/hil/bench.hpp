@@ -49,6 +49,7 @@ struct BenchConfig {
   double physics_dt = 0.005;          ///< Flight model step [s].
   double frame_rate = 15.0;           ///< Camera frames per simulated second.
   double drone_radius = 0.25;         ///< A Bebop 2 fits in a 0.25 m sphere.
+  double safety_margin = 0.5;  ///< Clearance a drone's body must keep from obstacles (reported, judged by the suite) [m].
   double visible_drone_range = 40.0;  ///< Another drone farther than this is a speck, not "in frame" [m].
   bool crash_on_collision = true;     ///< A drone that hits something cuts its motors.
   bool render = true;                 ///< Render camera images (off: metrics from geometry only).
@@ -74,6 +75,7 @@ struct BenchMetrics {
   std::vector<Collision> collisions;
   double min_drone_drone_m = 1e9;
   double min_drone_obstacle_m = 1e9;
+  double safety_margin_m = 0.0;  ///< BenchConfig::safety_margin, that min_drone_obstacle_m is judged against.
   double mean_camera_separation_deg = 0.0; ///< Angle at the actor between each pair of cameras, averaged.
   double tracking_rms_m = 0.0;             ///< Drone vs its controller's reference while filming.
   double sim_speed = 0.0;                  ///< Simulated seconds per wall second.

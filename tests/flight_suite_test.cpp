@@ -1,0 +1,117 @@
+// The distributed flight as a whole: every shipped scenario with 2, 3 and 5 drones
+// against the product's targets, and the same flight over a real (virtual) mesh
+// network of namespaces.
+
+#include "command_runner.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <fstream>
+#include <string>
+#include <tuple>
+
+namespace {
+
+using cinemesh::testing::fresh_dir;
+using cinemesh::testing::run;
+using cinemesh::testing::run_command;
+
+nlohmann::json read_metrics(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "metrics.json");
+  if (!in) return {};
+  return nlohmann::json::parse(in, nullptr, false);
+}
+
+/// Drops what depends on the wall clock: the rest of a lock-step flight is exact.
+nlohmann::json flight_figures(nlohmann::json m) {
+  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) m.erase(key);
+  return m;
+}
+
+// ---- the scenario suite -------------------------------------------------------
+
+using SuiteCase = std::tuple<std::string, int>;
+
+class FlightSuite : public ::testing::TestWithParam<SuiteCase> {};
+
+TEST_P(FlightSuite, MeetsTheTargets) {
+  const auto& [scenario, drones] = GetParam();
+  const auto dir = fresh_dir("suite_" + scenario + "_" + std::to_string(drones));
+  const auto r = run("run --no-video --scenario " + scenario + " --drones " + std::to_string(drones) + " --out " +
+                     dir.string());
+  const nlohmann::json m = read_metrics(dir);
+  ASSERT_TRUE(m.is_object()) << r.err << r.out;
+  SCOPED_TRACE(m.dump(1));
+  EXPECT_EQ(m["mode"], "lockstep");
+  EXPECT_EQ(m["late_ticks"], 0);
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  if (m["min_drone_obstacle_m"].is_number()) {  // null: a world without obstacles
+    EXPECT_GE(m["min_drone_obstacle_m"].get<double>(), m["safety_margin_m"].get<double>());
+  }
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
+  EXPECT_LE(m["actor_occluded_pct"].get<double>(), 5.0);
+  EXPECT_LE(m["inter_drone_visibility_pct"].get<double>(), 5.0);
+  if (drones == 3) EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
+                         ::testing::Combine(::testing::Values("open-field", "narrow-gap", "suburban", "forest", "soccer"),
+                                            ::testing::Values(2, 3, 5)),
+                         [](const ::testing::TestParamInfo<SuiteCase>& info) {
+                           std::string name = std::get<0>(info.param) + "_" + std::to_string(std::get<1>(info.param));
+                           for (char& c : name) c = c == '-' ? '_' : c;
+                           return name;
+                         });
+
+// ---- the mesh -----------------------------------------------------------------
+
+/// Why this machine cannot make network namespaces, or empty when it can.
+std::string why_no_namespaces() {
+  if (::geteuid() != 0) return "needs root";
+  const std::string probe = "cmprobe" + std::to_string(::getpid());
+  const auto made = run_command("ip netns add " + probe);
+  if (made.exit_code != 0) return "ip netns add failed: " + made.err;
+  run_command("ip netns del " + probe);
+  return {};
+}
+
+TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
+  if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
+  const std::string flight = "--scenario narrow-gap --drones 2 --duration 3";
+  const auto loopback_dir = fresh_dir("mesh_loopback");
+  const auto loopback = run("run --no-video " + flight + " --out " + loopback_dir.string());
+  ASSERT_EQ(loopback.exit_code, 0) << loopback.err;
+  const std::string mesh_run = std::string(CINEMESH_SOURCE_DIR) + "/scripts/mesh-run --bin " +
+                               std::filesystem::path(CINEMESH_BIN).parent_path().string() + " " + flight;
+
+  const auto mesh_dir = fresh_dir("mesh");
+  const auto mesh = run_command(mesh_run + " --out " + mesh_dir.string());
+  ASSERT_EQ(mesh.exit_code, 0) << mesh.err;
+  std::ifstream config(mesh_dir / "cyclonedds-mesh.xml");
+  const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<NetworkInterface name=\"mesh0\"/>"), std::string::npos);
+  EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_EQ(flight_figures(read_metrics(mesh_dir)), flight_figures(read_metrics(loopback_dir)))
+      << "four namespaces, DDS over veth and the router: the same lock-step flight as on loopback";
+
+  // A drone's link down for a second mid-flight: lock-step waits, DDS resends, and
+  // the flight is still the same.
+  const auto partition_dir = fresh_dir("mesh_partition");
+  const auto partition = run_command(mesh_run + " --link-down drone:1@0.5+1 --out " + partition_dir.string());
+  ASSERT_EQ(partition.exit_code, 0) << partition.err;
+  EXPECT_NE(partition.err.find("drone1 link down"), std::string::npos) << partition.err;
+  EXPECT_NE(partition.err.find("drone1 link up"), std::string::npos) << partition.err;
+  EXPECT_EQ(flight_figures(read_metrics(partition_dir)), flight_figures(read_metrics(loopback_dir)));
+
+  const auto bad = run_command(mesh_run + " --link-down nobody@1+1 --out " + fresh_dir("mesh_bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("unknown node 'nobody'"), std::string::npos) << bad.err;
+  EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
+}
+
+}  // namespace
