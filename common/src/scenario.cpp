@@ -192,6 +192,7 @@ PlannerConfig read_planner(YamlFields planner) {
     lattice.steps = l.integer("steps", lattice.steps, 1, 100);
     lattice.step_dt = l.number("step_dt", lattice.step_dt, 0.05, 60.0);
     lattice.neighbour_radius = l.integer("neighbour_radius", lattice.neighbour_radius, 1, 8);
+    lattice.follow_heading = l.choice("frame", "world", {"world", "heading"}) == "heading";
     l.reject_unknown_keys();
   }
   {
@@ -221,6 +222,12 @@ PlannerConfig read_planner(YamlFields planner) {
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
   for (YamlFields& prior : planner.list_of_mappings("priors")) config.priors.push_back(read_prior(prior));
+  for (const PriorSpec& prior : config.priors) {
+    const bool heading_relative = prior.kind == PriorSpec::Kind::ActionLine || prior.kind == PriorSpec::Kind::Region;
+    if (heading_relative && !config.lattice.follow_heading) {
+      planner.fail("priors", "action_line and region priors are relative to the actor's heading: they need lattice.frame: heading");
+    }
+  }
   planner.reject_unknown_keys();
   return config;
 }

@@ -138,6 +138,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line, side: up}]\n",
                 "planner.priors[0].side: expected one of left, right, got 'up'"},
         BadCase{"  weights: {collision: 4}\n", "  refine: maybe\n", "planner.refine: expected true or false"},
+        BadCase{"  lattice: {n_theta: 8}\n", "  lattice: {frame: actor}\n",
+                "planner.lattice.frame: expected one of world, heading"},
+        BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line}]\n",
+                "planner.priors: action_line and region priors are relative to the actor's heading: they need "
+                "lattice.frame: heading"},
         BadCase{"", "name: [unclosed", "(syntax)"},
         BadCase{"", "", "the file is empty"}),
     [](const ::testing::TestParamInfo<BadCase>& param) { return "case" + std::to_string(param.index); });

@@ -32,6 +32,7 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
     up_x_.push_back(axes.up.x());
     up_y_.push_back(axes.up.y());
     up_z_.push_back(axes.up.z());
+    level_.push_back(axes.level ? 1.0F : 0.0F);
   }
   for (int ip = 0; ip < lattice.n_phi(); ++ip) {
     for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip).cast<float>());
@@ -196,8 +197,10 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
   const float ofx = forward_x_[other], ofy = forward_y_[other], ofz = forward_z_[other];
   const float orx = right_x_[other], ory = right_y_[other];
   const float oux = up_x_[other], ouy = up_y_[other], ouz = up_z_[other];
+  const bool o_level = level_[other] > 0.5F;
   const float th = tan_half_h_;
   const float tv = tan_half_v_;
+  const float tw2 = std::max(th, tv) * std::max(th, tv);  // cameras straight above: a cone
   const PairWeights w = pair_weights_;
   const float* fx = forward_x_.data();
   const float* fy = forward_y_.data();
@@ -207,6 +210,7 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
   const float* ux = up_x_.data();
   const float* uy = up_y_.data();
   const float* uz = up_z_.data();
+  const float* level = level_.data();
   for (std::size_t s = begin; s < end; ++s) {
     // v: from camera s to the other drone, in the actor frame.
     const float vx = ox - x[s];
@@ -224,8 +228,15 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
     const float up_o = -(oux * vx + ouy * vy + ouz * vz);
     // Bitwise & and | on purpose: no short-circuit branches in the vectorized loop.
     const bool coincide = v2 <= 1e-12F;
-    const bool in_s = (along_s > 0.0F) & (std::abs(right_s) <= th * along_s) & (std::abs(up_s) <= tv * along_s);
-    const bool in_o = (along_o > 0.0F) & (std::abs(right_o) <= th * along_o) & (std::abs(up_o) <= tv * along_o);
+    const float along_s2 = along_s * along_s;
+    const float along_o2 = along_o * along_o;
+    const bool frustum_s = (std::abs(right_s) <= th * along_s) & (std::abs(up_s) <= tv * along_s);
+    const bool cone_s = v2 - along_s2 <= tw2 * along_s2;
+    const bool frustum_o = (std::abs(right_o) <= th * along_o) & (std::abs(up_o) <= tv * along_o);
+    const bool cone_o = v2 - along_o2 <= tw2 * along_o2;
+    const bool level_s = level[s] > 0.5F;
+    const bool in_s = (along_s > 0.0F) & ((level_s & frustum_s) | (!level_s & cone_s));
+    const bool in_o = (along_o > 0.0F) & ((o_level & frustum_o) | (!o_level & cone_o));
     const float seen = static_cast<float>(coincide | in_s) + static_cast<float>(coincide | in_o);
     costs[s] += w.diversity * distance_falloff(d, w.diversity_min, w.diversity_max) +
                 w.collision * distance_falloff(d, w.collision_min, w.collision_max) + w.visibility * seen;

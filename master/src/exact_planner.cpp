@@ -84,7 +84,8 @@ void ExactPlanner::fill_joint_costs(int step, float* joint) const {
   fill(fill, drones_ - 1, 0, top_scale, 0.0F);
 }
 
-Plan ExactPlanner::plan(const PlanningInput& input) {
+Plan ExactPlanner::plan(const PlanningInput& asked) {
+  const PlanningInput input = in_lattice_frame(asked, config_.lattice.follow_heading);
   if (static_cast<int>(input.drones.size()) != drones_) {
     throw std::invalid_argument("exact planner built for " + std::to_string(drones_) + " drones, asked for " +
                                 std::to_string(input.drones.size()));

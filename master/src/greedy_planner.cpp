@@ -63,7 +63,8 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
   return cost;
 }
 
-Plan GreedyPlanner::plan(const PlanningInput& input) {
+Plan GreedyPlanner::plan(const PlanningInput& asked) {
+  const PlanningInput input = in_lattice_frame(asked, config_.lattice.follow_heading);
   if (input.drones.empty()) throw std::invalid_argument("nothing to plan: no drones");
   std::vector<int> starts;
   for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));

@@ -9,4 +9,11 @@ std::vector<ActorState> actor_forecast(const ActorScript& script, double t, int 
   return states;
 }
 
+PlanningInput in_lattice_frame(PlanningInput input, bool follow_heading) {
+  if (!follow_heading) {
+    for (ActorState& state : input.actor) state.heading = 0.0;
+  }
+  return input;
+}
+
 }  // namespace cinemesh

@@ -112,7 +112,8 @@ void ReferencePlanner::build_unary(const std::vector<ActorState>& actor) {
   }
 }
 
-Plan ReferencePlanner::plan(const PlanningInput& input) {
+Plan ReferencePlanner::plan(const PlanningInput& asked) {
+  const PlanningInput input = in_lattice_frame(asked, config_.lattice.follow_heading);
   build_unary(input.actor);
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
   const int steps = lattice_.steps();

@@ -114,12 +114,13 @@ TEST(GreedyPlanner, PathsMoveBetweenNeighboursAndStartAtTheDronesCells) {
     const PlanningInput input = random_input(s, seed, 4);
     const Plan plan = planner.plan(input);
     expect_neighbour_steps(lattice, plan);
+    const std::vector<ActorState> actor = in_lattice_frame(input, s.planner.lattice.follow_heading).actor;
     for (std::size_t i = 0; i < plan.drones.size(); ++i) {
-      EXPECT_EQ(plan.drones[i].cells.front(), lattice.nearest_cell(input.drones[i], input.actor[0]));
+      EXPECT_EQ(plan.drones[i].cells.front(), lattice.nearest_cell(input.drones[i], actor[0]));
       // The shot starts at the drone itself, then goes through its cells.
       EXPECT_EQ(plan.drones[i].positions.front(), input.drones[i]);
       for (std::size_t t = 1; t < plan.drones[i].cells.size(); ++t) {
-        EXPECT_LT((plan.drones[i].positions[t] - lattice.world_position(plan.drones[i].cells[t], input.actor[t])).norm(),
+        EXPECT_LT((plan.drones[i].positions[t] - lattice.world_position(plan.drones[i].cells[t], actor[t])).norm(),
                   1e-9);
       }
     }
@@ -186,9 +187,12 @@ Scenario transformed_world(bool transform) {
   return s;
 }
 
-TEST(GreedyPlanner, InvariantWhenWorldAndActorMoveTogether) {
-  const Scenario original = transformed_world(false);
-  const Scenario moved = transformed_world(true);
+// A quarter turn and a shift of the world, the actor and the drones: the same plan,
+// in the heading-aligned lattice's cells and, in either frame, in world positions.
+void expect_invariant_under_a_quarter_turn(bool follow_heading) {
+  Scenario original = transformed_world(false);
+  Scenario moved = transformed_world(true);
+  original.planner.lattice.follow_heading = moved.planner.lattice.follow_heading = follow_heading;
   const PlanningWorld world_a = PlanningWorld::from_scenario(original);
   const PlanningWorld world_b = PlanningWorld::from_scenario(moved);
   GreedyPlanner a(original.planner, world_a);
@@ -205,11 +209,35 @@ TEST(GreedyPlanner, InvariantWhenWorldAndActorMoveTogether) {
     for (Vec3& drone : turned.drones) drone = move(drone);
     const Plan pa = a.plan(input);
     const Plan pb = b.plan(turned);
-    EXPECT_EQ(paths_of(pa), paths_of(pb)) << "seed " << seed;
+    if (follow_heading) EXPECT_EQ(paths_of(pa), paths_of(pb)) << "seed " << seed;
+    for (std::size_t i = 0; i < pa.drones.size(); ++i) {
+      for (std::size_t t = 0; t < pa.drones[i].positions.size(); ++t) {
+        EXPECT_LT((move(pa.drones[i].positions[t]) - pb.drones[i].positions[t]).norm(), 1e-6) << "seed " << seed;
+      }
+    }
     EXPECT_NEAR(pa.costs.total(), pb.costs.total(), 1e-3 * std::max(1.0, pa.costs.total()));
     if (pa.costs.obstacle + pa.costs.occlusion + pa.costs.no_fly > 0.0) ++near_obstacles;
   }
   EXPECT_GE(near_obstacles, 2);  // the obstacles shaped some of these plans
+}
+
+TEST(GreedyPlanner, InvariantWhenWorldAndActorMoveTogether) {
+  expect_invariant_under_a_quarter_turn(true);
+  expect_invariant_under_a_quarter_turn(false);
+}
+
+TEST(GreedyPlanner, AWorldAlignedLatticeIgnoresTheActorsHeading) {
+  Scenario s = transformed_world(false);
+  s.planner.lattice.follow_heading = false;
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  GreedyPlanner planner(s.planner, world);
+  PlanningInput input = random_input(s, 3, 3);
+  const Plan facing = planner.plan(input);
+  for (ActorState& state : input.actor) state.heading += 2.0;
+  EXPECT_EQ(paths_of(planner.plan(input)), paths_of(facing));
+  s.planner.lattice.follow_heading = true;
+  GreedyPlanner turning(s.planner, world);
+  EXPECT_NE(paths_of(turning.plan(input)), paths_of(facing));
 }
 
 TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {

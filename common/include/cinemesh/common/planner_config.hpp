@@ -23,6 +23,12 @@ struct LatticeConfig {
   int steps = 5;                            ///< Planned time steps after the current one.
   double step_dt = 2.0;                     ///< Time between steps [s].
   int neighbour_radius = 1;                 ///< Largest index change per step along each lattice axis.
+  /// Turn the lattice with the actor's heading (theta 0 ahead of the actor), or keep it
+  /// aligned with the world (theta 0 east). A heading-aligned lattice swings every
+  /// planned viewpoint round when the actor turns, which an erratic actor does often;
+  /// the world-aligned one only moves with the actor. Heading-relative priors
+  /// (action_line, region) need it.
+  bool follow_heading = false;
 };
 
 /// Relative weights lambda of the cost terms.

@@ -65,6 +65,7 @@ class CostModel {
   // Per cell, the axes of a camera there looking at the actor (forward, right, up;
   // right is horizontal), for the vectorized visibility test.
   std::vector<float> forward_x_, forward_y_, forward_z_, right_x_, right_y_, up_x_, up_y_, up_z_;
+  std::vector<float> level_;  // 1: a level camera; 0: straight above the actor (a cone)
   std::vector<float> prior_;      // per cell, weighted
   std::vector<float> unary_;      // steps x cells, weighted total
   std::vector<float> obstacle_;   // steps x cells, weighted (kept for evaluate())

@@ -32,10 +32,11 @@ Real distance_falloff(Real d, Real d_min, Real d_max) {
 
 /// Unit axes of a camera that looks at a target with a level horizon, as the Bebop's
 /// camera does (the drone yaws, the gimbal pitches, nothing rolls). Straight above or
-/// below the target the yaw is arbitrary: the right axis is then +x.
+/// below the target the yaw is arbitrary: `level` is then false and right and up are 0.
 template <typename Vector>
 struct CameraAxes {
   Vector forward, right, up;
+  bool level = true;
 };
 
 template <typename Vector>
@@ -44,23 +45,28 @@ CameraAxes<Vector> camera_axes(const Vector& camera, const Vector& target) {
   CameraAxes<Vector> axes;
   axes.forward = (target - camera).normalized();
   const Real horizontal = std::hypot(axes.forward.x(), axes.forward.y());
-  axes.right = horizontal > Real(1e-6) ? Vector(axes.forward.y() / horizontal, -axes.forward.x() / horizontal, Real(0))
-                                       : Vector(Real(1), Real(0), Real(0));
+  axes.level = horizontal > Real(1e-6);
+  axes.right = axes.level ? Vector(axes.forward.y() / horizontal, -axes.forward.x() / horizontal, Real(0)) : Vector::Zero();
   axes.up = axes.right.cross(axes.forward);
   return axes;
 }
 
 /// Binary inter-drone visibility V(camera -> other): 1 when @p other lies inside the
 /// image of a camera at @p camera looking at @p actor (a level frustum whose half-angle
-/// tangents are @p tan_h and @p tan_v); also 1 when the two coincide.
+/// tangents are @p tan_h and @p tan_v; straight above the actor, where any yaw may be
+/// flown, the cone of the wider half-angle); also 1 when the two coincide.
 template <typename Vector, typename Real>
 Real sees(const Vector& camera, const Vector& other, const Vector& actor, Real tan_h, Real tan_v) {
   const Vector to_other = other - camera;
   if (to_other.squaredNorm() <= Real(1e-12)) return Real(1);
   const CameraAxes<Vector> axes = camera_axes(camera, actor);
   const Real along = axes.forward.dot(to_other);
-  const bool inside = along > Real(0) && std::abs(axes.right.dot(to_other)) <= tan_h * along &&
-                      std::abs(axes.up.dot(to_other)) <= tan_v * along;
+  if (along <= Real(0)) return Real(0);
+  if (!axes.level) {
+    const Real tan_wide = std::max(tan_h, tan_v);
+    return to_other.squaredNorm() - along * along <= tan_wide * tan_wide * along * along ? Real(1) : Real(0);
+  }
+  const bool inside = std::abs(axes.right.dot(to_other)) <= tan_h * along && std::abs(axes.up.dot(to_other)) <= tan_v * along;
   return inside ? Real(1) : Real(0);
 }
 

@@ -14,6 +14,10 @@ struct PlanningInput {
   std::vector<Vec3> drones;       ///< Current drone positions, in planning order.
 };
 
+/// @p input as the lattice sees it: with every heading 0 when the lattice is
+/// world-aligned (LatticeConfig::follow_heading false). Every planner plans on this.
+PlanningInput in_lattice_frame(PlanningInput input, bool follow_heading);
+
 /// Weighted contribution of each cost term to a plan (steps 1..T; the current cells are given).
 struct CostBreakdown {
   double diversity = 0.0;
