@@ -55,15 +55,17 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
   EXPECT_LE(m["actor_occluded_pct"].get<double>(), 5.0);
   EXPECT_LE(m["inter_drone_visibility_pct"].get<double>(), 5.0);
-  if (drones == 3) EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
+  if (drones == 3) {
+    EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
+  }
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
                          ::testing::Combine(::testing::Values("open-field", "narrow-gap", "suburban", "forest", "soccer"),
                                             ::testing::Values(2, 3, 5)),
-                         [](const ::testing::TestParamInfo<SuiteCase>& info) {
-                           std::string name = std::get<0>(info.param) + "_" + std::to_string(std::get<1>(info.param));
+                         [](const ::testing::TestParamInfo<SuiteCase>& param_info) {
+                           std::string name = std::get<0>(param_info.param) + "_" + std::to_string(std::get<1>(param_info.param));
                            for (char& c : name) c = c == '-' ? '_' : c;
                            return name;
                          });

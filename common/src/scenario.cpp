@@ -305,13 +305,28 @@ std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count) {
   std::vector<Vec3> starts(scenario.drones.starts.begin(),
                            scenario.drones.starts.begin() +
                                std::min<std::size_t>(scenario.drones.starts.size(), static_cast<std::size_t>(count)));
+  // Extra drones take off on rings round the actor, at golden-angle spacing, each
+  // at least 3 m from the others' spots and 2 m from any obstacle.
+  const auto clear = [&](const Vec3& p) {
+    for (const Vec3& s : starts) {
+      if ((s - p).norm() < 3.0) return false;
+    }
+    for (const Obstacle& obstacle : scenario.obstacles) {
+      for (const ConvexPart& part : obstacle.parts) {
+        if ((closest_point(part, p) - p).norm() < 2.0) return false;
+      }
+    }
+    return true;
+  };
   const Vec2 center = scenario.actor.start;
-  for (int i = static_cast<int>(starts.size()); i < count; ++i) {
-    // Golden-angle spacing keeps any number of extra drones apart on the ring.
-    const double angle = scenario.actor.start_heading + std::numbers::pi + i * 2.39996322972865332;
-    Vec3 p(center.x() + 6.0 * std::cos(angle), center.y() + 6.0 * std::sin(angle), 3.0);
+  int k = 0;
+  while (static_cast<int>(starts.size()) < count) {
+    const double radius = 6.0 + 2.0 * (k / 16);  // farther out once a ring is full
+    const double angle = scenario.actor.start_heading + std::numbers::pi + k * 2.39996322972865332;
+    Vec3 p(center.x() + radius * std::cos(angle), center.y() + radius * std::sin(angle), 3.0);
     p = p.cwiseMax(scenario.world.bounds.min).cwiseMin(scenario.world.bounds.max);
-    starts.push_back(p);
+    if (clear(p) || k > 400) starts.push_back(p);  // (a world with no room: the last candidate)
+    ++k;
   }
   return starts;
 }

@@ -94,6 +94,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   const auto wall_start = std::chrono::steady_clock::now();
   for (;;) {
     if (mission.update(bench)) {
+      for (auto& controller : controllers) controller->set_filming(mission.phase() == Phase::Shoot);
       if (mission.phase() == Phase::Return) return_to_starts();
       if (mission.phase() == Phase::Land) {
         for (LocalAirframe* drone : drones) drone->model().land();

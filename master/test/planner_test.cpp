@@ -209,7 +209,9 @@ void expect_invariant_under_a_quarter_turn(bool follow_heading) {
     for (Vec3& drone : turned.drones) drone = move(drone);
     const Plan pa = a.plan(input);
     const Plan pb = b.plan(turned);
-    if (follow_heading) EXPECT_EQ(paths_of(pa), paths_of(pb)) << "seed " << seed;
+    if (follow_heading) {
+      EXPECT_EQ(paths_of(pa), paths_of(pb)) << "seed " << seed;
+    }
     for (std::size_t i = 0; i < pa.drones.size(); ++i) {
       for (std::size_t t = 0; t < pa.drones[i].positions.size(); ++t) {
         EXPECT_LT((move(pa.drones[i].positions[t]) - pb.drones[i].positions[t]).norm(), 1e-6) << "seed " << seed;

@@ -211,6 +211,7 @@ int main(int argc, char** argv) {
       const std::optional<DroneEstimate> estimate = estimator.update(telemetry, t);
       if (tick->phase != phase) {
         phase = tick->phase;
+        controller.set_filming(phase == kShoot);
         spdlog::info("{}: t {:.2f} s phase {}", name, t, phase);
         if (estimate && (phase == kClimb || phase == kTakeOff)) {
           controller.set_shot(Trajectory(t, 1.0, {launch}));

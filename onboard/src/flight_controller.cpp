@@ -98,6 +98,7 @@ void FlightController::replan(double now, const DroneEstimate& state) {
   input.shot.reserve(count);
   input.actor.reserve(count);
   input.others.assign(others_.size(), {});
+  input.avoid_shots = filming_;
   for (std::size_t i = 0; i < count; ++i) {
     const double t = now + static_cast<double>(i) * local.dt;
     input.shot.push_back(i == 0 ? input.start : shot_->position(t));

@@ -19,7 +19,10 @@ double margin_cost(double d, double eps, double& slope) {
 }
 
 LocalPlanner::LocalPlanner(LocalPlannerConfig config, const SignedDistanceField& field)
-    : config_(config), field_(field) {
+    : config_(config),
+      tan_h_(std::tan(config.fov_horizontal / 2.0 + config.view_margin)),
+      tan_v_(std::tan(config.fov_vertical / 2.0 + config.view_margin)),
+      field_(field) {
   const int n = config_.free_waypoints;
   if (n < 2 || !(config_.dt > 0.0) || !(config_.eta > 0.0) || config_.segment_samples < 1) {
     throw std::invalid_argument("local planner needs >= 2 free waypoints, dt > 0, eta > 0 and segment samples");
@@ -126,6 +129,27 @@ LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector
     };
     for (const auto& other : input.others) keep_away(other, config_.separation_distance, config_.separation_margin);
     keep_away(input.actor, config_.actor_clearance, config_.separation_margin);
+
+    // Out of the other cameras' images: each looks at the actor with a level horizon.
+    // e = (x / tan_h)^2 + (y / tan_v)^2 over our image coordinates (x, y) in its view
+    // is below 1 inside the image; the cost (1 - e)^2 pushes us out through the
+    // nearest edge.
+    for (const auto& other : input.others) {
+      if (!input.avoid_shots) break;
+      const CameraAxes<Vec3> axes = camera_axes(other[i], input.actor[i]);
+      if (!axes.level) continue;
+      const Vec3 v = w[i] - other[i];
+      const double along = axes.forward.dot(v);
+      if (along < 0.1) continue;  // behind it (or at it: separation handles that)
+      const double x = axes.right.dot(v) / along;
+      const double y = axes.up.dot(v) / along;
+      const double e = x * x / (tan_h_ * tan_h_) + y * y / (tan_v_ * tan_v_);
+      if (e >= 1.0) continue;
+      costs.out_of_shot += config_.out_of_shot * (1.0 - e) * (1.0 - e);
+      const Vec3 de = (2.0 * x / (tan_h_ * tan_h_)) * (axes.right - x * axes.forward) / along +
+                      (2.0 * y / (tan_v_ * tan_v_)) * (axes.up - y * axes.forward) / along;
+      add(i, -2.0 * config_.out_of_shot * (1.0 - e) * de);
+    }
   }
   if (gradient != nullptr) *gradient = g;
   return costs;

@@ -90,6 +90,41 @@ TEST(LocalPlanner, GradientsMatchFiniteDifferences) {
   EXPECT_GE(checked, 3 * config.free_waypoints - 3);
 }
 
+TEST(LocalPlanner, LeavesTheOtherCamerasImages) {
+  // Another drone films the actor from behind us: we start in the middle of its image.
+  const SignedDistanceField field = field_with({box(Vec3(40, 40, 2), Vec3(1, 1, 2))});
+  LocalPlannerConfig config;
+  const LocalPlanner planner(config, field);
+  LocalPlanInput input = line_input(config, Vec3(0, 0, 3), Vec3(6, 0, 3));
+  std::vector<Vec3> behind;
+  for (std::size_t i = 0; i < input.shot.size(); ++i) {
+    behind.push_back(input.actor[i] + 2.2 * (input.shot[i] - input.actor[i]) + Vec3(0.3, 0.0, 0.2));
+  }
+  input.others.push_back(behind);
+  const LocalPlan plan = planner.plan(input);
+  EXPECT_GT(plan.start_costs.out_of_shot, 1.0);
+  EXPECT_LT(plan.costs.out_of_shot, 0.1 * plan.start_costs.out_of_shot);
+  // Its gradient, alone, against finite differences (off the image's centre line).
+  config.smooth_velocity = config.smooth_acceleration = 1e-3;
+  config.shot = config.obstacle = config.occlusion = config.separation = 0.0;
+  const LocalPlanner only_view(config, field);
+  std::vector<Vec3> w = input.shot;
+  for (std::size_t i = 1; i < w.size(); ++i) w[i] += Vec3(0.2, 0.1 * static_cast<double>(i % 3), -0.1);
+  Eigen::MatrixX3d gradient;
+  EXPECT_GT(only_view.evaluate(input, w, &gradient).out_of_shot, 0.0);
+  for (int i = 1; i <= config.free_waypoints; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<Vec3> plus = w;
+      std::vector<Vec3> minus = w;
+      plus[i][axis] += 1e-6;
+      minus[i][axis] -= 1e-6;
+      const double numeric =
+          (only_view.evaluate(input, plus, nullptr).total() - only_view.evaluate(input, minus, nullptr).total()) / 2e-6;
+      EXPECT_NEAR(gradient(i - 1, axis), numeric, 1e-4 * std::max(1.0, std::abs(numeric))) << i << " " << axis;
+    }
+  }
+}
+
 TEST(LocalPlanner, PushesAPathOutOfAnObstacle) {
   const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2))});
   LocalPlannerConfig config;

@@ -30,27 +30,6 @@ Real distance_falloff(Real d, Real d_min, Real d_max) {
   return std::min(Real(1), std::max(Real(0), (d_max - d) / (d_max - d_min)));
 }
 
-/// Unit axes of a camera that looks at a target with a level horizon, as the Bebop's
-/// camera does (the drone yaws, the gimbal pitches, nothing rolls). Straight above or
-/// below the target the yaw is arbitrary: `level` is then false and right and up are 0.
-template <typename Vector>
-struct CameraAxes {
-  Vector forward, right, up;
-  bool level = true;
-};
-
-template <typename Vector>
-CameraAxes<Vector> camera_axes(const Vector& camera, const Vector& target) {
-  using Real = typename Vector::Scalar;
-  CameraAxes<Vector> axes;
-  axes.forward = (target - camera).normalized();
-  const Real horizontal = std::hypot(axes.forward.x(), axes.forward.y());
-  axes.level = horizontal > Real(1e-6);
-  axes.right = axes.level ? Vector(axes.forward.y() / horizontal, -axes.forward.x() / horizontal, Real(0)) : Vector::Zero();
-  axes.up = axes.right.cross(axes.forward);
-  return axes;
-}
-
 /// Binary inter-drone visibility V(camera -> other): 1 when @p other lies inside the
 /// image of a camera at @p camera looking at @p actor (a level frustum whose half-angle
 /// tangents are @p tan_h and @p tan_v; straight above the actor, where any yaw may be

@@ -86,6 +86,9 @@ class FlightController {
   void set_actor_forecast(Trajectory forecast);
   /// The other drones' latest expected trajectories.
   void set_others(std::vector<Trajectory> others);
+  /// While filming the local planner also keeps out of the other cameras' images;
+  /// otherwise (take-off, return, landing) it only keeps clear of them.
+  void set_filming(bool filming) { filming_ = filming; }
 
   /// Runs one control tick at @p now [s]; replans when replan_period has passed.
   /// Without a shot yet, it holds the position where it first ticked.
@@ -105,6 +108,7 @@ class FlightController {
   Tracker tracker_;
   std::optional<Trajectory> shot_;
   std::optional<Trajectory> forecast_;
+  bool filming_ = false;
   std::vector<Trajectory> others_;
   Trajectory trajectory_;
   std::optional<double> last_replan_;

@@ -24,9 +24,13 @@ struct LocalPlannerConfig {
   double separation = 20.0;        ///< lambda of keeping clear of the other drones and the actor.
   double obstacle_margin = 1.0;    ///< epsilon: obstacle cost starts this far from a surface [m].
   double occlusion_margin = 0.5;   ///< epsilon on the camera-actor segment [m].
-  double separation_distance = 1.5;///< Stay at least this far from other drones' waypoints [m].
+  double separation_distance = 2.0;///< Stay at least this far from other drones' waypoints [m].
   double actor_clearance = 1.5;    ///< ... and from the actor's forecast (a runner can turn into us) [m].
   double separation_margin = 0.5;  ///< ... with the cost starting this much farther [m].
+  double out_of_shot = 8.0;        ///< lambda of staying out of the other drones' camera images.
+  double fov_horizontal = deg_to_rad(80.0);  ///< The cameras' field of view (Bebop 2)...
+  double fov_vertical = deg_to_rad(50.0);
+  double view_margin = deg_to_rad(6.0);      ///< ... widened by this on every side.
   double min_speed_weight = 0.25;  ///< Path-length weight floor [m per step], so hovering still counts.
   int segment_samples = 10;        ///< Samples on each camera-actor segment.
   int obstacle_samples = 3;        ///< Obstacle samples along each step (the last at the waypoint).
@@ -41,12 +45,13 @@ struct LocalPlanInput {
   std::vector<Vec3> shot;                   ///< The master's plan, interpolated to each waypoint time.
   std::vector<Vec3> actor;                  ///< The actor's forecast at each waypoint time.
   std::vector<std::vector<Vec3>> others;    ///< Each other drone's expected waypoints.
+  bool avoid_shots = true;                  ///< Keep out of the others' camera images (while filming).
 };
 
 /// The cost of a trajectory, by term (weighted).
 struct LocalCosts {
-  double smoothness = 0.0, obstacle = 0.0, occlusion = 0.0, shot = 0.0, separation = 0.0;
-  double total() const { return smoothness + obstacle + occlusion + shot + separation; }
+  double smoothness = 0.0, obstacle = 0.0, occlusion = 0.0, shot = 0.0, separation = 0.0, out_of_shot = 0.0;
+  double total() const { return smoothness + obstacle + occlusion + shot + separation + out_of_shot; }
 };
 
 /// One replan's answer.
@@ -85,6 +90,7 @@ class LocalPlanner {
   LocalPlan descend(const LocalPlanInput& input, bool covariant, double step, double stop_below) const;
 
   LocalPlannerConfig config_;
+  double tan_h_, tan_v_;  // the other cameras' images, widened by the margin
   const SignedDistanceField& field_;
   Eigen::LLT<Eigen::MatrixXd> metric_;  // M = A + lambda_shot I, factorized once
 };
