@@ -31,7 +31,7 @@ set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERI
 # targets. Label `suite`; the cases that do not meet every target yet also carry
 # `gap` (see docs/targets.md) and are left out of the default test presets.
 # Measured on the release build; see docs/targets.md for what each misses.
-set(CINEMESH_SUITE_GAPS suburban.5 forest.3 forest.5 soccer.2 soccer.3 soccer.5)
+set(CINEMESH_SUITE_GAPS suburban.5 forest.3 forest.5)
 foreach(scenario open-field narrow-gap suburban forest soccer)
   foreach(drones 2 3 5)
     string(REPLACE "-" "_" case "${scenario}_${drones}")

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
+#include <optional>
 
 namespace cinemesh {
 
@@ -39,16 +41,34 @@ std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, do
     const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
     for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
   };
-  const Vec3 toward(launch.x() - from.x(), launch.y() - from.y(), 0.0);
-  for (double slide = 0.0; slide <= toward.norm(); slide += 0.5) {
-    const Vec3 foot = from + (toward.norm() > 1e-6 ? Vec3(toward.normalized() * slide) : Vec3::Zero());
-    bool clear = true;
-    for (double z = from.z(); z <= height && clear; z += 0.5) clear = field.value(Vec3(foot.x(), foot.y(), z)) > 1.0;
-    if (clear) {
-      go(foot, 1.0);
-      break;
+  // Get out from under the trees first: the nearest spot, in a straight line at this
+  // height 0.8 m clear of everything, whose column up to the cruise height is clear;
+  // at equal distance the one towards launch. None within 6 m: climb from here.
+  const auto column_clear = [&](const Vec3& foot) {
+    for (double z = foot.z(); z <= height; z += 0.5) {
+      if (!(field.value(Vec3(foot.x(), foot.y(), z)) > 1.0)) return false;
+    }
+    return true;
+  };
+  const auto segment_clear = [&](const Vec3& a, const Vec3& b) {
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.25)));
+    for (int k = 1; k <= samples; ++k) {
+      if (!(field.value(a + (b - a) * (static_cast<double>(k) / samples)) > 0.8)) return false;
+    }
+    return true;
+  };
+  const double toward = std::atan2(launch.y() - from.y(), launch.x() - from.x());
+  std::optional<Vec3> foot;
+  for (double radius = 0.0; radius <= 6.0 && !foot; radius += 0.5) {
+    const int directions = radius == 0.0 ? 1 : 16;
+    for (int d = 0; d < directions && !foot; ++d) {
+      // Directions alternate either side of the one towards launch.
+      const double angle = toward + std::numbers::pi / 8.0 * ((d + 1) / 2) * (d % 2 == 0 ? 1.0 : -1.0);
+      const Vec3 candidate = from + radius * Vec3(std::cos(angle), std::sin(angle), 0.0);
+      if (column_clear(candidate) && segment_clear(from, candidate)) foot = candidate;
     }
   }
+  if (foot) go(*foot, 1.0);
   const double cruise = std::max(from.z(), height);
   go(Vec3(path.back().x(), path.back().y(), cruise), 1.0);
   go(Vec3(launch.x(), launch.y(), cruise), 2.0);
