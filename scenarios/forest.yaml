@@ -154,7 +154,8 @@ actor:
     - {to: [42, 0], speed: 1.2}
 drones:
   count: 3
-  start: [[-7, -1, 2.5], [-7, 1, 2.5], [-8, 0, 3.5]]
+  # Take-off spots on the trail behind the actor, 2 m and more apart.
+  start: [[-7, -1.2, 2.5], [-7, 1.2, 2.5], [-9, 0, 3.5]]
 planner:
   priors:
     - {type: no_overhead, max_phi_deg: 20}
