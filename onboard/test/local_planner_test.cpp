@@ -58,6 +58,27 @@ TEST(LocalPlanner, AStepCannotHopOverAThinWall) {
   EXPECT_DOUBLE_EQ(planner.evaluate(input, beside, nullptr).obstacle, 0.0);
 }
 
+/// How many components of evaluate()'s gradient at @p w match central finite
+/// differences of the total cost within @p tolerance (relative, at least absolute).
+int gradient_components_matching(const LocalPlanner& planner, const LocalPlanInput& input, const std::vector<Vec3>& w,
+                                 double tolerance) {
+  Eigen::MatrixX3d gradient;
+  planner.evaluate(input, w, &gradient);
+  int matching = 0;
+  for (int i = 1; i <= planner.config().free_waypoints; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<Vec3> plus = w;
+      std::vector<Vec3> minus = w;
+      plus[i][axis] += 1e-6;
+      minus[i][axis] -= 1e-6;
+      const double numeric =
+          (planner.evaluate(input, plus, nullptr).total() - planner.evaluate(input, minus, nullptr).total()) / 2e-6;
+      if (std::abs(gradient(i - 1, axis) - numeric) <= tolerance * std::max(1.0, std::abs(numeric))) ++matching;
+    }
+  }
+  return matching;
+}
+
 TEST(LocalPlanner, GradientsMatchFiniteDifferences) {
   const SignedDistanceField field = field_with({box(Vec3(5, 0, 2), Vec3(2, 2, 2)), box(Vec3(2, -3, 1), Vec3(1, 1, 2))});
   LocalPlannerConfig config;
@@ -71,22 +92,8 @@ TEST(LocalPlanner, GradientsMatchFiniteDifferences) {
   for (std::size_t i = 1; i < w.size(); ++i) {
     w[i] += Vec3(random.uniform(-0.4, 0.4), random.uniform(-0.4, 0.4), random.uniform(-0.4, 0.4));
   }
-  Eigen::MatrixX3d gradient;
-  planner.evaluate(input, w, &gradient);
-  int checked = 0;
-  for (int i = 1; i <= config.free_waypoints; ++i) {
-    for (int axis = 0; axis < 3; ++axis) {
-      std::vector<Vec3> plus = w;
-      std::vector<Vec3> minus = w;
-      plus[i][axis] += 1e-6;
-      minus[i][axis] -= 1e-6;
-      const double numeric =
-          (planner.evaluate(input, plus, nullptr).total() - planner.evaluate(input, minus, nullptr).total()) / 2e-6;
-      // The distance field is piecewise trilinear: allow for the rare kink inside the step.
-      if (std::abs(gradient(i - 1, axis) - numeric) > 1e-3 * std::max(1.0, std::abs(numeric))) continue;
-      ++checked;
-    }
-  }
+  // The distance field is piecewise trilinear: allow for the rare kink inside a step.
+  const int checked = gradient_components_matching(planner, input, w, 1e-3);
   EXPECT_GE(checked, 3 * config.free_waypoints - 3);
 }
 
@@ -110,19 +117,8 @@ TEST(LocalPlanner, LeavesTheOtherCamerasImages) {
   const LocalPlanner only_view(config, field);
   std::vector<Vec3> w = input.shot;
   for (std::size_t i = 1; i < w.size(); ++i) w[i] += Vec3(0.2, 0.1 * static_cast<double>(i % 3), -0.1);
-  Eigen::MatrixX3d gradient;
-  EXPECT_GT(only_view.evaluate(input, w, &gradient).out_of_shot, 0.0);
-  for (int i = 1; i <= config.free_waypoints; ++i) {
-    for (int axis = 0; axis < 3; ++axis) {
-      std::vector<Vec3> plus = w;
-      std::vector<Vec3> minus = w;
-      plus[i][axis] += 1e-6;
-      minus[i][axis] -= 1e-6;
-      const double numeric =
-          (only_view.evaluate(input, plus, nullptr).total() - only_view.evaluate(input, minus, nullptr).total()) / 2e-6;
-      EXPECT_NEAR(gradient(i - 1, axis), numeric, 1e-4 * std::max(1.0, std::abs(numeric))) << i << " " << axis;
-    }
-  }
+  EXPECT_GT(only_view.evaluate(input, w, nullptr).out_of_shot, 0.0);
+  EXPECT_EQ(gradient_components_matching(only_view, input, w, 1e-4), 3 * config.free_waypoints);
 }
 
 TEST(LocalPlanner, PushesAPathOutOfAnObstacle) {
