@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <fstream>
 #include <iostream>
@@ -36,7 +37,52 @@ struct RunOptions {
   bool lockstep = false;  // the default; the flag is there to say it
   double duration = 0.0;
   bool no_video = false;
+  std::vector<std::string> faults;
 };
+
+/// A fault to inject: a process killed once the bench's clock reaches at_s.
+struct Fault {
+  std::string spec;
+  std::string process;  // "master" or "onboard-I"
+  double at_s = 0.0;
+  bool done = false;
+};
+
+/// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
+Fault parse_fault(const std::string& spec, int drones) {
+  const auto at = spec.find('@');
+  if (at == std::string::npos) throw std::invalid_argument("--fault " + spec + ": expected WHAT@T");
+  const std::string what = spec.substr(0, at);
+  double time = 0.0;
+  try {
+    std::size_t used = 0;
+    time = std::stod(spec.substr(at + 1), &used);
+    if (used != spec.size() - at - 1 || !(time >= 0.0)) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--fault " + spec + ": T must be a time in seconds of the bench's clock");
+  }
+  if (what == "kill-master") return {spec, "master", time};
+  if (what.rfind("kill-drone:", 0) == 0) {
+    const std::string index = what.substr(11);
+    const bool digits = !index.empty() && index.find_first_not_of("0123456789") == std::string::npos;
+    if (!digits || std::stoi(index) >= drones) {
+      throw std::invalid_argument("--fault " + spec + ": no drone " + index + " in a team of " + std::to_string(drones));
+    }
+    return {spec, "onboard-" + index, time};
+  }
+  throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
+                              "' (this build injects kill-master@T and kill-drone:I@T)");
+}
+
+/// The bench's clock in its latest progress line ("t   12.0 s ..."), or a negative number.
+double progress_time(const std::string& line) {
+  if (line.rfind("t ", 0) != 0) return -1.0;
+  try {
+    return std::stod(line.substr(2));
+  } catch (const std::exception&) {
+    return -1.0;
+  }
+}
 
 volatile std::sig_atomic_t g_interrupted = 0;
 
@@ -158,10 +204,55 @@ void add_latency_figures(nlohmann::json& metrics, const std::filesystem::path& l
   metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
 }
 
+/// metrics["faults"]: each injected fault, when the bench's clock stopped on it, when
+/// the drones' failsafes (or the bench) noticed, and what the drones did.
+void add_fault_records(nlohmann::json& metrics, const std::filesystem::path& logs, int drones,
+                       const std::vector<Fault>& faults) {
+  nlohmann::json records = nlohmann::json::array();
+  for (const Fault& fault : faults) {
+    nlohmann::json record{{"spec", fault.spec}, {"at_s", nullptr}, {"detected_after_s", nullptr},
+                          {"recovered_after_s", nullptr}, {"action", fault.done ? "" : "not injected: the flight ended first"}};
+    const std::string node = fault.process == "master" ? "master" : "drone " + fault.process.substr(8);
+    // In lock-step the clock stops with the killed node: the bench's loss is the fault's time.
+    double at = fault.at_s;
+    for (const auto& lost : metrics.value("lost_nodes", nlohmann::json::array())) {
+      if (lost.value("node", "") == node) at = lost.value("at_s", at);
+    }
+    if (fault.done) record["at_s"] = at;
+    std::vector<std::string> actions;
+    if (fault.done) actions.push_back("bench went on without the " + node);
+    for (int i = 0; i < drones && fault.done; ++i) {
+      std::ifstream in(logs / fmt::format("onboard-{}.json", i));
+      const nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+      if (!report.is_object()) continue;
+      std::string modes;
+      for (const auto& change : report.value("failsafe", nlohmann::json::array())) {
+        if (change.value("at_s", 0.0) + 1e-9 < at) continue;
+        const double after = change.value("at_s", 0.0) - at;
+        if (record["detected_after_s"].is_null() || after < record["detected_after_s"].get<double>()) {
+          record["detected_after_s"] = after;
+        }
+        modes += (modes.empty() ? "" : ", ") + change.value("mode", std::string("?")) +
+                 fmt::format(" at +{:.1f} s", after);
+      }
+      if (!modes.empty()) actions.push_back(fmt::format("drone {}: {}", i, modes));
+    }
+    if (fault.done) {
+      std::string joined;
+      for (const std::string& a : actions) joined += (joined.empty() ? "" : "; ") + a;
+      record["action"] = joined;
+    }
+    records.push_back(record);
+  }
+  metrics["faults"] = records;
+}
+
 int run_distributed(const RunOptions& o) {
   const std::filesystem::path scenario_file = resolve_scenario(o.scenario);
   const Scenario scenario = load_scenario(scenario_file);  // fail here, clearly, before any process starts
   const int n = o.drones > 0 ? o.drones : scenario.drones.count;
+  std::vector<Fault> faults;
+  for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
   const std::filesystem::path out(o.out);
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
@@ -184,6 +275,8 @@ int run_distributed(const RunOptions& o) {
   if (o.realtime) bench_args.emplace_back("--realtime");
   if (o.duration > 0.0) bench_args.insert(bench_args.end(), {"--duration", fmt::format("{}", o.duration)});
   if (o.no_video) bench_args.emplace_back("--no-video");
+  // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
+  if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
   children.push_back(spawn("hil", bin / "cinemesh-hil", bench_args, logs / "hil.log"));
   // The bench listens for the drones before they are started.
   const auto ready_deadline = Clock::now() + 20s;
@@ -215,6 +308,14 @@ int run_distributed(const RunOptions& o) {
       const std::string line = log.substr(shown, at - shown);
       if (line.rfind("t ", 0) == 0) std::cerr << "\r  " << line << "   " << std::flush;
       shown = at + 1;
+      for (Fault& fault : faults) {
+        if (fault.done || progress_time(line) < fault.at_s) continue;
+        for (Child& c : children) {
+          if (c.name == fault.process && c.exit_code < 0) kill(c.pid, SIGKILL);
+        }
+        fault.done = true;
+        std::cerr << fmt::format("\nrun: fault {}: killed {}\n", fault.spec, fault.process);
+      }
     }
     // A node that died early leaves the bench waiting: say so.
     for (std::size_t i = 1; i < children.size(); ++i) {
@@ -240,10 +341,14 @@ int run_distributed(const RunOptions& o) {
   if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
   add_latency_figures(metrics, logs, n);
+  add_fault_records(metrics, logs, n, faults);
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
-  for (const Child& c : children) processes_ok = processes_ok && (c.exit_code == 0 || (c.name == "hil" && c.exit_code == 130));
+  for (const Child& c : children) {
+    const bool killed = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) { return f.done && f.process == c.name; });
+    processes_ok = processes_ok && (c.exit_code == 0 || killed || (c.name == "hil" && c.exit_code == 130));
+  }
   std::cout << fmt::format(
       "{}: {} drones, shoot {:.1f} s in {:.1f} s simulated, {:.1f} s wall; collisions {}; actor in frame {:.1f}%; "
       "all landed: {}; processes: {}\nwrote {}/metrics.json, report.md, topdown.png, camera-N.mp4, logs/\n",
@@ -269,6 +374,8 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
+  cmd->add_option("--fault", options->faults,
+                  "Inject a fault (repeatable): kill-master@T or kill-drone:I@T, T on the bench's clock [s]");
   return [options]() { return run_distributed(*options); };
 }
 

@@ -20,8 +20,8 @@ add_library(cinemesh_local_planner src/local_planner.cpp)
 target_include_directories(cinemesh_local_planner PUBLIC include)
 target_link_libraries(cinemesh_local_planner PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
 
-# cinemesh_flight: the onboard loop (state estimate, 5 Hz local replanning, 50 Hz tracking) as a library.
-add_library(cinemesh_flight src/flight_controller.cpp)
+# cinemesh_flight: the onboard loop (state estimate, 5 Hz local replanning, 50 Hz tracking, failsafes) as a library.
+add_library(cinemesh_flight src/flight_controller.cpp src/failsafe.cpp)
 target_include_directories(cinemesh_flight PUBLIC include)
 target_link_libraries(cinemesh_flight PUBLIC cinemesh_local_planner cinemesh_tracker cinemesh_arsdk PRIVATE cinemesh_warnings)
 

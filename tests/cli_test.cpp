@@ -315,6 +315,18 @@ TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
 }
 
+TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
+  const auto dir = fresh_dir("bad_fault");
+  CommandResult r = run("run --fault explode@3 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("unknown fault 'explode'"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault kill-drone:7@3 --out " + dir.string());
+  EXPECT_NE(r.err.find("no drone 7 in a team of 2"), std::string::npos) << r.err;
+  r = run("run --fault kill-master@soon --out " + dir.string());
+  EXPECT_NE(r.err.find("T must be a time"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "nothing was started";
+}
+
 TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
   const std::filesystem::path bin = std::filesystem::path(CINEMESH_BIN).parent_path();
   const auto node = [&](const std::string& command) {

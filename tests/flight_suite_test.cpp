@@ -70,6 +70,30 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
                            return name;
                          });
 
+// ---- faults -------------------------------------------------------------------
+
+TEST(Faults, AKilledMasterLeavesTheDronesToTheirFailsafes) {
+  const auto dir = fresh_dir("fault_master");
+  const auto r = run("run --no-video --scenario open-field --drones 2 --fault kill-master@15 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("fault kill-master@15: killed master"), std::string::npos) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  ASSERT_EQ(m["faults"].size(), 1U);
+  const nlohmann::json& fault = m["faults"][0];
+  EXPECT_EQ(fault["spec"], "kill-master@15");
+  EXPECT_GE(fault["at_s"].get<double>(), 15.0);
+  // Plans are due 5 times a second; the failsafe calls them lost after 1 s.
+  EXPECT_LE(fault["detected_after_s"].get<double>(), 1.5);
+  const std::string action = fault["action"];
+  for (const char* step : {"bench went on without the master", "drone 0: last-shot", "hold", "land", "drone 1: last-shot"}) {
+    EXPECT_NE(action.find(step), std::string::npos) << step << " in " << action;
+  }
+  ASSERT_EQ(m["lost_nodes"].size(), 1U);
+  EXPECT_EQ(m["lost_nodes"][0]["node"], "master");
+}
+
 // ---- the mesh -----------------------------------------------------------------
 
 /// Why this machine cannot make network namespaces, or empty when it can.

@@ -105,8 +105,12 @@ int main(int argc, char** argv) {
     std::vector<std::uint32_t> published(static_cast<std::size_t>(n) + 1, 0);
     std::map<int, std::uint32_t> reference_counters;
     std::uint64_t late_ticks = 0;
-    int consecutive_late = 0;  // nodes gone: end the run rather than wait forever
-    bool nodes_lost = false;
+    // A node silent for 3 ticks in a row is lost: the flight goes on without it (the
+    // others' failsafes and planners deal with its absence) until it answers again.
+    std::map<int, int> missed;
+    nlohmann::json lost_nodes = nlohmann::json::array();
+    const auto node_name = [](int id) { return id == dds::kMasterTickId ? std::string("master") : "drone " + std::to_string(id); };
+    std::set<int> lost;
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
@@ -129,16 +133,30 @@ int main(int argc, char** argv) {
         if (std::chrono::steady_clock::now() > deadline) {
           ++late_ticks;
           spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
-          if (++consecutive_late >= 3) {
-            spdlog::error("bench: no answer from some node for 3 ticks: ending the run");
-            nodes_lost = true;
+          for (int id : std::set<int>(expected)) {
+            if (answered.count(id) != 0 || ++missed[id] < 3) continue;
+            spdlog::error("bench: t {:.2f} s: {} lost (3 ticks without an answer): going on without it", bench.time(),
+                          node_name(id));
+            expected.erase(id);
+            lost.insert(id);
+            published[static_cast<std::size_t>(id + 1)] = dds::kLostNode;
+            lost_nodes.push_back({{"node", node_name(id)}, {"at_s", bench.time()}});
           }
           break;
         }
         waitset.wait(std::chrono::milliseconds(20));
         answers.take([&](const cinemesh_msg_TickDone& m) {
-          if (m.tick != tick || expected.count(m.drone) == 0) return;
+          if (m.tick != tick) return;
+          if (lost.erase(m.drone) != 0) {  // back: wait for it again
+            spdlog::warn("bench: t {:.2f} s: {} answers again", bench.time(), node_name(m.drone));
+            expected.insert(m.drone);
+            for (auto& entry : lost_nodes) {
+              if (entry["node"] == node_name(m.drone) && !entry.contains("back_at_s")) entry["back_at_s"] = bench.time();
+            }
+          }
+          if (expected.count(m.drone) == 0) return;
           answered.insert(m.drone);
+          missed[m.drone] = 0;
           published[static_cast<std::size_t>(m.drone + 1)] = m.published;
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
@@ -146,8 +164,10 @@ int main(int argc, char** argv) {
           resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
         }
       }
-      if (nodes_lost) break;
-      if (answered.size() == expected.size()) consecutive_late = 0;
+      if (expected.empty()) {
+        spdlog::error("bench: every node is lost: ending the run");
+        break;
+      }
       // The drones' trajectories of this tick (the tracking references), up to what they said they wrote.
       const auto take_trajectories = [&] {
         trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
@@ -160,7 +180,8 @@ int main(int argc, char** argv) {
       };
       const auto have_trajectories = [&] {
         for (int i = 0; i < n; ++i) {
-          if (reference_counters[i] < published[static_cast<std::size_t>(i) + 1]) return false;
+          const std::uint32_t wanted = published[static_cast<std::size_t>(i) + 1];
+          if (wanted != dds::kLostNode && reference_counters[i] < wanted) return false;
         }
         return true;
       };
@@ -201,10 +222,10 @@ int main(int argc, char** argv) {
     metrics["mode"] = realtime ? "realtime" : "lockstep";
     metrics["late_ticks"] = late_ticks;
     metrics["all_landed"] = mission.all_landed();
-    metrics["nodes_lost"] = nodes_lost;
+    metrics["lost_nodes"] = lost_nodes;
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
-    if (nodes_lost) return 4;
+    if (expected.empty()) return 4;
     return g_interrupts > 0 ? 130 : 0;
   } catch (const std::exception& e) {
     spdlog::error("bench: {}", e.what());

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include <map>
+#include <set>
 
 using namespace cinemesh;
 
@@ -56,8 +57,12 @@ int main(int argc, char** argv) {
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
+      std::set<int> lost;  // drones the bench has given up on: planned without
       clock.take([&](const cinemesh_msg_SimClock& c) {
         tick = c;
+        for (std::uint32_t j = 1; j < c.published._length; ++j) {
+          if (c.published._buffer[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
+        }
         tick->published = {};  // DDS's loan: not kept past take()
       });
       if (!tick) continue;
@@ -93,6 +98,7 @@ int main(int argc, char** argv) {
       };
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
+          if (lost.count(i) != 0) continue;
           const msg::DroneState* s = state_before(i);
           if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
         }
@@ -104,18 +110,22 @@ int main(int argc, char** argv) {
         take_states();
       }
       if (plan_due && !have_last_states()) spdlog::warn("master: tick {}: planning without every drone's last state", tick->tick);
-      bool all_known = true;
-      for (int i = 0; i < n; ++i) all_known = all_known && state_before(i) != nullptr;
+      std::vector<int> team;  // the drones planned for, in planning order
+      for (int i = 0; i < n; ++i) {
+        if (lost.count(i) == 0) team.push_back(i);
+      }
+      bool all_known = !team.empty();
+      for (int i : team) all_known = all_known && state_before(i) != nullptr;
       if (plan_due && all_known) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
         const double observed = msg::wall_seconds();  // the actor as the script has it now
         input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
                                      scenario.planner.lattice.step_dt);
-        for (int i = 0; i < n; ++i) input.drones.push_back(state_before(i)->position);
+        for (int i : team) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner.plan(input);
         msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};
-        for (const DronePlan& d : plan.drones) out.drones[d.id] = d.positions;
+        for (const DronePlan& d : plan.drones) out.drones[team[static_cast<std::size_t>(d.id)]] = d.positions;
         out.wall_stamp = msg::wall_seconds();
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());

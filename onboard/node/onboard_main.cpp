@@ -11,6 +11,7 @@
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
+#include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
 #include <nlohmann/json.hpp>
@@ -39,12 +40,24 @@ int main(int argc, char** argv) {
   std::string bebop = "192.168.42.1:44444";
   double connect_timeout = 10.0;
   std::string report;
+  FailsafeConfig failsafe_config;
   app.add_option("--drone", drone, "This drone's index in the team")->required()->check(CLI::Range(0, 15));
   app.add_option("--bebop", bebop, "The Bebop's discovery endpoint IPv4[:PORT]")->capture_default_str();
   app.add_option("--connect-timeout", connect_timeout, "Keep trying to reach the Bebop this long [s]")
       ->check(CLI::PositiveNumber);
   app.add_option("--report", report,
                  "Write this drone's latency samples and rejected-sample counts here (JSON) when it ends");
+  app.add_option("--plan-loss", failsafe_config.plan_loss_s,
+                 "Failsafe: no new plan for this long while filming: fly the last shot, then hold [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--land-after", failsafe_config.land_after_s, "Failsafe: no new plan for this long: land [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--telemetry-loss", failsafe_config.telemetry_loss_s,
+                 "Failsafe: no telemetry for this long: stop piloting (the Bebop brakes to a hover) [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   const std::string name = "onboard " + std::to_string(drone);
   try {
@@ -57,6 +70,14 @@ int main(int argc, char** argv) {
     const FlightControllerConfig config = flight_config_for(scenario.drones.dynamics);
     FlightController controller(config, field);
     StateEstimator estimator;
+    Failsafe failsafe(failsafe_config);
+    CommandLimits envelope;  // the world's box, 0.5 m over the ground and under its top
+    envelope.geofence = scenario.world.bounds;
+    envelope.geofence.min.z() = 0.5;
+    envelope.geofence.max.z() = scenario.world.bounds.max.z() - 0.5;
+    GuardCounts guard_counts;
+    double last_plan_t = 0.0, shot_end = 0.0, last_telemetry_t = 0.0;
+    std::uint64_t altitude_updates = 0;
 
     BebopAutopilot autopilot(bebop_config_for(bebop));
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(connect_timeout);
@@ -102,7 +123,7 @@ int main(int argc, char** argv) {
     // first PCMD flown on a replan that used it.
     std::vector<double> plan_age_ms, obs_to_pcmd_ms;
     std::map<std::uint32_t, double> forecast_observed;  // wall stamp by forecast counter
-    std::optional<double> observation_in_flight;
+    double observation_in_flight = 0.0;  // wall stamp of the newest applied forecast's observation; 0: none
     const auto remember = [](auto& history_by_counter, std::uint32_t counter, Trajectory value) {
       history_by_counter.insert_or_assign(counter, std::move(value));
       while (history_by_counter.size() > 16) history_by_counter.erase(history_by_counter.begin());
@@ -169,11 +190,13 @@ int main(int argc, char** argv) {
       };
       // Lock-step: what the others wrote before they answered the last tick, exactly.
       const auto wanted = [&](std::size_t j) { return j < published.size() ? published[j] : 0U; };
+      // Nobody waits for a node the bench lost (kLostNode).
       const auto barrier_met = [&] {
-        if (wanted(0) != 0 && (!plan_history.count(wanted(0)) || !forecast_history.count(wanted(0)))) return false;
+        const auto waits_for = [&](std::size_t j) { return wanted(j) != 0 && wanted(j) != dds::kLostNode; };
+        if (waits_for(0) && (!plan_history.count(wanted(0)) || !forecast_history.count(wanted(0)))) return false;
         for (std::size_t j = 1; j < published.size(); ++j) {
           const int other = static_cast<int>(j) - 1;
-          if (other != drone && wanted(j) != 0 && !trajectory_history[other].count(wanted(j))) return false;
+          if (other != drone && waits_for(j) && !trajectory_history[other].count(wanted(j))) return false;
         }
         return true;
       };
@@ -186,7 +209,11 @@ int main(int argc, char** argv) {
       if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
       if (const auto plan = pick(plan_history, wanted(0)); plan && plan->first > applied_plan) {
         applied_plan = plan->first;
-        if (phase == kShoot || tick->phase == kShoot) controller.set_shot(plan->second);
+        if (phase == kShoot || tick->phase == kShoot) {
+          controller.set_shot(plan->second);
+          last_plan_t = t;
+          shot_end = plan->second.end_time();
+        }
       }
       if (const auto forecast = pick(forecast_history, wanted(0)); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
@@ -209,9 +236,14 @@ int main(int argc, char** argv) {
 
       const Telemetry telemetry = autopilot.telemetry();
       const std::optional<DroneEstimate> estimate = estimator.update(telemetry, t);
+      if (telemetry.altitude_updates != altitude_updates) {  // the Bebop reports altitude at 5 Hz
+        altitude_updates = telemetry.altitude_updates;
+        last_telemetry_t = t;
+      }
       if (tick->phase != phase) {
         phase = tick->phase;
         controller.set_filming(phase == kShoot);
+        if (phase == kShoot) last_plan_t = t;  // the failsafe counts from the shoot's start
         spdlog::info("{}: t {:.2f} s phase {}", name, t, phase);
         if (estimate && (phase == kClimb || phase == kTakeOff)) {
           controller.set_shot(Trajectory(t, 1.0, {launch}));
@@ -233,11 +265,25 @@ int main(int argc, char** argv) {
         landing = true;
       }
       const bool flying = telemetry.flying_state && arsdk::piloted(*telemetry.flying_state);
+      // The failsafe while filming: a lost plan, then a lost link.
+      FailsafeMode mode = FailsafeMode::Nominal;
+      if (phase == kShoot && flying && !landing) {
+        const FailsafeMode before = failsafe.mode();
+        mode = failsafe.update({t, last_plan_t, shot_end, last_telemetry_t});
+        if (mode != before) {
+          spdlog::warn("{}: t {:.2f} s failsafe {}: {}", name, t, to_string(mode), failsafe.transitions().back().reason);
+          if (mode == FailsafeMode::Hold && estimate) controller.set_shot(Trajectory(t, 1.0, {estimate->position}));
+          if (mode == FailsafeMode::Land) {
+            autopilot.land();
+            landing = true;
+          }
+        }
+      }
       PilotingCommand command;
       bool replanned = false;
-      if (estimate && flying && !landing) {
+      if (estimate && flying && !landing && mode != FailsafeMode::LinkLost) {
         const FlightCommand out = controller.tick(t, *estimate, tick->dt);
-        command = out.piloting;
+        command = guard_command(out.piloting, *estimate, envelope, guard_counts);
         autopilot.set_camera_orientation(out.gimbal_tilt_deg, 0.0);
         replanned = out.replanned;
         if (out.replanned) {
@@ -249,9 +295,9 @@ int main(int argc, char** argv) {
         }
       }
       autopilot.send_piloting_now(command, static_cast<std::uint32_t>(std::llround(t * 1000.0)));
-      if (replanned && observation_in_flight) {
-        obs_to_pcmd_ms.push_back(1000.0 * (msg::wall_seconds() - *observation_in_flight));
-        observation_in_flight.reset();
+      if (replanned && observation_in_flight > 0.0) {
+        obs_to_pcmd_ms.push_back(1000.0 * (msg::wall_seconds() - observation_in_flight));
+        observation_in_flight = 0.0;
       }
       if (estimate) {
         msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
@@ -268,15 +314,22 @@ int main(int argc, char** argv) {
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
     for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
+    for (const auto& [reason, count] : guard_counts) spdlog::warn("{}: command guard: {} x {}", name, count, reason);
     autopilot.disconnect();
     if (!report.empty()) {
       nlohmann::json rejected_counts = nlohmann::json::object();
       for (const auto& [reason, count] : rejected.counts()) rejected_counts[reason] = count;
+      nlohmann::json transitions = nlohmann::json::array();
+      for (const Failsafe::Transition& change : failsafe.transitions()) {
+        transitions.push_back({{"at_s", change.at}, {"mode", to_string(change.to)}, {"reason", change.reason}});
+      }
       std::ofstream out(report);
       out << nlohmann::json{{"drone", drone},
                             {"plan_age_ms", plan_age_ms},
                             {"obs_to_pcmd_ms", obs_to_pcmd_ms},
-                            {"rejected", rejected_counts}}
+                            {"rejected", rejected_counts},
+                            {"failsafe", transitions},
+                            {"guard", guard_counts}}
                  .dump(1)
           << "\n";
       if (!out) throw std::runtime_error("cannot write the report " + report);

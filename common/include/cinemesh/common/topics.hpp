@@ -11,6 +11,11 @@ namespace cinemesh::dds {
 /// TickDone's drone id for the master (onboard nodes use their drone index).
 inline constexpr int kMasterTickId = -1;
 
+/// SimClock::published's count for a node the bench has lost: nobody waits for it
+/// (the master plans without a lost drone; the others keep clear of its last
+/// trajectory), until it answers again.
+inline constexpr std::uint32_t kLostNode = 0xFFFFFFFFU;
+
 /// How long a lock-step node waits for the samples the barrier names before going on
 /// with the newest it has. A dead node does not hold it (its last samples arrived
 /// before its last answer): only lost samples or a starved machine do.
