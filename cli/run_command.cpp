@@ -179,6 +179,16 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("plan age at the drones", latency("plan_age_ms"));
   row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
+  if (const auto faults = m.value("faults", nlohmann::json::array()); !faults.empty()) {
+    r << "\n## Faults\n\n| fault | at | noticed after | what happened |\n|---|---|---|---|\n";
+    for (const auto& f : faults) {
+      const auto seconds = [&](const char* key) {
+        return f.contains(key) && f[key].is_number() ? fmt::format("{:.2f} s", f[key].get<double>()) : std::string("-");
+      };
+      r << "| " << f.value("spec", "?") << " | " << seconds("at_s") << " | " << seconds("detected_after_s") << " | "
+        << f.value("action", "") << " |\n";
+    }
+  }
   r << "\n## Cameras\n\n";
   for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
   r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";

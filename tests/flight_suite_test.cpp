@@ -92,6 +92,9 @@ TEST(Faults, AKilledMasterLeavesTheDronesToTheirFailsafes) {
   }
   ASSERT_EQ(m["lost_nodes"].size(), 1U);
   EXPECT_EQ(m["lost_nodes"][0]["node"], "master");
+  std::ifstream report(dir / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| kill-master@15 |"), std::string::npos) << text;
 }
 
 // ---- the mesh -----------------------------------------------------------------
