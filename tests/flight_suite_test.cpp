@@ -24,9 +24,10 @@ nlohmann::json read_metrics(const std::filesystem::path& dir) {
   return nlohmann::json::parse(in, nullptr, false);
 }
 
-/// Drops what depends on the wall clock: the rest of a lock-step flight is exact.
+/// Drops what depends on the wall clock, and what only `cinemesh run` adds: the rest
+/// of a lock-step flight is exact.
 nlohmann::json flight_figures(nlohmann::json m) {
-  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) m.erase(key);
+  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults"}) m.erase(key);
   return m;
 }
 
