@@ -226,7 +226,12 @@ int main(int argc, char** argv) {
       std::vector<Trajectory> other_list;
       for (const auto& [id, by_counter] : trajectory_history) {
         const std::size_t j = static_cast<std::size_t>(id) + 1;
-        if (const auto chosen = pick(by_counter, wanted(j))) {
+        if (wanted(j) == dds::kLostNode && !by_counter.empty()) {
+          // A lost drone's Bebop brakes to a hover near where its last trajectory began:
+          // keep clear of that spot, not of the path it no longer flies.
+          const Trajectory& last = by_counter.rbegin()->second;
+          other_list.emplace_back(t, 1.0, std::vector<Vec3>{last.position(last.start_time() + 0.5)});
+        } else if (const auto chosen = pick(by_counter, wanted(j))) {
           other_list.push_back(chosen->second);
         } else if (auto older = by_counter.lower_bound(wanted(j)); older != by_counter.begin()) {
           other_list.push_back(std::prev(older)->second);  // the barrier timed out: the newest before it
