@@ -4,8 +4,8 @@
 /// command it sends. After the escalation the trusted autopilots use (PX4's
 /// COM_OF_LOSS_T and NAV_DLL_ACT, the MRS UAV system's failsafes): a lost plan
 /// first lets the drone finish the shot it has, then hold facing the actor, then
-/// land; a silent autopilot link stops the piloting (the Bebop brakes to a hover
-/// by itself when PCMD stops: 0.5 s in the emulator).
+/// land; a silent autopilot link leaves only hover commands (and the Bebop brakes
+/// to a hover by itself when PCMD stops: 0.5 s in the emulator).
 
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/onboard/autopilot.hpp"
@@ -29,7 +29,7 @@ enum class FailsafeMode {
   LastShot,  ///< Plan lost: flying the last shot while it lasts.
   Hold,      ///< The last shot is over: holding position, facing the actor.
   Land,      ///< Lost for land_after_s: landing (final for this flight).
-  LinkLost,  ///< The autopilot is silent: no piloting until it answers again.
+  LinkLost,  ///< The autopilot is silent: hover commands only, until it answers again.
 };
 
 const char* to_string(FailsafeMode mode);
