@@ -55,6 +55,7 @@ int run_fly(const FlyOptions& o) {
     j["plan_median_ms"] = report.plan_median_ms;
     j["local_replans"] = report.local_replans;
     j["local_replan_median_ms"] = report.local_replan_median_ms;
+    j["command_guard"] = report.guard;
     j["all_landed"] = report.all_landed;
     std::cout << j.dump(2) << std::endl;
   } else {

@@ -1,8 +1,10 @@
 #include "cinemesh/hil/in_process_flight.hpp"
+
 #include "cinemesh/hil/mission.hpp"
 
 #include "cinemesh/common/signed_distance_field.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
+#include "cinemesh/onboard/failsafe.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -87,6 +89,9 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
     }
   };
+  // Every command passes the same guard as on the drones (cinemesh-onboard).
+  const CommandLimits envelope = command_limits_for(scenario.world.bounds);
+  GuardCounts& guard_counts = report.guard;
   for (LocalAirframe* drone : drones) drone->model().take_off();
   hold_starts();
   double next_progress = 1.0;
@@ -137,8 +142,8 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       }
       const FlightCommand command = controllers[i]->tick(t, *estimate, options.control_period);
       if (command.replanned) replan_ms.push_back(controllers[i]->statistics().last_replan_ms);
-      drones[i]->model().set_pcmd(arsdk::Pcmd{1, command.piloting.roll, command.piloting.pitch, command.piloting.yaw,
-                                              command.piloting.gaz, 0});
+      const PilotingCommand piloting = guard_command(command.piloting, *estimate, envelope, guard_counts);
+      drones[i]->model().set_pcmd(arsdk::Pcmd{1, piloting.roll, piloting.pitch, piloting.yaw, piloting.gaz, 0});
       drones[i]->model().set_camera(command.gimbal_tilt_deg, 0.0);
       bench.set_reference(i, controllers[i]->trajectory().position(t));
     }

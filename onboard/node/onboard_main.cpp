@@ -71,10 +71,7 @@ int main(int argc, char** argv) {
     FlightController controller(config, field);
     StateEstimator estimator;
     Failsafe failsafe(failsafe_config);
-    CommandLimits envelope;  // the world's box, 0.5 m over the ground and under its top
-    envelope.geofence = scenario.world.bounds;
-    envelope.geofence.min.z() = 0.5;
-    envelope.geofence.max.z() = scenario.world.bounds.max.z() - 0.5;
+    const CommandLimits envelope = command_limits_for(scenario.world.bounds);
     GuardCounts guard_counts;
     double last_plan_t = 0.0, shot_end = 0.0, last_telemetry_t = 0.0;
     std::uint64_t altitude_updates = 0;

@@ -64,6 +64,14 @@ std::int8_t percent(double value, int limit) {
 
 }  // namespace
 
+CommandLimits command_limits_for(const AlignedBox& world) {
+  CommandLimits limits;
+  limits.geofence = world;
+  limits.geofence.min.z() = world.min.z() + 0.5;
+  limits.geofence.max.z() = world.max.z() - 0.5;
+  return limits;
+}
+
 PilotingCommand guard_command(const PilotingCommand& wanted, const DroneEstimate& state, const CommandLimits& limits,
                               GuardCounts& counts) {
   if (!state.position.allFinite() || !state.velocity.allFinite() || !std::isfinite(state.yaw)) {

@@ -8,6 +8,7 @@
 /// separate processes over DDS and ARSDK3.
 
 #include "cinemesh/hil/bench.hpp"
+#include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
 #include <functional>
@@ -34,6 +35,7 @@ struct FlightReport {
   std::uint64_t local_replans = 0;
   double local_replan_median_ms = 0.0;
   bool all_landed = false;
+  GuardCounts guard;  ///< What the command guard changed, by kind.
 };
 
 /// Flies @p scenario; writes the bench's outputs (metrics.json, topdown.png, videos

@@ -72,6 +72,10 @@ struct CommandLimits {
   int max_tilt_percent = 100;    ///< Roll and pitch are clamped to this % of the Bebop's max tilt.
 };
 
+/// The envelope of a shoot in @p world: its box, from 0.5 m over the ground to 0.5 m
+/// under its top.
+CommandLimits command_limits_for(const AlignedBox& world);
+
 /// Why the guard changed commands, by kind, for logs and reports.
 using GuardCounts = std::map<std::string, std::uint64_t>;
 
