@@ -44,6 +44,7 @@ struct RunOptions {
 struct Fault {
   std::string spec;
   std::string process;  // "master" or "onboard-I"
+  std::string node;     // as the bench names it in lost_nodes: "master" or "drone I"
   double at_s = 0.0;
   bool done = false;
 };
@@ -61,14 +62,14 @@ Fault parse_fault(const std::string& spec, int drones) {
   } catch (const std::exception&) {
     throw std::invalid_argument("--fault " + spec + ": T must be a time in seconds of the bench's clock");
   }
-  if (what == "kill-master") return {spec, "master", time};
+  if (what == "kill-master") return {spec, "master", "master", time};
   if (what.rfind("kill-drone:", 0) == 0) {
     const std::string index = what.substr(11);
     const bool digits = !index.empty() && index.find_first_not_of("0123456789") == std::string::npos;
     if (!digits || std::stoi(index) >= drones) {
       throw std::invalid_argument("--fault " + spec + ": no drone " + index + " in a team of " + std::to_string(drones));
     }
-    return {spec, "onboard-" + index, time};
+    return {spec, "onboard-" + index, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
                               "' (this build injects kill-master@T and kill-drone:I@T)");
@@ -195,13 +196,21 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.name << ".log) |\n";
 }
 
-/// Adds the drones' latency figures (from their --report files) to the bench's metrics.
-void add_latency_figures(nlohmann::json& metrics, const std::filesystem::path& logs, int drones) {
-  std::vector<double> plan_age, obs_to_pcmd;
+/// Each drone's --report file, parsed (null for a drone that wrote none: its log says why).
+std::vector<nlohmann::json> read_drone_reports(const std::filesystem::path& logs, int drones) {
+  std::vector<nlohmann::json> reports;
   for (int i = 0; i < drones; ++i) {
     std::ifstream in(logs / fmt::format("onboard-{}.json", i));
-    if (!in) continue;  // that drone failed; its log says why
-    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+    nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+    reports.push_back(report.is_object() ? std::move(report) : nlohmann::json());
+  }
+  return reports;
+}
+
+/// Adds the drones' latency figures (from their reports) to the bench's metrics.
+void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports) {
+  std::vector<double> plan_age, obs_to_pcmd;
+  for (const nlohmann::json& report : reports) {
     if (!report.is_object()) continue;
     for (double v : report.value("plan_age_ms", std::vector<double>{})) plan_age.push_back(v);
     for (double v : report.value("obs_to_pcmd_ms", std::vector<double>{})) obs_to_pcmd.push_back(v);
@@ -216,13 +225,13 @@ void add_latency_figures(nlohmann::json& metrics, const std::filesystem::path& l
 
 /// metrics["faults"]: each injected fault, when the bench's clock stopped on it, when
 /// the drones' failsafes (or the bench) noticed, and what the drones did.
-void add_fault_records(nlohmann::json& metrics, const std::filesystem::path& logs, int drones,
+void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
                        const std::vector<Fault>& faults) {
   nlohmann::json records = nlohmann::json::array();
   for (const Fault& fault : faults) {
     nlohmann::json record{{"spec", fault.spec}, {"at_s", nullptr}, {"detected_after_s", nullptr},
                           {"recovered_after_s", nullptr}, {"action", fault.done ? "" : "not injected: the flight ended first"}};
-    const std::string node = fault.process == "master" ? "master" : "drone " + fault.process.substr(8);
+    const std::string& node = fault.node;
     // In lock-step the clock stops with the killed node: the bench's loss is the fault's time.
     double at = fault.at_s;
     for (const auto& lost : metrics.value("lost_nodes", nlohmann::json::array())) {
@@ -231,9 +240,8 @@ void add_fault_records(nlohmann::json& metrics, const std::filesystem::path& log
     if (fault.done) record["at_s"] = at;
     std::vector<std::string> actions;
     if (fault.done) actions.push_back("bench went on without the " + node);
-    for (int i = 0; i < drones && fault.done; ++i) {
-      std::ifstream in(logs / fmt::format("onboard-{}.json", i));
-      const nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+    for (std::size_t i = 0; i < reports.size() && fault.done; ++i) {
+      const nlohmann::json& report = reports[i];
       if (!report.is_object()) continue;
       std::string modes;
       for (const auto& change : report.value("failsafe", nlohmann::json::array())) {
@@ -350,8 +358,9 @@ int run_distributed(const RunOptions& o) {
   nlohmann::json metrics;
   if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
-  add_latency_figures(metrics, logs, n);
-  add_fault_records(metrics, logs, n, faults);
+  const std::vector<nlohmann::json> reports = read_drone_reports(logs, n);
+  add_latency_figures(metrics, reports);
+  add_fault_records(metrics, reports, faults);
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;

@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     std::vector<double> plan_age_ms, obs_to_pcmd_ms;
     std::map<std::uint32_t, double> forecast_observed;  // wall stamp by forecast counter
     double observation_in_flight = 0.0;  // wall stamp of the newest applied forecast's observation; 0: none
-    const auto remember = [](auto& history_by_counter, std::uint32_t counter, Trajectory value) {
+    const auto remember = [](auto& history_by_counter, std::uint32_t counter, auto value) {
       history_by_counter.insert_or_assign(counter, std::move(value));
       while (history_by_counter.size() > 16) history_by_counter.erase(history_by_counter.begin());
     };
@@ -175,8 +175,7 @@ int main(int argc, char** argv) {
           if (!forecast) return rejected.add("actor", why);
           if (forecast->id != -1) return;
           remember(forecast_history, forecast->counter, trajectory_of(*forecast));
-          forecast_observed.insert_or_assign(forecast->counter, forecast->wall_stamp);
-          while (forecast_observed.size() > 16) forecast_observed.erase(forecast_observed.begin());
+          remember(forecast_observed, forecast->counter, forecast->wall_stamp);
         });
         trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
           std::string why;
