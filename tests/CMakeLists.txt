@@ -27,13 +27,13 @@ add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cineme
 # The mesh: root and network namespaces (skipped, saying why, without them).
 add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.*)
 set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
-# Faults injected into the distributed flight (release build, with the suite).
+# Faults injected into the distributed flight (run with the suite).
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AKilledMasterLeavesTheDronesToTheirFailsafes)
 set_tests_properties(faults.kill-master PROPERTIES LABELS suite TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets. Label `suite`; the cases that do not meet every target yet also carry
 # `gap` (see docs/targets.md) and are left out of the default test presets.
-# Measured on the release build; see docs/targets.md for what each misses.
+# See docs/targets.md for what each misses.
 set(CINEMESH_SUITE_GAPS suburban.5 forest.3 forest.5)
 foreach(scenario open-field narrow-gap suburban forest soccer)
   foreach(drones 2 3 5)
