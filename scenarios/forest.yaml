@@ -154,8 +154,10 @@ actor:
     - {to: [42, 0], speed: 1.2}
 drones:
   count: 3
-  # Take-off spots on the trail behind the actor, 2 m and more apart.
-  start: [[-7, -1.2, 2.5], [-7, 1.2, 2.5], [-9, 0, 3.5]]
+  # Take-off spots on the trail, 2 m and more apart, where the sky above is open:
+  # behind the actor and ahead of it (the tunnel leaves no room to overtake her),
+  # the fourth and fifth high over the trail, out of the others' first shots.
+  start: [[-7, -1.2, 2.5], [3, 0, 3.0], [-9, 0, 3.5], [-5, 0, 5], [1, 0, 6.5]]
 planner:
   priors:
-    - {type: no_overhead, max_phi_deg: 20}
+    - {type: no_overhead, max_phi_deg: 35}

@@ -65,7 +65,7 @@ actor:
     - {to: [40, 0], speed: 1.3, pause: 3}
 drones:
   count: 3
-  start: [[-5, -3, 3], [-6, 0, 4], [-3, -6, 3]]
+  start: [[-5, -3, 3], [-6, 0, 4], [-3, -6, 3], [-8, -4, 3.5], [-1, -9, 4]]
 planner:
   priors:
     - {type: no_overhead, max_phi_deg: 30}

@@ -31,18 +31,11 @@ set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERI
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AKilledMasterLeavesTheDronesToTheirFailsafes)
 set_tests_properties(faults.kill-master PROPERTIES LABELS suite TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
-# targets. Label `suite`; the cases that do not meet every target yet also carry
-# `gap` (see docs/targets.md) and are left out of the default test presets.
-# See docs/targets.md for what each misses.
-set(CINEMESH_SUITE_GAPS suburban.5 forest.3 forest.5)
+# targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)
   foreach(drones 2 3 5)
     string(REPLACE "-" "_" case "${scenario}_${drones}")
     add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})
-    set(labels suite)
-    if("${scenario}.${drones}" IN_LIST CINEMESH_SUITE_GAPS)
-      list(APPEND labels gap)
-    endif()
-    set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS "${labels}" TIMEOUT 600)
+    set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS suite TIMEOUT 600)
   endforeach()
 endforeach()

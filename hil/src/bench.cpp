@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 
 namespace cinemesh::hil {
 namespace {
@@ -65,6 +66,8 @@ nlohmann::json to_json(const BenchMetrics& m) {
              for (std::size_t i = 0; i < m.drone_in_frame_pct.size(); ++i) {
                cameras.push_back({{"drone", i},
                                   {"actor_in_frame_pct", m.drone_in_frame_pct[i]},
+                                  {"actor_occluded_pct", m.drone_occluded_pct[i]},
+                                  {"other_drone_in_frame_pct", m.drone_sees_drone_pct[i]},
                                   {"tracking_rms_m", m.drone_tracking_rms_m[i]}});
              }
              return cameras;
@@ -169,6 +172,7 @@ void Bench::shoot_frames() {
   const Vec3 actor_base = actor.position - Vec3(0, 0, scenario_.actor.height / 2.0);
   std::vector<BebopState> states;
   for (const auto& airframe : airframes_) states.push_back(airframe->state());
+  path_times_.push_back(time_);
   actor_path_.push_back(actor.position);
   for (std::size_t i = 0; i < states.size(); ++i) {
     paths_[i].push_back(states[i].position);
@@ -234,6 +238,8 @@ BenchMetrics Bench::metrics() const {
     squared += tracking_squared_[i];
     samples += tracking_samples_[i];
     m.drone_in_frame_pct.push_back(percent(in_frame_[i], airborne_frames_[i]));
+    m.drone_occluded_pct.push_back(percent(occluded_[i], airborne_frames_[i]));
+    m.drone_sees_drone_pct.push_back(percent(sees_drone_[i], airborne_frames_[i]));
     m.drone_tracking_rms_m.push_back(
         tracking_samples_[i] == 0 ? 0.0 : std::sqrt(tracking_squared_[i] / static_cast<double>(tracking_samples_[i])));
   }
@@ -247,10 +253,25 @@ BenchMetrics Bench::metrics() const {
   return m;
 }
 
+void Bench::write_paths_csv(const std::filesystem::path& file) const {
+  std::ofstream csv(file);
+  csv << "t,actor_x,actor_y,actor_z";
+  for (std::size_t i = 0; i < paths_.size(); ++i) csv << ",drone" << i << "_x,drone" << i << "_y,drone" << i << "_z";
+  csv << "\n" << std::fixed << std::setprecision(3);
+  for (std::size_t k = 0; k < path_times_.size(); ++k) {
+    csv << path_times_[k];
+    const auto put = [&](const Vec3& p) { csv << ',' << p.x() << ',' << p.y() << ',' << p.z(); };
+    put(actor_path_[k]);
+    for (const std::vector<Vec3>& path : paths_) put(path[k]);
+    csv << "\n";
+  }
+}
+
 void Bench::write_outputs(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   for (cv::VideoWriter& video : videos_) video.release();
   std::ofstream(dir / "metrics.json") << to_json(metrics()).dump(2) << "\n";
+  write_paths_csv(dir / "paths.csv");
   TopDownCanvas canvas(scenario_.world.bounds);
   canvas.draw_occupancy(rasterize(scenario_.obstacles, scenario_.world.bounds, scenario_.world.resolution));
   canvas.draw_path(actor_path_, cv::Scalar(0, 0, 0), 3);

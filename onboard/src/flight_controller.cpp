@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
+#include <functional>
+#include <limits>
 #include <optional>
+#include <queue>
+#include <utility>
+#include <vector>
 
 namespace cinemesh {
 
@@ -33,6 +37,93 @@ std::optional<DroneEstimate> StateEstimator::update(const Telemetry& telemetry, 
   return estimate_;
 }
 
+namespace {
+
+/// The way out from under the trees: the shortest path at the height of @p from,
+/// over a horizontal grid of the field's voxels, to the nearest spot whose column up to
+/// @p height is clear, never closer to an obstacle than @p from is (or than 0.7 m),
+/// then pulled straight where the way is clear. Empty when @p from's own column is
+/// clear or no such spot lies within 40 m of path.
+std::vector<Vec3> way_out(const Vec3& from, double height, const SignedDistanceField& field) {
+  const auto column_clear = [&](const Vec3& foot) {
+    for (double z = foot.z(); z <= height; z += 0.5) {
+      if (!(field.value(Vec3(foot.x(), foot.y(), z)) > 1.0)) return false;
+    }
+    return true;
+  };
+  if (column_clear(from)) return {};
+  const double clearance = std::clamp(field.value(from) - 0.05, 0.1, 0.7);
+  const auto segment_clear = [&](const Vec3& a, const Vec3& b) {
+    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.125)));
+    for (int k = 1; k <= samples; ++k) {
+      if (!(field.value(a + (b - a) * (static_cast<double>(k) / samples)) > clearance)) return false;
+    }
+    return true;
+  };
+  const VoxelGrid<float>& grid = field.grid();
+  const double step = grid.resolution();
+  const int nx = grid.dims()[0], ny = grid.dims()[1];
+  const auto centre = [&](int i, int j) {
+    return Vec3(grid.origin().x() + (i + 0.5) * step, grid.origin().y() + (j + 0.5) * step, from.z());
+  };
+  const int i0 = std::clamp(static_cast<int>(std::floor((from.x() - grid.origin().x()) / step)), 0, nx - 1);
+  const int j0 = std::clamp(static_cast<int>(std::floor((from.y() - grid.origin().y()) / step)), 0, ny - 1);
+  const auto cell = [&](int i, int j) { return static_cast<std::size_t>(j) * nx + i; };
+  std::vector<double> cost(static_cast<std::size_t>(nx) * ny, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> parent(cost.size(), std::numeric_limits<std::size_t>::max());
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  cost[cell(i0, j0)] = 0.0;
+  open.emplace(0.0, cell(i0, j0));
+  std::optional<std::size_t> goal;
+  while (!open.empty() && !goal) {
+    const auto [c, index] = open.top();
+    open.pop();
+    if (c > cost[index] || c > 40.0) continue;
+    const int i = static_cast<int>(index % nx), j = static_cast<int>(index / nx);
+    if (index != cell(i0, j0) && column_clear(centre(i, j))) {
+      goal = index;
+      break;
+    }
+    for (int di = -1; di <= 1; ++di) {
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int ni = i + di, nj = j + dj;
+        if ((di == 0 && dj == 0) || ni < 0 || nj < 0 || ni >= nx || nj >= ny) continue;
+        const double next = c + step * std::hypot(di, dj);
+        const std::size_t n = cell(ni, nj);
+        if (next >= cost[n] || !(field.value(centre(ni, nj)) > clearance)) continue;
+        cost[n] = next;
+        parent[n] = index;
+        open.emplace(next, n);
+      }
+    }
+  }
+  if (!goal) return {};
+  std::vector<Vec3> cells;
+  for (std::size_t index = *goal; index != cell(i0, j0); index = parent[index]) {
+    cells.push_back(centre(static_cast<int>(index % nx), static_cast<int>(index / nx)));
+  }
+  std::reverse(cells.begin(), cells.end());
+  // Pull the staircase of cells straight: from each corner, the farthest cell in view.
+  std::vector<Vec3> corners;
+  Vec3 at = from;
+  for (std::size_t k = 0; k < cells.size();) {
+    std::size_t farthest = k;
+    for (std::size_t m = cells.size(); m-- > k + 1;) {
+      if (segment_clear(at, cells[m])) {
+        farthest = m;
+        break;
+      }
+    }
+    at = cells[farthest];
+    corners.push_back(at);
+    k = farthest + 1;
+  }
+  return corners;
+}
+
+}  // namespace
+
 std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, double height,
                                         const SignedDistanceField& field) {
   std::vector<Vec3> path{from};
@@ -41,34 +132,8 @@ std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, do
     const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
     for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
   };
-  // Get out from under the trees first: the nearest spot, in a straight line at this
-  // height 0.8 m clear of everything, whose column up to the cruise height is clear;
-  // at equal distance the one towards launch. None within 6 m: climb from here.
-  const auto column_clear = [&](const Vec3& foot) {
-    for (double z = foot.z(); z <= height; z += 0.5) {
-      if (!(field.value(Vec3(foot.x(), foot.y(), z)) > 1.0)) return false;
-    }
-    return true;
-  };
-  const auto segment_clear = [&](const Vec3& a, const Vec3& b) {
-    const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.25)));
-    for (int k = 1; k <= samples; ++k) {
-      if (!(field.value(a + (b - a) * (static_cast<double>(k) / samples)) > 0.8)) return false;
-    }
-    return true;
-  };
-  const double toward = std::atan2(launch.y() - from.y(), launch.x() - from.x());
-  std::optional<Vec3> foot;
-  for (double radius = 0.0; radius <= 6.0 && !foot; radius += 0.5) {
-    const int directions = radius == 0.0 ? 1 : 16;
-    for (int d = 0; d < directions && !foot; ++d) {
-      // Directions alternate either side of the one towards launch.
-      const double angle = toward + std::numbers::pi / 8.0 * ((d + 1) / 2) * (d % 2 == 0 ? 1.0 : -1.0);
-      const Vec3 candidate = from + radius * Vec3(std::cos(angle), std::sin(angle), 0.0);
-      if (column_clear(candidate) && segment_clear(from, candidate)) foot = candidate;
-    }
-  }
-  if (foot) go(*foot, 1.0);
+  // Get out from under the trees first, at this height, then climb where the sky is open.
+  for (const Vec3& corner : way_out(from, height, field)) go(corner, 1.0);
   const double cruise = std::max(from.z(), height);
   go(Vec3(path.back().x(), path.back().y(), cruise), 1.0);
   go(Vec3(launch.x(), launch.y(), cruise), 2.0);

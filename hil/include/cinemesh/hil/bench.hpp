@@ -80,8 +80,10 @@ struct BenchMetrics {
   double tracking_rms_m = 0.0;             ///< Drone vs its controller's reference while filming.
   double sim_speed = 0.0;                  ///< Simulated seconds per wall second.
   std::uint64_t frames = 0;                ///< Camera frames rendered.
-  std::vector<double> drone_in_frame_pct;  ///< Per camera.
-  std::vector<double> drone_tracking_rms_m;
+  std::vector<double> drone_in_frame_pct;    ///< Per camera: the actor in frame...
+  std::vector<double> drone_occluded_pct;    ///< ... behind an obstacle ...
+  std::vector<double> drone_sees_drone_pct;  ///< ... another drone in frame ...
+  std::vector<double> drone_tracking_rms_m;  ///< ... and the tracking error.
 };
 
 nlohmann::json to_json(const BenchMetrics& metrics);
@@ -118,10 +120,12 @@ class Bench {
 
   /// The figures so far.
   BenchMetrics metrics() const;
-  /// Writes metrics.json and topdown.png into @p dir (closes the videos).
+  /// Writes metrics.json, topdown.png and paths.csv (the actor's and every drone's
+  /// position at each camera frame) into @p dir (closes the videos).
   void write_outputs(const std::filesystem::path& dir);
 
  private:
+  void write_paths_csv(const std::filesystem::path& file) const;
   void judge_contacts();
   void shoot_frames();
 
@@ -134,7 +138,8 @@ class Bench {
   std::vector<cv::Mat> frames_;
   std::vector<cv::VideoWriter> videos_;
   std::vector<std::optional<Vec3>> references_;
-  std::vector<std::vector<Vec3>> paths_;  ///< For topdown.png, sampled every frame.
+  std::vector<std::vector<Vec3>> paths_;  ///< For topdown.png and paths.csv, sampled every frame.
+  std::vector<double> path_times_;        ///< The time of each of those samples.
   std::vector<Vec3> actor_path_;
   double time_ = 0.0;
   double next_frame_ = 0.0;

@@ -39,9 +39,9 @@ class StateEstimator {
 };
 
 /// Return to launch as autopilots fly it, as waypoints every 0.5 s: where the column
-/// above is clear (from under a tree crown, first move in a clear straight line to the
-/// nearest clear column, towards @p launch when it can), climb
-/// to @p height at 1 m/s, fly over at 2 m/s, descend to @p launch at 1 m/s.
+/// above is clear (from under tree crowns, first along the shortest way at this height,
+/// clear of obstacles, to the nearest open column), climb to @p height at 1 m/s, fly
+/// over at 2 m/s, descend to @p launch at 1 m/s.
 std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, double height,
                                         const SignedDistanceField& field);
 
