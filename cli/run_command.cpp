@@ -37,14 +37,15 @@ struct RunOptions {
   bool lockstep = false;  // the default; the flag is there to say it
   double duration = 0.0;
   bool no_video = false;
+  int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
   std::vector<std::string> faults;
 };
 
-/// A fault to inject: a process killed once the bench's clock reaches at_s.
+/// A fault to inject: processes killed once the bench's clock reaches at_s.
 struct Fault {
   std::string spec;
-  std::string process;  // "master" or "onboard-I"
-  std::string node;     // as the bench names it in lost_nodes: "master" or "drone I"
+  std::vector<std::string> processes;  // "master", or a drone's "onboard-I" and "standby-I"
+  std::string node;                    // as the bench names it in lost_nodes: "master" or "drone I"
   double at_s = 0.0;
   bool done = false;
 };
@@ -62,14 +63,15 @@ Fault parse_fault(const std::string& spec, int drones) {
   } catch (const std::exception&) {
     throw std::invalid_argument("--fault " + spec + ": T must be a time in seconds of the bench's clock");
   }
-  if (what == "kill-master") return {spec, "master", "master", time};
+  if (what == "kill-master") return {spec, {"master"}, "master", time};
   if (what.rfind("kill-drone:", 0) == 0) {
     const std::string index = what.substr(11);
     const bool digits = !index.empty() && index.find_first_not_of("0123456789") == std::string::npos;
     if (!digits || std::stoi(index) >= drones) {
       throw std::invalid_argument("--fault " + spec + ": no drone " + index + " in a team of " + std::to_string(drones));
     }
-    return {spec, "onboard-" + index, "drone " + index, time};
+    // The drone's companion computer goes with it: its onboard process and its standby planner.
+    return {spec, {"onboard-" + index, "standby-" + index}, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
                               "' (this build injects kill-master@T and kill-drone:I@T)");
@@ -240,6 +242,7 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     if (fault.done) record["at_s"] = at;
     std::vector<std::string> actions;
     if (fault.done) actions.push_back("bench went on without the " + node);
+    std::optional<double> failover_after;
     for (std::size_t i = 0; i < reports.size() && fault.done; ++i) {
       const nlohmann::json& report = reports[i];
       if (!report.is_object()) continue;
@@ -254,7 +257,22 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
                  fmt::format(" at +{:.1f} s", after);
       }
       if (!modes.empty()) actions.push_back(fmt::format("drone {}: {}", i, modes));
+      // A failover: the first plan flown from a standby planner after the master's loss.
+      if (node != "master") continue;
+      for (const auto& change : report.value("planners", nlohmann::json::array())) {
+        const int planner = change.value("planner", 0);
+        if (planner == 0 || change.value("at_s", 0.0) + 1e-9 < at) continue;
+        const double after = change.value("at_s", 0.0) - at;
+        failover_after = std::max(failover_after.value_or(0.0), after);
+        if (record["detected_after_s"].is_null() || after < record["detected_after_s"].get<double>()) {
+          record["detected_after_s"] = after;
+        }
+        actions.push_back(fmt::format("drone {}: plans from standby-{} at +{:.2f} s", i, planner - 1, after));
+        break;
+      }
     }
+    // Recovered once every drone flies a standby's plans (the slowest drone's time).
+    if (failover_after) record["recovered_after_s"] = *failover_after;
     if (fault.done) {
       std::string joined;
       for (const std::string& a : actions) joined += (joined.empty() ? "" : "; ") + a;
@@ -282,8 +300,10 @@ int run_distributed(const RunOptions& o) {
   const std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
                                         std::to_string(n), "--domain", std::to_string(domain), "--dds-config",
                                         dds_config.string()};
-  std::cerr << fmt::format("run: {} with {} drones, {} processes on DDS domain {} (loopback only), {} -> {}/\n",
-                           scenario.name, n, n + 2, domain, o.realtime ? "real time" : "lock-step", out.string());
+  const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
+  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} (loopback only), {} -> {}/\n",
+                           scenario.name, n, standbys, n + 2 + standbys, domain, o.realtime ? "real time" : "lock-step",
+                           out.string());
   const auto start = Clock::now();
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
@@ -306,6 +326,12 @@ int run_distributed(const RunOptions& o) {
     std::this_thread::sleep_for(20ms);
   }
   children.push_back(spawn("master", bin / "cinemesh-master", common, logs / "master.log"));
+  // Each drone's companion computer also runs a standby planner.
+  for (int i = 0; i < standbys; ++i) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--standby", std::to_string(i)});
+    children.push_back(spawn(fmt::format("standby-{}", i), bin / "cinemesh-master", args, logs / fmt::format("standby-{}.log", i)));
+  }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i),
@@ -328,11 +354,14 @@ int run_distributed(const RunOptions& o) {
       shown = at + 1;
       for (Fault& fault : faults) {
         if (fault.done || progress_time(line) < fault.at_s) continue;
+        std::string killed;
         for (Child& c : children) {
-          if (c.name == fault.process && c.exit_code < 0) kill(c.pid, SIGKILL);
+          if (std::find(fault.processes.begin(), fault.processes.end(), c.name) == fault.processes.end()) continue;
+          if (c.exit_code < 0) kill(c.pid, SIGKILL);
+          killed += (killed.empty() ? "" : " and ") + c.name;
         }
         fault.done = true;
-        std::cerr << fmt::format("\nrun: fault {}: killed {}\n", fault.spec, fault.process);
+        std::cerr << fmt::format("\nrun: fault {}: killed {}\n", fault.spec, killed);
       }
     }
     // A node that died early leaves the bench waiting: say so.
@@ -365,7 +394,9 @@ int run_distributed(const RunOptions& o) {
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
   for (const Child& c : children) {
-    const bool killed = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) { return f.done && f.process == c.name; });
+    const bool killed = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
+      return f.done && std::find(f.processes.begin(), f.processes.end(), c.name) != f.processes.end();
+    });
     processes_ok = processes_ok && (c.exit_code == 0 || killed || (c.name == "hil" && c.exit_code == 130));
   }
   std::cout << fmt::format(
@@ -393,6 +424,9 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
+  cmd->add_option("--standbys", options->standbys,
+                  "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
+      ->check(CLI::Range(0, 16));
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T or kill-drone:I@T, T on the bench's clock [s]");
   return [options]() { return run_distributed(*options); };

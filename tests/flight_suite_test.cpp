@@ -73,9 +73,30 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
 
 // ---- faults -------------------------------------------------------------------
 
-TEST(Faults, AKilledMasterLeavesTheDronesToTheirFailsafes) {
+TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
+  const auto dir = fresh_dir("fault_failover");
+  const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-master@15 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  ASSERT_EQ(m["faults"].size(), 1U);
+  const nlohmann::json& fault = m["faults"][0];
+  ASSERT_FALSE(fault["recovered_after_s"].is_null()) << fault.dump();
+  EXPECT_LE(fault["recovered_after_s"].get<double>(), 1.5) << fault.dump();
+  const std::string action = fault["action"];
+  for (int drone = 0; drone < 3; ++drone) {
+    EXPECT_NE(action.find("drone " + std::to_string(drone) + ": plans from standby-"), std::string::npos) << action;
+  }
+  EXPECT_EQ(action.find("hold"), std::string::npos) << "the shoot goes on: no failsafe\n" << action;
+}
+
+TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   const auto dir = fresh_dir("fault_master");
-  const auto r = run("run --no-video --scenario open-field --drones 2 --fault kill-master@15 --out " + dir.string());
+  const auto r =
+      run("run --no-video --scenario open-field --drones 2 --standbys 0 --fault kill-master@15 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("fault kill-master@15: killed master"), std::string::npos) << r.err;
   const nlohmann::json m = read_metrics(dir);

@@ -25,6 +25,7 @@ Entity::~Entity() {
 }
 
 Qos::Qos() : qos_(dds_create_qos()) {}
+Qos::Qos(const Qos& other) : qos_(dds_create_qos()) { dds_copy_qos(qos_, other.qos_); }
 Qos::~Qos() { dds_delete_qos(qos_); }
 
 Qos& Qos::reliable() {

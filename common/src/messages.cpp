@@ -94,7 +94,12 @@ std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits&
     return std::nullopt;
   }
   if (!gate.finite(m.wall_stamp, "wall_stamp")) return std::nullopt;
-  Plan plan{m.master, m.counter, m.stamp, m.step_dt, m.total_cost, {}, m.wall_stamp};
+  if (m.planner < 0 || m.planner > static_cast<int>(kMaxPlanDrones)) {
+    why = "planner " + std::to_string(m.planner) + " is neither the master (0) nor a drone's standby (1.." +
+          std::to_string(kMaxPlanDrones) + ")";
+    return std::nullopt;
+  }
+  Plan plan{m.master, m.planner, m.counter, m.stamp, m.step_dt, m.total_cost, {}, m.wall_stamp};
   for (std::uint32_t i = 0; i < m.drones._length; ++i) {
     const cinemesh_msg_DroneWaypoints& d = m.drones._buffer[i];
     std::vector<Vec3> waypoints;
@@ -153,6 +158,7 @@ PlanMessage::PlanMessage(const Plan& plan) {
     drones_.push_back(d);
   }
   message_.master = plan.master;
+  message_.planner = plan.planner;
   message_.counter = plan.counter;
   message_.stamp = plan.stamp;
   message_.step_dt = plan.step_dt;

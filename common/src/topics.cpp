@@ -11,9 +11,11 @@ Topics::Topics(dds_domainid_t domain)
     : participant(domain),
       clock(participant, "cinemesh/clock", clock_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
       tick_done(participant, "cinemesh/tick_done", tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      actor(participant, "cinemesh/actor", actor_qos.reliable().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      actor(participant, "cinemesh/actor",
+            actor_qos.reliable().keep_last(1).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
       drone_state(participant, "cinemesh/drone_state", state_qos.reliable().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      plan(participant, "cinemesh/plan", plan_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      plan(participant, "cinemesh/plan",
+           plan_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
       trajectory(participant, "cinemesh/trajectory",
                  trajectory_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
       heartbeat(participant, "cinemesh/heartbeat", heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))) {}

@@ -15,6 +15,7 @@ constexpr double kNow = 100.0;
 TEST(Messages, APlanRoundTripsThroughItsCStruct) {
   Plan plan;
   plan.master = 1;
+  plan.planner = 3;
   plan.counter = 7;
   plan.stamp = 99.9;
   plan.step_dt = 2.0;
@@ -27,6 +28,7 @@ TEST(Messages, APlanRoundTripsThroughItsCStruct) {
   const std::optional<Plan> back = accept(message.get(), kNow, kLimits, why);
   ASSERT_TRUE(back) << why;
   EXPECT_EQ(back->counter, 7U);
+  EXPECT_EQ(back->planner, 3);
   EXPECT_EQ(back->wall_stamp, 1.7e9);
   ASSERT_EQ(back->drones.size(), 2U);
   EXPECT_TRUE(back->drones.at(0)[1].isApprox(Vec3(4, 5, 6)));
@@ -67,6 +69,9 @@ TEST(Messages, BadPlansAreRejectedWithTheReason) {
   Plan bad_wall_clock = plan;
   bad_wall_clock.wall_stamp = INFINITY;
   EXPECT_EQ(reason(bad_wall_clock), "wall_stamp is not finite");
+  Plan bad_planner = plan;
+  bad_planner.planner = -2;
+  EXPECT_EQ(reason(bad_planner), "planner -2 is neither the master (0) nor a drone's standby (1..16)");
   Plan no_waypoints = plan;
   no_waypoints.drones[0].clear();
   EXPECT_EQ(reason(no_waypoints), "waypoints has 0 entries, expected 1..32");

@@ -2,6 +2,11 @@
 // the drones' states; during the shoot it re-plans the team at 5 Hz (greedy
 // planner on the actor's forecast) and publishes the plan and the forecast, then
 // answers the tick.
+//
+// With --standby I it is drone I's standby planner, run beside that drone's onboard
+// process: it plans the same way but with a lower ownership strength, so the
+// drones take its plans only once the master's writers have lost their liveliness
+// (DDS exclusive ownership: no election of ours). A standby does not answer ticks.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -22,7 +27,15 @@ int main(int argc, char** argv) {
   node.add_to(app);
   double plan_period = 0.2;
   app.add_option("--plan-period", plan_period, "Re-planning period [s] (simulated)")->check(CLI::Range(0.02, 5.0));
+  int standby_of = -1;
+  app.add_option("--standby", standby_of, "Be drone I's standby planner (ownership strength below the master's)")
+      ->check(CLI::Range(0, 15));
   CLI11_PARSE(app, argc, argv);
+  const bool standby = standby_of >= 0;
+  const int planner_id = standby ? 1 + standby_of : 0;
+  // The master is strongest; drone 0's standby is next, then drone 1's, ...
+  const int strength = standby ? dds::kStandbyStrength - standby_of : dds::kMasterStrength;
+  const std::string name = standby ? fmt::format("standby-{}", standby_of) : std::string("master");
   try {
     node.apply();
     const Scenario scenario = load_scenario(node.scenario);
@@ -38,19 +51,24 @@ int main(int argc, char** argv) {
     dds::Qos history;
     history.reliable().keep_last(8);
     const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, history);
-    const dds::Writer<cinemesh_msg_Plan> plans(topics.participant, topics.plan, topics.plan_qos);
-    const dds::Writer<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, topics.actor_qos);
+    dds::Qos plan_qos(topics.plan_qos), forecast_qos(topics.actor_qos);
+    plan_qos.exclusive_ownership(strength);
+    forecast_qos.exclusive_ownership(strength);
+    const dds::Writer<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_qos);
+    const dds::Writer<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
-    spdlog::info("master: {} drones on domain {}, planning every {:.2f} s", n, node.domain, plan_period);
+    spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}", name, n, node.domain,
+                 plan_period, strength);
 
     std::map<int, std::map<double, msg::DroneState>> received;  // per drone, by stamp (a few)
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
     double last_time = 0.0;  // the previous tick's time
-    std::uint32_t counter = 0;
+    std::uint32_t counter = 0;  // the newest plan's: its tick's number + 1, the same in every planner
+    std::uint32_t plans_written = 0;
     double next_plan = 0.0;
     dds::WaitSet state_waitset(topics.participant);
     state_waitset.attach(states);
@@ -68,7 +86,7 @@ int main(int argc, char** argv) {
       if (!tick) continue;
       if (last_tick && tick->tick <= *last_tick) {
         // The bench sends a tick again when an answer is missing: answer again.
-        if (tick->tick == *last_tick) done.write(last_answer);
+        if (tick->tick == *last_tick && !standby) done.write(last_answer);
         continue;
       }
       last_tick = tick->tick;
@@ -104,12 +122,17 @@ int main(int argc, char** argv) {
         }
         return true;
       };
-      const auto barrier_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
+      // A standby is not in the barrier and its plans are not flown while the master's
+      // come: it plans on what it has rather than wait.
+      const auto barrier_deadline =
+          std::chrono::steady_clock::now() + (standby ? std::chrono::milliseconds(50) : dds::kBarrierTimeout);
       while (plan_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();
       }
-      if (plan_due && !have_last_states()) spdlog::warn("master: tick {}: planning without every drone's last state", tick->tick);
+      if (plan_due && !have_last_states() && !standby) {
+        spdlog::warn("{}: tick {}: planning without every drone's last state", name, tick->tick);
+      }
       std::vector<int> team;  // the drones planned for, in planning order
       for (int i = 0; i < n; ++i) {
         if (lost.count(i) == 0) team.push_back(i);
@@ -124,7 +147,9 @@ int main(int argc, char** argv) {
                                      scenario.planner.lattice.step_dt);
         for (int i : team) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner.plan(input);
-        msg::Plan out{0, ++counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};
+        counter = static_cast<std::uint32_t>(tick->tick + 1);
+        ++plans_written;
+        msg::Plan out{0, planner_id, counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};
         for (const DronePlan& d : plan.drones) out.drones[team[static_cast<std::size_t>(d.id)]] = d.positions;
         out.wall_stamp = msg::wall_seconds();
         const msg::PlanMessage plan_message(out);
@@ -136,14 +161,14 @@ int main(int argc, char** argv) {
         forecasts.write(forecast_message.get());
       }
       last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter};
-      done.write(last_answer);
+      if (!standby) done.write(last_answer);
       if (tick->phase == 5) break;
     }
-    spdlog::info("master: done after {} plans; {} rejected samples", counter, rejected.total());
-    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("master: rejected {} x {}", count, reason);
+    spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
+    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
     return 0;
   } catch (const std::exception& e) {
-    spdlog::error("master: {}", e.what());
+    spdlog::error("{}: {}", name, e.what());
     return 1;
   }
 }

@@ -94,11 +94,13 @@ int main(int argc, char** argv) {
     // Lock-step picks the exact samples the others wrote before the last tick's answer,
     // so the readers keep a short history (the others may already be writing this tick's).
     // (Durability as each topic's writer has it: a transient-local reader never matches a volatile writer.)
-    dds::Qos history, recent;
+    // Plans and forecasts come from the strongest live planner only (exclusive ownership).
+    dds::Qos history, plan_history_qos, forecast_qos;
     history.reliable().transient_local().keep_last(8);
-    recent.reliable().keep_last(8);
-    const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, history);
-    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, recent);
+    plan_history_qos.reliable().transient_local().keep_last(8).exclusive_ownership();
+    forecast_qos.reliable().keep_last(8).exclusive_ownership();
+    const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_history_qos);
+    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
     const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory,
@@ -114,6 +116,10 @@ int main(int argc, char** argv) {
     msg::Rejections rejected;
     // Received samples by counter (a few of each), and what the controller was last given.
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
+    std::map<std::uint32_t, int> plan_planner;  // who planned each plan in plan_history
+    // When the plans flown started coming from another planner (a failover): {t, planner}.
+    std::vector<std::pair<double, int>> planner_changes;
+    std::optional<int> flown_planner;
     std::map<int, std::map<std::uint32_t, Trajectory>> trajectory_history;
     std::uint32_t applied_plan = 0, applied_forecast = 0, written = 0;
     // Latency figures [ms]: a plan's age when it arrives; an actor observation to the
@@ -166,7 +172,13 @@ int main(int argc, char** argv) {
           if (!plan) return rejected.add("plan", why);
           const auto mine = plan->drones.find(drone);
           if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
+          // A standby may plan the same tick: the master's plan is the one the barrier names.
+          if (const auto known = plan_planner.find(plan->counter);
+              known != plan_planner.end() && known->second == 0 && plan->planner != 0) {
+            return;
+          }
           remember(plan_history, plan->counter, Trajectory(plan->stamp, plan->step_dt, mine->second));
+          remember(plan_planner, plan->counter, plan->planner);
           if (plan->wall_stamp > 0.0) plan_age_ms.push_back(1000.0 * (msg::wall_seconds() - plan->wall_stamp));
         });
         forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
@@ -189,7 +201,10 @@ int main(int argc, char** argv) {
       // Nobody waits for a node the bench lost (kLostNode).
       const auto barrier_met = [&] {
         const auto waits_for = [&](std::size_t j) { return wanted(j) != 0 && wanted(j) != dds::kLostNode; };
-        if (waits_for(0) && (!plan_history.count(wanted(0)) || !forecast_history.count(wanted(0)))) return false;
+        if (waits_for(0) && (plan_planner.count(wanted(0)) == 0 || plan_planner.at(wanted(0)) != 0 ||
+                             !forecast_history.count(wanted(0)))) {
+          return false;
+        }
         for (std::size_t j = 1; j < published.size(); ++j) {
           const int other = static_cast<int>(j) - 1;
           if (other != drone && waits_for(j) && !trajectory_history[other].count(wanted(j))) return false;
@@ -203,15 +218,22 @@ int main(int argc, char** argv) {
         take_data();
       }
       if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
-      if (const auto plan = pick(plan_history, wanted(0)); plan && plan->first > applied_plan) {
+      // With the master lost, the newest plan and forecast: a standby planner's.
+      const std::uint32_t wanted_plan = wanted(0) == dds::kLostNode ? 0U : wanted(0);
+      if (const auto plan = pick(plan_history, wanted_plan); plan && plan->first > applied_plan) {
         applied_plan = plan->first;
+        if (const int planner = plan_planner[plan->first]; flown_planner != planner) {
+          if (flown_planner) spdlog::warn("{}: t {:.2f} s: plans now from planner {}", name, t, planner);
+          planner_changes.emplace_back(t, planner);
+          flown_planner = planner;
+        }
         if (phase == kShoot || tick->phase == kShoot) {
           controller.set_shot(plan->second);
           last_plan_t = t;
           shot_end = plan->second.end_time();
         }
       }
-      if (const auto forecast = pick(forecast_history, wanted(0)); forecast && forecast->first > applied_forecast) {
+      if (const auto forecast = pick(forecast_history, wanted_plan); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
         if (const auto observed = forecast_observed.find(forecast->first);
@@ -324,8 +346,11 @@ int main(int argc, char** argv) {
       for (const Failsafe::Transition& change : failsafe.transitions()) {
         transitions.push_back({{"at_s", change.at}, {"mode", to_string(change.to)}, {"reason", change.reason}});
       }
+      nlohmann::json planners = nlohmann::json::array();
+      for (const auto& [at, planner] : planner_changes) planners.push_back({{"at_s", at}, {"planner", planner}});
       std::ofstream out(report);
       out << nlohmann::json{{"drone", drone},
+                            {"planners", planners},
                             {"plan_age_ms", plan_age_ms},
                             {"obs_to_pcmd_ms", obs_to_pcmd_ms},
                             {"rejected", rejected_counts},

@@ -70,7 +70,7 @@ class Qos {
  public:
   Qos();
   ~Qos();
-  Qos(const Qos&) = delete;
+  Qos(const Qos& other);  ///< A copy, to add a policy to a topic's QoS for one reader or writer.
   Qos& operator=(const Qos&) = delete;
   Qos& reliable();
   Qos& best_effort();
@@ -78,7 +78,9 @@ class Qos {
   Qos& keep_last(int depth);
   Qos& deadline(std::chrono::milliseconds period);
   Qos& liveliness_automatic(std::chrono::milliseconds lease);
-  Qos& exclusive_ownership(int strength);
+  /// Exclusive ownership: a reader takes each instance from its strongest live writer
+  /// only. @p strength matters on writers; readers must ask for it too to match them.
+  Qos& exclusive_ownership(int strength = 0);
   const dds_qos_t* get() const { return qos_; }
 
  private:

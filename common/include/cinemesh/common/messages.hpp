@@ -36,7 +36,8 @@ struct DroneState {
 };
 
 struct Plan {
-  int master = 0;
+  int master = 0;   ///< The plan stream (always 0: every planner writes the same instance).
+  int planner = 0;  ///< Who planned it: 0 the master, 1 + i the standby planner on drone i.
   std::uint32_t counter = 0;
   double stamp = 0.0;
   double step_dt = 2.0;

@@ -11,6 +11,11 @@ namespace cinemesh::dds {
 /// TickDone's drone id for the master (onboard nodes use their drone index).
 inline constexpr int kMasterTickId = -1;
 
+/// Ownership strengths of the plan and forecast writers: the master's, and the base
+/// of the standby planners' (drone I's standby writes kStandbyStrength - I).
+inline constexpr int kMasterStrength = 100;
+inline constexpr int kStandbyStrength = 50;
+
 /// SimClock::published's count for a node the bench has lost: nobody waits for it
 /// (the master plans without a lost drone; the others keep clear of its last
 /// trajectory), until it answers again.
@@ -25,6 +30,8 @@ struct Topics {
   explicit Topics(dds_domainid_t domain);
 
   Participant participant;
+  /// Plans and the fused actor forecast use exclusive ownership (strength 0 here): a
+  /// planner writes them with a copy of the QoS given its strength.
   Qos clock_qos, tick_qos, actor_qos, state_qos, plan_qos, trajectory_qos, heartbeat_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
