@@ -41,9 +41,10 @@ struct RunOptions {
   std::vector<std::string> faults;
 };
 
-/// A fault to inject: processes killed once the bench's clock reaches at_s.
+/// A fault to inject: processes killed (or started again) once the bench's clock reaches at_s.
 struct Fault {
   std::string spec;
+  bool restart = false;                // restart-drone: start the drone's processes again
   std::vector<std::string> processes;  // "master", or a drone's "onboard-I" and "standby-I"
   std::string node;                    // as the bench names it in lost_nodes: "master" or "drone I"
   double at_s = 0.0;
@@ -63,18 +64,33 @@ Fault parse_fault(const std::string& spec, int drones) {
   } catch (const std::exception&) {
     throw std::invalid_argument("--fault " + spec + ": T must be a time in seconds of the bench's clock");
   }
-  if (what == "kill-master") return {spec, {"master"}, "master", time};
-  if (what.rfind("kill-drone:", 0) == 0) {
-    const std::string index = what.substr(11);
+  if (what == "kill-master") return {spec, false, {"master"}, "master", time};
+  for (const std::string kind : {"kill-drone:", "restart-drone:"}) {
+    if (what.rfind(kind, 0) != 0) continue;
+    const std::string index = what.substr(kind.size());
     const bool digits = !index.empty() && index.find_first_not_of("0123456789") == std::string::npos;
     if (!digits || std::stoi(index) >= drones) {
       throw std::invalid_argument("--fault " + spec + ": no drone " + index + " in a team of " + std::to_string(drones));
     }
-    // The drone's companion computer goes with it: its onboard process and its standby planner.
-    return {spec, {"onboard-" + index, "standby-" + index}, "drone " + index, time};
+    // The drone's companion computer goes (and comes back) with it: its onboard process and its standby planner.
+    return {spec, kind == "restart-drone:", {"onboard-" + index, "standby-" + index}, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
-                              "' (this build injects kill-master@T and kill-drone:I@T)");
+                              "' (this build injects kill-master@T, kill-drone:I@T and restart-drone:I@T)");
+}
+
+/// A restart needs the same drone killed before it; throws std::invalid_argument otherwise.
+void check_restarts(const std::vector<Fault>& faults) {
+  for (const Fault& restart : faults) {
+    if (!restart.restart) continue;
+    const bool killed_before = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
+      return !f.restart && f.node == restart.node && f.at_s < restart.at_s;
+    });
+    if (!killed_before) {
+      throw std::invalid_argument("--fault " + restart.spec + ": restarts " + restart.node +
+                                  ", which no earlier kill-drone fault stops");
+    }
+  }
 }
 
 /// The bench's clock in its latest progress line ("t   12.0 s ..."), or a negative number.
@@ -94,6 +110,8 @@ struct Child {
   std::string name;
   pid_t pid = -1;
   int exit_code = -1;
+  bool killed = false;  // by an injected fault: its exit code is not a failure
+  std::string log;      // its log's file name in DIR/logs
 };
 
 Child spawn(const std::string& name, const std::filesystem::path& program, const std::vector<std::string>& arguments,
@@ -117,7 +135,7 @@ Child spawn(const std::string& name, const std::filesystem::path& program, const
     std::perror(("exec " + program.string()).c_str());
     _exit(127);
   }
-  return Child{name, pid, -1};
+  return Child{name, pid, -1, false, log.filename().string()};
 }
 
 bool reap(Child& child, bool block) {
@@ -195,7 +213,7 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   r << "\n## Cameras\n\n";
   for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
   r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";
-  for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.name << ".log) |\n";
+  for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.log << ") |\n";
 }
 
 /// Each drone's --report file, parsed (null for a drone that wrote none: its log says why).
@@ -225,6 +243,49 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
   metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
 }
 
+/// metrics["rejected_messages"]: the samples the drones refused, by topic, summed.
+void add_rejected_messages(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports) {
+  std::map<std::string, std::uint64_t> by_topic;
+  for (const nlohmann::json& report : reports) {
+    if (!report.is_object()) continue;
+    const nlohmann::json rejected = report.value("rejected", nlohmann::json::object());
+    for (const auto& [topic, count] : rejected.items()) {
+      if (count.is_number_unsigned()) by_topic[topic] += count.get<std::uint64_t>();
+    }
+  }
+  metrics["rejected_messages"] = by_topic;
+}
+
+/// A restarted drone's record: when the bench took it back and when it flew a plan again.
+void add_rejoin(nlohmann::json& record, const nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
+                const Fault& fault) {
+  const double at = fault.at_s;
+  record["at_s"] = at;
+  std::vector<std::string> actions;
+  for (const auto& lost : metrics.value("lost_nodes", nlohmann::json::array())) {
+    if (lost.value("node", "") != fault.node || !lost.contains("back_at_s") || lost["back_at_s"].is_null()) continue;
+    const double back = lost["back_at_s"].get<double>();
+    if (back + 1e-9 < at) continue;
+    record["detected_after_s"] = back - at;
+    actions.push_back(fmt::format("bench took {} back at +{:.2f} s", fault.node, back - at));
+    break;
+  }
+  // The restarted process's report: its first plan flown.
+  const int drone = std::stoi(fault.node.substr(fault.node.find(' ') + 1));
+  const nlohmann::json& report = reports[static_cast<std::size_t>(drone)];
+  if (report.is_object()) {
+    for (const auto& change : report.value("planners", nlohmann::json::array())) {
+      if (change.value("at_s", 0.0) + 1e-9 < at) continue;
+      record["recovered_after_s"] = change.value("at_s", 0.0) - at;
+      actions.push_back(fmt::format("{} flies the team's plan again at +{:.2f} s", fault.node, change.value("at_s", 0.0) - at));
+      break;
+    }
+  }
+  std::string joined;
+  for (const std::string& a : actions) joined += (joined.empty() ? "" : "; ") + a;
+  record["action"] = joined.empty() ? "restarted; not taken back before the end" : joined;
+}
+
 /// metrics["faults"]: each injected fault, when the bench's clock stopped on it, when
 /// the drones' failsafes (or the bench) noticed, and what the drones did.
 void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
@@ -234,10 +295,18 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     nlohmann::json record{{"spec", fault.spec}, {"at_s", nullptr}, {"detected_after_s", nullptr},
                           {"recovered_after_s", nullptr}, {"action", fault.done ? "" : "not injected: the flight ended first"}};
     const std::string& node = fault.node;
+    if (fault.restart) {
+      if (fault.done) add_rejoin(record, metrics, reports, fault);
+      records.push_back(record);
+      continue;
+    }
     // In lock-step the clock stops with the killed node: the bench's loss is the fault's time.
     double at = fault.at_s;
     for (const auto& lost : metrics.value("lost_nodes", nlohmann::json::array())) {
-      if (lost.value("node", "") == node) at = lost.value("at_s", at);
+      if (lost.value("node", "") == node && lost.value("at_s", 0.0) + 1e-9 >= fault.at_s) {
+        at = lost.value("at_s", at);
+        break;
+      }
     }
     if (fault.done) record["at_s"] = at;
     std::vector<std::string> actions;
@@ -289,6 +358,7 @@ int run_distributed(const RunOptions& o) {
   const int n = o.drones > 0 ? o.drones : scenario.drones.count;
   std::vector<Fault> faults;
   for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
+  check_restarts(faults);
   const std::filesystem::path out(o.out);
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
@@ -325,18 +395,25 @@ int run_distributed(const RunOptions& o) {
     }
     std::this_thread::sleep_for(20ms);
   }
-  children.push_back(spawn("master", bin / "cinemesh-master", common, logs / "master.log"));
+  // How each node was started, to start it again (restart-drone).
+  std::map<std::string, std::pair<std::filesystem::path, std::vector<std::string>>> launches;
+  const auto start_node = [&](const std::string& name, const std::filesystem::path& program,
+                              const std::vector<std::string>& args) {
+    launches[name] = {program, args};
+    children.push_back(spawn(name, program, args, logs / (name + ".log")));
+  };
+  start_node("master", bin / "cinemesh-master", common);
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--standby", std::to_string(i)});
-    children.push_back(spawn(fmt::format("standby-{}", i), bin / "cinemesh-master", args, logs / fmt::format("standby-{}.log", i)));
+    start_node(fmt::format("standby-{}", i), bin / "cinemesh-master", args);
   }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
-    children.push_back(spawn(fmt::format("onboard-{}", i), bin / "cinemesh-onboard", args, logs / fmt::format("onboard-{}.log", i)));
+    start_node(fmt::format("onboard-{}", i), bin / "cinemesh-onboard", args);
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
@@ -354,21 +431,31 @@ int run_distributed(const RunOptions& o) {
       shown = at + 1;
       for (Fault& fault : faults) {
         if (fault.done || progress_time(line) < fault.at_s) continue;
-        std::string killed;
-        for (Child& c : children) {
-          if (std::find(fault.processes.begin(), fault.processes.end(), c.name) == fault.processes.end()) continue;
-          if (c.exit_code < 0) kill(c.pid, SIGKILL);
-          killed += (killed.empty() ? "" : " and ") + c.name;
+        std::string touched;
+        if (fault.restart) {
+          for (const std::string& name : fault.processes) {
+            const auto launch = launches.find(name);
+            if (launch == launches.end()) continue;
+            children.push_back(spawn(name, launch->second.first, launch->second.second, logs / (name + "-restarted.log")));
+            touched += (touched.empty() ? "" : " and ") + name;
+          }
+        } else {
+          for (Child& c : children) {
+            if (std::find(fault.processes.begin(), fault.processes.end(), c.name) == fault.processes.end()) continue;
+            if (c.exit_code < 0) kill(c.pid, SIGKILL);
+            c.killed = true;
+            touched += (touched.empty() ? "" : " and ") + c.name;
+          }
         }
         fault.done = true;
-        std::cerr << fmt::format("\nrun: fault {}: killed {}\n", fault.spec, killed);
+        std::cerr << fmt::format("\nrun: fault {}: {} {}\n", fault.spec, fault.restart ? "restarted" : "killed", touched);
       }
     }
     // A node that died early leaves the bench waiting: say so.
     for (std::size_t i = 1; i < children.size(); ++i) {
-      if (children[i].exit_code < 0 && reap(children[i], false) && children[i].exit_code != 0) {
+      if (children[i].exit_code < 0 && reap(children[i], false) && children[i].exit_code != 0 && !children[i].killed) {
         std::cerr << fmt::format("\nrun: {} exited with {}; see {}\n", children[i].name, children[i].exit_code,
-                                 (logs / (children[i].name + ".log")).string());
+                                 (logs / children[i].log).string());
       }
     }
     std::this_thread::sleep_for(100ms);
@@ -389,15 +476,13 @@ int run_distributed(const RunOptions& o) {
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
   const std::vector<nlohmann::json> reports = read_drone_reports(logs, n);
   add_latency_figures(metrics, reports);
+  add_rejected_messages(metrics, reports);
   add_fault_records(metrics, reports, faults);
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
   for (const Child& c : children) {
-    const bool killed = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
-      return f.done && std::find(f.processes.begin(), f.processes.end(), c.name) != f.processes.end();
-    });
-    processes_ok = processes_ok && (c.exit_code == 0 || killed || (c.name == "hil" && c.exit_code == 130));
+    processes_ok = processes_ok && (c.exit_code == 0 || c.killed || (c.name == "hil" && c.exit_code == 130));
   }
   std::cout << fmt::format(
       "{}: {} drones, shoot {:.1f} s in {:.1f} s simulated, {:.1f} s wall; collisions {}; actor in frame {:.1f}%; "
@@ -428,7 +513,8 @@ Runner add_run_command(CLI::App& app) {
                   "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
       ->check(CLI::Range(0, 16));
   cmd->add_option("--fault", options->faults,
-                  "Inject a fault (repeatable): kill-master@T or kill-drone:I@T, T on the bench's clock [s]");
+                  "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
+                  "T on the bench's clock [s]");
   return [options]() { return run_distributed(*options); };
 }
 

@@ -324,6 +324,8 @@ TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
   EXPECT_NE(r.err.find("no drone 7 in a team of 2"), std::string::npos) << r.err;
   r = run("run --fault kill-master@soon --out " + dir.string());
   EXPECT_NE(r.err.find("T must be a time"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault restart-drone:1@9 --fault kill-drone:1@12 --out " + dir.string());
+  EXPECT_NE(r.err.find("restarts drone 1, which no earlier kill-drone fault stops"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "nothing was started";
 }
 

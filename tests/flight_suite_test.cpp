@@ -27,7 +27,8 @@ nlohmann::json read_metrics(const std::filesystem::path& dir) {
 /// Drops what depends on the wall clock, and what only `cinemesh run` adds: the rest
 /// of a lock-step flight is exact.
 nlohmann::json flight_figures(nlohmann::json m) {
-  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults"}) m.erase(key);
+  // Wall-clock figures, and what only the launcher adds from the drones' reports.
+  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults", "rejected_messages"}) m.erase(key);
   return m;
 }
 
@@ -91,6 +92,27 @@ TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
     EXPECT_NE(action.find("drone " + std::to_string(drone) + ": plans from standby-"), std::string::npos) << action;
   }
   EXPECT_EQ(action.find("hold"), std::string::npos) << "the shoot goes on: no failsafe\n" << action;
+}
+
+TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
+  const auto dir = fresh_dir("fault_restart");
+  const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-drone:1@12 --fault restart-drone:1@20 --out " +
+                     dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("fault restart-drone:1@20: restarted onboard-1 and standby-1"), std::string::npos) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>()) << "the restarted drone lands with the others";
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  ASSERT_EQ(m["lost_nodes"].size(), 1U);
+  EXPECT_EQ(m["lost_nodes"][0]["node"], "drone 1");
+  ASSERT_TRUE(m["lost_nodes"][0].contains("back_at_s")) << m["lost_nodes"].dump();
+  EXPECT_GT(m["lost_nodes"][0]["back_at_s"].get<double>(), 20.0);
+  ASSERT_EQ(m["faults"].size(), 2U);
+  const nlohmann::json& restart = m["faults"][1];
+  EXPECT_EQ(restart["spec"], "restart-drone:1@20");
+  ASSERT_FALSE(restart["recovered_after_s"].is_null()) << restart.dump();
+  EXPECT_NE(restart["action"].get<std::string>().find("flies the team's plan again"), std::string::npos) << restart.dump();
 }
 
 TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {

@@ -1,5 +1,7 @@
 #include "cinemesh/common/messages.hpp"
 
+#include <cctype>
+
 #include <chrono>
 #include <cmath>
 
@@ -185,6 +187,29 @@ ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
   message_.heading = forecast.heading;
   message_.wall_stamp = forecast.wall_stamp;
   point_sequence_at(forecast.points, points_, message_.positions);
+}
+
+void Rejections::add(const std::string& topic, const std::string& reason) {
+  std::string kind;
+  for (std::size_t i = 0; i < reason.size();) {
+    const bool number_start = std::isdigit(static_cast<unsigned char>(reason[i])) ||
+                              (reason[i] == '-' && i + 1 < reason.size() && std::isdigit(static_cast<unsigned char>(reason[i + 1])));
+    if (!number_start) {
+      kind += reason[i++];
+      continue;
+    }
+    ++i;
+    for (; i < reason.size(); ++i) {
+      const char c = reason[i];
+      const bool exponent_sign = (c == '-' || c == '+') && reason[i - 1] == 'e';
+      if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.' && c != 'e' && !exponent_sign) break;
+    }
+    kind += 'N';
+  }
+  const std::string key = topic + ": " + kind;
+  if (++counts_[key] == 1) examples_[key] = reason;
+  ++by_topic_[topic];
+  ++total_;
 }
 
 }  // namespace cinemesh::msg

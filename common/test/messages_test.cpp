@@ -119,6 +119,12 @@ TEST(Messages, RejectionsAreCountedByTopicAndReason) {
   rejections.add("drone_state", "yaw is not finite");
   EXPECT_EQ(rejections.total(), 3U);
   EXPECT_EQ(rejections.counts().at("plan: stale stamp"), 2U);
+  rejections.add("drone_state", "stamp 9.98 s in the future");
+  rejections.add("drone_state", "stamp 1.5e-3 s in the future");
+  EXPECT_EQ(rejections.counts().at("drone_state: stamp N s in the future"), 2U) << "one kind, whatever the numbers";
+  EXPECT_EQ(rejections.examples().at("drone_state: stamp N s in the future"), "stamp 9.98 s in the future");
+  EXPECT_EQ(rejections.by_topic().at("drone_state"), 3U);
+  EXPECT_EQ(rejections.by_topic().at("plan"), 2U);
 }
 
 }  // namespace

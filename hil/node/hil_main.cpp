@@ -134,7 +134,9 @@ int main(int argc, char** argv) {
           ++late_ticks;
           spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
           for (int id : std::set<int>(expected)) {
-            if (answered.count(id) != 0 || ++missed[id] < 3) continue;
+            if (answered.count(id) != 0) continue;
+            published[static_cast<std::size_t>(id + 1)] = dds::kLateNode;  // nobody waits for its samples
+            if (++missed[id] < 3) continue;
             spdlog::error("bench: t {:.2f} s: {} lost (3 ticks without an answer): going on without it", bench.time(),
                           node_name(id));
             expected.erase(id);
@@ -181,7 +183,7 @@ int main(int argc, char** argv) {
       const auto have_trajectories = [&] {
         for (int i = 0; i < n; ++i) {
           const std::uint32_t wanted = published[static_cast<std::size_t>(i) + 1];
-          if (wanted != dds::kLostNode && reference_counters[i] < wanted) return false;
+          if (dds::barrier_waits_for(wanted) && reference_counters[i] < wanted) return false;
         }
         return true;
       };

@@ -21,6 +21,11 @@
 
 using namespace cinemesh;
 
+namespace {
+/// How stale a drone's newest state may be before the planner leaves the drone out [s].
+constexpr double kStateLease = 1.0;
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
   NodeOptions node;
@@ -76,10 +81,12 @@ int main(int argc, char** argv) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
       std::set<int> lost;  // drones the bench has given up on: planned without
+      std::set<int> late;  // drones that did not answer the last tick: not waited for
       clock.take([&](const cinemesh_msg_SimClock& c) {
         tick = c;
         for (std::uint32_t j = 1; j < c.published._length; ++j) {
           if (c.published._buffer[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
+          if (c.published._buffer[j] == dds::kLateNode) late.insert(static_cast<int>(j) - 1);
         }
         tick->published = {};  // DDS's loan: not kept past take()
       });
@@ -114,9 +121,17 @@ int main(int argc, char** argv) {
         auto after = found->second.upper_bound(previous_time + 1e-9);
         return after == found->second.begin() ? nullptr : &std::prev(after)->second;
       };
+      // The barrier waits for the drones that sent the state of the tick before too: one
+      // that has just come back (restarted) has no state of the last tick to wait for.
+      const auto steady = [&](int drone) {
+        const auto found = received.find(drone);
+        if (found == received.end()) return false;
+        auto after = found->second.upper_bound(previous_time - 0.5 * tick->dt);
+        return after != found->second.begin() && std::prev(after)->first + 1.5 * tick->dt >= previous_time;
+      };
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
-          if (lost.count(i) != 0) continue;
+          if (lost.count(i) != 0 || late.count(i) != 0 || !steady(i)) continue;
           const msg::DroneState* s = state_before(i);
           if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
         }
@@ -133,13 +148,15 @@ int main(int argc, char** argv) {
       if (plan_due && !have_last_states() && !standby) {
         spdlog::warn("{}: tick {}: planning without every drone's last state", name, tick->tick);
       }
-      std::vector<int> team;  // the drones planned for, in planning order
+      // The drones planned for, in planning order: those the bench has not lost whose
+      // newest state is at most kStateLease old (a drone that falls silent drops out
+      // within it; a restarted one is back with its first state).
+      std::vector<int> team;
       for (int i = 0; i < n; ++i) {
-        if (lost.count(i) == 0) team.push_back(i);
+        const msg::DroneState* s = state_before(i);
+        if (lost.count(i) == 0 && s != nullptr && s->stamp + kStateLease >= previous_time) team.push_back(i);
       }
-      bool all_known = !team.empty();
-      for (int i : team) all_known = all_known && state_before(i) != nullptr;
-      if (plan_due && all_known) {
+      if (plan_due && !team.empty()) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
         const double observed = msg::wall_seconds();  // the actor as the script has it now
@@ -165,7 +182,9 @@ int main(int argc, char** argv) {
       if (tick->phase == 5) break;
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
-    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
+    for (const auto& [kind, count] : rejected.counts()) {
+      spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
+    }
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", name, e.what());

@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
     msg::Rejections rejected;
     // Received samples by counter (a few of each), and what the controller was last given.
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
-    std::map<std::uint32_t, int> plan_planner;  // who planned each plan in plan_history
+    std::map<std::uint32_t, int> plan_planner;  // who planned each plan received, by counter
     // When the plans flown started coming from another planner (a failover): {t, planner}.
     std::vector<std::pair<double, int>> planner_changes;
     std::optional<int> flown_planner;
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
       if (found == history_by_counter.end()) return std::nullopt;
       return *found;
     };
-    std::optional<std::uint64_t> last_tick;
+    std::optional<std::uint64_t> last_tick, first_tick;
     cinemesh_msg_TickDone last_answer{};
     int phase = -1;
     bool took_off = false;
@@ -162,6 +162,7 @@ int main(int argc, char** argv) {
         continue;
       }
       last_tick = tick->tick;
+      if (!first_tick) first_tick = tick->tick;
       const double t = tick->time;
       autopilot.drain();  // the telemetry of the bench's last step
       const msg::Limits limits;
@@ -170,15 +171,18 @@ int main(int argc, char** argv) {
           std::string why;
           const auto plan = msg::accept(m, t, limits, why);
           if (!plan) return rejected.add("plan", why);
-          const auto mine = plan->drones.find(drone);
-          if (mine == plan->drones.end()) return rejected.add("plan", "no waypoints for this drone");
           // A standby may plan the same tick: the master's plan is the one the barrier names.
           if (const auto known = plan_planner.find(plan->counter);
               known != plan_planner.end() && known->second == 0 && plan->planner != 0) {
             return;
           }
-          remember(plan_history, plan->counter, Trajectory(plan->stamp, plan->step_dt, mine->second));
           remember(plan_planner, plan->counter, plan->planner);
+          // A plan without this drone (it has just come back, or was lost) counts for the
+          // barrier but has nothing to fly.
+          const auto mine = plan->drones.find(drone);
+          if (mine != plan->drones.end()) {
+            remember(plan_history, plan->counter, Trajectory(plan->stamp, plan->step_dt, mine->second));
+          }
           if (plan->wall_stamp > 0.0) plan_age_ms.push_back(1000.0 * (msg::wall_seconds() - plan->wall_stamp));
         });
         forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
@@ -198,9 +202,11 @@ int main(int argc, char** argv) {
       };
       // Lock-step: what the others wrote before they answered the last tick, exactly.
       const auto wanted = [&](std::size_t j) { return j < published.size() ? published[j] : 0U; };
-      // Nobody waits for a node the bench lost (kLostNode).
+      // Nobody waits for a node the bench lost or that missed the last tick, nor, after a (re)start, for
+      // samples written before this process was there to read them (counters are the
+      // writing tick + 1).
       const auto barrier_met = [&] {
-        const auto waits_for = [&](std::size_t j) { return wanted(j) != 0 && wanted(j) != dds::kLostNode; };
+        const auto waits_for = [&](std::size_t j) { return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick; };
         if (waits_for(0) && (plan_planner.count(wanted(0)) == 0 || plan_planner.at(wanted(0)) != 0 ||
                              !forecast_history.count(wanted(0)))) {
           return false;
@@ -218,8 +224,8 @@ int main(int argc, char** argv) {
         take_data();
       }
       if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
-      // With the master lost, the newest plan and forecast: a standby planner's.
-      const std::uint32_t wanted_plan = wanted(0) == dds::kLostNode ? 0U : wanted(0);
+      // With the master lost (or late), the newest plan and forecast: a standby planner's.
+      const std::uint32_t wanted_plan = dds::barrier_waits_for(wanted(0)) ? wanted(0) : 0U;
       if (const auto plan = pick(plan_history, wanted_plan); plan && plan->first > applied_plan) {
         applied_plan = plan->first;
         if (const int planner = plan_planner[plan->first]; flown_planner != planner) {
@@ -311,7 +317,9 @@ int main(int argc, char** argv) {
         replanned = out.replanned;
         if (out.replanned) {
           const Trajectory& mine = controller.trajectory();
-          msg::TimedPoints points{drone, ++written, t, 0.5, 0.0, {}, msg::wall_seconds()};
+          // Numbered by tick, as plans are: a restarted process goes on from the others' count.
+          written = static_cast<std::uint32_t>(tick->tick + 1);
+          msg::TimedPoints points{drone, written, t, 0.5, 0.0, {}, msg::wall_seconds()};
           for (int k = 0; k <= config.local.free_waypoints; ++k) points.points.push_back(mine.position(t + 0.5 * k));
           const msg::TrajectoryMessage message(points);
           expected.write(message.get());
@@ -336,12 +344,14 @@ int main(int argc, char** argv) {
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
-    for (const auto& [reason, count] : rejected.counts()) spdlog::warn("{}: rejected {} x {}", name, count, reason);
+    for (const auto& [kind, count] : rejected.counts()) {
+      spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
+    }
     for (const auto& [reason, count] : guard_counts) spdlog::warn("{}: command guard: {} x {}", name, count, reason);
     autopilot.disconnect();
     if (!report.empty()) {
       nlohmann::json rejected_counts = nlohmann::json::object();
-      for (const auto& [reason, count] : rejected.counts()) rejected_counts[reason] = count;
+      for (const auto& [topic, count] : rejected.by_topic()) rejected_counts[topic] = count;
       nlohmann::json transitions = nlohmann::json::array();
       for (const Failsafe::Transition& change : failsafe.transitions()) {
         transitions.push_back({{"at_s", change.at}, {"mode", to_string(change.to)}, {"reason", change.reason}});

@@ -72,12 +72,20 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double no
 /// Counts rejected samples by topic and reason, for logs and status.
 class Rejections {
  public:
-  void add(const std::string& topic, const std::string& reason) { ++counts_[topic + ": " + reason]; ++total_; }
+  /// Counts a rejected sample under "topic: reason", the reason's numbers written N (so
+  /// that "stamp 3.1 s in the future" and "stamp 2.9 s ..." are one kind).
+  void add(const std::string& topic, const std::string& reason);
   std::uint64_t total() const { return total_; }
+  /// By "topic: kind of reason".
   const std::map<std::string, std::uint64_t>& counts() const { return counts_; }
+  /// The first full reason of each kind, for the log.
+  const std::map<std::string, std::string>& examples() const { return examples_; }
+  /// By topic.
+  const std::map<std::string, std::uint64_t>& by_topic() const { return by_topic_; }
 
  private:
-  std::map<std::string, std::uint64_t> counts_;
+  std::map<std::string, std::uint64_t> counts_, by_topic_;
+  std::map<std::string, std::string> examples_;
   std::uint64_t total_ = 0;
 };
 

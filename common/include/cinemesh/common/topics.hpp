@@ -21,6 +21,15 @@ inline constexpr int kStandbyStrength = 50;
 /// trajectory), until it answers again.
 inline constexpr std::uint32_t kLostNode = 0xFFFFFFFFU;
 
+/// SimClock::published's count for a node that did not answer the last tick (late, not
+/// yet lost): nobody waits for what it would have written; it stays in the team.
+inline constexpr std::uint32_t kLateNode = 0xFFFFFFFEU;
+
+/// Whether the barrier waits for a node's samples: not for a lost or late one.
+inline constexpr bool barrier_waits_for(std::uint32_t published) {
+  return published != 0 && published != kLostNode && published != kLateNode;
+}
+
 /// How long a lock-step node waits for the samples the barrier names before going on
 /// with the newest it has. A dead node does not hold it (its last samples arrived
 /// before its last answer): only lost samples or a starved machine do.
