@@ -49,10 +49,24 @@ struct Fault {
   std::string node;                    // as the bench names it in lost_nodes: "master" or "drone I"
   double at_s = 0.0;
   bool done = false;
+  double packet_loss = 0.0;            // link-loss:P: the fraction of DDS packets every process drops
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
 Fault parse_fault(const std::string& spec, int drones) {
+  if (spec.rfind("link-loss:", 0) == 0) {
+    double fraction = -1.0;
+    try {
+      std::size_t used = 0;
+      fraction = std::stod(spec.substr(10), &used);
+      if (used != spec.size() - 10) fraction = -1.0;
+    } catch (const std::exception&) {
+    }
+    if (!(fraction > 0.0 && fraction < 1.0)) {
+      throw std::invalid_argument("--fault " + spec + ": P must be a fraction of packets in (0, 1), e.g. link-loss:0.2");
+    }
+    return {spec, false, {}, "", 0.0, true, fraction};
+  }
   const auto at = spec.find('@');
   if (at == std::string::npos) throw std::invalid_argument("--fault " + spec + ": expected WHAT@T");
   const std::string what = spec.substr(0, at);
@@ -76,7 +90,30 @@ Fault parse_fault(const std::string& spec, int drones) {
     return {spec, kind == "restart-drone:", {"onboard-" + index, "standby-" + index}, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
-                              "' (this build injects kill-master@T, kill-drone:I@T and restart-drone:I@T)");
+                              "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T and link-loss:P)");
+}
+
+/// The loopback-only DDS configuration; with link-loss:P, every process drops that
+/// fraction of its outgoing packets (Cyclone's own test setting, in packets per thousand).
+std::string dds_config_text(const std::vector<Fault>& faults) {
+  std::string config = kLoopbackDdsConfig;
+  double loss = 0.0;
+  for (const Fault& f : faults) loss = std::max(loss, f.packet_loss);
+  if (loss > 0.0) {
+    const std::string end = "  </Domain>";
+    // Lost packets are resent on the next heartbeat and NACK: make those quick, so
+    // that a lock-step tick (20 ms) does not wait out the default 100 ms.
+    config.insert(config.rfind(end),
+                  fmt::format("    <Internal>\n"
+                              "      <HeartbeatInterval min=\"2 ms\" minsched=\"2 ms\" max=\"20 ms\">5 ms</HeartbeatInterval>\n"
+                              "      <NackDelay>1 ms</NackDelay>\n"
+                              "      <AckDelay>1 ms</AckDelay>\n"
+                              "      <AutoReschedNackDelay>20 ms</AutoReschedNackDelay>\n"
+                              "      <Test>\n        <XmitLossiness>{}</XmitLossiness>\n      </Test>\n"
+                              "    </Internal>\n",
+                              static_cast<int>(std::lround(loss * 1000.0))));
+  }
+  return config;
 }
 
 /// A restart needs the same drone killed before it; throws std::invalid_argument otherwise.
@@ -295,6 +332,13 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     nlohmann::json record{{"spec", fault.spec}, {"at_s", nullptr}, {"detected_after_s", nullptr},
                           {"recovered_after_s", nullptr}, {"action", fault.done ? "" : "not injected: the flight ended first"}};
     const std::string& node = fault.node;
+    if (fault.packet_loss > 0.0) {
+      record["at_s"] = 0.0;
+      record["action"] = fmt::format("every process dropped {:.0f} % of its outgoing DDS packets, the whole flight",
+                                     100.0 * fault.packet_loss);
+      records.push_back(record);
+      continue;
+    }
     if (fault.restart) {
       if (fault.done) add_rejoin(record, metrics, reports, fault);
       records.push_back(record);
@@ -363,7 +407,7 @@ int run_distributed(const RunOptions& o) {
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
   const std::filesystem::path dds_config = std::filesystem::absolute(out / "cyclonedds.xml");
-  std::ofstream(dds_config) << kLoopbackDdsConfig;
+  std::ofstream(dds_config) << dds_config_text(faults);
   const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
   const int domain = 1 + static_cast<int>(static_cast<unsigned>(getpid()) % 200U);
   const int port_base = free_port_base(n);

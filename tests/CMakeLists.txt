@@ -32,7 +32,9 @@ add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Fault
 add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)
 add_test(NAME faults.kill-restart-drone COMMAND flight_suite_tests --gtest_filter=Faults.AKilledDroneIsFlownAroundThenRejoinsWhenRestarted)
-set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.kill-restart-drone PROPERTIES LABELS suite TIMEOUT 300)
+add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.TwentyPercentPacketLossForTheWholeFlight)
+set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.kill-restart-drone faults.link-loss
+                     PROPERTIES LABELS suite TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)

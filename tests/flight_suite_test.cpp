@@ -115,6 +115,22 @@ TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
   EXPECT_NE(restart["action"].get<std::string>().find("flies the team's plan again"), std::string::npos) << restart.dump();
 }
 
+TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
+  const auto dir = fresh_dir("fault_loss");
+  const auto r =
+      run("run --no-video --scenario open-field --drones 3 --duration 10 --fault link-loss:0.2 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream config(dir / "cyclonedds.xml");
+  const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<XmitLossiness>200</XmitLossiness>"), std::string::npos) << xml;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 90.0);
+  ASSERT_EQ(m["faults"].size(), 1U);
+  EXPECT_NE(m["faults"][0]["action"].get<std::string>().find("dropped 20 %"), std::string::npos) << m["faults"].dump();
+}
+
 TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   const auto dir = fresh_dir("fault_master");
   const auto r =

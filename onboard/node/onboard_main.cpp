@@ -205,25 +205,31 @@ int main(int argc, char** argv) {
       // Nobody waits for a node the bench lost or that missed the last tick, nor, after a (re)start, for
       // samples written before this process was there to read them (counters are the
       // writing tick + 1).
-      const auto barrier_met = [&] {
+      // What the barrier still waits for (empty: nothing).
+      const auto missing = [&]() -> std::string {
         const auto waits_for = [&](std::size_t j) { return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick; };
-        if (waits_for(0) && (plan_planner.count(wanted(0)) == 0 || plan_planner.at(wanted(0)) != 0 ||
-                             !forecast_history.count(wanted(0)))) {
-          return false;
+        if (waits_for(0)) {
+          const auto planner = plan_planner.find(wanted(0));
+          if (planner == plan_planner.end() || planner->second != 0) return fmt::format("the master's plan #{}", wanted(0));
+          if (forecast_history.count(wanted(0)) == 0) return fmt::format("the actor forecast #{}", wanted(0));
         }
         for (std::size_t j = 1; j < published.size(); ++j) {
           const int other = static_cast<int>(j) - 1;
-          if (other != drone && waits_for(j) && !trajectory_history[other].count(wanted(j))) return false;
+          if (other != drone && waits_for(j) && !trajectory_history[other].count(wanted(j))) {
+            return fmt::format("drone {}'s trajectory #{}", other, wanted(j));
+          }
         }
-        return true;
+        return {};
       };
       take_data();
       const auto barrier_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
-      while (!barrier_met() && std::chrono::steady_clock::now() < barrier_deadline) {
+      while (!missing().empty() && std::chrono::steady_clock::now() < barrier_deadline) {
         data_waitset.wait(std::chrono::milliseconds(20));
         take_data();
       }
-      if (!barrier_met()) spdlog::warn("{}: tick {}: going on without the others' latest data", name, tick->tick);
+      if (const std::string what = missing(); !what.empty()) {
+        spdlog::warn("{}: tick {}: going on without {}", name, tick->tick, what);
+      }
       // With the master lost (or late), the newest plan and forecast: a standby planner's.
       const std::uint32_t wanted_plan = dds::barrier_waits_for(wanted(0)) ? wanted(0) : 0U;
       if (const auto plan = pick(plan_history, wanted_plan); plan && plan->first > applied_plan) {
