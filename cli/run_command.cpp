@@ -9,6 +9,7 @@
 #include "statistics.hpp"
 
 #include "cinemesh/common/net.hpp"
+#include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
 
 #include <fmt/format.h>
@@ -50,6 +51,7 @@ struct Fault {
   double at_s = 0.0;
   bool done = false;
   double packet_loss = 0.0;            // link-loss:P: the fraction of DDS packets every process drops
+  std::optional<DroneWindow> freeze = std::nullopt;  // freeze-telemetry:I@T+D: the bench stops drone I's telemetry
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
@@ -66,6 +68,15 @@ Fault parse_fault(const std::string& spec, int drones) {
       throw std::invalid_argument("--fault " + spec + ": P must be a fraction of packets in (0, 1), e.g. link-loss:0.2");
     }
     return {spec, false, {}, "", 0.0, true, fraction};
+  }
+  if (spec.rfind("freeze-telemetry:", 0) == 0) {
+    const std::optional<DroneWindow> window = parse_drone_window(spec.substr(17));
+    if (!window || window->drone >= drones) {
+      throw std::invalid_argument("--fault " + spec + ": expected freeze-telemetry:I@T+D with I a drone of the " +
+                                  std::to_string(drones) + ", T >= 0 and D > 0 seconds");
+    }
+    const std::string node = "drone " + std::to_string(window->drone);
+    return {spec, false, {}, node, window->from, true, 0.0, window};  // the bench injects it
   }
   const auto at = spec.find('@');
   if (at == std::string::npos) throw std::invalid_argument("--fault " + spec + ": expected WHAT@T");
@@ -90,7 +101,8 @@ Fault parse_fault(const std::string& spec, int drones) {
     return {spec, kind == "restart-drone:", {"onboard-" + index, "standby-" + index}, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
-                              "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T and link-loss:P)");
+                              "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D "
+                              "and link-loss:P)");
 }
 
 /// The loopback-only DDS configuration; with link-loss:P, every process drops that
@@ -293,6 +305,27 @@ void add_rejected_messages(nlohmann::json& metrics, const std::vector<nlohmann::
   metrics["rejected_messages"] = by_topic;
 }
 
+/// A frozen telemetry's record: when the drone's failsafe called its link lost, and when
+/// it flew normally again.
+void add_freeze(nlohmann::json& record, const std::vector<nlohmann::json>& reports, const Fault& fault) {
+  const double at = fault.at_s;
+  record["at_s"] = at;
+  std::string modes;
+  const nlohmann::json& report = reports[static_cast<std::size_t>(fault.freeze->drone)];
+  if (report.is_object()) {
+    for (const auto& change : report.value("failsafe", nlohmann::json::array())) {
+      const double after = change.value("at_s", 0.0) - at;
+      if (after < -1e-9) continue;
+      const std::string mode = change.value("mode", std::string("?"));
+      if (record["detected_after_s"].is_null()) record["detected_after_s"] = after;
+      if (mode == "nominal" && record["recovered_after_s"].is_null()) record["recovered_after_s"] = after;
+      modes += (modes.empty() ? "" : ", ") + mode + fmt::format(" at +{:.2f} s", after);
+    }
+  }
+  record["action"] = fmt::format("bench froze {}'s telemetry for {:.1f} s; failsafe: {}", fault.node,
+                                 fault.freeze->duration, modes.empty() ? "no change" : modes);
+}
+
 /// A restarted drone's record: when the bench took it back and when it flew a plan again.
 void add_rejoin(nlohmann::json& record, const nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
                 const Fault& fault) {
@@ -336,6 +369,11 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
       record["at_s"] = 0.0;
       record["action"] = fmt::format("every process dropped {:.0f} % of its outgoing DDS packets, the whole flight",
                                      100.0 * fault.packet_loss);
+      records.push_back(record);
+      continue;
+    }
+    if (fault.freeze) {
+      add_freeze(record, reports, fault);
       records.push_back(record);
       continue;
     }
@@ -429,6 +467,9 @@ int run_distributed(const RunOptions& o) {
   if (o.no_video) bench_args.emplace_back("--no-video");
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
   if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
+  for (const Fault& f : faults) {
+    if (f.freeze) bench_args.insert(bench_args.end(), {"--freeze-telemetry", f.spec.substr(17)});
+  }
   children.push_back(spawn("hil", bin / "cinemesh-hil", bench_args, logs / "hil.log"));
   // The bench listens for the drones before they are started.
   const auto ready_deadline = Clock::now() + 20s;

@@ -33,8 +33,9 @@ add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)
 add_test(NAME faults.kill-restart-drone COMMAND flight_suite_tests --gtest_filter=Faults.AKilledDroneIsFlownAroundThenRejoinsWhenRestarted)
 add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.TwentyPercentPacketLossForTheWholeFlight)
+add_test(NAME faults.freeze-telemetry COMMAND flight_suite_tests --gtest_filter=Faults.FrozenTelemetryIsALostLinkUntilItFlowsAgain)
 set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.kill-restart-drone faults.link-loss
-                     PROPERTIES LABELS suite TIMEOUT 300)
+                     faults.freeze-telemetry PROPERTIES LABELS suite TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)

@@ -326,6 +326,10 @@ TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
   EXPECT_NE(r.err.find("T must be a time"), std::string::npos) << r.err;
   r = run("run --drones 2 --fault restart-drone:1@9 --fault kill-drone:1@12 --out " + dir.string());
   EXPECT_NE(r.err.find("restarts drone 1, which no earlier kill-drone fault stops"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault freeze-telemetry:1@5 --out " + dir.string());
+  EXPECT_NE(r.err.find("expected freeze-telemetry:I@T+D"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault link-loss:1.5 --out " + dir.string());
+  EXPECT_NE(r.err.find("P must be a fraction of packets in (0, 1)"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "nothing was started";
 }
 

@@ -131,6 +131,23 @@ TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
   EXPECT_NE(m["faults"][0]["action"].get<std::string>().find("dropped 20 %"), std::string::npos) << m["faults"].dump();
 }
 
+TEST(Faults, FrozenTelemetryIsALostLinkUntilItFlowsAgain) {
+  const auto dir = fresh_dir("fault_freeze");
+  const auto r = run("run --no-video --scenario open-field --drones 2 --duration 20 --fault freeze-telemetry:1@10+3 --out " +
+                     dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  ASSERT_EQ(m["faults"].size(), 1U);
+  const nlohmann::json& fault = m["faults"][0];
+  EXPECT_DOUBLE_EQ(fault["at_s"].get<double>(), 10.0);
+  // The failsafe calls the link lost after 1 s of silence and flies normally once it is back.
+  EXPECT_NEAR(fault["detected_after_s"].get<double>(), 1.0, 0.1) << fault.dump();
+  EXPECT_NEAR(fault["recovered_after_s"].get<double>(), 3.0, 0.2) << fault.dump();
+  EXPECT_NE(fault["action"].get<std::string>().find("link-lost"), std::string::npos) << fault.dump();
+}
+
 TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   const auto dir = fresh_dir("fault_master");
   const auto r =

@@ -54,6 +54,9 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-video", video, "Do not write the camera videos");
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> freeze_specs;
+  app.add_option("--freeze-telemetry", freeze_specs,
+                 "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_interrupts = g_interrupts + 1; });
   std::signal(SIGTERM, [](int) { g_interrupts = 2; });
@@ -65,6 +68,15 @@ int main(int argc, char** argv) {
     const double shoot = duration > 0.0 ? std::min(duration, scenario.duration) : scenario.duration;
     const std::vector<Vec3> starts = drone_start_positions(scenario, n);
     const Vec3 actor_start(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
+    std::vector<DroneWindow> freezes;
+    for (const std::string& spec : freeze_specs) {
+      const std::optional<DroneWindow> window = parse_drone_window(spec);
+      if (!window || window->drone >= n) {
+        throw std::invalid_argument("--freeze-telemetry " + spec + ": expected I@T+D with I a drone of the " +
+                                    std::to_string(n) + ", T >= 0 and D > 0 seconds");
+      }
+      freezes.push_back(*window);
+    }
 
     std::vector<std::unique_ptr<hil::Airframe>> airframes;
     std::vector<hil::BebopEmulator*> emulators;
@@ -119,6 +131,12 @@ int main(int argc, char** argv) {
         mission.land_now(bench);
       }
       if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
+      for (const DroneWindow& freeze : freezes) {
+        const bool frozen = bench.time() >= freeze.from && bench.time() < freeze.from + freeze.duration;
+        if (frozen == emulators[static_cast<std::size_t>(freeze.drone)]->telemetry_frozen()) continue;
+        emulators[static_cast<std::size_t>(freeze.drone)]->freeze_telemetry(frozen);
+        spdlog::warn("bench: t {:.2f} s: drone {}'s telemetry {}", bench.time(), freeze.drone, frozen ? "frozen" : "flows again");
+      }
       cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase()), {}};
       now.published._buffer = published.data();
       now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());

@@ -166,6 +166,11 @@ void BebopEmulator::freeze_telemetry(bool frozen) {
   telemetry_frozen_ = frozen;
 }
 
+bool BebopEmulator::telemetry_frozen() const {
+  std::lock_guard lock(mutex_);
+  return telemetry_frozen_;
+}
+
 void BebopEmulator::crash() {
   std::lock_guard lock(mutex_);
   flight_.emergency();

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 namespace cinemesh {
@@ -29,5 +30,33 @@ struct NodeOptions {
     if (!dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + dds_config).c_str(), 1);
   }
 };
+
+/// A drone and a stretch of the bench's clock, written I@T+D (drone I, from T s for D s):
+/// the fault windows of `cinemesh run` and `cinemesh-hil`.
+struct DroneWindow {
+  int drone = 0;
+  double from = 0.0;
+  double duration = 0.0;
+};
+
+/// Parses I@T+D; nullopt unless I is a drone index, T >= 0 and D > 0 are numbers.
+inline std::optional<DroneWindow> parse_drone_window(const std::string& text) {
+  const auto at = text.find('@');
+  const auto plus = text.find('+', at == std::string::npos ? 0 : at);
+  if (at == std::string::npos || plus == std::string::npos || at == 0) return std::nullopt;
+  const std::string index = text.substr(0, at);
+  if (index.find_first_not_of("0123456789") != std::string::npos || index.size() > 2) return std::nullopt;
+  try {
+    std::size_t used_from = 0, used_for = 0;
+    const std::string from = text.substr(at + 1, plus - at - 1), duration = text.substr(plus + 1);
+    DroneWindow window{std::stoi(index), std::stod(from, &used_from), std::stod(duration, &used_for)};
+    if (used_from != from.size() || used_for != duration.size() || !(window.from >= 0.0) || !(window.duration > 0.0)) {
+      return std::nullopt;
+    }
+    return window;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
 
 }  // namespace cinemesh

@@ -96,6 +96,7 @@ class BebopEmulator final : public Airframe {
 
   /// Stops (or restarts) telemetry, as a frozen sensor link would (fault injection).
   void freeze_telemetry(bool frozen);
+  bool telemetry_frozen() const;
   /// A crash: motors cut (the bench calls this on a collision).
   void crash() override;
 
