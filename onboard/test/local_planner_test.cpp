@@ -2,6 +2,8 @@
 
 #include "cinemesh/common/seeded_random.hpp"
 
+#include "test_obstacles.hpp"
+
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -13,9 +15,7 @@ SignedDistanceField field_with(const std::vector<Obstacle>& obstacles) {
   return SignedDistanceField(rasterize(obstacles, {Vec3(-5, -8, 0), Vec3(15, 8, 8)}, 0.2));
 }
 
-Obstacle box(const Vec3& center, const Vec3& size) {
-  return Obstacle{"box", {OrientedBox{center, size / 2.0, 0.0}}, 1.0};
-}
+using testing::box;
 
 // A straight shot from `from` to `to` over the horizon, the actor 4 m beside it.
 LocalPlanInput line_input(const LocalPlannerConfig& config, const Vec3& from, const Vec3& to) {

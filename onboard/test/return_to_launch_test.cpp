@@ -2,6 +2,8 @@
 
 #include "cinemesh/common/occupancy_grid.hpp"
 
+#include "test_obstacles.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,9 +11,7 @@
 namespace cinemesh {
 namespace {
 
-Obstacle box(const Vec3& center, const Vec3& size) {
-  return Obstacle{"box", {OrientedBox{center, size / 2.0, 0.0}}, 1.0};
-}
+using testing::box;
 
 // A shelter round the drone: a roof, walls on three sides, and inside it a baffle
 // that leaves only a way round its end; the open side faces away from launch.
