@@ -28,10 +28,6 @@ namespace {
 
 enum Phase { kTakeOff = 0, kClimb = 1, kShoot = 2, kReturn = 3, kLand = 4, kDone = 5 };
 
-/// How long the lock-step barrier holds out for the master's own plan when a standby's
-/// plan of the same tick is already in.
-constexpr std::chrono::milliseconds kStandbyGrace{500};
-
 Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp, t.dt, t.points); }
 
 }  // namespace
@@ -209,19 +205,12 @@ int main(int argc, char** argv) {
       // Nobody waits for a node the bench lost or that missed the last tick, nor, after a (re)start, for
       // samples written before this process was there to read them (counters are the
       // writing tick + 1).
-      // What the barrier still waits for (empty: nothing). A standby's plan of the same
-      // tick stands in for the master's after a grace period: the same tick's plans are
-      // made from the same states, and a reader may keep a standby as the owner while
-      // the master's samples are lost (seen at 20 % packet loss).
-      const auto barrier_start = std::chrono::steady_clock::now();
+      // What the barrier still waits for (empty: nothing).
       const auto missing = [&]() -> std::string {
         const auto waits_for = [&](std::size_t j) { return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick; };
         if (waits_for(0)) {
           const auto planner = plan_planner.find(wanted(0));
-          const bool in_grace = std::chrono::steady_clock::now() - barrier_start < kStandbyGrace;
-          if (planner == plan_planner.end() || (planner->second != 0 && in_grace)) {
-            return fmt::format("the master's plan #{}", wanted(0));
-          }
+          if (planner == plan_planner.end() || planner->second != 0) return fmt::format("the master's plan #{}", wanted(0));
           if (forecast_history.count(wanted(0)) == 0) return fmt::format("the actor forecast #{}", wanted(0));
         }
         for (std::size_t j = 1; j < published.size(); ++j) {
@@ -233,7 +222,7 @@ int main(int argc, char** argv) {
         return {};
       };
       take_data();
-      const auto barrier_deadline = barrier_start + dds::kBarrierTimeout;
+      const auto barrier_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
       while (!missing().empty() && std::chrono::steady_clock::now() < barrier_deadline) {
         data_waitset.wait(std::chrono::milliseconds(20));
         take_data();
