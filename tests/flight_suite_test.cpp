@@ -117,10 +117,8 @@ TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
 
 TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
   const auto dir = fresh_dir("fault_loss");
-  // Without standby planners: under this loss a drone's reader has been seen to keep a
-  // standby as the plan's owner and miss the master's plans (README, known issue).
-  const auto r = run("run --no-video --scenario open-field --drones 3 --duration 10 --standbys 0 --fault link-loss:0.2 --out " +
-                     dir.string());
+  const auto r =
+      run("run --no-video --scenario open-field --drones 3 --duration 10 --fault link-loss:0.2 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream config(dir / "cyclonedds.xml");
   const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
