@@ -292,6 +292,13 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
   metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
 }
 
+/// What a fault record's actions say, one after the other.
+std::string joined(const std::vector<std::string>& actions) {
+  std::string text;
+  for (const std::string& a : actions) text += (text.empty() ? "" : "; ") + a;
+  return text;
+}
+
 /// metrics["rejected_messages"]: the samples the drones refused, by topic, summed.
 void add_rejected_messages(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports) {
   std::map<std::string, std::uint64_t> by_topic;
@@ -351,9 +358,7 @@ void add_rejoin(nlohmann::json& record, const nlohmann::json& metrics, const std
       break;
     }
   }
-  std::string joined;
-  for (const std::string& a : actions) joined += (joined.empty() ? "" : "; ") + a;
-  record["action"] = joined.empty() ? "restarted; not taken back before the end" : joined;
+  record["action"] = actions.empty() ? "restarted; not taken back before the end" : joined(actions);
 }
 
 /// metrics["faults"]: each injected fault, when the bench's clock stopped on it, when
@@ -425,9 +430,7 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     // Recovered once every drone flies a standby's plans (the slowest drone's time).
     if (failover_after) record["recovered_after_s"] = *failover_after;
     if (fault.done) {
-      std::string joined;
-      for (const std::string& a : actions) joined += (joined.empty() ? "" : "; ") + a;
-      record["action"] = joined;
+      record["action"] = joined(actions);
     }
     records.push_back(record);
   }

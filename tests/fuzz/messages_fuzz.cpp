@@ -37,6 +37,19 @@ void check(bool condition) {
   if (!condition) std::abort();
 }
 
+/// An accepted sample, written back through its outgoing holder, is accepted again; a
+/// refused one says why.
+template <typename Holder, typename Raw>
+void round_trips(const Raw& m, double now, const msg::Limits& limits) {
+  std::string why;
+  if (const auto value = msg::accept(m, now, limits, why)) {
+    const Holder again(*value);
+    check(msg::accept(again.get(), now, limits, why).has_value());
+  } else {
+    check(!why.empty());
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -97,12 +110,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.dt = any_double(in);
       m.wall_stamp = any_double(in);
       point_at(storage, m.waypoints);
-      if (const auto trajectory = msg::accept(m, now, limits, why)) {
-        const msg::TrajectoryMessage again(*trajectory);
-        check(msg::accept(again.get(), now, limits, why).has_value());
-      } else {
-        check(!why.empty());
-      }
+      round_trips<msg::TrajectoryMessage>(m, now, limits);
       break;
     }
     default: {
@@ -115,12 +123,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.heading = any_double(in);
       m.wall_stamp = any_double(in);
       point_at(storage, m.positions);
-      if (const auto forecast = msg::accept(m, now, limits, why)) {
-        const msg::ForecastMessage again(*forecast);
-        check(msg::accept(again.get(), now, limits, why).has_value());
-      } else {
-        check(!why.empty());
-      }
+      round_trips<msg::ForecastMessage>(m, now, limits);
       break;
     }
   }
