@@ -33,6 +33,13 @@ int run_hil_bench(bool json, bool quick);
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 
+/// `cinemesh keys init DIR`: the DDS Security credentials of a secure team.
+Runner add_keys_command(CLI::App& app);
+
+/// Writes the credentials of a team of up to @p drones into @p dir (what `keys init` does);
+/// throws std::runtime_error with openssl's message when it fails.
+void make_keys(const std::filesystem::path& dir, int drones, int valid_days);
+
 /// A scenario given as a path, or as the name of a shipped one ("suburban").
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
 

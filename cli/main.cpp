@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   const cinemesh::cli::Runner bebop = cinemesh::cli::add_bebop_commands(app);
   const cinemesh::cli::Runner fly = cinemesh::cli::add_fly_command(app);
   const cinemesh::cli::Runner run = cinemesh::cli::add_run_command(app);
+  const cinemesh::cli::Runner keys = cinemesh::cli::add_keys_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("bench")) return bench();
     if (app.got_subcommand("fly")) return fly();
     if (app.got_subcommand("run")) return run();
+    if (app.got_subcommand("keys")) return keys();
     if (app.got_subcommand("bebop") || app.got_subcommand("bebop-emulator")) return bebop();
   } catch (const cinemesh::ScenarioError& e) {
     std::cerr << "cinemesh: invalid scenario: " << e.what() << "\n";

@@ -39,6 +39,8 @@ struct RunOptions {
   double duration = 0.0;
   bool no_video = false;
   int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
+  bool secure = false;  // DDS Security on every node
+  std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
 };
 
@@ -452,13 +454,17 @@ int run_distributed(const RunOptions& o) {
   const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
   const int domain = 1 + static_cast<int>(static_cast<unsigned>(getpid()) % 200U);
   const int port_base = free_port_base(n);
-  const std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
-                                        std::to_string(n), "--domain", std::to_string(domain), "--dds-config",
-                                        dds_config.string()};
+  std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
+                                  std::to_string(n), "--domain", std::to_string(domain), "--dds-config", dds_config.string()};
+  if (o.secure) {
+    const std::filesystem::path keys = std::filesystem::absolute(o.keys.empty() ? out / "keys" : std::filesystem::path(o.keys));
+    if (!std::filesystem::exists(keys / "ca.pem")) make_keys(keys, n, 1);
+    common.insert(common.end(), {"--keys", keys.string()});
+  }
   const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
-  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} (loopback only), {} -> {}/\n",
-                           scenario.name, n, standbys, n + 2 + standbys, domain, o.realtime ? "real time" : "lock-step",
-                           out.string());
+  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} (loopback only{}), {} -> {}/\n",
+                           scenario.name, n, standbys, n + 2 + standbys, domain, o.secure ? ", DDS Security" : "",
+                           o.realtime ? "real time" : "lock-step", out.string());
   const auto start = Clock::now();
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
@@ -600,6 +606,12 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--standbys", options->standbys,
                   "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
       ->check(CLI::Range(0, 16));
+  auto* secure = cmd->add_flag("--secure", options->secure,
+                               "DDS Security on every node: authenticated, encrypted, each node publishing only what its "
+                               "permissions grant");
+  cmd->add_option("--keys", options->keys, "Credentials for --secure (`cinemesh keys init DIR`; default: new ones in OUT/keys)")
+      ->check(CLI::ExistingDirectory)
+      ->needs(secure);
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
                   "T on the bench's clock [s]");

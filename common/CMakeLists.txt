@@ -23,6 +23,15 @@ add_library(cinemesh_dds src/dds.cpp src/messages.cpp src/topics.cpp)
 target_include_directories(cinemesh_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(cinemesh_dds PUBLIC CycloneDDS::ddsc Eigen3::Eigen PRIVATE cinemesh_idl cinemesh_warnings)
 set(CINEMESH_DDS_CONFIG "${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml" CACHE INTERNAL "")
+# DDS Security's plugins, which Debian ships beside libddsc (secure participants dlopen them).
+find_path(CINEMESH_DDS_SECURITY_PLUGIN_DIR libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/lib
+          NO_CMAKE_FIND_ROOT_PATH DOC "Folder of libdds_security_{auth,crypto,ac}.so")
+if(NOT CINEMESH_DDS_SECURITY_PLUGIN_DIR)
+  message(WARNING "DDS Security plugins not found: secure mode (--keys) will refuse to start")
+  set(CINEMESH_DDS_SECURITY_PLUGIN_DIR "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian" CACHE PATH "" FORCE)
+endif()
+target_compile_definitions(cinemesh_dds PRIVATE CINEMESH_DDS_SECURITY_PLUGIN_DIR="${CINEMESH_DDS_SECURITY_PLUGIN_DIR}")
 
 # cinemesh_render: top-down pictures (OpenCV), kept apart so the lean libraries stay OpenCV-free.
 add_library(cinemesh_render src/topdown_canvas.cpp)

@@ -49,3 +49,15 @@ foreach(scenario open-field narrow-gap suburban forest soccer)
     set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS suite TIMEOUT 600)
   endforeach()
 endforeach()
+
+# DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
+add_executable(security_peer security_peer.cpp)
+target_link_libraries(security_peer PRIVATE cinemesh_dds CLI11::CLI11 cinemesh_warnings)
+add_executable(security_tests security_test.cpp)
+target_link_libraries(security_tests PRIVATE cinemesh_dds GTest::gtest_main cinemesh_warnings)
+target_compile_definitions(security_tests PRIVATE
+  CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
+  CINEMESH_SECURITY_PEER="$<TARGET_FILE:security_peer>"
+  CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
+add_dependencies(security_tests cinemesh security_peer)
+gtest_discover_tests(security_tests PROPERTIES TIMEOUT 120 ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")

@@ -1,5 +1,7 @@
 #include "cinemesh/common/dds.hpp"
 
+#include <tuple>
+
 namespace cinemesh::dds {
 
 DdsError::DdsError(const std::string& call, dds_return_t code)
@@ -58,8 +60,75 @@ Qos& Qos::exclusive_ownership(int strength) {
   return *this;
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : entity_(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+Qos& Qos::partition(const std::string& name) {
+  dds_qset_partition1(qos_, name.c_str());
+  return *this;
+}
+
+namespace {
+
+std::filesystem::path identity_file(const Credentials& c, const char* name) { return c.dir / c.identity / name; }
+
+/// The participant QoS of a secure node: DDS Security's three plugins and the node's files.
+Qos secure_participant_qos(const Credentials& c) {
+  c.check_files();
+  Qos qos;
+  const auto set = [&](const std::string& name, const std::string& value) { dds_qset_prop(qos.get(), name.c_str(), value.c_str()); };
+  const auto file = [](const std::filesystem::path& path) { return "file:" + std::filesystem::absolute(path).string(); };
+  const std::string plugins = CINEMESH_DDS_SECURITY_PLUGIN_DIR;
+  for (const auto& [kind, library, init, finalize] :
+       {std::tuple{"auth", "libdds_security_auth.so", "init_authentication", "finalize_authentication"},
+        std::tuple{"crypto", "libdds_security_crypto.so", "init_crypto", "finalize_crypto"},
+        std::tuple{"access", "libdds_security_ac.so", "init_access_control", "finalize_access_control"}}) {
+    const std::string prefix = std::string("dds.sec.") + kind + ".library.";
+    set(prefix + "path", plugins + "/" + library);
+    set(prefix + "init", init);
+    set(prefix + "finalize", finalize);
+  }
+  set("dds.sec.auth.identity_ca", file(c.dir / "ca.pem"));
+  set("dds.sec.auth.identity_certificate", file(identity_file(c, "identity.pem")));
+  set("dds.sec.auth.private_key", file(identity_file(c, "identity.key")));
+  set("dds.sec.access.permissions_ca", file(c.dir / "ca.pem"));
+  set("dds.sec.access.governance", file(c.dir / "governance.p7s"));
+  set("dds.sec.access.permissions", file(c.dir / "permissions.p7s"));
+  return qos;
+}
+
+}  // namespace
+
+void Credentials::check_files() const {
+  const std::filesystem::path plugin = std::filesystem::path(CINEMESH_DDS_SECURITY_PLUGIN_DIR) / "libdds_security_auth.so";
+  if (!std::filesystem::is_regular_file(plugin)) {
+    throw std::runtime_error("DDS Security: no plugin " + plugin.string() + " (Debian package libddsc0debian)");
+  }
+  for (const std::filesystem::path& f : {dir / "ca.pem", dir / "governance.p7s", dir / "permissions.p7s",
+                                         identity_file(*this, "identity.pem"), identity_file(*this, "identity.key")}) {
+    if (!std::filesystem::is_regular_file(f)) {
+      throw std::runtime_error("DDS Security: no " + f.string() + " for identity '" + identity +
+                               "' (make the keys with `cinemesh keys init " + dir.string() + "`)");
+    }
+  }
+}
+
+Participant::Participant(dds_domainid_t domain, const std::optional<Credentials>& credentials)
+    : entity_(check(dds_create_participant(domain, credentials ? secure_participant_qos(*credentials).get() : nullptr, nullptr),
+                    credentials ? "dds_create_participant (secure)" : "dds_create_participant")) {}
+
+std::optional<std::string> WriterPartitions::of(dds_entity_t reader, dds_instance_handle_t writer) {
+  if (const auto found = known_.find(writer); found != known_.end()) return found->second;
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
+  if (endpoint == nullptr) return std::nullopt;
+  uint32_t count = 0;
+  char** names = nullptr;
+  std::string first;
+  if (dds_qget_partition(endpoint->qos, &count, &names)) {
+    if (count > 0) first = names[0];
+    for (uint32_t i = 0; i < count; ++i) dds_free(names[i]);
+    dds_free(names);
+  }
+  dds_builtintopic_free_endpoint(endpoint);
+  return known_.emplace(writer, first).first->second;
+}
 
 WaitSet::WaitSet(const Participant& participant)
     : entity_(check(dds_create_waitset(participant.get()), "dds_create_waitset")) {}

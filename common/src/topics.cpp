@@ -11,17 +11,41 @@ constexpr int kBarrierHistory = 4;
 
 }  // namespace
 
-Topics::Topics(dds_domainid_t domain)
-    : participant(domain),
-      clock(participant, "cinemesh/clock", clock_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      tick_done(participant, "cinemesh/tick_done", tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      actor(participant, "cinemesh/actor",
+std::string drone_partition(int drone) { return "drone-" + std::to_string(drone); }
+
+std::optional<int> partition_drone(const std::string& partition) {
+  const std::string prefix = "drone-";
+  if (partition.rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string digits = partition.substr(prefix.size());
+  if (digits.empty() || digits.size() > 2 || digits.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stoi(digits);
+}
+
+bool from_drone_partition(int drone, WriterPartitions& writers, dds_entity_t reader, dds_instance_handle_t writer,
+                          std::string& why) {
+  const std::optional<std::string> partition = writers.of(reader, writer);
+  if (!partition) {
+    why = "writer unknown to the reader";
+    return false;
+  }
+  if (partition_drone(*partition) != drone) {
+    why = "drone id does not match its writer's partition '" + *partition + "'";
+    return false;
+  }
+  return true;
+}
+
+Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials)
+    : participant(domain, credentials),
+      clock(participant, topic::kClock, clock_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      tick_done(participant, topic::kTickDone, tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      actor(participant, topic::kActor,
             actor_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
-      drone_state(participant, "cinemesh/drone_state", state_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
-      plan(participant, "cinemesh/plan",
+      drone_state(participant, topic::kDroneState, state_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
+      plan(participant, topic::kPlan,
            plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
-      trajectory(participant, "cinemesh/trajectory",
+      trajectory(participant, topic::kTrajectory,
                  trajectory_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
-      heartbeat(participant, "cinemesh/heartbeat", heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))) {}
+      heartbeat(participant, topic::kHeartbeat, heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))) {}
 
 }  // namespace cinemesh::dds

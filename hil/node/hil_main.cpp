@@ -97,11 +97,13 @@ int main(int argc, char** argv) {
     hil::Bench bench(scenario, std::move(airframes), config);
     hil::Mission mission(starts, shoot);
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"));
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
     const dds::Reader<cinemesh_msg_TickDone> answers(topics.participant, topics.tick_done, topics.tick_qos);
-    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory,
-                                                                    topics.trajectory_qos);
+    dds::Qos every_drone(topics.trajectory_qos);
+    every_drone.partition(dds::kEveryDronePartition);
+    const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, every_drone);
+    dds::WriterPartitions trajectory_writers;
     dds::WaitSet waitset(topics.participant);
     waitset.attach(answers);
     std::cout << "bench ready: " << n << " emulators on " << listen << ":" << port_base << ".." << port_base + n - 1
@@ -190,9 +192,11 @@ int main(int argc, char** argv) {
       }
       // The drones' trajectories of this tick (the tracking references), up to what they said they wrote.
       const auto take_trajectories = [&] {
-        trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+        trajectories.take_from([&](const cinemesh_msg_ExpectedTrajectory& m, dds_instance_handle_t writer) {
           std::string why;
-          if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
+          if (!dds::from_drone_partition(m.drone, trajectory_writers, trajectories.get(), writer, why)) {
+            spdlog::warn("bench: trajectory rejected: {}", why);
+          } else if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
             reference_counters[t->id] = std::max(reference_counters[t->id], t->counter);
             references.insert_or_assign(t->id, Trajectory(t->stamp, t->dt, t->points));
           }

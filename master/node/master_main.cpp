@@ -49,13 +49,14 @@ int main(int argc, char** argv) {
     GreedyPlanner planner(scenario.planner, world);
     const ActorScript script(scenario.actor, scenario.duration);
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
     // A short history: in lock-step the plan uses each drone's state of the last tick
     // exactly, and a drone may already have written this tick's.
     dds::Qos history;
-    history.reliable().keep_last(8);
+    history.reliable().keep_last(8).partition(dds::kEveryDronePartition);
     const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, history);
+    dds::WriterPartitions state_writers;
     dds::Qos plan_qos(topics.plan_qos), forecast_qos(topics.actor_qos);
     plan_qos.exclusive_ownership(strength);
     forecast_qos.exclusive_ownership(strength);
@@ -98,9 +99,11 @@ int main(int argc, char** argv) {
       }
       last_tick = tick->tick;
       const auto take_states = [&] {
-        states.take([&](const cinemesh_msg_DroneState& m) {
+        states.take_from([&](const cinemesh_msg_DroneState& m, dds_instance_handle_t writer) {
           std::string why;
-          if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) {
+          if (!dds::from_drone_partition(m.drone, state_writers, states.get(), writer, why)) {
+            rejected.add("drone_state", why);
+          } else if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) {
             auto& by_stamp = received[s->drone];
             by_stamp.insert_or_assign(s->stamp, *s);
             while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());

@@ -89,22 +89,26 @@ int main(int argc, char** argv) {
     }
     spdlog::info("{}: connected to the Bebop at {}", name, bebop);
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
     // Lock-step picks the exact samples the others wrote before the last tick's answer,
     // so the readers keep a short history (the others may already be writing this tick's).
     // (Durability as each topic's writer has it: a transient-local reader never matches a volatile writer.)
     // Plans and forecasts come from the strongest live planner only (exclusive ownership).
     dds::Qos history, plan_history_qos, forecast_qos;
-    history.reliable().transient_local().keep_last(8);
+    history.reliable().transient_local().keep_last(8).partition(dds::kEveryDronePartition);
     plan_history_qos.reliable().transient_local().keep_last(8).exclusive_ownership();
     forecast_qos.reliable().keep_last(8).exclusive_ownership();
     const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_history_qos);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
-    const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, topics.state_qos);
-    const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory,
-                                                                topics.trajectory_qos);
+    dds::WriterPartitions trajectory_writers;
+    // This drone's state and trajectory go in its own partition (its permissions allow no other).
+    dds::Qos state_qos(topics.state_qos), trajectory_qos(topics.trajectory_qos);
+    state_qos.partition(dds::drone_partition(drone));
+    trajectory_qos.partition(dds::drone_partition(drone));
+    const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, state_qos);
+    const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory, trajectory_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
@@ -193,8 +197,11 @@ int main(int argc, char** argv) {
           remember(forecast_history, forecast->counter, trajectory_of(*forecast));
           remember(forecast_observed, forecast->counter, forecast->wall_stamp);
         });
-        trajectories.take([&](const cinemesh_msg_ExpectedTrajectory& m) {
+        trajectories.take_from([&](const cinemesh_msg_ExpectedTrajectory& m, dds_instance_handle_t writer) {
           std::string why;
+          if (!dds::from_drone_partition(m.drone, trajectory_writers, trajectories.get(), writer, why)) {
+            return rejected.add("trajectory", why);
+          }
           const auto trajectory = msg::accept(m, t, limits, why);
           if (!trajectory) return rejected.add("trajectory", why);
           if (trajectory->id != drone) remember(trajectory_history[trajectory->id], trajectory->counter, trajectory_of(*trajectory));

@@ -11,10 +11,13 @@
 #include <dds/dds.h>
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
-#include <vector>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace cinemesh::dds {
 
@@ -81,17 +84,36 @@ class Qos {
   /// Exclusive ownership: a reader takes each instance from its strongest live writer
   /// only. @p strength matters on writers; readers must ask for it too to match them.
   Qos& exclusive_ownership(int strength = 0);
+  /// The partition a writer writes in or a reader reads from (a reader's may hold
+  /// the wildcards * and ?).
+  Qos& partition(const std::string& name);
   const dds_qos_t* get() const { return qos_; }
+  dds_qos_t* get() { return qos_; }
 
  private:
   dds_qos_t* qos_;
 };
 
+/// One node's DDS Security credentials: the files `cinemesh keys init DIR` makes
+/// (DIR/ca.pem, DIR/governance.p7s, DIR/permissions.p7s, DIR/IDENTITY/identity.pem and
+/// identity.key). With them, a participant authenticates every peer against the CA,
+/// encrypts what it sends, and may publish and read only what the signed
+/// permissions grant IDENTITY.
+struct Credentials {
+  std::filesystem::path dir;
+  std::string identity;  ///< "bench", "master", "standby-I" or "drone-I"
+
+  /// Throws std::runtime_error naming the first file that is missing.
+  void check_files() const;
+};
+
 /// A domain participant. The configuration comes from CYCLONEDDS_URI (the
-/// project's loopback config in every test and run).
+/// project's loopback config in every test and run); with @p credentials it is a
+/// secure participant (DDS Security's authentication, encryption and access
+/// control plugins, from Cyclone DDS's package).
 class Participant {
  public:
-  explicit Participant(dds_domainid_t domain);
+  explicit Participant(dds_domainid_t domain, const std::optional<Credentials>& credentials = std::nullopt);
   dds_entity_t get() const { return entity_.get(); }
 
  private:
@@ -138,6 +160,10 @@ class Reader {
   /// Takes every available sample and hands each valid one to @p handle (the sample
   /// is DDS's loan: copy what you keep). Returns how many were handled.
   int take(const std::function<void(const T&)>& handle) const {
+    return take_from([&](const T& sample, dds_instance_handle_t) { handle(sample); });
+  }
+  /// take(), also naming each sample's writer (its publication handle).
+  int take_from(const std::function<void(const T&, dds_instance_handle_t writer)>& handle) const {
     constexpr int kBatch = 16;
     int handled = 0;
     for (;;) {
@@ -147,7 +173,7 @@ class Reader {
       check(n, "dds_take");
       for (dds_return_t i = 0; i < n; ++i) {
         if (infos[i].valid_data) {
-          handle(*static_cast<const T*>(samples[i]));
+          handle(*static_cast<const T*>(samples[i]), infos[i].publication_handle);
           ++handled;
         }
       }
@@ -159,6 +185,18 @@ class Reader {
 
  private:
   Entity entity_;
+};
+
+/// The partitions of the writers a reader has matched, by publication handle: who
+/// wrote a sample, as far as DDS (and with security, its access control) vouches.
+class WriterPartitions {
+ public:
+  /// The first partition of @p writer's QoS ("" for the default partition), or
+  /// nullopt when @p reader has not matched such a writer.
+  std::optional<std::string> of(dds_entity_t reader, dds_instance_handle_t writer);
+
+ private:
+  std::map<dds_instance_handle_t, std::string> known_;
 };
 
 /// Waits for data on attached readers.

@@ -17,6 +17,7 @@ struct NodeOptions {
   int drones = 0;          ///< Team size; 0: the scenario's.
   int domain = 0;          ///< DDS domain id (0..230).
   std::string dds_config;  ///< Cyclone DDS XML; default: $CYCLONEDDS_URI.
+  std::string keys;        ///< DDS Security: the folder `cinemesh keys init` made; empty: not secure.
 
   void add_to(CLI::App& app) {
     app.add_option("--scenario", scenario, "Scenario file")->required()->check(CLI::ExistingFile);
@@ -24,6 +25,9 @@ struct NodeOptions {
     app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230));
     app.add_option("--dds-config", dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
         ->check(CLI::ExistingFile);
+    app.add_option("--keys", keys,
+                   "Secure mode: DDS Security with the credentials in this folder (made by `cinemesh keys init DIR`)")
+        ->check(CLI::ExistingDirectory);
   }
   /// Points Cyclone DDS at the configuration before the first participant.
   void apply() const {

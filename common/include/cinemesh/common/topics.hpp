@@ -8,6 +8,31 @@
 
 namespace cinemesh::dds {
 
+/// The topics' names (the permissions of `cinemesh keys init` name them too).
+namespace topic {
+inline constexpr const char* kClock = "cinemesh/clock";
+inline constexpr const char* kTickDone = "cinemesh/tick_done";
+inline constexpr const char* kActor = "cinemesh/actor";
+inline constexpr const char* kDroneState = "cinemesh/drone_state";
+inline constexpr const char* kPlan = "cinemesh/plan";
+inline constexpr const char* kTrajectory = "cinemesh/trajectory";
+inline constexpr const char* kHeartbeat = "cinemesh/heartbeat";
+}  // namespace topic
+
+/// Drone I writes its state and trajectory in partition "drone-I" (with DDS Security,
+/// its permissions allow no other), and every reader of them reads "drone-*" and
+/// takes a sample only from the partition of the drone it names.
+std::string drone_partition(int drone);
+inline constexpr const char* kEveryDronePartition = "drone-*";
+
+/// The drone of a "drone-I" partition, or nullopt.
+std::optional<int> partition_drone(const std::string& partition);
+
+/// Whether a sample that says it is @p drone's came from a writer in that drone's
+/// partition; sets @p why otherwise. @p writers caches the reader's writers.
+bool from_drone_partition(int drone, WriterPartitions& writers, dds_entity_t reader, dds_instance_handle_t writer,
+                          std::string& why);
+
 /// TickDone's drone id for the master (onboard nodes use their drone index).
 inline constexpr int kMasterTickId = -1;
 
@@ -35,12 +60,21 @@ inline constexpr bool barrier_waits_for(std::uint32_t published) {
 /// before its last answer): only lost samples or a starved machine do.
 inline constexpr std::chrono::seconds kBarrierTimeout{10};
 
+/// @p identity's credentials in @p keys_dir, or nullopt (not secure) when @p keys_dir is empty.
+inline std::optional<Credentials> credentials_in(const std::string& keys_dir, const std::string& identity) {
+  if (keys_dir.empty()) return std::nullopt;
+  return Credentials{keys_dir, identity};
+}
+
 struct Topics {
-  explicit Topics(dds_domainid_t domain);
+  /// The topics on a new participant, secure with @p credentials.
+  explicit Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials = std::nullopt);
 
   Participant participant;
   /// Plans and the fused actor forecast use exclusive ownership (strength 0 here): a
   /// planner writes them with a copy of the QoS given its strength.
+  /// state_qos and trajectory_qos are the topics'; a drone's writers add its partition,
+  /// readers kEveryDronePartition.
   Qos clock_qos, tick_qos, actor_qos, state_qos, plan_qos, trajectory_qos, heartbeat_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;

@@ -1,0 +1,244 @@
+// `cinemesh keys init DIR`: the credentials of a secure team (DDS Security), made
+// with the openssl command: a certificate authority, one identity per node signed by
+// it, and the signed governance (authenticated peers only, everything encrypted,
+// access control on every topic) and permissions (who may publish what).
+
+#include "commands.hpp"
+
+#include "cinemesh/common/topics.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <vector>
+
+namespace cinemesh::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct KeysOptions {
+  std::string dir;
+  int drones = 16;
+  int days = 365;
+  bool force = false;
+};
+
+/// Runs openssl with @p arguments; returns what it printed on stdout, throws with its stderr on failure.
+std::string openssl(const std::vector<std::string>& arguments) {
+  int out[2], err[2];
+  if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error("keys: pipe failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("keys: fork failed");
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    dup2(err[1], STDERR_FILENO);
+    close(out[0]);
+    close(err[0]);
+    std::vector<std::string> storage{"openssl"};
+    storage.insert(storage.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (std::string& a : storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execvp("openssl", argv.data());
+    std::perror("keys: cannot run openssl (Debian package openssl)");
+    _exit(127);
+  }
+  close(out[1]);
+  close(err[1]);
+  const auto drain = [](int fd) {
+    std::string text;
+    char buffer[4096];
+    for (ssize_t got; (got = read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(got));
+    close(fd);
+    return text;
+  };
+  // Both outputs are small: stdout first, then stderr, cannot fill a pipe and deadlock.
+  const std::string printed = drain(out[0]);
+  const std::string errors = drain(err[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("keys: openssl " + (arguments.empty() ? std::string() : arguments[0]) + " failed: " + errors);
+  }
+  return printed;
+}
+
+/// "2026-12-15T00:00:00" for now + @p days_from_now, UTC.
+std::string iso_date(int days_from_now) {
+  const std::time_t t = std::time(nullptr) + static_cast<std::time_t>(days_from_now) * 86400;
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  return text;
+}
+
+/// Every node of a team of @p drones: the bench, the master, and per drone its
+/// onboard process and standby planner.
+std::vector<std::string> identities(int drones) {
+  std::vector<std::string> names{"bench", "master"};
+  for (int i = 0; i < drones; ++i) names.push_back(fmt::format("standby-{}", i));
+  for (int i = 0; i < drones; ++i) names.push_back(dds::drone_partition(i));
+  return names;
+}
+
+/// Authenticated peers only; discovery, liveliness and data encrypted; every topic
+/// under read and write access control.
+std::string governance_xml() {
+  return R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id_range><min>0</min><max>230</max></id_range></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <topic_access_rules>
+        <topic_rule>
+          <topic_expression>*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+)";
+}
+
+/// The topics @p identity may publish, in the default partition and in its own.
+struct Publishes {
+  std::vector<std::string> topics;
+  std::vector<std::string> own_partition_topics;  // drones: state and trajectory in "drone-I" only
+};
+
+Publishes publishes(const std::string& identity) {
+  using namespace dds::topic;
+  if (identity == "bench") return {{kClock, kHeartbeat}, {}};
+  if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kTickDone, kHeartbeat}, {}};
+  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory}};
+}
+
+std::string topics_xml(const std::vector<std::string>& topics) {
+  std::string xml = "<topics>";
+  for (const std::string& t : topics) xml += "<topic>" + t + "</topic>";
+  return xml + "</topics>";
+}
+
+/// One grant per node: it may read every topic (default partition and the drones'),
+/// and publish only what publishes() lists; everything else is denied.
+std::string permissions_xml(const std::vector<std::pair<std::string, std::string>>& subjects, int days) {
+  std::string xml = R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+     xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>
+)";
+  const std::string domains = "<domains><id_range><min>0</min><max>230</max></id_range></domains>";
+  for (const auto& [identity, subject] : subjects) {
+    const Publishes p = publishes(identity);
+    xml += fmt::format("    <grant name=\"{}\">\n      <subject_name>{}</subject_name>\n", identity, subject);
+    xml += fmt::format("      <validity><not_before>{}</not_before><not_after>{}</not_after></validity>\n", iso_date(-1),
+                       iso_date(days));
+    xml += "      <allow_rule>\n        " + domains + "\n";
+    xml += "        <publish>" + topics_xml(p.topics) + "</publish>\n";
+    if (!p.own_partition_topics.empty()) {
+      xml += "        <publish>" + topics_xml(p.own_partition_topics) + "<partitions><partition>" + identity +
+             "</partition></partitions></publish>\n";
+    }
+    xml += "        <subscribe><topics><topic>*</topic></topics></subscribe>\n";
+    xml += std::string("        <subscribe><topics><topic>*</topic></topics><partitions><partition>") +
+           dds::kEveryDronePartition + "</partition></partitions></subscribe>\n";
+    xml += "      </allow_rule>\n      <default>DENY</default>\n    </grant>\n";
+  }
+  return xml + "  </permissions>\n</dds>\n";
+}
+
+/// Signs @p document with the CA (S/MIME, as DDS Security reads it) into @p signed_file.
+void sign(const fs::path& dir, const fs::path& document, const fs::path& signed_file) {
+  openssl({"smime", "-sign", "-text", "-in", document.string(), "-out", signed_file.string(), "-signer",
+           (dir / "ca.pem").string(), "-inkey", (dir / "ca.key").string()});
+}
+
+}  // namespace
+
+void make_keys(const fs::path& dir, int drones, int valid_days) {
+  fs::create_directories(dir);
+  const std::string key_type = "ec", curve = "ec_paramgen_curve:prime256v1";
+  const std::string days = std::to_string(valid_days);
+  std::cerr << "keys: certificate authority\n";
+  openssl({"req", "-x509", "-newkey", key_type, "-pkeyopt", curve, "-nodes", "-keyout", (dir / "ca.key").string(), "-out",
+           (dir / "ca.pem").string(), "-days", days, "-subj", "/O=cinemesh/CN=cinemesh CA"});
+  fs::permissions(dir / "ca.key", fs::perms::owner_read | fs::perms::owner_write);
+  std::vector<std::pair<std::string, std::string>> subjects;
+  const std::vector<std::string> names = identities(drones);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    std::cerr << fmt::format("\rkeys: identity {}/{} ({})        ", k + 1, names.size(), name) << std::flush;
+    const fs::path node = dir / name;
+    fs::create_directories(node);
+    openssl({"req", "-new", "-newkey", key_type, "-pkeyopt", curve, "-nodes", "-keyout", (node / "identity.key").string(),
+             "-out", (node / "identity.csr").string(), "-subj", "/O=cinemesh/CN=" + name});
+    fs::permissions(node / "identity.key", fs::perms::owner_read | fs::perms::owner_write);
+    openssl({"x509", "-req", "-in", (node / "identity.csr").string(), "-CA", (dir / "ca.pem").string(), "-CAkey",
+             (dir / "ca.key").string(), "-set_serial", std::to_string(k + 1), "-days", days, "-out",
+             (node / "identity.pem").string()});
+    fs::remove(node / "identity.csr");
+    // The permissions must name the subject exactly as the plugin prints it.
+    std::string subject = openssl({"x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in", (node / "identity.pem").string()});
+    subject = subject.substr(subject.find('=') + 1);
+    while (!subject.empty() && (subject.back() == '\n' || subject.back() == ' ')) subject.pop_back();
+    subjects.emplace_back(name, subject);
+  }
+  std::cerr << "\n";
+  std::ofstream(dir / "governance.xml") << governance_xml();
+  std::ofstream(dir / "permissions.xml") << permissions_xml(subjects, valid_days);
+  sign(dir, dir / "governance.xml", dir / "governance.p7s");
+  sign(dir, dir / "permissions.xml", dir / "permissions.p7s");
+  std::cerr << fmt::format(
+      "keys: wrote {}/: ca.pem (+ ca.key: keep it off the drones), governance.p7s, permissions.p7s and {} identities "
+      "(bench, master, standby-0..{}, drone-0..{}), valid {} days\n",
+      dir.string(), names.size(), drones - 1, drones - 1, valid_days);
+}
+
+namespace {
+
+int init_keys(const KeysOptions& o) {
+  if (fs::exists(fs::path(o.dir) / "ca.pem") && !o.force) {
+    throw std::runtime_error("keys: " + o.dir + " already holds a CA; --force makes new keys over it");
+  }
+  make_keys(o.dir, o.drones, o.days);
+  return 0;
+}
+
+}  // namespace
+
+Runner add_keys_command(CLI::App& app) {
+  auto options = std::make_shared<KeysOptions>();
+  CLI::App* keys = app.add_subcommand("keys", "DDS Security credentials for secure mode (--keys on every node, --secure on run)");
+  keys->require_subcommand(1);
+  CLI::App* init = keys->add_subcommand(
+      "init", "Make a CA, one identity per node and the signed governance and permissions: only the master and the "
+              "standby planners may publish plans and forecasts, drone I only its own state and trajectory");
+  init->add_option("dir", options->dir, "Folder to write the keys into")->required();
+  init->add_option("--drones", options->drones, "Largest team the keys serve")->check(CLI::Range(1, 16))->capture_default_str();
+  init->add_option("--days", options->days, "Validity of certificates and permissions")->check(CLI::Range(1, 3650))
+      ->capture_default_str();
+  init->add_flag("--force", options->force, "Overwrite the keys already in DIR");
+  return [options]() { return init_keys(*options); };
+}
+
+}  // namespace cinemesh::cli

@@ -1,0 +1,172 @@
+// DDS Security as `cinemesh keys init` sets it up: secure nodes talk; a participant
+// without credentials (or with another CA's) neither reads nor injects; a drone's
+// credentials publish neither plans nor another drone's state. The peers run as
+// separate processes (security_peer), on loopback only.
+
+#include "command_runner.hpp"
+
+#include "cinemesh/common/topics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+namespace cinemesh::dds {
+namespace {
+
+using namespace std::chrono_literals;
+using cinemesh::testing::fresh_dir;
+
+/// Long enough for discovery and the handshakes of a secure pair on loopback
+/// (it takes well under a second); the refusal checks wait this long for nothing.
+constexpr auto kSettle = 3s;
+
+class Security : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    setenv("CYCLONEDDS_URI", "file://" CINEMESH_DDS_CONFIG, 1);
+    keys_ = new std::filesystem::path(fresh_dir("security_keys"));
+    other_ca_ = new std::filesystem::path(fresh_dir("security_other_ca"));
+    for (const auto* dir : {keys_, other_ca_}) {
+      const auto made = cinemesh::testing::run("keys init " + dir->string() + " --drones 2 --days 1");
+      ASSERT_EQ(made.exit_code, 0) << made.err;
+    }
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*keys_);
+    std::filesystem::remove_all(*other_ca_);
+    delete keys_;
+    delete other_ca_;
+  }
+  static dds_domainid_t fresh_domain(int offset) { return static_cast<dds_domainid_t>(20 + (::getpid() * 7 + offset) % 200); }
+  static Credentials as(const std::string& identity) { return Credentials{*keys_, identity}; }
+
+  static std::filesystem::path* keys_;
+  static std::filesystem::path* other_ca_;
+};
+std::filesystem::path* Security::keys_ = nullptr;
+std::filesystem::path* Security::other_ca_ = nullptr;
+
+/// What each peer printed: its role's counts ({"read-plans", {received, accepted}}).
+struct PeerCounts {
+  std::map<std::string, std::pair<int, int>> by_role;
+  std::string output;
+  std::pair<int, int> operator[](const std::string& role) const {
+    const auto found = by_role.find(role);
+    return found == by_role.end() ? std::pair{-1, -1} : found->second;
+  }
+};
+
+/// Runs the peers (security_peer argument lines) side by side on a fresh domain for
+/// kSettle and gathers their counts.
+PeerCounts run_peers(int domain, const std::vector<std::string>& peers) {
+  std::string line;
+  for (const std::string& p : peers) {
+    line += std::string(CINEMESH_SECURITY_PEER) + " " + p + " --domain " + std::to_string(domain) + " --seconds " +
+            std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kSettle).count()) + " & ";
+  }
+  const auto result = cinemesh::testing::run_command(line + "wait");
+  PeerCounts counts;
+  counts.output = result.out + result.err;
+  std::istringstream lines(result.out);
+  for (std::string text; std::getline(lines, text);) {
+    const auto colon = text.find(':');
+    int first = -1, second = -1;
+    if (colon == std::string::npos) continue;
+    if (std::sscanf(text.c_str() + colon + 1, " wrote %d, matched %d", &first, &second) == 2 ||
+        std::sscanf(text.c_str() + colon + 1, " received %d, accepted %d", &first, &second) == 2) {
+      counts.by_role[text.substr(0, colon) + (counts.by_role.count(text.substr(0, colon)) ? "#2" : "")] = {first, second};
+    }
+  }
+  return counts;
+}
+
+std::string keys_as(const std::filesystem::path& dir, const std::string& identity) {
+  return "--keys " + dir.string() + " --as " + identity;
+}
+
+TEST_F(Security, SecureNodesTalkAndAnUnauthenticatedReaderGetsNothing) {
+  const PeerCounts c = run_peers(fresh_domain(1), {"write-plans " + keys_as(*keys_, "master"),
+                                                   "read-plans " + keys_as(*keys_, "drone-0"), "read-plans"});
+  // The two readers print in either order: one got the plans (the secure drone), the other none.
+  const auto a = c["read-plans"], b = c["read-plans#2"];
+  EXPECT_EQ(std::min(a.first, b.first), 0) << "the unauthenticated reader got plans\n" << c.output;
+  EXPECT_GT(std::max(a.first, b.first), 10) << "the positive control: secure peers exchange plans\n" << c.output;
+  EXPECT_EQ(c["write-plans"].second, 1) << "the master's writer matched only the secure drone\n" << c.output;
+}
+
+TEST_F(Security, AnUnauthenticatedWriterInjectsNoPlan) {
+  const PeerCounts c = run_peers(fresh_domain(2), {"write-plans", "read-plans " + keys_as(*keys_, "drone-0")});
+  EXPECT_GT(c["write-plans"].first, 10) << c.output;
+  EXPECT_EQ(c["write-plans"].second, 0) << c.output;
+  EXPECT_EQ(c["read-plans"].first, 0) << "a secure drone took an unauthenticated plan\n" << c.output;
+}
+
+TEST_F(Security, CredentialsOfAnotherAuthorityAreRefused) {
+  const PeerCounts c = run_peers(fresh_domain(3), {"write-plans " + keys_as(*keys_, "master"),
+                                                   "read-plans " + keys_as(*other_ca_, "drone-0")});
+  EXPECT_EQ(c["read-plans"].first, 0) << "a drone certified by another CA got the master's plans\n" << c.output;
+}
+
+TEST_F(Security, AnUnauthenticatedReaderGetsNoDroneState) {
+  const PeerCounts c = run_peers(fresh_domain(4), {"write-states --partition drone-0 --drone 0 " + keys_as(*keys_, "drone-0"),
+                                                   "read-states", "read-states " + keys_as(*keys_, "master")});
+  const auto a = c["read-states"], b = c["read-states#2"];
+  EXPECT_EQ(std::min(a.first, b.first), 0) << "the unauthenticated reader got states\n" << c.output;
+  EXPECT_GT(std::max(a.second, b.second), 10) << "the master accepted drone 0's own states\n" << c.output;
+}
+
+TEST_F(Security, AStateClaimingAnotherDroneIsRejectedByItsPartition) {
+  // Drone 1 may write only in its partition; there it says it is drone 0.
+  const PeerCounts c = run_peers(fresh_domain(5), {"write-states --partition drone-1 --drone 0 " + keys_as(*keys_, "drone-1"),
+                                                   "read-states " + keys_as(*keys_, "master")});
+  EXPECT_GT(c["read-states"].first, 10) << c.output;
+  EXPECT_EQ(c["read-states"].second, 0) << "the master accepted drone 1's forged states of drone 0\n" << c.output;
+}
+
+Qos plan_qos() {
+  Qos qos;
+  qos.reliable().keep_last(1);
+  return qos;
+}
+
+// The access control plugin refuses the writers themselves (one participant in this process).
+TEST_F(Security, ADroneMayNotPublishAPlanNorAnotherDronesState) {
+  const dds_domainid_t domain = fresh_domain(4);
+  const Participant drone(domain, as("drone-1"));
+  const Topic<cinemesh_msg_Plan> plans(drone, topic::kPlan, plan_qos());
+  try {
+    const Writer<cinemesh_msg_Plan> forged(drone, plans, plan_qos());
+    FAIL() << "drone 1's credentials made a plan writer";
+  } catch (const DdsError& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << e.what();
+  }
+  Qos states_qos;
+  states_qos.reliable().keep_last(1);
+  const Topic<cinemesh_msg_DroneState> states(drone, topic::kDroneState, states_qos);
+  Qos as_drone_0(states_qos);
+  as_drone_0.partition(drone_partition(0));
+  try {
+    const Writer<cinemesh_msg_DroneState> forged(drone, states, as_drone_0);
+    FAIL() << "drone 1's credentials made a writer in drone 0's partition";
+  } catch (const DdsError& e) {
+    EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << e.what();
+  }
+  Qos own(states_qos);
+  own.partition(drone_partition(1));
+  EXPECT_NO_THROW(Writer<cinemesh_msg_DroneState>(drone, states, own)) << "its own state, in its own partition";
+}
+
+TEST_F(Security, MissingCredentialsAreNamed) {
+  try {
+    const Participant p(fresh_domain(6), as("drone-7"));
+    FAIL() << "a participant for an identity the keys do not have";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("drone-7/identity.pem"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace cinemesh::dds
