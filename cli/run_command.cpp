@@ -251,6 +251,7 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("plan age at the drones", latency("plan_age_ms"));
   row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
+  row("DDS Security", m.value("dds_security", false) ? "on (authenticated, encrypted, access control)" : "off");
   if (const auto faults = m.value("faults", nlohmann::json::array()); !faults.empty()) {
     r << "\n## Faults\n\n| fault | at | noticed after | what happened |\n|---|---|---|---|\n";
     for (const auto& f : faults) {
@@ -572,6 +573,7 @@ int run_distributed(const RunOptions& o) {
   add_latency_figures(metrics, reports);
   add_rejected_messages(metrics, reports);
   add_fault_records(metrics, reports, faults);
+  metrics["dds_security"] = o.secure;
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;

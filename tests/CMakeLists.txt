@@ -27,6 +27,9 @@ add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cineme
 # The mesh: root and network namespaces (skipped, saying why, without them).
 add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.*)
 set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
+# A secure flight (DDS Security on every node) against the same flight in the open.
+add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
+set_tests_properties(secure.flight PROPERTIES LABELS suite TIMEOUT 300)
 # Faults injected into the distributed flight (run with the suite).
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AStandbyPlannerTakesOverFromAKilledMaster)
 add_test(NAME faults.kill-master-no-standby

@@ -28,7 +28,7 @@ nlohmann::json read_metrics(const std::filesystem::path& dir) {
 /// of a lock-step flight is exact.
 nlohmann::json flight_figures(nlohmann::json m) {
   // Wall-clock figures, and what only the launcher adds from the drones' reports.
-  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults", "rejected_messages"}) m.erase(key);
+  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults", "rejected_messages", "dds_security"}) m.erase(key);
   return m;
 }
 
@@ -172,6 +172,24 @@ TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   std::ifstream report(dir / "report.md");
   const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("| kill-master@15 |"), std::string::npos) << text;
+}
+
+// ---- security -----------------------------------------------------------------
+
+TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
+  const auto open_dir = fresh_dir("secure_open"), secure_dir = fresh_dir("secure_flight");
+  const std::string flight = "run --no-video --scenario open-field --drones 2 --duration 8 --out ";
+  const auto open = run(flight + open_dir.string());
+  const auto secure = run(flight + secure_dir.string() + " --secure");
+  ASSERT_EQ(open.exit_code, 0) << open.err;
+  ASSERT_EQ(secure.exit_code, 0) << secure.err;
+  EXPECT_NE(secure.err.find("DDS Security"), std::string::npos) << secure.err;
+  const nlohmann::json m = read_metrics(secure_dir);
+  EXPECT_EQ(m["dds_security"], true);
+  EXPECT_TRUE(m["rejected_messages"].empty()) << m["rejected_messages"].dump();
+  EXPECT_TRUE(std::filesystem::exists(secure_dir / "keys" / "permissions.p7s"));
+  // Lock-step: encryption and access control change nothing of what is flown.
+  EXPECT_EQ(flight_figures(m), flight_figures(read_metrics(open_dir)));
 }
 
 // ---- the mesh -----------------------------------------------------------------
