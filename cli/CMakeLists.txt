@@ -6,10 +6,12 @@ add_executable(cinemesh
   bench_local_planner.cpp
   fly_command.cpp
   keys_command.cpp
+  mesh_network.cpp
   main.cpp
   plan_command.cpp
   run_command.cpp
-  scenario_lookup.cpp)
+  scenario_lookup.cpp
+  subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
   cinemesh_planner cinemesh_dds cinemesh_autopilot cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner cinemesh_tracker cinemesh_render CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
 target_compile_definitions(cinemesh PRIVATE

@@ -4,14 +4,12 @@
 // access control on every topic) and permissions (who may publish what).
 
 #include "commands.hpp"
+#include "subprocess.hpp"
 
 #include "cinemesh/common/topics.hpp"
 
 #include <fmt/format.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -30,44 +28,11 @@ struct KeysOptions {
   bool force = false;
 };
 
-/// Runs openssl with @p arguments; returns what it printed on stdout, throws with its stderr on failure.
+/// Runs openssl with @p arguments; returns what it printed.
 std::string openssl(const std::vector<std::string>& arguments) {
-  int out[2], err[2];
-  if (pipe(out) != 0 || pipe(err) != 0) throw std::runtime_error("keys: pipe failed");
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("keys: fork failed");
-  if (pid == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    dup2(err[1], STDERR_FILENO);
-    close(out[0]);
-    close(err[0]);
-    std::vector<std::string> storage{"openssl"};
-    storage.insert(storage.end(), arguments.begin(), arguments.end());
-    std::vector<char*> argv;
-    for (std::string& a : storage) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execvp("openssl", argv.data());
-    std::perror("keys: cannot run openssl (Debian package openssl)");
-    _exit(127);
-  }
-  close(out[1]);
-  close(err[1]);
-  const auto drain = [](int fd) {
-    std::string text;
-    char buffer[4096];
-    for (ssize_t got; (got = read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(got));
-    close(fd);
-    return text;
-  };
-  // Both outputs are small: stdout first, then stderr, cannot fill a pipe and deadlock.
-  const std::string printed = drain(out[0]);
-  const std::string errors = drain(err[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("keys: openssl " + (arguments.empty() ? std::string() : arguments[0]) + " failed: " + errors);
-  }
-  return printed;
+  std::vector<std::string> argv{"openssl"};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  return run_program(argv);
 }
 
 /// "2026-12-15T00:00:00" for now + @p days_from_now, UTC.

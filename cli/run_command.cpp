@@ -6,11 +6,13 @@
 
 #include "commands.hpp"
 #include "dds_config.hpp"
+#include "mesh_network.hpp"
 #include "statistics.hpp"
 
 #include "cinemesh/common/net.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/topics.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -39,6 +41,7 @@ struct RunOptions {
   double duration = 0.0;
   bool no_video = false;
   int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
+  bool mesh = false;    // every node in a network namespace of its own (root)
   bool secure = false;  // DDS Security on every node
   std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
@@ -53,7 +56,10 @@ struct Fault {
   double at_s = 0.0;
   bool done = false;
   double packet_loss = 0.0;            // link-loss:P: the fraction of DDS packets every process drops
-  std::optional<DroneWindow> freeze = std::nullopt;  // freeze-telemetry:I@T+D: the bench stops drone I's telemetry
+  std::optional<DroneWindow> freeze = std::nullopt;     // freeze-telemetry:I@T+D: the bench stops drone I's telemetry
+  std::optional<DroneWindow> partition = std::nullopt;  // partition:I@T+D: drone I's mesh link down (--mesh)
+  bool healed = false;                                  // the partition's link is up again
+  double applied_at_s = 0.0;                            // the bench's clock when the launcher applied it
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
@@ -71,13 +77,15 @@ Fault parse_fault(const std::string& spec, int drones) {
     }
     return {spec, false, {}, "", 0.0, true, fraction};
   }
-  if (spec.rfind("freeze-telemetry:", 0) == 0) {
-    const std::optional<DroneWindow> window = parse_drone_window(spec.substr(17));
+  for (const std::string kind : {"freeze-telemetry:", "partition:"}) {
+    if (spec.rfind(kind, 0) != 0) continue;
+    const std::optional<DroneWindow> window = parse_drone_window(spec.substr(kind.size()));
     if (!window || window->drone >= drones) {
-      throw std::invalid_argument("--fault " + spec + ": expected freeze-telemetry:I@T+D with I a drone of the " +
+      throw std::invalid_argument("--fault " + spec + ": expected " + kind + "I@T+D with I a drone of the " +
                                   std::to_string(drones) + ", T >= 0 and D > 0 seconds");
     }
     const std::string node = "drone " + std::to_string(window->drone);
+    if (kind == "partition:") return {spec, false, {}, node, window->from, false, 0.0, std::nullopt, window};
     return {spec, false, {}, node, window->from, true, 0.0, window};  // the bench injects it
   }
   const auto at = spec.find('@');
@@ -103,14 +111,14 @@ Fault parse_fault(const std::string& spec, int drones) {
     return {spec, kind == "restart-drone:", {"onboard-" + index, "standby-" + index}, "drone " + index, time};
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
-                              "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D "
-                              "and link-loss:P)");
+                              "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D, "
+                              "partition:I@T+D and link-loss:P)");
 }
 
-/// The loopback-only DDS configuration; with link-loss:P, every process drops that
-/// fraction of its outgoing packets (Cyclone's own test setting, in packets per thousand).
-std::string dds_config_text(const std::vector<Fault>& faults) {
-  std::string config = kLoopbackDdsConfig;
+/// The DDS configuration @p base (loopback only, or the mesh's); with link-loss:P, every
+/// process drops that fraction of its outgoing packets (Cyclone's own test setting, in
+/// packets per thousand).
+std::string dds_config_text(std::string config, const std::vector<Fault>& faults) {
   double loss = 0.0;
   for (const Fault& f : faults) loss = std::max(loss, f.packet_loss);
   if (loss > 0.0) {
@@ -130,12 +138,19 @@ std::string dds_config_text(const std::vector<Fault>& faults) {
   return config;
 }
 
-/// A restart needs the same drone killed before it; throws std::invalid_argument otherwise.
-void check_restarts(const std::vector<Fault>& faults) {
+/// A restart needs the same drone killed before it, a partition the mesh; throws
+/// std::invalid_argument otherwise.
+void check_faults(const std::vector<Fault>& faults, bool mesh) {
+  for (const Fault& f : faults) {
+    if (f.partition && !mesh) {
+      throw std::invalid_argument("--fault " + f.spec + ": a partition takes a drone's network link down: it needs --mesh "
+                                  "(every node in a network namespace; root)");
+    }
+  }
   for (const Fault& restart : faults) {
     if (!restart.restart) continue;
     const bool killed_before = std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
-      return !f.restart && f.node == restart.node && f.at_s < restart.at_s;
+      return !f.restart && !f.processes.empty() && f.node == restart.node && f.at_s < restart.at_s;
     });
     if (!killed_before) {
       throw std::invalid_argument("--fault " + restart.spec + ": restarts " + restart.node +
@@ -165,10 +180,9 @@ struct Child {
   std::string log;      // its log's file name in DIR/logs
 };
 
-Child spawn(const std::string& name, const std::filesystem::path& program, const std::vector<std::string>& arguments,
-            const std::filesystem::path& log) {
-  std::vector<std::string> argv_storage{program.string()};
-  argv_storage.insert(argv_storage.end(), arguments.begin(), arguments.end());
+/// Starts @p command (argv; argv[0] looked up in PATH) with its output in @p log.
+Child spawn(const std::string& name, const std::vector<std::string>& command, const std::filesystem::path& log) {
+  std::vector<std::string> argv_storage = command;
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed for " + name);
   if (pid == 0) {
@@ -182,8 +196,8 @@ Child spawn(const std::string& name, const std::filesystem::path& program, const
     std::vector<char*> argv;
     for (std::string& a : argv_storage) argv.push_back(a.data());
     argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    std::perror(("exec " + program.string()).c_str());
+    execvp(argv[0], argv.data());
+    std::perror(("exec " + command[0]).c_str());
     _exit(127);
   }
   return Child{name, pid, -1, false, log.filename().string()};
@@ -213,6 +227,21 @@ int free_port_base(int count) {
     if (free) return base;
   }
   throw std::runtime_error("no free block of loopback ports for the emulators");
+}
+
+/// A DDS domain no other run on this machine uses: two runs on one domain would take
+/// each other's plans. A domain is in use when the unicast discovery port of its first
+/// participant (index 0: 7400 + 250 * domain + 10, the DDSI default mapping) is bound.
+int free_domain() {
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const int domain = 1 + static_cast<int>((static_cast<unsigned>(getpid()) + 37U * static_cast<unsigned>(attempt)) % 200U);
+    try {
+      net::UdpSocket::bind("127.0.0.1", static_cast<std::uint16_t>(7400 + 250 * domain + 10));
+      return domain;
+    } catch (const net::NetError&) {
+    }
+  }
+  throw std::runtime_error("no free DDS domain among 1..200 on this machine");
 }
 
 std::string read_file(const std::filesystem::path& file) {
@@ -336,6 +365,43 @@ void add_freeze(nlohmann::json& record, const std::vector<nlohmann::json>& repor
                                  fault.freeze->duration, modes.empty() ? "no change" : modes);
 }
 
+/// A partition's record: when the bench or the drone noticed (the bench losing it, or
+/// its failsafe), when the bench took it back, and what the drone's failsafe did.
+void add_partition(nlohmann::json& record, const nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
+                   const Fault& fault) {
+  const double at = fault.applied_at_s;
+  record["at_s"] = at;
+  std::vector<std::string> actions{fmt::format("{}'s mesh link down for {:.1f} s", fault.node, fault.partition->duration)};
+  const auto noticed = [&](double after) {
+    if (record["detected_after_s"].is_null() || after < record["detected_after_s"].get<double>()) {
+      record["detected_after_s"] = after;
+    }
+  };
+  for (const auto& lost : metrics.value("lost_nodes", nlohmann::json::array())) {
+    if (lost.value("node", "") != fault.node || lost.value("at_s", 0.0) + 1e-9 < at) continue;
+    noticed(lost.value("at_s", 0.0) - at);
+    actions.push_back(fmt::format("bench lost {} at +{:.2f} s", fault.node, lost.value("at_s", 0.0) - at));
+    if (lost.contains("back_at_s") && lost["back_at_s"].is_number()) {
+      const double back = lost["back_at_s"].get<double>() - at;
+      record["recovered_after_s"] = back;
+      actions.push_back(fmt::format("took it back at +{:.2f} s", back));
+    }
+    break;
+  }
+  const nlohmann::json& report = reports[static_cast<std::size_t>(fault.partition->drone)];
+  std::string modes;
+  if (report.is_object()) {
+    for (const auto& change : report.value("failsafe", nlohmann::json::array())) {
+      const double after = change.value("at_s", 0.0) - at;
+      if (after < -1e-9) continue;
+      noticed(after);
+      modes += (modes.empty() ? "" : ", ") + change.value("mode", std::string("?")) + fmt::format(" at +{:.2f} s", after);
+    }
+  }
+  if (!modes.empty()) actions.push_back(fault.node + "'s failsafe: " + modes);
+  record["action"] = joined(actions);
+}
+
 /// A restarted drone's record: when the bench took it back and when it flew a plan again.
 void add_rejoin(nlohmann::json& record, const nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
                 const Fault& fault) {
@@ -382,6 +448,11 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     }
     if (fault.freeze) {
       add_freeze(record, reports, fault);
+      records.push_back(record);
+      continue;
+    }
+    if (fault.partition) {
+      if (fault.done) add_partition(record, metrics, reports, fault);
       records.push_back(record);
       continue;
     }
@@ -446,14 +517,24 @@ int run_distributed(const RunOptions& o) {
   const int n = o.drones > 0 ? o.drones : scenario.drones.count;
   std::vector<Fault> faults;
   for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
-  check_restarts(faults);
+  check_faults(faults, o.mesh);
   const std::filesystem::path out(o.out);
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
+  // --mesh: the namespaces exist for the run and go with it (also when it fails).
+  const std::unique_ptr<MeshNetwork> mesh = o.mesh ? std::make_unique<MeshNetwork>(n) : nullptr;
   const std::filesystem::path dds_config = std::filesystem::absolute(out / "cyclonedds.xml");
-  std::ofstream(dds_config) << dds_config_text(faults);
+  std::ofstream(dds_config) << dds_config_text(mesh ? mesh->dds_config() : std::string(kLoopbackDdsConfig), faults);
+  // Where each node runs: on this host, or in its namespace ("drone-I" holds drone I's onboard and standby).
+  const auto command = [&](const std::string& node, const std::filesystem::path& program, const std::vector<std::string>& args) {
+    std::vector<std::string> argv = mesh ? mesh->exec_in(node) : std::vector<std::string>{};
+    argv.push_back(program.string());
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  };
+  const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
   const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
-  const int domain = 1 + static_cast<int>(static_cast<unsigned>(getpid()) % 200U);
+  const int domain = free_domain();
   const int port_base = free_port_base(n);
   std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
                                   std::to_string(n), "--domain", std::to_string(domain), "--dds-config", dds_config.string()};
@@ -463,15 +544,17 @@ int run_distributed(const RunOptions& o) {
     common.insert(common.end(), {"--keys", keys.string()});
   }
   const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
-  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} (loopback only{}), {} -> {}/\n",
-                           scenario.name, n, standbys, n + 2 + standbys, domain, o.secure ? ", DDS Security" : "",
-                           o.realtime ? "real time" : "lock-step", out.string());
+  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} ({}{}), {} -> {}/\n",
+                           scenario.name, n, standbys, n + 2 + standbys, domain,
+                           mesh ? fmt::format("{} network namespaces around a router", n + 2) : "loopback only",
+                           o.secure ? ", DDS Security" : "", o.realtime ? "real time" : "lock-step", out.string());
   const auto start = Clock::now();
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
   for (const std::string& a : {std::string("--out"), out.string(), std::string("--port-base"), std::to_string(port_base)}) {
     bench_args.push_back(a);
   }
+  if (mesh) bench_args.insert(bench_args.end(), {"--listen", bench_address});
   if (o.realtime) bench_args.emplace_back("--realtime");
   if (o.duration > 0.0) bench_args.insert(bench_args.end(), {"--duration", fmt::format("{}", o.duration)});
   if (o.no_video) bench_args.emplace_back("--no-video");
@@ -480,7 +563,7 @@ int run_distributed(const RunOptions& o) {
   for (const Fault& f : faults) {
     if (f.freeze) bench_args.insert(bench_args.end(), {"--freeze-telemetry", f.spec.substr(17)});
   }
-  children.push_back(spawn("hil", bin / "cinemesh-hil", bench_args, logs / "hil.log"));
+  children.push_back(spawn("hil", command("bench", bin / "cinemesh-hil", bench_args), logs / "hil.log"));
   // The bench listens for the drones before they are started.
   const auto ready_deadline = Clock::now() + 20s;
   while (read_file(logs / "hil.log").find("bench ready") == std::string::npos) {
@@ -491,28 +574,28 @@ int run_distributed(const RunOptions& o) {
     std::this_thread::sleep_for(20ms);
   }
   // How each node was started, to start it again (restart-drone).
-  std::map<std::string, std::pair<std::filesystem::path, std::vector<std::string>>> launches;
-  const auto start_node = [&](const std::string& name, const std::filesystem::path& program,
-                              const std::vector<std::string>& args) {
-    launches[name] = {program, args};
-    children.push_back(spawn(name, program, args, logs / (name + ".log")));
+  std::map<std::string, std::vector<std::string>> launches;
+  const auto start_node = [&](const std::string& name, const std::vector<std::string>& argv) {
+    launches[name] = argv;
+    children.push_back(spawn(name, argv, logs / (name + ".log")));
   };
-  start_node("master", bin / "cinemesh-master", common);
+  start_node("master", command("master", bin / "cinemesh-master", common));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--standby", std::to_string(i)});
-    start_node(fmt::format("standby-{}", i), bin / "cinemesh-master", args);
+    start_node(fmt::format("standby-{}", i), command(dds::drone_partition(i), bin / "cinemesh-master", args));
   }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
-    args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("127.0.0.1:{}", port_base + i),
+    args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("{}:{}", bench_address, port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
-    start_node(fmt::format("onboard-{}", i), bin / "cinemesh-onboard", args);
+    start_node(fmt::format("onboard-{}", i), command(dds::drone_partition(i), bin / "cinemesh-onboard", args));
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
   std::size_t shown = 0;
+  double bench_time = -1.0;  // the bench's clock in its newest progress line
   while (!reap(children[0], false)) {
     if (g_interrupted > forwarded) {
       kill(children[0].pid, SIGINT);  // the bench lands the drones, then ends the run
@@ -524,27 +607,42 @@ int run_distributed(const RunOptions& o) {
       const std::string line = log.substr(shown, at - shown);
       if (line.rfind("t ", 0) == 0) std::cerr << "\r  " << line << "   " << std::flush;
       shown = at + 1;
-      for (Fault& fault : faults) {
-        if (fault.done || progress_time(line) < fault.at_s) continue;
-        std::string touched;
-        if (fault.restart) {
-          for (const std::string& name : fault.processes) {
-            const auto launch = launches.find(name);
-            if (launch == launches.end()) continue;
-            children.push_back(spawn(name, launch->second.first, launch->second.second, logs / (name + "-restarted.log")));
-            touched += (touched.empty() ? "" : " and ") + name;
-          }
-        } else {
-          for (Child& c : children) {
-            if (std::find(fault.processes.begin(), fault.processes.end(), c.name) == fault.processes.end()) continue;
-            if (c.exit_code < 0) kill(c.pid, SIGKILL);
-            c.killed = true;
-            touched += (touched.empty() ? "" : " and ") + c.name;
-          }
-        }
-        fault.done = true;
-        std::cerr << fmt::format("\nrun: fault {}: {} {}\n", fault.spec, fault.restart ? "restarted" : "killed", touched);
+      bench_time = std::max(bench_time, progress_time(line));
+    }
+    // Faults act on the bench's newest clock: one step of each per look at it.
+    for (Fault& fault : faults) {
+      if (fault.partition && fault.done && !fault.healed &&
+          bench_time >= fault.applied_at_s + fault.partition->duration) {
+        mesh->set_link(dds::drone_partition(fault.partition->drone), true);
+        fault.healed = true;
+        std::cerr << fmt::format("\nrun: fault {}: {}'s link up again at t {:.1f} s\n", fault.spec, fault.node, bench_time);
       }
+      if (fault.done || bench_time < fault.at_s) continue;
+      fault.applied_at_s = bench_time;
+      if (fault.partition) {
+        mesh->set_link(dds::drone_partition(fault.partition->drone), false);
+        fault.done = true;
+        std::cerr << fmt::format("\nrun: fault {}: {}'s link down at t {:.1f} s\n", fault.spec, fault.node, bench_time);
+        continue;
+      }
+      std::string touched;
+      if (fault.restart) {
+        for (const std::string& name : fault.processes) {
+          const auto launch = launches.find(name);
+          if (launch == launches.end()) continue;
+          children.push_back(spawn(name, launch->second, logs / (name + "-restarted.log")));
+          touched += (touched.empty() ? "" : " and ") + name;
+        }
+      } else {
+        for (Child& c : children) {
+          if (std::find(fault.processes.begin(), fault.processes.end(), c.name) == fault.processes.end()) continue;
+          if (c.exit_code < 0) kill(c.pid, SIGKILL);
+          c.killed = true;
+          touched += (touched.empty() ? "" : " and ") + c.name;
+        }
+      }
+      fault.done = true;
+      std::cerr << fmt::format("\nrun: fault {}: {} {}\n", fault.spec, fault.restart ? "restarted" : "killed", touched);
     }
     // A node that died early leaves the bench waiting: say so.
     for (std::size_t i = 1; i < children.size(); ++i) {
@@ -553,7 +651,9 @@ int run_distributed(const RunOptions& o) {
                                  (logs / children[i].log).string());
       }
     }
-    std::this_thread::sleep_for(100ms);
+    // Faults to come: look at the clock often (the bench runs many times faster than real time).
+    const bool pending = std::any_of(faults.begin(), faults.end(), [](const Fault& f) { return !f.done || (f.partition && !f.healed); });
+    std::this_thread::sleep_for(pending ? 10ms : 100ms);
   }
   std::cerr << "\n";
   // The bench is done: the others end on its last clock; give them a moment, then stop them.
@@ -608,6 +708,9 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--standbys", options->standbys,
                   "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
       ->check(CLI::Range(0, 16));
+  cmd->add_flag("--mesh", options->mesh,
+                "Every node in a network namespace of its own, joined by veth links to a router namespace, DDS on those "
+                "links only (needs root and iproute2; the namespaces are removed at the end)");
   auto* secure = cmd->add_flag("--secure", options->secure,
                                "DDS Security on every node: authenticated, encrypted, each node publishing only what its "
                                "permissions grant");
@@ -616,7 +719,7 @@ Runner add_run_command(CLI::App& app) {
       ->needs(secure);
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
-                  "T on the bench's clock [s]");
+                  "freeze-telemetry:I@T+D, partition:I@T+D (with --mesh), link-loss:P; T and D on the bench's clock [s]");
   return [options]() { return run_distributed(*options); };
 }
 

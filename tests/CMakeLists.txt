@@ -17,16 +17,16 @@ add_executable(closed_loop_tests closed_loop_test.cpp)
 target_link_libraries(closed_loop_tests PRIVATE cinemesh_flight cinemesh_hil GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(closed_loop_tests)
 
-# The distributed flight as a whole (each case runs `cinemesh run` or scripts/mesh-run).
+# The distributed flight as a whole (each case runs `cinemesh run`).
 add_executable(flight_suite_tests flight_suite_test.cpp)
 target_link_libraries(flight_suite_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(flight_suite_tests PRIVATE
-  CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
-  CINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  CINEMESH_BIN="$<TARGET_FILE:cinemesh>")
 add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cinemesh-onboard)
 # The mesh: root and network namespaces (skipped, saying why, without them).
-add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.*)
-set_tests_properties(mesh.namespaces PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
+add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.NamespacesOverVethFlyTheLoopbackFlight)
+add_test(NAME faults.partition COMMAND flight_suite_tests --gtest_filter=Mesh.APartitionedDroneIsFlownAroundThenRejoins)
+set_tests_properties(mesh.namespaces faults.partition PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
 # A secure flight (DDS Security on every node) against the same flight in the open.
 add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
 set_tests_properties(secure.flight PROPERTIES LABELS suite TIMEOUT 300)

@@ -1,6 +1,6 @@
 // The distributed flight as a whole: every shipped scenario with 2, 3 and 5 drones
-// against the product's targets, and the same flight over a real (virtual) mesh
-// network of namespaces.
+// against the product's targets, faults, secure mode, and the flight over a real
+// (virtual) mesh network of namespaces (`cinemesh run --mesh`).
 
 #include "command_runner.hpp"
 
@@ -206,35 +206,50 @@ std::string why_no_namespaces() {
 
 TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
   if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
-  const std::string flight = "--scenario narrow-gap --drones 2 --duration 3";
-  const auto loopback_dir = fresh_dir("mesh_loopback");
-  const auto loopback = run("run --no-video " + flight + " --out " + loopback_dir.string());
+  const std::string flight = "run --no-video --scenario narrow-gap --drones 2 --duration 3 --out ";
+  const auto loopback_dir = fresh_dir("mesh_loopback"), mesh_dir = fresh_dir("mesh");
+  const auto loopback = run(flight + loopback_dir.string());
   ASSERT_EQ(loopback.exit_code, 0) << loopback.err;
-  const std::string mesh_run = std::string(CINEMESH_SOURCE_DIR) + "/scripts/mesh-run --bin " +
-                               std::filesystem::path(CINEMESH_BIN).parent_path().string() + " " + flight;
-
-  const auto mesh_dir = fresh_dir("mesh");
-  const auto mesh = run_command(mesh_run + " --out " + mesh_dir.string());
+  const auto mesh = run(flight + mesh_dir.string() + " --mesh");
   ASSERT_EQ(mesh.exit_code, 0) << mesh.err;
-  std::ifstream config(mesh_dir / "cyclonedds-mesh.xml");
+  EXPECT_NE(mesh.err.find("4 network namespaces around a router"), std::string::npos) << mesh.err;
+  std::ifstream config(mesh_dir / "cyclonedds.xml");
   const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
   EXPECT_NE(xml.find("<NetworkInterface name=\"mesh0\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+  EXPECT_NE(xml.find("<Peer address=\"10.77.11.2\"/>"), std::string::npos) << "drone 1's address among the peers";
   EXPECT_EQ(flight_figures(read_metrics(mesh_dir)), flight_figures(read_metrics(loopback_dir)))
       << "four namespaces, DDS over veth and the router: the same lock-step flight as on loopback";
+  EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
 
-  // A drone's link down for a second mid-flight: lock-step waits, DDS resends, and
-  // the flight is still the same.
-  const auto partition_dir = fresh_dir("mesh_partition");
-  const auto partition = run_command(mesh_run + " --link-down drone:1@0.5+1 --out " + partition_dir.string());
-  ASSERT_EQ(partition.exit_code, 0) << partition.err;
-  EXPECT_NE(partition.err.find("drone1 link down"), std::string::npos) << partition.err;
-  EXPECT_NE(partition.err.find("drone1 link up"), std::string::npos) << partition.err;
-  EXPECT_EQ(flight_figures(read_metrics(partition_dir)), flight_figures(read_metrics(loopback_dir)));
+  const auto refused = run("run --no-video --scenario narrow-gap --drones 2 --fault partition:1@5+2 --out " +
+                           fresh_dir("mesh_refused").string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("it needs --mesh"), std::string::npos) << refused.err;
+}
 
-  const auto bad = run_command(mesh_run + " --link-down nobody@1+1 --out " + fresh_dir("mesh_bad").string());
-  EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("unknown node 'nobody'"), std::string::npos) << bad.err;
+TEST(Mesh, APartitionedDroneIsFlownAroundThenRejoins) {
+  if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
+  // Drone 1's link to the router down for 2 s of the bench's clock mid-shoot: the bench
+  // gives up on it, the drone's failsafe takes over, and both take it back once the link is up.
+  const auto dir = fresh_dir("mesh_partition");
+  const auto r = run("run --no-video --mesh --scenario narrow-gap --drones 2 --duration 6 --fault partition:1@5+2 --out " +
+                     dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("drone 1's link down"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("drone 1's link up again"), std::string::npos) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  ASSERT_EQ(m["faults"].size(), 1U);
+  const nlohmann::json& fault = m["faults"][0];
+  EXPECT_EQ(fault["spec"], "partition:1@5+2");
+  ASSERT_TRUE(fault["detected_after_s"].is_number()) << fault.dump();
+  ASSERT_TRUE(fault["recovered_after_s"].is_number()) << "the bench took drone 1 back\n" << fault.dump();
+  EXPECT_GE(fault["recovered_after_s"].get<double>(), 2.0) << fault.dump();
+  EXPECT_LE(fault["recovered_after_s"].get<double>(), 4.0) << fault.dump();
+  EXPECT_NE(fault["action"].get<std::string>().find("drone 1's failsafe"), std::string::npos) << fault.dump();
   EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
 }
 

@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     std::map<int, int> missed;
     nlohmann::json lost_nodes = nlohmann::json::array();
     const auto node_name = [](int id) { return id == dds::kMasterTickId ? std::string("master") : "drone " + std::to_string(id); };
-    std::set<int> lost;
+    std::map<int, std::uint64_t> lost;  // lost node -> the tick it was lost at
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
             spdlog::error("bench: t {:.2f} s: {} lost (3 ticks without an answer): going on without it", bench.time(),
                           node_name(id));
             expected.erase(id);
-            lost.insert(id);
+            lost[id] = tick;
             published[static_cast<std::size_t>(id + 1)] = dds::kLostNode;
             lost_nodes.push_back({{"node", node_name(id)}, {"at_s", bench.time()}});
           }
@@ -168,14 +168,19 @@ int main(int argc, char** argv) {
         }
         waitset.wait(std::chrono::milliseconds(20));
         answers.take([&](const cinemesh_msg_TickDone& m) {
-          if (m.tick != tick) return;
-          if (lost.erase(m.drone) != 0) {  // back: wait for it again
+          // A lost node that answers any tick after its loss is back (it heard the bench
+          // again): wait for it from now on. It cannot be asked to hit the current tick,
+          // which a bench running without it may leave in a fraction of a millisecond.
+          if (const auto was_lost = lost.find(m.drone); was_lost != lost.end() && m.tick > was_lost->second) {
+            lost.erase(was_lost);
+            missed[m.drone] = 0;
             spdlog::warn("bench: t {:.2f} s: {} answers again", bench.time(), node_name(m.drone));
             expected.insert(m.drone);
             for (auto& entry : lost_nodes) {
               if (entry["node"] == node_name(m.drone) && !entry.contains("back_at_s")) entry["back_at_s"] = bench.time();
             }
           }
+          if (m.tick != tick) return;
           if (expected.count(m.drone) == 0) return;
           answered.insert(m.drone);
           missed[m.drone] = 0;
