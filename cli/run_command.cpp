@@ -123,6 +123,11 @@ std::string dds_config_text(std::string config, const std::vector<Fault>& faults
   for (const Fault& f : faults) loss = std::max(loss, f.packet_loss);
   if (loss > 0.0) {
     const std::string end = "  </Domain>";
+    // A lost participant announcement leaves two nodes strangers until the next one
+    // (30 s by default): announce every second.
+    const std::string discovery_end = "    </Discovery>";
+    if (config.rfind(discovery_end) == std::string::npos) throw std::logic_error("DDS configuration without Discovery");
+    config.insert(config.rfind(discovery_end), "      <SPDPInterval>1 s</SPDPInterval>\n");
     // Lost packets are resent on the next heartbeat and NACK: make those quick, so
     // that a lock-step tick (20 ms) does not wait out the default 100 ms.
     config.insert(config.rfind(end),

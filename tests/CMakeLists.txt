@@ -37,12 +37,8 @@ add_test(NAME faults.kill-master-no-standby
 add_test(NAME faults.kill-restart-drone COMMAND flight_suite_tests --gtest_filter=Faults.AKilledDroneIsFlownAroundThenRejoinsWhenRestarted)
 add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.TwentyPercentPacketLossForTheWholeFlight)
 add_test(NAME faults.freeze-telemetry COMMAND flight_suite_tests --gtest_filter=Faults.FrozenTelemetryIsALostLinkUntilItFlowsAgain)
-set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.freeze-telemetry
-                     PROPERTIES LABELS suite TIMEOUT 300)
-# Not yet reliable (label `unstable`, left out of the test presets; README, known issues):
-# under 20 % loss a drone has missed every plan of the master about once in 15 runs, and
-# a restarted drone has once come within 0.98 m of another (target 1 m).
-set_tests_properties(faults.kill-restart-drone faults.link-loss PROPERTIES LABELS "suite;unstable" TIMEOUT 300)
+set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.freeze-telemetry faults.kill-restart-drone
+                     faults.link-loss PROPERTIES LABELS suite TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)

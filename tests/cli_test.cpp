@@ -330,7 +330,38 @@ TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
   EXPECT_NE(r.err.find("expected freeze-telemetry:I@T+D"), std::string::npos) << r.err;
   r = run("run --drones 2 --fault link-loss:1.5 --out " + dir.string());
   EXPECT_NE(r.err.find("P must be a fraction of packets in (0, 1)"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault partition:1@5+2 --out " + dir.string());
+  EXPECT_NE(r.err.find("it needs --mesh"), std::string::npos) << r.err;
+  r = run("run --drones 2 --mesh --fault partition:4@5+2 --out " + dir.string());
+  EXPECT_NE(r.err.find("expected partition:I@T+D with I a drone of the 2"), std::string::npos) << r.err;
+  r = run("run --drones 2 --fault freeze-telemetry:1@5+2 --fault restart-drone:1@9 --out " + dir.string());
+  EXPECT_NE(r.err.find("which no earlier kill-drone fault stops"), std::string::npos) << "a freeze is not a kill\n" << r.err;
+  r = run("run --keys " + dir.parent_path().string() + " --out " + dir.string());
+  EXPECT_NE(r.err.find("--keys requires --secure"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "nothing was started";
+}
+
+TEST(CinemeshKeys, InitMakesEveryIdentityAndRefusesToOverwrite) {
+  const auto dir = fresh_dir("keys");
+  CommandResult r = run("keys init " + dir.string() + " --drones 2 --days 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"bench", "master", "standby-0", "standby-1", "drone-0", "drone-1"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name / "identity.pem")) << name;
+    EXPECT_TRUE(std::filesystem::exists(dir / name / "identity.key")) << name;
+    EXPECT_EQ(std::filesystem::status(dir / name / "identity.key").permissions() & std::filesystem::perms::others_read,
+              std::filesystem::perms::none) << "private keys are the owner's only";
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "drone-2"));
+  std::ifstream in(dir / "permissions.xml");
+  const std::string permissions((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(permissions.find("<subject_name>CN=drone-1,O=cinemesh</subject_name>"), std::string::npos) << permissions;
+  EXPECT_NE(permissions.find("<partition>drone-1</partition>"), std::string::npos) << permissions;
+  EXPECT_TRUE(std::filesystem::exists(dir / "governance.p7s"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "permissions.p7s"));
+  r = run("keys init " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("already holds a CA; --force"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {

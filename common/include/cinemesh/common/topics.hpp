@@ -57,8 +57,10 @@ inline constexpr bool barrier_waits_for(std::uint32_t published) {
 
 /// How long a lock-step node waits for the samples the barrier names before going on
 /// with the newest it has. A dead node does not hold it (its last samples arrived
-/// before its last answer): only lost samples or a starved machine do.
-inline constexpr std::chrono::seconds kBarrierTimeout{10};
+/// before its last answer): only lost samples or a starved machine do. Shorter than
+/// the bench takes to give up on a silent node (3 ticks of 1 s with faults), so a
+/// sample lost for good costs a late tick, not the node.
+inline constexpr std::chrono::seconds kBarrierTimeout{2};
 
 /// @p identity's credentials in @p keys_dir, or nullopt (not secure) when @p keys_dir is empty.
 inline std::optional<Credentials> credentials_in(const std::string& keys_dir, const std::string& identity) {
