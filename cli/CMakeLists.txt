@@ -13,7 +13,7 @@ add_executable(cinemesh
   scenario_lookup.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
-  cinemesh_planner cinemesh_dds cinemesh_autopilot cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner cinemesh_tracker cinemesh_render CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
+  cinemesh_planner cinemesh_dds cinemesh_detection cinemesh_autopilot cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner cinemesh_tracker cinemesh_render CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
 target_compile_definitions(cinemesh PRIVATE
   CINEMESH_VERSION="${PROJECT_VERSION}"
   CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

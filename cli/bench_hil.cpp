@@ -1,14 +1,17 @@
 // `cinemesh bench hil`: how fast the HIL bench flies the whole stack in lock-step,
 // geometry only, with the cameras rendered at 15 frames per simulated second, and
-// with every camera's video written too; plus the renderer's time per frame.
+// with every camera's video written too; plus the renderer's and the actor
+// detector's time per frame (against the colour threshold alone, its floor).
 
 #include "commands.hpp"
 #include "statistics.hpp"
 
 #include "cinemesh/hil/in_process_flight.hpp"
+#include "cinemesh/onboard/actor_detector.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
 
@@ -61,26 +64,43 @@ int run_hil_bench(bool json, bool quick) {
   hil::DynamicScene scene;
   scene.actor_base = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
   scene.drones = {Vec3(0, 6, 3), Vec3(6, 0, 3)};
-  cv::Mat image;
-  std::vector<double> frame_ms;
+  cv::Mat image, mask;
+  std::vector<double> frame_ms, detect_ms, threshold_ms;
+  const DetectorConfig detection;
+  const ActorDetector detector(detection);
+  const cv::Scalar tolerance = cv::Scalar::all(detection.tolerance);
+  int detections = 0;
   const int frames = quick ? 50 : 500;
   for (int k = 0; k < frames; ++k) {
     const double angle = 2.0 * std::numbers::pi * k / frames;
     const Vec3 position = scene.actor_base + Vec3(6.0 * std::cos(angle), 6.0 * std::sin(angle), 3.0);
-    const auto start = Clock::now();
+    auto start = Clock::now();
     renderer.render(hil::CameraPose{position, angle + std::numbers::pi, deg_to_rad(-20.0), 0.0}, scene, image);
     frame_ms.push_back(milliseconds_since(start));
+    // Detection, against its floor: the colour threshold alone over the same frame.
+    start = Clock::now();
+    detections += detector.detect(image).has_value() ? 1 : 0;
+    detect_ms.push_back(milliseconds_since(start));
+    start = Clock::now();
+    cv::inRange(image, detection.actor_bgr - tolerance, detection.actor_bgr + tolerance, mask);
+    threshold_ms.push_back(milliseconds_since(start));
   }
-  const double render_median = percentile(frame_ms, 0.5);
-  const double render_p99 = percentile(frame_ms, 0.99);
+  const auto summary = [&](const std::vector<double>& ms) {
+    return nlohmann::json{{"median", percentile(ms, 0.5)}, {"p99", percentile(ms, 0.99)}, {"frames", frames}};
+  };
   if (json) {
-    std::cout << nlohmann::json{{"scenario", "suburban"}, {"drones", 3}, {"duration_s", duration}, {"runs", runs},
-                                {"render_ms", {{"median", render_median}, {"p99", render_p99}, {"frames", frames}}}}
+    std::cout << nlohmann::json{{"scenario", "suburban"}, {"drones", 3},          {"duration_s", duration},
+                                {"runs", runs},           {"render_ms", summary(frame_ms)}, {"detect_ms", summary(detect_ms)},
+                                {"threshold_ms", summary(threshold_ms)}, {"detections", detections}}
                      .dump(2)
               << std::endl;
   } else {
-    std::cout << fmt::format("renderer: {:.3f} ms per 640x360 frame (median, p99 {:.3f}) over {} frames\n",
-                             render_median, render_p99, frames);
+    for (const auto& [label, ms] : {std::pair{"renderer", &frame_ms}, std::pair{"actor detection", &detect_ms},
+                                    std::pair{"colour threshold alone", &threshold_ms}}) {
+      std::cout << fmt::format("{}: {:.3f} ms per 640x360 frame (median, p99 {:.3f}) over {} frames\n", label,
+                               percentile(*ms, 0.5), percentile(*ms, 0.99), frames);
+    }
+    std::cout << fmt::format("actor detected in {} of {} frames\n", detections, frames);
   }
   return 0;
 }

@@ -25,6 +25,11 @@ add_library(cinemesh_flight src/flight_controller.cpp src/failsafe.cpp)
 target_include_directories(cinemesh_flight PUBLIC include)
 target_link_libraries(cinemesh_flight PUBLIC cinemesh_local_planner cinemesh_tracker cinemesh_arsdk PRIVATE cinemesh_warnings)
 
+# cinemesh_detection: the actor in a camera frame (OpenCV).
+add_library(cinemesh_detection src/actor_detector.cpp)
+target_include_directories(cinemesh_detection PUBLIC include)
+target_link_libraries(cinemesh_detection PUBLIC opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
+
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()

@@ -1,0 +1,115 @@
+// Actor detection on frames the bench's renderer draws, against the ground truth of
+// where the actor is: hit rate, pixel error, silence when the actor is out of view,
+// partial occlusion, other drones in the frame.
+
+#include "cinemesh/hil/camera_renderer.hpp"
+#include "cinemesh/onboard/actor_detector.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace cinemesh {
+namespace {
+
+using hil::CameraModel;
+using hil::CameraPose;
+using hil::CameraRenderer;
+using hil::DynamicScene;
+
+/// A camera @p distance m from the actor at @p bearing, @p height m up, looking at her middle.
+CameraPose looking_at(const Vec3& actor_middle, double distance, double bearing, double height) {
+  const Vec3 position = actor_middle + Vec3(distance * std::cos(bearing), distance * std::sin(bearing), height);
+  const Vec3 to_actor = actor_middle - position;
+  return CameraPose{position, std::atan2(to_actor.y(), to_actor.x()),
+                    std::atan2(to_actor.z(), std::hypot(to_actor.x(), to_actor.y())), 0.0};
+}
+
+struct Shot {
+  cv::Mat image;
+  std::optional<cv::Point2d> truth;  // the actor's middle in the image
+};
+
+Shot render(const CameraRenderer& renderer, const CameraPose& pose, const DynamicScene& scene) {
+  Shot shot;
+  renderer.render(pose, scene, shot.image);
+  shot.truth = hil::project(renderer.model(), pose, scene.actor_base + Vec3(0, 0, 0.5 * scene.actor_height));
+  return shot;
+}
+
+TEST(ActorDetector, FindsTheActorInAClearViewWithinAPixelOrTwo) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 8.0, 0.3, 3.0);
+  const Shot shot = render(renderer, pose, scene);
+  const auto found = ActorDetector().detect(shot.image);
+  ASSERT_TRUE(found.has_value());
+  ASSERT_TRUE(shot.truth.has_value());
+  EXPECT_LT(cv::norm(found->center - *shot.truth), 2.0);
+  EXPECT_GT(found->confidence, 0.5);
+  EXPECT_GT(found->box.height, found->box.width) << "an upright silhouette";
+}
+
+TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  scene.drones = {Vec3(4, 4, 3)};
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
+  const ActorDetector detector;
+  int hits = 0, views = 0;
+  std::vector<double> errors;
+  for (int k = 0; k < 200; ++k) {
+    const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene);
+    ++views;
+    const auto found = detector.detect(shot.image);
+    if (!found) continue;
+    ++hits;
+    errors.push_back(cv::norm(found->center - *shot.truth));
+  }
+  EXPECT_GE(hits, views * 19 / 20) << hits << " of " << views;
+  ASSERT_FALSE(errors.empty());
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
+  EXPECT_LT(errors.back(), 6.0) << "worst pixel error";
+}
+
+TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  scene.drones = {Vec3(3, 0, 3)};
+  CameraPose away = looking_at(Vec3(0, 0, 0.9), 8.0, 0.0, 2.0);
+  away.yaw += std::numbers::pi;  // turned round
+  const Shot shot = render(renderer, away, scene);
+  EXPECT_FALSE(shot.truth && hil::in_view(renderer.model(), away, scene.actor_base));
+  EXPECT_FALSE(ActorDetector().detect(shot.image).has_value());
+}
+
+TEST(ActorDetector, SeesThePartsOfAnActorBehindAPole) {
+  // A 0.3 m pole 2 m in front of the actor cuts her silhouette in two halves.
+  const std::vector<Obstacle> pole{Obstacle{"box", {OrientedBox{Vec3(2.0, 0.0, 1.5), Vec3(0.15, 0.15, 1.5), 0.0}}, 1.0}};
+  const CameraRenderer renderer(CameraModel{}, pole);
+  DynamicScene scene;
+  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 6.0, 0.0, 0.0);
+  const Shot shot = render(renderer, pose, scene);
+  const auto found = ActorDetector().detect(shot.image);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_LT(cv::norm(found->center - *shot.truth), 3.0) << "both halves taken, not one";
+  const Shot clear = render(CameraRenderer(CameraModel{}, {}), pose, scene);
+  const auto unoccluded = ActorDetector().detect(clear.image);
+  ASSERT_TRUE(unoccluded.has_value());
+  EXPECT_LT(found->pixels, unoccluded->pixels) << "the pole hides some of her";
+  EXPECT_NEAR(found->box.width, unoccluded->box.width, 2) << "the box spans the whole silhouette";
+}
+
+TEST(ActorDetector, RefusesAnImageThatIsNotBgr) {
+  const cv::Mat gray(360, 640, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(ActorDetector().detect(gray), std::invalid_argument);
+  EXPECT_THROW(ActorDetector(DetectorConfig{{40, 40, 230}, 30, 0, 1.0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cinemesh
