@@ -1,5 +1,6 @@
-# cinemesh_planner: the master's centralized viewpoint planners.
+# cinemesh_planner: the master's centralized viewpoint planners and the actor's fusion and forecast.
 add_library(cinemesh_planner
+  src/actor_fusion.cpp
   src/cost_model.cpp
   src/cost_terms.cpp
   src/exact_planner.cpp

@@ -1,4 +1,5 @@
 add_executable(planner_tests
+  actor_fusion_test.cpp
   cost_terms_test.cpp
   lattice_dp_test.cpp
   planner_test.cpp

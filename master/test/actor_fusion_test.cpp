@@ -1,0 +1,118 @@
+// Triangulation of known points, range from apparent size, and the actor's filter
+// and forecast on scripted walks with seeded measurement noise.
+
+#include "cinemesh/master/actor_fusion.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace cinemesh {
+namespace {
+
+ActorRay ray_to(const Vec3& camera, const Vec3& target) { return ActorRay{camera, target - camera, 0.0}; }
+
+TEST(Triangulate, AKnownPointFromTwoPosesExactly) {
+  const Vec3 actor(3.0, 4.0, 0.9);
+  const auto fix = triangulate({ray_to(Vec3(0, 0, 3), actor), ray_to(Vec3(8, -1, 2), actor)});
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_LT((*fix - actor).norm(), 1e-9);
+}
+
+TEST(Triangulate, ThreeNoisyRaysLandNearThePoint) {
+  const Vec3 actor(-2.0, 5.0, 0.9);
+  std::mt19937 random(3);
+  std::normal_distribution<double> noise(0.0, 0.005);  // about 0.3 deg of pointing error
+  std::vector<ActorRay> rays;
+  for (const Vec3& camera : {Vec3(4, 5, 3), Vec3(-2, -2, 4), Vec3(-8, 8, 2)}) {
+    ActorRay r = ray_to(camera, actor);
+    r.direction = r.direction.normalized() + Vec3(noise(random), noise(random), noise(random));
+    rays.push_back(r);
+  }
+  const auto fix = triangulate(rays);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_LT((*fix - actor).norm(), 0.1);
+}
+
+TEST(Triangulate, NeedsTwoRaysThatAreNotParallel) {
+  const Vec3 actor(10.0, 0.0, 0.9);
+  EXPECT_FALSE(triangulate({ray_to(Vec3(0, 0, 2), actor)}).has_value()) << "one ray has no range";
+  // Two cameras 0.2 m apart 10 m away: their rays are about 1 deg apart.
+  EXPECT_FALSE(triangulate({ray_to(Vec3(0, 0, 2), actor), ray_to(Vec3(0, 0.2, 2), actor)}).has_value());
+  EXPECT_TRUE(triangulate({ray_to(Vec3(0, 0, 2), actor), ray_to(Vec3(0, 3, 2), actor)}).has_value());
+  EXPECT_FALSE(triangulate({ray_to(Vec3(0, 0, 2), actor), ActorRay{Vec3(0, 3, 2), Vec3::Zero(), 0.0}}).has_value());
+}
+
+TEST(RangeFromSize, RecoversTheDistanceOfAKnownHeight) {
+  const double height = 1.8, distance = 10.0;
+  ActorRay ray{Vec3(1, 2, 3), Vec3(0, 2, 0), 2.0 * std::atan(0.5 * height / distance)};
+  const auto fix = range_from_size(ray, height);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_LT((*fix - Vec3(1, 12, 3)).norm(), 1e-9);
+  ray.angular_height = 0.0;
+  EXPECT_FALSE(range_from_size(ray, height).has_value());
+}
+
+/// Runs the tracker on fixes of @p path (ground positions by time) every 0.2 s with
+/// @p sigma of noise; returns {position RMS after the first 3 s, the 2 s forecast's RMS}.
+template <typename Path>
+std::pair<double, double> track(const Path& path, double sigma, double duration) {
+  ActorTracker tracker;
+  std::mt19937 random(11);
+  std::normal_distribution<double> noise(0.0, sigma);
+  double position_sq = 0.0, forecast_sq = 0.0;
+  int position_n = 0, forecast_n = 0;
+  for (double t = 0.0; t <= duration + 1e-9; t += 0.2) {
+    tracker.update(path(t) + Vec3(noise(random), noise(random), 0.0), sigma, t);
+    if (t < 3.0) continue;
+    position_sq += (tracker.estimate(t).position - path(t)).squaredNorm();
+    ++position_n;
+    if (t + 2.0 <= duration) {
+      forecast_sq += (tracker.forecast(t, 2.0, 2)[1] - path(t + 2.0)).squaredNorm();
+      ++forecast_n;
+    }
+  }
+  return {std::sqrt(position_sq / position_n), std::sqrt(forecast_sq / forecast_n)};
+}
+
+TEST(ActorTracker, FollowsAStraightWalkAndForecastsIt) {
+  const Vec3 velocity(1.2, 0.5, 0.0);
+  const auto walk = [&](double t) { return Vec3(velocity * t); };
+  const auto [position_rms, forecast_rms] = track(walk, 0.15, 20.0);
+  EXPECT_LT(position_rms, 0.12) << "fixes of 0.15 m noise, filtered";
+  EXPECT_LT(forecast_rms, 0.3) << "2 s ahead on a straight walk";
+  ActorTracker tracker;
+  for (double t = 0.0; t <= 5.0; t += 0.2) tracker.update(walk(t), 0.05, t);
+  const ActorEstimate e = tracker.estimate(5.0);
+  EXPECT_LT((e.velocity - velocity).norm(), 0.05);
+  EXPECT_NEAR(e.heading, std::atan2(velocity.y(), velocity.x()), deg_to_rad(2.0));
+  EXPECT_LT(e.position_sigma, 0.05);
+  const std::vector<Vec3> ahead = tracker.forecast(5.0, 0.5, 21);
+  ASSERT_EQ(ahead.size(), 21U);
+  EXPECT_LT((ahead.back() - walk(15.0)).norm(), 0.3) << "10 s ahead at the local planners' 0.5 s steps";
+}
+
+TEST(ActorTracker, KeepsUpWithATurningWalk) {
+  // 1.4 m/s around a 10 m circle: a constant-velocity forecast cuts the corner by
+  // 10 (1 - cos 0.28) = 0.39 m at 2 s even with the exact velocity; the filter's lag adds to it.
+  const auto circle = [](double t) { return Vec3(10.0 * std::cos(0.14 * t), 10.0 * std::sin(0.14 * t), 0.0); };
+  const auto [position_rms, forecast_rms] = track(circle, 0.15, 30.0);
+  EXPECT_LT(position_rms, 0.15);
+  EXPECT_GT(forecast_rms, 0.39) << "no forecast beats the geometry of a constant velocity";
+  EXPECT_LT(forecast_rms, 1.0);
+}
+
+TEST(ActorTracker, KeepsTheHeadingWhileSheStandsAndDropsOldFixes) {
+  ActorTracker tracker;
+  for (double t = 0.0; t <= 3.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * t, 0.0), 0.05, t);  // walking north
+  for (double t = 3.2; t <= 12.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * 3.0, 0.0), 0.05, t);  // then standing
+  EXPECT_NEAR(tracker.estimate(12.0).heading, deg_to_rad(90.0), deg_to_rad(5.0));
+  EXPECT_LT(tracker.estimate(12.0).velocity.norm(), 0.1);
+  EXPECT_FALSE(tracker.update(Vec3(5, 5, 0), 0.05, 1.0)) << "a fix older than the estimate";
+  EXPECT_THROW(tracker.update(Vec3(NAN, 0, 0), 0.05, 13.0), std::invalid_argument);
+  EXPECT_THROW(tracker.update(Vec3(0, 0, 0), 0.0, 13.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cinemesh
