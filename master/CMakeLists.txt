@@ -1,6 +1,5 @@
-# cinemesh_planner: the master's centralized viewpoint planners and the actor's fusion and forecast.
+# cinemesh_planner: the master's centralized viewpoint planners.
 add_library(cinemesh_planner
-  src/actor_fusion.cpp
   src/cost_model.cpp
   src/cost_terms.cpp
   src/exact_planner.cpp
@@ -15,6 +14,16 @@ target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_w
 # The all-cells cost loops vectorize only when sqrt need not set errno and float
 # operations may be executed unconditionally; nothing here reads errno or FP traps.
 target_compile_options(cinemesh_planner PRIVATE -fno-math-errno -fno-trapping-math)
+
+# cinemesh_fusion: the actor from the cameras' rays (triangulation, range from size) and her filter and forecast.
+add_library(cinemesh_fusion src/actor_fusion.cpp)
+target_include_directories(cinemesh_fusion PUBLIC include)
+target_link_libraries(cinemesh_fusion PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+
+# cinemesh_director: the live camera from the cameras' quality scores (paper, Sec. IV-C).
+add_library(cinemesh_director src/director.cpp)
+target_include_directories(cinemesh_director PUBLIC include)
+target_link_libraries(cinemesh_director PRIVATE cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

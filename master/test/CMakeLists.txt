@@ -1,5 +1,4 @@
 add_executable(planner_tests
-  actor_fusion_test.cpp
   cost_terms_test.cpp
   lattice_dp_test.cpp
   planner_test.cpp
@@ -7,3 +6,8 @@ add_executable(planner_tests
 target_link_libraries(planner_tests PRIVATE cinemesh_planner GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(planner_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(planner_tests)
+
+# The actor's fusion and forecast, and the director, on synthetic inputs.
+add_executable(fusion_director_tests actor_fusion_test.cpp director_test.cpp)
+target_link_libraries(fusion_director_tests PRIVATE cinemesh_fusion cinemesh_director GTest::gtest_main cinemesh_warnings)
+gtest_discover_tests(fusion_director_tests)

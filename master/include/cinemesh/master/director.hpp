@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// The director (paper, Sec. IV-C): picks the live camera from each camera's
+/// quality score. The live camera's score decays exponentially while it is live,
+/// so that the film moves on; a camera that is not live recovers. A shot lasts at
+/// least min_shot_s and at most max_shot_s, except that losing the actor forces a
+/// cut at once.
+
+#include <optional>
+#include <vector>
+
+namespace cinemesh {
+
+struct DirectorConfig {
+  double min_shot_s = 3.0;
+  double max_shot_s = 8.0;
+  double decay_s = 4.0;     ///< Time constant of the live camera's decay.
+  double recovery_s = 2.0;  ///< Time constant of an idle camera's recovery to its full score.
+};
+
+/// One camera's view at one instant.
+struct CameraView {
+  int camera = 0;
+  double quality = 0.0;     ///< Q_i in [0, 1] (shot_quality).
+  bool sees_actor = false;  ///< The actor is in the frame and not hidden.
+};
+
+/// Q_i from what the frame shows: @p actor_visible the fraction of the actor seen
+/// (0..1), @p other_drones the fraction of the frame other drones cover (0..1), and
+/// @p prior_cost the cinematography prior's cost of the viewpoint (0 the preferred
+/// angle, 1 the worst). Zero when the actor is not seen.
+double shot_quality(double actor_visible, double other_drones, double prior_cost);
+
+/// A shot of the film: [start_s, end_s) from camera, with its mean quality.
+struct Cut {
+  double start_s = 0.0;
+  double end_s = 0.0;
+  int camera = 0;
+  double score = 0.0;
+  bool forced = false;  ///< Ended early: the camera lost the actor.
+};
+
+class Director {
+ public:
+  /// Throws std::invalid_argument for shot lengths that are not 0 < min <= max, or time
+  /// constants that are not positive.
+  explicit Director(DirectorConfig config = {});
+
+  /// The views of every camera at @p t (increasing); returns the live camera, or
+  /// nullopt while no camera has seen the actor.
+  std::optional<int> update(double t, const std::vector<CameraView>& views);
+  /// Closes the last shot at @p t and returns every shot.
+  std::vector<Cut> finish(double t);
+  /// The shots so far (the live one not included).
+  const std::vector<Cut>& cuts() const { return cuts_; }
+
+ private:
+  /// The camera's score as the director weighs it now: its quality times its multiplier.
+  double weighted(const CameraView& view) const;
+  void cut_to(double t, const CameraView& view, bool forced);
+
+  DirectorConfig config_;
+  std::vector<double> multiplier_;  // per camera: 1 fresh, decaying while live
+  std::optional<int> live_;
+  double shot_start_ = 0.0, last_t_ = 0.0, quality_sum_ = 0.0;
+  int quality_samples_ = 0;
+  std::vector<Cut> cuts_;
+};
+
+}  // namespace cinemesh

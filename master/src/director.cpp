@@ -1,0 +1,87 @@
+#include "cinemesh/master/director.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace cinemesh {
+
+double shot_quality(double actor_visible, double other_drones, double prior_cost) {
+  const auto unit = [](double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; };
+  // Another drone in the shot spoils it fast (a tenth of the frame costs two thirds of
+  // the score); the prior only halves it at worst: a visible actor is the first thing.
+  const double clear = std::pow(1.0 - unit(other_drones), 10.0);
+  return unit(actor_visible) * clear * (1.0 - 0.5 * unit(prior_cost));
+}
+
+Director::Director(DirectorConfig config) : config_(config) {
+  if (!(config_.min_shot_s > 0.0 && config_.min_shot_s <= config_.max_shot_s) || !(config_.decay_s > 0.0) ||
+      !(config_.recovery_s > 0.0)) {
+    throw std::invalid_argument("Director: 0 < min_shot_s <= max_shot_s and positive time constants expected");
+  }
+}
+
+double Director::weighted(const CameraView& view) const {
+  const auto k = static_cast<std::size_t>(view.camera);
+  return view.quality * (k < multiplier_.size() ? multiplier_[k] : 1.0);
+}
+
+void Director::cut_to(double t, const CameraView& view, bool forced) {
+  if (live_) {
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, forced});
+  }
+  live_ = view.camera;
+  shot_start_ = t;
+  quality_sum_ = 0.0;
+  quality_samples_ = 0;
+}
+
+std::optional<int> Director::update(double t, const std::vector<CameraView>& views) {
+  const double dt = std::max(0.0, t - last_t_);
+  last_t_ = t;
+  for (const CameraView& v : views) {
+    if (v.camera < 0) throw std::invalid_argument("Director: a camera id below 0");
+    if (static_cast<std::size_t>(v.camera) >= multiplier_.size()) multiplier_.resize(static_cast<std::size_t>(v.camera) + 1, 1.0);
+  }
+  // The live camera's weight decays; the others' recover towards 1.
+  for (std::size_t k = 0; k < multiplier_.size(); ++k) {
+    double& m = multiplier_[k];
+    m = live_ && static_cast<std::size_t>(*live_) == k ? m * std::exp(-dt / config_.decay_s)
+                                                         : 1.0 - (1.0 - m) * std::exp(-dt / config_.recovery_s);
+  }
+  const CameraView* live = nullptr;
+  const CameraView* best_other = nullptr;
+  for (const CameraView& v : views) {
+    if (live_ && v.camera == *live_) {
+      live = &v;
+    } else if (v.sees_actor && (best_other == nullptr || weighted(v) > weighted(*best_other))) {
+      best_other = &v;
+    }
+  }
+  const double shot = t - shot_start_;
+  if (!live_) {
+    if (best_other != nullptr) cut_to(t, *best_other, false);
+  } else if (live == nullptr || !live->sees_actor) {
+    if (best_other != nullptr) cut_to(t, *best_other, true);  // lost the actor: cut now, however short the shot
+  } else if (best_other != nullptr &&
+             (shot + 1e-9 >= config_.max_shot_s || (shot + 1e-9 >= config_.min_shot_s && weighted(*best_other) > weighted(*live)))) {
+    cut_to(t, *best_other, false);
+  }
+  for (const CameraView& v : views) {
+    if (live_ && v.camera == *live_) {
+      quality_sum_ += v.quality;
+      ++quality_samples_;
+    }
+  }
+  return live_;
+}
+
+std::vector<Cut> Director::finish(double t) {
+  if (live_) {
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, false});
+    live_.reset();
+  }
+  return cuts_;
+}
+
+}  // namespace cinemesh

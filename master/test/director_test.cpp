@@ -1,0 +1,105 @@
+// The director's rules on synthetic score streams: shot lengths, the live camera's
+// decay and an idle camera's recovery, forced cuts, and the quality score itself.
+
+#include "cinemesh/master/director.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+namespace cinemesh {
+namespace {
+
+/// Runs @p director at 10 Hz from 0 to @p end over views(t); returns the shots.
+std::vector<Cut> direct(Director& director, double end, const std::function<std::vector<CameraView>(double)>& views) {
+  for (int k = 0; k * 0.1 <= end + 1e-9; ++k) director.update(k * 0.1, views(k * 0.1));
+  return director.finish(end);
+}
+
+TEST(Director, EveryShotLastsBetweenThreeAndEightSeconds) {
+  Director director;
+  const auto cuts = direct(director, 60.0, [](double) {
+    return std::vector<CameraView>{{0, 0.8, true}, {1, 0.8, true}, {2, 0.8, true}};
+  });
+  ASSERT_GE(cuts.size(), 8U);
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) {  // the last one ends with the film
+    EXPECT_GE(cuts[i].end_s - cuts[i].start_s, 3.0 - 1e-9) << i;
+    EXPECT_LE(cuts[i].end_s - cuts[i].start_s, 8.0 + 1e-9) << i;
+    EXPECT_NE(cuts[i].camera, cuts[i + 1].camera);
+    EXPECT_DOUBLE_EQ(cuts[i].end_s, cuts[i + 1].start_s) << "no gap in the film";
+  }
+  EXPECT_DOUBLE_EQ(cuts.front().start_s, 0.0);
+  EXPECT_DOUBLE_EQ(cuts.back().end_s, 60.0);
+}
+
+TEST(Director, ABetterCameraWaitsForTheMinimumShot) {
+  Director director;
+  const auto cuts = direct(director, 5.0, [](double t) {
+    return std::vector<CameraView>{{0, 0.5, true}, {1, 1.0, t >= 1.0}};
+  });
+  ASSERT_EQ(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 3.0, 1e-9);
+  EXPECT_EQ(cuts[1].camera, 1);
+  EXPECT_DOUBLE_EQ(cuts[0].score, 0.5);
+}
+
+TEST(Director, LosingTheActorForcesACutAtOnce) {
+  Director director;
+  const auto cuts = direct(director, 6.0, [](double t) {
+    return std::vector<CameraView>{{0, 1.0, t < 1.5}, {1, 0.4, true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 1.5, 1e-9);
+  EXPECT_TRUE(cuts[0].forced);
+  EXPECT_EQ(cuts[1].camera, 1);
+  EXPECT_FALSE(cuts[1].forced);
+}
+
+TEST(Director, StaysOnTheOnlyCameraThatSeesTheActor) {
+  Director director;
+  const auto cuts = direct(director, 20.0, [](double) {
+    return std::vector<CameraView>{{0, 0.3, true}, {1, 0.0, false}};
+  });
+  ASSERT_EQ(cuts.size(), 1U) << "no camera to cut to";
+  EXPECT_EQ(cuts[0].camera, 0);
+  Director nobody;
+  EXPECT_FALSE(nobody.update(0.0, {{0, 0.9, false}}).has_value()) << "no live camera before anyone sees the actor";
+}
+
+TEST(Director, TheLiveScoreDecaysExponentiallyUntilAnotherIsBetter) {
+  // Live 1.0 against 0.6: 1.0 * exp(-t / 10) falls below 0.6 at t = 10 ln(1 / 0.6) = 5.11 s.
+  Director director(DirectorConfig{3.0, 8.0, 10.0, 2.0});
+  const auto cuts = direct(director, 12.0, [](double) {
+    return std::vector<CameraView>{{0, 1.0, true}, {1, 0.6, true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_NEAR(cuts[0].end_s, 10.0 * std::log(1.0 / 0.6), 0.1);
+  // Camera 0 recovered while camera 1 was live and decaying: back to it after the shortest shot.
+  ASSERT_GE(cuts.size(), 3U);
+  EXPECT_EQ(cuts[2].camera, 0);
+  EXPECT_NEAR(cuts[1].end_s - cuts[1].start_s, 3.0, 0.1 + 1e-9);
+}
+
+TEST(Director, ShotQualityWeighsTheActorOtherDronesAndThePrior) {
+  EXPECT_DOUBLE_EQ(shot_quality(1.0, 0.0, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(shot_quality(0.0, 0.0, 0.0), 0.0) << "no actor, no shot";
+  EXPECT_NEAR(shot_quality(1.0, 0.1, 0.0), std::pow(0.9, 10.0), 1e-12) << "a tenth of the frame another drone";
+  EXPECT_DOUBLE_EQ(shot_quality(1.0, 0.0, 1.0), 0.5) << "the worst angle halves it";
+  EXPECT_DOUBLE_EQ(shot_quality(0.5, 0.0, 0.0), 0.5);
+  EXPECT_DOUBLE_EQ(shot_quality(NAN, 0.0, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(shot_quality(2.0, -1.0, -3.0), 1.0) << "clamped to [0, 1]";
+}
+
+TEST(Director, RefusesImpossibleRules) {
+  EXPECT_THROW(Director(DirectorConfig{5.0, 3.0, 4.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(Director(DirectorConfig{0.0, 3.0, 4.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(Director(DirectorConfig{3.0, 8.0, 0.0, 2.0}), std::invalid_argument);
+  Director director;
+  EXPECT_THROW(director.update(0.0, {{-1, 0.5, true}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cinemesh
