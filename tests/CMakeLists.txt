@@ -34,8 +34,9 @@ add_test(NAME faults.partition COMMAND flight_suite_tests --gtest_filter=Mesh.AP
 set_tests_properties(mesh.namespaces faults.partition PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
 # A secure flight (DDS Security on every node) against the same flight in the open.
 add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
-set_tests_properties(secure.flight PROPERTIES LABELS suite TIMEOUT 300)
-# Faults injected into the distributed flight (run with the suite).
+set_tests_properties(secure.flight PROPERTIES LABELS faults TIMEOUT 300)
+# Faults injected into the distributed flight (label `faults`: run by the dev and asan
+# presets, and with the scenario suite by the `suite` preset).
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AStandbyPlannerTakesOverFromAKilledMaster)
 add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)
@@ -43,7 +44,7 @@ add_test(NAME faults.kill-restart-drone COMMAND flight_suite_tests --gtest_filte
 add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.TwentyPercentPacketLossForTheWholeFlight)
 add_test(NAME faults.freeze-telemetry COMMAND flight_suite_tests --gtest_filter=Faults.FrozenTelemetryIsALostLinkUntilItFlowsAgain)
 set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.freeze-telemetry faults.kill-restart-drone
-                     faults.link-loss PROPERTIES LABELS suite TIMEOUT 300)
+                     faults.link-loss PROPERTIES LABELS faults TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)
