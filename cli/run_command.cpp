@@ -296,6 +296,16 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
         << f.value("action", "") << " |\n";
     }
   }
+  if (m.contains("shots") && m["shots"].is_number()) {
+    r << "\n## The film\n\n";
+    r << fmt::format("The director cut {} shots: the live camera showed the actor {:.1f} % of the time and another drone "
+                     "{:.1f} %.\n\n",
+                     m["shots"].get<int>(), m.value("live_actor_visible_pct", 0.0), m.value("live_other_drone_pct", 0.0));
+    if (std::filesystem::exists(out / "shots.png")) {
+      r << "![one frame per shot](shots.png)\n\n- [the live cut](live_cut.mp4)\n- [every camera, the live one framed "
+           "red](cameras.mp4)\n- [the cuts](cuts.csv)\n";
+    }
+  }
   r << "\n## Cameras\n\n";
   for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
   r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";
@@ -687,7 +697,7 @@ int run_distributed(const RunOptions& o) {
   }
   std::cout << fmt::format(
       "{}: {} drones, shoot {:.1f} s in {:.1f} s simulated, {:.1f} s wall; collisions {}; actor in frame {:.1f}%; "
-      "all landed: {}; processes: {}\nwrote {}/metrics.json, report.md, topdown.png, camera-N.mp4, logs/\n",
+      "all landed: {}; processes: {}\nwrote {}/metrics.json, report.md, topdown.png, camera-N.mp4, the film (live_cut.mp4, cameras.mp4, shots.png, cuts.csv), logs/\n",
       scenario.name, n, metrics.value("filmed_s", 0.0), metrics.value("duration_s", 0.0), wall,
       metrics["collisions"].size(), metrics.value("actor_in_frame_pct", 0.0), metrics.value("all_landed", false) ? "yes" : "no",
       processes_ok ? "all exited cleanly" : "some failed (see report.md)", out.string());

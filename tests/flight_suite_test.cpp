@@ -60,6 +60,10 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   if (drones == 3) {
     EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
   }
+  // The director's live camera shows the actor (its other-drone share is reported, not
+  // yet held to a target: docs/targets.md).
+  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
+  EXPECT_GE(m["shots"].get<int>(), 1);
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 

@@ -71,7 +71,10 @@ nlohmann::json to_json(const BenchMetrics& m) {
                                   {"tracking_rms_m", m.drone_tracking_rms_m[i]}});
              }
              return cameras;
-           }()}};
+           }()},
+          {"shots", m.film ? nlohmann::json(m.film->cuts.size()) : nlohmann::json()},
+          {"live_actor_visible_pct", m.film ? nlohmann::json(m.film->live_actor_visible_pct) : nlohmann::json()},
+          {"live_other_drone_pct", m.film ? nlohmann::json(m.film->live_other_drone_pct) : nlohmann::json()}};
 }
 
 Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> airframes, BenchConfig config)
@@ -100,11 +103,19 @@ Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> ai
 Bench::~Bench() = default;
 
 void Bench::start_shoot() {
-  if (!shoot_start_) shoot_start_ = time_;
+  if (shoot_start_) return;
+  shoot_start_ = time_;
+  if (config_.render) {
+    film_ = std::make_unique<Film>(config_.video_dir, drone_count(), config_.frame_rate,
+                                   cv::Size(config_.camera.width, config_.camera.height));
+  }
 }
 
 void Bench::stop_shoot() {
-  if (shooting()) shoot_end_ = time_;
+  if (!shooting()) return;
+  shoot_end_ = time_;
+  if (film_) film_figures_ = film_->finish(time_);
+  film_.reset();
 }
 
 double Bench::script_time() const {
@@ -174,6 +185,8 @@ void Bench::shoot_frames() {
   for (const auto& airframe : airframes_) states.push_back(airframe->state());
   path_times_.push_back(time_);
   actor_path_.push_back(actor.position);
+  std::vector<FrameTruth> truth(states.size());
+  std::vector<CameraView> views;
   for (std::size_t i = 0; i < states.size(); ++i) {
     paths_[i].push_back(states[i].position);
     const CameraPose pose{states[i].position, states[i].yaw, states[i].camera_tilt, states[i].camera_pan};
@@ -197,11 +210,23 @@ void Bench::shoot_frames() {
         videos_[i].write(frames_[i]);
       }
     }
+    if (film_ && shooting()) {
+      const Vec3 to_camera = pose.position - actor.position;
+      const double from_front = std::hypot(to_camera.x(), to_camera.y()) < 1e-6
+                                    ? 1.0
+                                    : (std::cos(actor.heading) * to_camera.x() + std::sin(actor.heading) * to_camera.y()) /
+                                          std::hypot(to_camera.x(), to_camera.y());
+      views.push_back(view_from_frame(static_cast<int>(i), frames_[i], detector_, from_front));
+    }
     if (!airborne(states[i]) || !shooting()) continue;
     ++airborne_frames_[i];
     if (in_view(config_.camera, pose, actor.position)) {
       ++in_frame_[i];
-      if (truth_.occluded(pose.position, actor.position)) ++occluded_[i];
+      if (truth_.occluded(pose.position, actor.position)) {
+        ++occluded_[i];
+      } else {
+        truth[i].actor_visible = true;
+      }
     }
     for (std::size_t j = 0; j < states.size(); ++j) {
       if (j == i) continue;
@@ -209,6 +234,7 @@ void Bench::shoot_frames() {
       if ((other - pose.position).norm() <= config_.visible_drone_range && in_view(config_.camera, pose, other) &&
           !truth_.occluded(pose.position, other)) {
         ++sees_drone_[i];
+        truth[i].other_drone_visible = true;
         break;
       }
     }
@@ -221,6 +247,7 @@ void Bench::shoot_frames() {
       ++separation_samples_;
     }
   }
+  if (film_ && shooting() && views.size() == frames_.size()) film_->add(time_, frames_, views, truth);
 }
 
 BenchMetrics Bench::metrics() const {
@@ -250,6 +277,7 @@ BenchMetrics Bench::metrics() const {
   m.mean_camera_separation_deg = separation_samples_ == 0 ? 0.0 : separation_sum_ / static_cast<double>(separation_samples_);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   m.sim_speed = wall > 0.0 ? time_ / wall : 0.0;
+  m.film = film_figures_;
   return m;
 }
 
@@ -270,6 +298,8 @@ void Bench::write_paths_csv(const std::filesystem::path& file) const {
 void Bench::write_outputs(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir);
   for (cv::VideoWriter& video : videos_) video.release();
+  if (film_) film_figures_ = film_->finish(time_);  // a run that ended during the shoot
+  film_.reset();
   std::ofstream(dir / "metrics.json") << to_json(metrics()).dump(2) << "\n";
   write_paths_csv(dir / "paths.csv");
   TopDownCanvas canvas(scenario_.world.bounds);

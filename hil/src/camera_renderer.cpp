@@ -205,6 +205,7 @@ void CameraRenderer::render(const CameraPose& pose, const DynamicScene& scene, c
   moving.back().flat = true;  // one exact colour, for detection
   for (const Vec3& drone : scene.drones) {
     moving.push_back(box_solid(OrientedBox{drone, Vec3(0.18, 0.18, 0.05), 0.0}, palette::kDrone));
+    moving.back().flat = true;  // one exact colour: the director measures how much of a frame drones cover
   }
   std::vector<std::pair<double, const Solid*>> order;
   order.reserve(world_.size() + moving.size());

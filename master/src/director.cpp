@@ -8,9 +8,11 @@ namespace cinemesh {
 
 double shot_quality(double actor_visible, double other_drones, double prior_cost) {
   const auto unit = [](double v) { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; };
-  // Another drone in the shot spoils it fast (a tenth of the frame costs two thirds of
-  // the score); the prior only halves it at worst: a visible actor is the first thing.
-  const double clear = std::pow(1.0 - unit(other_drones), 10.0);
+  // Another drone in the shot spoils it: even a speck costs 70 % of the score, and a
+  // big one more (one covering 1.5 % of the frame, a Bebop 1.5 m away, leaves 7.5 %).
+  // The prior only halves it at worst: a visible actor comes first.
+  const double share = unit(other_drones);
+  const double clear = (share > 0.0 ? 0.3 : 1.0) / (1.0 + 200.0 * share);
   return unit(actor_visible) * clear * (1.0 - 0.5 * unit(prior_cost));
 }
 

@@ -86,7 +86,8 @@ TEST(Director, TheLiveScoreDecaysExponentiallyUntilAnotherIsBetter) {
 TEST(Director, ShotQualityWeighsTheActorOtherDronesAndThePrior) {
   EXPECT_DOUBLE_EQ(shot_quality(1.0, 0.0, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(shot_quality(0.0, 0.0, 0.0), 0.0) << "no actor, no shot";
-  EXPECT_NEAR(shot_quality(1.0, 0.1, 0.0), std::pow(0.9, 10.0), 1e-12) << "a tenth of the frame another drone";
+  EXPECT_NEAR(shot_quality(1.0, 0.015, 0.0), 0.075, 1e-12) << "a drone over 1.5 % of the frame";
+  EXPECT_NEAR(shot_quality(1.0, 0.0001, 0.0), 0.3 / 1.02, 1e-12) << "a speck of a drone";
   EXPECT_DOUBLE_EQ(shot_quality(1.0, 0.0, 1.0), 0.5) << "the worst angle halves it";
   EXPECT_DOUBLE_EQ(shot_quality(0.5, 0.0, 0.0), 0.5);
   EXPECT_DOUBLE_EQ(shot_quality(NAN, 0.0, 0.0), 0.0);

@@ -11,6 +11,7 @@
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/hil/bebop_emulator.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
+#include "cinemesh/hil/film.hpp"
 #include "cinemesh/hil/ground_truth.hpp"
 #include "cinemesh/onboard/autopilot.hpp"
 
@@ -84,6 +85,8 @@ struct BenchMetrics {
   std::vector<double> drone_occluded_pct;    ///< ... behind an obstacle ...
   std::vector<double> drone_sees_drone_pct;  ///< ... another drone in frame ...
   std::vector<double> drone_tracking_rms_m;  ///< ... and the tracking error.
+  /// The film the director cut from the rendered cameras (none without rendering).
+  std::optional<FilmFigures> film;
 };
 
 nlohmann::json to_json(const BenchMetrics& metrics);
@@ -100,7 +103,8 @@ class Bench {
 
   /// The actor's script starts now (when the team is up); before, the actor stands at its start.
   void start_shoot();
-  /// The shoot is over: the actor stays where its script ended, nothing more is judged but contacts.
+  /// The shoot is over: the actor stays where its script ended, nothing more is judged but
+  /// contacts; the film ends.
   void stop_shoot();
   bool shooting() const { return shoot_start_.has_value() && !shoot_end_; }
   /// Time into the actor's script [s] (0 before the shoot).
@@ -121,7 +125,7 @@ class Bench {
   /// The figures so far.
   BenchMetrics metrics() const;
   /// Writes metrics.json, topdown.png and paths.csv (the actor's and every drone's
-  /// position at each camera frame) into @p dir (closes the videos).
+  /// position at each camera frame) into @p dir (closes the videos and ends the film).
   void write_outputs(const std::filesystem::path& dir);
 
  private:
@@ -153,6 +157,9 @@ class Bench {
   double separation_sum_ = 0.0;
   std::uint64_t separation_samples_ = 0;
   std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
+  ActorDetector detector_;       ///< Scores each camera's frame for the director.
+  std::unique_ptr<Film> film_;   ///< From the start of the shoot, when rendering.
+  std::optional<FilmFigures> film_figures_;
   BenchMetrics metrics_;
 };
 

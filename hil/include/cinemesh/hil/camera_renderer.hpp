@@ -56,7 +56,8 @@ struct DynamicScene {
   std::vector<Vec3> drones;        ///< Other drones' centres (not the camera's own).
 };
 
-/// Colours used, BGR. The actor's is unique in every frame (detection relies on it).
+/// Colours used, BGR. The actor's is unique in every frame (detection relies on it); the
+/// actor and the drones are drawn flat, in exactly these colours.
 namespace palette {
 inline const cv::Scalar kSky{235, 206, 135};
 inline const cv::Scalar kGround{80, 140, 90};

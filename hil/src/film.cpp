@@ -1,0 +1,123 @@
+#include "cinemesh/hil/film.hpp"
+
+#include "cinemesh/hil/camera_renderer.hpp"
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace cinemesh::hil {
+namespace {
+
+constexpr int kSheetColumns = 4;
+
+/// @p frame at half size (the tiles of cameras.mp4 and shots.png).
+cv::Mat half(const cv::Mat& frame) {
+  cv::Mat small;
+  cv::resize(frame, small, cv::Size(frame.cols / 2, frame.rows / 2), 0, 0, cv::INTER_AREA);
+  return small;
+}
+
+void caption(cv::Mat& image, const std::string& text, double scale) {
+  const cv::Point at(8, static_cast<int>(24 * scale) + 4);
+  cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(image, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.6 * scale, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+cv::VideoWriter open_video(const std::filesystem::path& file, double rate, cv::Size size) {
+  cv::VideoWriter video(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), rate, size);
+  if (!video.isOpened()) throw std::runtime_error("cannot write video " + file.string());
+  return video;
+}
+
+double percent(std::uint64_t part, std::uint64_t whole) { return whole == 0 ? 0.0 : 100.0 * part / whole; }
+
+}  // namespace
+
+CameraView view_from_frame(int camera, const cv::Mat& frame, const ActorDetector& detector, double from_front) {
+  CameraView view;
+  view.camera = camera;
+  if (frame.empty()) return view;
+  const std::optional<ActorDetection> actor = detector.detect(frame);
+  view.sees_actor = actor.has_value();
+  cv::Mat drones;
+  cv::inRange(frame, palette::kDrone - cv::Scalar::all(4), palette::kDrone + cv::Scalar::all(4), drones);
+  const double drone_share = static_cast<double>(cv::countNonZero(drones)) / static_cast<double>(frame.total());
+  const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
+  view.quality = shot_quality(actor ? actor->confidence : 0.0, drone_share, prior_cost);
+  return view;
+}
+
+Film::Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig config)
+    : dir_(std::move(dir)), cameras_(cameras), frame_rate_(frame_rate), frame_size_(frame_size), director_(config) {
+  if (cameras < 1) throw std::invalid_argument("Film: no camera");
+}
+
+void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraView>& views,
+               const std::vector<FrameTruth>& truth) {
+  if (static_cast<int>(frames.size()) != cameras_ || views.size() != frames.size() || truth.size() != frames.size()) {
+    throw std::invalid_argument("Film::add: one frame, view and truth per camera expected");
+  }
+  const std::optional<int> live = director_.update(t, views);
+  if (!live) return;
+  const auto k = static_cast<std::size_t>(*live);
+  ++live_frames_;
+  if (truth[k].actor_visible) ++live_actor_;
+  if (truth[k].other_drone_visible) ++live_other_drone_;
+  const bool new_shot = live != live_;
+  live_ = live;
+  if (dir_.empty() || frames[k].empty()) return;
+  if (new_shot) thumbnails_.push_back(half(frames[k]));
+  // The live cut, with the camera and the time on it.
+  if (!live_video_.isOpened()) live_video_ = open_video(dir_ / "live_cut.mp4", frame_rate_, frame_size_);
+  cv::Mat shown = frames[k].clone();
+  caption(shown, fmt::format("camera {}  {:.1f} s", *live, t), 1.0);
+  live_video_.write(shown);
+  // Every camera tiled, the live one framed.
+  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cameras_))));
+  const int rows = (cameras_ + columns - 1) / columns;
+  const cv::Size tile(frame_size_.width / 2, frame_size_.height / 2);
+  cv::Mat grid(tile.height * rows, tile.width * columns, CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int i = 0; i < cameras_; ++i) {
+    if (frames[static_cast<std::size_t>(i)].empty()) continue;
+    cv::Mat small = half(frames[static_cast<std::size_t>(i)]);
+    caption(small, fmt::format("camera {}", i), 0.7);
+    if (i == *live) cv::rectangle(small, cv::Rect(0, 0, small.cols, small.rows), cv::Scalar(0, 0, 255), 4);
+    small.copyTo(grid(cv::Rect((i % columns) * tile.width, (i / columns) * tile.height, tile.width, tile.height)));
+  }
+  if (!tiled_video_.isOpened()) tiled_video_ = open_video(dir_ / "cameras.mp4", frame_rate_, grid.size());
+  tiled_video_.write(grid);
+}
+
+void Film::write_sheet() const {
+  if (thumbnails_.empty()) return;
+  const cv::Size tile = thumbnails_.front().size();
+  const int rows = (static_cast<int>(thumbnails_.size()) + kSheetColumns - 1) / kSheetColumns;
+  cv::Mat sheet(tile.height * rows, tile.width * kSheetColumns, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (std::size_t s = 0; s < thumbnails_.size() && s < cuts_.size(); ++s) {
+    cv::Mat shot = thumbnails_[s].clone();
+    caption(shot, fmt::format("{}: camera {}, {:.1f}-{:.1f} s", s + 1, cuts_[s].camera, cuts_[s].start_s, cuts_[s].end_s), 0.7);
+    const int i = static_cast<int>(s);
+    shot.copyTo(sheet(cv::Rect((i % kSheetColumns) * tile.width, (i / kSheetColumns) * tile.height, tile.width, tile.height)));
+  }
+  cv::imwrite((dir_ / "shots.png").string(), sheet);
+}
+
+FilmFigures Film::finish(double t) {
+  cuts_ = director_.finish(t);
+  if (!dir_.empty()) {
+    std::ofstream csv(dir_ / "cuts.csv");
+    csv << "start_s,end_s,camera,score\n";
+    for (const Cut& c : cuts_) csv << fmt::format("{:.2f},{:.2f},{},{:.3f}\n", c.start_s, c.end_s, c.camera, c.score);
+    write_sheet();
+  }
+  live_video_.release();
+  tiled_video_.release();
+  return {cuts_, percent(live_actor_, live_frames_), percent(live_other_drone_, live_frames_)};
+}
+
+}  // namespace cinemesh::hil
