@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <iostream>
 
 namespace cinemesh::cli {
@@ -22,7 +23,15 @@ struct FlyOptions {
   bool no_render = false;
   bool json = false;
   bool realtime = false;
+  bool perception = false;
 };
+
+/// metrics.json's perception figures.
+nlohmann::json perception_json(const hil::PerceptionFigures& p) {
+  return {{"actor_position_rms_m", p.actor_position_rms_m},
+          {"forecast_2s_error_m", p.forecast_2s_error_m},
+          {"perception_fixes", {{"triangulated", p.triangulated}, {"from_size", p.from_size}, {"unseen", p.unseen}}}};
+}
 
 int run_fly(const FlyOptions& o) {
   const Scenario scenario = load_scenario(resolve_scenario(o.scenario));
@@ -31,6 +40,7 @@ int run_fly(const FlyOptions& o) {
   options.duration = o.duration;
   options.bench.render = !o.no_render;
   options.realtime = o.realtime;
+  options.perception = o.perception;
   const std::filesystem::path out(o.out);
   if (!o.no_video && !o.no_render) options.bench.video_dir = out;
   const double total = options.duration > 0.0 ? std::min(options.duration, scenario.duration) : scenario.duration;
@@ -49,8 +59,17 @@ int run_fly(const FlyOptions& o) {
   }
   const hil::FlightReport report = hil::fly_in_process(scenario, options, out);
   const hil::BenchMetrics& m = report.metrics;
+  if (report.perception) {  // the bench wrote metrics.json: add what perception did
+    nlohmann::json written;
+    if (std::ifstream in(out / "metrics.json"); in) written = nlohmann::json::parse(in, nullptr, false);
+    if (written.is_object()) {
+      written.update(perception_json(*report.perception));
+      std::ofstream(out / "metrics.json") << written.dump(2) << "\n";
+    }
+  }
   if (o.json) {
     nlohmann::json j = hil::to_json(m);
+    if (report.perception) j.update(perception_json(*report.perception));
     j["plans"] = report.plans;
     j["plan_median_ms"] = report.plan_median_ms;
     j["local_replans"] = report.local_replans;
@@ -73,6 +92,12 @@ int run_fly(const FlyOptions& o) {
         m.mean_camera_separation_deg, m.tracking_rms_m, report.plans, report.plan_median_ms,
         report.local_replans, report.local_replan_median_ms, out.string(),
         options.bench.video_dir.empty() ? "" : ", camera-N.mp4");
+    if (report.perception) {
+      std::cout << fmt::format("perception: actor position RMS {:.2f} m (2+ cameras), 2 s forecast error {:.2f} m; "
+                               "fixes {} triangulated, {} from size, {} frame sets without her\n",
+                               report.perception->actor_position_rms_m, report.perception->forecast_2s_error_m,
+                               report.perception->triangulated, report.perception->from_size, report.perception->unseen);
+    }
     for (const hil::Collision& c : m.collisions) {
       std::cout << fmt::format("  collision at {:.2f} s: drone {} with {}\n", c.time, c.drone, c.with);
     }
@@ -94,6 +119,9 @@ Runner add_fly_command(CLI::App& app) {
   cmd->add_flag("--no-render", options->no_render, "Judge from geometry only: no camera images at all");
   cmd->add_flag("--json", options->json, "Print metrics.json (and the planner figures) on stdout");
   cmd->add_flag("--realtime", options->realtime, "Pace the flight to the wall clock (default: lock-step, as fast as it goes)");
+  cmd->add_flag("--perception", options->perception,
+                "Plan on the actor as the cameras see her (detection, triangulation, Kalman forecast) instead of her script")
+      ->excludes("--no-render");
   return [options]() { return run_fly(*options); };
 }
 

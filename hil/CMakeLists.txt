@@ -13,9 +13,9 @@ target_link_libraries(cinemesh_hil
   PRIVATE cinemesh_render ccd opencv_imgproc opencv_imgcodecs fmt::fmt cinemesh_warnings)
 
 # cinemesh_hil_flight: the whole stack in one process on the bench's clock (deterministic).
-add_library(cinemesh_hil_flight src/in_process_flight.cpp)
+add_library(cinemesh_hil_flight src/actor_perception.cpp src/in_process_flight.cpp)
 target_include_directories(cinemesh_hil_flight PUBLIC include)
-target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight PRIVATE cinemesh_planner cinemesh_warnings)
+target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight cinemesh_fusion PRIVATE cinemesh_planner cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

@@ -273,6 +273,24 @@ TEST(CinemeshFly, AShortFlightWritesMetricsPictureAndVideos) {
   }
 }
 
+TEST(CinemeshFly, PlansOnWhatTheCamerasSee) {
+  // Suburban's walk: the planner flies on the actor as detection, triangulation and the
+  // filter have her, never on her script; the bench judges against ground truth.
+  const auto dir = fresh_dir("fly_perception");
+  const CommandResult r = run("fly --scenario suburban --perception --no-video --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("perception: actor position RMS"), std::string::npos) << r.out;
+  std::ifstream metrics_file(dir / "metrics.json");
+  const auto m = nlohmann::json::parse(metrics_file);
+  SCOPED_TRACE(m.dump(1));
+  EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.3) << "issue 6 target, while 2+ cameras see her";
+  EXPECT_LE(m["forecast_2s_error_m"].get<double>(), 0.6) << "issue 6 target for walking";
+  EXPECT_GT(m["perception_fixes"]["triangulated"].get<int>(), 100);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
+  EXPECT_NE(run("fly --perception --no-render").exit_code, 0) << "perception needs the cameras";
+}
+
 TEST(CinemeshFly, BadScenarioAndOptionsFailClearly) {
   CommandResult r = run("fly --scenario no-such-place");
   EXPECT_NE(r.exit_code, 0);

@@ -2,6 +2,7 @@
 // where the actor is: hit rate, pixel error, silence when the actor is out of view,
 // partial occlusion, other drones in the frame.
 
+#include "cinemesh/hil/actor_perception.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
 
@@ -103,6 +104,31 @@ TEST(ActorDetector, SeesThePartsOfAnActorBehindAPole) {
   ASSERT_TRUE(unoccluded.has_value());
   EXPECT_LT(found->pixels, unoccluded->pixels) << "the pole hides some of her";
   EXPECT_NEAR(found->box.width, unoccluded->box.width, 2) << "the box spans the whole silhouette";
+}
+
+TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  scene.actor_base = Vec3(3.0, -2.0, 0.0);
+  const Vec3 middle = scene.actor_base + Vec3(0, 0, 0.9);
+  const std::vector<CameraPose> poses{looking_at(middle, 9.0, 0.4, 3.0), looking_at(middle, 7.0, 2.2, 2.0)};
+  std::vector<cv::Mat> frames(2);
+  for (std::size_t i = 0; i < 2; ++i) renderer.render(poses[i], scene, frames[i]);
+  hil::ActorPerception perception(CameraModel{}, scene.actor_height);
+  // A detection at the image centre points along the camera's axis.
+  ActorDetection centred;
+  centred.center = cv::Point2d(320, 180);
+  centred.box = cv::Rect(310, 150, 20, 60);
+  const ActorRay axis = perception.ray(poses[0], centred);
+  EXPECT_LT((axis.direction.normalized() - hil::CameraFrame(poses[0]).forward).norm(), 1e-9);
+  EXPECT_GT(axis.angular_height, 0.0);
+  EXPECT_FALSE(perception.tracking());
+  perception.observe(0.0, frames, poses);
+  ASSERT_TRUE(perception.tracking());
+  const auto now = perception.forecast(0.0, 2.0, 2, Vec3::Zero());
+  ASSERT_EQ(now.size(), 2U);
+  EXPECT_LT((now[0].position - middle).head<2>().norm(), 0.1) << "triangulated from the two frames";
+  EXPECT_EQ(perception.figures().triangulated, 1U);
 }
 
 TEST(ActorDetector, RefusesAnImageThatIsNotBgr) {

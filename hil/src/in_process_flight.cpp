@@ -56,10 +56,22 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   std::vector<double> plan_ms, replan_ms;
   const int physics_per_tick = std::max(1, static_cast<int>(std::lround(options.control_period / options.bench.physics_dt)));
   const int ticks_per_plan = std::max(1, static_cast<int>(std::lround(options.plan_period / options.control_period)));
-  const auto forecast_trajectory = [&](double t) {
+  if (options.perception && !options.bench.render) throw std::invalid_argument("perception needs the cameras rendered");
+  std::optional<ActorPerception> perception;
+  if (options.perception) perception.emplace(options.bench.camera, scenario.actor.height);
+  const Vec3 call_sheet = bench.actor().position;  // where the actor stands before the shoot
+  std::uint64_t frames_seen = 0;
+  // The actor's forecast for the local planners: from her script, or from perception.
+  const auto forecast_trajectory = [&](double script_t) {
     std::vector<Vec3> points;
     const LocalPlannerConfig& local = options.onboard.local;
-    for (int k = 0; k <= local.free_waypoints; ++k) points.push_back(bench.script().state_at(t + k * local.dt).position);
+    if (perception) {
+      for (const ActorState& a : perception->forecast(bench.time(), local.dt, local.free_waypoints + 1, call_sheet)) {
+        points.push_back(a.position);
+      }
+    } else {
+      for (int k = 0; k <= local.free_waypoints; ++k) points.push_back(bench.script().state_at(script_t + k * local.dt).position);
+    }
     return Trajectory(bench.time(), local.dt, std::move(points));
   };
   // Phases: take off; climb to the start positions; film; return to the start positions
@@ -110,11 +122,24 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
     const Phase phase = mission.phase();
     const bool landing = phase == Phase::Land;
 
-    // The master at 5 Hz, on the actor's script (perception replaces it in issue 6).
+    // Perception on each new set of camera frames (the cameras film at 15 fps).
+    if (perception && bench.frames_rendered() != frames_seen) {
+      frames_seen = bench.frames_rendered();
+      std::vector<cv::Mat> frames;
+      std::vector<CameraPose> poses;
+      for (int i = 0; i < n; ++i) {
+        frames.push_back(bench.frame(i));
+        poses.push_back(bench.camera_pose(i));
+      }
+      perception->observe(t, frames, poses);
+      if (bench.shooting()) perception->judge(t, bench.actor().position);
+    }
+    // The master at 5 Hz, on the actor's script or on what the cameras see.
     if (phase == Phase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
       PlanningInput input;
-      input.actor = actor_forecast(bench.script(), bench.script_time(), planner_config.lattice.steps,
-                                   planner_config.lattice.step_dt);
+      input.actor = perception ? perception->forecast(t, planner_config.lattice.step_dt, planner_config.lattice.steps + 1, call_sheet)
+                               : actor_forecast(bench.script(), bench.script_time(), planner_config.lattice.steps,
+                                                planner_config.lattice.step_dt);
       for (LocalAirframe* drone : drones) input.drones.push_back(drone->state().position);
       const auto started = std::chrono::steady_clock::now();
       const Plan plan = planner.plan(input);
@@ -157,6 +182,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   }
   report.all_landed = mission.all_landed();
   report.metrics = bench.metrics();
+  if (perception) report.perception = perception->figures();
   report.plans = plan_ms.size();
   report.plan_median_ms = median(plan_ms);
   for (const auto& controller : controllers) report.local_replans += controller->statistics().replans;

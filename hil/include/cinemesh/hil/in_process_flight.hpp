@@ -7,6 +7,7 @@
 /// positions, the shoot, landing. The distributed flight runs the same parts as
 /// separate processes over DDS and ARSDK3.
 
+#include "cinemesh/hil/actor_perception.hpp"
 #include "cinemesh/hil/bench.hpp"
 #include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
@@ -21,6 +22,9 @@ struct FlightOptions {
   double plan_period = 0.2;     ///< The master's replanning period [s].
   double control_period = 0.02; ///< The onboard tick [s] (50 Hz).
   bool realtime = false;        ///< Pace simulated time to the wall clock (demos); default lock-step, as fast as it goes.
+  /// Plan on the actor as the cameras see her (detection, fusion, forecast: ActorPerception)
+  /// instead of her script; needs rendering.
+  bool perception = false;
   BenchConfig bench;
   FlightControllerConfig onboard;
   /// Called about once per simulated second with the bench (progress display).
@@ -36,6 +40,7 @@ struct FlightReport {
   double local_replan_median_ms = 0.0;
   bool all_landed = false;
   GuardCounts guard;  ///< What the command guard changed, by kind.
+  std::optional<PerceptionFigures> perception;  ///< With FlightOptions::perception.
 };
 
 /// Flies @p scenario; writes the bench's outputs (metrics.json, topdown.png, videos
