@@ -209,6 +209,8 @@ std::vector<Vec3> YamlFields::list_of_vec3(const std::string& key) {
 void YamlFields::reject_unknown_keys() const {
   if (!node_ || !node_.IsMap()) return;
   for (const auto& entry : node_) {
+    // A flow mapping like {base: [1, 2],[3, 4]} makes a list a key: no name at all.
+    if (!entry.first.IsScalar()) fail_at(entry.first, "", "expected a key name, got " + describe(entry.first));
     const std::string key = entry.first.as<std::string>();
     if (!read_.contains(key)) {
       std::string known;

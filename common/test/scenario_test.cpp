@@ -116,6 +116,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"min: [-10, -10, 0]", "min: [-10, -10]", "world.bounds.min: expected a list of 3 numbers"},
         BadCase{"type: box", "type: pyramid", "obstacles[0].type: expected one of box, cylinder, tree, wall"},
         BadCase{"size: [1, 1, 2]", "size: [1, -1, 2]", "obstacles[0].size: every edge must be positive"},
+        // Found by the fuzzer: a flow mapping that makes a list a key (yaml-cpp threw its own exception).
+        BadCase{"size: [1, 1, 2]", "size: [1, 1, 2],[3, 4]", "obstacles[0]: expected a key name, got"},
         BadCase{"trunk_height: 2, ", "", "obstacles[1].trunk_height: required key is missing"},
         BadCase{"start: [0, 0]", "start: [50, 0]", "actor.start: point (50, 0, 0) lies outside world.bounds"},
         BadCase{"{to: [5, 0], speed: 1.0}", "{to: [5, 0], speed: 0}", "actor.path[0].speed: expected a number in"},
