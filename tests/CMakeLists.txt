@@ -35,8 +35,9 @@ set_tests_properties(mesh.namespaces faults.partition PROPERTIES LABELS mesh TIM
 # A secure flight (DDS Security on every node) against the same flight in the open.
 add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
 set_tests_properties(secure.flight PROPERTIES LABELS faults TIMEOUT 300)
-# Faults injected into the distributed flight (label `faults`: run by the dev and asan
-# presets, and with the scenario suite by the `suite` preset).
+# Faults injected into the distributed flight (label `faults`: run by the dev preset, and
+# with the scenario suite by the `suite` preset; they pass under the sanitizers too,
+# which CI leaves out for time: README).
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AStandbyPlannerTakesOverFromAKilledMaster)
 add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)
