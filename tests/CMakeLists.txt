@@ -66,4 +66,6 @@ target_compile_definitions(security_tests PRIVATE
   CINEMESH_SECURITY_PEER="$<TARGET_FILE:security_peer>"
   CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
 add_dependencies(security_tests cinemesh security_peer)
-gtest_discover_tests(security_tests PROPERTIES TIMEOUT 120 ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")
+# Label `security`: left out of the tsan preset (its threads are the plugins' and OpenSSL's,
+# which TSan does not see; and 3 processes a case are slow under it).
+gtest_discover_tests(security_tests PROPERTIES TIMEOUT 120 LABELS security ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")
