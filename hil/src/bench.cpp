@@ -1,5 +1,7 @@
 #include "cinemesh/hil/bench.hpp"
 
+#include "percent.hpp"
+
 #include "cinemesh/common/occupancy_grid.hpp"
 #include "cinemesh/common/topdown_canvas.hpp"
 
@@ -15,10 +17,6 @@ namespace {
 
 bool airborne(const BebopState& s) {
   return arsdk::piloted(s.flying_state);
-}
-
-double percent(std::uint64_t part, std::uint64_t whole) {
-  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
 }
 
 }  // namespace

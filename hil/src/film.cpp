@@ -1,6 +1,7 @@
 #include "cinemesh/hil/film.hpp"
 
 #include "cinemesh/hil/camera_renderer.hpp"
+#include "percent.hpp"
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -33,8 +34,6 @@ cv::VideoWriter open_video(const std::filesystem::path& file, double rate, cv::S
   if (!video.isOpened()) throw std::runtime_error("cannot write video " + file.string());
   return video;
 }
-
-double percent(std::uint64_t part, std::uint64_t whole) { return whole == 0 ? 0.0 : 100.0 * part / whole; }
 
 }  // namespace
 
