@@ -98,6 +98,9 @@ std::string MeshNetwork::dds_config() const {
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
+      <!-- A node cut off for longer than its lease is forgotten, and found again at the next
+           announcement (30 s by default): announce every second. -->
+      <SPDPInterval>1 s</SPDPInterval>
       <Peers>
 {}      </Peers>
     </Discovery>

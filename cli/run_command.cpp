@@ -127,7 +127,9 @@ std::string dds_config_text(std::string config, const std::vector<Fault>& faults
     // (30 s by default): announce every second.
     const std::string discovery_end = "    </Discovery>";
     if (config.rfind(discovery_end) == std::string::npos) throw std::logic_error("DDS configuration without Discovery");
-    config.insert(config.rfind(discovery_end), "      <SPDPInterval>1 s</SPDPInterval>\n");
+    if (config.find("<SPDPInterval>") == std::string::npos) {  // the mesh's configuration has it already
+      config.insert(config.rfind(discovery_end), "      <SPDPInterval>1 s</SPDPInterval>\n");
+    }
     // Lost packets are resent on the next heartbeat and NACK: make those quick, so
     // that a lock-step tick (20 ms) does not wait out the default 100 ms.
     config.insert(config.rfind(end),

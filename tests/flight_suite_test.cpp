@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <tuple>
+#include <vector>
 
 namespace {
 
@@ -22,6 +24,30 @@ nlohmann::json read_metrics(const std::filesystem::path& dir) {
   std::ifstream in(dir / "metrics.json");
   if (!in) return {};
   return nlohmann::json::parse(in, nullptr, false);
+}
+
+/// What a failed flight leaves to read: the launcher's summary, the bench's verdict and
+/// every node's warnings and errors (CI keeps nothing but this output).
+std::string flight_story(const cinemesh::testing::CommandResult& r, const std::filesystem::path& dir) {
+  std::string story = "exit " + std::to_string(r.exit_code) + "\n" + r.out;
+  const nlohmann::json m = read_metrics(dir);
+  if (m.is_object()) {
+    for (const char* key : {"all_landed", "collisions", "lost_nodes", "faults", "late_ticks"}) {
+      if (m.contains(key)) story += std::string(key) + ": " + m[key].dump() + "\n";
+    }
+  }
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "logs", ec)) {
+    if (entry.path().extension() != ".log") continue;
+    std::ifstream log(entry.path());
+    std::vector<std::string> notable;
+    for (std::string line; std::getline(log, line);) {
+      if (line.find("[warning]") != std::string::npos || line.find("[error]") != std::string::npos) notable.push_back(line);
+    }
+    story += "--- " + entry.path().filename().string() + ": " + std::to_string(notable.size()) + " warnings and errors\n";
+    for (std::size_t i = notable.size() > 25 ? notable.size() - 25 : 0; i < notable.size(); ++i) story += notable[i] + "\n";
+  }
+  return story;
 }
 
 /// Drops what depends on the wall clock, and what only `cinemesh run` adds: the rest
@@ -64,7 +90,7 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   // yet held to a target: docs/targets.md).
   EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 0) << flight_story(r, dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
@@ -81,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
 TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
   const auto dir = fresh_dir("fault_failover");
   const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-master@15 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_TRUE(m["all_landed"].get<bool>());
@@ -102,7 +128,7 @@ TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
   const auto dir = fresh_dir("fault_restart");
   const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-drone:1@12 --fault restart-drone:1@20 --out " +
                      dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   EXPECT_NE(r.err.find("fault restart-drone:1@20: restarted onboard-1 and standby-1"), std::string::npos) << r.err;
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());
@@ -123,7 +149,7 @@ TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
   const auto dir = fresh_dir("fault_loss");
   const auto r =
       run("run --no-video --scenario open-field --drones 3 --duration 10 --fault link-loss:0.2 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   std::ifstream config(dir / "cyclonedds.xml");
   const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
   EXPECT_NE(xml.find("<XmitLossiness>200</XmitLossiness>"), std::string::npos) << xml;
@@ -139,7 +165,7 @@ TEST(Faults, FrozenTelemetryIsALostLinkUntilItFlowsAgain) {
   const auto dir = fresh_dir("fault_freeze");
   const auto r = run("run --no-video --scenario open-field --drones 2 --duration 20 --fault freeze-telemetry:1@10+3 --out " +
                      dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_TRUE(m["all_landed"].get<bool>());
@@ -156,7 +182,7 @@ TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   const auto dir = fresh_dir("fault_master");
   const auto r =
       run("run --no-video --scenario open-field --drones 2 --standbys 0 --fault kill-master@15 --out " + dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   EXPECT_NE(r.err.find("fault kill-master@15: killed master"), std::string::npos) << r.err;
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());
@@ -239,7 +265,7 @@ TEST(Mesh, APartitionedDroneIsFlownAroundThenRejoins) {
   const auto dir = fresh_dir("mesh_partition");
   const auto r = run("run --no-video --mesh --scenario narrow-gap --drones 2 --duration 6 --fault partition:1@5+2 --out " +
                      dir.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   EXPECT_NE(r.err.find("drone 1's link down"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("drone 1's link up again"), std::string::npos) << r.err;
   const nlohmann::json m = read_metrics(dir);
