@@ -33,6 +33,12 @@ if(NOT CINEMESH_DDS_SECURITY_PLUGIN_DIR)
 endif()
 target_compile_definitions(cinemesh_dds PRIVATE CINEMESH_DDS_SECURITY_PLUGIN_DIR="${CINEMESH_DDS_SECURITY_PLUGIN_DIR}")
 
+# cinemesh_camera: the camera's geometry (pinhole model, pose, projection, rays), shared by
+# the bench's renderer and the onboard detector.
+add_library(cinemesh_camera src/camera.cpp)
+target_include_directories(cinemesh_camera PUBLIC include)
+target_link_libraries(cinemesh_camera PUBLIC cinemesh_common opencv_core PRIVATE cinemesh_warnings)
+
 # cinemesh_render: top-down pictures (OpenCV), kept apart so the lean libraries stay OpenCV-free.
 add_library(cinemesh_render src/topdown_canvas.cpp)
 target_include_directories(cinemesh_render PUBLIC include)

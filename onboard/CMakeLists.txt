@@ -28,7 +28,7 @@ target_link_libraries(cinemesh_flight PUBLIC cinemesh_local_planner cinemesh_tra
 # cinemesh_detection: the actor in a camera frame (OpenCV).
 add_library(cinemesh_detection src/actor_detector.cpp)
 target_include_directories(cinemesh_detection PUBLIC include)
-target_link_libraries(cinemesh_detection PUBLIC opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
+target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

@@ -6,6 +6,7 @@
 /// culled, far bodies drawn first), the actor in a colour nothing else has, and the
 /// other drones. Frames are what detection (onboard) and the director consume.
 
+#include "cinemesh/common/camera.hpp"
 #include "cinemesh/common/obstacles.hpp"
 
 #include <opencv2/core.hpp>
@@ -14,39 +15,6 @@
 #include <vector>
 
 namespace cinemesh::hil {
-
-/// Image size and field of view (Bebop 2: about 80 x 50 degrees).
-struct CameraModel {
-  int width = 640;
-  int height = 360;
-  double horizontal_fov = deg_to_rad(80.0);
-  double vertical_fov = deg_to_rad(50.0);
-  double near = 0.1;  ///< Nearer geometry is clipped [m].
-  double fx() const;
-  double fy() const;
-};
-
-/// Where a camera is and where it looks.
-struct CameraPose {
-  Vec3 position = Vec3::Zero();
-  double yaw = 0.0;   ///< ENU heading of the drone [rad].
-  double tilt = 0.0;  ///< Gimbal tilt, positive up [rad].
-  double pan = 0.0;   ///< Gimbal pan, positive right [rad].
-};
-
-/// The camera's axes in the world: x right, y down, z forward (OpenCV's convention).
-struct CameraFrame {
-  Vec3 origin, right, down, forward;
-  explicit CameraFrame(const CameraPose& pose);
-  /// The point in camera coordinates.
-  Vec3 to_camera(const Vec3& world) const;
-};
-
-/// The pixel of a world point, if it is in front of the camera (it may lie outside the image).
-std::optional<cv::Point2d> project(const CameraModel& model, const CameraPose& pose, const Vec3& world);
-
-/// Whether a world point is in front of the camera and inside the image.
-bool in_view(const CameraModel& model, const CameraPose& pose, const Vec3& world);
 
 /// What moves in a frame besides the static world.
 struct DynamicScene {

@@ -6,7 +6,7 @@
 /// constant-velocity Kalman filter on her ground position (Eigen) smooths the fixes,
 /// gives her heading from motion and forecasts her path.
 
-#include "cinemesh/common/geometry.hpp"
+#include "cinemesh/common/actor_ray.hpp"
 
 #include <Eigen/Dense>
 
@@ -14,13 +14,6 @@
 #include <vector>
 
 namespace cinemesh {
-
-/// One camera's sighting of the actor's middle: a ray from the camera.
-struct ActorRay {
-  Vec3 origin = Vec3::Zero();     ///< The camera's position [m].
-  Vec3 direction = Vec3::UnitX(); ///< Towards the actor's middle (need not be unit length).
-  double angular_height = 0.0;    ///< The actor's apparent height seen from the camera [rad].
-};
 
 /// The point nearest, in the least-squares sense, to every ray's line; nullopt with
 /// fewer than two rays or when they are too close to parallel (under about 2 deg apart)
