@@ -60,7 +60,7 @@ int run_hil_bench(bool json, bool quick) {
   std::filesystem::remove_all(video_dir);
 
   // The renderer alone: one camera's frame of the street from the drones' typical viewpoints.
-  const hil::CameraRenderer renderer(hil::CameraModel{}, scenario.obstacles);
+  const hil::CameraRenderer renderer(CameraModel{}, scenario.obstacles);
   hil::DynamicScene scene;
   scene.actor_base = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
   scene.drones = {Vec3(0, 6, 3), Vec3(6, 0, 3)};
@@ -75,7 +75,7 @@ int run_hil_bench(bool json, bool quick) {
     const double angle = 2.0 * std::numbers::pi * k / frames;
     const Vec3 position = scene.actor_base + Vec3(6.0 * std::cos(angle), 6.0 * std::sin(angle), 3.0);
     auto start = Clock::now();
-    renderer.render(hil::CameraPose{position, angle + std::numbers::pi, deg_to_rad(-20.0), 0.0}, scene, image);
+    renderer.render(CameraPose{position, angle + std::numbers::pi, deg_to_rad(-20.0), 0.0}, scene, image);
     frame_ms.push_back(milliseconds_since(start));
     // Detection, against its floor: the colour threshold alone over the same frame.
     start = Clock::now();

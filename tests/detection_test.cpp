@@ -16,8 +16,6 @@
 namespace cinemesh {
 namespace {
 
-using hil::CameraModel;
-using hil::CameraPose;
 using hil::CameraRenderer;
 using hil::DynamicScene;
 
@@ -37,7 +35,7 @@ struct Shot {
 Shot render(const CameraRenderer& renderer, const CameraPose& pose, const DynamicScene& scene) {
   Shot shot;
   renderer.render(pose, scene, shot.image);
-  shot.truth = hil::project(renderer.model(), pose, scene.actor_base + Vec3(0, 0, 0.5 * scene.actor_height));
+  shot.truth = project(renderer.model(), pose, scene.actor_base + Vec3(0, 0, 0.5 * scene.actor_height));
   return shot;
 }
 
@@ -85,7 +83,7 @@ TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {
   CameraPose away = looking_at(Vec3(0, 0, 0.9), 8.0, 0.0, 2.0);
   away.yaw += std::numbers::pi;  // turned round
   const Shot shot = render(renderer, away, scene);
-  EXPECT_FALSE(shot.truth && hil::in_view(renderer.model(), away, scene.actor_base));
+  EXPECT_FALSE(shot.truth && in_view(renderer.model(), away, scene.actor_base));
   EXPECT_FALSE(ActorDetector().detect(shot.image).has_value());
 }
 
@@ -120,7 +118,7 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   centred.center = cv::Point2d(320, 180);
   centred.box = cv::Rect(310, 150, 20, 60);
   const ActorRay axis = perception.ray(poses[0], centred);
-  EXPECT_LT((axis.direction.normalized() - hil::CameraFrame(poses[0]).forward).norm(), 1e-9);
+  EXPECT_LT((axis.direction.normalized() - CameraFrame(poses[0]).forward).norm(), 1e-9);
   EXPECT_GT(axis.angular_height, 0.0);
   EXPECT_FALSE(perception.tracking());
   perception.observe(0.0, frames, poses);
