@@ -19,7 +19,7 @@ gtest_discover_tests(closed_loop_tests)
 
 # Actor detection and perception on the bench's rendered frames, against ground truth.
 add_executable(detection_tests detection_test.cpp)
-target_link_libraries(detection_tests PRIVATE cinemesh_detection cinemesh_hil cinemesh_hil_flight GTest::gtest_main cinemesh_warnings)
+target_link_libraries(detection_tests PRIVATE cinemesh_autopilot cinemesh_detection cinemesh_hil cinemesh_hil_flight GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(detection_tests)
 
 # The distributed flight as a whole (each case runs `cinemesh run`).

@@ -3,10 +3,13 @@
 // partial occlusion, other drones in the frame.
 
 #include "cinemesh/hil/actor_perception.hpp"
+#include "cinemesh/hil/bebop_emulator.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
+#include "cinemesh/onboard/bebop_autopilot.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +77,63 @@ TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
   EXPECT_LT(errors.back(), 6.0) << "worst pixel error";
+}
+
+TEST(ActorDetector, StaysAccurateOnTheStreamsJpegFrames) {
+  // The emulator streams JPEG (quality 90): its ringing must not cost the detector her.
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  scene.drones = {Vec3(4, 4, 3)};
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
+  const ActorDetector detector;
+  int hits = 0;
+  std::vector<double> errors;
+  std::vector<std::uint8_t> jpeg;
+  for (int k = 0; k < 200; ++k) {
+    const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene);
+    ASSERT_TRUE(cv::imencode(".jpg", shot.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}));
+    const auto found = detector.detect(cv::imdecode(jpeg, cv::IMREAD_COLOR));
+    if (!found) continue;
+    ++hits;
+    errors.push_back(cv::norm(found->center - *shot.truth));
+  }
+  EXPECT_GE(hits, 190) << hits << " of 200";
+  ASSERT_FALSE(errors.empty());
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
+}
+
+TEST(BebopVideo, TheEmulatorStreamsFramesOnceAskedAndTheyArriveWhole) {
+  using namespace std::chrono_literals;
+  const CameraRenderer renderer(CameraModel{}, {});
+  const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), 8.0, 0.3, 3.0), DynamicScene{});
+  hil::BebopEmulator drone(hil::BebopModel{}, Vec3::Zero(), 0.0, GeoOrigin{});
+  BebopConfig config;
+  config.drone = net::Endpoint{"127.0.0.1", drone.discovery_port()};
+  BebopAutopilot autopilot(config);
+  autopilot.connect();
+  const auto wait_for_frame = [&] {
+    for (int i = 0; i < 200; ++i) {
+      if (auto bytes = autopilot.take_video_frame()) return bytes;
+      std::this_thread::sleep_for(5ms);
+    }
+    return std::optional<std::vector<std::uint8_t>>{};
+  };
+  drone.camera_frame(shot.image);
+  EXPECT_FALSE(wait_for_frame()) << "no stream before VideoEnable";
+  ASSERT_EQ(autopilot.enable_video(true).get(), CommandOutcome::Acknowledged);
+  drone.camera_frame(shot.image);
+  const auto bytes = wait_for_frame();
+  ASSERT_TRUE(bytes);
+  const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
+  ASSERT_EQ(image.size(), shot.image.size());
+  const auto sent = ActorDetector().detect(shot.image), received = ActorDetector().detect(image);
+  ASSERT_TRUE(sent && received);
+  EXPECT_LT(cv::norm(sent->center - received->center), 1.0);
+  EXPECT_EQ(drone.statistics().video_frames_sent, 1U);
+  EXPECT_EQ(autopilot.link_status().video_frames, 1U);
+  EXPECT_EQ(autopilot.link_status().video_frames_dropped, 0U);
 }
 
 TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {

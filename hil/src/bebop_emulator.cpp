@@ -1,5 +1,7 @@
 #include "cinemesh/hil/bebop_emulator.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -202,6 +204,9 @@ void BebopEmulator::on_command(const arsdk::Frame& frame) {
   } else if (is(command::kCameraOrientation)) {
     if (const auto camera = arsdk::decode_camera_orientation(frame.payload)) flight_.set_camera(camera->tilt, camera->pan);
     else ++statistics_.malformed_commands;
+  } else if (is(command::kVideoEnable)) {
+    if (const auto enable = arsdk::decode_video_enable(frame.payload)) video_enabled_ = *enable;
+    else ++statistics_.malformed_commands;
   } else if (is(command::kTakeOff) || is(command::kLanding) || is(command::kEmergency) || is(command::kFlatTrim) ||
              is(command::kAllStates)) {
     if (!bare) {
@@ -216,6 +221,19 @@ void BebopEmulator::on_command(const arsdk::Frame& frame) {
     report_flying_state();
   } else {
     ++statistics_.unknown_commands;
+  }
+}
+
+void BebopEmulator::camera_frame(const cv::Mat& bgr) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!video_enabled_ || bgr.empty()) return;
+    // Quality 90 keeps the actor's flat colour within the detector's tolerance.
+    if (!cv::imencode(".jpg", bgr, jpeg_, {cv::IMWRITE_JPEG_QUALITY, 90})) return;
+    ++statistics_.video_frames_sent;
+  }
+  for (const arsdk::VideoFragment& fragment : arsdk::fragment_video_frame(video_frame_number_++, jpeg_)) {
+    link_.send_low_latency(arsdk::buffer::kVideoData, arsdk::encode_video_fragment(fragment));
   }
 }
 

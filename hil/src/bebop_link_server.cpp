@@ -45,6 +45,13 @@ void BebopLinkServer::send_event(std::vector<std::uint8_t> payload, bool acknowl
   flush(Clock::now(), !config_.paced);
 }
 
+void BebopLinkServer::send_low_latency(std::uint8_t buffer, std::vector<std::uint8_t> payload) {
+  std::lock_guard lock(mutex_);
+  if (!controller_) return;
+  session_.send(buffer, std::move(payload), arsdk::FrameType::LowLatency);
+  flush(Clock::now(), false);
+}
+
 void BebopLinkServer::pump() {
   std::lock_guard lock(mutex_);
   flush(Clock::now(), true);

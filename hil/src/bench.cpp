@@ -197,6 +197,7 @@ void Bench::shoot_frames() {
     }
     if (config_.render) {
       renderer_.render(pose, scene, frames_[i]);
+      airframes_[i]->camera_frame(frames_[i]);
       ++metrics_.frames;
       if (!config_.video_dir.empty()) {
         if (!videos_[i].isOpened()) {

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 
 namespace cinemesh {
@@ -143,6 +144,15 @@ std::future<CommandOutcome> BebopAutopilot::emergency() {
   return send_acknowledged(arsdk::buffer::kEmergency, arsdk::encode_command(arsdk::command::kEmergency));
 }
 
+std::future<CommandOutcome> BebopAutopilot::enable_video(bool on) {
+  return send_acknowledged(arsdk::buffer::kCommandAck, arsdk::encode_video_enable(on));
+}
+
+std::optional<std::vector<std::uint8_t>> BebopAutopilot::take_video_frame() {
+  std::lock_guard lock(mutex_);
+  return std::exchange(video_frame_, std::nullopt);
+}
+
 void BebopAutopilot::set_piloting(const PilotingCommand& command) {
   std::lock_guard lock(mutex_);
   piloting_ = command;
@@ -179,6 +189,8 @@ LinkStatus BebopAutopilot::link_status() const {
   status.pcmd_sent = pcmd_sent_;
   status.resends = s.resends;
   status.failed_commands = s.failed;
+  status.video_frames = video_.frames();
+  status.video_frames_dropped = video_.dropped_frames() + video_.rejected_fragments() + malformed_video_;
   status.last_error = !last_error_.empty() ? last_error_ : session_.last_error();
   return status;
 }
@@ -291,6 +303,15 @@ void BebopAutopilot::flush(Clock::time_point now) {
 
 void BebopAutopilot::handle(const arsdk::Frame& frame, Clock::time_point now) {
   namespace command = arsdk::command;
+  if (frame.buffer == arsdk::buffer::kVideoData) {
+    if (const auto fragment = arsdk::decode_video_fragment(frame.payload)) {
+      if (auto whole = video_.add(*fragment)) video_frame_ = std::move(*whole);
+    } else {
+      ++malformed_video_;
+      last_error_ = "a video fragment of " + std::to_string(frame.payload.size()) + " bytes with a bad header";
+    }
+    return;
+  }
   const std::optional<arsdk::CommandId> id = arsdk::command_of(frame.payload);
   if (!id) {
     ++malformed_commands_;

@@ -6,6 +6,8 @@
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/onboard/arsdk_codec.hpp"
 
+#include <opencv2/core/mat.hpp>
+
 namespace cinemesh::hil {
 
 /// Ground truth of one emulated drone.
@@ -30,6 +32,9 @@ class Airframe {
   virtual BebopState state() const = 0;
   /// Motors off after a collision.
   virtual void crash() = 0;
+  /// The camera's newest image (8-bit BGR), for the drone to stream to its controller;
+  /// an airframe flown in process has nobody to send it to.
+  virtual void camera_frame(const cv::Mat& /*bgr*/) {}
 };
 
 }  // namespace cinemesh::hil

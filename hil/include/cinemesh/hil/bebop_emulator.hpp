@@ -77,6 +77,7 @@ struct BebopEmulatorStatistics {
   std::uint64_t commands_received = 0;   ///< Every command frame, PCMD included.
   std::uint64_t unknown_commands = 0;    ///< Not an ardrone3/common command the emulator models.
   std::uint64_t malformed_commands = 0;  ///< A known command with bad arguments.
+  std::uint64_t video_frames_sent = 0;   ///< Camera frames streamed (JPEG, in ARStream fragments).
 };
 
 /// The flight model behind a Bebop's ARSDK3 link, with telemetry at the Bebop's rates.
@@ -99,6 +100,9 @@ class BebopEmulator final : public Airframe {
   bool telemetry_frozen() const;
   /// A crash: motors cut (the bench calls this on a collision).
   void crash() override;
+  /// Streams @p bgr to the controller, once it asked for video (MediaStreaming.VideoEnable):
+  /// JPEG (a real Bebop sends H.264) cut into ARStream fragments on buffer 125.
+  void camera_frame(const cv::Mat& bgr) override;
 
  private:
   void on_command(const arsdk::Frame& frame);
@@ -115,6 +119,9 @@ class BebopEmulator final : public Airframe {
   int reported_battery_ = -1;
   bool telemetry_frozen_ = false;
   bool all_states_requested_ = false;
+  bool video_enabled_ = false;
+  std::uint16_t video_frame_number_ = 0;
+  std::vector<std::uint8_t> jpeg_;  // scratch, reused between frames
   BebopEmulatorStatistics statistics_;
   BebopLinkServer link_;  // last: its threads call on_command and must stop first
 };

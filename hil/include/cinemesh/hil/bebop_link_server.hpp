@@ -58,6 +58,8 @@ class BebopLinkServer {
 
   /// Sends an event payload to the controller (no controller yet: dropped).
   void send_event(std::vector<std::uint8_t> payload, bool acknowledged);
+  /// Sends @p payload as a low-latency frame on @p buffer (video), at once.
+  void send_low_latency(std::uint8_t buffer, std::vector<std::uint8_t> payload);
   /// Sends raw bytes as one datagram to the controller (malformed-input tests).
   void send_raw(std::vector<std::uint8_t> datagram);
   void set_outgoing_filter(OutgoingFilter filter);

@@ -59,6 +59,12 @@ class BebopAutopilot final : public Autopilot {
   /// (lock-step: the telemetry of the last tick is in before the next is computed).
   void drain();
 
+  /// Asks the drone to stream its camera (ardrone3 MediaStreaming.VideoEnable).
+  std::future<CommandOutcome> enable_video(bool on);
+  /// The newest whole camera frame (the stream's bytes: JPEG from the HIL bench) that
+  /// came since the last call; nothing if none did.
+  std::optional<std::vector<std::uint8_t>> take_video_frame();
+
   /// The UDP port the drone sends to (known once connected).
   std::uint16_t d2c_port() const;
 
@@ -95,6 +101,9 @@ class BebopAutopilot final : public Autopilot {
   std::uint64_t malformed_commands_ = 0;
   std::uint64_t foreign_datagrams_ = 0;
   std::uint64_t pcmd_sent_ = 0;
+  arsdk::VideoAssembler video_;
+  std::optional<std::vector<std::uint8_t>> video_frame_;  ///< Newest whole frame, not yet taken.
+  std::uint64_t malformed_video_ = 0;
   std::string last_error_;
   std::atomic<bool> running_{false};
   std::thread thread_;
