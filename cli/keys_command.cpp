@@ -88,14 +88,14 @@ std::string governance_xml() {
 /// The topics @p identity may publish, in the default partition and in its own.
 struct Publishes {
   std::vector<std::string> topics;
-  std::vector<std::string> own_partition_topics;  // drones: state and trajectory in "drone-I" only
+  std::vector<std::string> own_partition_topics;  // drones: state, trajectory, observations in "drone-I" only
 };
 
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
   if (identity == "bench") return {{kClock, kHeartbeat}, {}};
   if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kTickDone, kHeartbeat}, {}};
-  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory}};
+  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation}};
 }
 
 std::string topics_xml(const std::vector<std::string>& topics) {

@@ -131,7 +131,11 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, doub
 std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
                                   std::string& why) {
   Gate gate(now, limits, why);
-  TimedPoints out{m.source, m.counter, m.stamp, m.dt, m.heading, {}, m.wall_stamp};
+  TimedPoints out{m.source, m.counter, m.stamp, m.dt, m.heading, {}, m.wall_stamp, m.seen_by};
+  if (m.seen_by < -1 || m.seen_by > limits.max_drones) {
+    why = "seen_by " + std::to_string(m.seen_by) + " is not -1 (the script) or a number of cameras";
+    return std::nullopt;
+  }
   if (m.source < -1 || m.source >= limits.max_drones) {
     why = "source " + std::to_string(m.source) + " is neither -1 (fusion) nor a camera id";
     return std::nullopt;
@@ -143,12 +147,52 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double no
   return out;
 }
 
+std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, double now, const Limits& limits,
+                                       std::string& why) {
+  Gate gate(now, limits, why);
+  if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp) || !gate.finite(m.frame_stamp, "frame_stamp") ||
+      !gate.finite(m.wall_stamp, "wall_stamp")) {
+    return std::nullopt;
+  }
+  if (m.frame_stamp > m.stamp + 1e-9) {
+    why = "frame_stamp is after the stamp: a frame from the future";
+    return std::nullopt;
+  }
+  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, 0.0, m.wall_stamp};
+  if (!m.seen) return out;
+  if (!gate.point(m.origin, "origin") || !gate.point(m.direction, "direction") ||
+      !gate.finite(m.angular_height, "angular_height") || !gate.finite(m.confidence, "confidence")) {
+    return std::nullopt;
+  }
+  const Vec3 direction = vec(m.direction);
+  if (direction.norm() < 1e-6) {
+    why = "direction is not a direction (zero length)";
+    return std::nullopt;
+  }
+  if (m.angular_height <= 0.0 || m.angular_height >= 3.1) {
+    why = "angular_height " + std::to_string(m.angular_height) + " rad is not in (0, 3.1)";
+    return std::nullopt;
+  }
+  if (m.confidence < 0.0 || m.confidence > 1.0) {
+    why = "confidence " + std::to_string(m.confidence) + " is not in [0, 1]";
+    return std::nullopt;
+  }
+  out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height};
+  out.confidence = m.confidence;
+  return out;
+}
+
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 cinemesh_msg_DroneState to_message(const DroneState& v) {
   return {v.drone, v.stamp, vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent};
+}
+
+cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {
+  return {v.drone, v.stamp, v.frame_stamp, v.seen, vec(v.ray.origin), vec(v.ray.direction), v.ray.angular_height,
+          v.confidence, v.wall_stamp};
 }
 
 PlanMessage::PlanMessage(const Plan& plan) {
@@ -186,6 +230,7 @@ ForecastMessage::ForecastMessage(const TimedPoints& forecast) {
   message_.dt = forecast.dt;
   message_.heading = forecast.heading;
   message_.wall_stamp = forecast.wall_stamp;
+  message_.seen_by = forecast.seen_by;
   point_sequence_at(forecast.points, points_, message_.positions);
 }
 

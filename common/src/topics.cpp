@@ -42,6 +42,8 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
       actor(participant, topic::kActor,
             actor_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
       drone_state(participant, topic::kDroneState, state_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
+      observation(participant, topic::kActorObservation,
+                  observation_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       plan(participant, topic::kPlan,
            plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
       trajectory(participant, topic::kTrajectory,

@@ -110,6 +110,41 @@ TEST(Messages, DroneStatesTrajectoriesAndForecasts) {
   forecast.id = -2;
   EXPECT_FALSE(accept(ForecastMessage(forecast).get(), kNow, kLimits, why));
   EXPECT_NE(why.find("source -2"), std::string::npos);
+  forecast.id = -1;
+  forecast.seen_by = 40;
+  EXPECT_FALSE(accept(ForecastMessage(forecast).get(), kNow, kLimits, why));
+  EXPECT_NE(why.find("seen_by 40"), std::string::npos) << why;
+}
+
+TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
+  ActorObservation seen{2, kNow, kNow - 0.02, true, ActorRay{Vec3(1, 2, 3), Vec3(0, 2, 0), 0.2}, 0.8, 0.0};
+  std::string why;
+  const auto back = accept(to_message(seen), kNow, kLimits, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_TRUE(back->ray.direction.isApprox(Vec3(0, 1, 0))) << "made a unit vector";
+  EXPECT_DOUBLE_EQ(back->frame_stamp, kNow - 0.02);
+  ActorObservation unseen{2, kNow, -1.0, false, ActorRay{Vec3::Zero(), Vec3::Zero(), 0.0}, 0.0, 0.0};
+  EXPECT_TRUE(accept(to_message(unseen), kNow, kLimits, why)) << "no ray to check without a sighting: " << why;
+  const auto rejected = [&](ActorObservation o) { return !accept(to_message(o), kNow, kLimits, why).has_value(); };
+  ActorObservation bad = seen;
+  bad.ray.direction = Vec3::Zero();
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_EQ(why, "direction is not a direction (zero length)");
+  bad = seen;
+  bad.confidence = 1.5;
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_NE(why.find("confidence"), std::string::npos);
+  bad = seen;
+  bad.ray.angular_height = -0.1;
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_NE(why.find("angular_height"), std::string::npos);
+  bad = seen;
+  bad.frame_stamp = kNow + 1.0;
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_EQ(why, "frame_stamp is after the stamp: a frame from the future");
+  bad = seen;
+  bad.drone = 16;
+  EXPECT_TRUE(rejected(bad));
 }
 
 TEST(Messages, RejectionsAreCountedByTopicAndReason) {

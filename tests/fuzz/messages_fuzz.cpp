@@ -57,7 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double now = in.ConsumeFloatingPointInRange<double>(0.0, 1.0e4);
   const msg::Limits limits;
   std::string why;
-  switch (in.ConsumeIntegralInRange<int>(0, 3)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 4)) {
     case 0: {
       std::vector<std::vector<cinemesh_msg_Vector3>> storage(in.ConsumeIntegralInRange<std::size_t>(0, 20));
       std::vector<cinemesh_msg_DroneWaypoints> drones(storage.size());
@@ -113,9 +113,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       round_trips<msg::TrajectoryMessage>(m, now, limits);
       break;
     }
+    case 3: {
+      cinemesh_msg_ActorObservation m{};
+      m.drone = in.ConsumeIntegralInRange<int>(-2, 20);
+      m.stamp = any_double(in);
+      m.frame_stamp = any_double(in);
+      m.seen = in.ConsumeBool();
+      m.origin = {any_double(in), any_double(in), any_double(in)};
+      m.direction = {any_double(in), any_double(in), any_double(in)};
+      m.angular_height = any_double(in);
+      m.confidence = any_double(in);
+      m.wall_stamp = any_double(in);
+      if (const auto observation = msg::accept(m, now, limits, why)) {
+        check(!observation->seen || std::abs(observation->ray.direction.norm() - 1.0) < 1e-9);
+        check(msg::accept(msg::to_message(*observation), now, limits, why).has_value());
+      } else {
+        check(!why.empty());
+      }
+      break;
+    }
     default: {
       std::vector<cinemesh_msg_Vector3> storage = points(in, 80);
       cinemesh_msg_ActorForecast m{};
+      m.seen_by = in.ConsumeIntegralInRange<int>(-3, 20);
       m.source = in.ConsumeIntegralInRange<int>(-3, 20);
       m.counter = in.ConsumeIntegral<std::uint32_t>();
       m.stamp = any_double(in);

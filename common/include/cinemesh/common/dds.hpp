@@ -50,6 +50,7 @@ CINEMESH_MESSAGE(Plan);
 CINEMESH_MESSAGE(ExpectedTrajectory);
 CINEMESH_MESSAGE(Heartbeat);
 CINEMESH_MESSAGE(DirectorCut);
+CINEMESH_MESSAGE(ActorObservation);
 #undef CINEMESH_MESSAGE
 
 /// An owned DDS entity, deleted on destruction.

@@ -6,6 +6,7 @@
 /// counted; it never reaches a planner. Outgoing values become idlc's C structs
 /// through small owning holders (the C structs point into their buffers).
 
+#include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh_messages.h"
 
@@ -35,6 +36,17 @@ struct DroneState {
   int battery_percent = 0;
 };
 
+/// One camera's sighting of the actor (see the IDL's ActorObservation).
+struct ActorObservation {
+  int drone = 0;
+  double stamp = 0.0;
+  double frame_stamp = -1.0;  ///< Negative: no frame yet.
+  bool seen = false;
+  ActorRay ray;               ///< Only when seen.
+  double confidence = 0.0;
+  double wall_stamp = 0.0;
+};
+
 struct Plan {
   int master = 0;   ///< The plan stream (always 0: every planner writes the same instance).
   int planner = 0;  ///< Who planned it: 0 the master, 1 + i the standby planner on drone i.
@@ -55,6 +67,7 @@ struct TimedPoints {
   double heading = 0.0;  ///< Forecasts only.
   std::vector<Vec3> points;
   double wall_stamp = 0.0;  ///< Wall clock when written (Unix s; a forecast's: its observation), for latency figures.
+  int seen_by = -1;  ///< Forecasts only: cameras that saw her in the newest frames fused (-1: from the script).
 };
 
 /// The wall clock as Unix seconds: what wall_stamp fields hold. Only latency figures
@@ -63,6 +76,8 @@ double wall_seconds();
 
 /// Conversions from received samples: the value, or nothing with @p why set.
 std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why);
+std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, double now, const Limits& limits,
+                                       std::string& why);
 std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why);
 std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
                                   std::string& why);
@@ -91,6 +106,7 @@ class Rejections {
 
 /// Outgoing samples: each holder owns the buffers its C struct points into.
 cinemesh_msg_DroneState to_message(const DroneState& value);
+cinemesh_msg_ActorObservation to_message(const ActorObservation& value);
 
 class PlanMessage {
  public:

@@ -14,12 +14,13 @@ inline constexpr const char* kClock = "cinemesh/clock";
 inline constexpr const char* kTickDone = "cinemesh/tick_done";
 inline constexpr const char* kActor = "cinemesh/actor";
 inline constexpr const char* kDroneState = "cinemesh/drone_state";
+inline constexpr const char* kActorObservation = "cinemesh/actor_observation";
 inline constexpr const char* kPlan = "cinemesh/plan";
 inline constexpr const char* kTrajectory = "cinemesh/trajectory";
 inline constexpr const char* kHeartbeat = "cinemesh/heartbeat";
 }  // namespace topic
 
-/// Drone I writes its state and trajectory in partition "drone-I" (with DDS Security,
+/// Drone I writes its state, trajectory and actor observations in partition "drone-I" (with DDS Security,
 /// its permissions allow no other), and every reader of them reads "drone-*" and
 /// takes a sample only from the partition of the drone it names.
 std::string drone_partition(int drone);
@@ -77,11 +78,13 @@ struct Topics {
   /// planner writes them with a copy of the QoS given its strength.
   /// state_qos and trajectory_qos are the topics'; a drone's writers add its partition,
   /// readers kEveryDronePartition.
-  Qos clock_qos, tick_qos, actor_qos, state_qos, plan_qos, trajectory_qos, heartbeat_qos;
+  /// observation_qos is like state_qos (a drone's partition).
+  Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
   Topic<cinemesh_msg_ActorForecast> actor;
   Topic<cinemesh_msg_DroneState> drone_state;
+  Topic<cinemesh_msg_ActorObservation> observation;
   Topic<cinemesh_msg_Plan> plan;
   Topic<cinemesh_msg_ExpectedTrajectory> trajectory;
   Topic<cinemesh_msg_Heartbeat> heartbeat;
