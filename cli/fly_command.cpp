@@ -30,7 +30,7 @@ struct FlyOptions {
 nlohmann::json perception_json(const hil::PerceptionFigures& p) {
   return {{"actor_position_rms_m", p.actor_position_rms_m},
           {"forecast_2s_error_m", p.forecast_2s_error_m},
-          {"perception_fixes", {{"triangulated", p.triangulated}, {"from_size", p.from_size}, {"unseen", p.unseen}}}};
+          {"perception_fixes", {{"triangulated", p.fusion.triangulated}, {"from_size", p.fusion.from_size}, {"unseen", p.fusion.unseen}}}};
 }
 
 int run_fly(const FlyOptions& o) {
@@ -96,7 +96,7 @@ int run_fly(const FlyOptions& o) {
       std::cout << fmt::format("perception: actor position RMS {:.2f} m (2+ cameras), 2 s forecast error {:.2f} m; "
                                "fixes {} triangulated, {} from size, {} frame sets without her\n",
                                report.perception->actor_position_rms_m, report.perception->forecast_2s_error_m,
-                               report.perception->triangulated, report.perception->from_size, report.perception->unseen);
+                               report.perception->fusion.triangulated, report.perception->fusion.from_size, report.perception->fusion.unseen);
     }
     for (const hil::Collision& c : m.collisions) {
       std::cout << fmt::format("  collision at {:.2f} s: drone {} with {}\n", c.time, c.drone, c.with);

@@ -173,11 +173,8 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   std::vector<cv::Mat> frames(2);
   for (std::size_t i = 0; i < 2; ++i) renderer.render(poses[i], scene, frames[i]);
   hil::ActorPerception perception(CameraModel{}, scene.actor_height);
-  // A detection at the image centre points along the camera's axis.
-  ActorDetection centred;
-  centred.center = cv::Point2d(320, 180);
-  centred.box = cv::Rect(310, 150, 20, 60);
-  const ActorRay axis = perception.ray(poses[0], centred);
+  // A box around the image centre points along the camera's axis.
+  const ActorRay axis = ray_through(CameraModel{}, poses[0], cv::Rect2d(310, 150, 20, 60));
   EXPECT_LT((axis.direction.normalized() - CameraFrame(poses[0]).forward).norm(), 1e-9);
   EXPECT_GT(axis.angular_height, 0.0);
   EXPECT_FALSE(perception.tracking());
@@ -186,7 +183,21 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   const auto now = perception.forecast(0.0, 2.0, 2, Vec3::Zero());
   ASSERT_EQ(now.size(), 2U);
   EXPECT_LT((now[0].position - middle).head<2>().norm(), 0.1) << "triangulated from the two frames";
-  EXPECT_EQ(perception.figures().triangulated, 1U);
+  EXPECT_EQ(perception.figures().fusion.triangulated, 1U);
+}
+
+TEST(ForecastJudge, ScoresPositionsSeenByTwoAndForecastsWhenTheirTimeComes) {
+  hil::ForecastJudge judge;
+  // Truth walks 1 m/s along x; the estimate is 0.3 m off in y; the 2 s forecast 0.5 m short.
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.1 * k;
+    const Vec3 truth(t, 0.0, 0.9);
+    judge.add(t, Vec3(t, 0.3, 0.0), k < 20 ? 2 : 1, Vec3(t + 1.5, 0.0, 0.0), truth);
+  }
+  const hil::PerceptionFigures f = judge.figures();
+  EXPECT_NEAR(f.actor_position_rms_m, 0.3, 1e-9) << "heights ignored, single-camera estimates not scored";
+  EXPECT_NEAR(f.forecast_2s_error_m, 0.5, 1e-9);
+  EXPECT_EQ(f.judged, 41U);
 }
 
 TEST(ActorDetector, RefusesAnImageThatIsNotBgr) {

@@ -110,4 +110,42 @@ std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) c
   return points;
 }
 
+namespace {
+
+/// A triangulated fix's standard deviation [m]; a fix from size grows with the range.
+constexpr double kTriangulatedSigma = 0.1;
+constexpr double kSizeSigmaPerMetre = 0.05;
+
+}  // namespace
+
+ActorFusion::ActorFusion(double actor_height) : actor_height_(actor_height) {}
+
+void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
+  seen_by_ = static_cast<int>(rays.size());
+  if (const std::optional<Vec3> fix = triangulate(rays)) {
+    tracker_.update(*fix, kTriangulatedSigma, stamp);
+    ++counts_.triangulated;
+  } else if (rays.size() == 1) {
+    if (const std::optional<Vec3> sized = range_from_size(rays.front(), actor_height_)) {
+      tracker_.update(*sized, kSizeSigmaPerMetre * (*sized - rays.front().origin).norm() + kTriangulatedSigma, stamp);
+      ++counts_.from_size;
+    }
+  } else if (rays.empty()) {
+    ++counts_.unseen;
+  }
+}
+
+std::vector<ActorState> ActorFusion::forecast(double stamp, double step, int count, const Vec3& fallback) const {
+  std::vector<ActorState> states;
+  if (!tracker_.started()) {
+    states.assign(static_cast<std::size_t>(std::max(count, 0)), ActorState{fallback, Vec3::Zero(), 0.0});
+    return states;
+  }
+  const ActorEstimate now = tracker_.estimate(stamp);
+  for (const Vec3& p : tracker_.forecast(stamp, step, count)) {
+    states.push_back(ActorState{p + Vec3(0.0, 0.0, actor_height_ / 2.0), now.velocity, now.heading});
+  }
+  return states;
+}
+
 }  // namespace cinemesh

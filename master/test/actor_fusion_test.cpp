@@ -114,5 +114,29 @@ TEST(ActorTracker, KeepsTheHeadingWhileSheStandsAndDropsOldFixes) {
   EXPECT_THROW(tracker.update(Vec3(0, 0, 0), 0.0, 13.0), std::invalid_argument);
 }
 
+TEST(ActorFusion, FixesFromTwoCamerasOrOneAndStandsAtTheCallSheetBefore) {
+  ActorFusion fusion(1.8);
+  const Vec3 call_sheet(5, 5, 0.9);
+  const auto before = fusion.forecast(0.0, 2.0, 3, call_sheet);
+  ASSERT_EQ(before.size(), 3U);
+  EXPECT_TRUE(before[2].position.isApprox(call_sheet)) << "no fix yet: where the call sheet puts her";
+  const Vec3 middle(2, 1, 0.9);
+  fusion.add(0.0, {ray_to(Vec3(-6, 1, 3), middle), ray_to(Vec3(2, -7, 4), middle)});
+  EXPECT_EQ(fusion.seen_by(), 2);
+  ASSERT_TRUE(fusion.tracking());
+  const auto now = fusion.forecast(0.0, 0.5, 1, call_sheet);
+  EXPECT_LT((now[0].position - middle).norm(), 1e-6) << "her middle: the ground fix raised by half her height";
+  // One camera: range from her apparent height (1.8 m at 8 m: 2 atan(0.9 / 8)).
+  ActorRay one = ray_to(Vec3(-6, 1, 0.9), Vec3(2, 1, 0.9));
+  one.angular_height = 2.0 * std::atan(0.9 / 8.0);
+  fusion.add(0.1, {one});
+  fusion.add(0.2, {});
+  EXPECT_EQ(fusion.seen_by(), 0);
+  const FusionCounts counts = fusion.counts();
+  EXPECT_EQ(counts.triangulated, 1U);
+  EXPECT_EQ(counts.from_size, 1U);
+  EXPECT_EQ(counts.unseen, 1U);
+}
+
 }  // namespace
 }  // namespace cinemesh

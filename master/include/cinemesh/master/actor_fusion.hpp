@@ -7,9 +7,11 @@
 /// gives her heading from motion and forecasts her path.
 
 #include "cinemesh/common/actor_ray.hpp"
+#include "cinemesh/common/actor_script.hpp"
 
 #include <Eigen/Dense>
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -62,6 +64,39 @@ class ActorTracker {
   State x_ = State::Zero();
   Covariance p_ = Covariance::Identity();
   double heading_ = 0.0;
+};
+
+/// What fusion made of the frame sets it was given.
+struct FusionCounts {
+  std::uint64_t triangulated = 0;  ///< Fixes from two or more cameras.
+  std::uint64_t from_size = 0;     ///< Fixes from one camera's range by size.
+  std::uint64_t unseen = 0;        ///< Frame sets in which no camera saw her.
+};
+
+/// The master's actor: every frame set's rays (one per camera that saw her) make a fix
+/// (triangulated from two or more, else range from size), folded into the tracker; the
+/// planners get forecasts of her body centre from it.
+class ActorFusion {
+ public:
+  /// @p actor_height: her height [m] (the call sheet's), for range from size and her middle.
+  explicit ActorFusion(double actor_height);
+
+  /// The rays of one frame set, taken at @p stamp (none: nobody saw her).
+  void add(double stamp, const std::vector<ActorRay>& rays);
+  bool tracking() const { return tracker_.started(); }
+  /// Cameras that saw her in the newest frame set.
+  int seen_by() const { return seen_by_; }
+  const ActorTracker& tracker() const { return tracker_; }
+  FusionCounts counts() const { return counts_; }
+  /// @p count states from @p stamp every @p step s (body centre, heading); before the
+  /// first fix, standing at @p fallback (where the call sheet puts her).
+  std::vector<ActorState> forecast(double stamp, double step, int count, const Vec3& fallback) const;
+
+ private:
+  double actor_height_;
+  ActorTracker tracker_{1.0};  // camera fixes are precise (about 0.1 m): follow her turns quickly
+  int seen_by_ = 0;
+  FusionCounts counts_;
 };
 
 }  // namespace cinemesh

@@ -5,6 +5,8 @@
 /// silhouette around it (an obstacle or a drone in front of the actor splits it)
 /// make the detection. Silent (nullopt) when too few pixels show the actor.
 
+#include "cinemesh/common/camera.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <optional>
@@ -39,5 +41,19 @@ class ActorDetector {
   DetectorConfig config_;
   mutable cv::Mat mask_, labels_, stats_, centroids_;  // scratch, reused between frames
 };
+
+/// The actor as one camera sees her: the ray to her middle and how sure the detector is.
+struct ActorSighting {
+  ActorRay ray;
+  double confidence = 0.0;
+};
+
+/// Detections less sure than this are not sightings.
+inline constexpr double kMinSightingConfidence = 0.2;
+
+/// The actor in @p bgr as the camera @p model at @p pose sees her, or nullopt (not in
+/// view, or not sure enough).
+std::optional<ActorSighting> sight_actor(const ActorDetector& detector, const CameraModel& model, const CameraPose& pose,
+                                         const cv::Mat& bgr);
 
 }  // namespace cinemesh
