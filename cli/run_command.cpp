@@ -45,6 +45,7 @@ struct RunOptions {
   bool secure = false;  // DDS Security on every node
   std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
+  std::string actor = "cameras";  // the master's actor: fused camera sightings, or the script (oracle)
 };
 
 /// A fault to inject: processes killed (or started again) once the bench's clock reaches at_s.
@@ -596,10 +597,12 @@ int run_distributed(const RunOptions& o) {
     launches[name] = argv;
     children.push_back(spawn(name, argv, logs / (name + ".log")));
   };
-  start_node("master", command("master", bin / "cinemesh-master", common));
+  std::vector<std::string> planner_args = common;
+  planner_args.insert(planner_args.end(), {"--actor", o.actor});
+  start_node("master", command("master", bin / "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
-    std::vector<std::string> args = common;
+    std::vector<std::string> args = planner_args;
     args.insert(args.end(), {"--standby", std::to_string(i)});
     start_node(fmt::format("standby-{}", i), command(dds::drone_partition(i), bin / "cinemesh-master", args));
   }
@@ -734,6 +737,11 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--keys", options->keys, "Credentials for --secure (`cinemesh keys init DIR`; default: new ones in OUT/keys)")
       ->check(CLI::ExistingDirectory)
       ->needs(secure);
+  cmd->add_option("--actor", options->actor,
+                  "Where the planners' actor comes from: the drones' cameras (detection, fused on the master) or her "
+                  "script (the oracle, for comparison)")
+      ->check(CLI::IsMember({"cameras", "script"}))
+      ->capture_default_str();
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
                   "freeze-telemetry:I@T+D, partition:I@T+D (with --mesh), link-loss:P; T and D on the bench's clock [s]");

@@ -31,4 +31,4 @@ endif()
 
 # cinemesh-master: the planner as a DDS node.
 add_executable(cinemesh-master node/master_main.cpp)
-target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
+target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)

@@ -36,5 +36,5 @@ endif()
 
 # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
 add_executable(cinemesh-onboard node/onboard_main.cpp)
-target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_dds CLI11::CLI11 spdlog::spdlog
+target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
                                                nlohmann_json::nlohmann_json cinemesh_warnings)

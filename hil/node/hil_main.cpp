@@ -1,14 +1,16 @@
 // cinemesh-hil: the HIL bench as a process. It serves one emulated Bebop 2 per
 // drone on loopback (discovery port --port-base + i), owns simulated time and
 // the mission, publishes the clock over DDS and, in lock-step, advances only when
-// the master and every drone answered the tick; it judges the flight and writes
-// metrics.json, topdown.png and the camera videos.
+// the master and every drone answered the tick; it judges the flight (the master's
+// actor forecasts against her true walk too) and writes metrics.json, topdown.png
+// and the camera videos.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/hil/bench.hpp"
+#include "cinemesh/hil/forecast_judge.hpp"
 #include "cinemesh/hil/mission.hpp"
 #include "cinemesh/onboard/tracker.hpp"
 
@@ -104,6 +106,16 @@ int main(int argc, char** argv) {
     every_drone.partition(dds::kEveryDronePartition);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, every_drone);
     dds::WriterPartitions trajectory_writers;
+    // The master's actor forecasts, judged against her true walk (the strongest planner's, as the drones take them).
+    dds::Qos forecast_qos;
+    forecast_qos.reliable().keep_last(8).exclusive_ownership();
+    const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
+    hil::ForecastJudge judge;
+    std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
+    std::uint32_t judged_counter = 0;
+    Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
+    bool shooting_at_last_tick = false;
+    std::map<std::uint32_t, msg::TimedPoints> forecast_by_counter;
     dds::WaitSet waitset(topics.participant);
     waitset.attach(answers);
     std::cout << "bench ready: " << n << " emulators on " << listen << ":" << port_base << ".." << port_base + n - 1
@@ -214,12 +226,43 @@ int main(int argc, char** argv) {
         }
         return true;
       };
+      // The master's forecast of its last answer: planned on the previous tick's clock.
+      const auto take_forecasts = [&] {
+        forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
+          std::string why;
+          if (auto f = msg::accept(m, bench.time(), msg::Limits{}, why); f && f->id == -1) {
+            forecast_by_counter.insert_or_assign(f->counter, *f);
+            while (forecast_by_counter.size() > 16) forecast_by_counter.erase(forecast_by_counter.begin());
+          }
+        });
+      };
+      const std::uint32_t master_wrote = published[0];
+      const bool new_forecast = dds::barrier_waits_for(master_wrote) && master_wrote > judged_counter;
+      const auto have_forecast = [&] { return !new_forecast || forecast_by_counter.count(master_wrote) != 0; };
       take_trajectories();
+      take_forecasts();
       const auto data_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
-      while (!realtime && !have_trajectories() && std::chrono::steady_clock::now() < data_deadline) {
+      while (!realtime && (!have_trajectories() || !have_forecast()) && std::chrono::steady_clock::now() < data_deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         take_trajectories();
+        take_forecasts();
       }
+      // Lock-step: the forecast the master wrote before its last answer; real time: the newest.
+      const auto judged = realtime ? (forecast_by_counter.empty() || forecast_by_counter.rbegin()->first <= judged_counter
+                                          ? forecast_by_counter.end()
+                                          : std::prev(forecast_by_counter.end()))
+                                   : (new_forecast ? forecast_by_counter.find(master_wrote) : forecast_by_counter.end());
+      if (judged != forecast_by_counter.end()) {
+        const msg::TimedPoints& f = judged->second;
+        judged_counter = judged->first;
+        if (!actor_source) actor_source = f.seen_by < 0 ? "script" : "cameras";
+        const std::size_t ahead = static_cast<std::size_t>(std::lround(hil::kJudgedForecastAhead / f.dt));
+        if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size()) {
+          judge.add(f.stamp, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick);
+        }
+      }
+      actor_at_last_tick = bench.actor().position;
+      shooting_at_last_tick = bench.shooting();
       for (hil::BebopEmulator* emulator : emulators) emulator->link().drain();  // this tick's PCMDs
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);
@@ -252,6 +295,13 @@ int main(int argc, char** argv) {
     metrics["late_ticks"] = late_ticks;
     metrics["all_landed"] = mission.all_landed();
     metrics["lost_nodes"] = lost_nodes;
+    metrics["actor_source"] = actor_source.value_or("none");
+    if (actor_source == "cameras") {
+      const hil::PerceptionFigures figures = judge.figures();
+      metrics["actor_position_rms_m"] = figures.actor_position_rms_m;
+      metrics["forecast_2s_error_m"] = figures.forecast_2s_error_m;
+      metrics["forecasts_judged"] = figures.judged;
+    }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
     if (expected.empty()) return 4;

@@ -1,7 +1,9 @@
 // cinemesh-master: the master drone's process. On every bench clock tick it takes
-// the drones' states; during the shoot it re-plans the team at 5 Hz (greedy
-// planner on the actor's forecast) and publishes the plan and the forecast, then
-// answers the tick.
+// the drones' states and their cameras' sightings of the actor, fuses the sightings
+// of each new frame set (triangulation, Kalman filter); during the shoot it re-plans
+// the team at 5 Hz (greedy planner on the fused forecast) and publishes the plan and
+// the forecast, then answers the tick. With --actor script it plans on the actor's
+// script instead (the oracle, for comparison).
 //
 // With --standby I it is drone I's standby planner, run beside that drone's onboard
 // process: it plans the same way but with a lower ownership strength, so the
@@ -12,6 +14,7 @@
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
+#include "cinemesh/master/actor_fusion.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
 
 #include <spdlog/spdlog.h>
@@ -35,7 +38,13 @@ int main(int argc, char** argv) {
   int standby_of = -1;
   app.add_option("--standby", standby_of, "Be drone I's standby planner (ownership strength below the master's)")
       ->check(CLI::Range(0, 15));
+  std::string actor_source = "cameras";
+  app.add_option("--actor", actor_source,
+                 "Where the actor's forecast comes from: the drones' cameras (fused sightings) or her script (the oracle)")
+      ->check(CLI::IsMember({"cameras", "script"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  const bool from_cameras = actor_source == "cameras";
   const bool standby = standby_of >= 0;
   const int planner_id = standby ? 1 + standby_of : 0;
   // The master is strongest; drone 0's standby is next, then drone 1's, ...
@@ -48,6 +57,9 @@ int main(int argc, char** argv) {
     const PlanningWorld world = PlanningWorld::from_scenario(scenario);
     GreedyPlanner planner(scenario.planner, world);
     const ActorScript script(scenario.actor, scenario.duration);
+    ActorFusion fusion(scenario.actor.height);
+    // Before the first sighting she stands where the call sheet puts her.
+    const Vec3 call_sheet(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2.0);
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -56,7 +68,8 @@ int main(int argc, char** argv) {
     dds::Qos history;
     history.reliable().keep_last(8).partition(dds::kEveryDronePartition);
     const dds::Reader<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, history);
-    dds::WriterPartitions state_writers;
+    const dds::Reader<cinemesh_msg_ActorObservation> observations(topics.participant, topics.observation, history);
+    dds::WriterPartitions state_writers, observation_writers;
     dds::Qos plan_qos(topics.plan_qos), forecast_qos(topics.actor_qos);
     plan_qos.exclusive_ownership(strength);
     forecast_qos.exclusive_ownership(strength);
@@ -69,6 +82,8 @@ int main(int argc, char** argv) {
                  plan_period, strength);
 
     std::map<int, std::map<double, msg::DroneState>> received;  // per drone, by stamp (a few)
+    std::map<int, std::map<double, msg::ActorObservation>> sightings;  // per drone, by stamp (a few)
+    std::map<int, double> fused_frame;  // per drone, the newest frame's stamp already fused
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
@@ -78,6 +93,7 @@ int main(int argc, char** argv) {
     double next_plan = 0.0;
     dds::WaitSet state_waitset(topics.participant);
     state_waitset.attach(states);
+    state_waitset.attach(observations);
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
@@ -112,7 +128,22 @@ int main(int argc, char** argv) {
           }
         });
       };
+      const auto take_sightings = [&] {
+        observations.take_from([&](const cinemesh_msg_ActorObservation& m, dds_instance_handle_t writer) {
+          std::string why;
+          if (!dds::from_drone_partition(m.drone, observation_writers, observations.get(), writer, why)) {
+            rejected.add("actor_observation", why);
+          } else if (auto o = msg::accept(m, tick->time, msg::Limits{}, why)) {
+            auto& by_stamp = sightings[o->drone];
+            by_stamp.insert_or_assign(o->stamp, *o);
+            while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
+          } else {
+            rejected.add("actor_observation", why);
+          }
+        });
+      };
       take_states();
+      take_sightings();
       const double previous_time = last_time;
       last_time = tick->time;
       const bool plan_due = tick->phase == 2 && tick->time + 1e-9 >= next_plan;
@@ -132,11 +163,21 @@ int main(int argc, char** argv) {
         auto after = found->second.upper_bound(previous_time - 0.5 * tick->dt);
         return after != found->second.begin() && std::prev(after)->first + 1.5 * tick->dt >= previous_time;
       };
+      // A drone's newest sighting from before this tick.
+      const auto sighting_before = [&](int drone) -> const msg::ActorObservation* {
+        const auto found = sightings.find(drone);
+        if (found == sightings.end()) return nullptr;
+        auto after = found->second.upper_bound(previous_time + 1e-9);
+        return after == found->second.begin() ? nullptr : &std::prev(after)->second;
+      };
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
           if (lost.count(i) != 0 || late.count(i) != 0 || !steady(i)) continue;
           const msg::DroneState* s = state_before(i);
           if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
+          if (!from_cameras) continue;
+          const msg::ActorObservation* o = sighting_before(i);
+          if (o == nullptr || o->stamp + 1e-9 < previous_time) return false;
         }
         return true;
       };
@@ -144,12 +185,32 @@ int main(int argc, char** argv) {
       // come: it plans on what it has rather than wait.
       const auto barrier_deadline =
           std::chrono::steady_clock::now() + (standby ? std::chrono::milliseconds(50) : dds::kBarrierTimeout);
-      while (plan_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
+      // Fusion takes every frame set, so with the cameras it waits on every tick of the shoot.
+      const bool barrier_due = plan_due || (from_cameras && tick->phase == 2);
+      while (barrier_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();
+        take_sightings();
       }
-      if (plan_due && !have_last_states() && !standby) {
-        spdlog::warn("{}: tick {}: planning without every drone's last state", name, tick->tick);
+      if (barrier_due && !have_last_states() && !standby) {
+        spdlog::warn("{}: tick {}: going on without every drone's last state and sighting", name, tick->tick);
+      }
+      if (from_cameras) {
+        // The frames that arrived since the last tick make one frame set (the cameras shoot together).
+        std::vector<ActorRay> rays;
+        bool new_frames = false;
+        double frame_stamp = 0.0;
+        for (int i = 0; i < n; ++i) {
+          const msg::ActorObservation* o = lost.count(i) != 0 ? nullptr : sighting_before(i);
+          if (o == nullptr || o->frame_stamp < 0.0) continue;
+          const auto fused = fused_frame.find(i);
+          if (fused != fused_frame.end() && o->frame_stamp <= fused->second + 1e-9) continue;
+          fused_frame[i] = o->frame_stamp;
+          new_frames = true;
+          frame_stamp = std::max(frame_stamp, o->frame_stamp);
+          if (o->seen) rays.push_back(o->ray);
+        }
+        if (new_frames) fusion.add(frame_stamp, rays);
       }
       // The drones planned for, in planning order: those the bench has not lost whose
       // newest state is at most kStateLease old (a drone that falls silent drops out
@@ -162,9 +223,11 @@ int main(int argc, char** argv) {
       if (plan_due && !team.empty()) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
-        const double observed = msg::wall_seconds();  // the actor as the script has it now
-        input.actor = actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
-                                     scenario.planner.lattice.step_dt);
+        const double observed = msg::wall_seconds();
+        input.actor = from_cameras ? fusion.forecast(tick->time, scenario.planner.lattice.step_dt,
+                                                     scenario.planner.lattice.steps + 1, call_sheet)
+                                   : actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
+                                                    scenario.planner.lattice.step_dt);
         for (int i : team) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner.plan(input);
         counter = static_cast<std::uint32_t>(tick->tick + 1);
@@ -174,9 +237,14 @@ int main(int argc, char** argv) {
         out.wall_stamp = msg::wall_seconds();
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());
-        // The actor's forecast for the local planners: every 0.5 s over 10 s, from the script.
-        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}, observed};
-        for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
+        // The actor's forecast for the local planners: every 0.5 s over 10 s.
+        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}, observed,
+                                  from_cameras ? fusion.seen_by() : -1};
+        if (from_cameras) {
+          for (const ActorState& a : fusion.forecast(tick->time, 0.5, 21, call_sheet)) forecast.points.push_back(a.position);
+        } else {
+          for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
+        }
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
@@ -185,6 +253,11 @@ int main(int argc, char** argv) {
       if (tick->phase == 5) break;
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
+    if (from_cameras) {
+      const FusionCounts c = fusion.counts();
+      spdlog::info("{}: actor fixes: {} triangulated, {} from size, {} frame sets without her", name, c.triangulated,
+                   c.from_size, c.unseen);
+    }
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
     }

@@ -1,20 +1,23 @@
 // cinemesh-onboard --drone N: one drone's companion-computer process. It flies its
 // Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every bench
 // clock tick: takes in the telemetry, the master's plan and forecast and the other
-// drones' expected trajectories, runs the FlightController (local replans at
-// 5 Hz, tracking at 50 Hz) or the mission phase's manoeuvre, sends the piloting
-// command, publishes its state and trajectory, and answers the tick.
+// drones' expected trajectories, looks for the actor in the camera's newest frame,
+// runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the mission
+// phase's manoeuvre, sends the piloting command, publishes its actor observation,
+// state and trajectory, and answers the tick.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/occupancy_grid.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
+#include "cinemesh/onboard/actor_detector.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 #include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -88,6 +91,7 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("{}: connected to the Bebop at {}", name, bebop);
+    std::future<CommandOutcome> video_request = autopilot.enable_video(true);
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -104,10 +108,12 @@ int main(int argc, char** argv) {
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     dds::WriterPartitions trajectory_writers;
     // This drone's state and trajectory go in its own partition (its permissions allow no other).
-    dds::Qos state_qos(topics.state_qos), trajectory_qos(topics.trajectory_qos);
+    dds::Qos state_qos(topics.state_qos), trajectory_qos(topics.trajectory_qos), observation_qos(topics.observation_qos);
     state_qos.partition(dds::drone_partition(drone));
     trajectory_qos.partition(dds::drone_partition(drone));
+    observation_qos.partition(dds::drone_partition(drone));
     const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, state_qos);
+    const dds::Writer<cinemesh_msg_ActorObservation> observations(topics.participant, topics.observation, observation_qos);
     const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory, trajectory_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
     dds::WaitSet waitset(topics.participant);
@@ -118,6 +124,11 @@ int main(int argc, char** argv) {
     data_waitset.attach(trajectories);
 
     msg::Rejections rejected;
+    // The camera: the actor in the newest frame the Bebop streamed, sent every tick.
+    const CameraModel camera_model;  // the Bebop 2's field of view
+    const ActorDetector detector;
+    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0};
+    std::uint64_t frames_seen = 0, frames_with_actor = 0;
     // Received samples by counter (a few of each), and what the controller was last given.
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
     std::map<std::uint32_t, int> plan_planner;  // who planned each plan received, by counter
@@ -282,6 +293,27 @@ int main(int argc, char** argv) {
         altitude_updates = telemetry.altitude_updates;
         last_telemetry_t = t;
       }
+      if (auto bytes = autopilot.take_video_frame(); bytes && estimate) {
+        const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
+        if (image.empty()) {
+          rejected.add("video", "a frame that does not decode as an image");
+        } else {
+          // The camera where this drone's own estimate has it, looking where the gimbal was told to.
+          CameraModel model = camera_model;
+          model.width = image.cols;
+          model.height = image.rows;
+          const arsdk::CameraOrientation gimbal = autopilot.camera_orientation().value_or(arsdk::CameraOrientation{});
+          const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
+          const std::optional<ActorSighting> found = sight_actor(detector, model, pose, image);
+          sighting.frame_stamp = t;
+          sighting.wall_stamp = msg::wall_seconds();
+          sighting.seen = found.has_value();
+          sighting.ray = found ? found->ray : ActorRay{};
+          sighting.confidence = found ? found->confidence : 0.0;
+          ++frames_seen;
+          frames_with_actor += found ? 1 : 0;
+        }
+      }
       if (tick->phase != phase) {
         phase = tick->phase;
         controller.set_filming(phase == kShoot);
@@ -343,6 +375,8 @@ int main(int argc, char** argv) {
         obs_to_pcmd_ms.push_back(1000.0 * (msg::wall_seconds() - observation_in_flight));
         observation_in_flight = 0.0;
       }
+      sighting.stamp = t;
+      observations.write(msg::to_message(sighting));
       if (estimate) {
         msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
                               static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
@@ -357,6 +391,12 @@ int main(int argc, char** argv) {
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
+    spdlog::info("{}: camera: {} frames received ({} lost), {} looked at, the actor in {}", name, link.video_frames,
+                 link.video_frames_dropped, frames_seen, frames_with_actor);
+    if (video_request.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
+        video_request.get() != CommandOutcome::Acknowledged) {
+      spdlog::warn("{}: the Bebop did not acknowledge VideoEnable: no camera frames", name);
+    }
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
     }

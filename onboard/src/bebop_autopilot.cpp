@@ -148,6 +148,11 @@ std::future<CommandOutcome> BebopAutopilot::enable_video(bool on) {
   return send_acknowledged(arsdk::buffer::kCommandAck, arsdk::encode_video_enable(on));
 }
 
+std::optional<arsdk::CameraOrientation> BebopAutopilot::camera_orientation() const {
+  std::lock_guard lock(mutex_);
+  return camera_;
+}
+
 std::optional<std::vector<std::uint8_t>> BebopAutopilot::take_video_frame() {
   std::lock_guard lock(mutex_);
   return std::exchange(video_frame_, std::nullopt);

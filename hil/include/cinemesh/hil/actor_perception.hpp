@@ -1,48 +1,18 @@
 #pragma once
 /// @file
-/// The actor as the cameras see her, and how well that went against the bench's ground
-/// truth. ActorPerception is the in-process flight's perception: the onboard sighting
-/// on each camera's newest frame and the master's fusion, in one place. ForecastJudge
-/// scores any flight's actor estimates (in-process, or the master's forecasts over DDS):
-/// the position error while two or more cameras see her, and the error of the 2 s
-/// forecast once its time comes.
+/// The in-process flight's perception: the onboard sighting on each camera's newest
+/// frame and the master's fusion in one place, judged against the bench's ground truth.
 
 #include "cinemesh/common/actor_script.hpp"
 #include "cinemesh/common/camera.hpp"
+#include "cinemesh/hil/forecast_judge.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
 
-#include <deque>
 #include <optional>
 #include <vector>
 
 namespace cinemesh::hil {
-
-/// How far ahead the judged forecast looks [s].
-inline constexpr double kJudgedForecastAhead = 2.0;
-
-/// How well perception did (metrics.json).
-struct PerceptionFigures {
-  double actor_position_rms_m = 0.0;  ///< Estimate vs truth (ground point) while seen by 2+ cameras.
-  double forecast_2s_error_m = 0.0;   ///< RMS of the 2 s-ahead forecast vs where she was 2 s later.
-  std::uint64_t judged = 0;           ///< Estimates scored.
-  FusionCounts fusion;                ///< What the fusion made of the frame sets (in-process only).
-};
-
-/// Scores actor estimates against ground truth.
-class ForecastJudge {
- public:
-  /// At @p t the estimate of her ground point was @p estimate, made while @p seen_by cameras
-  /// saw her, with @p ahead the forecast of her ground point at t + kJudgedForecastAhead;
-  /// @p truth is where she is at @p t (its height is ignored).
-  void add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth);
-  PerceptionFigures figures() const;
-
- private:
-  std::deque<std::pair<double, Vec3>> pending_;  // {time it is for, ground point}
-  double position_sq_ = 0.0, forecast_sq_ = 0.0;
-  std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0;
-};
 
 class ActorPerception {
  public:

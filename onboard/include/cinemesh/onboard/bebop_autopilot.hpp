@@ -65,6 +65,9 @@ class BebopAutopilot final : public Autopilot {
   /// came since the last call; nothing if none did.
   std::optional<std::vector<std::uint8_t>> take_video_frame();
 
+  /// The gimbal orientation last commanded (as sent: whole degrees within the range).
+  std::optional<arsdk::CameraOrientation> camera_orientation() const;
+
   /// The UDP port the drone sends to (known once connected).
   std::uint16_t d2c_port() const;
 

@@ -1,0 +1,34 @@
+#include "cinemesh/hil/forecast_judge.hpp"
+
+#include <cmath>
+
+namespace cinemesh::hil {
+namespace {
+
+Vec3 ground(const Vec3& p) { return Vec3(p.x(), p.y(), 0.0); }
+
+}  // namespace
+
+void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth) {
+  ++judged_;
+  if (seen_by >= 2) {
+    position_sq_ += (ground(estimate) - ground(truth)).squaredNorm();
+    ++position_n_;
+  }
+  while (!pending_.empty() && pending_.front().first <= t + 1e-6) {
+    forecast_sq_ += (pending_.front().second - ground(truth)).squaredNorm();
+    ++forecast_n_;
+    pending_.pop_front();
+  }
+  pending_.emplace_back(t + kJudgedForecastAhead, ground(ahead));
+}
+
+PerceptionFigures ForecastJudge::figures() const {
+  PerceptionFigures f;
+  f.actor_position_rms_m = position_n_ == 0 ? 0.0 : std::sqrt(position_sq_ / static_cast<double>(position_n_));
+  f.forecast_2s_error_m = forecast_n_ == 0 ? 0.0 : std::sqrt(forecast_sq_ / static_cast<double>(forecast_n_));
+  f.judged = judged_;
+  return f;
+}
+
+}  // namespace cinemesh::hil
