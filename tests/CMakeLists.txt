@@ -55,6 +55,8 @@ foreach(scenario open-field narrow-gap suburban forest soccer)
     set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS suite TIMEOUT 600)
   endforeach()
 endforeach()
+add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
+set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
