@@ -323,6 +323,8 @@ int main(int argc, char** argv) {
           controller.set_shot(Trajectory(t, 1.0, {launch}));
           controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
         }
+        // The camera streams while there is an actor to film: from take-off to the shoot's end.
+        if (phase == kReturn) autopilot.enable_video(false);
         if (estimate && phase == kReturn) {
           const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);
           controller.set_shot(Trajectory(t, 0.5, return_to_launch_path(estimate->position, launch, height, field)));
