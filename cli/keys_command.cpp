@@ -93,7 +93,7 @@ struct Publishes {
 
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
-  if (identity == "bench") return {{kClock, kHeartbeat}, {}};
+  if (identity == "bench") return {{kClock, kHeartbeat, kCut}, {}};
   if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kTickDone, kHeartbeat}, {}};
   return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation}};
 }

@@ -99,6 +99,7 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   // with 3 drones: docs/targets.md); its other-drone share is reported.
   EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 97.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
+  EXPECT_EQ(m["cuts_published"], m["shots"]) << "every cut went out on cinemesh/cut";
   if (on_cameras) {
     EXPECT_EQ(m["actor_source"], "cameras");
     EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.3) << "while two or more cameras see her";

@@ -48,6 +48,7 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
            plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
       trajectory(participant, topic::kTrajectory,
                  trajectory_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
-      heartbeat(participant, topic::kHeartbeat, heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))) {}
+      heartbeat(participant, topic::kHeartbeat, heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      cut(participant, topic::kCut, cut_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))) {}
 
 }  // namespace cinemesh::dds

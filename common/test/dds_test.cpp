@@ -1,6 +1,7 @@
 // The DDS layer on loopback (the project's loopback-only configuration).
 
 #include "cinemesh/common/dds.hpp"
+#include "cinemesh/common/topics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -63,6 +64,24 @@ TEST_F(DdsTest, APlanCrossesBetweenTwoParticipants) {
     EXPECT_DOUBLE_EQ(got.drones._buffer[0].waypoints._buffer[2].z, 9.0);
   });
   EXPECT_EQ(received, 1);
+}
+
+TEST_F(DdsTest, AScreenThatJoinsLateGetsTheLiveCameraAtOnce) {
+  // The director's cut is state: a ground station started mid-shoot shows the live camera
+  // without waiting for the next cut (cinemesh/cut is transient local).
+  const dds_domainid_t domain = static_cast<dds_domainid_t>(fresh_domain() + 1);
+  const Topics bench(domain);
+  const Writer<cinemesh_msg_DirectorCut> cuts(bench.participant, bench.cut, bench.cut_qos);
+  cuts.write(cinemesh_msg_DirectorCut{0, 3.0, 1, 0.6});
+  cuts.write(cinemesh_msg_DirectorCut{0, 7.5, 2, 0.8});
+  const Topics screen(domain);
+  const Reader<cinemesh_msg_DirectorCut> live(screen.participant, screen.cut, screen.cut_qos);
+  WaitSet waitset(screen.participant);
+  waitset.attach(live);
+  ASSERT_TRUE(waitset.wait(3000ms)) << "the current cut, from the writer's history";
+  std::vector<int> cameras;
+  live.take([&](const cinemesh_msg_DirectorCut& c) { cameras.push_back(c.camera); });
+  EXPECT_EQ(cameras, std::vector<int>{2}) << "only the live one (keep last 1)";
 }
 
 TEST_F(DdsTest, ErrorsNameTheCallAndTheReason) {

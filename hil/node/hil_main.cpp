@@ -2,8 +2,8 @@
 // drone on loopback (discovery port --port-base + i), owns simulated time and
 // the mission, publishes the clock over DDS and, in lock-step, advances only when
 // the master and every drone answered the tick; it judges the flight (the master's
-// actor forecasts against her true walk too) and writes metrics.json, topdown.png
-// and the camera videos.
+// actor forecasts against her true walk too), publishes the director's cuts, and
+// writes metrics.json, topdown.png, the camera videos and the film.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -101,6 +101,10 @@ int main(int argc, char** argv) {
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"));
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    // The director's cuts (it runs here, where the camera feeds come in), for whoever shows the live image.
+    const dds::Writer<cinemesh_msg_DirectorCut> cuts(topics.participant, topics.cut, topics.cut_qos);
+    std::optional<int> cut_to;
+    std::uint64_t cuts_published = 0;
     const dds::Reader<cinemesh_msg_TickDone> answers(topics.participant, topics.tick_done, topics.tick_qos);
     dds::Qos every_drone(topics.trajectory_qos);
     every_drone.partition(dds::kEveryDronePartition);
@@ -271,6 +275,11 @@ int main(int argc, char** argv) {
                                    : std::nullopt);
       }
       for (int k = 0; k < physics_per_tick; ++k) bench.step();
+      if (const auto live = bench.live_camera(); live && live->first != cut_to) {
+        cut_to = live->first;
+        cuts.write(cinemesh_msg_DirectorCut{0, bench.time(), live->first, live->second});
+        ++cuts_published;
+      }
       if (realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
       if (bench.time() >= next_progress) {
         const hil::BenchMetrics m = bench.metrics();
@@ -296,6 +305,7 @@ int main(int argc, char** argv) {
     metrics["all_landed"] = mission.all_landed();
     metrics["lost_nodes"] = lost_nodes;
     metrics["actor_source"] = actor_source.value_or("none");
+    metrics["cuts_published"] = cuts_published;
     if (actor_source == "cameras") {
       const hil::PerceptionFigures figures = judge.figures();
       metrics["actor_position_rms_m"] = figures.actor_position_rms_m;

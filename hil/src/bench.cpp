@@ -125,6 +125,11 @@ ActorState Bench::actor() const { return script_.state_at(script_time()); }
 
 void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = reference; }
 
+std::optional<std::pair<int, double>> Bench::live_camera() const {
+  if (!film_) return std::nullopt;
+  return film_->live();
+}
+
 CameraPose Bench::camera_pose(int i) const {
   const BebopState s = airframes_[static_cast<std::size_t>(i)]->state();
   return CameraPose{s.position, s.yaw, s.camera_tilt, s.camera_pan};

@@ -69,6 +69,9 @@ void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<C
   if (truth[k].other_drone_visible) ++live_other_drone_;
   const bool new_shot = live != live_;
   live_ = live;
+  for (const CameraView& v : views) {
+    if (v.camera == *live) live_quality_ = v.quality;
+  }
   if (dir_.empty() || frames[k].empty()) return;
   if (new_shot) thumbnails_.push_back(half(frames[k]));
   // The live cut, with the camera and the time on it.
@@ -90,6 +93,11 @@ void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<C
   }
   if (!tiled_video_.isOpened()) tiled_video_ = open_video(dir_ / "cameras.mp4", frame_rate_, grid.size());
   tiled_video_.write(grid);
+}
+
+std::optional<std::pair<int, double>> Film::live() const {
+  if (!live_) return std::nullopt;
+  return std::make_pair(*live_, live_quality_);
 }
 
 void Film::write_sheet() const {

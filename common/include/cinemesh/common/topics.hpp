@@ -18,6 +18,7 @@ inline constexpr const char* kActorObservation = "cinemesh/actor_observation";
 inline constexpr const char* kPlan = "cinemesh/plan";
 inline constexpr const char* kTrajectory = "cinemesh/trajectory";
 inline constexpr const char* kHeartbeat = "cinemesh/heartbeat";
+inline constexpr const char* kCut = "cinemesh/cut";
 }  // namespace topic
 
 /// Drone I writes its state, trajectory and actor observations in partition "drone-I" (with DDS Security,
@@ -79,7 +80,7 @@ struct Topics {
   /// state_qos and trajectory_qos are the topics'; a drone's writers add its partition,
   /// readers kEveryDronePartition.
   /// observation_qos is like state_qos (a drone's partition).
-  Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos;
+  Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
   Topic<cinemesh_msg_ActorForecast> actor;
@@ -88,6 +89,8 @@ struct Topics {
   Topic<cinemesh_msg_Plan> plan;
   Topic<cinemesh_msg_ExpectedTrajectory> trajectory;
   Topic<cinemesh_msg_Heartbeat> heartbeat;
+  /// The director's live camera: state, so transient local (a late joiner gets the current one).
+  Topic<cinemesh_msg_DirectorCut> cut;
 };
 
 }  // namespace cinemesh::dds

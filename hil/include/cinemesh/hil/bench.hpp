@@ -121,6 +121,8 @@ class Bench {
   /// Drone @p i's latest camera image (empty until its first frame).
   const cv::Mat& frame(int i) const { return frames_[static_cast<std::size_t>(i)]; }
   CameraPose camera_pose(int i) const;
+  /// The director's live camera and its quality, while the film runs (the shoot).
+  std::optional<std::pair<int, double>> live_camera() const;
   /// Camera frames rendered so far (every camera's): a new frame set when it grows.
   std::uint64_t frames_rendered() const { return metrics_.frames; }
 

@@ -47,6 +47,8 @@ class Film {
            const std::vector<FrameTruth>& truth);
   /// Ends the film at @p t: writes cuts.csv and shots.png, closes the videos.
   FilmFigures finish(double t);
+  /// The director's live camera and its quality now (nothing before the first cut).
+  std::optional<std::pair<int, double>> live() const;
 
  private:
   void write_sheet() const;
@@ -59,6 +61,7 @@ class Film {
   cv::VideoWriter live_video_, tiled_video_;
   std::vector<cv::Mat> thumbnails_;  ///< The first frame of each shot.
   std::optional<int> live_;
+  double live_quality_ = 0.0;
   std::uint64_t live_frames_ = 0, live_actor_ = 0, live_other_drone_ = 0;
   std::vector<Cut> cuts_;
 };
