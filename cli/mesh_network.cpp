@@ -104,6 +104,12 @@ std::string MeshNetwork::dds_config() const {
       <Peers>
 {}      </Peers>
     </Discovery>
+    <Internal>
+      <!-- A writer backs its heartbeats off (up to 8 s) while a reader does not answer:
+           a drone cut off for seconds would then wait as long for what it missed once
+           its link is back. Keep them within 100 ms. -->
+      <HeartbeatInterval min="5 ms" minsched="20 ms" max="100 ms">100 ms</HeartbeatInterval>
+    </Internal>
   </Domain>
 </CycloneDDS>
 )",

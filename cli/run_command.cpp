@@ -132,7 +132,12 @@ std::string dds_config_text(std::string config, const std::vector<Fault>& faults
       config.insert(config.rfind(discovery_end), "      <SPDPInterval>1 s</SPDPInterval>\n");
     }
     // Lost packets are resent on the next heartbeat and NACK: make those quick, so
-    // that a lock-step tick (20 ms) does not wait out the default 100 ms.
+    // that a lock-step tick (20 ms) does not wait out the default 100 ms. (These
+    // replace the mesh's own, looser heartbeat settings.)
+    if (const auto from = config.find("    <Internal>"); from != std::string::npos) {
+      const std::string close = "    </Internal>\n";
+      config.erase(from, config.find(close, from) + close.size() - from);
+    }
     config.insert(config.rfind(end),
                   fmt::format("    <Internal>\n"
                               "      <HeartbeatInterval min=\"2 ms\" minsched=\"2 ms\" max=\"20 ms\">5 ms</HeartbeatInterval>\n"

@@ -113,27 +113,31 @@ TEST(BebopVideo, TheEmulatorStreamsFramesOnceAskedAndTheyArriveWhole) {
   config.drone = net::Endpoint{"127.0.0.1", drone.discovery_port()};
   BebopAutopilot autopilot(config);
   autopilot.connect();
-  const auto wait_for_frame = [&] {
+  // The camera streams a frame every 10 ms until one arrives (or 2 s pass).
+  const auto stream_until_received = [&] {
     for (int i = 0; i < 200; ++i) {
+      drone.camera_frame(shot.image);
+      std::this_thread::sleep_for(10ms);
       if (auto bytes = autopilot.take_video_frame()) return bytes;
-      std::this_thread::sleep_for(5ms);
     }
     return std::optional<std::vector<std::uint8_t>>{};
   };
-  drone.camera_frame(shot.image);
-  EXPECT_FALSE(wait_for_frame()) << "no stream before VideoEnable";
+  for (int i = 0; i < 20; ++i) drone.camera_frame(shot.image);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_FALSE(autopilot.take_video_frame()) << "no stream before VideoEnable";
+  EXPECT_EQ(drone.statistics().video_frames_sent, 0U);
+  // The ack may come back before the emulator has acted on the command: the stream starts soon after.
   ASSERT_EQ(autopilot.enable_video(true).get(), CommandOutcome::Acknowledged);
-  drone.camera_frame(shot.image);
-  const auto bytes = wait_for_frame();
+  const auto bytes = stream_until_received();
   ASSERT_TRUE(bytes);
   const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
   ASSERT_EQ(image.size(), shot.image.size());
   const auto sent = ActorDetector().detect(shot.image), received = ActorDetector().detect(image);
   ASSERT_TRUE(sent && received);
   EXPECT_LT(cv::norm(sent->center - received->center), 1.0);
-  EXPECT_EQ(drone.statistics().video_frames_sent, 1U);
-  EXPECT_EQ(autopilot.link_status().video_frames, 1U);
-  EXPECT_EQ(autopilot.link_status().video_frames_dropped, 0U);
+  EXPECT_GE(drone.statistics().video_frames_sent, 1U);
+  EXPECT_GE(autopilot.link_status().video_frames, 1U);
+  EXPECT_EQ(autopilot.link_status().video_frames_dropped, 0U) << "loopback loses nothing";
 }
 
 TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {

@@ -185,8 +185,8 @@ int main(int argc, char** argv) {
       // come: it plans on what it has rather than wait.
       const auto barrier_deadline =
           std::chrono::steady_clock::now() + (standby ? std::chrono::milliseconds(50) : dds::kBarrierTimeout);
-      // Fusion takes every frame set, so with the cameras it waits on every tick of the shoot.
-      const bool barrier_due = plan_due || (from_cameras && tick->phase == 2);
+      // Fusion takes every frame set, from take-off on, so with the cameras it waits on every tick.
+      const bool barrier_due = plan_due || from_cameras;
       while (barrier_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();

@@ -224,8 +224,15 @@ int main(int argc, char** argv) {
       // samples written before this process was there to read them (counters are the
       // writing tick + 1).
       // What the barrier still waits for (empty: nothing).
+      // Nor for a sample older than the receive gate takes (counters are the writing tick + 1):
+      // the newest plan after the shoot, seen by a drone that rejoins late, is stale and refused.
+      const auto too_old = [&](std::uint32_t counter) {
+        return static_cast<double>(tick->tick + 1 - std::min<std::uint64_t>(counter, tick->tick + 1)) * tick->dt > limits.max_age;
+      };
       const auto missing = [&]() -> std::string {
-        const auto waits_for = [&](std::size_t j) { return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick; };
+        const auto waits_for = [&](std::size_t j) {
+          return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick && !too_old(wanted(j));
+        };
         if (waits_for(0)) {
           const auto planner = plan_planner.find(wanted(0));
           if (planner == plan_planner.end() || planner->second != 0) return fmt::format("the master's plan #{}", wanted(0));
