@@ -133,6 +133,9 @@ int main(int argc, char** argv) {
     std::map<int, Trajectory> references;
     // The lock-step data barrier: samples each node had written at its last answer ([0] master, [1 + i] drone i).
     std::vector<std::uint32_t> published(static_cast<std::size_t>(n) + 1, 0);
+    std::vector<std::uint32_t> sent(static_cast<std::size_t>(n), 0);  // each emulator's own datagrams so far
+    // The datagrams each drone said it had sent its Bebop, and those that never came.
+    std::vector<std::uint64_t> link_sent(static_cast<std::size_t>(n), 0), controller_lost(static_cast<std::size_t>(n), 0);
     std::map<int, std::uint32_t> reference_counters;
     std::uint64_t late_ticks = 0;
     // A node silent for 3 ticks in a row is lost: the flight goes on without it (the
@@ -155,9 +158,15 @@ int main(int argc, char** argv) {
         emulators[static_cast<std::size_t>(freeze.drone)]->freeze_telemetry(frozen);
         spdlog::warn("bench: t {:.2f} s: drone {}'s telemetry {}", bench.time(), freeze.drone, frozen ? "frozen" : "flows again");
       }
-      cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase()), {}};
+      cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase()), {}, {}};
       now.published._buffer = published.data();
       now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());
+      for (int i = 0; i < n; ++i) {
+        sent[static_cast<std::size_t>(i)] =
+            static_cast<std::uint32_t>(emulators[static_cast<std::size_t>(i)]->link().statistics().drone_datagrams_sent);
+      }
+      now.sent._buffer = sent.data();
+      now.sent._length = now.sent._maximum = static_cast<std::uint32_t>(sent.size());
       clock.write(now);
       if (mission.phase() == hil::Phase::Done) break;
       // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
@@ -201,6 +210,7 @@ int main(int argc, char** argv) {
           answered.insert(m.drone);
           missed[m.drone] = 0;
           published[static_cast<std::size_t>(m.drone + 1)] = m.published;
+          if (m.drone >= 0 && m.drone < n) link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
           clock.write(now);
@@ -267,7 +277,19 @@ int main(int argc, char** argv) {
       }
       actor_at_last_tick = bench.actor().position;
       shooting_at_last_tick = bench.shooting();
-      for (hil::BebopEmulator* emulator : emulators) emulator->link().drain();  // this tick's PCMDs
+      // This tick's PCMDs: every datagram each drone says it sent its Bebop (one can lag
+      // its answer on a busy machine); those lost on the way are waited for once.
+      const auto link_deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+      for (int i = 0; i < n; ++i) {
+        hil::BebopLinkServer& link = emulators[static_cast<std::size_t>(i)]->link();
+        const auto have = [&] { return link.statistics().controller_datagrams + controller_lost[static_cast<std::size_t>(i)]; };
+        link.drain();
+        while (!realtime && have() < link_sent[static_cast<std::size_t>(i)] && std::chrono::steady_clock::now() < link_deadline) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+          link.drain();
+        }
+        if (have() < link_sent[static_cast<std::size_t>(i)]) controller_lost[static_cast<std::size_t>(i)] += link_sent[static_cast<std::size_t>(i)] - have();
+      }
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);
         bench.set_reference(i, found != references.end() && mission.phase() == hil::Phase::Shoot
@@ -293,7 +315,7 @@ int main(int argc, char** argv) {
     // Tell everyone it is over, a few times (a node may be between waits).
     for (int k = 0; k < 5; ++k) {
       clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt,
-                                        bench.script_time(), static_cast<int>(hil::Phase::Done), {}});
+                                        bench.script_time(), static_cast<int>(hil::Phase::Done), {}, {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     bench.write_outputs(out);

@@ -140,6 +140,7 @@ void BebopLinkServer::process_queued() {
     {
       std::lock_guard lock(mutex_);
       if (controller_ && datagram->sender.address == controller_->address) {
+        ++statistics_.controller_datagrams;
         commands = session_.receive(datagram->bytes, now);
       } else {
         ++statistics_.foreign_datagrams;
@@ -156,6 +157,7 @@ void BebopLinkServer::flush(Clock::time_point now, bool everything) {
   session_.take_completions();  // events nobody waits on; failures are in the statistics
   if (!controller_) return;
   for (const std::vector<std::uint8_t>& bytes : outgoing) {
+    if (arsdk::from_drone_stream(bytes)) ++statistics_.drone_datagrams_sent;
     if (filter_ && !filter_(bytes)) {
       ++statistics_.dropped_outgoing;
       continue;

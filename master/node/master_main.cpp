@@ -170,14 +170,25 @@ int main(int argc, char** argv) {
         auto after = found->second.upper_bound(previous_time + 1e-9);
         return after == found->second.begin() ? nullptr : &std::prev(after)->second;
       };
+      // The same for sightings, which a drone sends from its first tick (its state only
+      // once it has an estimate): each is waited for on its own.
+      const auto sighting_steady = [&](int drone) {
+        const auto found = sightings.find(drone);
+        if (found == sightings.end()) return false;
+        auto after = found->second.upper_bound(previous_time - 0.5 * tick->dt);
+        return after != found->second.begin() && std::prev(after)->first + 1.5 * tick->dt >= previous_time;
+      };
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
-          if (lost.count(i) != 0 || late.count(i) != 0 || !steady(i)) continue;
-          const msg::DroneState* s = state_before(i);
-          if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
-          if (!from_cameras) continue;
-          const msg::ActorObservation* o = sighting_before(i);
-          if (o == nullptr || o->stamp + 1e-9 < previous_time) return false;
+          if (lost.count(i) != 0 || late.count(i) != 0) continue;
+          if (steady(i)) {
+            const msg::DroneState* s = state_before(i);
+            if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
+          }
+          if (from_cameras && sighting_steady(i)) {
+            const msg::ActorObservation* o = sighting_before(i);
+            if (o == nullptr || o->stamp + 1e-9 < previous_time) return false;
+          }
         }
         return true;
       };
@@ -248,7 +259,7 @@ int main(int argc, char** argv) {
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter};
+      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0};
       if (!standby) done.write(last_answer);
       if (tick->phase == 5) break;
     }

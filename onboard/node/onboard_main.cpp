@@ -31,6 +31,9 @@ namespace {
 
 enum Phase { kTakeOff = 0, kClimb = 1, kShoot = 2, kReturn = 3, kLand = 4, kDone = 5 };
 
+/// Lock-step: how long a tick waits for the Bebop's datagrams the bench says it sent.
+constexpr std::chrono::milliseconds kLinkWait{50};
+
 Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp, t.dt, t.points); }
 
 }  // namespace
@@ -91,7 +94,7 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("{}: connected to the Bebop at {}", name, bebop);
-    std::future<CommandOutcome> video_request = autopilot.enable_video(true);
+    std::future<CommandOutcome> video_request;  // VideoEnable, sent on the first tick (lock-step: before the first step)
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -129,6 +132,7 @@ int main(int argc, char** argv) {
     const ActorDetector detector;
     msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0};
     std::uint64_t frames_seen = 0, frames_with_actor = 0;
+    std::uint64_t datagrams_lost = 0;  // the Bebop's datagrams that never came (lock-step waits for the rest)
     // Received samples by counter (a few of each), and what the controller was last given.
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
     std::map<std::uint32_t, int> plan_planner;  // who planned each plan received, by counter
@@ -146,11 +150,16 @@ int main(int argc, char** argv) {
       history_by_counter.insert_or_assign(counter, std::move(value));
       while (history_by_counter.size() > 16) history_by_counter.erase(history_by_counter.begin());
     };
-    // The sample with exactly the wanted counter (lock-step); 0: the newest (real time).
-    const auto pick = [](const std::map<std::uint32_t, Trajectory>& history_by_counter,
-                         std::uint32_t wanted) -> std::optional<std::pair<std::uint32_t, Trajectory>> {
-      if (history_by_counter.empty()) return std::nullopt;
-      if (wanted == 0) return *history_by_counter.rbegin();
+    // The sample with exactly the wanted counter (lock-step); 0: the newest written before
+    // tick @p now (counters are the writing tick + 1: one written during this very tick,
+    // by a node that runs beside this one, may or may not be in yet).
+    const auto pick = [](const std::map<std::uint32_t, Trajectory>& history_by_counter, std::uint32_t wanted,
+                         std::uint64_t now) -> std::optional<std::pair<std::uint32_t, Trajectory>> {
+      if (wanted == 0) {
+        const auto after = history_by_counter.upper_bound(static_cast<std::uint32_t>(std::min<std::uint64_t>(now, 0xFFFFFFFFU)));
+        if (after == history_by_counter.begin()) return std::nullopt;
+        return *std::prev(after);
+      }
       const auto found = history_by_counter.find(wanted);
       if (found == history_by_counter.end()) return std::nullopt;
       return *found;
@@ -164,11 +173,14 @@ int main(int argc, char** argv) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
       std::vector<std::uint32_t> published;  // the sample's sequence is DDS's loan: copy it
+      std::uint32_t bebop_sent = 0;          // datagrams this drone's Bebop has sent of its own so far
       clock.take([&](const cinemesh_msg_SimClock& c) {
         if (c.published._length > 18) return rejected.add("clock", "more published counts than nodes");
         tick = c;
         tick->published = {};
+        tick->sent = {};
         published.assign(c.published._buffer, c.published._buffer + c.published._length);
+        bebop_sent = static_cast<std::uint32_t>(drone) < c.sent._length ? c.sent._buffer[drone] : 0U;
       });
       if (!tick) continue;
       if (last_tick && tick->tick <= *last_tick) {
@@ -180,6 +192,17 @@ int main(int argc, char** argv) {
       if (!first_tick) first_tick = tick->tick;
       const double t = tick->time;
       autopilot.drain();  // the telemetry of the bench's last step
+      // Lock-step: every datagram the Bebop sent during that step, telemetry and video (one
+      // can lag the clock on a busy machine). Those lost on the way are waited for once.
+      const auto link_deadline = std::chrono::steady_clock::now() + kLinkWait;
+      while (autopilot.drone_datagrams_received() + datagrams_lost < bebop_sent &&
+             std::chrono::steady_clock::now() < link_deadline) {
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+        autopilot.drain();
+      }
+      if (const std::uint64_t have = autopilot.drone_datagrams_received() + datagrams_lost; have < bebop_sent) {
+        datagrams_lost += bebop_sent - have;
+      }
       const msg::Limits limits;
       const auto take_data = [&] {
         plans.take([&](const cinemesh_msg_Plan& m) {
@@ -257,7 +280,7 @@ int main(int argc, char** argv) {
       }
       // With the master lost (or late), the newest plan and forecast: a standby planner's.
       const std::uint32_t wanted_plan = dds::barrier_waits_for(wanted(0)) ? wanted(0) : 0U;
-      if (const auto plan = pick(plan_history, wanted_plan); plan && plan->first > applied_plan) {
+      if (const auto plan = pick(plan_history, wanted_plan, tick->tick); plan && plan->first > applied_plan) {
         applied_plan = plan->first;
         if (const int planner = plan_planner[plan->first]; flown_planner != planner) {
           if (flown_planner) spdlog::warn("{}: t {:.2f} s: plans now from planner {}", name, t, planner);
@@ -270,7 +293,7 @@ int main(int argc, char** argv) {
           shot_end = plan->second.end_time();
         }
       }
-      if (const auto forecast = pick(forecast_history, wanted_plan); forecast && forecast->first > applied_forecast) {
+      if (const auto forecast = pick(forecast_history, wanted_plan, tick->tick); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
         if (const auto observed = forecast_observed.find(forecast->first);
@@ -286,7 +309,7 @@ int main(int argc, char** argv) {
           // keep clear of that spot, not of the path it no longer flies.
           const Trajectory& last = by_counter.rbegin()->second;
           other_list.emplace_back(t, 1.0, std::vector<Vec3>{last.position(last.start_time() + 0.5)});
-        } else if (const auto chosen = pick(by_counter, wanted(j))) {
+        } else if (const auto chosen = pick(by_counter, wanted(j), tick->tick)) {
           other_list.push_back(chosen->second);
         } else if (auto older = by_counter.lower_bound(wanted(j)); older != by_counter.begin()) {
           other_list.push_back(std::prev(older)->second);  // the barrier timed out: the newest before it
@@ -331,6 +354,7 @@ int main(int argc, char** argv) {
           controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
         }
         // The camera streams while there is an actor to film: from take-off to the shoot's end.
+        if (!video_request.valid() && phase < kReturn) video_request = autopilot.enable_video(true);
         if (phase == kReturn) autopilot.enable_video(false);
         if (estimate && phase == kReturn) {
           const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);
@@ -392,7 +416,7 @@ int main(int argc, char** argv) {
                               telemetry.battery_percent.value_or(0)};
         states.write(msg::to_message(state));
       }
-      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written};
+      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent())};
       done.write(last_answer);
       if (phase == kDone) break;
     }
@@ -402,7 +426,7 @@ int main(int argc, char** argv) {
                  link.unknown_commands);
     spdlog::info("{}: camera: {} frames received ({} lost), {} looked at, the actor in {}", name, link.video_frames,
                  link.video_frames_dropped, frames_seen, frames_with_actor);
-    if (video_request.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
+    if (video_request.valid() && video_request.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
         video_request.get() != CommandOutcome::Acknowledged) {
       spdlog::warn("{}: the Bebop did not acknowledge VideoEnable: no camera frames", name);
     }

@@ -245,6 +245,12 @@ std::optional<std::uint8_t> decode_battery(std::span<const std::uint8_t> payload
   return percent;
 }
 
+bool from_drone_stream(std::span<const std::uint8_t> datagram) {
+  if (datagram.size() < kHeaderSize) return false;
+  const std::uint8_t id = datagram[1];
+  return id == buffer::kEvent || id == buffer::kEventAck || id == buffer::kVideoData;
+}
+
 std::vector<VideoFragment> fragment_video_frame(std::uint16_t frame, std::span<const std::uint8_t> bytes) {
   const std::size_t count = (bytes.size() + kVideoFragmentBytes - 1) / kVideoFragmentBytes;
   if (count == 0 || count > 255) {

@@ -148,6 +148,16 @@ std::future<CommandOutcome> BebopAutopilot::enable_video(bool on) {
   return send_acknowledged(arsdk::buffer::kCommandAck, arsdk::encode_video_enable(on));
 }
 
+std::uint64_t BebopAutopilot::datagrams_sent() const {
+  std::lock_guard lock(mutex_);
+  return datagrams_sent_;
+}
+
+std::uint64_t BebopAutopilot::drone_datagrams_received() const {
+  std::lock_guard lock(mutex_);
+  return drone_datagrams_;
+}
+
 std::optional<arsdk::CameraOrientation> BebopAutopilot::camera_orientation() const {
   std::lock_guard lock(mutex_);
   return camera_;
@@ -238,6 +248,7 @@ void BebopAutopilot::process_queued() {
       ++foreign_datagrams_;
       continue;
     }
+    if (arsdk::from_drone_stream(datagram->bytes)) ++drone_datagrams_;
     for (const arsdk::Frame& frame : session_.receive(datagram->bytes, now)) handle(frame, now);
     flush(now);
   }
@@ -292,6 +303,7 @@ void BebopAutopilot::send_periodic(Clock::time_point now) {
 void BebopAutopilot::flush(Clock::time_point now) {
   if (!socket_) return;
   for (const std::vector<std::uint8_t>& datagram : session_.take_outgoing(now)) {
+    ++datagrams_sent_;  // sent or lost on the way: the bench waits for it once
     try {
       socket_->send_to(datagram, c2d_);
     } catch (const net::NetError& e) {

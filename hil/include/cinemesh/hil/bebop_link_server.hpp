@@ -35,6 +35,12 @@ struct BebopLinkStatistics {
   std::uint64_t rejected_handshakes = 0;  ///< Discovery requests that were not valid JSON with a d2c_port.
   std::uint64_t foreign_datagrams = 0;    ///< UDP from another address than the controller's.
   std::uint64_t dropped_outgoing = 0;     ///< Datagrams the outgoing filter dropped.
+  /// Datagrams of the drone's own (events, acknowledged or not, and video) sent to the
+  /// controller, dropped ones included: what a lock-step controller waits to have.
+  std::uint64_t drone_datagrams_sent = 0;
+  /// Datagrams taken in from the controller (its commands handled by the time drain()
+  /// returns): lock-step waits for as many as the controller says it sent.
+  std::uint64_t controller_datagrams = 0;
 };
 
 /// One emulated drone's network side. Threads: one for discovery, one for UDP.

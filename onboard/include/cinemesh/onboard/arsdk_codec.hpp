@@ -63,6 +63,10 @@ struct Decoded {
 /// Decodes a datagram; never reads outside @p bytes.
 Decoded decode(std::span<const std::uint8_t> bytes);
 
+/// Whether a datagram's first frame is on one of the drone's own buffers (events,
+/// acknowledged or not, and video): what the drone sends of itself, not in answer.
+bool from_drone_stream(std::span<const std::uint8_t> datagram);
+
 /// The acknowledgement of @p frame (a DataWithAck frame), with its own @p sequence on the ack buffer.
 Frame make_ack(const Frame& frame, std::uint8_t sequence);
 

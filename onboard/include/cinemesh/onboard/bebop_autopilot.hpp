@@ -64,6 +64,12 @@ class BebopAutopilot final : public Autopilot {
   /// The newest whole camera frame (the stream's bytes: JPEG from the HIL bench) that
   /// came since the last call; nothing if none did.
   std::optional<std::vector<std::uint8_t>> take_video_frame();
+  /// Datagrams of the drone's own (events and video, resends included) received so far:
+  /// lock-step waits until it has every one the bench says the drone sent.
+  std::uint64_t drone_datagrams_received() const;
+  /// Datagrams sent to the drone so far (commands, resends, acks, pings): lock-step's
+  /// answer to a tick says how many, and the bench takes them all in before it steps.
+  std::uint64_t datagrams_sent() const;
 
   /// The gimbal orientation last commanded (as sent: whole degrees within the range).
   std::optional<arsdk::CameraOrientation> camera_orientation() const;
@@ -107,6 +113,8 @@ class BebopAutopilot final : public Autopilot {
   arsdk::VideoAssembler video_;
   std::optional<std::vector<std::uint8_t>> video_frame_;  ///< Newest whole frame, not yet taken.
   std::uint64_t malformed_video_ = 0;
+  std::uint64_t drone_datagrams_ = 0;
+  std::uint64_t datagrams_sent_ = 0;
   std::string last_error_;
   std::atomic<bool> running_{false};
   std::thread thread_;
