@@ -55,17 +55,26 @@ TEST(ActorDetector, FindsTheActorInAClearViewWithinAPixelOrTwo) {
   EXPECT_GT(found->box.height, found->box.width) << "an upright silhouette";
 }
 
-TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
+/// 200 views of her from random distances (4-20 m), bearings and heights (1-6 m), a
+/// drone beside her (seeded: the same views every run).
+std::vector<Shot> random_views() {
   const CameraRenderer renderer(CameraModel{}, {});
   DynamicScene scene;
   scene.drones = {Vec3(4, 4, 3)};
   std::mt19937 random(7);
   std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
+  std::vector<Shot> shots;
+  for (int k = 0; k < 200; ++k) {
+    shots.push_back(render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene));
+  }
+  return shots;
+}
+
+TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
   const ActorDetector detector;
   int hits = 0, views = 0;
   std::vector<double> errors;
-  for (int k = 0; k < 200; ++k) {
-    const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene);
+  for (const Shot& shot : random_views()) {
     ++views;
     const auto found = detector.detect(shot.image);
     if (!found) continue;
@@ -81,17 +90,11 @@ TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
 
 TEST(ActorDetector, StaysAccurateOnTheStreamsJpegFrames) {
   // The emulator streams JPEG (quality 90): its ringing must not cost the detector her.
-  const CameraRenderer renderer(CameraModel{}, {});
-  DynamicScene scene;
-  scene.drones = {Vec3(4, 4, 3)};
-  std::mt19937 random(7);
-  std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
   const ActorDetector detector;
   int hits = 0;
   std::vector<double> errors;
   std::vector<std::uint8_t> jpeg;
-  for (int k = 0; k < 200; ++k) {
-    const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene);
+  for (const Shot& shot : random_views()) {
     ASSERT_TRUE(cv::imencode(".jpg", shot.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}));
     const auto found = detector.detect(cv::imdecode(jpeg, cv::IMREAD_COLOR));
     if (!found) continue;

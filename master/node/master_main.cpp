@@ -21,6 +21,7 @@
 
 #include <map>
 #include <set>
+#include <type_traits>
 
 using namespace cinemesh;
 
@@ -114,78 +115,58 @@ int main(int argc, char** argv) {
         continue;
       }
       last_tick = tick->tick;
-      const auto take_states = [&] {
-        states.take_from([&](const cinemesh_msg_DroneState& m, dds_instance_handle_t writer) {
+      // A drone topic's samples, checked against their writer's partition and the receive
+      // gate, kept by stamp (a few per drone).
+      const auto take_into = [&](const auto& reader, dds::WriterPartitions& writers, auto& by_drone, const char* topic) {
+        reader.take_from([&](const auto& m, dds_instance_handle_t writer) {
           std::string why;
-          if (!dds::from_drone_partition(m.drone, state_writers, states.get(), writer, why)) {
-            rejected.add("drone_state", why);
-          } else if (auto s = msg::accept(m, tick->time, msg::Limits{}, why)) {
-            auto& by_stamp = received[s->drone];
-            by_stamp.insert_or_assign(s->stamp, *s);
+          if (!dds::from_drone_partition(m.drone, writers, reader.get(), writer, why)) {
+            rejected.add(topic, why);
+          } else if (auto value = msg::accept(m, tick->time, msg::Limits{}, why)) {
+            auto& by_stamp = by_drone[value->drone];
+            by_stamp.insert_or_assign(value->stamp, *value);
             while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
           } else {
-            rejected.add("drone_state", why);
+            rejected.add(topic, why);
           }
         });
       };
-      const auto take_sightings = [&] {
-        observations.take_from([&](const cinemesh_msg_ActorObservation& m, dds_instance_handle_t writer) {
-          std::string why;
-          if (!dds::from_drone_partition(m.drone, observation_writers, observations.get(), writer, why)) {
-            rejected.add("actor_observation", why);
-          } else if (auto o = msg::accept(m, tick->time, msg::Limits{}, why)) {
-            auto& by_stamp = sightings[o->drone];
-            by_stamp.insert_or_assign(o->stamp, *o);
-            while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
-          } else {
-            rejected.add("actor_observation", why);
-          }
-        });
-      };
+      const auto take_states = [&] { take_into(states, state_writers, received, "drone_state"); };
+      const auto take_sightings = [&] { take_into(observations, observation_writers, sightings, "actor_observation"); };
       take_states();
       take_sightings();
       const double previous_time = last_time;
       last_time = tick->time;
       const bool plan_due = tick->phase == 2 && tick->time + 1e-9 >= next_plan;
       // Lock-step barrier: plan on every drone's state of the last tick.
-      // Each drone's newest state from before this tick (the last tick's, once it is in).
-      const auto state_before = [&](int drone) -> const msg::DroneState* {
-        const auto found = received.find(drone);
-        if (found == received.end()) return nullptr;
+      // Each drone's newest state (or sighting) from before this tick (the last tick's, once it is in).
+      const auto newest_before = [&](const auto& by_drone, int drone) {
+        const auto found = by_drone.find(drone);
+        using Sample = typename std::decay_t<decltype(by_drone)>::mapped_type::mapped_type;
+        if (found == by_drone.end()) return static_cast<const Sample*>(nullptr);
         auto after = found->second.upper_bound(previous_time + 1e-9);
         return after == found->second.begin() ? nullptr : &std::prev(after)->second;
       };
-      // The barrier waits for the drones that sent the state of the tick before too: one
-      // that has just come back (restarted) has no state of the last tick to wait for.
-      const auto steady = [&](int drone) {
-        const auto found = received.find(drone);
-        if (found == received.end()) return false;
-        auto after = found->second.upper_bound(previous_time - 0.5 * tick->dt);
-        return after != found->second.begin() && std::prev(after)->first + 1.5 * tick->dt >= previous_time;
-      };
-      // A drone's newest sighting from before this tick.
-      const auto sighting_before = [&](int drone) -> const msg::ActorObservation* {
-        const auto found = sightings.find(drone);
-        if (found == sightings.end()) return nullptr;
-        auto after = found->second.upper_bound(previous_time + 1e-9);
-        return after == found->second.begin() ? nullptr : &std::prev(after)->second;
-      };
-      // The same for sightings, which a drone sends from its first tick (its state only
-      // once it has an estimate): each is waited for on its own.
-      const auto sighting_steady = [&](int drone) {
-        const auto found = sightings.find(drone);
-        if (found == sightings.end()) return false;
+      const auto state_before = [&](int drone) { return newest_before(received, drone); };
+      const auto sighting_before = [&](int drone) { return newest_before(sightings, drone); };
+      // The barrier waits for the drones that sent a sample of the tick before too: one
+      // that has just come back (restarted) has none of the last tick to wait for. States
+      // and sightings each on their own: a drone sends sightings from its first tick, its
+      // state only once it has an estimate.
+      const auto steady_in = [&](const auto& by_drone, int drone) {
+        const auto found = by_drone.find(drone);
+        if (found == by_drone.end()) return false;
         auto after = found->second.upper_bound(previous_time - 0.5 * tick->dt);
         return after != found->second.begin() && std::prev(after)->first + 1.5 * tick->dt >= previous_time;
       };
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
           if (lost.count(i) != 0 || late.count(i) != 0) continue;
-          if (steady(i)) {
+          if (steady_in(received, i)) {
             const msg::DroneState* s = state_before(i);
             if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
           }
-          if (from_cameras && sighting_steady(i)) {
+          if (from_cameras && steady_in(sightings, i)) {
             const msg::ActorObservation* o = sighting_before(i);
             if (o == nullptr || o->stamp + 1e-9 < previous_time) return false;
           }
