@@ -95,9 +95,9 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   if (drones == 3) {
     EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
   }
-  // The director's live camera shows the actor (target 98 %, met in all but narrow-gap
-  // with 3 drones: docs/targets.md); its other-drone share is reported.
-  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 97.0);
+  // The director's live camera shows the actor; its other-drone share is reported
+  // (target 2 %, not met in every case: docs/targets.md).
+  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
   EXPECT_EQ(m["cuts_published"], m["shots"]) << "every cut went out on cinemesh/cut";
   if (on_cameras) {
@@ -124,7 +124,7 @@ TEST(Perception, TheFootballerOnTheCamerasIsFlownSafely) {
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
   EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
-  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 97.0);
+  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
   EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.75);
   EXPECT_GT(m["forecast_2s_error_m"].get<double>(), 1.0) << "if this passes, her dashes became foreseeable: tighten it";
 }
