@@ -1,6 +1,7 @@
 // Runs the `cinemesh` executable and checks what a user (or a script) gets back.
 
 #include "command_runner.hpp"
+#include "flight_compare.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,7 @@
 
 namespace {
 
+using cinemesh::testing::flight_difference;
 using cinemesh::testing::CommandResult;
 using cinemesh::testing::fresh_dir;
 using cinemesh::testing::run;
@@ -418,7 +420,8 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
     runs[k] = nlohmann::json::parse(in);
     for (const char* wall_clock_dependent : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) runs[k].erase(wall_clock_dependent);
   }
-  EXPECT_EQ(runs[0], runs[1]) << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
+  EXPECT_EQ(flight_difference(runs[0], runs[1]), "")
+      << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
 }
 
 }  // namespace

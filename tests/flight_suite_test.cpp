@@ -3,6 +3,7 @@
 // (virtual) mesh network of namespaces (`cinemesh run --mesh`).
 
 #include "command_runner.hpp"
+#include "flight_compare.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 
 namespace {
 
+using cinemesh::testing::flight_difference;
 using cinemesh::testing::fresh_dir;
 using cinemesh::testing::run;
 using cinemesh::testing::run_command;
@@ -255,7 +257,7 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   EXPECT_TRUE(m["rejected_messages"].empty()) << m["rejected_messages"].dump();
   EXPECT_TRUE(std::filesystem::exists(secure_dir / "keys" / "permissions.p7s"));
   // Lock-step: encryption and access control change nothing of what is flown.
-  EXPECT_EQ(flight_figures(m), flight_figures(read_metrics(open_dir)));
+  EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(open_dir))), "");
 }
 
 // ---- the mesh -----------------------------------------------------------------
@@ -284,7 +286,7 @@ TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
   EXPECT_NE(xml.find("<NetworkInterface name=\"mesh0\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
   EXPECT_NE(xml.find("<Peer address=\"10.77.11.2\"/>"), std::string::npos) << "drone 1's address among the peers";
-  EXPECT_EQ(flight_figures(read_metrics(mesh_dir)), flight_figures(read_metrics(loopback_dir)))
+  EXPECT_EQ(flight_difference(flight_figures(read_metrics(mesh_dir)), flight_figures(read_metrics(loopback_dir))), "")
       << "four namespaces, DDS over veth and the router: the same lock-step flight as on loopback";
   EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
 

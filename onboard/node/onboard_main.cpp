@@ -94,7 +94,13 @@ int main(int argc, char** argv) {
       }
     }
     spdlog::info("{}: connected to the Bebop at {}", name, bebop);
-    std::future<CommandOutcome> video_request;  // VideoEnable, sent on the first tick (lock-step: before the first step)
+    // The camera stream, asked for (and acknowledged) before the first tick: acknowledged
+    // commands go one at a time, and this one must not hold up the take-off.
+    if (auto video = autopilot.enable_video(true); video.wait_for(std::chrono::duration<double>(connect_timeout)) !=
+                                                        std::future_status::ready ||
+                                                    video.get() != CommandOutcome::Acknowledged) {
+      spdlog::warn("{}: the Bebop did not acknowledge VideoEnable: no camera frames", name);
+    }
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -354,7 +360,6 @@ int main(int argc, char** argv) {
           controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
         }
         // The camera streams while there is an actor to film: from take-off to the shoot's end.
-        if (!video_request.valid() && phase < kReturn) video_request = autopilot.enable_video(true);
         if (phase == kReturn) autopilot.enable_video(false);
         if (estimate && phase == kReturn) {
           const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);
@@ -426,10 +431,6 @@ int main(int argc, char** argv) {
                  link.unknown_commands);
     spdlog::info("{}: camera: {} frames received ({} lost), {} looked at, the actor in {}", name, link.video_frames,
                  link.video_frames_dropped, frames_seen, frames_with_actor);
-    if (video_request.valid() && video_request.wait_for(std::chrono::seconds(0)) == std::future_status::ready &&
-        video_request.get() != CommandOutcome::Acknowledged) {
-      spdlog::warn("{}: the Bebop did not acknowledge VideoEnable: no camera frames", name);
-    }
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
     }
