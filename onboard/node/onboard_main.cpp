@@ -251,13 +251,12 @@ int main(int argc, char** argv) {
       const auto wanted = [&](std::size_t j) { return j < published.size() ? published[j] : 0U; };
       // Nobody waits for a node the bench lost or that missed the last tick, nor, after a (re)start, for
       // samples written before this process was there to read them (counters are the
-      // writing tick + 1).
-      // What the barrier still waits for (empty: nothing).
-      // Nor for a sample older than the receive gate takes (counters are the writing tick + 1):
-      // the newest plan after the shoot, seen by a drone that rejoins late, is stale and refused.
+      // writing tick + 1), nor for a sample older than the receive gate takes (the newest
+      // plan after the shoot, seen by a drone that rejoins late, is stale and refused).
       const auto too_old = [&](std::uint32_t counter) {
         return static_cast<double>(tick->tick + 1 - std::min<std::uint64_t>(counter, tick->tick + 1)) * tick->dt > limits.max_age;
       };
+      // What the barrier still waits for (empty: nothing).
       const auto missing = [&]() -> std::string {
         const auto waits_for = [&](std::size_t j) {
           return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick && !too_old(wanted(j));
