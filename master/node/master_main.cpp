@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     std::map<int, std::map<double, msg::DroneState>> received;  // per drone, by stamp (a few)
     std::map<int, std::map<double, msg::ActorObservation>> sightings;  // per drone, by stamp (a few)
     std::map<int, double> fused_frame;  // per drone, the newest frame's stamp already fused
+    double newest_sighting_wall = 0.0;  // wall clock of the newest frame fused, at its arrival onboard
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
@@ -200,6 +201,7 @@ int main(int argc, char** argv) {
           fused_frame[i] = o->frame_stamp;
           new_frames = true;
           frame_stamp = std::max(frame_stamp, o->frame_stamp);
+          newest_sighting_wall = std::max(newest_sighting_wall, o->wall_stamp);
           if (o->seen) rays.push_back(o->ray);
         }
         if (new_frames) fusion.add(frame_stamp, rays);
@@ -215,7 +217,8 @@ int main(int argc, char** argv) {
       if (plan_due && !team.empty()) {
         next_plan = tick->time + plan_period;
         PlanningInput input;
-        const double observed = msg::wall_seconds();
+        // When the actor was observed: the newest frame fused arrived onboard (the script: now).
+        const double observed = from_cameras ? newest_sighting_wall : msg::wall_seconds();
         input.actor = from_cameras ? fusion.forecast(tick->time, scenario.planner.lattice.step_dt,
                                                      scenario.planner.lattice.steps + 1, call_sheet)
                                    : actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
