@@ -279,16 +279,14 @@ int main(int argc, char** argv) {
       shooting_at_last_tick = bench.shooting();
       // This tick's PCMDs: every datagram each drone says it sent its Bebop (one can lag
       // its answer on a busy machine); those lost on the way are waited for once.
-      const auto link_deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
       for (int i = 0; i < n; ++i) {
         hil::BebopLinkServer& link = emulators[static_cast<std::size_t>(i)]->link();
-        const auto have = [&] { return link.statistics().controller_datagrams + controller_lost[static_cast<std::size_t>(i)]; };
-        link.drain();
-        while (!realtime && have() < link_sent[static_cast<std::size_t>(i)] && std::chrono::steady_clock::now() < link_deadline) {
-          std::this_thread::sleep_for(std::chrono::microseconds(200));
+        if (realtime) {
           link.drain();
+        } else {
+          dds::take_in_link(link_sent[static_cast<std::size_t>(i)], controller_lost[static_cast<std::size_t>(i)],
+                            [&] { return link.statistics().controller_datagrams; }, [&] { link.drain(); });
         }
-        if (have() < link_sent[static_cast<std::size_t>(i)]) controller_lost[static_cast<std::size_t>(i)] += link_sent[static_cast<std::size_t>(i)] - have();
       }
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);

@@ -31,9 +31,6 @@ namespace {
 
 enum Phase { kTakeOff = 0, kClimb = 1, kShoot = 2, kReturn = 3, kLand = 4, kDone = 5 };
 
-/// Lock-step: how long a tick waits for the Bebop's datagrams the bench says it sent.
-constexpr std::chrono::milliseconds kLinkWait{50};
-
 Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp, t.dt, t.points); }
 
 }  // namespace
@@ -197,18 +194,10 @@ int main(int argc, char** argv) {
       last_tick = tick->tick;
       if (!first_tick) first_tick = tick->tick;
       const double t = tick->time;
-      autopilot.drain();  // the telemetry of the bench's last step
-      // Lock-step: every datagram the Bebop sent during that step, telemetry and video (one
-      // can lag the clock on a busy machine). Those lost on the way are waited for once.
-      const auto link_deadline = std::chrono::steady_clock::now() + kLinkWait;
-      while (autopilot.drone_datagrams_received() + datagrams_lost < bebop_sent &&
-             std::chrono::steady_clock::now() < link_deadline) {
-        std::this_thread::sleep_for(std::chrono::microseconds(200));
-        autopilot.drain();
-      }
-      if (const std::uint64_t have = autopilot.drone_datagrams_received() + datagrams_lost; have < bebop_sent) {
-        datagrams_lost += bebop_sent - have;
-      }
+      // The telemetry and video of the bench's last step: lock-step, every datagram the
+      // Bebop sent during it (one can lag the clock on a busy machine).
+      dds::take_in_link(bebop_sent, datagrams_lost, [&] { return autopilot.drone_datagrams_received(); },
+                        [&] { autopilot.drain(); });
       const msg::Limits limits;
       const auto take_data = [&] {
         plans.take([&](const cinemesh_msg_Plan& m) {

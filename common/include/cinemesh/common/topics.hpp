@@ -6,6 +6,10 @@
 
 #include "cinemesh/common/dds.hpp"
 
+#include <chrono>
+#include <cstdint>
+#include <thread>
+
 namespace cinemesh::dds {
 
 /// The topics' names (the permissions of `cinemesh keys init` name them too).
@@ -63,6 +67,24 @@ inline constexpr bool barrier_waits_for(std::uint32_t published) {
 /// the bench takes to give up on a silent node (3 ticks of 1 s with faults), so a
 /// sample lost for good costs a late tick, not the node.
 inline constexpr std::chrono::seconds kBarrierTimeout{2};
+
+/// How long lock-step waits for the Bebop link's datagrams that the other end says it
+/// has sent (a datagram can lag a DDS sample on a busy machine).
+inline constexpr std::chrono::milliseconds kLinkWait{50};
+
+/// Lock-step across the Bebop link: @p drain()s until @p received() plus the datagrams
+/// already given up on (@p lost) reach @p sent, or kLinkWait passes; those that never
+/// came join @p lost, so each is waited for once.
+template <typename Received, typename Drain>
+void take_in_link(std::uint64_t sent, std::uint64_t& lost, Received received, Drain drain) {
+  drain();
+  const auto deadline = std::chrono::steady_clock::now() + kLinkWait;
+  while (received() + lost < sent && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    drain();
+  }
+  if (received() + lost < sent) lost = sent - received();
+}
 
 /// @p identity's credentials in @p keys_dir, or nullopt (not secure) when @p keys_dir is empty.
 inline std::optional<Credentials> credentials_in(const std::string& keys_dir, const std::string& identity) {
