@@ -4,7 +4,7 @@
 // detector's time per frame (against the colour threshold alone, its floor).
 
 #include "commands.hpp"
-#include "statistics.hpp"
+#include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/hil/in_process_flight.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"

@@ -3,7 +3,7 @@
 // and the tracker's step time.
 
 #include "commands.hpp"
-#include "statistics.hpp"
+#include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/onboard/local_planner.hpp"

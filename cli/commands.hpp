@@ -40,7 +40,4 @@ Runner add_keys_command(CLI::App& app);
 /// throws std::runtime_error with openssl's message when it fails.
 void make_keys(const std::filesystem::path& dir, int drones, int valid_days);
 
-/// A scenario given as a path, or as the name of a shipped one ("suburban").
-std::filesystem::path resolve_scenario(const std::string& name_or_path);
-
 }  // namespace cinemesh::cli

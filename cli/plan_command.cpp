@@ -1,7 +1,7 @@
 // `cinemesh plan`: plans at one instant, or re-plans along the whole script (previz).
 
 #include "commands.hpp"
-#include "statistics.hpp"
+#include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/common/topdown_canvas.hpp"
 #include "cinemesh/master/exact_planner.hpp"

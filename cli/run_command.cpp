@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "dds_config.hpp"
 #include "mesh_network.hpp"
-#include "statistics.hpp"
+#include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/common/net.hpp"
 #include "cinemesh/common/node_options.hpp"

@@ -25,16 +25,20 @@ add_library(cinemesh_flight src/flight_controller.cpp src/failsafe.cpp)
 target_include_directories(cinemesh_flight PUBLIC include)
 target_link_libraries(cinemesh_flight PUBLIC cinemesh_local_planner cinemesh_tracker cinemesh_arsdk PRIVATE cinemesh_warnings)
 
-# cinemesh_detection: the actor in a camera frame (OpenCV).
-add_library(cinemesh_detection src/actor_detector.cpp)
-target_include_directories(cinemesh_detection PUBLIC include)
-target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
-
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
 
-# cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
-add_executable(cinemesh-onboard node/onboard_main.cpp)
-target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
-                                               nlohmann_json::nlohmann_json cinemesh_warnings)
+# The detector (OpenCV) and the node: not in the libraries-only build.
+if(CINEMESH_WITH_NODES)
+  # cinemesh_detection: the actor in a camera frame (OpenCV).
+  add_library(cinemesh_detection src/actor_detector.cpp)
+  target_include_directories(cinemesh_detection PUBLIC include)
+  target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
+
+  # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
+  add_executable(cinemesh-onboard node/onboard_main.cpp)
+  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
+                                                 nlohmann_json::nlohmann_json cinemesh_warnings)
+  install(TARGETS cinemesh-onboard RUNTIME DESTINATION bin)
+endif()

@@ -7,8 +7,10 @@ target_link_libraries(common_tests PRIVATE cinemesh_common GTest::gtest_main cin
 target_compile_definitions(common_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(common_tests)
 
-# The DDS layer, on loopback only (config/cyclonedds-loopback.xml).
-add_executable(dds_tests dds_test.cpp messages_test.cpp)
-target_link_libraries(dds_tests PRIVATE cinemesh_dds GTest::gtest_main cinemesh_warnings)
-target_compile_definitions(dds_tests PRIVATE CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
-gtest_discover_tests(dds_tests PROPERTIES TIMEOUT 60 ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")
+if(CINEMESH_WITH_NODES)
+  # The DDS layer, on loopback only (config/cyclonedds-loopback.xml).
+  add_executable(dds_tests dds_test.cpp messages_test.cpp)
+  target_link_libraries(dds_tests PRIVATE cinemesh_dds GTest::gtest_main cinemesh_warnings)
+  target_compile_definitions(dds_tests PRIVATE CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
+  gtest_discover_tests(dds_tests PROPERTIES TIMEOUT 60 ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")
+endif()

@@ -97,6 +97,11 @@ struct Scenario {
 /// Reads and validates a scenario file. Throws ScenarioError naming file, key and reason.
 Scenario load_scenario(const std::filesystem::path& file);
 
+/// A scenario given as a path, or as the name of a shipped one ("suburban"): shipped
+/// scenarios are looked up beside an installed executable (bin/../share/cinemesh/scenarios),
+/// else in the source tree. Throws std::runtime_error naming what was looked for.
+std::filesystem::path resolve_scenario(const std::string& name_or_path);
+
 /// Parses scenario YAML text; @p source names it in errors.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
 

@@ -1,11 +1,11 @@
 #pragma once
-// Timing and summary statistics of timing samples, for the commands' reports.
+// Timing and summary statistics of timing samples, for the benchmarks and reports.
 
 #include <algorithm>
 #include <chrono>
 #include <vector>
 
-namespace cinemesh::cli {
+namespace cinemesh {
 
 using Clock = std::chrono::steady_clock;
 
@@ -24,4 +24,4 @@ inline double percentile(std::vector<double> values, double q) {
   return values[lo] + (position - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-}  // namespace cinemesh::cli
+}  // namespace cinemesh

@@ -1,0 +1,36 @@
+#include "cinemesh/common/scenario.hpp"
+
+#include <stdexcept>
+#include <system_error>
+
+namespace cinemesh {
+namespace {
+
+/// Where shipped scenarios are: beside an installed executable (bin/../share/cinemesh/scenarios,
+/// as `cmake --install` lays them out), else the source tree's scenarios/.
+std::filesystem::path shipped_scenario_dir() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "cinemesh" / "scenarios";
+    if (std::filesystem::is_directory(installed, error)) return installed;
+  }
+  return CINEMESH_SCENARIO_DIR;
+}
+
+}  // namespace
+
+std::filesystem::path resolve_scenario(const std::string& name_or_path) {
+  const std::filesystem::path given(name_or_path);
+  if (std::filesystem::exists(given)) return given;
+  if (!given.has_parent_path() && !given.has_extension()) {
+    const std::filesystem::path dir = shipped_scenario_dir();
+    const std::filesystem::path shipped = dir / (name_or_path + ".yaml");
+    if (std::filesystem::exists(shipped)) return shipped;
+    throw std::runtime_error("no scenario file '" + name_or_path + "' and no shipped scenario of that name in " +
+                             dir.string());
+  }
+  throw std::runtime_error("no scenario file '" + name_or_path + "'");
+}
+
+}  // namespace cinemesh
