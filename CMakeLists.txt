@@ -64,7 +64,7 @@ if(CINEMESH_WITH_BENCH)
   find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
   find_package(ccd REQUIRED)
 elseif(CINEMESH_WITH_NODES)
-  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+  include(cmake/opencv_modules.cmake)
 endif()
 
 if(CINEMESH_BUILD_TESTS)

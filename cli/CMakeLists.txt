@@ -16,8 +16,9 @@ target_link_libraries(cinemesh PRIVATE
 target_compile_definitions(cinemesh PRIVATE
   CINEMESH_VERSION="${PROJECT_VERSION}")
 
-# The launcher writes the loopback DDS configuration into every run's folder.
+# The launcher writes the loopback (or the mesh's) DDS configuration into every run's folder.
 file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml CINEMESH_DDS_XML)
+file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-mesh.xml CINEMESH_MESH_DDS_XML)
 configure_file(dds_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/dds_config.hpp @ONLY)
 target_include_directories(cinemesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 # `cinemesh run` starts these from its own folder.

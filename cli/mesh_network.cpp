@@ -1,5 +1,6 @@
 #include "mesh_network.hpp"
 
+#include "dds_config.hpp"
 #include "subprocess.hpp"
 
 #include <fmt/format.h>
@@ -83,37 +84,19 @@ void MeshNetwork::set_link(const std::string& node, bool up) const {
 }
 
 std::string MeshNetwork::dds_config() const {
+  // The field mesh's configuration (config/cyclonedds-mesh.xml) on this mesh's interface and addresses.
+  std::string config = kMeshDdsConfig;
+  const std::string radio = "<NetworkInterface name=\"wlan0\"/>";
+  const std::string peers_open = "<Peers>\n", peers_close = "      </Peers>";
+  const auto radio_at = config.find(radio), from = config.find(peers_open), to = config.find(peers_close);
+  if (radio_at == std::string::npos || from == std::string::npos || to == std::string::npos) {
+    throw std::logic_error("config/cyclonedds-mesh.xml lacks the wlan0 interface or the Peers list");
+  }
   std::string peers;
   for (const std::string& node : nodes_) peers += fmt::format("        <Peer address=\"{}\"/>\n", address(node));
-  return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
-<!-- Written by cinemesh run --mesh: the mesh interface only, no multicast, unicast discovery to every node. -->
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain id="any">
-    <General>
-      <Interfaces>
-        <NetworkInterface name="mesh0"/>
-      </Interfaces>
-      <AllowMulticast>false</AllowMulticast>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
-      <!-- A node cut off for longer than its lease is forgotten, and found again at the next
-           announcement (30 s by default): announce every second. -->
-      <SPDPInterval>1 s</SPDPInterval>
-      <Peers>
-{}      </Peers>
-    </Discovery>
-    <Internal>
-      <!-- A writer backs its heartbeats off (up to 8 s) while a reader does not answer:
-           a drone cut off for seconds would then wait as long for what it missed once
-           its link is back. Keep them within 100 ms. -->
-      <HeartbeatInterval min="5 ms" minsched="20 ms" max="100 ms">100 ms</HeartbeatInterval>
-    </Internal>
-  </Domain>
-</CycloneDDS>
-)",
-                     peers);
+  config.replace(from + peers_open.size(), to - from - peers_open.size(), peers);
+  config.replace(radio_at, radio.size(), "<NetworkInterface name=\"mesh0\"/>");
+  return config;
 }
 
 }  // namespace cinemesh::cli

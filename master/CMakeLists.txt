@@ -36,6 +36,11 @@ target_link_libraries(cinemesh-bench-planner PRIVATE cinemesh_planner CLI11::CLI
 target_compile_definitions(cinemesh-bench-planner PRIVATE CINEMESH_TARGET_PROCESSOR="${CMAKE_SYSTEM_PROCESSOR}"
                                                           $<$<BOOL:${CMAKE_CROSSCOMPILING}>:CINEMESH_CROSSCOMPILED>)
 install(TARGETS cinemesh-bench-planner RUNTIME DESTINATION bin)
+if(CINEMESH_BUILD_TESTS)
+  # A smoke run (cross builds: under qemu-user, whose figures it labels as emulated).
+  add_test(NAME bench.planner.quick COMMAND cinemesh-bench-planner --quick --seeds 5)
+  set_tests_properties(bench.planner.quick PROPERTIES LABELS bench TIMEOUT 300 PASS_REGULAR_EXPRESSION "greedy gap")
+endif()
 
 # cinemesh-master: the planner as a DDS node.
 if(CINEMESH_WITH_NODES)

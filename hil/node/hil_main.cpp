@@ -144,6 +144,11 @@ int main(int argc, char** argv) {
     nlohmann::json lost_nodes = nlohmann::json::array();
     const auto node_name = [](int id) { return id == dds::kMasterTickId ? std::string("master") : "drone " + std::to_string(id); };
     std::map<int, std::uint64_t> lost;  // lost node -> the tick it was lost at
+    // While a drone is lost, lock-step runs no faster than the wall clock: what brings it
+    // back (its link, DDS's discovery and heartbeats) takes wall time, which a bench racing
+    // on without it would turn into any number of simulated seconds. (A lost master is
+    // replaced by a standby, not waited for: the bench does not slow down for it.)
+    std::optional<std::pair<std::chrono::steady_clock::time_point, double>> paced_since;
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
@@ -300,7 +305,14 @@ int main(int argc, char** argv) {
         cuts.write(cinemesh_msg_DirectorCut{0, bench.time(), live->first, live->second});
         ++cuts_published;
       }
-      if (realtime) std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
+      if (realtime) {
+        std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
+      } else if (const bool drone_lost = lost.upper_bound(dds::kMasterTickId) != lost.end(); !drone_lost) {
+        paced_since.reset();
+      } else {
+        if (!paced_since) paced_since.emplace(std::chrono::steady_clock::now(), bench.time());
+        std::this_thread::sleep_until(paced_since->first + std::chrono::duration<double>(bench.time() - paced_since->second));
+      }
       if (bench.time() >= next_progress) {
         const hil::BenchMetrics m = bench.metrics();
         std::cout << fmt::format("t {:6.1f} s  {:<8} shoot {:5.1f}/{:.1f} s  in frame {:5.1f}%  collisions {}  {:4.1f}x",
