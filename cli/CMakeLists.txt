@@ -1,25 +1,39 @@
-# The `cinemesh` command: every user-facing subcommand.
+# The `cinemesh` command. A companion computer's build (CINEMESH_BUILD=nodes) has the
+# commands a field day needs there (bebop: the pre-flight check, keys, bench planner);
+# the desktop's (all) adds the bench's: run, fly, plan, bebop-emulator, bench hil and
+# bench local-planner.
 add_executable(cinemesh
   bebop_command.cpp
   bench_command.cpp
-  bench_hil.cpp
-  bench_local_planner.cpp
-  fly_command.cpp
   keys_command.cpp
-  mesh_network.cpp
   main.cpp
-  plan_command.cpp
-  run_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
-  cinemesh_planner cinemesh_dds cinemesh_detection cinemesh_autopilot cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner cinemesh_tracker cinemesh_render CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
-target_compile_definitions(cinemesh PRIVATE
-  CINEMESH_VERSION="${PROJECT_VERSION}")
+  cinemesh_autopilot cinemesh_dds CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json cinemesh_warnings)
+target_compile_definitions(cinemesh PRIVATE CINEMESH_VERSION="${PROJECT_VERSION}")
+# `cinemesh bench planner` runs it from its own folder.
+add_dependencies(cinemesh cinemesh-bench-planner)
+install(TARGETS cinemesh RUNTIME DESTINATION bin)
 
-# The launcher writes the loopback (or the mesh's) DDS configuration into every run's folder.
-file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml CINEMESH_DDS_XML)
-file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-mesh.xml CINEMESH_MESH_DDS_XML)
-configure_file(dds_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/dds_config.hpp @ONLY)
-target_include_directories(cinemesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-# `cinemesh run` starts these from its own folder.
-add_dependencies(cinemesh cinemesh-hil cinemesh-master cinemesh-onboard cinemesh-bench-planner)
+if(CINEMESH_WITH_BENCH)
+  target_sources(cinemesh PRIVATE
+    bebop_emulator_command.cpp
+    bench_hil.cpp
+    bench_local_planner.cpp
+    fly_command.cpp
+    mesh_network.cpp
+    plan_command.cpp
+    run_command.cpp)
+  target_link_libraries(cinemesh PRIVATE
+    cinemesh_planner cinemesh_detection cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner
+    cinemesh_tracker cinemesh_render spdlog::spdlog)
+  target_compile_definitions(cinemesh PRIVATE CINEMESH_WITH_BENCH)
+
+  # The launcher writes the loopback (or the mesh's) DDS configuration into every run's folder.
+  file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml CINEMESH_DDS_XML)
+  file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-mesh.xml CINEMESH_MESH_DDS_XML)
+  configure_file(dds_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/dds_config.hpp @ONLY)
+  target_include_directories(cinemesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+  # `cinemesh run` starts these from its own folder.
+  add_dependencies(cinemesh cinemesh-hil cinemesh-master cinemesh-onboard)
+endif()

@@ -1,16 +1,13 @@
-// `cinemesh bebop ADDRESS[:PORT] ACTION`: fly a Bebop 2 by hand (field check of a
-// real drone, or of the HIL emulator) and `cinemesh bebop-emulator`: one emulated
-// Bebop in real time on loopback.
+// `cinemesh bebop ADDRESS[:PORT] ACTION`: fly a Bebop 2 by hand (the pre-flight check
+// of a real drone, or a look at the HIL emulator).
 
 #include "commands.hpp"
 
-#include "cinemesh/hil/bebop_emulator.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <csignal>
 #include <iostream>
 #include <thread>
 
@@ -137,45 +134,9 @@ int run_bebop(const BebopOptions& o) {
   return 0;
 }
 
-struct EmulatorOptions {
-  std::string address = "127.0.0.1";
-  std::uint16_t port = 44444;
-  double seconds = 0.0;  // 0: until interrupted
-  double status_every = 1.0;
-};
-
-volatile std::sig_atomic_t g_stop = 0;
-
-int run_emulator(const EmulatorOptions& o) {
-  hil::BebopLinkConfig link;
-  link.address = o.address;
-  link.discovery_port = o.port;
-  hil::BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{}, link);
-  std::cout << "Bebop 2 emulator listening on " << o.address << ":" << emulator.discovery_port() << std::endl;
-  std::signal(SIGINT, [](int) { g_stop = 1; });
-  std::signal(SIGTERM, [](int) { g_stop = 1; });
-  constexpr double kDt = 0.005;
-  const auto start = Clock::now();
-  double t = 0.0;
-  double next_status = o.status_every;
-  while (g_stop == 0 && (o.seconds <= 0.0 || t < o.seconds)) {
-    t += kDt;
-    emulator.step(t, kDt);
-    if (o.status_every > 0.0 && t >= next_status) {
-      const hil::BebopState s = emulator.state();
-      std::cout << fmt::format("t {:7.2f} s  {:<10} pos {:7.2f} {:7.2f} {:6.2f} m  battery {:.0f}%", t,
-                               to_string(s.flying_state), s.position.x(), s.position.y(), s.position.z(), s.battery)
-                << std::endl;
-      next_status += o.status_every;
-    }
-    std::this_thread::sleep_until(start + std::chrono::duration<double>(t));
-  }
-  return 0;
-}
-
 }  // namespace
 
-Runner add_bebop_commands(CLI::App& app) {
+Runner add_bebop_command(CLI::App& app) {
   auto options = std::make_shared<BebopOptions>();
   CLI::App* cmd = app.add_subcommand("bebop", "Fly a Parrot Bebop 2 (or its emulator) by hand over ARSDK3");
   cmd->add_option("address", options->address, "The drone: IPv4[:PORT] (a Bebop's own network: 192.168.42.1, port 44444)")
@@ -190,16 +151,7 @@ Runner add_bebop_commands(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", options->json, "Print the final telemetry and link counters as JSON");
 
-  auto emulator = std::make_shared<EmulatorOptions>();
-  CLI::App* emu = app.add_subcommand("bebop-emulator", "Run one emulated Bebop 2 in real time (HIL bench flight model)");
-  emu->add_option("--address", emulator->address, "Address to listen on")->capture_default_str();
-  emu->add_option("--port", emulator->port, "Discovery TCP port (0: any free port)")->capture_default_str();
-  emu->add_option("--for", emulator->seconds, "Stop after this many seconds (default: until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
-  emu->add_option("--status-every", emulator->status_every, "Print the state this often [s] (0: never)")
-      ->check(CLI::NonNegativeNumber);
-
-  return [options, emulator, cmd]() { return cmd->parsed() ? run_bebop(*options) : run_emulator(*emulator); };
+  return [options]() { return run_bebop(*options); };
 }
 
 }  // namespace cinemesh::cli

@@ -1,6 +1,6 @@
 // `cinemesh bench`: the benchmarks. `bench planner` hands its arguments to
 // cinemesh-bench-planner (the planner's benchmark lives beside the planner, DDS-free,
-// so that the cross builds run it too); the others run here.
+// so that the cross builds run it too); the others (desktop build) run here.
 
 #include "commands.hpp"
 
@@ -44,6 +44,7 @@ Runner add_bench_command(CLI::App& app) {
       "(runs cinemesh-bench-planner; `cinemesh bench planner --help` for its options)");
   planner->prefix_command();  // every argument goes to cinemesh-bench-planner, --help too
   planner->set_help_flag();
+#ifdef CINEMESH_WITH_BENCH
   auto local = std::make_shared<BenchFlags>();
   CLI::App* local_planner = bench->add_subcommand(
       "local-planner", "Onboard optimizer on forest and narrow-gap (covariant vs plain descent) and the tracker step");
@@ -59,6 +60,9 @@ Runner add_bench_command(CLI::App& app) {
     if (hil_bench->parsed()) return run_hil_bench(hil->json, hil->quick);
     return run_local_planner_bench(local->json, local->quick);
   };
+#else
+  return [planner]() { return exec_planner_bench(planner->remaining()); };
+#endif
 }
 
 }  // namespace cinemesh::cli

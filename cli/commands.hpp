@@ -1,6 +1,8 @@
 #pragma once
 // Subcommands of the `cinemesh` tool. Each registers its options on the app and
-// returns the function that runs it once the command line is parsed.
+// returns the function that runs it once the command line is parsed. A companion
+// computer's build (CINEMESH_BUILD=nodes) has bebop, keys and bench planner; the
+// desktop's (all) has every command.
 
 #include <CLI/CLI.hpp>
 
@@ -21,8 +23,11 @@ Runner add_bench_command(CLI::App& app);
 /// `cinemesh bench local-planner`: the onboard optimizer and tracker timings.
 int run_local_planner_bench(bool json, bool quick);
 
-/// `cinemesh bebop ADDRESS ACTION` (fly a Bebop by hand) and `cinemesh bebop-emulator`.
-Runner add_bebop_commands(CLI::App& app);
+/// `cinemesh bebop ADDRESS ACTION`: fly a Bebop by hand.
+Runner add_bebop_command(CLI::App& app);
+
+/// `cinemesh bebop-emulator`: one emulated Bebop 2 in real time.
+Runner add_bebop_emulator_command(CLI::App& app);
 
 /// `cinemesh fly`: the whole stack in one process on the HIL bench; exit 3 when something collided.
 Runner add_fly_command(CLI::App& app);

@@ -4,32 +4,34 @@
 
 #include "cinemesh/common/scenario.hpp"
 
-#include <spdlog/spdlog.h>
-
 #include <iostream>
+#include <map>
+#include <string>
 
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh: a team of camera drones filming one actor (Bucker, Bonatti, Scherer, IROS 2021)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("cinemesh ") + CINEMESH_VERSION);
-  const cinemesh::cli::Runner plan = cinemesh::cli::add_plan_command(app);
-  const cinemesh::cli::Runner bench = cinemesh::cli::add_bench_command(app);
-  const cinemesh::cli::Runner bebop = cinemesh::cli::add_bebop_commands(app);
-  const cinemesh::cli::Runner fly = cinemesh::cli::add_fly_command(app);
-  const cinemesh::cli::Runner run = cinemesh::cli::add_run_command(app);
-  const cinemesh::cli::Runner keys = cinemesh::cli::add_keys_command(app);
+  namespace cli = cinemesh::cli;
+  // Each subcommand's name and what runs it; the desktop build adds the bench's.
+  std::map<std::string, cli::Runner> commands{{"bench", cli::add_bench_command(app)},
+                                              {"bebop", cli::add_bebop_command(app)},
+                                              {"keys", cli::add_keys_command(app)}};
+#ifdef CINEMESH_WITH_BENCH
+  commands.emplace("bebop-emulator", cli::add_bebop_emulator_command(app));
+  commands.emplace("plan", cli::add_plan_command(app));
+  commands.emplace("fly", cli::add_fly_command(app));
+  commands.emplace("run", cli::add_run_command(app));
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   try {
-    if (app.got_subcommand("plan")) return plan();
-    if (app.got_subcommand("bench")) return bench();
-    if (app.got_subcommand("fly")) return fly();
-    if (app.got_subcommand("run")) return run();
-    if (app.got_subcommand("keys")) return keys();
-    if (app.got_subcommand("bebop") || app.got_subcommand("bebop-emulator")) return bebop();
+    for (const auto& [name, runner] : commands) {
+      if (app.got_subcommand(name)) return runner();
+    }
   } catch (const cinemesh::ScenarioError& e) {
     std::cerr << "cinemesh: invalid scenario: " << e.what() << "\n";
     return 2;

@@ -86,11 +86,11 @@ void MeshNetwork::set_link(const std::string& node, bool up) const {
 std::string MeshNetwork::dds_config() const {
   // The field mesh's configuration (config/cyclonedds-mesh.xml) on this mesh's interface and addresses.
   std::string config = kMeshDdsConfig;
-  const std::string radio = "<NetworkInterface name=\"wlan0\"/>";
+  const std::string radio = "<NetworkInterface name=\"wlan1\"/>";
   const std::string peers_open = "<Peers>\n", peers_close = "      </Peers>";
   const auto radio_at = config.find(radio), from = config.find(peers_open), to = config.find(peers_close);
   if (radio_at == std::string::npos || from == std::string::npos || to == std::string::npos) {
-    throw std::logic_error("config/cyclonedds-mesh.xml lacks the wlan0 interface or the Peers list");
+    throw std::logic_error("config/cyclonedds-mesh.xml lacks the wlan1 interface or the Peers list");
   }
   std::string peers;
   for (const std::string& node : nodes_) peers += fmt::format("        <Peer address=\"{}\"/>\n", address(node));

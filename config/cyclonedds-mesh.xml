@@ -1,15 +1,16 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Cyclone DDS 0.10 on a field mesh (docs/deploy.md): the radio interface only, no
      multicast (mesh radios drop or flood it), unicast discovery to every node's address.
-     For a team: set the interface to the mesh radio's name and list every node's
-     address (ground station, master, each drone) under Peers; the same file goes to
-     every node. `cinemesh run --mesh` fills this file in for its network namespaces
-     (interface mesh0, their addresses). -->
+     For a team: set the interface to the mesh radio's name (wlan1 here: wlan0 is the
+     link to the drone's own Bebop) and list every node's address (ground station,
+     each drone's companion computer) under Peers; the same file goes to every node.
+     `cinemesh run --mesh` fills this file in for its network namespaces (interface
+     mesh0, their addresses). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
       <Interfaces>
-        <NetworkInterface name="wlan0"/>
+        <NetworkInterface name="wlan1"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
     </General>
