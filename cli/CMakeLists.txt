@@ -33,6 +33,9 @@ if(CINEMESH_WITH_BENCH)
   file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml CINEMESH_DDS_XML)
   file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-mesh.xml CINEMESH_MESH_DDS_XML)
   configure_file(dds_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/dds_config.hpp @ONLY)
+  # file(READ) is no dependency: an edited configuration must reconfigure.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml ${PROJECT_SOURCE_DIR}/config/cyclonedds-mesh.xml)
   target_include_directories(cinemesh PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
   # `cinemesh run` starts these from its own folder.
   add_dependencies(cinemesh cinemesh-hil cinemesh-master cinemesh-onboard)

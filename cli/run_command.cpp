@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <csignal>
 #include <fstream>
+#include <sstream>
 #include <iostream>
 #include <thread>
 
@@ -46,6 +47,8 @@ struct RunOptions {
   std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
   std::string actor = "cameras";  // the master's actor: fused camera sightings, or the script (oracle)
+  std::string nodes_from;         // where cinemesh-master and cinemesh-onboard are; empty: beside this program
+  std::string nodes_emulator;     // what runs them ("qemu-aarch64 -L SYSROOT"); empty: nothing
 };
 
 /// A fault to inject: processes killed (or started again) once the bench's clock reaches at_s.
@@ -551,15 +554,26 @@ int run_distributed(const RunOptions& o) {
   const std::unique_ptr<MeshNetwork> mesh = o.mesh ? std::make_unique<MeshNetwork>(n) : nullptr;
   const std::filesystem::path dds_config = std::filesystem::absolute(out / "cyclonedds.xml");
   std::ofstream(dds_config) << dds_config_text(mesh ? mesh->dds_config() : std::string(kLoopbackDdsConfig), faults);
+  const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
+  // The master's and the drones' programs: beside this one, or a cross build's run under an emulator.
+  const std::filesystem::path node_bin = o.nodes_from.empty() ? bin : std::filesystem::absolute(o.nodes_from);
+  for (const char* program : {"cinemesh-master", "cinemesh-onboard"}) {
+    if (!std::filesystem::exists(node_bin / program)) {
+      throw std::runtime_error(fmt::format("--nodes-from {}: no {} there", node_bin.string(), program));
+    }
+  }
+  std::vector<std::string> node_emulator;  // only for the nodes of --nodes-from
+  std::istringstream emulator_words(o.nodes_from.empty() ? std::string() : o.nodes_emulator);
+  for (std::string word; emulator_words >> word;) node_emulator.push_back(word);
   // Where each node runs: on this host, or in its namespace ("drone-I" holds drone I's onboard and standby).
   const auto command = [&](const std::string& node, const std::filesystem::path& program, const std::vector<std::string>& args) {
     std::vector<std::string> argv = mesh ? mesh->exec_in(node) : std::vector<std::string>{};
+    if (program.parent_path() != bin) argv.insert(argv.end(), node_emulator.begin(), node_emulator.end());
     argv.push_back(program.string());
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   };
   const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
-  const std::filesystem::path bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
   const int domain = free_domain();
   const int port_base = free_port_base(n);
   std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
@@ -607,18 +621,18 @@ int run_distributed(const RunOptions& o) {
   };
   std::vector<std::string> planner_args = common;
   planner_args.insert(planner_args.end(), {"--actor", o.actor});
-  start_node("master", command("master", bin / "cinemesh-master", planner_args));
+  start_node("master", command("master", node_bin / "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
     std::vector<std::string> args = planner_args;
     args.insert(args.end(), {"--standby", std::to_string(i)});
-    start_node(fmt::format("standby-{}", i), command(dds::drone_partition(i), bin / "cinemesh-master", args));
+    start_node(fmt::format("standby-{}", i), command(dds::drone_partition(i), node_bin / "cinemesh-master", args));
   }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("{}:{}", bench_address, port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
-    start_node(fmt::format("onboard-{}", i), command(dds::drone_partition(i), bin / "cinemesh-onboard", args));
+    start_node(fmt::format("onboard-{}", i), command(dds::drone_partition(i), node_bin / "cinemesh-onboard", args));
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
@@ -753,6 +767,12 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
                   "freeze-telemetry:I@T+D, partition:I@T+D (with --mesh), link-loss:P; T and D on the bench's clock [s]");
+  auto* nodes_from = cmd->add_option("--nodes-from", options->nodes_from,
+                  "Run cinemesh-master and cinemesh-onboard from this folder (a cross build's bin/, with --nodes-emulator)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--nodes-emulator", options->nodes_emulator,
+                  "What runs those programs, e.g. \"qemu-aarch64 -L build/sysroot/arm64\" for an aarch64 build")
+      ->needs(nodes_from);
   return [options]() { return run_distributed(*options); };
 }
 

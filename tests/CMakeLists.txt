@@ -58,6 +58,11 @@ endforeach()
 add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
 set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 
+# A cross build's nodes (under qemu-user) fly the bench (label `cross`: scripts/test
+# aarch64-nodes runs it after the cross build, naming it in CINEMESH_CROSS_NODES).
+add_test(NAME cross.flight COMMAND flight_suite_tests --gtest_filter=Cross.*)
+set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
 target_link_libraries(security_peer PRIVATE cinemesh_dds CLI11::CLI11 cinemesh_warnings)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -319,6 +320,31 @@ TEST(Mesh, APartitionedDroneIsFlownAroundThenRejoins) {
   EXPECT_LE(fault["recovered_after_s"].get<double>(), 4.0) << fault.dump();
   EXPECT_NE(fault["action"].get<std::string>().find("drone 1's failsafe"), std::string::npos) << fault.dump();
   EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
+}
+
+// ---- the cross build -----------------------------------------------------------
+
+TEST(Cross, TheCompanionComputersBuildFliesTheNativeFlight) {
+  // The master and onboard nodes of a cross build (scripts/cross-build aarch64), run
+  // under qemu-user, fly the bench: the same lock-step flight as the native nodes.
+  const char* nodes = std::getenv("CINEMESH_CROSS_NODES");
+  const char* emulator = std::getenv("CINEMESH_CROSS_EMULATOR");
+  if (nodes == nullptr || emulator == nullptr) {
+    GTEST_SKIP() << "CINEMESH_CROSS_NODES (a cross build's bin/) and CINEMESH_CROSS_EMULATOR (e.g. "
+                    "\"qemu-aarch64 -L build/sysroot/arm64\") name the nodes to fly; scripts/test aarch64-nodes sets them";
+  }
+  ASSERT_TRUE(std::filesystem::exists(std::filesystem::path(nodes) / "cinemesh-onboard")) << nodes;
+  const auto native_dir = fresh_dir("cross_native"), cross_dir = fresh_dir("cross_flight");
+  const std::string flight = "run --no-video --scenario narrow-gap --drones 2 --duration 3 --out ";
+  const auto native = run(flight + native_dir.string());
+  ASSERT_EQ(native.exit_code, 0) << flight_story(native, native_dir);
+  const auto cross = run(flight + cross_dir.string() + " --nodes-from " + nodes + " --nodes-emulator '" + emulator + "'");
+  ASSERT_EQ(cross.exit_code, 0) << flight_story(cross, cross_dir);
+  const nlohmann::json m = read_metrics(cross_dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  // Not to the last bit: aarch64 contracts a * b + c into one fused multiply-add.
+  EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(native_dir))), "");
 }
 
 }  // namespace
