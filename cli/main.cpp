@@ -8,6 +8,8 @@
 
 #include <iostream>
 
+// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
+// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh: a team of camera drones filming one actor (Bucker, Bonatti, Scherer, IROS 2021)"};
   app.require_subcommand(1);

@@ -15,6 +15,8 @@
 using namespace cinemesh;
 using namespace std::chrono_literals;
 
+// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
+// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
 int main(int argc, char** argv) {
   CLI::App app{"security_peer: a participant of the DDS Security tests"};
   std::string role, keys, identity, partition;

@@ -61,7 +61,7 @@ struct PeerCounts {
 
 /// Runs the peers (security_peer argument lines) side by side on a fresh domain for
 /// kSettle and gathers their counts.
-PeerCounts run_peers(int domain, const std::vector<std::string>& peers) {
+PeerCounts run_peers(dds_domainid_t domain, const std::vector<std::string>& peers) {
   std::string line;
   for (const std::string& p : peers) {
     line += std::string(CINEMESH_SECURITY_PEER) + " " + p + " --domain " + std::to_string(domain) + " --seconds " +

@@ -4,6 +4,7 @@
 #include "yaml_fields.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <fstream>
 #include <sstream>
 
@@ -304,7 +305,8 @@ Scenario load_scenario(const std::filesystem::path& file) {
 std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count) {
   std::vector<Vec3> starts(scenario.drones.starts.begin(),
                            scenario.drones.starts.begin() +
-                               std::min<std::size_t>(scenario.drones.starts.size(), static_cast<std::size_t>(count)));
+                               static_cast<std::ptrdiff_t>(std::min<std::size_t>(scenario.drones.starts.size(),
+                                                                                 static_cast<std::size_t>(count))));
   // Extra drones take off on rings round the actor, at golden-angle spacing, each
   // at least 3 m from the others' spots and 2 m from any obstacle.
   const auto clear = [&](const Vec3& p) {
@@ -321,7 +323,8 @@ std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count) {
   const Vec2 center = scenario.actor.start;
   int k = 0;
   while (static_cast<int>(starts.size()) < count) {
-    const double radius = 6.0 + 2.0 * (k / 16);  // farther out once a ring is full
+    const int ring = k / 16;  // farther out once a ring is full
+    const double radius = 6.0 + 2.0 * ring;
     const double angle = scenario.actor.start_heading + std::numbers::pi + k * 2.39996322972865332;
     Vec3 p(center.x() + radius * std::cos(angle), center.y() + radius * std::sin(angle), 3.0);
     p = p.cwiseMax(scenario.world.bounds.min).cwiseMin(scenario.world.bounds.max);

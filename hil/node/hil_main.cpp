@@ -33,6 +33,8 @@ volatile std::sig_atomic_t g_interrupts = 0;
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
+// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh-hil: the HIL bench (Bebop 2 emulators, world, actor, cameras, judge) over DDS"};
   NodeOptions node;
@@ -180,13 +182,13 @@ int main(int argc, char** argv) {
           spdlog::warn("bench: tick {}: {} of {} answers, going on", tick, answered.size(), expected.size());
           for (int id : std::set<int>(expected)) {
             if (answered.count(id) != 0) continue;
-            published[static_cast<std::size_t>(id + 1)] = dds::kLateNode;  // nobody waits for its samples
+            published[static_cast<std::size_t>(id) + 1] = dds::kLateNode;  // nobody waits for its samples
             if (++missed[id] < 3) continue;
             spdlog::error("bench: t {:.2f} s: {} lost (3 ticks without an answer): going on without it", bench.time(),
                           node_name(id));
             expected.erase(id);
             lost[id] = tick;
-            published[static_cast<std::size_t>(id + 1)] = dds::kLostNode;
+            published[static_cast<std::size_t>(id) + 1] = dds::kLostNode;
             lost_nodes.push_back({{"node", node_name(id)}, {"at_s", bench.time()}});
           }
           break;
@@ -209,7 +211,7 @@ int main(int argc, char** argv) {
           if (expected.count(m.drone) == 0) return;
           answered.insert(m.drone);
           missed[m.drone] = 0;
-          published[static_cast<std::size_t>(m.drone + 1)] = m.published;
+          published[static_cast<std::size_t>(m.drone) + 1] = m.published;
           if (m.drone >= 0 && m.drone < n) link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again

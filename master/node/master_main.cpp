@@ -30,6 +30,8 @@ namespace {
 constexpr double kStateLease = 1.0;
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
+// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
   NodeOptions node;
@@ -121,15 +123,15 @@ int main(int argc, char** argv) {
       const auto take_into = [&](const auto& reader, dds::WriterPartitions& writers, auto& by_drone, const char* topic) {
         reader.take_from([&](const auto& m, dds_instance_handle_t writer) {
           std::string why;
-          if (!dds::from_drone_partition(m.drone, writers, reader.get(), writer, why)) {
-            rejected.add(topic, why);
-          } else if (auto value = msg::accept(m, tick->time, msg::Limits{}, why)) {
-            auto& by_stamp = by_drone[value->drone];
-            by_stamp.insert_or_assign(value->stamp, *value);
-            while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
-          } else {
-            rejected.add(topic, why);
+          if (dds::from_drone_partition(m.drone, writers, reader.get(), writer, why)) {
+            if (auto value = msg::accept(m, tick->time, msg::Limits{}, why)) {
+              auto& by_stamp = by_drone[value->drone];
+              by_stamp.insert_or_assign(value->stamp, *value);
+              while (by_stamp.size() > 16) by_stamp.erase(by_stamp.begin());
+              return;
+            }
           }
+          rejected.add(topic, why);
         });
       };
       const auto take_states = [&] { take_into(states, state_writers, received, "drone_state"); };

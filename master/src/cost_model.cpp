@@ -151,7 +151,7 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
             const bool near_obstacle = inside && cell_sight > -clear_of_obstacles - 1;
             ray_obstacle[ir] = near_obstacle ? w_obstacle * obstacle_field.at(ci, cj, ck) : 0.0F;
             ray_occlusion[ir] = static_cast<float>(accumulated) * occlusion_factor_[ir];
-            ray_no_fly[ir] = is_no_fly(ray.height(rho), inside, cell_sight, min_altitude);
+            ray_no_fly[ir] = static_cast<char>(is_no_fly(ray.height(rho), inside, cell_sight, min_altitude));
           }
         }
         for (int ir = lo; ir <= hi; ++ir) {

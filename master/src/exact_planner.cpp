@@ -2,6 +2,7 @@
 
 #include "cinemesh/master/greedy_planner.hpp"
 
+#include <cstddef>
 #include <stdexcept>
 
 namespace cinemesh {
@@ -61,7 +62,8 @@ void ExactPlanner::fill_joint_costs(int step, float* joint) const {
   const GridShape one = lattice_.shape();
   std::vector<std::vector<std::size_t>> cells(drones_);
   for (int i = 0; i < drones_; ++i) {
-    const GridRegion own(region.begin() + 3 * i, region.begin() + 3 * i + 3);
+    const auto first = region.begin() + std::ptrdiff_t{3} * i;
+    const GridRegion own(first, first + 3);
     for_each_run(one, own, [&](std::size_t begin, std::size_t end) {
       for (std::size_t s = begin; s < end; ++s) cells[i].push_back(s);
     });

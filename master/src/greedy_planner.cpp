@@ -103,7 +103,7 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
 
 std::size_t GreedyPlanner::memory_bytes() const {
   return costs_.memory_bytes() + dp_.memory_bytes() + step_costs_.capacity() * sizeof(float) +
-         3 * lattice_.size() * sizeof(float);
+         3 * static_cast<std::size_t>(lattice_.size()) * sizeof(float);
 }
 
 }  // namespace cinemesh

@@ -172,7 +172,7 @@ void FlightController::reset() {
 
 void FlightController::replan(double now, const DroneEstimate& state) {
   const LocalPlannerConfig& local = config_.local;
-  const auto count = static_cast<std::size_t>(local.free_waypoints + 1);
+  const auto count = static_cast<std::size_t>(local.free_waypoints) + 1;
   LocalPlanInput input;
   // Start from the reference being flown, so consecutive plans join up; from the
   // drone itself when it is far off (after a gust, a take-off, a failsafe).

@@ -157,7 +157,7 @@ LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector
 
 LocalPlan LocalPlanner::descend(const LocalPlanInput& input, bool covariant, double step, double stop_below) const {
   const int n = config_.free_waypoints;
-  const auto size = static_cast<std::size_t>(n + 1);
+  const auto size = static_cast<std::size_t>(n) + 1;
   if (input.shot.size() != size || input.actor.size() != size) {
     throw std::invalid_argument("local planner needs " + std::to_string(size) + " shot and actor waypoints");
   }
