@@ -111,6 +111,6 @@ inline bool is_no_fly(float height, bool inside, std::int8_t sight, float min_al
 }
 
 /// The summed cinematography priors of one lattice cell, unweighted by lambda_prior.
-double prior_cost(const SphericalLattice& lattice, int cell, const std::vector<PriorSpec>& priors);
+double prior_cost(const SphericalLattice& lattice, int index, const std::vector<PriorSpec>& priors);
 
 }  // namespace cinemesh

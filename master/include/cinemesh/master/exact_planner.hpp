@@ -25,8 +25,8 @@ class ExactPlanner {
   ExactPlanner(const ExactPlanner&) = delete;  // the cost model refers to the lattice member
   ExactPlanner& operator=(const ExactPlanner&) = delete;
 
-  /// The jointly optimal plan; input.drones must hold exactly the configured number.
-  Plan plan(const PlanningInput& input);
+  /// The jointly optimal plan; asked.drones must hold exactly the configured number.
+  Plan plan(const PlanningInput& asked);
 
   std::size_t memory_bytes() const;
 

@@ -21,8 +21,8 @@ class GreedyPlanner {
   GreedyPlanner(const GreedyPlanner&) = delete;  // the cost model refers to the lattice member
   GreedyPlanner& operator=(const GreedyPlanner&) = delete;
 
-  /// Plans all drones of @p input. With config.refine the greedy plan is refined.
-  Plan plan(const PlanningInput& input);
+  /// Plans all drones of @p asked. With config.refine the greedy plan is refined.
+  Plan plan(const PlanningInput& asked);
 
   const SphericalLattice& lattice() const { return lattice_; }
   const CostModel& cost_model() const { return costs_; }

@@ -28,7 +28,7 @@ class ReferencePlanner {
 
   ReferencePlanner(const PlannerConfig& config, const PlanningWorld& world);
 
-  Plan plan(const PlanningInput& input);
+  Plan plan(const PlanningInput& asked);
 
  private:
   float pair(std::size_t a, std::size_t b) const;
