@@ -118,7 +118,7 @@ std::vector<PlanningInput> bench_inputs(const Scenario& scenario, const LatticeC
     const ActorState& now = input.actor.front();
     for (int i = 0; i < drones; ++i) {
       const double angle = 2.0 * std::numbers::pi * i / drones + 0.3;
-      input.drones.push_back(now.position + rotate_yaw(Vec3(5.0 * std::cos(angle), 5.0 * std::sin(angle), 2.5),
+      input.drones.emplace_back(now.position + rotate_yaw(Vec3(5.0 * std::cos(angle), 5.0 * std::sin(angle), 2.5),
                                                        now.heading));
     }
     inputs.push_back(std::move(input));
@@ -304,7 +304,7 @@ int run_bench(const BenchOptions& options) {
       const double rho = random.uniform(2.0, 7.0);
       const double theta = random.uniform(0.0, 2.0 * std::numbers::pi);
       const double phi = random.uniform(0.2, 1.3);
-      input.drones.push_back(input.actor.front().position +
+      input.drones.emplace_back(input.actor.front().position +
                              rho * Vec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi)));
     }
     const double optimal = exact.plan(input).costs.total();

@@ -24,7 +24,7 @@ std::vector<Vec3> resample(const std::vector<Vec3>& coarse, double coarse_dt, do
   for (int i = 0; i < count; ++i) {
     const double u = std::min(i * dt / coarse_dt, static_cast<double>(coarse.size() - 1));
     const auto k = std::min(static_cast<std::size_t>(u), coarse.size() - 2);
-    fine.push_back(coarse[k] + (u - static_cast<double>(k)) * (coarse[k + 1] - coarse[k]));
+    fine.emplace_back(coarse[k] + (u - static_cast<double>(k)) * (coarse[k + 1] - coarse[k]));
   }
   return fine;
 }
@@ -69,7 +69,7 @@ int run_local_planner_bench(bool json, bool quick) {
       request.actor = actor_forecast(script, t, scenario.planner.lattice.steps, scenario.planner.lattice.step_dt);
       for (int i = 0; i < 3; ++i) {
         const double angle = 2.1 * i + 0.3;
-        request.drones.push_back(request.actor[0].position + Vec3(4.0 * std::cos(angle), 4.0 * std::sin(angle), 2.0));
+        request.drones.emplace_back(request.actor[0].position + Vec3(4.0 * std::cos(angle), 4.0 * std::sin(angle), 2.0));
       }
       const Plan plan = master.plan(request);
       LocalPlanInput input;

@@ -207,6 +207,7 @@ Child spawn(const std::string& name, const std::vector<std::string>& command, co
       dup2(fileno(out), STDERR_FILENO);
     }
     std::vector<char*> argv;
+    argv.reserve(argv_storage.size() + 1);
     for (std::string& a : argv_storage) argv.push_back(a.data());
     argv.push_back(nullptr);
     execvp(argv[0], argv.data());

@@ -26,6 +26,7 @@ std::string run_program(const std::vector<std::string>& argv) {
     close(err[0]);
     std::vector<std::string> storage = argv;
     std::vector<char*> pointers;
+    pointers.reserve(storage.size() + 1);
     for (std::string& a : storage) pointers.push_back(a.data());
     pointers.push_back(nullptr);
     execvp(pointers[0], pointers.data());
@@ -42,7 +43,7 @@ std::string run_program(const std::vector<std::string>& argv) {
     return text;
   };
   // The helpers print little: reading stdout to its end, then stderr, cannot fill a pipe.
-  const std::string printed = drain(out[0]);
+  std::string printed = drain(out[0]);
   const std::string errors = drain(err[0]);
   int status = 0;
   waitpid(pid, &status, 0);

@@ -26,7 +26,7 @@ struct Flight {
 
 // Flies a hovering drone at `start` along `shot` (a function of time) filming `actor` for `seconds`.
 template <typename Shot, typename Actor>
-Flight fly(const SignedDistanceField& field, Vec3 start, Shot shot, Actor actor, double seconds) {
+Flight fly(const SignedDistanceField& field, const Vec3& start, Shot shot, Actor actor, double seconds) {
   hil::BebopFlightModel drone({}, start, 0.0);
   drone.take_off();
   for (int i = 0; i < 800; ++i) drone.step(kPhysicsDt);  // 4 s: it hovers at 1 m

@@ -43,7 +43,7 @@ inline CommandResult run(const std::string& arguments) { return run_command(std:
 
 /// An empty scratch folder of this test process.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cinemesh_" + name + "_" + std::to_string(::getpid()));
+  auto dir = std::filesystem::temp_directory_path() / ("cinemesh_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   return dir;
 }

@@ -64,6 +64,7 @@ std::vector<Shot> random_views() {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
   std::vector<Shot> shots;
+  shots.reserve(200);
   for (int k = 0; k < 200; ++k) {
     shots.push_back(render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene));
   }

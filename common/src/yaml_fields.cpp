@@ -118,7 +118,7 @@ std::string YamlFields::text(const std::string& key, const std::string& fallback
 
 std::string YamlFields::choice(const std::string& key, const std::string& fallback,
                                std::initializer_list<const char*> allowed) {
-  const std::string value = text(key, fallback);
+  std::string value = text(key, fallback);
   std::string options;
   for (const char* option : allowed) {
     if (value == option) return value;

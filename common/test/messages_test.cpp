@@ -125,7 +125,7 @@ TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   EXPECT_DOUBLE_EQ(back->frame_stamp, kNow - 0.02);
   ActorObservation unseen{2, kNow, -1.0, false, ActorRay{Vec3::Zero(), Vec3::Zero(), 0.0}, 0.0, 0.0};
   EXPECT_TRUE(accept(to_message(unseen), kNow, kLimits, why)) << "no ray to check without a sighting: " << why;
-  const auto rejected = [&](ActorObservation o) { return !accept(to_message(o), kNow, kLimits, why).has_value(); };
+  const auto rejected = [&](const ActorObservation& o) { return !accept(to_message(o), kNow, kLimits, why).has_value(); };
   ActorObservation bad = seen;
   bad.ray.direction = Vec3::Zero();
   EXPECT_TRUE(rejected(bad));

@@ -145,7 +145,7 @@ void BebopFlightModel::step(double dt) {
 
 BebopEmulator::BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link)
     : origin_(origin),
-      flight_(model, start, yaw),
+      flight_(model, std::move(start), yaw),
       link_(std::move(link), [this](const arsdk::Frame& frame, BebopLinkServer::Clock::time_point) { on_command(frame); }) {}
 
 BebopState BebopEmulator::state() const {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <utility>
 
 namespace cinemesh::hil {
 namespace {
@@ -123,7 +124,7 @@ double Bench::script_time() const {
 
 ActorState Bench::actor() const { return script_.state_at(script_time()); }
 
-void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = reference; }
+void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = std::move(reference); }
 
 std::optional<std::pair<int, double>> Bench::live_camera() const {
   if (!film_) return std::nullopt;
@@ -165,7 +166,7 @@ void Bench::judge_contacts() {
         if (j > i) metrics_.min_drone_drone_m = std::min(metrics_.min_drone_drone_m, d);
         if (d < 0.0) contacts.push_back("drone " + std::to_string(j));
       }
-      if (intersects(actor_body, body)) contacts.push_back("actor");
+      if (intersects(actor_body, body)) contacts.emplace_back("actor");
     }
     for (const std::string& with : contacts) {
       const bool new_contact = std::find(touching_[i].begin(), touching_[i].end(), with) == touching_[i].end();

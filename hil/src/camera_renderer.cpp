@@ -34,7 +34,7 @@ std::vector<Vec3> clip_near(const std::vector<Vec3>& polygon, double near) {
     const bool a_in = a.z() >= near;
     const bool b_in = b.z() >= near;
     if (a_in) out.push_back(a);
-    if (a_in != b_in) out.push_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
+    if (a_in != b_in) out.emplace_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
   }
   return out;
 }
@@ -87,7 +87,7 @@ CameraRenderer::Solid CameraRenderer::cylinder_solid(const VerticalCylinder& cyl
     const Vec3 up(0, 0, cylinder.height);
     const double mid = (a0 + a1) / 2.0;
     solid.faces.push_back({{p0, p1, p1 + up, p0 + up}, Vec3(std::cos(mid), std::sin(mid), 0.0)});
-    top.push_back(p0 + up);
+    top.emplace_back(p0 + up);
     bottom.insert(bottom.begin(), p0);
   }
   solid.faces.push_back({top, Vec3::UnitZ()});
@@ -120,6 +120,7 @@ void CameraRenderer::draw_ground(const CameraFrame& frame, cv::Mat& image) const
   const std::vector<Vec3> ground{Vec3(c.x() - kExtent, c.y() - kExtent, 0), Vec3(c.x() + kExtent, c.y() - kExtent, 0),
                                  Vec3(c.x() + kExtent, c.y() + kExtent, 0), Vec3(c.x() - kExtent, c.y() + kExtent, 0)};
   std::vector<Vec3> camera_ground;
+  camera_ground.reserve(ground.size());
   for (const Vec3& p : ground) camera_ground.push_back(frame.to_camera(p));
   fill(model_, camera_ground, palette::kGround, image);
   // A 5 m grid, so that motion shows in the video.

@@ -50,6 +50,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   std::vector<std::unique_ptr<FlightController>> controllers;
   std::vector<StateEstimator> estimators(static_cast<std::size_t>(n));
   const FlightControllerConfig onboard = flight_config_for(scenario.drones.dynamics, options.onboard);
+  controllers.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(onboard, field));
 
   FlightReport report;

@@ -7,13 +7,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <utility>
+
 namespace cinemesh::hil {
 namespace {
 
 /// An airframe that stays where the test puts it.
 class HeldAirframe final : public Airframe {
  public:
-  HeldAirframe(BebopState state, int* crashes) : state_(state), crashes_(crashes) {}
+  HeldAirframe(BebopState state, int* crashes) : state_(std::move(state)), crashes_(crashes) {}
   void step(double, double) override {}
   BebopState state() const override { return state_; }
   void crash() override {

@@ -8,7 +8,7 @@ namespace cinemesh::hil {
 namespace {
 
 bool is(const cv::Mat& image, int u, int v, const cv::Scalar& colour, double tolerance = 1.0) {
-  const cv::Vec3b p = image.at<cv::Vec3b>(v, u);
+  const cv::Vec3b& p = image.at<cv::Vec3b>(v, u);
   return std::abs(p[0] - colour[0]) <= tolerance && std::abs(p[1] - colour[1]) <= tolerance &&
          std::abs(p[2] - colour[2]) <= tolerance;
 }
@@ -93,7 +93,7 @@ TEST(CameraRenderer, OtherDronesAppearAndAnEmptyViewIsSkyAndGround) {
   const CameraPose pose{Vec3(0, 0, 3), 0.0, 0.0, 0.0};
   DynamicScene scene;
   scene.actor_base = Vec3(-10, 0, 0);  // behind the camera
-  scene.drones.push_back(Vec3(5, 0, 3));
+  scene.drones.emplace_back(5, 0, 3);
   cv::Mat image;
   renderer.render(pose, scene, image);
   EXPECT_TRUE(is(image, 320, 180, palette::kDrone, 40.0)) << "the drone 5 m ahead at the centre";

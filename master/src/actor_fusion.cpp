@@ -106,7 +106,7 @@ std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) c
   const ActorEstimate now = estimate(stamp);
   std::vector<Vec3> points;
   points.reserve(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) points.push_back(now.position + now.velocity * (step * k));
+  for (int k = 0; k < count; ++k) points.emplace_back(now.position + now.velocity * (step * k));
   return points;
 }
 

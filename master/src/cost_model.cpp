@@ -35,7 +35,7 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
     level_.push_back(axes.level ? 1.0F : 0.0F);
   }
   for (int ip = 0; ip < lattice.n_phi(); ++ip) {
-    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip).cast<float>());
+    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.emplace_back(lattice.ray_direction(it, ip).cast<float>());
   }
   const std::size_t maps = static_cast<std::size_t>(lattice.steps()) * lattice.size();
   unary_.resize(maps);

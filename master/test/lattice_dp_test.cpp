@@ -121,6 +121,7 @@ TEST(LatticeDP, IsOptimalAgainstEnumerationOnTinyRandomLattices) {
     const int steps = 1 + static_cast<int>(seed % 4);
     const int radius = seed % 3 == 0 ? 2 : 1;
     std::vector<std::vector<float>> costs;
+    costs.reserve(static_cast<std::size_t>(steps));
     for (int t = 0; t < steps; ++t) costs.push_back(random_values(shape.size(), seed * 100 + t));
     LatticeDP dp(shape, radius, steps);
     const std::size_t start = seed % shape.size();

@@ -251,7 +251,7 @@ TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {
     PlanningInput input;
     input.actor = actor_forecast(script, t, s.planner.lattice.steps, s.planner.lattice.step_dt);
     for (int i = 0; i < 3; ++i) {
-      input.drones.push_back(input.actor[0].position + Vec3(-3.0 + i, -3.0 - i, 2.0));
+      input.drones.emplace_back(input.actor[0].position + Vec3(-3.0 + i, -3.0 - i, 2.0));
     }
     const Plan plan = planner.plan(input);
     EXPECT_EQ(plan.costs.no_fly, 0.0) << "t = " << t;

@@ -57,7 +57,7 @@ inline PlanningInput random_input(const Scenario& scenario, std::uint64_t seed, 
     const double rho = random.uniform(2.0, 7.0);
     const double theta = random.uniform(0.0, 2.0 * std::numbers::pi);
     const double phi = random.uniform(0.2, 1.3);
-    input.drones.push_back(actor.position +
+    input.drones.emplace_back(actor.position +
                            rho * Vec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi)));
   }
   return input;

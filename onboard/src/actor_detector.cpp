@@ -4,10 +4,11 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace cinemesh {
 
-ActorDetector::ActorDetector(DetectorConfig config) : config_(config) {
+ActorDetector::ActorDetector(DetectorConfig config) : config_(std::move(config)) {
   if (config_.tolerance < 0 || config_.min_pixels < 1 || !(config_.merge_distance >= 0.0)) {
     throw std::invalid_argument("ActorDetector: tolerance >= 0, min_pixels >= 1 and merge_distance >= 0 expected");
   }

@@ -130,7 +130,7 @@ std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, do
   const auto go = [&](const Vec3& to, double speed) {
     const Vec3 start = path.back();
     const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
-    for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
+    for (int k = 1; k <= steps; ++k) path.emplace_back(start + (to - start) * (static_cast<double>(k) / steps));
   };
   // Get out from under the trees first, at this height, then climb where the sky is open.
   for (const Vec3& corner : way_out(from, height, field)) go(corner, 1.0);

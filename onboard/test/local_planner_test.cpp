@@ -23,8 +23,8 @@ LocalPlanInput line_input(const LocalPlannerConfig& config, const Vec3& from, co
   input.start = from;
   for (int i = 0; i <= config.free_waypoints; ++i) {
     const double t = static_cast<double>(i) / config.free_waypoints;
-    input.shot.push_back(from + t * (to - from));
-    input.actor.push_back(input.shot.back() + Vec3(0.0, -4.0, -1.0));
+    input.shot.emplace_back(from + t * (to - from));
+    input.actor.emplace_back(input.shot.back() + Vec3(0.0, -4.0, -1.0));
   }
   return input;
 }
@@ -105,7 +105,7 @@ TEST(LocalPlanner, LeavesTheOtherCamerasImages) {
   LocalPlanInput input = line_input(config, Vec3(0, 0, 3), Vec3(6, 0, 3));
   std::vector<Vec3> behind;
   for (std::size_t i = 0; i < input.shot.size(); ++i) {
-    behind.push_back(input.actor[i] + 2.2 * (input.shot[i] - input.actor[i]) + Vec3(0.3, 0.0, 0.2));
+    behind.emplace_back(input.actor[i] + 2.2 * (input.shot[i] - input.actor[i]) + Vec3(0.3, 0.0, 0.2));
   }
   input.others.push_back(behind);
   const LocalPlan plan = planner.plan(input);
