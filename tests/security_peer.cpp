@@ -15,8 +15,9 @@
 using namespace cinemesh;
 using namespace std::chrono_literals;
 
-// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
-// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
+// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// programming error or out of memory, where std::terminate is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"security_peer: a participant of the DDS Security tests"};
   std::string role, keys, identity, partition;

@@ -33,8 +33,9 @@ volatile std::sig_atomic_t g_interrupts = 0;
 
 }  // namespace
 
-// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
-// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
+// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// programming error or out of memory, where std::terminate is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh-hil: the HIL bench (Bebop 2 emulators, world, actor, cameras, judge) over DDS"};
   NodeOptions node;

@@ -30,8 +30,9 @@ namespace {
 constexpr double kStateLease = 1.0;
 }  // namespace
 
-// NOLINTNEXTLINE(bugprone-exception-escape): what can throw outside the try/catch(std::exception)
-// below is the CLI11 set-up (a programming error) or allocation; std::terminate is right for those.
+// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// programming error or out of memory, where std::terminate is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
   NodeOptions node;
