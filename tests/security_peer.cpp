@@ -15,6 +15,9 @@
 using namespace cinemesh;
 using namespace std::chrono_literals;
 
+// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// programming error or out of memory, where std::terminate is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   CLI::App app{"security_peer: a participant of the DDS Security tests"};
   std::string role, keys, identity, partition;

@@ -12,7 +12,7 @@ std::filesystem::path shipped_scenario_dir() {
   std::error_code error;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
   if (!error) {
-    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "cinemesh" / "scenarios";
+    std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "cinemesh" / "scenarios";
     if (std::filesystem::is_directory(installed, error)) return installed;
   }
   return CINEMESH_SCENARIO_DIR;
@@ -21,11 +21,11 @@ std::filesystem::path shipped_scenario_dir() {
 }  // namespace
 
 std::filesystem::path resolve_scenario(const std::string& name_or_path) {
-  const std::filesystem::path given(name_or_path);
+  std::filesystem::path given(name_or_path);
   if (std::filesystem::exists(given)) return given;
   if (!given.has_parent_path() && !given.has_extension()) {
     const std::filesystem::path dir = shipped_scenario_dir();
-    const std::filesystem::path shipped = dir / (name_or_path + ".yaml");
+    std::filesystem::path shipped = dir / (name_or_path + ".yaml");
     if (std::filesystem::exists(shipped)) return shipped;
     throw std::runtime_error("no scenario file '" + name_or_path + "' and no shipped scenario of that name in " +
                              dir.string());

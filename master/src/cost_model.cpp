@@ -35,7 +35,7 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
     level_.push_back(axes.level ? 1.0F : 0.0F);
   }
   for (int ip = 0; ip < lattice.n_phi(); ++ip) {
-    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.push_back(lattice.ray_direction(it, ip).cast<float>());
+    for (int it = 0; it < lattice.n_theta(); ++it) ray_dirs_.emplace_back(lattice.ray_direction(it, ip).cast<float>());
   }
   const std::size_t maps = static_cast<std::size_t>(lattice.steps()) * lattice.size();
   unary_.resize(maps);
@@ -151,7 +151,7 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
             const bool near_obstacle = inside && cell_sight > -clear_of_obstacles - 1;
             ray_obstacle[ir] = near_obstacle ? w_obstacle * obstacle_field.at(ci, cj, ck) : 0.0F;
             ray_occlusion[ir] = static_cast<float>(accumulated) * occlusion_factor_[ir];
-            ray_no_fly[ir] = is_no_fly(ray.height(rho), inside, cell_sight, min_altitude);
+            ray_no_fly[ir] = static_cast<char>(is_no_fly(ray.height(rho), inside, cell_sight, min_altitude));
           }
         }
         for (int ir = lo; ir <= hi; ++ir) {

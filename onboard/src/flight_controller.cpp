@@ -130,7 +130,7 @@ std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, do
   const auto go = [&](const Vec3& to, double speed) {
     const Vec3 start = path.back();
     const int steps = std::max(1, static_cast<int>(std::ceil((to - start).norm() / (speed * 0.5))));
-    for (int k = 1; k <= steps; ++k) path.push_back(start + (to - start) * (static_cast<double>(k) / steps));
+    for (int k = 1; k <= steps; ++k) path.emplace_back(start + (to - start) * (static_cast<double>(k) / steps));
   };
   // Get out from under the trees first, at this height, then climb where the sky is open.
   for (const Vec3& corner : way_out(from, height, field)) go(corner, 1.0);
@@ -172,7 +172,7 @@ void FlightController::reset() {
 
 void FlightController::replan(double now, const DroneEstimate& state) {
   const LocalPlannerConfig& local = config_.local;
-  const auto count = static_cast<std::size_t>(local.free_waypoints + 1);
+  const auto count = static_cast<std::size_t>(local.free_waypoints) + 1;
   LocalPlanInput input;
   // Start from the reference being flown, so consecutive plans join up; from the
   // drone itself when it is far off (after a gust, a take-off, a failsafe).
