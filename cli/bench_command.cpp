@@ -27,6 +27,7 @@ int exec_planner_bench(const std::vector<std::string>& arguments) {
   std::vector<std::string> argv{program.string()};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
   std::vector<char*> pointers;
+  pointers.reserve(argv.size() + 1);
   for (std::string& a : argv) pointers.push_back(a.data());
   pointers.push_back(nullptr);
   execv(program.c_str(), pointers.data());

@@ -375,6 +375,9 @@ int run_bench(const BenchOptions& options) {
 
 }  // namespace cinemesh
 
+// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// programming error or out of memory, where std::terminate is right.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   cinemesh::BenchOptions options;
   CLI::App app{"cinemesh-bench-planner: the planner benchmark (the paper's Table I side by side with the reference, "
