@@ -563,16 +563,22 @@ int run_distributed(const RunOptions& o) {
       throw std::runtime_error(fmt::format("--nodes-from {}: no {} there", node_bin.string(), program));
     }
   }
-  std::vector<std::string> node_emulator;  // only for the nodes of --nodes-from
-  std::istringstream emulator_words(o.nodes_from.empty() ? std::string() : o.nodes_emulator);
+  std::vector<std::string> node_emulator;  // --nodes-emulator's words (it needs --nodes-from)
+  std::istringstream emulator_words(o.nodes_emulator);
   for (std::string word; emulator_words >> word;) node_emulator.push_back(word);
   // Where each node runs: on this host, or in its namespace ("drone-I" holds drone I's onboard and standby).
-  const auto command = [&](const std::string& node, const std::filesystem::path& program, const std::vector<std::string>& args) {
+  // @p runner (an emulator) goes before the program.
+  const auto command = [&](const std::string& node, const std::filesystem::path& program, const std::vector<std::string>& args,
+                           const std::vector<std::string>& runner = {}) {
     std::vector<std::string> argv = mesh ? mesh->exec_in(node) : std::vector<std::string>{};
-    if (program.parent_path() != bin) argv.insert(argv.end(), node_emulator.begin(), node_emulator.end());
+    argv.insert(argv.end(), runner.begin(), runner.end());
     argv.push_back(program.string());
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
+  };
+  // A master's or a drone's program: from --nodes-from, under --nodes-emulator if one is named.
+  const auto node_command = [&](const std::string& node, const char* program, const std::vector<std::string>& args) {
+    return command(node, node_bin / program, args, node_emulator);
   };
   const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
   const int domain = free_domain();
@@ -622,18 +628,18 @@ int run_distributed(const RunOptions& o) {
   };
   std::vector<std::string> planner_args = common;
   planner_args.insert(planner_args.end(), {"--actor", o.actor});
-  start_node("master", command("master", node_bin / "cinemesh-master", planner_args));
+  start_node("master", node_command("master", "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
     std::vector<std::string> args = planner_args;
     args.insert(args.end(), {"--standby", std::to_string(i)});
-    start_node(fmt::format("standby-{}", i), command(dds::drone_partition(i), node_bin / "cinemesh-master", args));
+    start_node(fmt::format("standby-{}", i), node_command(dds::drone_partition(i), "cinemesh-master", args));
   }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("{}:{}", bench_address, port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
-    start_node(fmt::format("onboard-{}", i), command(dds::drone_partition(i), node_bin / "cinemesh-onboard", args));
+    start_node(fmt::format("onboard-{}", i), node_command(dds::drone_partition(i), "cinemesh-onboard", args));
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
