@@ -45,10 +45,10 @@ std::string iso_date(int days_from_now) {
   return text;
 }
 
-/// Every node of a team of @p drones: the bench, the master, and per drone its
-/// onboard process and standby planner.
+/// Every node of a team of @p drones: the bench, the master, the ground station (the
+/// operator), and per drone its onboard process and standby planner.
 std::vector<std::string> identities(int drones) {
-  std::vector<std::string> names{"bench", "master"};
+  std::vector<std::string> names{"bench", "master", "ground"};
   for (int i = 0; i < drones; ++i) names.push_back(fmt::format("standby-{}", i));
   for (int i = 0; i < drones; ++i) names.push_back(dds::drone_partition(i));
   return names;
@@ -94,8 +94,9 @@ struct Publishes {
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
   if (identity == "bench") return {{kClock, kHeartbeat, kCut}, {}};
-  if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kTickDone, kHeartbeat}, {}};
-  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation}};
+  if (identity == "ground") return {{kOperator, kHeartbeat}, {}};  // only the operator changes the settings
+  if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kSettings, kTickDone, kHeartbeat}, {}};
+  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation, kCamera}};
 }
 
 std::string topics_xml(const std::vector<std::string>& topics) {
@@ -175,7 +176,7 @@ void make_keys(const fs::path& dir, int drones, int valid_days) {
   sign(dir, dir / "permissions.xml", dir / "permissions.p7s");
   std::cerr << fmt::format(
       "keys: wrote {}/: ca.pem (+ ca.key: keep it off the drones), governance.p7s, permissions.p7s and {} identities "
-      "(bench, master, standby-0..{}, drone-0..{}), valid {} days\n",
+      "(bench, master, ground, standby-0..{}, drone-0..{}), valid {} days\n",
       dir.string(), names.size(), drones - 1, drones - 1, valid_days);
 }
 
@@ -197,7 +198,8 @@ Runner add_keys_command(CLI::App& app) {
   keys->require_subcommand(1);
   CLI::App* init = keys->add_subcommand(
       "init", "Make a CA, one identity per node and the signed governance and permissions: only the master and the "
-              "standby planners may publish plans and forecasts, drone I only its own state and trajectory");
+              "standby planners may publish plans and forecasts, the ground station the operator's settings, drone I only its own "
+              "state and trajectory");
   init->add_option("dir", options->dir, "Folder to write the keys into")->required();
   init->add_option("--drones", options->drones, "Largest team the keys serve")->check(CLI::Range(1, 16))->capture_default_str();
   init->add_option("--days", options->days, "Validity of certificates and permissions")->check(CLI::Range(1, 3650))

@@ -5,12 +5,13 @@ add_library(cinemesh_common
   src/occupancy_grid.cpp
   src/scenario.cpp
   src/scenario_lookup.cpp
+  src/shot_settings.cpp
   src/signed_distance_field.cpp
   src/yaml_fields.cpp)
 target_include_directories(cinemesh_common PUBLIC include)
 target_link_libraries(cinemesh_common
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp cinemesh_warnings)
+  PRIVATE yaml-cpp fmt::fmt cinemesh_warnings)
 target_compile_definitions(cinemesh_common PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 # cinemesh_net: IPv4 UDP/TCP sockets for the Bebop link (onboard) and its emulator (hil).
@@ -25,7 +26,7 @@ if(CINEMESH_WITH_NODES)
   idlc_generate(TARGET cinemesh_idl FILES idl/cinemesh_messages.idl)
   add_library(cinemesh_dds src/dds.cpp src/messages.cpp src/topics.cpp)
   target_include_directories(cinemesh_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
-  target_link_libraries(cinemesh_dds PUBLIC CycloneDDS::ddsc Eigen3::Eigen PRIVATE cinemesh_idl cinemesh_warnings)
+  target_link_libraries(cinemesh_dds PUBLIC CycloneDDS::ddsc Eigen3::Eigen cinemesh_common PRIVATE cinemesh_idl cinemesh_warnings)
   set(CINEMESH_DDS_CONFIG "${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml" CACHE INTERNAL "")
   # DDS Security's plugins, which Debian ships beside libddsc (secure participants dlopen
   # them); a cross build names where the target's Debian keeps them.

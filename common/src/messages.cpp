@@ -1,9 +1,10 @@
 #include "cinemesh/common/messages.hpp"
 
+#include <algorithm>
 #include <cctype>
-
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 namespace cinemesh::msg {
 namespace {
@@ -86,7 +87,12 @@ std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, c
     why = "flying_state " + std::to_string(m.flying_state) + " is not an ARSDK3 flying state";
     return std::nullopt;
   }
-  return DroneState{m.drone, m.stamp, vec(m.position), vec(m.velocity), m.yaw, m.flying_state, m.battery_percent};
+  if (m.failsafe < 0 || m.failsafe > 4) {
+    why = "failsafe " + std::to_string(m.failsafe) + " is not a failsafe mode (0..4)";
+    return std::nullopt;
+  }
+  return DroneState{m.drone,         m.stamp, vec(m.position), vec(m.velocity), m.yaw, m.flying_state, m.battery_percent,
+                    m.failsafe};
 }
 
 std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why) {
@@ -101,7 +107,7 @@ std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits&
           std::to_string(kMaxPlanDrones) + ")";
     return std::nullopt;
   }
-  Plan plan{m.master, m.planner, m.counter, m.stamp, m.step_dt, m.total_cost, {}, m.wall_stamp};
+  Plan plan{m.master, m.planner, m.counter, m.stamp, m.step_dt, m.total_cost, {}, m.wall_stamp, m.settings_version};
   for (std::uint32_t i = 0; i < m.drones._length; ++i) {
     const cinemesh_msg_DroneWaypoints& d = m.drones._buffer[i];
     std::vector<Vec3> waypoints;
@@ -182,12 +188,151 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
   return out;
 }
 
+namespace {
+
+// A bounded IDL string: printable ASCII only (it reaches logs and the web console).
+bool printable(const char* text, std::size_t capacity, const char* field, std::string& why, std::string& out) {
+  const std::size_t length = strnlen(text, capacity);
+  if (length == capacity) {
+    why = std::string(field) + " is not terminated";
+    return false;
+  }
+  out.assign(text, length);
+  if (std::any_of(out.begin(), out.end(), [](char c) { return c < 0x20 || c > 0x7e; })) {
+    why = std::string(field) + " holds characters other than printable ASCII";
+    return false;
+  }
+  return true;
+}
+
+void copy_string(const std::string& text, char* buffer, std::size_t capacity) {
+  const std::size_t length = std::min(text.size(), capacity - 1);
+  std::copy_n(text.data(), length, buffer);
+  buffer[length] = '\0';
+}
+
+ShotSettings settings_from(const cinemesh_msg_CostWeights& w, const cinemesh_msg_ShotRules& r, long pinned, bool land_all) {
+  ShotSettings s;
+  s.weights = {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
+  s.rules = {r.no_overhead, r.no_overhead_max_phi, r.action_line, static_cast<int>(r.action_line_side), r.preferred_distance,
+             r.distance};
+  s.pinned_camera = static_cast<int>(pinned);
+  s.land_all = land_all;
+  return s;
+}
+
+cinemesh_msg_CostWeights weights_message(const CostWeights& w) {
+  return {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
+}
+
+cinemesh_msg_ShotRules rules_message(const ShotRules& r) {
+  return {r.no_overhead, r.no_overhead_max_phi, r.action_line, r.action_line_side, r.preferred_distance, r.distance};
+}
+
+// Every number finite (the ranges are check_shot_settings()'s).
+bool finite_settings(const ShotSettings& s, std::string& why) {
+  const CostWeights& w = s.weights;
+  const ShotRules& r = s.rules;
+  for (double v : {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior, r.no_overhead,
+                   r.no_overhead_max_phi, r.action_line, r.preferred_distance, r.distance}) {
+    if (!std::isfinite(v)) {
+      why = "a weight or rule is not finite";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<OperatorSettings> accept(const cinemesh_msg_OperatorSettings& m, std::string& why) {
+  OperatorSettings out;
+  out.counter = m.counter;
+  out.wall_stamp = m.wall_stamp;
+  out.settings = settings_from(m.weights, m.rules, m.pinned_camera, m.land_all);
+  if (!printable(m.operator_name, sizeof m.operator_name, "operator_name", why, out.operator_name)) return std::nullopt;
+  if (!finite_settings(out.settings, why)) return std::nullopt;
+  if (!std::isfinite(m.wall_stamp)) {
+    why = "wall_stamp is not finite";
+    return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<PlannerSettings> accept(const cinemesh_msg_PlannerSettings& m, std::string& why) {
+  PlannerSettings out;
+  out.planner = m.planner;
+  out.version = m.version;
+  out.operator_counter = m.operator_counter;
+  out.stamp = m.stamp;
+  out.settings = settings_from(m.weights, m.rules, m.pinned_camera, m.land_all);
+  if (!printable(m.changed_by, sizeof m.changed_by, "changed_by", why, out.changed_by)) return std::nullopt;
+  if (!finite_settings(out.settings, why)) return std::nullopt;
+  if (!std::isfinite(m.stamp)) {
+    why = "stamp is not finite";
+    return std::nullopt;
+  }
+  if (m.planner < 0 || m.planner > static_cast<int>(kMaxPlanDrones)) {
+    why = "planner " + std::to_string(m.planner) + " is neither the master (0) nor a drone's standby";
+    return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<CameraImage> accept(const cinemesh_msg_CameraImage& m, double now, const Limits& limits, std::string& why) {
+  Gate gate(now, limits, why);
+  if (!gate.drone_id(m.drone, "drone") || !gate.stamp(m.stamp)) return std::nullopt;
+  if (m.jpeg._length < 4 || m.jpeg._buffer[0] != 0xFF || m.jpeg._buffer[1] != 0xD8) {
+    why = "jpeg does not start with a JPEG start-of-image marker";
+    return std::nullopt;
+  }
+  return CameraImage{m.drone, m.stamp, std::vector<std::uint8_t>(m.jpeg._buffer, m.jpeg._buffer + m.jpeg._length)};
+}
+
 double wall_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 cinemesh_msg_DroneState to_message(const DroneState& v) {
-  return {v.drone, v.stamp, vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent};
+  return {v.drone, v.stamp, vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent, v.failsafe};
+}
+
+cinemesh_msg_OperatorSettings to_message(const OperatorSettings& v) {
+  cinemesh_msg_OperatorSettings m{};
+  m.station = 0;
+  m.counter = v.counter;
+  copy_string(v.operator_name, m.operator_name, sizeof m.operator_name);
+  m.weights = weights_message(v.settings.weights);
+  m.rules = rules_message(v.settings.rules);
+  m.pinned_camera = v.settings.pinned_camera;
+  m.land_all = v.settings.land_all;
+  m.wall_stamp = v.wall_stamp;
+  return m;
+}
+
+cinemesh_msg_PlannerSettings to_message(const PlannerSettings& v) {
+  cinemesh_msg_PlannerSettings m{};
+  m.master = 0;
+  m.planner = v.planner;
+  m.version = v.version;
+  m.operator_counter = v.operator_counter;
+  copy_string(v.changed_by, m.changed_by, sizeof m.changed_by);
+  m.weights = weights_message(v.settings.weights);
+  m.rules = rules_message(v.settings.rules);
+  m.pinned_camera = v.settings.pinned_camera;
+  m.land_all = v.settings.land_all;
+  m.stamp = v.stamp;
+  return m;
+}
+
+cinemesh_msg_CameraImage to_message(const CameraImage& v) {
+  cinemesh_msg_CameraImage m{};
+  m.drone = v.drone;
+  m.stamp = v.stamp;
+  // Cyclone only reads a sequence it is given to write.
+  m.jpeg._buffer = const_cast<std::uint8_t*>(v.jpeg.data());  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+  m.jpeg._length = m.jpeg._maximum = static_cast<std::uint32_t>(v.jpeg.size());
+  return m;
 }
 
 cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {
@@ -210,6 +355,7 @@ PlanMessage::PlanMessage(const Plan& plan) {
   message_.step_dt = plan.step_dt;
   message_.total_cost = plan.total_cost;
   message_.wall_stamp = plan.wall_stamp;
+  message_.settings_version = plan.settings_version;
   message_.drones._buffer = drones_.data();
   message_.drones._length = message_.drones._maximum = static_cast<std::uint32_t>(drones_.size());
 }

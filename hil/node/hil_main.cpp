@@ -118,6 +118,12 @@ int main(int argc, char** argv) {
     forecast_qos.reliable().keep_last(8).exclusive_ownership();
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     hil::ForecastJudge judge;
+    // The settings the planners apply for the operator: a pinned camera for the director
+    // (it runs here) and land-all for the mission.
+    dds::Qos settings_qos(topics.settings_qos);
+    const dds::Reader<cinemesh_msg_PlannerSettings> planner_settings(topics.participant, topics.settings, settings_qos);
+    std::optional<int> pinned_camera;
+    bool operator_landed = false;
     std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
     std::uint32_t judged_counter = 0;
     Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
@@ -159,6 +165,26 @@ int main(int argc, char** argv) {
         spdlog::warn("bench: interrupted: landing every drone (interrupt again to stop at once)");
         mission.land_now(bench);
       }
+      planner_settings.take([&](const cinemesh_msg_PlannerSettings& m) {
+        std::string why;
+        const std::optional<msg::PlannerSettings> settings = msg::accept(m, why);
+        if (!settings) return spdlog::warn("bench: planner settings rejected: {}", why);
+        const int camera = settings->settings.pinned_camera;
+        const std::optional<int> pin = camera >= 0 && camera < n ? std::optional<int>(camera) : std::nullopt;
+        if (pin != pinned_camera) {
+          pinned_camera = pin;
+          bench.pin_camera(pin);
+          spdlog::info("bench: t {:.2f} s: {} ({})", bench.time(),
+                       pin ? "camera " + std::to_string(*pin) + " pinned live" : std::string("no camera pinned"),
+                       settings->changed_by);
+        }
+        if (settings->settings.land_all && !operator_landed && mission.phase() != hil::Phase::Land &&
+            mission.phase() != hil::Phase::Done) {
+          operator_landed = true;
+          spdlog::warn("bench: t {:.2f} s: land-all from {}: landing every drone", bench.time(), settings->changed_by);
+          mission.land_now(bench);
+        }
+      });
       if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
       for (const DroneWindow& freeze : freezes) {
         const bool frozen = bench.time() >= freeze.from && bench.time() < freeze.from + freeze.duration;
@@ -341,6 +367,7 @@ int main(int argc, char** argv) {
     metrics["lost_nodes"] = lost_nodes;
     metrics["actor_source"] = actor_source.value_or("none");
     metrics["cuts_published"] = cuts_published;
+    metrics["operator_land_all"] = operator_landed;
     if (actor_source == "cameras") {
       const hil::PerceptionFigures figures = judge.figures();
       metrics["actor_position_rms_m"] = figures.actor_position_rms_m;

@@ -107,6 +107,7 @@ void Bench::start_shoot() {
   if (config_.render) {
     film_ = std::make_unique<Film>(config_.video_dir, drone_count(), config_.frame_rate,
                                    cv::Size(config_.camera.width, config_.camera.height));
+    film_->pin(pinned_camera_);
   }
 }
 
@@ -129,6 +130,11 @@ void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[st
 std::optional<std::pair<int, double>> Bench::live_camera() const {
   if (!film_) return std::nullopt;
   return film_->live();
+}
+
+void Bench::pin_camera(std::optional<int> camera) {
+  pinned_camera_ = camera;
+  if (film_) film_->pin(camera);
 }
 
 CameraPose Bench::camera_pose(int i) const {

@@ -5,6 +5,9 @@
 // the forecast, then answers the tick. With --actor script it plans on the actor's
 // script instead (the oracle, for comparison).
 //
+// It applies the ground station's operator settings (cost weights, priors, a pinned
+// camera, land-all) as they come, and publishes the settings it plans with.
+//
 // With --standby I it is drone I's standby planner, run beside that drone's onboard
 // process: it plans the same way but with a lower ownership strength, so the
 // drones take its plans only once the master's writers have lost their liveliness
@@ -59,7 +62,9 @@ int main(int argc, char** argv) {
     const Scenario scenario = load_scenario(node.scenario);
     const int n = node.drones > 0 ? node.drones : scenario.drones.count;
     const PlanningWorld world = PlanningWorld::from_scenario(scenario);
-    GreedyPlanner planner(scenario.planner, world);
+    // Rebuilt when the operator changes the weights or priors (the cost maps hold them).
+    std::optional<GreedyPlanner> planner;
+    planner.emplace(scenario.planner, world);
     const ActorScript script(scenario.actor, scenario.duration);
     ActorFusion fusion(scenario.actor.height);
     // Before the first sighting she stands where the call sheet puts her.
@@ -80,6 +85,13 @@ int main(int argc, char** argv) {
     const dds::Writer<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_qos);
     const dds::Writer<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
+    const dds::Reader<cinemesh_msg_OperatorSettings> operator_settings(topics.participant, topics.operator_settings,
+                                                                       topics.operator_qos);
+    dds::Qos settings_qos(topics.settings_qos);
+    settings_qos.exclusive_ownership(strength);
+    const dds::Writer<cinemesh_msg_PlannerSettings> settings_writer(topics.participant, topics.settings, settings_qos);
+    msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
+    settings_writer.write(msg::to_message(applied));
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
     spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}", name, n, node.domain,
@@ -119,6 +131,29 @@ int main(int argc, char** argv) {
         continue;
       }
       last_tick = tick->tick;
+      operator_settings.take([&](const cinemesh_msg_OperatorSettings& m) {
+        std::string why;
+        std::optional<msg::OperatorSettings> wanted = msg::accept(m, why);
+        if (wanted) why = check_shot_settings(wanted->settings, n, scenario.planner);
+        if (!wanted || !why.empty()) {
+          spdlog::warn("{}: operator settings refused: {}", name, why);
+          return rejected.add("operator", why);
+        }
+        if (wanted->counter <= applied.operator_counter) return;  // one already applied (a late joiner's copy)
+        const std::string change = describe_change(applied.settings, wanted->settings);
+        applied.operator_counter = wanted->counter;
+        if (change.empty()) return;
+        spdlog::info("{}: t {:.2f} s: operator '{}' (change #{}): {}", name, tick->time, wanted->operator_name,
+                     wanted->counter, change);
+        if (wanted->settings.weights != applied.settings.weights || wanted->settings.rules != applied.settings.rules) {
+          planner.emplace(with_shot_settings(scenario.planner, wanted->settings), world);
+        }
+        applied.settings = wanted->settings;
+        applied.changed_by = wanted->operator_name;
+        ++applied.version;
+        applied.stamp = tick->time;
+        settings_writer.write(msg::to_message(applied));
+      });
       // A drone topic's samples, checked against their writer's partition and the receive
       // gate, kept by stamp (a few per drone).
       const auto take_into = [&](const auto& reader, dds::WriterPartitions& writers, auto& by_drone, const char* topic) {
@@ -227,12 +262,13 @@ int main(int argc, char** argv) {
                                    : actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
                                                     scenario.planner.lattice.step_dt);
         for (int i : team) input.drones.push_back(state_before(i)->position);
-        const Plan plan = planner.plan(input);
+        const Plan plan = planner->plan(input);
         counter = static_cast<std::uint32_t>(tick->tick + 1);
         ++plans_written;
         msg::Plan out{0, planner_id, counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};
         for (const DronePlan& d : plan.drones) out.drones[team[static_cast<std::size_t>(d.id)]] = d.positions;
         out.wall_stamp = msg::wall_seconds();
+        out.settings_version = applied.version;
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());
         // The actor's forecast for the local planners: every 0.5 s over 10 s.

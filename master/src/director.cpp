@@ -30,9 +30,11 @@ double Director::weighted(const CameraView& view) const {
 
 void Director::cut_to(double t, const CameraView& view, bool forced) {
   if (live_) {
-    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, forced});
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, forced,
+                     live_pinned_});
   }
   live_ = view.camera;
+  live_pinned_ = pinned_ == view.camera;
   shot_start_ = t;
   quality_sum_ = 0.0;
   quality_samples_ = 0;
@@ -61,6 +63,15 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
     }
   }
   const double shot = t - shot_start_;
+  if (pinned_) {
+    const auto pinned = std::find_if(views.begin(), views.end(), [&](const CameraView& v) { return v.camera == *pinned_; });
+    if (pinned != views.end()) {
+      if (live_ != *pinned_) cut_to(t, *pinned, live_.has_value());
+      live_pinned_ = true;
+      sample_live(views);
+      return live_;
+    }
+  }
   if (!live_) {
     if (best_other != nullptr) cut_to(t, *best_other, false);
   } else if (live == nullptr || !live->sees_actor) {
@@ -69,18 +80,23 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
              (shot + 1e-9 >= config_.max_shot_s || (shot + 1e-9 >= config_.min_shot_s && weighted(*best_other) > weighted(*live)))) {
     cut_to(t, *best_other, false);
   }
+  sample_live(views);
+  return live_;
+}
+
+void Director::sample_live(const std::vector<CameraView>& views) {
   for (const CameraView& v : views) {
     if (live_ && v.camera == *live_) {
       quality_sum_ += v.quality;
       ++quality_samples_;
     }
   }
-  return live_;
 }
 
 std::vector<Cut> Director::finish(double t) {
   if (live_) {
-    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, false});
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, false,
+                     live_pinned_});
     live_.reset();
   }
   return cuts_;

@@ -117,14 +117,20 @@ int main(int argc, char** argv) {
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     dds::WriterPartitions trajectory_writers;
     // This drone's state and trajectory go in its own partition (its permissions allow no other).
-    dds::Qos state_qos(topics.state_qos), trajectory_qos(topics.trajectory_qos), observation_qos(topics.observation_qos);
+    dds::Qos state_qos(topics.state_qos), trajectory_qos(topics.trajectory_qos), observation_qos(topics.observation_qos),
+        camera_qos(topics.camera_qos);
     state_qos.partition(dds::drone_partition(drone));
+    camera_qos.partition(dds::drone_partition(drone));
     trajectory_qos.partition(dds::drone_partition(drone));
     observation_qos.partition(dds::drone_partition(drone));
     const dds::Writer<cinemesh_msg_DroneState> states(topics.participant, topics.drone_state, state_qos);
     const dds::Writer<cinemesh_msg_ActorObservation> observations(topics.participant, topics.observation, observation_qos);
     const dds::Writer<cinemesh_msg_ExpectedTrajectory> expected(topics.participant, topics.trajectory, trajectory_qos);
     const dds::Writer<cinemesh_msg_TickDone> done(topics.participant, topics.tick_done, topics.tick_qos);
+    // The camera's frames for the ground station, as the Bebop streamed them, a few a second.
+    const dds::Writer<cinemesh_msg_CameraImage> camera_images(topics.participant, topics.camera, camera_qos);
+    constexpr double kCameraImagePeriod = 0.5;  // [s]
+    double next_camera_image = 0.0;
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
     dds::WaitSet data_waitset(topics.participant);  // the lock-step data barrier
@@ -339,6 +345,11 @@ int main(int argc, char** argv) {
           sighting.confidence = found ? found->confidence : 0.0;
           ++frames_seen;
           frames_with_actor += found ? 1 : 0;
+          if (t + 1e-9 >= next_camera_image) {
+            next_camera_image = t + kCameraImagePeriod;
+            const msg::CameraImage frame{drone, t, std::move(*bytes)};
+            camera_images.write(msg::to_message(frame));
+          }
         }
       }
       if (tick->phase != phase) {
@@ -409,7 +420,7 @@ int main(int argc, char** argv) {
       if (estimate) {
         msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
                               static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
-                              telemetry.battery_percent.value_or(0)};
+                              telemetry.battery_percent.value_or(0), static_cast<int>(failsafe.mode())};
         states.write(msg::to_message(state));
       }
       last_answer = cinemesh_msg_TickDone{drone, tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent())};

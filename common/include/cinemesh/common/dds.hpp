@@ -51,6 +51,9 @@ CINEMESH_MESSAGE(ExpectedTrajectory);
 CINEMESH_MESSAGE(Heartbeat);
 CINEMESH_MESSAGE(DirectorCut);
 CINEMESH_MESSAGE(ActorObservation);
+CINEMESH_MESSAGE(OperatorSettings);
+CINEMESH_MESSAGE(PlannerSettings);
+CINEMESH_MESSAGE(CameraImage);
 #undef CINEMESH_MESSAGE
 
 /// An owned DDS entity, deleted on destruction.

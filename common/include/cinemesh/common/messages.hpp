@@ -8,6 +8,7 @@
 
 #include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/geometry.hpp"
+#include "cinemesh/common/shot_settings.hpp"
 #include "cinemesh_messages.h"
 
 #include <cstdint>
@@ -34,6 +35,7 @@ struct DroneState {
   double yaw = 0.0;
   int flying_state = 0;
   int battery_percent = 0;
+  int failsafe = 0;  ///< FailsafeMode: 0 nominal, 1 last shot, 2 hold, 3 land, 4 link lost.
 };
 
 /// One camera's sighting of the actor (see the IDL's ActorObservation).
@@ -56,6 +58,32 @@ struct Plan {
   double total_cost = 0.0;
   std::map<int, std::vector<Vec3>> drones;  ///< Each drone's waypoints, one per step from the stamp.
   double wall_stamp = 0.0;                  ///< Wall clock when planned (Unix s), for latency figures.
+  std::uint32_t settings_version = 0;       ///< The PlannerSettings it was planned with.
+};
+
+/// What the ground station's operator wants (see the IDL's OperatorSettings).
+struct OperatorSettings {
+  std::uint32_t counter = 0;  ///< Increases by one per change.
+  std::string operator_name;
+  ShotSettings settings;
+  double wall_stamp = 0.0;
+};
+
+/// The settings the planners plan with (see the IDL's PlannerSettings).
+struct PlannerSettings {
+  int planner = 0;                     ///< 0 the master, 1 + i drone i's standby.
+  std::uint32_t version = 1;           ///< 1 the scenario's; one more per change applied.
+  std::uint32_t operator_counter = 0;  ///< The OperatorSettings applied (0: none yet).
+  std::string changed_by;
+  ShotSettings settings;
+  double stamp = 0.0;
+};
+
+/// A drone's camera frame (JPEG) for the ground station.
+struct CameraImage {
+  int drone = 0;
+  double stamp = 0.0;
+  std::vector<std::uint8_t> jpeg;
 };
 
 /// A trajectory or a forecast: points every dt from the stamp.
@@ -83,6 +111,12 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, doub
                                   std::string& why);
 std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double now, const Limits& limits,
                                   std::string& why);
+/// The operator's and the planners' settings carry no simulated stamp to gate: their
+/// numbers and names are checked (check_shot_settings() then checks them against the team).
+std::optional<OperatorSettings> accept(const cinemesh_msg_OperatorSettings& m, std::string& why);
+std::optional<PlannerSettings> accept(const cinemesh_msg_PlannerSettings& m, std::string& why);
+/// A camera image must be a JPEG (it starts with the JPEG start-of-image marker).
+std::optional<CameraImage> accept(const cinemesh_msg_CameraImage& m, double now, const Limits& limits, std::string& why);
 
 /// Counts rejected samples by topic and reason, for logs and status.
 class Rejections {
@@ -107,6 +141,10 @@ class Rejections {
 /// Outgoing samples: each holder owns the buffers its C struct points into.
 cinemesh_msg_DroneState to_message(const DroneState& value);
 cinemesh_msg_ActorObservation to_message(const ActorObservation& value);
+cinemesh_msg_OperatorSettings to_message(const OperatorSettings& value);
+cinemesh_msg_PlannerSettings to_message(const PlannerSettings& value);
+/// The C struct points into @p value's bytes: keep @p value alive while it is written.
+cinemesh_msg_CameraImage to_message(const CameraImage& value);
 
 class PlanMessage {
  public:

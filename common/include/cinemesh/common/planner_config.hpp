@@ -39,6 +39,7 @@ struct CostWeights {
   double obstacle = 1.0;    ///< Occupancy near the camera [per m^3].
   double occlusion = 5.0;   ///< Mean occupancy on the camera-actor segment.
   double prior = 1.0;       ///< Cinematography prior.
+  bool operator==(const CostWeights&) const = default;
 };
 
 /// A ready-made cinematography prior: a per-cell user cost in [0, 1] times its weight.

@@ -23,6 +23,9 @@ inline constexpr const char* kPlan = "cinemesh/plan";
 inline constexpr const char* kTrajectory = "cinemesh/trajectory";
 inline constexpr const char* kHeartbeat = "cinemesh/heartbeat";
 inline constexpr const char* kCut = "cinemesh/cut";
+inline constexpr const char* kOperator = "cinemesh/operator";
+inline constexpr const char* kSettings = "cinemesh/settings";
+inline constexpr const char* kCamera = "cinemesh/camera";
 }  // namespace topic
 
 /// Drone I writes its state, trajectory and actor observations in partition "drone-I" (with DDS Security,
@@ -102,7 +105,9 @@ struct Topics {
   /// state_qos and trajectory_qos are the topics'; a drone's writers add its partition,
   /// readers kEveryDronePartition.
   /// observation_qos is like state_qos (a drone's partition).
-  Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos;
+  /// settings_qos is exclusive like plan_qos; camera_qos is a drone's, like state_qos.
+  Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos,
+      operator_qos, settings_qos, camera_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
   Topic<cinemesh_msg_ActorForecast> actor;
@@ -113,6 +118,12 @@ struct Topics {
   Topic<cinemesh_msg_Heartbeat> heartbeat;
   /// The director's live camera: state, so transient local (a late joiner gets the current one).
   Topic<cinemesh_msg_DirectorCut> cut;
+  /// The ground station's operator settings: state (the whole of it per sample), transient local.
+  Topic<cinemesh_msg_OperatorSettings> operator_settings;
+  /// The settings the strongest planner plans with: state, transient local, exclusive ownership.
+  Topic<cinemesh_msg_PlannerSettings> settings;
+  /// Each drone's newest camera frame, best effort (a lost one is replaced within a second).
+  Topic<cinemesh_msg_CameraImage> camera;
 };
 
 }  // namespace cinemesh::dds

@@ -123,6 +123,8 @@ class Bench {
   CameraPose camera_pose(int i) const;
   /// The director's live camera and its quality, while the film runs (the shoot).
   std::optional<std::pair<int, double>> live_camera() const;
+  /// The operator's pinned camera: the director keeps it live (nullopt: it chooses).
+  void pin_camera(std::optional<int> camera);
   /// Camera frames rendered so far (every camera's): a new frame set when it grows.
   std::uint64_t frames_rendered() const { return metrics_.frames; }
 
@@ -162,7 +164,8 @@ class Bench {
   std::uint64_t separation_samples_ = 0;
   std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
   ActorDetector detector_;       ///< Scores each camera's frame for the director.
-  std::unique_ptr<Film> film_;   ///< From the start of the shoot, when rendering.
+  std::unique_ptr<Film> film_;
+  std::optional<int> pinned_camera_;   ///< From the start of the shoot, when rendering.
   std::optional<FilmFigures> film_figures_;
   BenchMetrics metrics_;
 };

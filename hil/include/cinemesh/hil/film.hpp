@@ -47,6 +47,8 @@ class Film {
            const std::vector<FrameTruth>& truth);
   /// Ends the film at @p t: writes cuts.csv and shots.png, closes the videos.
   FilmFigures finish(double t);
+  /// The operator's pinned camera (Director::pin).
+  void pin(std::optional<int> camera) { director_.pin(camera); }
   /// The director's live camera and its quality now (nothing before the first cut).
   std::optional<std::pair<int, double>> live() const;
 

@@ -37,7 +37,8 @@ struct Cut {
   double end_s = 0.0;
   int camera = 0;
   double score = 0.0;
-  bool forced = false;  ///< Ended early: the camera lost the actor.
+  bool forced = false;  ///< Ended early: the camera lost the actor, or the operator pinned another camera.
+  bool pinned = false;  ///< The operator kept this camera live: no shot-length rule held.
 };
 
 class Director {
@@ -49,6 +50,11 @@ class Director {
   /// The views of every camera at @p t (increasing); returns the live camera, or
   /// nullopt while no camera has seen the actor.
   std::optional<int> update(double t, const std::vector<CameraView>& views);
+  /// The operator's override: keep @p camera live from the next update on, whatever
+  /// the scores and shot lengths say (nullopt: the director chooses again, the
+  /// pinned shot going on until the rules cut it).
+  void pin(std::optional<int> camera) { pinned_ = camera; }
+  std::optional<int> pinned() const { return pinned_; }
   /// Closes the last shot at @p t and returns every shot.
   std::vector<Cut> finish(double t);
   /// The shots so far (the live one not included).
@@ -58,10 +64,14 @@ class Director {
   /// The camera's score as the director weighs it now: its quality times its multiplier.
   double weighted(const CameraView& view) const;
   void cut_to(double t, const CameraView& view, bool forced);
+  /// Adds the live camera's quality at this update to the shot's mean.
+  void sample_live(const std::vector<CameraView>& views);
 
   DirectorConfig config_;
   std::vector<double> multiplier_;  // per camera: 1 fresh, decaying while live
   std::optional<int> live_;
+  std::optional<int> pinned_;
+  bool live_pinned_ = false;  // the live shot was (or is) pinned
   double shot_start_ = 0.0, last_t_ = 0.0, quality_sum_ = 0.0;
   int quality_samples_ = 0;
   std::vector<Cut> cuts_;

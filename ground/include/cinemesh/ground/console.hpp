@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// What the ground station shows: the newest of every sample the team publishes,
+/// gathered from plain values (the node feeds it from DDS) and served as JSON. Not
+/// thread-safe: the node holds it under one mutex.
+
+#include "cinemesh/common/messages.hpp"
+#include "cinemesh/common/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cinemesh::ground {
+
+/// An entry of the console's log: operator changes, refusals, what the planners applied.
+struct LogEntry {
+  double wall = 0.0;  ///< Unix s.
+  std::string level;  ///< "info", "warn".
+  std::string text;
+};
+
+class Console {
+ public:
+  /// The console of @p drones drones flying @p scenario.
+  Console(const Scenario& scenario, int drones);
+
+  void on_clock(double time, int phase, double script_time);
+  void on_state(const msg::DroneState& state);
+  void on_plan(const msg::Plan& plan);
+  void on_forecast(const msg::TimedPoints& forecast);
+  void on_trajectory(const msg::TimedPoints& trajectory);
+  void on_cut(int camera, double score, double stamp);
+  void on_settings(const msg::PlannerSettings& settings);
+  void on_camera(msg::CameraImage image);
+  void log(double wall, std::string level, std::string text);
+
+  /// The clock's time: receivers gate stamps against it.
+  double time() const { return time_; }
+  int drones() const { return drones_; }
+  /// The planners' settings, once one has published them.
+  const std::optional<msg::PlannerSettings>& settings() const { return settings_; }
+
+  /// The map's fixed part: bounds, obstacles (boxes and circles seen from above), launch spots.
+  nlohmann::json world() const;
+  /// Everything that moves, at @p wall_now (Unix s): clock, drones, plan, actor, cut,
+  /// settings, key figures, the log and each camera image's stamp.
+  nlohmann::json state(double wall_now) const;
+  /// Drone @p drone's newest camera image (shared: the caller may send it after the lock).
+  std::shared_ptr<const std::vector<std::uint8_t>> camera(int drone) const;
+
+ private:
+  struct Camera {
+    std::shared_ptr<const std::vector<std::uint8_t>> jpeg;
+    double stamp = 0.0;
+    std::uint64_t count = 0;
+  };
+  Scenario scenario_;
+  int drones_;
+  std::vector<Vec3> launches_;
+  double time_ = 0.0, script_time_ = 0.0;
+  int phase_ = -1;
+  std::map<int, msg::DroneState> states_;
+  std::optional<msg::Plan> plan_;
+  std::uint64_t plans_ = 0;
+  std::optional<msg::TimedPoints> forecast_;
+  std::map<int, msg::TimedPoints> trajectories_;
+  std::optional<int> live_camera_;
+  double live_score_ = 0.0, live_since_ = 0.0;
+  std::uint64_t cuts_ = 0;
+  std::optional<msg::PlannerSettings> settings_;
+  std::map<int, Camera> cameras_;
+  std::deque<LogEntry> log_;
+};
+
+}  // namespace cinemesh::ground

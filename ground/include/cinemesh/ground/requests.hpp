@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// The web console's requests: JSON bodies turned into the operator's next settings,
+/// or a 4xx status with a message naming what was wrong. Nothing here changes
+/// anything: the caller publishes a result only when it is one.
+
+#include "cinemesh/common/planner_config.hpp"
+#include "cinemesh/common/shot_settings.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <variant>
+
+namespace cinemesh::ground {
+
+/// Bodies larger than this are refused (413) before they are parsed [bytes].
+inline constexpr std::size_t kMaxRequestBody = 4096;
+
+/// A refused request: the HTTP status (400 malformed or unknown fields, 413 too large,
+/// 422 values out of range) and why.
+struct RequestError {
+  int status = 400;
+  std::string message;
+};
+
+using RequestResult = std::variant<ShotSettings, RequestError>;
+
+/// What a request is checked against: the team and the planner configuration.
+struct RequestContext {
+  int cameras = 0;
+  PlannerConfig planner;  ///< The scenario's (its lattice says whether the 180-degree rule can hold).
+};
+
+/// POST /api/settings: {"weights": {...}, "rules": {...}}, every field optional; the
+/// fields given replace @p current's. Weights: diversity, collision, visibility,
+/// obstacle, occlusion, prior. Rules: no_overhead, no_overhead_max_deg, action_line,
+/// action_line_side ("left" or "right"), preferred_distance, distance.
+RequestResult settings_request(const std::string& body, const ShotSettings& current, const RequestContext& context);
+
+/// POST /api/pin: {"camera": I} keeps camera I live; {"camera": null} lets the director choose.
+RequestResult pin_request(const std::string& body, const ShotSettings& current, const RequestContext& context);
+
+/// POST /api/land-all: {} (an empty object): every drone lands where it is.
+RequestResult land_all_request(const std::string& body, const ShotSettings& current);
+
+/// The settings as the console shows them and settings_request() takes them (plus
+/// pinned_camera and land_all).
+nlohmann::json settings_json(const ShotSettings& settings);
+
+}  // namespace cinemesh::ground

@@ -1,0 +1,188 @@
+#include "cinemesh/ground/console.hpp"
+
+#include "cinemesh/ground/requests.hpp"
+
+#include <cmath>
+#include <limits>
+#include <variant>
+
+namespace cinemesh::ground {
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr std::size_t kLogEntries = 100;  // the newest kept
+
+Json point(const Vec3& p) { return Json::array({p.x(), p.y(), p.z()}); }
+
+Json points(const std::vector<Vec3>& list) {
+  Json out = Json::array();
+  for (const Vec3& p : list) out.push_back(point(p));
+  return out;
+}
+
+/// ARSDK3's FlyingState names.
+const char* flying_state_name(int state) {
+  static const char* const names[] = {"landed", "taking off", "hovering", "flying", "landing",
+                                      "emergency", "user take-off", "motor ramping", "emergency landing"};
+  return state >= 0 && state < 9 ? names[state] : "unknown";
+}
+
+/// The onboard failsafe's modes (onboard::FailsafeMode).
+const char* failsafe_name(int mode) {
+  static const char* const names[] = {"nominal", "last shot", "hold", "land", "link lost"};
+  return mode >= 0 && mode < 5 ? names[mode] : "unknown";
+}
+
+const char* phase_name(int phase) {
+  static const char* const names[] = {"take-off", "climb", "shoot", "return", "land", "done"};
+  return phase >= 0 && phase < 6 ? names[phase] : "waiting for the bench";
+}
+
+Json obstacle_part(const ConvexPart& part, double occupancy) {
+  return std::visit(
+      [&](const auto& p) -> Json {
+        using Part = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<Part, OrientedBox>) {
+          return {{"shape", "box"}, {"x", p.center.x()}, {"y", p.center.y()}, {"hx", p.half_size.x()}, {"hy", p.half_size.y()},
+                  {"yaw", p.yaw}, {"top", p.center.z() + p.half_size.z()}, {"occupancy", occupancy}};
+        } else if constexpr (std::is_same_v<Part, VerticalCylinder>) {
+          return {{"shape", "circle"}, {"x", p.base.x()}, {"y", p.base.y()}, {"r", p.radius},
+                  {"top", p.base.z() + p.height}, {"occupancy", occupancy}};
+        } else {
+          return {{"shape", "circle"}, {"x", p.center.x()}, {"y", p.center.y()}, {"r", p.radius},
+                  {"top", p.center.z() + p.radius}, {"occupancy", occupancy}};
+        }
+      },
+      part);
+}
+
+}  // namespace
+
+Console::Console(const Scenario& scenario, int drones)
+    : scenario_(scenario), drones_(drones), launches_(drone_start_positions(scenario, drones)) {}
+
+void Console::on_clock(double time, int phase, double script_time) {
+  time_ = time;
+  phase_ = phase;
+  script_time_ = script_time;
+}
+
+void Console::on_state(const msg::DroneState& state) { states_[state.drone] = state; }
+
+void Console::on_plan(const msg::Plan& plan) {
+  plan_ = plan;
+  ++plans_;
+}
+
+void Console::on_forecast(const msg::TimedPoints& forecast) { forecast_ = forecast; }
+
+void Console::on_trajectory(const msg::TimedPoints& trajectory) { trajectories_[trajectory.id] = trajectory; }
+
+void Console::on_cut(int camera, double score, double stamp) {
+  if (live_camera_ != camera) {
+    live_camera_ = camera;
+    live_since_ = stamp;
+    ++cuts_;
+  }
+  live_score_ = score;
+}
+
+void Console::on_settings(const msg::PlannerSettings& settings) { settings_ = settings; }
+
+void Console::on_camera(msg::CameraImage image) {
+  Camera& camera = cameras_[image.drone];
+  camera.stamp = image.stamp;
+  camera.jpeg = std::make_shared<const std::vector<std::uint8_t>>(std::move(image.jpeg));
+  ++camera.count;
+}
+
+void Console::log(double wall, std::string level, std::string text) {
+  log_.push_back({wall, std::move(level), std::move(text)});
+  while (log_.size() > kLogEntries) log_.pop_front();
+}
+
+nlohmann::json Console::world() const {
+  const AlignedBox& bounds = scenario_.world.bounds;
+  Json obstacles = Json::array();
+  for (const Obstacle& o : scenario_.obstacles) {
+    for (const ConvexPart& part : o.parts) obstacles.push_back(obstacle_part(part, o.occupancy));
+  }
+  return {{"scenario", scenario_.name},
+          {"description", scenario_.description},
+          {"drones", drones_},
+          {"bounds", {{"min", point(bounds.min)}, {"max", point(bounds.max)}}},
+          {"obstacles", obstacles},
+          {"launches", points(launches_)},
+          {"actor_start", Json::array({scenario_.actor.start.x(), scenario_.actor.start.y()})},
+          {"duration_s", scenario_.duration}};
+}
+
+nlohmann::json Console::state(double wall_now) const {
+  Json drones = Json::array();
+  double closest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < drones_; ++i) {
+    Json d{{"id", i}};
+    if (const auto s = states_.find(i); s != states_.end()) {
+      const msg::DroneState& state = s->second;
+      d["position"] = point(state.position);
+      d["yaw"] = state.yaw;
+      d["speed"] = state.velocity.norm();
+      d["flying_state"] = flying_state_name(state.flying_state);
+      d["failsafe"] = failsafe_name(state.failsafe);
+      d["battery_percent"] = state.battery_percent;
+      d["age_s"] = time_ - state.stamp;
+      for (const auto& [other, other_state] : states_) {
+        if (other > i) closest = std::min(closest, (other_state.position - state.position).norm());
+      }
+    }
+    if (plan_) {
+      if (const auto mine = plan_->drones.find(i); mine != plan_->drones.end()) d["viewpoints"] = points(mine->second);
+    }
+    if (const auto t = trajectories_.find(i); t != trajectories_.end()) d["trajectory"] = points(t->second.points);
+    if (const auto c = cameras_.find(i); c != cameras_.end()) {
+      d["camera"] = {{"stamp", c->second.stamp}, {"frames", c->second.count}};
+    }
+    drones.push_back(d);
+  }
+  Json out{{"time", time_}, {"phase", phase_name(phase_)}, {"script_time", script_time_}, {"drones", drones}};
+  if (plan_) {
+    out["plan"] = {{"planner", plan_->planner == 0 ? std::string("master") : "standby-" + std::to_string(plan_->planner - 1)},
+                   {"stamp", plan_->stamp},
+                   {"total_cost", plan_->total_cost},
+                   {"settings_version", plan_->settings_version},
+                   {"age_ms", plan_->wall_stamp > 0.0 ? 1000.0 * (wall_now - plan_->wall_stamp) : 0.0},
+                   {"received", plans_}};
+  }
+  if (forecast_) {
+    out["actor"] = {{"position", point(forecast_->points.front())},
+                    {"heading", forecast_->heading},
+                    {"seen_by", forecast_->seen_by},
+                    {"forecast", points(forecast_->points)},
+                    {"forecast_dt", forecast_->dt}};
+  }
+  if (live_camera_) {
+    out["live"] = {{"camera", *live_camera_}, {"score", live_score_}, {"since", live_since_}, {"cuts", cuts_}};
+  }
+  if (settings_) {
+    out["settings"] = settings_json(settings_->settings);
+    out["settings"]["version"] = settings_->version;
+    out["settings"]["changed_by"] = settings_->changed_by;
+    out["settings"]["operator_change"] = settings_->operator_counter;
+  }
+  out["figures"] = {{"closest_drones_m", std::isfinite(closest) ? Json(closest) : Json()},
+                    {"actor_seen_by", forecast_ ? Json(forecast_->seen_by) : Json()},
+                    {"plan_cost", plan_ ? Json(plan_->total_cost) : Json()},
+                    {"live_score", live_camera_ ? Json(live_score_) : Json()}};
+  Json log = Json::array();
+  for (const LogEntry& e : log_) log.push_back({{"wall", e.wall}, {"level", e.level}, {"text", e.text}});
+  out["log"] = log;
+  return out;
+}
+
+std::shared_ptr<const std::vector<std::uint8_t>> Console::camera(int drone) const {
+  const auto found = cameras_.find(drone);
+  return found == cameras_.end() ? nullptr : found->second.jpeg;
+}
+
+}  // namespace cinemesh::ground

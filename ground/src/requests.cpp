@@ -1,0 +1,159 @@
+#include "cinemesh/ground/requests.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace cinemesh::ground {
+namespace {
+
+using Json = nlohmann::json;
+
+/// Raised inside the parsers for a refused request; caught at the boundary.
+struct Refusal {
+  RequestError error;
+};
+
+[[noreturn]] void refuse(int status, std::string message) { throw Refusal{{status, std::move(message)}}; }
+
+Json parse_object(const std::string& body) {
+  if (body.size() > kMaxRequestBody) refuse(413, fmt::format("the body has {} bytes; at most {} are taken", body.size(), kMaxRequestBody));
+  Json json = Json::parse(body, nullptr, false);
+  if (json.is_discarded()) refuse(400, "the body is not JSON");
+  if (!json.is_object()) refuse(400, "the body must be a JSON object");
+  return json;
+}
+
+std::string known_list(const std::map<std::string, double*>& fields) {
+  std::string names;
+  for (const auto& [name, unused] : fields) names += (names.empty() ? "" : ", ") + name;
+  return names;
+}
+
+/// Copies the numbers of @p object (named @p where) into @p fields, refusing unknown names and non-numbers.
+void read_numbers(const Json& object, const char* where, const std::map<std::string, double*>& fields,
+                  const std::map<std::string, std::function<void(const Json&)>>& others = {}) {
+  if (!object.is_object()) refuse(400, fmt::format("{} must be a JSON object", where));
+  for (const auto& [key, value] : object.items()) {
+    if (const auto other = others.find(key); other != others.end()) {
+      other->second(value);
+      continue;
+    }
+    const auto field = fields.find(key);
+    if (field == fields.end()) {
+      std::string known = known_list(fields);
+      for (const auto& [name, unused] : others) known += ", " + name;
+      refuse(400, fmt::format("unknown field '{}' in {} (known: {})", key, where, known));
+    }
+    if (!value.is_number()) refuse(400, fmt::format("{}.{} must be a number", where, key));
+    *field->second = value.get<double>();
+  }
+}
+
+RequestResult checked(const ShotSettings& settings, const RequestContext& context) {
+  if (std::string problem = check_shot_settings(settings, context.cameras, context.planner); !problem.empty()) {
+    return RequestError{422, problem};
+  }
+  return settings;
+}
+
+template <typename Parse>
+RequestResult guarded(Parse parse) {
+  try {
+    return parse();
+  } catch (const Refusal& refusal) {
+    return refusal.error;
+  }
+}
+
+}  // namespace
+
+RequestResult settings_request(const std::string& body, const ShotSettings& current, const RequestContext& context) {
+  return guarded([&]() -> RequestResult {
+    const Json json = parse_object(body);
+    ShotSettings next = current;
+    for (const auto& [key, value] : json.items()) {
+      if (key == "weights") {
+        CostWeights& w = next.weights;
+        read_numbers(value, "weights",
+                     {{"diversity", &w.diversity}, {"collision", &w.collision}, {"visibility", &w.visibility},
+                      {"obstacle", &w.obstacle}, {"occlusion", &w.occlusion}, {"prior", &w.prior}});
+      } else if (key == "rules") {
+        ShotRules& r = next.rules;
+        double max_deg = rad_to_deg(r.no_overhead_max_phi);
+        read_numbers(value, "rules",
+                     {{"no_overhead", &r.no_overhead}, {"no_overhead_max_deg", &max_deg}, {"action_line", &r.action_line},
+                      {"preferred_distance", &r.preferred_distance}, {"distance", &r.distance}},
+                     {{"action_line_side", [&](const Json& side) {
+                         if (side == "left") {
+                           r.action_line_side = 1;
+                         } else if (side == "right") {
+                           r.action_line_side = -1;
+                         } else {
+                           refuse(400, "rules.action_line_side must be \"left\" or \"right\"");
+                         }
+                       }}});
+        r.no_overhead_max_phi = deg_to_rad(max_deg);
+      } else {
+        refuse(400, fmt::format("unknown field '{}' (known: weights, rules)", key));
+      }
+    }
+    return checked(next, context);
+  });
+}
+
+RequestResult pin_request(const std::string& body, const ShotSettings& current, const RequestContext& context) {
+  return guarded([&]() -> RequestResult {
+    const Json json = parse_object(body);
+    if (json.size() != 1 || !json.contains("camera")) refuse(400, "expected {\"camera\": I} or {\"camera\": null}");
+    const Json& camera = json["camera"];
+    ShotSettings next = current;
+    if (camera.is_null()) {
+      next.pinned_camera = -1;
+    } else if (camera.is_number_integer()) {
+      const auto id = camera.get<long long>();
+      if (id < 0 || id >= context.cameras) {
+        refuse(422, fmt::format("camera {} is not in this team's 0..{}", id, context.cameras - 1));
+      }
+      next.pinned_camera = static_cast<int>(id);
+    } else {
+      refuse(400, "camera must be a camera number or null");
+    }
+    return checked(next, context);
+  });
+}
+
+RequestResult land_all_request(const std::string& body, const ShotSettings& current) {
+  return guarded([&]() -> RequestResult {
+    const Json json = parse_object(body.empty() ? std::string("{}") : body);
+    if (!json.empty()) refuse(400, fmt::format("land-all takes no fields (got '{}')", json.begin().key()));
+    ShotSettings next = current;
+    next.land_all = true;
+    return next;
+  });
+}
+
+nlohmann::json settings_json(const ShotSettings& s) {
+  const CostWeights& w = s.weights;
+  const ShotRules& r = s.rules;
+  return {{"weights",
+           {{"diversity", w.diversity},
+            {"collision", w.collision},
+            {"visibility", w.visibility},
+            {"obstacle", w.obstacle},
+            {"occlusion", w.occlusion},
+            {"prior", w.prior}}},
+          {"rules",
+           {{"no_overhead", r.no_overhead},
+            {"no_overhead_max_deg", rad_to_deg(r.no_overhead_max_phi)},
+            {"action_line", r.action_line},
+            {"action_line_side", r.action_line_side > 0 ? "left" : "right"},
+            {"preferred_distance", r.preferred_distance},
+            {"distance", r.distance}}},
+          {"pinned_camera", s.pinned_camera < 0 ? nlohmann::json() : nlohmann::json(s.pinned_camera)},
+          {"land_all", s.land_all}};
+}
+
+}  // namespace cinemesh::ground

@@ -1,0 +1,62 @@
+// The console's JSON: the world from the scenario, the newest samples, the key figures.
+
+#include "cinemesh/ground/console.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cinemesh::ground {
+namespace {
+
+Scenario suburban() { return load_scenario(std::filesystem::path(CINEMESH_SCENARIO_DIR) / "suburban.yaml"); }
+
+TEST(Console, WorldHasTheScenariosObstaclesAndLaunchSpots) {
+  const Scenario scenario = suburban();
+  const Console console(scenario, 3);
+  const nlohmann::json world = console.world();
+  EXPECT_EQ(world["scenario"], "suburban");
+  EXPECT_EQ(world["drones"], 3);
+  EXPECT_EQ(world["launches"].size(), 3U);
+  std::size_t parts = 0;
+  for (const Obstacle& o : scenario.obstacles) parts += o.parts.size();
+  EXPECT_EQ(world["obstacles"].size(), parts);
+  for (const auto& o : world["obstacles"]) EXPECT_TRUE(o["shape"] == "box" || o["shape"] == "circle");
+}
+
+TEST(Console, StateShowsTheNewestSamples) {
+  Console console(suburban(), 2);
+  console.on_clock(12.5, 2, 4.0);
+  console.on_state({0, 12.48, Vec3(1, 2, 3), Vec3(3, 4, 0), 0.5, 3, 77, 2});
+  console.on_state({1, 12.48, Vec3(4, 6, 3), Vec3::Zero(), 0.0, 2, 80, 0});
+  msg::Plan plan;
+  plan.total_cost = 4.25;
+  plan.settings_version = 3;
+  plan.drones[1] = {Vec3(5, 5, 3), Vec3(6, 5, 3)};
+  console.on_plan(plan);
+  console.on_cut(1, 0.8, 11.0);
+  console.on_camera({1, 12.4, {0xFF, 0xD8, 0xFF, 0xD9}});
+  const nlohmann::json state = console.state(0.0);
+  EXPECT_EQ(state["phase"], "shoot");
+  EXPECT_EQ(state["drones"][0]["flying_state"], "flying");
+  EXPECT_EQ(state["drones"][0]["failsafe"], "hold");
+  EXPECT_DOUBLE_EQ(state["drones"][0]["speed"].get<double>(), 5.0);
+  EXPECT_EQ(state["drones"][1]["viewpoints"].size(), 2U);
+  EXPECT_FALSE(state["drones"][0].contains("viewpoints"));
+  EXPECT_EQ(state["drones"][1]["camera"]["frames"], 1);
+  EXPECT_EQ(state["plan"]["settings_version"], 3);
+  EXPECT_EQ(state["live"]["camera"], 1);
+  EXPECT_DOUBLE_EQ(state["figures"]["closest_drones_m"].get<double>(), 5.0);
+  ASSERT_NE(console.camera(1), nullptr);
+  EXPECT_EQ(console.camera(1)->size(), 4U);
+  EXPECT_EQ(console.camera(0), nullptr);
+}
+
+TEST(Console, KeepsTheNewestHundredLogEntries) {
+  Console console(suburban(), 1);
+  for (int i = 0; i < 150; ++i) console.log(i, "info", "entry " + std::to_string(i));
+  const nlohmann::json log = console.state(0.0)["log"];
+  ASSERT_EQ(log.size(), 100U);
+  EXPECT_EQ(log[0]["text"], "entry 50");
+}
+
+}  // namespace
+}  // namespace cinemesh::ground

@@ -1,0 +1,128 @@
+// The web console's requests: what they change, and the 4xx answers that change nothing.
+
+#include "cinemesh/ground/requests.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cinemesh::ground {
+namespace {
+
+RequestContext team_of_three(bool heading_lattice = false) {
+  RequestContext context{3, {}};
+  context.planner.lattice.follow_heading = heading_lattice;
+  return context;
+}
+
+const ShotSettings& settings_of(const RequestResult& result) {
+  if (const auto* error = std::get_if<RequestError>(&result)) ADD_FAILURE() << error->status << ": " << error->message;
+  return std::get<ShotSettings>(result);
+}
+
+RequestError error_of(const RequestResult& result) {
+  EXPECT_TRUE(std::holds_alternative<RequestError>(result)) << "the request was taken";
+  return std::holds_alternative<RequestError>(result) ? std::get<RequestError>(result) : RequestError{0, ""};
+}
+
+TEST(SettingsRequest, ChangesOnlyTheFieldsGiven) {
+  const ShotSettings current;
+  const ShotSettings next = settings_of(settings_request(
+      R"({"weights": {"visibility": 25, "occlusion": 2.5}, "rules": {"no_overhead": 1, "no_overhead_max_deg": 45}})", current,
+      team_of_three()));
+  EXPECT_DOUBLE_EQ(next.weights.visibility, 25.0);
+  EXPECT_DOUBLE_EQ(next.weights.occlusion, 2.5);
+  EXPECT_DOUBLE_EQ(next.weights.collision, current.weights.collision);
+  EXPECT_DOUBLE_EQ(next.rules.no_overhead, 1.0);
+  EXPECT_NEAR(next.rules.no_overhead_max_phi, deg_to_rad(45.0), 1e-12);
+  EXPECT_EQ(next.pinned_camera, -1);
+}
+
+TEST(SettingsRequest, UnknownFieldsAreRefusedByName) {
+  const RequestError top = error_of(settings_request(R"({"weight": {}})", {}, team_of_three()));
+  EXPECT_EQ(top.status, 400);
+  EXPECT_NE(top.message.find("unknown field 'weight'"), std::string::npos) << top.message;
+  const RequestError inner = error_of(settings_request(R"({"weights": {"visibilty": 2}})", {}, team_of_three()));
+  EXPECT_EQ(inner.status, 400);
+  EXPECT_NE(inner.message.find("'visibilty' in weights"), std::string::npos) << inner.message;
+  EXPECT_NE(inner.message.find("visibility"), std::string::npos) << "the known names are listed: " << inner.message;
+}
+
+TEST(SettingsRequest, OutOfRangeValuesAreRefused) {
+  for (const char* body : {R"({"weights": {"visibility": -1}})", R"({"weights": {"prior": 1e9}})",
+                           R"({"rules": {"distance": 0.1}})", R"({"rules": {"no_overhead_max_deg": 120}})"}) {
+    const RequestError error = error_of(settings_request(body, {}, team_of_three()));
+    EXPECT_EQ(error.status, 422) << body << ": " << error.message;
+  }
+}
+
+TEST(SettingsRequest, MalformedBodiesAreRefused) {
+  for (const char* body : {"", "not json", "[1, 2]", R"({"weights": 3})", R"({"weights": {"visibility": "high"}})",
+                           R"({"rules": {"action_line_side": "up"}})"}) {
+    EXPECT_EQ(error_of(settings_request(body, {}, team_of_three())).status, 400) << body;
+  }
+}
+
+TEST(SettingsRequest, OversizedBodiesAreRefusedUnread) {
+  const std::string body = R"({"weights": {"visibility": 1}, "pad": ")" + std::string(kMaxRequestBody, ' ') + "\"}";
+  EXPECT_EQ(error_of(settings_request(body, {}, team_of_three())).status, 413);
+}
+
+TEST(SettingsRequest, TheActionLineNeedsAHeadingLattice) {
+  const char* body = R"({"rules": {"action_line": 2, "action_line_side": "right"}})";
+  const RequestError error = error_of(settings_request(body, {}, team_of_three(false)));
+  EXPECT_EQ(error.status, 422);
+  EXPECT_NE(error.message.find("heading"), std::string::npos) << error.message;
+  const ShotSettings next = settings_of(settings_request(body, {}, team_of_three(true)));
+  EXPECT_DOUBLE_EQ(next.rules.action_line, 2.0);
+  EXPECT_EQ(next.rules.action_line_side, -1);
+}
+
+TEST(PinRequest, PinsAndReleasesACameraOfTheTeam) {
+  const ShotSettings pinned = settings_of(pin_request(R"({"camera": 2})", {}, team_of_three()));
+  EXPECT_EQ(pinned.pinned_camera, 2);
+  EXPECT_EQ(settings_of(pin_request(R"({"camera": null})", pinned, team_of_three())).pinned_camera, -1);
+  EXPECT_EQ(error_of(pin_request(R"({"camera": 3})", {}, team_of_three())).status, 422);
+  EXPECT_EQ(error_of(pin_request(R"({"camera": "one"})", {}, team_of_three())).status, 400);
+  EXPECT_EQ(error_of(pin_request(R"({"camera": 1, "also": 2})", {}, team_of_three())).status, 400);
+}
+
+TEST(LandAllRequest, TakesNoFields) {
+  EXPECT_TRUE(settings_of(land_all_request("{}", {})).land_all);
+  EXPECT_TRUE(settings_of(land_all_request("", {})).land_all);
+  EXPECT_EQ(error_of(land_all_request(R"({"drone": 1})", {})).status, 400);
+}
+
+TEST(SettingsJson, RoundTripsThroughASettingsRequest) {
+  ShotSettings s;
+  s.weights.visibility = 7.0;
+  s.rules.preferred_distance = 0.5;
+  s.rules.distance = 5.5;
+  nlohmann::json json = settings_json(s);
+  EXPECT_TRUE(json["pinned_camera"].is_null());
+  const nlohmann::json body{{"weights", json["weights"]}, {"rules", json["rules"]}};
+  const ShotSettings back = settings_of(settings_request(body.dump(), ShotSettings{}, team_of_three()));
+  EXPECT_EQ(back.weights, s.weights);
+  EXPECT_DOUBLE_EQ(back.rules.distance, 5.5);
+  EXPECT_NEAR(back.rules.no_overhead_max_phi, s.rules.no_overhead_max_phi, 1e-12);
+}
+
+TEST(ShotSettings, ReplaceTheScenariosPriorsButKeepItsRegions) {
+  PlannerConfig config;
+  PriorSpec region;
+  region.kind = PriorSpec::Kind::Region;
+  PriorSpec overhead;
+  overhead.kind = PriorSpec::Kind::NoOverhead;
+  overhead.weight = 3.0;
+  config.priors = {region, overhead};
+  ShotSettings settings = shot_settings_of(config);
+  EXPECT_DOUBLE_EQ(settings.rules.no_overhead, 3.0);
+  settings.rules.no_overhead = 0.0;  // off
+  settings.rules.preferred_distance = 2.0;
+  const PlannerConfig changed = with_shot_settings(config, settings);
+  ASSERT_EQ(changed.priors.size(), 2U);
+  EXPECT_EQ(changed.priors[0].kind, PriorSpec::Kind::Region);
+  EXPECT_EQ(changed.priors[1].kind, PriorSpec::Kind::PreferredDistance);
+  EXPECT_EQ(describe_change(shot_settings_of(config), settings), "rules.no_overhead 3 -> 0, rules.preferred_distance 0 -> 2");
+}
+
+}  // namespace
+}  // namespace cinemesh::ground
