@@ -49,6 +49,9 @@ struct RunOptions {
   std::string actor = "cameras";  // the master's actor: fused camera sightings, or the script (oracle)
   std::string nodes_from;         // where cinemesh-master and cinemesh-onboard are; empty: beside this program
   std::string nodes_emulator;     // what runs them ("qemu-aarch64 -L SYSROOT"); empty: nothing
+  bool ground = false;            // start the ground station's web console with the flight
+  std::string ground_listen = "127.0.0.1:8080";
+  double pace = -1.0;             // lock-step at most this many times real time; 0: none; -1: 1 with --ground, else none
 };
 
 /// A fault to inject: processes killed (or started again) once the bench's clock reaches at_s.
@@ -548,6 +551,10 @@ int run_distributed(const RunOptions& o) {
   std::vector<Fault> faults;
   for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
   check_faults(faults, o.mesh);
+  if (o.ground && o.mesh) {
+    throw std::invalid_argument("--ground with --mesh: the console would serve inside the bench's network namespace, "
+                                "out of a browser's reach; fly the mesh without it");
+  }
   const std::filesystem::path out(o.out);
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
@@ -605,6 +612,9 @@ int run_distributed(const RunOptions& o) {
   if (o.realtime) bench_args.emplace_back("--realtime");
   if (o.duration > 0.0) bench_args.insert(bench_args.end(), {"--duration", fmt::format("{}", o.duration)});
   if (o.no_video) bench_args.emplace_back("--no-video");
+  // With the ground station a person watches: lock-step at real time unless told otherwise.
+  const double pace = o.pace >= 0.0 ? o.pace : (o.ground ? 1.0 : 0.0);
+  if (pace > 0.0 && !o.realtime) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
   if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
   for (const Fault& f : faults) {
@@ -626,6 +636,21 @@ int run_distributed(const RunOptions& o) {
     launches[name] = argv;
     children.push_back(spawn(name, argv, logs / (name + ".log")));
   };
+  if (o.ground) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--listen", o.ground_listen});
+    children.push_back(spawn("ground", command("bench", bin / "cinemesh-ground", args), logs / "ground.log"));
+    const auto ground_deadline = Clock::now() + 20s;
+    std::string log;
+    while ((log = read_file(logs / "ground.log")).find("console at ") == std::string::npos) {
+      if (reap(children.back(), false) || Clock::now() > ground_deadline) {
+        throw std::runtime_error("the ground station did not start; see " + (logs / "ground.log").string() + ":\n" + log);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    const auto from = log.find("http://");
+    std::cerr << "run: ground station at " << log.substr(from, log.find_first_of(" \n", from) - from) << "\n";
+  }
   std::vector<std::string> planner_args = common;
   planner_args.insert(planner_args.end(), {"--actor", o.actor});
   start_node("master", node_command("master", "cinemesh-master", planner_args));
@@ -780,6 +805,15 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--nodes-emulator", options->nodes_emulator,
                   "What runs those programs, e.g. \"qemu-aarch64 -L build/sysroot/arm64\" for an aarch64 build")
       ->needs(nodes_from);
+  auto* ground = cmd->add_flag("--ground", options->ground,
+                               "Start the ground station with the flight (cinemesh-ground: the web console) and print its "
+                               "URL; lock-step then runs at real time (--pace 1) unless --pace says otherwise");
+  cmd->add_option("--ground-listen", options->ground_listen, "Where the ground station serves its console (HOST:PORT; port 0: any free one)")
+      ->needs(ground)
+      ->capture_default_str();
+  cmd->add_option("--pace", options->pace, "Lock-step no faster than this many times real time (0: as fast as it goes)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->excludes(realtime);
   return [options]() { return run_distributed(*options); };
 }
 

@@ -63,6 +63,18 @@ set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 add_test(NAME cross.flight COMMAND flight_suite_tests --gtest_filter=Cross.*)
 set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
+# The ground station in headless Chromium (playwright-core from tests/ground/node_modules,
+# which scripts/install-deps installs with npm ci) against a paced lock-step flight.
+find_program(CINEMESH_NODE node)
+if(CINEMESH_NODE)
+  add_test(NAME ground.browser
+           COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/ground/console.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
+                   --out ${CMAKE_BINARY_DIR}/ground-browser)
+else()
+  add_test(NAME ground.browser COMMAND sh -c "echo 'ground.browser needs Node.js: bash scripts/install-deps' >&2; exit 1")
+endif()
+set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180)
+
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
 target_link_libraries(security_peer PRIVATE cinemesh_dds CLI11::CLI11 cinemesh_warnings)

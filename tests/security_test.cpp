@@ -159,6 +159,26 @@ TEST_F(Security, ADroneMayNotPublishAPlanNorAnotherDronesState) {
   EXPECT_NO_THROW(Writer<cinemesh_msg_DroneState>(drone, states, own)) << "its own state, in its own partition";
 }
 
+// Only the ground station's operator changes the planners' settings.
+TEST_F(Security, OnlyTheGroundStationMayPublishOperatorSettings) {
+  const dds_domainid_t domain = fresh_domain(7);
+  Qos qos;
+  qos.reliable().transient_local().keep_last(1);
+  for (const char* identity : {"drone-0", "master", "bench"}) {
+    const Participant intruder(domain, as(identity));
+    const Topic<cinemesh_msg_OperatorSettings> topic(intruder, topic::kOperator, qos);
+    try {
+      const Writer<cinemesh_msg_OperatorSettings> forged(intruder, topic, qos);
+      ADD_FAILURE() << identity << "'s credentials made an operator settings writer";
+    } catch (const DdsError& e) {
+      EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << identity << ": " << e.what();
+    }
+  }
+  const Participant ground(domain, as("ground"));
+  const Topic<cinemesh_msg_OperatorSettings> topic(ground, topic::kOperator, qos);
+  EXPECT_NO_THROW(Writer<cinemesh_msg_OperatorSettings>(ground, topic, qos)) << "the operator's own credentials";
+}
+
 TEST_F(Security, MissingCredentialsAreNamed) {
   try {
     const Participant p(fresh_domain(6), as("drone-7"));

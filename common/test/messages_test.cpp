@@ -116,6 +116,59 @@ TEST(Messages, DroneStatesTrajectoriesAndForecasts) {
   EXPECT_NE(why.find("seen_by 40"), std::string::npos) << why;
 }
 
+TEST(Messages, AFailsafeModeOutOfRangeIsRejected) {
+  DroneState state{0, kNow, Vec3(1, 2, 3), Vec3::Zero(), 0.0, 2, 80, 4};
+  std::string why;
+  EXPECT_TRUE(accept(to_message(state), kNow, kLimits, why)) << why;
+  state.failsafe = 5;
+  EXPECT_FALSE(accept(to_message(state), kNow, kLimits, why));
+  EXPECT_EQ(why, "failsafe 5 is not a failsafe mode (0..4)");
+}
+
+TEST(Messages, OperatorAndPlannerSettingsRoundTripAndBadNamesAreRejected) {
+  OperatorSettings wanted{7, "director", {}, 1.0e9};
+  wanted.settings.weights.visibility = 30.0;
+  wanted.settings.pinned_camera = 2;
+  wanted.settings.land_all = true;
+  std::string why;
+  const auto back = accept(to_message(wanted), why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->counter, 7U);
+  EXPECT_EQ(back->operator_name, "director");
+  EXPECT_EQ(back->settings, wanted.settings);
+
+  cinemesh_msg_OperatorSettings raw = to_message(wanted);
+  raw.operator_name[3] = '\n';
+  EXPECT_FALSE(accept(raw, why));
+  EXPECT_EQ(why, "operator_name holds characters other than printable ASCII");
+  std::fill(std::begin(raw.operator_name), std::end(raw.operator_name), 'x');
+  EXPECT_FALSE(accept(raw, why));
+  EXPECT_EQ(why, "operator_name is not terminated");
+  raw = to_message(wanted);
+  raw.weights.prior = NAN;
+  EXPECT_FALSE(accept(raw, why));
+
+  const PlannerSettings applied{1, 4, 7, "director", wanted.settings, kNow};
+  const auto planner = accept(to_message(applied), why);
+  ASSERT_TRUE(planner) << why;
+  EXPECT_EQ(planner->planner, 1);
+  EXPECT_EQ(planner->version, 4U);
+  EXPECT_EQ(planner->settings, wanted.settings);
+  const PlannerSettings too_long_name{0, 1, 0, std::string(40, 'a'), {}, kNow};
+  EXPECT_EQ(accept(to_message(too_long_name), why)->changed_by.size(), 32U) << "names are cut to the IDL's bound";
+}
+
+TEST(Messages, ACameraImageMustBeAJpeg) {
+  CameraImage image{1, kNow, {0xFF, 0xD8, 0xFF, 0xE0, 0x00}};
+  std::string why;
+  const auto back = accept(to_message(image), kNow, kLimits, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->jpeg, image.jpeg);
+  image.jpeg = {'G', 'I', 'F', '8'};
+  EXPECT_FALSE(accept(to_message(image), kNow, kLimits, why));
+  EXPECT_EQ(why, "jpeg does not start with a JPEG start-of-image marker");
+}
+
 TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   ActorObservation seen{2, kNow, kNow - 0.02, true, ActorRay{Vec3(1, 2, 3), Vec3(0, 2, 0), 0.2}, 0.8, 0.0};
   std::string why;

@@ -107,7 +107,9 @@ int main(int argc, char** argv) {
       if (!res.body.empty()) return;
       const std::string why = res.status == 413 ? fmt::format("the body is larger than {} bytes", ground::kMaxRequestBody)
                               : res.status == 404 ? "no such page: " + req.path
-                                                  : fmt::format("HTTP {} for {} {}", res.status, req.method, req.path);
+                              : res.status == 400 && req.method == "POST" && !req.has_header("Content-Length")
+                                  ? std::string("a POST needs a JSON body with its Content-Length ({} for land-all)")
+                                  : fmt::format("HTTP {} for {} {}", res.status, req.method, req.path);
       res.set_content(nlohmann::json{{"error", why}}.dump(), "application/json");
     });
     server.Get(R"(/(|index\.html|console\.js|console\.css))", [](const httplib::Request& req, httplib::Response& res) {

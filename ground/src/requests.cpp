@@ -135,6 +135,11 @@ RequestResult land_all_request(const std::string& body, const ShotSettings& curr
   });
 }
 
+namespace {
+// Degrees as an operator typed them (30, not 29.999999999999996).
+double readable_degrees(double radians) { return std::round(rad_to_deg(radians) * 1e6) / 1e6; }
+}  // namespace
+
 nlohmann::json settings_json(const ShotSettings& s) {
   const CostWeights& w = s.weights;
   const ShotRules& r = s.rules;
@@ -147,7 +152,7 @@ nlohmann::json settings_json(const ShotSettings& s) {
             {"prior", w.prior}}},
           {"rules",
            {{"no_overhead", r.no_overhead},
-            {"no_overhead_max_deg", rad_to_deg(r.no_overhead_max_phi)},
+            {"no_overhead_max_deg", readable_degrees(r.no_overhead_max_phi)},
             {"action_line", r.action_line},
             {"action_line_side", r.action_line_side > 0 ? "left" : "right"},
             {"preferred_distance", r.preferred_distance},

@@ -55,7 +55,12 @@ int main(int argc, char** argv) {
       ->check(CLI::ValidIPV4)
       ->capture_default_str();
   app.add_option("--duration", duration, "Seconds of script to film (default: all)")->check(CLI::PositiveNumber);
-  app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
+  auto* realtime_flag = app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
+  double pace = 0.0;
+  app.add_option("--pace", pace,
+                 "Lock-step no faster than this many times real time (1: a watchable flight; default: as fast as it goes)")
+      ->check(CLI::Range(0.05, 100.0))
+      ->excludes(realtime_flag);
   app.add_flag("!--no-video", video, "Do not write the camera videos");
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
       ->check(CLI::PositiveNumber);
@@ -157,7 +162,12 @@ int main(int argc, char** argv) {
     // back (its link, DDS's discovery and heartbeats) takes wall time, which a bench racing
     // on without it would turn into any number of simulated seconds. (A lost master is
     // replaced by a standby, not waited for: the bench does not slow down for it.)
-    std::optional<std::pair<std::chrono::steady_clock::time_point, double>> paced_since;
+    struct Pace {
+      std::chrono::steady_clock::time_point wall;  // when this pace began
+      double time;                                 // the bench's clock then
+      double speed = 0.0;                          // x real time; 0: not paced
+    };
+    Pace paced{std::chrono::steady_clock::now(), 0.0, 0.0};
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
@@ -334,13 +344,16 @@ int main(int argc, char** argv) {
         cuts.write(cinemesh_msg_DirectorCut{0, bench.time(), live->first, live->second});
         ++cuts_published;
       }
+      // Lock-step's pace [x real time; 0: none]: --pace, and at most real time while a drone is lost.
+      const bool drone_lost = lost.upper_bound(dds::kMasterTickId) != lost.end();
+      const double speed = drone_lost ? std::min(pace > 0.0 ? pace : 1.0, 1.0) : pace;
       if (realtime) {
         std::this_thread::sleep_until(wall_start + std::chrono::duration<double>(bench.time()));
-      } else if (const bool drone_lost = lost.upper_bound(dds::kMasterTickId) != lost.end(); !drone_lost) {
-        paced_since.reset();
+      } else if (speed <= 0.0) {
+        paced.speed = 0.0;
       } else {
-        if (!paced_since) paced_since.emplace(std::chrono::steady_clock::now(), bench.time());
-        std::this_thread::sleep_until(paced_since->first + std::chrono::duration<double>(bench.time() - paced_since->second));
+        if (paced.speed != speed) paced = Pace{std::chrono::steady_clock::now(), bench.time(), speed};
+        std::this_thread::sleep_until(paced.wall + std::chrono::duration<double>((bench.time() - paced.time) / speed));
       }
       if (bench.time() >= next_progress) {
         const hil::BenchMetrics m = bench.metrics();

@@ -45,6 +45,33 @@ TEST(Director, ABetterCameraWaitsForTheMinimumShot) {
   EXPECT_DOUBLE_EQ(cuts[0].score, 0.5);
 }
 
+TEST(Director, APinnedCameraStaysLivePastTheLongestShotUntilReleased) {
+  Director director;
+  const auto views = [](double) { return std::vector<CameraView>{{0, 1.0, true}, {1, 0.2, true}, {2, 0.9, true}}; };
+  for (int k = 0; k <= 10; ++k) director.update(k * 0.1, views(k * 0.1));  // camera 0 live, 1 s in
+  director.pin(1);
+  for (int k = 11; k <= 200; ++k) EXPECT_EQ(director.update(k * 0.1, views(k * 0.1)), 1) << "at " << k * 0.1 << " s";
+  director.pin(std::nullopt);
+  for (int k = 201; k <= 300; ++k) director.update(k * 0.1, views(k * 0.1));
+  const std::vector<Cut> cuts = director.finish(30.0);
+  ASSERT_GE(cuts.size(), 3U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 1.1, 1e-9) << "the pin cut the first shot short";
+  EXPECT_TRUE(cuts[0].forced);
+  EXPECT_FALSE(cuts[0].pinned);
+  EXPECT_EQ(cuts[1].camera, 1);
+  EXPECT_TRUE(cuts[1].pinned);
+  EXPECT_NEAR(cuts[1].end_s, 20.1, 1e-9) << "past max_shot_s while pinned; released, the rules cut it at once";
+  EXPECT_FALSE(cuts[2].pinned);
+  EXPECT_NE(cuts[2].camera, 1);
+}
+
+TEST(Director, APinnedCameraThatIsNotInTheViewsChangesNothing) {
+  Director director;
+  director.pin(5);
+  EXPECT_EQ(director.update(0.0, {{0, 1.0, true}}), 0);
+}
+
 TEST(Director, LosingTheActorForcesACutAtOnce) {
   Director director;
   const auto cuts = direct(director, 6.0, [](double t) {

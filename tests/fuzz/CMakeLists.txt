@@ -1,6 +1,7 @@
 # libFuzzer targets (Clang; the `fuzz` presets): the scenario loader, the DDS message
-# validators and the ARSDK3 codec. Each runs as a ctest (label `fuzz`) for a bounded
-# time from its seed corpus; a crash, an abort or a sanitizer report fails it.
+# validators, the ARSDK3 codec and the web console's requests. Each runs as a ctest
+# (label `fuzz`) for a bounded time from its seed corpus; a crash, an abort or a
+# sanitizer report fails it.
 set(CINEMESH_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz test runs [s]")
 
 function(cinemesh_fuzz_target name)
@@ -19,3 +20,4 @@ endfunction()
 cinemesh_fuzz_target(scenario_fuzz LIBRARIES cinemesh_common SEEDS ${PROJECT_SOURCE_DIR}/scenarios)
 cinemesh_fuzz_target(messages_fuzz LIBRARIES cinemesh_dds)
 cinemesh_fuzz_target(arsdk_fuzz LIBRARIES cinemesh_arsdk)
+cinemesh_fuzz_target(requests_fuzz LIBRARIES cinemesh_ground SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/request-seeds)

@@ -57,7 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double now = in.ConsumeFloatingPointInRange<double>(0.0, 1.0e4);
   const msg::Limits limits;
   std::string why;
-  switch (in.ConsumeIntegralInRange<int>(0, 4)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 6)) {
     case 0: {
       std::vector<std::vector<cinemesh_msg_Vector3>> storage(in.ConsumeIntegralInRange<std::size_t>(0, 20));
       std::vector<cinemesh_msg_DroneWaypoints> drones(storage.size());
@@ -94,6 +94,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.yaw = any_double(in);
       m.flying_state = in.ConsumeIntegral<int>();
       m.battery_percent = in.ConsumeIntegral<int>();
+      m.failsafe = in.ConsumeIntegral<int>();
       if (const auto state = msg::accept(m, now, limits, why)) {
         check(msg::accept(msg::to_message(*state), now, limits, why).has_value());
       } else {
@@ -127,6 +128,43 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (const auto observation = msg::accept(m, now, limits, why)) {
         check(!observation->seen || std::abs(observation->ray.direction.norm() - 1.0) < 1e-9);
         check(msg::accept(msg::to_message(*observation), now, limits, why).has_value());
+      } else {
+        check(!why.empty());
+      }
+      break;
+    }
+    case 4: {
+      // The operator's settings: any bytes in the name (terminated or not), any numbers.
+      cinemesh_msg_OperatorSettings m{};
+      const std::string name = in.ConsumeBytesAsString(sizeof m.operator_name);
+      std::copy(name.begin(), name.end(), m.operator_name);
+      m.counter = in.ConsumeIntegral<std::uint32_t>();
+      m.weights = {any_double(in), any_double(in), any_double(in), any_double(in), any_double(in), any_double(in)};
+      m.rules = {any_double(in), any_double(in), any_double(in), in.ConsumeIntegral<int>(), any_double(in), any_double(in)};
+      m.pinned_camera = in.ConsumeIntegral<int>();
+      m.land_all = in.ConsumeBool();
+      m.wall_stamp = any_double(in);
+      if (const auto settings = msg::accept(m, why)) {
+        check(settings->operator_name.size() < sizeof m.operator_name);
+        const msg::OperatorSettings copy = *settings;
+        const auto back = msg::accept(msg::to_message(copy), why);
+        check(back && back->settings == settings->settings && back->operator_name == settings->operator_name);
+        PlannerConfig config;
+        (void)check_shot_settings(settings->settings, 3, config);  // any verdict, no crash
+      } else {
+        check(!why.empty());
+      }
+      break;
+    }
+    case 5: {
+      std::vector<std::uint8_t> bytes = in.ConsumeBytes<std::uint8_t>(in.ConsumeIntegralInRange<std::size_t>(0, 64));
+      cinemesh_msg_CameraImage m{};
+      m.drone = in.ConsumeIntegralInRange<int>(-2, 20);
+      m.stamp = any_double(in);
+      m.jpeg._buffer = bytes.data();
+      m.jpeg._length = m.jpeg._maximum = static_cast<std::uint32_t>(bytes.size());
+      if (const auto image = msg::accept(m, now, limits, why)) {
+        check(image->jpeg == bytes);
       } else {
         check(!why.empty());
       }

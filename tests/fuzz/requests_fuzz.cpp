@@ -1,0 +1,34 @@
+// libFuzzer target: the web console's request bodies (any bytes) against the three
+// request parsers. Each answers settings or a 4xx with a message; settings it answers
+// pass the same range check the planners apply.
+
+#include "cinemesh/ground/requests.hpp"
+
+#include <cstdlib>
+#include <string>
+
+namespace {
+
+void check(bool condition) {
+  if (!condition) std::abort();
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace cinemesh;
+  const std::string body(reinterpret_cast<const char*>(data), size);
+  ground::RequestContext context{3, {}};
+  context.planner.lattice.follow_heading = size % 2 == 0;
+  const ShotSettings current;
+  for (const ground::RequestResult& result :
+       {ground::settings_request(body, current, context), ground::pin_request(body, current, context),
+        ground::land_all_request(body, current)}) {
+    if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+      check(error->status >= 400 && error->status < 500 && !error->message.empty());
+    } else {
+      check(check_shot_settings(std::get<ShotSettings>(result), context.cameras, context.planner).empty());
+    }
+  }
+  return 0;
+}
