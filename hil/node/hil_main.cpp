@@ -162,9 +162,10 @@ int main(int argc, char** argv) {
     // back (its link, DDS's discovery and heartbeats) takes wall time, which a bench racing
     // on without it would turn into any number of simulated seconds. (A lost master is
     // replaced by a standby, not waited for: the bench does not slow down for it.)
+    // --pace F holds lock-step to F times the wall clock throughout.
     struct Pace {
       std::chrono::steady_clock::time_point wall;  // when this pace began
-      double time;                                 // the bench's clock then
+      double time = 0.0;                           // the bench's clock then
       double speed = 0.0;                          // x real time; 0: not paced
     };
     Pace paced{std::chrono::steady_clock::now(), 0.0, 0.0};
