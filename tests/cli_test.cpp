@@ -358,6 +358,12 @@ TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
   EXPECT_NE(r.err.find("which no earlier kill-drone fault stops"), std::string::npos) << "a freeze is not a kill\n" << r.err;
   r = run("run --keys " + dir.parent_path().string() + " --out " + dir.string());
   EXPECT_NE(r.err.find("--keys requires --secure"), std::string::npos) << r.err;
+  r = run("run --ground --mesh --out " + dir.string());
+  EXPECT_NE(r.err.find("--ground with --mesh"), std::string::npos) << r.err;
+  r = run("run --ground-listen 127.0.0.1:9000 --out " + dir.string());
+  EXPECT_NE(r.err.find("--ground-listen requires --ground"), std::string::npos) << r.err;
+  r = run("run --realtime --pace 2 --out " + dir.string());
+  EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "nothing was started";
 }
 
@@ -365,7 +371,7 @@ TEST(CinemeshKeys, InitMakesEveryIdentityAndRefusesToOverwrite) {
   const auto dir = fresh_dir("keys");
   CommandResult r = run("keys init " + dir.string() + " --drones 2 --days 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* name : {"bench", "master", "standby-0", "standby-1", "drone-0", "drone-1"}) {
+  for (const char* name : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / name / "identity.pem")) << name;
     EXPECT_TRUE(std::filesystem::exists(dir / name / "identity.key")) << name;
     EXPECT_EQ(std::filesystem::status(dir / name / "identity.key").permissions() & std::filesystem::perms::others_read,
@@ -408,6 +414,12 @@ TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
   std::tie(code, out) = node("cinemesh-hil --scenario " + scenario + " --domain 999");
   EXPECT_NE(code, 0);
   EXPECT_NE(out.find("--domain"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-ground --scenario " + scenario + " --listen localhost");
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("expected HOST:PORT"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-ground --scenario " + scenario + " --listen 192.0.2.1:8080");
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("cannot listen on 192.0.2.1:8080"), std::string::npos) << "not this host's address\n" << out;
 }
 
 TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {

@@ -74,6 +74,11 @@ int main(int argc, char** argv) {
     const Scenario scenario = load_scenario(node.scenario);
     const int n = node.drones > 0 ? node.drones : scenario.drones.count;
     const ground::RequestContext context{n, scenario.planner};
+    // The address first: a busy port or a foreign address stops the station before it joins the team.
+    httplib::Server server;
+    server.set_payload_max_length(ground::kMaxRequestBody);
+    const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
+    if (bound < 0) throw std::runtime_error(fmt::format("cannot listen on {}: is the address this host's, the port free?", listen));
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "ground"));
     dds::Qos every_state(topics.state_qos), every_trajectory(topics.trajectory_qos), every_camera(topics.camera_qos);
@@ -101,8 +106,6 @@ int main(int argc, char** argv) {
       console.log(msg::wall_seconds(), level, text);
     };
 
-    httplib::Server server;
-    server.set_payload_max_length(ground::kMaxRequestBody);
     server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;
       const std::string why = res.status == 413 ? fmt::format("the body is larger than {} bytes", ground::kMaxRequestBody)
@@ -170,8 +173,6 @@ int main(int argc, char** argv) {
     server.Post("/api/land-all", operator_request("land-all", [](const std::string& body, const ShotSettings& current) {
                   return ground::land_all_request(body, current);
                 }));
-    const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
-    if (bound < 0) throw std::runtime_error(fmt::format("cannot listen on {}: is the address this host's, the port free?", listen));
     std::thread http([&] { server.listen_after_bind(); });
     std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, bound, n, node.domain)
               << std::endl;
