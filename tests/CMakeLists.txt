@@ -52,7 +52,14 @@ foreach(scenario open-field narrow-gap suburban forest soccer)
   foreach(drones 2 3 5)
     string(REPLACE "-" "_" case "${scenario}_${drones}")
     add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})
-    set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS suite TIMEOUT 600)
+    # The 5-drone cases are the scale runs (label `scale`): `ctest --preset suite` flies
+    # them, the dev preset (and so CI) leaves them out.
+    if(drones EQUAL 5)
+      set(labels "suite;scale")
+    else()
+      set(labels suite)
+    endif()
+    set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS "${labels}" TIMEOUT 600)
   endforeach()
 endforeach()
 add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
@@ -62,6 +69,17 @@ set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 # aarch64-nodes runs it after the cross build, naming it in CINEMESH_CROSS_NODES).
 add_test(NAME cross.flight COMMAND flight_suite_tests --gtest_filter=Cross.*)
 set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+# cinemesh-ground as a process, many HTTP clients at once while the team publishes.
+add_executable(ground_station_tests ground_station_test.cpp)
+target_link_libraries(ground_station_tests PRIVATE cinemesh_ground PkgConfig::HTTPLIB GTest::gtest_main cinemesh_warnings)
+target_compile_definitions(ground_station_tests PRIVATE
+  CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
+  CINEMESH_GROUND="$<TARGET_FILE:cinemesh-ground>"
+  CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
+add_dependencies(ground_station_tests cinemesh-ground)
+gtest_discover_tests(ground_station_tests PROPERTIES TIMEOUT 120)
 
 # The ground station in headless Chromium (playwright-core from tests/ground/node_modules,
 # which scripts/install-deps installs with npm ci) against a paced lock-step flight.

@@ -1,0 +1,161 @@
+// cinemesh-ground as a process: this test plays the team over DDS (loopback only)
+// and hits the console over HTTP from several threads at once while samples keep
+// arriving (the sanitizer presets run it too: the HTTP threads and the DDS loop
+// share the console). Each accepted change goes out as one OperatorSettings sample,
+// numbered in order; refused ones send nothing.
+
+#include "command_runner.hpp"
+
+#include "cinemesh/common/messages.hpp"
+#include "cinemesh/common/topics.hpp"
+#include "cinemesh/ground/requests.hpp"
+
+#include <httplib.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <thread>
+
+namespace cinemesh {
+namespace {
+
+using namespace std::chrono_literals;
+using cinemesh::testing::fresh_dir;
+using cinemesh::testing::run_command;
+
+class GroundStation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    setenv("CYCLONEDDS_URI", "file://" CINEMESH_DDS_CONFIG, 1);
+    dir_ = fresh_dir("ground_station");
+    std::filesystem::create_directories(dir_);
+    domain_ = 20 + (::getpid() * 11) % 200;
+    const std::string line = std::string(CINEMESH_GROUND) + " --scenario " + CINEMESH_SCENARIO_DIR +
+                             "/open-field.yaml --listen 127.0.0.1:0 --domain " + std::to_string(domain_) +
+                             " --dds-config " + CINEMESH_DDS_CONFIG + " --operator tester > " + (dir_ / "ground.log").string() +
+                             " 2>&1 & echo $!";
+    pid_ = std::stoi(run_command(line).out);
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (port_ == 0 && std::chrono::steady_clock::now() < deadline) {
+      const std::string log = read_log();
+      if (const auto at = log.find("http://127.0.0.1:"); at != std::string::npos && log.find('/', at + 17) != std::string::npos) {
+        port_ = std::stoi(log.substr(at + 17));
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_GT(port_, 0) << "the ground station did not start:\n" << read_log();
+  }
+  void TearDown() override {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      for (int k = 0; k < 200 && kill(pid_, 0) == 0; ++k) std::this_thread::sleep_for(50ms);
+      EXPECT_NE(kill(pid_, 0), 0) << "the ground station did not stop on SIGTERM";
+    }
+    std::filesystem::remove_all(dir_);
+  }
+  std::string read_log() const {
+    std::ifstream in(dir_ / "ground.log");
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  std::filesystem::path dir_;
+  int domain_ = 0;
+  int pid_ = -1;
+  int port_ = 0;
+};
+
+TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
+  dds::Topics team(static_cast<dds_domainid_t>(domain_));
+  const dds::Writer<cinemesh_msg_SimClock> clock(team.participant, team.clock, team.clock_qos);
+  const dds::Writer<cinemesh_msg_PlannerSettings> settings(team.participant, team.settings, team.settings_qos);
+  std::vector<std::unique_ptr<dds::Writer<cinemesh_msg_DroneState>>> states;
+  std::vector<std::unique_ptr<dds::Writer<cinemesh_msg_CameraImage>>> cameras;
+  for (int i = 0; i < 3; ++i) {
+    dds::Qos state_qos(team.state_qos), camera_qos(team.camera_qos);
+    state_qos.partition(dds::drone_partition(i));
+    camera_qos.partition(dds::drone_partition(i));
+    states.push_back(std::make_unique<dds::Writer<cinemesh_msg_DroneState>>(team.participant, team.drone_state, state_qos));
+    cameras.push_back(std::make_unique<dds::Writer<cinemesh_msg_CameraImage>>(team.participant, team.camera, camera_qos));
+  }
+  const dds::Reader<cinemesh_msg_OperatorSettings> wanted(team.participant, team.operator_settings, team.operator_qos);
+  settings.write(msg::to_message(msg::PlannerSettings{0, 1, 0, "scenario", {}, 0.0}));
+
+  // The team: a clock, drone states and camera images, 50 times a second.
+  std::atomic<bool> flying{true};
+  std::thread publisher([&] {
+    const msg::CameraImage image{0, 0.0, {0xFF, 0xD8, 0xFF, 0xD9}};
+    for (std::uint64_t tick = 0; flying; ++tick) {
+      const double t = 0.02 * static_cast<double>(tick);
+      clock.write(cinemesh_msg_SimClock{tick, t, 0.02, 0.0, 2, {}, {}});
+      for (int i = 0; i < 3; ++i) {
+        states[static_cast<std::size_t>(i)]->write(msg::to_message(msg::DroneState{i, t, Vec3(i, 0, 3), Vec3::Zero(), 0.0, 3, 90, 0}));
+        msg::CameraImage mine = image;
+        mine.drone = i;
+        mine.stamp = t;
+        cameras[static_cast<std::size_t>(i)]->write(msg::to_message(mine));
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  httplib::Client probe("127.0.0.1", port_);
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  for (;;) {  // until the station has the planners' settings and every camera
+    const auto state = probe.Get("/api/state");
+    if (state && state->status == 200) {
+      const nlohmann::json s = nlohmann::json::parse(state->body);
+      if (s.contains("settings") && s["drones"][2].contains("camera")) break;
+    }
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the station never showed the team\n" << read_log();
+    std::this_thread::sleep_for(50ms);
+  }
+
+  // Four clients at once: each reads the state and the cameras, and makes changes of its own.
+  std::atomic<int> changes{0}, refused{0}, failures{0};
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 4; ++c) {
+    clients.emplace_back([&, c] {
+      httplib::Client client("127.0.0.1", port_);
+      for (int k = 0; k < 25; ++k) {
+        const auto state = client.Get("/api/state");
+        const auto image = client.Get("/api/camera/" + std::to_string(k % 3) + ".jpg");
+        if (!state || state->status != 200 || !image || image->status != 200 || image->body.substr(0, 2) != "\xFF\xD8") ++failures;
+        const std::string body = nlohmann::json{{"weights", {{"visibility", 2.0 + c * 100 + k}}}}.dump();
+        const auto changed = client.Post("/api/settings", body, "application/json");
+        if (changed && changed->status == 200) ++changes;
+        const auto bad = client.Post("/api/settings", R"({"weights": {"visibility": -1}})", "application/json");
+        if (bad && bad->status == 422) ++refused;
+      }
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  flying = false;
+  publisher.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(changes.load(), 100);
+  EXPECT_EQ(refused.load(), 100);
+
+  // Every accepted change went out, numbered 1..100 in order; the newest holds the last one's value.
+  std::uint32_t newest = 0;
+  const auto sent_deadline = std::chrono::steady_clock::now() + 10s;
+  while (newest < 100 && std::chrono::steady_clock::now() < sent_deadline) {
+    wanted.take([&](const cinemesh_msg_OperatorSettings& m) {
+      EXPECT_GT(m.counter, newest) << "changes go out in order";
+      newest = m.counter;
+      EXPECT_STREQ(m.operator_name, "tester");
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(newest, 100U);
+  const auto oversized = probe.Post("/api/settings", std::string(ground::kMaxRequestBody + 1, ' '), "application/json");
+  ASSERT_TRUE(oversized);
+  EXPECT_EQ(oversized->status, 413);
+  EXPECT_NE(oversized->body.find("larger than"), std::string::npos) << oversized->body;
+  const auto missing = probe.Get("/no/such/page");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_NE(missing->body.find("no such page: /no/such/page"), std::string::npos) << missing->body;
+}
+
+}  // namespace
+}  // namespace cinemesh
