@@ -101,13 +101,19 @@ int main(int argc, char** argv) {
     ground::Console console(scenario, n);
     std::optional<ShotSettings> wanted;  // what the operator last asked for (from the planners' settings at first)
     std::uint32_t counter = 0;
+    // To the process's log and the console's log panel (the caller holds the mutex).
     const auto log = [&](const std::string& level, const std::string& text) {
-      (level == "warn" ? spdlog::warn("ground: {}", text) : spdlog::info("ground: {}", text));
+      if (level == "warn") {
+        spdlog::warn("ground: {}", text);
+      } else {
+        spdlog::info("ground: {}", text);
+      }
       console.log(msg::wall_seconds(), level, text);
     };
 
     server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-      if (!res.body.empty()) return;
+      if (!res.body.empty()) return;  // a handler's own answer
+      if (res.status == 413) spdlog::warn("ground: refused a body over {} bytes from {}", ground::kMaxRequestBody, req.remote_addr);
       const std::string why = res.status == 413 ? fmt::format("the body is larger than {} bytes", ground::kMaxRequestBody)
                               : res.status == 404 ? "no such page: " + req.path
                               : res.status == 400 && req.method == "POST" && !req.has_header("Content-Length")
