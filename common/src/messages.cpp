@@ -221,12 +221,15 @@ ShotSettings settings_from(const cinemesh_msg_CostWeights& w, const cinemesh_msg
   return s;
 }
 
-cinemesh_msg_CostWeights weights_message(const CostWeights& w) {
-  return {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
-}
-
-cinemesh_msg_ShotRules rules_message(const ShotRules& r) {
-  return {r.no_overhead, r.no_overhead_max_phi, r.action_line, r.action_line_side, r.preferred_distance, r.distance};
+// The settings' fields, which OperatorSettings and PlannerSettings share.
+template <typename Message>
+void put_settings(const ShotSettings& s, Message& m) {
+  const CostWeights& w = s.weights;
+  const ShotRules& r = s.rules;
+  m.weights = {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
+  m.rules = {r.no_overhead, r.no_overhead_max_phi, r.action_line, r.action_line_side, r.preferred_distance, r.distance};
+  m.pinned_camera = s.pinned_camera;
+  m.land_all = s.land_all;
 }
 
 // Every number finite (the ranges are check_shot_settings()'s).
@@ -302,10 +305,7 @@ cinemesh_msg_OperatorSettings to_message(const OperatorSettings& v) {
   m.station = 0;
   m.counter = v.counter;
   copy_string(v.operator_name, m.operator_name, sizeof m.operator_name);
-  m.weights = weights_message(v.settings.weights);
-  m.rules = rules_message(v.settings.rules);
-  m.pinned_camera = v.settings.pinned_camera;
-  m.land_all = v.settings.land_all;
+  put_settings(v.settings, m);
   m.wall_stamp = v.wall_stamp;
   return m;
 }
@@ -317,10 +317,7 @@ cinemesh_msg_PlannerSettings to_message(const PlannerSettings& v) {
   m.version = v.version;
   m.operator_counter = v.operator_counter;
   copy_string(v.changed_by, m.changed_by, sizeof m.changed_by);
-  m.weights = weights_message(v.settings.weights);
-  m.rules = rules_message(v.settings.rules);
-  m.pinned_camera = v.settings.pinned_camera;
-  m.land_all = v.settings.land_all;
+  put_settings(v.settings, m);
   m.stamp = v.stamp;
   return m;
 }

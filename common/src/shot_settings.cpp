@@ -45,27 +45,18 @@ PlannerConfig with_shot_settings(PlannerConfig config, const ShotSettings& setti
   config.weights = settings.weights;
   std::erase_if(config.priors, [](const PriorSpec& p) { return p.kind != PriorSpec::Kind::Region; });
   const ShotRules& rules = settings.rules;
-  if (rules.no_overhead > 0.0) {
-    PriorSpec p;
-    p.kind = PriorSpec::Kind::NoOverhead;
-    p.weight = rules.no_overhead;
-    p.max_phi = rules.no_overhead_max_phi;
-    config.priors.push_back(p);
-  }
-  if (rules.action_line > 0.0) {
-    PriorSpec p;
-    p.kind = PriorSpec::Kind::ActionLine;
-    p.weight = rules.action_line;
-    p.side = rules.action_line_side;
-    config.priors.push_back(p);
-  }
-  if (rules.preferred_distance > 0.0) {
-    PriorSpec p;
-    p.kind = PriorSpec::Kind::PreferredDistance;
-    p.weight = rules.preferred_distance;
-    p.distance = rules.distance;
-    config.priors.push_back(p);
-  }
+  // Each rule with a weight becomes a prior of its kind: @p set fills in its parameter.
+  const auto add = [&](PriorSpec::Kind kind, double weight, const auto& set) {
+    if (weight <= 0.0) return;
+    PriorSpec prior;
+    prior.kind = kind;
+    prior.weight = weight;
+    set(prior);
+    config.priors.push_back(prior);
+  };
+  add(PriorSpec::Kind::NoOverhead, rules.no_overhead, [&](PriorSpec& p) { p.max_phi = rules.no_overhead_max_phi; });
+  add(PriorSpec::Kind::ActionLine, rules.action_line, [&](PriorSpec& p) { p.side = rules.action_line_side; });
+  add(PriorSpec::Kind::PreferredDistance, rules.preferred_distance, [&](PriorSpec& p) { p.distance = rules.distance; });
   return config;
 }
 
