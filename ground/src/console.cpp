@@ -115,7 +115,9 @@ nlohmann::json Console::world() const {
           {"obstacles", obstacles},
           {"launches", points(launches_)},
           {"actor_start", Json::array({scenario_.actor.start.x(), scenario_.actor.start.y()})},
-          {"duration_s", scenario_.duration}};
+          {"duration_s", scenario_.duration},
+          // The 180-degree rule needs a heading-aligned lattice: the page says so where it is not.
+          {"lattice_follows_heading", scenario_.planner.lattice.follow_heading}};
 }
 
 nlohmann::json Console::state(double wall_now) const {

@@ -20,6 +20,7 @@ TEST(Console, WorldHasTheScenariosObstaclesAndLaunchSpots) {
   for (const Obstacle& o : scenario.obstacles) parts += o.parts.size();
   EXPECT_EQ(world["obstacles"].size(), parts);
   for (const auto& o : world["obstacles"]) EXPECT_TRUE(o["shape"] == "box" || o["shape"] == "circle");
+  EXPECT_EQ(world["lattice_follows_heading"], false) << "suburban plans on a world-aligned lattice";
 }
 
 TEST(Console, StateShowsTheNewestSamples) {

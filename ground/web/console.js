@@ -119,6 +119,15 @@ function drawMap() {
 
 // --- Cameras, drones, figures --------------------------------------------------------
 
+function describeRules() {
+  if (world.lattice_follows_heading) return;
+  const form = $('weights-form');
+  for (const name of ['action_line', 'action_line_side']) {
+    form.elements[name].disabled = true;
+    form.elements[name].title = 'the 180° rule is relative to the actor\'s heading: it needs a scenario with lattice.frame: heading';
+  }
+}
+
 function buildTiles() {
   const tiles = $('tiles');
   const pin = $('pin');
@@ -233,6 +242,10 @@ function formSettings() {
   const rules = {};
   for (const name of ['no_overhead', 'no_overhead_max_deg', 'action_line', 'preferred_distance', 'distance']) rules[name] = number(name);
   rules.action_line_side = form.elements.action_line_side.value;
+  if (form.elements.action_line.disabled) {  // not this scenario's to change
+    delete rules.action_line;
+    delete rules.action_line_side;
+  }
   return { weights, rules };
 }
 
@@ -285,6 +298,7 @@ async function start() {
     }
   }
   buildTiles();
+  describeRules();
   wireControls();
   poll();
 }
