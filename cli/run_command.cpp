@@ -595,6 +595,10 @@ int run_distributed(const RunOptions& o) {
   if (o.secure) {
     const std::filesystem::path keys = std::filesystem::absolute(o.keys.empty() ? out / "keys" : std::filesystem::path(o.keys));
     if (!std::filesystem::exists(keys / "ca.pem")) make_keys(keys, n, 1);
+    if (!std::filesystem::exists(keys / "ground" / "identity.pem")) {
+      throw std::runtime_error("--keys " + keys.string() + " was made before the ground station had an identity (and the "
+                               "planners their settings topic): make new ones with `cinemesh keys init DIR --force`");
+    }
     common.insert(common.end(), {"--keys", keys.string()});
   }
   const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);

@@ -151,10 +151,22 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
   ASSERT_TRUE(oversized);
   EXPECT_EQ(oversized->status, 413);
   EXPECT_NE(oversized->body.find("larger than"), std::string::npos) << oversized->body;
+  const auto not_json = probe.Post("/api/land-all", "{}", "text/plain");
+  ASSERT_TRUE(not_json);
+  EXPECT_EQ(not_json->status, 415) << "a cross-site form or no-cors fetch sends text/plain";
+  const auto cross_site = probe.Post("/api/land-all", httplib::Headers{{"Origin", "http://example.com"}}, "{}", "application/json");
+  ASSERT_TRUE(cross_site);
+  EXPECT_EQ(cross_site->status, 403);
+  EXPECT_NE(cross_site->body.find("another site"), std::string::npos) << cross_site->body;
+  const auto bad_utf8 = probe.Get("/%FF%FE");
+  ASSERT_TRUE(bad_utf8) << "the station is still up after a path that is not UTF-8";
+  EXPECT_EQ(bad_utf8->status, 404);
   const auto missing = probe.Get("/no/such/page");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
   EXPECT_NE(missing->body.find("no such page: /no/such/page"), std::string::npos) << missing->body;
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(wanted.take([](const cinemesh_msg_OperatorSettings&) {}), 0) << "the refused land-alls sent nothing";
 }
 
 }  // namespace

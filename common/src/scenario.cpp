@@ -1,4 +1,5 @@
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/shot_settings.hpp"
 
 #include "cinemesh/common/actor_script.hpp"
 #include "yaml_fields.hpp"
@@ -152,16 +153,16 @@ ActorSpec read_actor(YamlFields actor, const AlignedBox& bounds) {
 PriorSpec read_prior(YamlFields& p) {
   PriorSpec prior;
   const std::string type = p.required_choice("type", {"no_overhead", "action_line", "preferred_distance", "region"});
-  prior.weight = p.number("weight", 1.0, 0.0, 1.0e6);
+  prior.weight = p.number("weight", 1.0, 0.0, kMaxWeight);
   if (type == "no_overhead") {
     prior.kind = PriorSpec::Kind::NoOverhead;
-    prior.max_phi = p.degrees("max_phi_deg", prior.max_phi, 0.1, 90.0);
+    prior.max_phi = p.degrees("max_phi_deg", prior.max_phi, kMinNoOverheadDeg, kMaxNoOverheadDeg);
   } else if (type == "action_line") {
     prior.kind = PriorSpec::Kind::ActionLine;
     prior.side = p.choice("side", "left", {"left", "right"}) == "left" ? 1 : -1;
   } else if (type == "preferred_distance") {
     prior.kind = PriorSpec::Kind::PreferredDistance;
-    prior.distance = p.required_number("distance", 0.1, 1000.0);
+    prior.distance = p.required_number("distance", kMinPreferredDistance, kMaxPreferredDistance);
   } else {
     prior.kind = PriorSpec::Kind::Region;
     const auto theta = p.range("theta_deg", {-180.0, 180.0}, -360.0, 360.0);
@@ -199,12 +200,12 @@ PlannerConfig read_planner(YamlFields planner) {
   {
     YamlFields w = planner.mapping("weights");
     CostWeights& weights = config.weights;
-    weights.diversity = w.number("diversity", weights.diversity, 0.0, 1.0e6);
-    weights.collision = w.number("collision", weights.collision, 0.0, 1.0e6);
-    weights.visibility = w.number("visibility", weights.visibility, 0.0, 1.0e6);
-    weights.obstacle = w.number("obstacle", weights.obstacle, 0.0, 1.0e6);
-    weights.occlusion = w.number("occlusion", weights.occlusion, 0.0, 1.0e6);
-    weights.prior = w.number("prior", weights.prior, 0.0, 1.0e6);
+    weights.diversity = w.number("diversity", weights.diversity, 0.0, kMaxWeight);
+    weights.collision = w.number("collision", weights.collision, 0.0, kMaxWeight);
+    weights.visibility = w.number("visibility", weights.visibility, 0.0, kMaxWeight);
+    weights.obstacle = w.number("obstacle", weights.obstacle, 0.0, kMaxWeight);
+    weights.occlusion = w.number("occlusion", weights.occlusion, 0.0, kMaxWeight);
+    weights.prior = w.number("prior", weights.prior, 0.0, kMaxWeight);
     w.reject_unknown_keys();
   }
   std::tie(config.diversity_d_min, config.diversity_d_max) =

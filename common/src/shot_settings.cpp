@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace cinemesh {
 namespace {
@@ -71,8 +70,9 @@ std::string check_shot_settings(const ShotSettings& settings, int cameras, const
   for (const auto& [value, name] : weights) {
     if (std::string problem = weight_problem(value, name); !problem.empty()) return problem;
   }
-  if (!std::isfinite(r.no_overhead_max_phi) || r.no_overhead_max_phi <= 0.0 || r.no_overhead_max_phi > std::numbers::pi / 2.0) {
-    return fmt::format("rules.no_overhead_max_deg must be in (0, 90], not {}", rad_to_deg(r.no_overhead_max_phi));
+  const double max_deg = rad_to_deg(r.no_overhead_max_phi);
+  if (!std::isfinite(max_deg) || max_deg < kMinNoOverheadDeg - 1e-9 || max_deg > kMaxNoOverheadDeg + 1e-9) {
+    return fmt::format("rules.no_overhead_max_deg must be in [{}, {}], not {}", kMinNoOverheadDeg, kMaxNoOverheadDeg, max_deg);
   }
   if (r.action_line_side != 1 && r.action_line_side != -1) {
     return fmt::format("rules.action_line_side must be 1 (left) or -1 (right), not {}", r.action_line_side);
@@ -97,8 +97,9 @@ std::string describe_change(const ShotSettings& before, const ShotSettings& afte
     if (!text.empty()) text += ", ";
     text += fmt::format("{} {} -> {}", name, from, to);
   };
-  const auto number = [](double v) { return fmt::format("{:g}", v); };
-  const auto degrees = [](double v) { return fmt::format("{:g} deg", rad_to_deg(v)); };
+  // Shortest round-trip text: two different values never print alike.
+  const auto number = [](double v) { return fmt::format("{}", v); };
+  const auto degrees = [](double v) { return fmt::format("{} deg", std::round(rad_to_deg(v) * 1e6) / 1e6); };
   const auto camera = [](int c) { return c < 0 ? std::string("none") : std::to_string(c); };
   const CostWeights &a = before.weights, &b = after.weights;
   add("weights.diversity", number(a.diversity), number(b.diversity));

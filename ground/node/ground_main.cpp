@@ -40,10 +40,46 @@ std::pair<std::string, int> parse_listen(const std::string& text) {
   return {text.substr(0, colon), std::stoi(port)};
 }
 
+/// @p body as JSON; text from the request (a path, a field name) may be any bytes:
+/// invalid UTF-8 is replaced, never thrown on (a throw here would end the process).
+std::string json_text(const nlohmann::json& body) { return body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(json_text(body), "application/json");
 }
+
+/// Control characters of @p text (a request's words) as '?': one log line per entry.
+std::string printable(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return text;
+}
+
+/// Stops the console's HTTP thread however the process leaves main.
+class ServerThread {
+ public:
+  explicit ServerThread(httplib::Server& server)
+      : server_(server), thread_([this] {
+          server_.listen_after_bind();
+          ended_ = true;
+        }) {
+    // stop() only takes effect once the server runs.
+    while (!server_.is_running() && !ended_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ServerThread(const ServerThread&) = delete;
+  ServerThread& operator=(const ServerThread&) = delete;
+  ~ServerThread() {
+    server_.stop();
+    thread_.join();
+  }
+
+ private:
+  httplib::Server& server_;
+  std::atomic<bool> ended_{false};  // before thread_: the thread sets it
+  std::thread thread_;
+};
 
 }  // namespace
 
@@ -102,7 +138,8 @@ int main(int argc, char** argv) {
     std::optional<ShotSettings> wanted;  // what the operator last asked for (from the planners' settings at first)
     std::uint32_t counter = 0;
     // To the process's log and the console's log panel (the caller holds the mutex).
-    const auto log = [&](const std::string& level, const std::string& text) {
+    const auto log = [&](const std::string& level, const std::string& words) {
+      const std::string text = printable(words);
       if (level == "warn") {
         spdlog::warn("ground: {}", text);
       } else {
@@ -111,15 +148,32 @@ int main(int argc, char** argv) {
       console.log(msg::wall_seconds(), level, text);
     };
 
+    // Before a POST's body is read: a known length (at most kMaxRequestBody, else 413
+    // from httplib), JSON (a cross-site form or no-cors fetch cannot send that without
+    // a preflight, which is never answered) and, from a browser, this console's own origin.
+    server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (req.method != "POST") return httplib::Server::HandlerResponse::Unhandled;
+      std::optional<std::pair<int, std::string>> refusal;
+      if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos || !req.has_header("Content-Length")) {
+        refusal = {411, "a POST needs a JSON body with its Content-Length ({} for land-all)"};
+      } else if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+        refusal = {415, "a POST's body must be sent as Content-Type: application/json"};
+      } else if (req.has_header("Origin") && req.get_header_value("Origin") != "http://" + req.get_header_value("Host")) {
+        refusal = {403, "a request from another site's page (Origin " + req.get_header_value("Origin") + ")"};
+      }
+      if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
+      spdlog::warn("ground: refused {} {} from {}: {}", req.method, printable(req.path), req.remote_addr, printable(refusal->second));
+      send_json(res, refusal->first, {{"error", refusal->second}});
+      return httplib::Server::HandlerResponse::Handled;
+    });
+
     server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;  // a handler's own answer
       if (res.status == 413) spdlog::warn("ground: refused a body over {} bytes from {}", ground::kMaxRequestBody, req.remote_addr);
       const std::string why = res.status == 413 ? fmt::format("the body is larger than {} bytes", ground::kMaxRequestBody)
                               : res.status == 404 ? "no such page: " + req.path
-                              : res.status == 400 && req.method == "POST" && !req.has_header("Content-Length")
-                                  ? std::string("a POST needs a JSON body with its Content-Length ({} for land-all)")
-                                  : fmt::format("HTTP {} for {} {}", res.status, req.method, req.path);
-      res.set_content(nlohmann::json{{"error", why}}.dump(), "application/json");
+                                                  : fmt::format("HTTP {} for {} {}", res.status, req.method, req.path);
+      res.set_content(json_text({{"error", why}}), "application/json");
     });
     server.Get(R"(/(|index\.html|console\.js|console\.css))", [](const httplib::Request& req, httplib::Response& res) {
       const std::optional<ground::WebAsset> asset = ground::web_asset(req.path == "/" ? "/index.html" : req.path);
@@ -160,7 +214,7 @@ int main(int argc, char** argv) {
         }
         const ShotSettings& next = std::get<ShotSettings>(result);
         const std::string change = describe_change(*wanted, next);
-        if (!change.empty()) {
+        if (next != *wanted) {
           wanted = next;
           const msg::OperatorSettings sample{++counter, operator_name, next, msg::wall_seconds()};
           operator_writer.write(msg::to_message(sample));
@@ -179,7 +233,7 @@ int main(int argc, char** argv) {
     server.Post("/api/land-all", operator_request("land-all", [](const std::string& body, const ShotSettings& current) {
                   return ground::land_all_request(body, current);
                 }));
-    std::thread http([&] { server.listen_after_bind(); });
+    const ServerThread http(server);
     std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, bound, n, node.domain)
               << std::endl;
 
@@ -237,7 +291,8 @@ int main(int argc, char** argv) {
       });
       settings.take([&](const cinemesh_msg_PlannerSettings& m) {
         std::optional<msg::PlannerSettings> s = msg::accept(m, why);
-        if (!s) return rejected.add("settings", why);
+        if (s) why = check_shot_settings(s->settings, n, scenario.planner);
+        if (!s || !why.empty()) return rejected.add("settings", why);
         const std::optional<msg::PlannerSettings>& before = console.settings();
         if (!before || before->version != s->version || before->planner != s->planner) {
           log("info", fmt::format("{} plans with settings v{} ({})",
@@ -249,8 +304,6 @@ int main(int argc, char** argv) {
         console.on_settings(*s);
       });
     }
-    server.stop();
-    http.join();
     spdlog::info("ground: stopped; {} rejected samples", rejected.total());
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("ground: rejected {} x {} (first: {})", count, kind, rejected.examples().at(kind));

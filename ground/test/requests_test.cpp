@@ -48,7 +48,7 @@ TEST(SettingsRequest, UnknownFieldsAreRefusedByName) {
 
 TEST(SettingsRequest, OutOfRangeValuesAreRefused) {
   for (const char* body : {R"({"weights": {"visibility": -1}})", R"({"weights": {"prior": 1e9}})",
-                           R"({"rules": {"distance": 0.1}})", R"({"rules": {"no_overhead_max_deg": 120}})"}) {
+                           R"({"rules": {"distance": 0.05}})", R"({"rules": {"no_overhead_max_deg": 120}})"}) {
     const RequestError error = error_of(settings_request(body, {}, team_of_three()));
     EXPECT_EQ(error.status, 422) << body << ": " << error.message;
   }

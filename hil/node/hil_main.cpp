@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
   auto* realtime_flag = app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
   double pace = 0.0;
   app.add_option("--pace", pace,
-                 "Lock-step no faster than this many times real time (1: a watchable flight; default: as fast as it goes)")
-      ->check(CLI::Range(0.05, 100.0))
+                 "Lock-step no faster than this many times real time (1: a watchable flight; 0, the default: as fast as it goes)")
+      ->check(CLI::Range(0.0, 100.0))
       ->excludes(realtime_flag);
   app.add_flag("!--no-video", video, "Do not write the camera videos");
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
       planner_settings.take([&](const cinemesh_msg_PlannerSettings& m) {
         std::string why;
         const std::optional<msg::PlannerSettings> settings = msg::accept(m, why);
-        if (!settings) return spdlog::warn("bench: planner settings rejected: {}", why);
+        if (settings) why = check_shot_settings(settings->settings, n, scenario.planner);
+        if (!settings || !why.empty()) return spdlog::warn("bench: planner settings rejected: {}", why);
         const int camera = settings->settings.pinned_camera;
         const std::optional<int> pin = camera >= 0 && camera < n ? std::optional<int>(camera) : std::nullopt;
         if (pin != pinned_camera) {

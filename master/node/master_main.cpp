@@ -91,7 +91,9 @@ int main(int argc, char** argv) {
     settings_qos.exclusive_ownership(strength);
     const dds::Writer<cinemesh_msg_PlannerSettings> settings_writer(topics.participant, topics.settings, settings_qos);
     msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
-    settings_writer.write(msg::to_message(applied));
+    // First published on the first tick, after the operator's stored settings were taken
+    // in: a restarted planner does not undo them for a moment.
+    bool settings_published = false;
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
     spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}", name, n, node.domain,
@@ -140,9 +142,9 @@ int main(int argc, char** argv) {
           return rejected.add("operator", why);
         }
         if (wanted->counter <= applied.operator_counter) return;  // one already applied (a late joiner's copy)
-        const std::string change = describe_change(applied.settings, wanted->settings);
         applied.operator_counter = wanted->counter;
-        if (change.empty()) return;
+        if (wanted->settings == applied.settings) return;
+        const std::string change = describe_change(applied.settings, wanted->settings);
         spdlog::info("{}: t {:.2f} s: operator '{}' (change #{}): {}", name, tick->time, wanted->operator_name,
                      wanted->counter, change);
         if (wanted->settings.weights != applied.settings.weights || wanted->settings.rules != applied.settings.rules) {
@@ -153,7 +155,13 @@ int main(int argc, char** argv) {
         ++applied.version;
         applied.stamp = tick->time;
         settings_writer.write(msg::to_message(applied));
+        settings_published = true;
       });
+      if (!settings_published) {
+        applied.stamp = tick->time;
+        settings_writer.write(msg::to_message(applied));
+        settings_published = true;
+      }
       // A drone topic's samples, checked against their writer's partition and the receive
       // gate, kept by stamp (a few per drone).
       const auto take_into = [&](const auto& reader, dds::WriterPartitions& writers, auto& by_drone, const char* topic) {

@@ -347,8 +347,17 @@ int main(int argc, char** argv) {
           frames_with_actor += found ? 1 : 0;
           if (t + 1e-9 >= next_camera_image) {
             next_camera_image = t + kCameraImagePeriod;
-            const msg::CameraImage frame{drone, t, std::move(*bytes)};
-            camera_images.write(msg::to_message(frame));
+            if (bytes->size() > msg::kMaxCameraImageBytes) {
+              rejected.add("camera", fmt::format("a frame of {} bytes, over the {} the camera topic takes", bytes->size(),
+                                                 msg::kMaxCameraImageBytes));
+            } else {
+              const msg::CameraImage frame{drone, t, std::move(*bytes)};
+              try {
+                camera_images.write(msg::to_message(frame));
+              } catch (const dds::DdsError& e) {  // a preview for the ground station: never worth the flight
+                rejected.add("camera", e.what());
+              }
+            }
           }
         }
       }

@@ -79,6 +79,9 @@ struct PlannerSettings {
   double stamp = 0.0;
 };
 
+/// The largest CameraImage (the IDL's bound) [bytes].
+inline constexpr std::size_t kMaxCameraImageBytes = 131072;
+
 /// A drone's camera frame (JPEG) for the ground station.
 struct CameraImage {
   int drone = 0;

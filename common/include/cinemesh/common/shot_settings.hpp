@@ -31,10 +31,13 @@ struct ShotSettings {
   bool operator==(const ShotSettings&) const = default;
 };
 
-/// The allowed ranges.
-inline constexpr double kMaxWeight = 1000.0;      ///< Every weight is in [0, kMaxWeight].
-inline constexpr double kMinPreferredDistance = 0.5;  ///< [m]
-inline constexpr double kMaxPreferredDistance = 50.0; ///< [m]
+/// The allowed ranges: the scenario loader's too, so that a shoot's own settings are
+/// always ones the operator may send back.
+inline constexpr double kMaxWeight = 1.0e6;             ///< Every weight is in [0, kMaxWeight].
+inline constexpr double kMinPreferredDistance = 0.1;    ///< [m]
+inline constexpr double kMaxPreferredDistance = 1000.0; ///< [m]
+inline constexpr double kMinNoOverheadDeg = 0.1;        ///< The no-overhead prior's angle [deg] ...
+inline constexpr double kMaxNoOverheadDeg = 90.0;       ///< ... from the vertical.
 
 /// The settings a planner configuration holds: its weights and, of each of the three
 /// kinds of prior, the first one (weight 0 where it has none).

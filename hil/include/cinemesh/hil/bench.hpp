@@ -164,8 +164,8 @@ class Bench {
   std::uint64_t separation_samples_ = 0;
   std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
   ActorDetector detector_;       ///< Scores each camera's frame for the director.
-  std::unique_ptr<Film> film_;
-  std::optional<int> pinned_camera_;   ///< From the start of the shoot, when rendering.
+  std::unique_ptr<Film> film_;  ///< From the start of the shoot, when rendering.
+  std::optional<int> pinned_camera_;  ///< The operator's, for the film (set at any time).
   std::optional<FilmFigures> film_figures_;
   BenchMetrics metrics_;
 };
