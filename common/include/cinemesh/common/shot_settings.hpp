@@ -43,8 +43,9 @@ inline constexpr double kMaxNoOverheadDeg = 90.0;       ///< ... from the vertic
 /// kinds of prior, the first one (weight 0 where it has none).
 ShotSettings shot_settings_of(const PlannerConfig& config);
 
-/// @p config with @p settings' weights and priors: its no-overhead, action-line and
-/// preferred-distance priors replaced by the enabled rules (region priors kept).
+/// @p config with @p settings' weights and priors: all its no-overhead, action-line
+/// and preferred-distance priors replaced by the enabled rules, one of each kind (a
+/// scenario's second prior of a kind goes too); region priors kept.
 PlannerConfig with_shot_settings(PlannerConfig config, const ShotSettings& settings);
 
 /// Why @p settings cannot be applied to a team of @p cameras cameras planned on
