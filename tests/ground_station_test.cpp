@@ -112,8 +112,10 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
 
   // Four clients at once: each reads the state and the cameras, and makes changes of its own.
   std::atomic<int> changes{0}, refused{0}, failures{0};
+  constexpr int kClients = 4;
   std::vector<std::thread> clients;
-  for (int c = 0; c < 4; ++c) {
+  clients.reserve(kClients);
+  for (int c = 0; c < kClients; ++c) {
     clients.emplace_back([&, c] {
       httplib::Client client("127.0.0.1", port_);
       for (int k = 0; k < 25; ++k) {
