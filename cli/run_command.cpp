@@ -269,6 +269,19 @@ std::string read_file(const std::filesystem::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+/// Waits until @p child's log @p log holds @p marker (its "ready" line) and returns
+/// the log; throws naming @p what and showing the log if the child ends or 20 s pass.
+std::string wait_until_ready(Child& child, const std::filesystem::path& log, const std::string& marker, const std::string& what) {
+  const auto deadline = Clock::now() + 20s;
+  for (std::string text; (text = read_file(log)).find(marker) == std::string::npos;) {
+    if (reap(child, false) || Clock::now() > deadline) {
+      throw std::runtime_error(what + " did not start; see " + log.string() + ":\n" + text);
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return read_file(log);
+}
+
 void write_report(const std::filesystem::path& out, const nlohmann::json& m, const std::vector<Child>& children,
                   double wall_s) {
   std::ofstream r(out / "report.md");
@@ -626,14 +639,7 @@ int run_distributed(const RunOptions& o) {
   }
   children.push_back(spawn("hil", command("bench", bin / "cinemesh-hil", bench_args), logs / "hil.log"));
   // The bench listens for the drones before they are started.
-  const auto ready_deadline = Clock::now() + 20s;
-  while (read_file(logs / "hil.log").find("bench ready") == std::string::npos) {
-    if (reap(children[0], false) || Clock::now() > ready_deadline) {
-      throw std::runtime_error("the bench did not start; see " + (logs / "hil.log").string() + ":\n" +
-                               read_file(logs / "hil.log"));
-    }
-    std::this_thread::sleep_for(20ms);
-  }
+  wait_until_ready(children[0], logs / "hil.log", "bench ready", "the bench");
   // How each node was started, to start it again (restart-drone).
   std::map<std::string, std::vector<std::string>> launches;
   const auto start_node = [&](const std::string& name, const std::vector<std::string>& argv) {
@@ -644,14 +650,7 @@ int run_distributed(const RunOptions& o) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--listen", o.ground_listen});
     children.push_back(spawn("ground", command("bench", bin / "cinemesh-ground", args), logs / "ground.log"));
-    const auto ground_deadline = Clock::now() + 20s;
-    std::string log;
-    while ((log = read_file(logs / "ground.log")).find("console at ") == std::string::npos) {
-      if (reap(children.back(), false) || Clock::now() > ground_deadline) {
-        throw std::runtime_error("the ground station did not start; see " + (logs / "ground.log").string() + ":\n" + log);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
+    const std::string log = wait_until_ready(children.back(), logs / "ground.log", "console at ", "the ground station");
     const auto from = log.find("http://");
     std::cerr << "run: ground station at " << log.substr(from, log.find_first_of(" \n", from) - from) << "\n";
   }

@@ -260,11 +260,17 @@ int main(int argc, char** argv) {
       });
       const double now = console.time();
       std::string why;
-      states.take_from([&](const cinemesh_msg_DroneState& m, dds_instance_handle_t writer) {
-        if (!dds::from_drone_partition(m.drone, state_writers, states.get(), writer, why)) return rejected.add("drone_state", why);
-        if (auto s = msg::accept(m, now, limits, why)) return console.on_state(*s);
-        rejected.add("drone_state", why);
-      });
+      // A drone topic's samples: from the drone's own partition and through the receive gate.
+      const auto take_from_drones = [&](const auto& reader, dds::WriterPartitions& writers, const char* topic, auto show) {
+        reader.take_from([&](const auto& m, dds_instance_handle_t writer) {
+          if (!dds::from_drone_partition(m.drone, writers, reader.get(), writer, why)) return rejected.add(topic, why);
+          if (auto value = msg::accept(m, now, limits, why)) return show(std::move(*value));
+          rejected.add(topic, why);
+        });
+      };
+      take_from_drones(states, state_writers, "drone_state", [&](const msg::DroneState& s) { console.on_state(s); });
+      take_from_drones(trajectories, trajectory_writers, "trajectory", [&](const msg::TimedPoints& t) { console.on_trajectory(t); });
+      take_from_drones(cameras, camera_writers, "camera", [&](msg::CameraImage image) { console.on_camera(std::move(image)); });
       plans.take([&](const cinemesh_msg_Plan& m) {
         if (auto p = msg::accept(m, now, limits, why)) return console.on_plan(*p);
         rejected.add("plan", why);
@@ -273,21 +279,9 @@ int main(int argc, char** argv) {
         if (auto f = msg::accept(m, now, limits, why)) return console.on_forecast(*f);
         rejected.add("actor", why);
       });
-      trajectories.take_from([&](const cinemesh_msg_ExpectedTrajectory& m, dds_instance_handle_t writer) {
-        if (!dds::from_drone_partition(m.drone, trajectory_writers, trajectories.get(), writer, why)) {
-          return rejected.add("trajectory", why);
-        }
-        if (auto t = msg::accept(m, now, limits, why)) return console.on_trajectory(*t);
-        rejected.add("trajectory", why);
-      });
       cuts.take([&](const cinemesh_msg_DirectorCut& m) {
         if (m.camera < 0 || m.camera >= n || !std::isfinite(m.score)) return rejected.add("cut", "camera or score out of range");
         console.on_cut(m.camera, m.score, m.stamp);
-      });
-      cameras.take_from([&](const cinemesh_msg_CameraImage& m, dds_instance_handle_t writer) {
-        if (!dds::from_drone_partition(m.drone, camera_writers, cameras.get(), writer, why)) return rejected.add("camera", why);
-        if (auto image = msg::accept(m, now, limits, why)) return console.on_camera(std::move(*image));
-        rejected.add("camera", why);
       });
       settings.take([&](const cinemesh_msg_PlannerSettings& m) {
         std::optional<msg::PlannerSettings> s = msg::accept(m, why);
@@ -295,9 +289,8 @@ int main(int argc, char** argv) {
         if (!s || !why.empty()) return rejected.add("settings", why);
         const std::optional<msg::PlannerSettings>& before = console.settings();
         if (!before || before->version != s->version || before->planner != s->planner) {
-          log("info", fmt::format("{} plans with settings v{} ({})",
-                                  s->planner == 0 ? std::string("the master") : "standby-" + std::to_string(s->planner - 1),
-                                  s->version, s->changed_by));
+          log("info", fmt::format("{} plans with settings v{} ({})", ground::planner_name(s->planner), s->version,
+                                  s->changed_by));
         }
         if (!wanted) wanted = s->settings;
         counter = std::max(counter, s->operator_counter);

@@ -59,6 +59,8 @@ Json obstacle_part(const ConvexPart& part, double occupancy) {
 
 }  // namespace
 
+std::string planner_name(int planner) { return planner == 0 ? std::string("master") : "standby-" + std::to_string(planner - 1); }
+
 Console::Console(const Scenario& scenario, int drones)
     : scenario_(scenario), drones_(drones), launches_(drone_start_positions(scenario, drones)) {}
 
@@ -149,7 +151,7 @@ nlohmann::json Console::state(double wall_now) const {
   }
   Json out{{"time", time_}, {"phase", phase_name(phase_)}, {"script_time", script_time_}, {"drones", drones}};
   if (plan_) {
-    out["plan"] = {{"planner", plan_->planner == 0 ? std::string("master") : "standby-" + std::to_string(plan_->planner - 1)},
+    out["plan"] = {{"planner", planner_name(plan_->planner)},
                    {"stamp", plan_->stamp},
                    {"total_cost", plan_->total_cost},
                    {"settings_version", plan_->settings_version},

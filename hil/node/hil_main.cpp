@@ -127,7 +127,6 @@ int main(int argc, char** argv) {
     // (it runs here) and land-all for the mission.
     dds::Qos settings_qos(topics.settings_qos);
     const dds::Reader<cinemesh_msg_PlannerSettings> planner_settings(topics.participant, topics.settings, settings_qos);
-    std::optional<int> pinned_camera;
     bool operator_landed = false;
     std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
     std::uint32_t judged_counter = 0;
@@ -183,8 +182,7 @@ int main(int argc, char** argv) {
         if (!settings || !why.empty()) return spdlog::warn("bench: planner settings rejected: {}", why);
         const int camera = settings->settings.pinned_camera;
         const std::optional<int> pin = camera >= 0 && camera < n ? std::optional<int>(camera) : std::nullopt;
-        if (pin != pinned_camera) {
-          pinned_camera = pin;
+        if (pin != bench.pinned_camera()) {
           bench.pin_camera(pin);
           spdlog::info("bench: t {:.2f} s: {} ({})", bench.time(),
                        pin ? "camera " + std::to_string(*pin) + " pinned live" : std::string("no camera pinned"),

@@ -25,6 +25,9 @@ struct LogEntry {
   std::string text;
 };
 
+/// A planner's name from its id in plans and settings: "master" (0) or "standby-I" (1 + I).
+std::string planner_name(int planner);
+
 class Console {
  public:
   /// The console of @p drones drones flying @p scenario.

@@ -125,6 +125,7 @@ class Bench {
   std::optional<std::pair<int, double>> live_camera() const;
   /// The operator's pinned camera: the director keeps it live (nullopt: it chooses).
   void pin_camera(std::optional<int> camera);
+  std::optional<int> pinned_camera() const { return pinned_camera_; }
   /// Camera frames rendered so far (every camera's): a new frame set when it grows.
   std::uint64_t frames_rendered() const { return metrics_.frames; }
 
