@@ -30,7 +30,13 @@ struct FlyOptions {
 nlohmann::json perception_json(const hil::PerceptionFigures& p) {
   return {{"actor_position_rms_m", p.actor_position_rms_m},
           {"forecast_2s_error_m", p.forecast_2s_error_m},
-          {"perception_fixes", {{"triangulated", p.fusion.triangulated}, {"from_size", p.fusion.from_size}, {"unseen", p.fusion.unseen}}}};
+          {"forecast_2s_rms_m", p.forecast_2s_rms_m},
+          {"perception_fixes",
+           {{"triangulated", p.fusion.triangulated},
+            {"from_ground", p.fusion.from_ground},
+            {"from_size", p.fusion.from_size},
+            {"outliers", p.fusion.outliers},
+            {"unseen", p.fusion.unseen}}}};
 }
 
 int run_fly(const FlyOptions& o) {
@@ -93,10 +99,10 @@ int run_fly(const FlyOptions& o) {
         report.local_replans, report.local_replan_median_ms, out.string(),
         options.bench.video_dir.empty() ? "" : ", camera-N.mp4");
     if (report.perception) {
-      std::cout << fmt::format("perception: actor position RMS {:.2f} m (2+ cameras), 2 s forecast error {:.2f} m; "
-                               "fixes {} triangulated, {} from size, {} frame sets without her\n",
+      std::cout << fmt::format("perception: actor position RMS {:.2f} m (2+ cameras), 2 s forecast error {:.2f} m "
+                               "(RMS {:.2f} m); fixes {}\n",
                                report.perception->actor_position_rms_m, report.perception->forecast_2s_error_m,
-                               report.perception->fusion.triangulated, report.perception->fusion.from_size, report.perception->fusion.unseen);
+                               report.perception->forecast_2s_rms_m, describe(report.perception->fusion));
     }
     for (const hil::Collision& c : m.collisions) {
       std::cout << fmt::format("  collision at {:.2f} s: drone {} with {}\n", c.time, c.drone, c.with);

@@ -306,7 +306,8 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("tracking error RMS", number("tracking_rms_m", " m"));
   row("the planners' actor", m.value("actor_source", "?") == "script" ? "her script (the oracle)" : "the cameras, fused");
   row("actor position error RMS (2+ cameras)", number("actor_position_rms_m", " m"));
-  row("actor 2 s forecast error RMS", number("forecast_2s_error_m", " m"));
+  row("actor 2 s forecast error (mean)", number("forecast_2s_error_m", " m"));
+  row("actor 2 s forecast error RMS", number("forecast_2s_rms_m", " m"));
   row("late lock-step ticks", std::to_string(m.value("late_ticks", 0)));
   row("flight speed", number("sim_speed", " x real time"));
   const auto latency = [&](const char* key) {

@@ -155,9 +155,10 @@ actor:
 drones:
   count: 3
   # Take-off spots on the trail, 2 m and more apart, where the sky above is open:
-  # behind the actor and ahead of it (the tunnel leaves no room to overtake her),
+  # behind the actor and ahead of it (the tunnel leaves no room to overtake her; the
+  # one ahead high enough to stay out of the first shot behind her),
   # the fourth and fifth high over the trail, out of the others' first shots.
-  start: [[-7, -1.2, 2.5], [3, 0, 3.0], [-9, 0, 3.5], [-5, 0, 5], [1, 0, 6.5]]
+  start: [[-7, -1.2, 2.5], [3, 0, 5.5], [-9, 0, 3.5], [-5, 0, 5], [1, 0, 6.5]]
 planner:
   priors:
     - {type: no_overhead, max_phi_deg: 35}

@@ -196,15 +196,18 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
 
 TEST(ForecastJudge, ScoresPositionsSeenByTwoAndForecastsWhenTheirTimeComes) {
   hil::ForecastJudge judge;
-  // Truth walks 1 m/s along x; the estimate is 0.3 m off in y; the 2 s forecast 0.5 m short.
+  // Truth walks 1 m/s along x; the estimate is 0.3 m off in y; the 2 s forecast 0.5 m
+  // short, but for every fourth, 2.5 m short.
   for (int k = 0; k <= 40; ++k) {
     const double t = 0.1 * k;
     const Vec3 truth(t, 0.0, 0.9);
-    judge.add(t, Vec3(t, 0.3, 0.0), k < 20 ? 2 : 1, Vec3(t + 1.5, 0.0, 0.0), truth);
+    judge.add(t, Vec3(t, 0.3, 0.0), k < 20 ? 2 : 1, Vec3(t + (k % 4 == 0 ? -0.5 : 1.5), 0.0, 0.0), truth);
   }
   const hil::PerceptionFigures f = judge.figures();
   EXPECT_NEAR(f.actor_position_rms_m, 0.3, 1e-9) << "heights ignored, single-camera estimates not scored";
-  EXPECT_NEAR(f.forecast_2s_error_m, 0.5, 1e-9);
+  // Judged: the 21 forecasts made at 0.0 .. 2.0 s, 6 of them 2.5 m short.
+  EXPECT_NEAR(f.forecast_2s_error_m, (15 * 0.5 + 6 * 2.5) / 21.0, 1e-9) << "the mean miss";
+  EXPECT_NEAR(f.forecast_2s_rms_m, std::sqrt((15 * 0.25 + 6 * 6.25) / 21.0), 1e-9);
   EXPECT_EQ(f.judged, 41U);
 }
 

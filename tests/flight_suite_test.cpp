@@ -67,11 +67,6 @@ using SuiteCase = std::tuple<std::string, int>;
 
 class FlightSuite : public ::testing::TestWithParam<SuiteCase> {};
 
-/// Scripts that walk straight on: the 2 s forecast target (0.6 m) holds there. Corners
-/// and stops (open-field's rectangle, the forest's pause) cost a constant-velocity
-/// forecast more: held to 1.5 m (docs/targets.md).
-bool walks_straight(const std::string& scenario) { return scenario == "suburban" || scenario == "narrow-gap"; }
-
 TEST_P(FlightSuite, MeetsTheTargets) {
   const auto& [scenario, drones] = GetParam();
   const auto dir = fresh_dir("suite_" + scenario + "_" + std::to_string(drones));
@@ -106,7 +101,10 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   if (on_cameras) {
     EXPECT_EQ(m["actor_source"], "cameras");
     EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.3) << "while two or more cameras see her";
-    EXPECT_LE(m["forecast_2s_error_m"].get<double>(), walks_straight(scenario) ? 0.6 : 1.5);
+    EXPECT_LE(m["forecast_2s_error_m"].get<double>(), 0.6) << "the mean miss 2 s ahead";
+    // Its RMS is the forecasts made just before her turns and stops (docs/targets.md):
+    // guarded, not a target.
+    EXPECT_LE(m["forecast_2s_rms_m"].get<double>(), 1.2);
     EXPECT_GT(m["forecasts_judged"].get<int>(), 50);
   } else {
     EXPECT_EQ(m["actor_source"], "script");

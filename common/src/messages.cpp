@@ -164,7 +164,7 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
     why = "frame_stamp is after the stamp: a frame from the future";
     return std::nullopt;
   }
-  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, 0.0, m.wall_stamp};
+  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, m.wall_stamp};
   if (!m.seen) return out;
   if (!gate.point(m.origin, "origin") || !gate.point(m.direction, "direction") ||
       !gate.finite(m.angular_height, "angular_height") || !gate.finite(m.confidence, "confidence")) {
@@ -183,8 +183,7 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
     why = "confidence " + std::to_string(m.confidence) + " is not in [0, 1]";
     return std::nullopt;
   }
-  out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height};
-  out.confidence = m.confidence;
+  out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height, m.confidence};
   return out;
 }
 
@@ -334,7 +333,7 @@ cinemesh_msg_CameraImage to_message(const CameraImage& v) {
 
 cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {
   return {v.drone, v.stamp, v.frame_stamp, v.seen, vec(v.ray.origin), vec(v.ray.direction), v.ray.angular_height,
-          v.confidence, v.wall_stamp};
+          v.ray.confidence, v.wall_stamp};
 }
 
 PlanMessage::PlanMessage(const Plan& plan) {

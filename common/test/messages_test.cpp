@@ -170,13 +170,14 @@ TEST(Messages, ACameraImageMustBeAJpeg) {
 }
 
 TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
-  ActorObservation seen{2, kNow, kNow - 0.02, true, ActorRay{Vec3(1, 2, 3), Vec3(0, 2, 0), 0.2}, 0.8, 0.0};
+  ActorObservation seen{2, kNow, kNow - 0.02, true, ActorRay{Vec3(1, 2, 3), Vec3(0, 2, 0), 0.2, 0.8}, 0.0};
   std::string why;
   const auto back = accept(to_message(seen), kNow, kLimits, why);
   ASSERT_TRUE(back) << why;
   EXPECT_TRUE(back->ray.direction.isApprox(Vec3(0, 1, 0))) << "made a unit vector";
+  EXPECT_DOUBLE_EQ(back->ray.confidence, 0.8) << "the detection's confidence rides on the ray";
   EXPECT_DOUBLE_EQ(back->frame_stamp, kNow - 0.02);
-  ActorObservation unseen{2, kNow, -1.0, false, ActorRay{Vec3::Zero(), Vec3::Zero(), 0.0}, 0.0, 0.0};
+  ActorObservation unseen{2, kNow, -1.0, false, ActorRay{Vec3::Zero(), Vec3::Zero(), 0.0, 0.0}, 0.0};
   EXPECT_TRUE(accept(to_message(unseen), kNow, kLimits, why)) << "no ray to check without a sighting: " << why;
   const auto rejected = [&](const ActorObservation& o) { return !accept(to_message(o), kNow, kLimits, why).has_value(); };
   ActorObservation bad = seen;
@@ -184,7 +185,7 @@ TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   EXPECT_TRUE(rejected(bad));
   EXPECT_EQ(why, "direction is not a direction (zero length)");
   bad = seen;
-  bad.confidence = 1.5;
+  bad.ray.confidence = 1.5;
   EXPECT_TRUE(rejected(bad));
   EXPECT_NE(why.find("confidence"), std::string::npos);
   bad = seen;

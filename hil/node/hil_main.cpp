@@ -385,6 +385,7 @@ int main(int argc, char** argv) {
       const hil::PerceptionFigures figures = judge.figures();
       metrics["actor_position_rms_m"] = figures.actor_position_rms_m;
       metrics["forecast_2s_error_m"] = figures.forecast_2s_error_m;
+      metrics["forecast_2s_rms_m"] = figures.forecast_2s_rms_m;
       metrics["forecasts_judged"] = figures.judged;
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";

@@ -9,7 +9,7 @@ void ActorPerception::observe(double t, const std::vector<cv::Mat>& frames, cons
   std::vector<ActorRay> rays;
   for (std::size_t i = 0; i < frames.size() && i < poses.size(); ++i) {
     if (frames[i].empty()) continue;
-    if (const auto sighting = sight_actor(detector_, camera_, poses[i], frames[i])) rays.push_back(sighting->ray);
+    if (const auto sighting = sight_actor(detector_, camera_, poses[i], frames[i])) rays.push_back(*sighting);
   }
   fusion_.add(t, rays);
 }

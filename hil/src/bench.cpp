@@ -11,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <utility>
 
 namespace cinemesh::hil {
@@ -18,6 +19,29 @@ namespace {
 
 bool airborne(const BebopState& s) {
   return arsdk::piloted(s.flying_state);
+}
+
+/// How far ahead the director is told whether a camera's frame stays clear [s], and
+/// the step it is foreseen at.
+constexpr double kForeseenClearS = 4.0;
+constexpr double kForeseenStepS = 0.25;
+
+/// How long camera @p i is foreseen to keep every other airborne drone out of its frame,
+/// everyone flying on at their velocities and the camera turning to keep the actor in
+/// the middle; infinity when no drone enters within kForeseenClearS.
+double foreseen_clear_s(const CameraModel& camera, std::size_t i, const std::vector<BebopState>& states,
+                        const ActorState& actor, double visible_range) {
+  for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
+    const Vec3 from = states[i].position + states[i].velocity * ahead;
+    const Vec3 to = actor.position + actor.velocity * ahead - from;
+    const CameraPose pose{from, std::atan2(to.y(), to.x()), std::atan2(to.z(), std::hypot(to.x(), to.y())), 0.0};
+    for (std::size_t j = 0; j < states.size(); ++j) {
+      if (j == i || !airborne(states[j])) continue;
+      const Vec3 other = states[j].position + states[j].velocity * ahead;
+      if ((other - from).norm() <= visible_range && in_view(camera, pose, other)) return ahead;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -228,6 +252,7 @@ void Bench::shoot_frames() {
                                     : (std::cos(actor.heading) * to_camera.x() + std::sin(actor.heading) * to_camera.y()) /
                                           std::hypot(to_camera.x(), to_camera.y());
       views.push_back(view_from_frame(static_cast<int>(i), frames_[i], detector_, from_front));
+      views.back().clear_ahead_s = foreseen_clear_s(config_.camera, i, states, actor, config_.visible_drone_range);
     }
     if (!airborne(states[i]) || !shooting()) continue;
     ++airborne_frames_[i];

@@ -16,7 +16,9 @@ void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3&
     ++position_n_;
   }
   while (!pending_.empty() && pending_.front().first <= t + 1e-6) {
-    forecast_sq_ += (pending_.front().second - ground(truth)).squaredNorm();
+    const double miss = (pending_.front().second - ground(truth)).norm();
+    forecast_sum_ += miss;
+    forecast_sq_ += miss * miss;
     ++forecast_n_;
     pending_.pop_front();
   }
@@ -26,7 +28,10 @@ void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3&
 PerceptionFigures ForecastJudge::figures() const {
   PerceptionFigures f;
   f.actor_position_rms_m = position_n_ == 0 ? 0.0 : std::sqrt(position_sq_ / static_cast<double>(position_n_));
-  f.forecast_2s_error_m = forecast_n_ == 0 ? 0.0 : std::sqrt(forecast_sq_ / static_cast<double>(forecast_n_));
+  if (forecast_n_ > 0) {
+    f.forecast_2s_error_m = forecast_sum_ / static_cast<double>(forecast_n_);
+    f.forecast_2s_rms_m = std::sqrt(forecast_sq_ / static_cast<double>(forecast_n_));
+  }
   f.judged = judged_;
   return f;
 }

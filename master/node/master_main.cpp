@@ -296,9 +296,7 @@ int main(int argc, char** argv) {
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
     if (from_cameras) {
-      const FusionCounts c = fusion.counts();
-      spdlog::info("{}: actor fixes: {} triangulated, {} from size, {} frame sets without her", name, c.triangulated,
-                   c.from_size, c.unseen);
+      spdlog::info("{}: actor fixes: {}", name, describe(fusion.counts()));
     }
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));

@@ -1,6 +1,9 @@
 #include "cinemesh/master/actor_fusion.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cinemesh {
@@ -33,6 +36,27 @@ std::optional<Vec3> triangulate(const std::vector<ActorRay>& rays) {
   return Vec3(a.ldlt().solve(b));
 }
 
+namespace {
+
+/// How much a ray's spread shrinks with its detection's confidence: 1 when sure, a fifth
+/// at worst (a detection is no sighting below kMinSightingConfidence, 0.2, anyway).
+double sureness(const ActorRay& ray) { return std::clamp(ray.confidence, 0.2, 1.0); }
+
+}  // namespace
+
+Eigen::Matrix3d triangulation_covariance(const std::vector<ActorRay>& rays, const Vec3& point, double angle_sigma,
+                                         double floor) {
+  // The information of each ray: its projector, weighted by how far across it the point
+  // may lie at its range.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  for (const ActorRay& ray : rays) {
+    const Vec3 d = ray.direction.normalized();
+    const double across = (floor + angle_sigma * (point - ray.origin).norm()) / sureness(ray);
+    information += (Eigen::Matrix3d::Identity() - d * d.transpose()) / (across * across);
+  }
+  return information.inverse();
+}
+
 std::optional<Vec3> range_from_size(const ActorRay& ray, double actor_height) {
   const double length = ray.direction.norm();
   if (!(ray.angular_height > 0.0) || !(length > 0.0) || !(actor_height > 0.0)) return std::nullopt;
@@ -40,17 +64,73 @@ std::optional<Vec3> range_from_size(const ActorRay& ray, double actor_height) {
   return Vec3(ray.origin + ray.direction / length * range);
 }
 
-ActorTracker::ActorTracker(double acceleration_sigma) : acceleration_sigma_(acceleration_sigma) {
-  if (!(acceleration_sigma > 0.0)) throw std::invalid_argument("ActorTracker: acceleration_sigma must be positive");
+std::optional<Vec3> range_from_ground(const ActorRay& ray, double actor_height) {
+  const double length = ray.direction.norm();
+  if (!(length > 0.0) || !(actor_height > 0.0) || !ray.origin.allFinite() || !ray.direction.allFinite()) return std::nullopt;
+  const Vec3 d = ray.direction / length;
+  const double drop = ray.origin.z() - actor_height / 2.0;
+  if (-d.z() < std::sin(deg_to_rad(kMinDepressionDeg)) || !(drop > 0.0)) return std::nullopt;
+  return Vec3(ray.origin + d * (drop / -d.z()));
 }
 
-void ActorTracker::predict_to(double stamp, State& x, Covariance& p) const {
-  const double dt = stamp - stamp_;
+FixCovariance round_fix(double sigma) { return sigma * sigma * FixCovariance::Identity(); }
+
+namespace {
+
+// The motion models, in the order of the tracker's modes: walking on, manoeuvring, standing.
+constexpr int kStanding = 2;
+/// White-noise acceleration of the two moving models [m/s^2]: on a steady walk her pace
+/// and line wander a little; a turn, a start or a stop takes up to about 3 m/s^2.
+constexpr std::array<double, 2> kAccelerationSigma = {0.3, 3.0};
+/// How far a standing actor drifts (her sway, the fixes' bias moving) [m per sqrt(s)].
+constexpr double kStandingDrift = 0.05;
+/// The standing model's velocity spread [m/s].
+constexpr double kStandingSpeed = 0.05;
+/// How long each model typically lasts [s]: the chance of leaving one in dt is
+/// 1 - exp(-dt / mean), shared evenly by the other two.
+constexpr std::array<double, 3> kMeanSojourn = {8.0, 1.5, 3.0};
+/// The models' weights when a track starts.
+constexpr std::array<double, 3> kStartWeights = {0.4, 0.3, 0.3};
+/// A fix whose squared Mahalanobis distance from every model's prediction exceeds this
+/// is an outlier (chi-square, 2 degrees of freedom: 0.03 % of true fixes).
+constexpr double kOutlierGate = 16.0;
+/// No model's weight falls below this: one at zero could never win back.
+constexpr double kMinWeight = 1e-4;
+
+using Index = std::size_t;
+
+}  // namespace
+
+ActorTracker::ActorTracker() : weight_(kStartWeights) {}
+
+void ActorTracker::start(const Vec3& position, const FixCovariance& covariance, double stamp) {
+  for (Mode& mode : modes_) {
+    mode.x << position.x(), position.y(), 0.0, 0.0;
+    mode.p = Covariance::Zero();
+    mode.p.topLeftCorner<2, 2>() = covariance;
+    mode.p(2, 2) = mode.p(3, 3) = 4.0;  // walking or running: up to about 2 m/s either way
+  }
+  modes_[kStanding].p(2, 2) = modes_[kStanding].p(3, 3) = kStandingSpeed * kStandingSpeed;
+  weight_ = kStartWeights;
+  stamp_ = stamp;
+  started_ = true;
+}
+
+void ActorTracker::predict(int model, double dt, State& x, Covariance& p) {
   if (!(dt > 0.0)) return;
+  if (model == kStanding) {
+    x.tail<2>().setZero();
+    p.topLeftCorner<2, 2>() += kStandingDrift * kStandingDrift * dt * Eigen::Matrix2d::Identity();
+    p.topRightCorner<2, 2>().setZero();
+    p.bottomLeftCorner<2, 2>().setZero();
+    p.bottomRightCorner<2, 2>() = kStandingSpeed * kStandingSpeed * Eigen::Matrix2d::Identity();
+    return;
+  }
   Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
   f(0, 2) = f(1, 3) = dt;
   // White-noise acceleration, per axis: [dt^4/4, dt^3/2; dt^3/2, dt^2] * q.
-  const double q = acceleration_sigma_ * acceleration_sigma_;
+  const double sigma = kAccelerationSigma[static_cast<Index>(model)];
+  const double q = sigma * sigma;
   Covariance noise = Covariance::Zero();
   for (int axis = 0; axis < 2; ++axis) {
     noise(axis, axis) = q * std::pow(dt, 4) / 4.0;
@@ -61,60 +141,142 @@ void ActorTracker::predict_to(double stamp, State& x, Covariance& p) const {
   p = f * p * f.transpose() + noise;
 }
 
-bool ActorTracker::update(const Vec3& position, double sigma, double stamp) {
-  if (!position.allFinite() || !(sigma > 0.0) || !std::isfinite(stamp)) {
-    throw std::invalid_argument("ActorTracker::update: a finite position, stamp and a positive sigma expected");
+ActorTracker::Mode ActorTracker::blend(const std::array<Mode, kModels>& modes, const std::array<double, kModels>& weights) {
+  Mode mean;
+  mean.x.setZero();
+  for (Index m = 0; m < modes.size(); ++m) mean.x += weights[m] * modes[m].x;
+  mean.p.setZero();
+  for (Index m = 0; m < modes.size(); ++m) {
+    const State d = modes[m].x - mean.x;
+    mean.p += weights[m] * (modes[m].p + d * d.transpose());
+  }
+  return mean;
+}
+
+std::array<ActorTracker::Mode, ActorTracker::kModels> ActorTracker::carried(double stamp) const {
+  std::array<Mode, kModels> ahead = modes_;
+  for (Index m = 0; m < ahead.size(); ++m) predict(static_cast<int>(m), stamp - stamp_, ahead[m].x, ahead[m].p);
+  return ahead;
+}
+
+bool ActorTracker::update(const Vec3& position, const FixCovariance& covariance, double stamp) {
+  if (!position.allFinite() || !covariance.allFinite() || !std::isfinite(stamp) || !(covariance(0, 0) > 0.0) ||
+      !(covariance.determinant() > 0.0)) {
+    throw std::invalid_argument("ActorTracker::update: a finite position and stamp and a positive definite covariance expected");
   }
   if (!started_) {
-    x_ << position.x(), position.y(), 0.0, 0.0;
-    p_ = Covariance::Zero();
-    p_(0, 0) = p_(1, 1) = sigma * sigma;
-    p_(2, 2) = p_(3, 3) = 4.0;  // walking or running: up to about 2 m/s either way
-    stamp_ = stamp;
-    started_ = true;
+    start(position, covariance, stamp);
     return true;
   }
   if (stamp < stamp_) return false;
-  predict_to(stamp, x_, p_);
+  const double dt = stamp - stamp_;
+
+  // Mixing: each model starts from the blend of the models it may have come from.
+  std::array<std::array<double, kModels>, kModels> transition{};  // [from][to]
+  for (Index i = 0; i < kModels; ++i) {
+    const double stay = std::exp(-dt / kMeanSojourn[i]);
+    for (Index j = 0; j < kModels; ++j) transition[i][j] = i == j ? stay : (1.0 - stay) / (kModels - 1);
+  }
+  std::array<double, kModels> prior{};
+  std::array<Mode, kModels> predicted{};
+  for (Index j = 0; j < kModels; ++j) {
+    std::array<double, kModels> from{};
+    for (Index i = 0; i < kModels; ++i) prior[j] += transition[i][j] * weight_[i];
+    for (Index i = 0; i < kModels; ++i) from[i] = transition[i][j] * weight_[i] / prior[j];
+    predicted[j] = blend(modes_, from);
+    predict(static_cast<int>(j), dt, predicted[j].x, predicted[j].p);
+  }
+
+  // An outlier lies far outside every model's prediction: it is believed only as far as
+  // the gate (its covariance scaled up to put it there), so that a bad detection moves
+  // the estimate little while a real jump is still followed.
+  const Eigen::Vector2d z = position.head<2>();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Mode& mode : predicted) {
+    const Eigen::Vector2d innovation = z - mode.x.head<2>();
+    const Eigen::Matrix2d s = mode.p.topLeftCorner<2, 2>() + covariance;
+    nearest = std::min(nearest, innovation.dot(s.ldlt().solve(innovation)));
+  }
+  FixCovariance r = covariance;
+  if (nearest > kOutlierGate) {
+    ++outliers_;
+    r *= nearest / kOutlierGate;
+  }
+
+  // Each model's Kalman update; its new weight, how well it foresaw the fix.
+  double total = 0.0;
+  for (Index j = 0; j < kModels; ++j) {
+    Mode& mode = predicted[j];
+    const Eigen::Vector2d innovation = z - mode.x.head<2>();
+    const Eigen::Matrix2d s_inverse = (mode.p.topLeftCorner<2, 2>() + r).inverse();
+    const Eigen::Matrix<double, 4, 2> gain = mode.p.leftCols<2>() * s_inverse;
+    mode.x += gain * innovation;
+    mode.p -= gain * mode.p.topRows<2>();
+    const double likelihood = std::exp(-0.5 * innovation.dot(s_inverse * innovation)) * std::sqrt(s_inverse.determinant());
+    weight_[j] = prior[j] * likelihood;
+    total += weight_[j];
+  }
+  if (total > 0.0 && std::isfinite(total)) {
+    for (double& w : weight_) w /= total;
+  } else {
+    weight_ = prior;  // no model foresaw it at all: the fix says nothing of which is right
+  }
+  double sum = 0.0;
+  for (double& w : weight_) sum += (w = std::max(w, kMinWeight));
+  for (double& w : weight_) w /= sum;
+  modes_ = predicted;
   stamp_ = stamp;
-  Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
-  h(0, 0) = h(1, 1) = 1.0;
-  const Eigen::Vector2d innovation = position.head<2>() - h * x_;
-  const Eigen::Matrix2d s = h * p_ * h.transpose() + sigma * sigma * Eigen::Matrix2d::Identity();
-  const Eigen::Matrix<double, 4, 2> gain = p_ * h.transpose() * s.inverse();
-  x_ += gain * innovation;
-  p_ = (Covariance::Identity() - gain * h) * p_;
-  if (x_.tail<2>().norm() > kHeadingSpeed) heading_ = std::atan2(x_(3), x_(2));
+  const Mode now = blend(modes_, weight_);
+  if (now.x.tail<2>().norm() > kHeadingSpeed) heading_ = std::atan2(now.x(3), now.x(2));
   return true;
 }
 
 ActorEstimate ActorTracker::estimate(double stamp) const {
-  State x = x_;
-  Covariance p = p_;
-  predict_to(stamp, x, p);
+  const Mode now = blend(carried(stamp), weight_);
   ActorEstimate e;
   e.stamp = std::max(stamp, stamp_);
-  e.position = Vec3(x(0), x(1), 0.0);
-  e.velocity = Vec3(x(2), x(3), 0.0);
+  e.position = Vec3(now.x(0), now.x(1), 0.0);
+  e.velocity = Vec3(now.x(2), now.x(3), 0.0);
   e.heading = heading_;
-  e.position_sigma = std::sqrt(0.5 * (p(0, 0) + p(1, 1)));
+  e.position_sigma = std::sqrt(0.5 * (now.p(0, 0) + now.p(1, 1)));
+  e.standing = weight_[kStanding];
   return e;
 }
 
 std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) const {
   if (!(step > 0.0) || count < 0) throw std::invalid_argument("ActorTracker::forecast: step > 0 and count >= 0 expected");
-  const ActorEstimate now = estimate(stamp);
   std::vector<Vec3> points;
   points.reserve(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) points.emplace_back(now.position + now.velocity * (step * k));
+  const double from = std::max(stamp, stamp_);
+  for (int k = 0; k < count; ++k) {
+    const Mode ahead = blend(carried(from + step * k), weight_);
+    points.emplace_back(ahead.x(0), ahead.x(1), 0.0);
+  }
   return points;
 }
 
 namespace {
 
-/// A triangulated fix's standard deviation [m]; a fix from size grows with the range.
-constexpr double kTriangulatedSigma = 0.1;
-constexpr double kSizeSigmaPerMetre = 0.05;
+/// A detection's ray is off by kRayAngleSigma (about two pixels of its centre) and
+/// kTriangulatedSigma [m] across, both grown by how unsure the detection is (sureness):
+/// a triangulated fix takes its spread from its rays' geometry.
+constexpr double kRayAngleSigma = 0.005;
+constexpr double kTriangulatedSigma = 0.05;
+/// A fix from one camera is as sure across the line of sight as the detection's centre
+/// (0.1 m and 2 cm per metre of range). Along it: from the ground, as the ray's angle
+/// over the sine of its depression; by size, as her apparent size (a partly hidden actor
+/// looks smaller, so farther: 0.1 m and 15 cm per metre).
+constexpr double kAcrossSigma = 0.1, kAcrossSigmaPerMetre = 0.02;
+constexpr double kAlongSigma = 0.1, kAlongSigmaPerMetre = 0.15;
+
+/// The ground block of a fix's covariance: @p along [m] along @p direction, @p across
+/// [m] across it.
+FixCovariance along_line_of_sight(const Vec3& direction, double along, double across) {
+  const Vec3 d = direction.normalized();
+  const Eigen::Matrix3d c =
+      along * along * d * d.transpose() + across * across * (Eigen::Matrix3d::Identity() - d * d.transpose());
+  return c.topLeftCorner<2, 2>();
+}
 
 }  // namespace
 
@@ -123,16 +285,42 @@ ActorFusion::ActorFusion(double actor_height) : actor_height_(actor_height) {}
 void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
   seen_by_ = static_cast<int>(rays.size());
   if (const std::optional<Vec3> fix = triangulate(rays)) {
-    tracker_.update(*fix, kTriangulatedSigma, stamp);
+    const Eigen::Matrix3d spread = triangulation_covariance(rays, *fix, kRayAngleSigma, kTriangulatedSigma);
+    tracker_.update(*fix, spread.topLeftCorner<2, 2>(), stamp);
     ++counts_.triangulated;
   } else if (rays.size() == 1) {
-    if (const std::optional<Vec3> sized = range_from_size(rays.front(), actor_height_)) {
-      tracker_.update(*sized, kSizeSigmaPerMetre * (*sized - rays.front().origin).norm() + kTriangulatedSigma, stamp);
+    const ActorRay& ray = rays.front();
+    if (const std::optional<Vec3> grounded = range_from_ground(ray, actor_height_)) {
+      const double range = (*grounded - ray.origin).norm();
+      const double depression = -ray.direction.normalized().z();
+      tracker_.update(*grounded,
+                      along_line_of_sight(ray.direction, (kAlongSigma + range * kRayAngleSigma / depression) / sureness(ray),
+                                          (kAcrossSigma + kAcrossSigmaPerMetre * range) / sureness(ray)),
+                      stamp);
+      ++counts_.from_ground;
+    } else if (const std::optional<Vec3> sized = range_from_size(ray, actor_height_)) {
+      const double range = (*sized - ray.origin).norm();
+      tracker_.update(*sized,
+                      along_line_of_sight(ray.direction, (kAlongSigma + kAlongSigmaPerMetre * range) / sureness(ray),
+                                          (kAcrossSigma + kAcrossSigmaPerMetre * range) / sureness(ray)),
+                      stamp);
       ++counts_.from_size;
     }
   } else if (rays.empty()) {
     ++counts_.unseen;
   }
+}
+
+std::string describe(const FusionCounts& counts) {
+  return std::to_string(counts.triangulated) + " triangulated, " + std::to_string(counts.from_ground) + " from the ground, " +
+         std::to_string(counts.from_size) + " from size (" + std::to_string(counts.outliers) + " outliers), " +
+         std::to_string(counts.unseen) + " frame sets without her";
+}
+
+FusionCounts ActorFusion::counts() const {
+  FusionCounts c = counts_;
+  c.outliers = tracker_.outliers();
+  return c;
 }
 
 std::vector<ActorState> ActorFusion::forecast(double stamp, double step, int count, const Vec3& fallback) const {

@@ -24,8 +24,12 @@ Director::Director(DirectorConfig config) : config_(config) {
 }
 
 double Director::weighted(const CameraView& view) const {
+  // A shot a drone will fly into is worth a quarter: a clear camera that sees her half as
+  // well still wins, and a spoilt one is still better than none.
+  constexpr double kSoonSpoilt = 0.25;
   const auto k = static_cast<std::size_t>(view.camera);
-  return view.quality * (k < multiplier_.size() ? multiplier_[k] : 1.0);
+  const double spoilt = view.clear_ahead_s + 1e-9 >= config_.min_shot_s ? 1.0 : kSoonSpoilt;
+  return view.quality * spoilt * (k < multiplier_.size() ? multiplier_[k] : 1.0);
 }
 
 void Director::cut_to(double t, const CameraView& view, bool forced) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -54,7 +55,7 @@ TEST(RangeFromSize, RecoversTheDistanceOfAKnownHeight) {
   EXPECT_FALSE(range_from_size(ray, height).has_value());
 }
 
-/// Runs the tracker on fixes of @p path (ground positions by time) every 0.2 s with
+/// Runs the tracker on fixes of @p path (ground positions by time) at the cameras' 15 Hz with
 /// @p sigma of noise; returns {position RMS after the first 3 s, the 2 s forecast's RMS}.
 template <typename Path>
 std::pair<double, double> track(const Path& path, double sigma, double duration) {
@@ -63,8 +64,9 @@ std::pair<double, double> track(const Path& path, double sigma, double duration)
   std::normal_distribution<double> noise(0.0, sigma);
   double position_sq = 0.0, forecast_sq = 0.0;
   int position_n = 0, forecast_n = 0;
-  for (double t = 0.0; t <= duration + 1e-9; t += 0.2) {
-    tracker.update(path(t) + Vec3(noise(random), noise(random), 0.0), sigma, t);
+  for (int k = 0; k <= static_cast<int>(duration * 15.0); ++k) {
+    const double t = k / 15.0;
+    tracker.update(path(t) + Vec3(noise(random), noise(random), 0.0), round_fix(sigma), t);
     if (t < 3.0) continue;
     position_sq += (tracker.estimate(t).position - path(t)).squaredNorm();
     ++position_n;
@@ -83,11 +85,12 @@ TEST(ActorTracker, FollowsAStraightWalkAndForecastsIt) {
   EXPECT_LT(position_rms, 0.12) << "fixes of 0.15 m noise, filtered";
   EXPECT_LT(forecast_rms, 0.3) << "2 s ahead on a straight walk";
   ActorTracker tracker;
-  for (double t = 0.0; t <= 5.0; t += 0.2) tracker.update(walk(t), 0.05, t);
+  for (double t = 0.0; t <= 5.0; t += 0.1) tracker.update(walk(t), round_fix(0.05), t);
   const ActorEstimate e = tracker.estimate(5.0);
   EXPECT_LT((e.velocity - velocity).norm(), 0.05);
   EXPECT_NEAR(e.heading, std::atan2(velocity.y(), velocity.x()), deg_to_rad(2.0));
-  EXPECT_LT(e.position_sigma, 0.05);
+  EXPECT_LT(e.position_sigma, 0.05) << "tighter than any one fix";
+  EXPECT_LT(e.standing, 0.05);
   const std::vector<Vec3> ahead = tracker.forecast(5.0, 0.5, 21);
   ASSERT_EQ(ahead.size(), 21U);
   EXPECT_LT((ahead.back() - walk(15.0)).norm(), 0.3) << "10 s ahead at the local planners' 0.5 s steps";
@@ -105,13 +108,74 @@ TEST(ActorTracker, KeepsUpWithATurningWalk) {
 
 TEST(ActorTracker, KeepsTheHeadingWhileSheStandsAndDropsOldFixes) {
   ActorTracker tracker;
-  for (double t = 0.0; t <= 3.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * t, 0.0), 0.05, t);  // walking north
-  for (double t = 3.2; t <= 12.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * 3.0, 0.0), 0.05, t);  // then standing
+  for (double t = 0.0; t <= 3.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * t, 0.0), round_fix(0.05), t);  // walking north
+  for (double t = 3.2; t <= 12.0; t += 0.2) tracker.update(Vec3(0.0, 1.4 * 3.0, 0.0), round_fix(0.05), t);  // then standing
   EXPECT_NEAR(tracker.estimate(12.0).heading, deg_to_rad(90.0), deg_to_rad(5.0));
   EXPECT_LT(tracker.estimate(12.0).velocity.norm(), 0.1);
-  EXPECT_FALSE(tracker.update(Vec3(5, 5, 0), 0.05, 1.0)) << "a fix older than the estimate";
-  EXPECT_THROW(tracker.update(Vec3(NAN, 0, 0), 0.05, 13.0), std::invalid_argument);
-  EXPECT_THROW(tracker.update(Vec3(0, 0, 0), 0.0, 13.0), std::invalid_argument);
+  EXPECT_GT(tracker.estimate(12.0).standing, 0.8);
+  EXPECT_FALSE(tracker.update(Vec3(5, 5, 0), round_fix(0.05), 1.0)) << "a fix older than the estimate";
+  EXPECT_THROW(tracker.update(Vec3(NAN, 0, 0), round_fix(0.05), 13.0), std::invalid_argument);
+  EXPECT_THROW(tracker.update(Vec3(0, 0, 0), round_fix(0.0), 13.0), std::invalid_argument);
+  FixCovariance not_a_covariance;
+  not_a_covariance << 1.0, 2.0, 2.0, 1.0;  // negative determinant
+  EXPECT_THROW(tracker.update(Vec3(0, 0, 0), not_a_covariance, 13.0), std::invalid_argument);
+}
+
+TEST(ActorTracker, SeesAStopAndAStartWithinAboutASecond) {
+  // 1.4 m/s north for 6 s, 4 s standing, then on again. A constant-velocity filter
+  // that is smooth on the walk overshoots a stop by metres; the standing model ends it.
+  const auto walk = [](double t) { return Vec3(0.0, 1.4 * std::clamp(t, 0.0, 6.0) + 1.4 * std::max(0.0, t - 10.0), 0.0); };
+  ActorTracker tracker;
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (double t = 0.0; t <= 14.0 + 1e-9; t += 1.0 / 15.0) {
+    tracker.update(walk(t) + Vec3(noise(random), noise(random), 0.0), round_fix(0.05), t);
+    if (std::abs(t - 5.0) < 0.03) {
+      EXPECT_LT(tracker.estimate(t).standing, 0.1) << "walking";
+      EXPECT_LT((tracker.forecast(t, 1.0, 1)[0] - walk(t)).norm(), 0.15);
+    }
+    if (std::abs(t - 7.2) < 0.03) {
+      EXPECT_GT(tracker.estimate(t).standing, 0.5) << "1.2 s after she stopped";
+      EXPECT_LT((tracker.forecast(t, 2.0, 2)[1] - walk(6.0)).norm(), 0.3) << "she will still stand there";
+    }
+    if (std::abs(t - 11.2) < 0.03) {
+      EXPECT_LT(tracker.estimate(t).standing, 0.2) << "1.2 s after she set off again";
+      EXPECT_LT((tracker.forecast(t, 2.0, 2)[1] - walk(t + 2.0)).norm(), 0.6);
+    }
+  }
+}
+
+TEST(ActorTracker, ABadFixMovesTheEstimateLittle) {
+  ActorTracker tracker;
+  for (double t = 0.0; t <= 4.0 + 1e-9; t += 0.1) tracker.update(Vec3(1.0 * t, 0.0, 0.0), round_fix(0.1), t);
+  tracker.update(Vec3(4.1, 3.0, 0.0), round_fix(0.1), 4.1);  // a detection 3 m off her line
+  EXPECT_EQ(tracker.outliers(), 1U);
+  EXPECT_LT(std::abs(tracker.estimate(4.1).position.y()), 0.3);
+  for (double t = 4.2; t <= 6.0 + 1e-9; t += 0.1) tracker.update(Vec3(1.0 * t, 0.0, 0.0), round_fix(0.1), t);
+  EXPECT_LT(std::abs(tracker.estimate(6.0).position.y()), 0.05);
+}
+
+TEST(RangeFromGround, RecoversHerMiddleFromAnAngleDown) {
+  const double height = 1.8;
+  const Vec3 middle(6.0, 2.0, 0.9);
+  const auto fix = range_from_ground(ray_to(Vec3(0, 2, 4), middle), height);
+  ASSERT_TRUE(fix.has_value());
+  EXPECT_LT((*fix - middle).norm(), 1e-9);
+  EXPECT_FALSE(range_from_ground(ray_to(Vec3(0, 2, 1.2), middle), height).has_value()) << "3 deg down: too level";
+  EXPECT_FALSE(range_from_ground(ray_to(Vec3(0, 2, 0.5), middle), height).has_value()) << "looking up";
+}
+
+TEST(TriangulationCovariance, IsLongAlongRaysCloseToParallel) {
+  const Vec3 actor(10.0, 0.0, 0.9);
+  // Two cameras behind her, 10 deg apart at her: poor range along x, good across.
+  const std::vector<ActorRay> rays = {ray_to(Vec3(0, -0.87, 0.9), actor), ray_to(Vec3(0, 0.87, 0.9), actor)};
+  const Eigen::Matrix3d c = triangulation_covariance(rays, actor, 0.01, 0.0);
+  EXPECT_GT(std::sqrt(c(0, 0)), 5.0 * std::sqrt(c(1, 1)));
+  EXPECT_NEAR(std::sqrt(c(1, 1)), 0.1 / std::sqrt(2.0), 0.01) << "0.1 m across each ray at 10 m";
+  // At right angles both ways are as good.
+  const Eigen::Matrix3d square = triangulation_covariance({ray_to(Vec3(0, 0, 0.9), actor), ray_to(Vec3(10, -10, 0.9), actor)},
+                                                          actor, 0.01, 0.0);
+  EXPECT_NEAR(square(0, 0), square(1, 1), 1e-9);
 }
 
 TEST(ActorFusion, FixesFromTwoCamerasOrOneAndStandsAtTheCallSheetBefore) {
@@ -126,16 +190,21 @@ TEST(ActorFusion, FixesFromTwoCamerasOrOneAndStandsAtTheCallSheetBefore) {
   ASSERT_TRUE(fusion.tracking());
   const auto now = fusion.forecast(0.0, 0.5, 1, call_sheet);
   EXPECT_LT((now[0].position - middle).norm(), 1e-6) << "her middle: the ground fix raised by half her height";
-  // One camera: range from her apparent height (1.8 m at 8 m: 2 atan(0.9 / 8)).
-  ActorRay one = ray_to(Vec3(-6, 1, 0.9), Vec3(2, 1, 0.9));
-  one.angular_height = 2.0 * std::atan(0.9 / 8.0);
-  fusion.add(0.1, {one});
-  fusion.add(0.2, {});
+  // One camera looking level: range from her apparent height (1.8 m at 8 m: 2 atan(0.9 / 8)).
+  ActorRay level = ray_to(Vec3(-6, 1, 0.9), Vec3(2, 1, 0.9));
+  level.angular_height = 2.0 * std::atan(0.9 / 8.0);
+  fusion.add(0.1, {level});
+  // One camera looking down at her: range from her middle's height.
+  fusion.add(0.2, {ray_to(Vec3(-4, 1, 4), middle)});
+  fusion.add(0.3, {});
   EXPECT_EQ(fusion.seen_by(), 0);
   const FusionCounts counts = fusion.counts();
   EXPECT_EQ(counts.triangulated, 1U);
   EXPECT_EQ(counts.from_size, 1U);
+  EXPECT_EQ(counts.from_ground, 1U);
   EXPECT_EQ(counts.unseen, 1U);
+  EXPECT_EQ(describe(counts), "1 triangulated, 1 from the ground, 1 from size (0 outliers), 1 frame sets without her");
+  EXPECT_LT((fusion.forecast(0.2, 0.5, 1, call_sheet)[0].position - middle).norm(), 0.05) << "she stood still at every fix";
 }
 
 }  // namespace

@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
     // The camera: the actor in the newest frame the Bebop streamed, sent every tick.
     const CameraModel camera_model;  // the Bebop 2's field of view
     const ActorDetector detector;
-    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0};
+    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0};
     std::uint64_t frames_seen = 0, frames_with_actor = 0;
     std::uint64_t datagrams_lost = 0;  // the Bebop's datagrams that never came (lock-step waits for the rest)
     // Received samples by counter (a few of each), and what the controller was last given.
@@ -337,12 +337,11 @@ int main(int argc, char** argv) {
           model.height = image.rows;
           const arsdk::CameraOrientation gimbal = autopilot.camera_orientation().value_or(arsdk::CameraOrientation{});
           const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
-          const std::optional<ActorSighting> found = sight_actor(detector, model, pose, image);
+          const std::optional<ActorRay> found = sight_actor(detector, model, pose, image);
           sighting.frame_stamp = t;
           sighting.wall_stamp = msg::wall_seconds();
           sighting.seen = found.has_value();
-          sighting.ray = found ? found->ray : ActorRay{};
-          sighting.confidence = found ? found->confidence : 0.0;
+          sighting.ray = found.value_or(ActorRay{});
           ++frames_seen;
           frames_with_actor += found ? 1 : 0;
           if (t + 1e-9 >= next_camera_image) {

@@ -55,11 +55,13 @@ std::optional<ActorDetection> ActorDetector::detect(const cv::Mat& bgr) const {
   return detection;
 }
 
-std::optional<ActorSighting> sight_actor(const ActorDetector& detector, const CameraModel& model, const CameraPose& pose,
+std::optional<ActorRay> sight_actor(const ActorDetector& detector, const CameraModel& model, const CameraPose& pose,
                                          const cv::Mat& bgr) {
   const std::optional<ActorDetection> found = detector.detect(bgr);
   if (!found || found->confidence < kMinSightingConfidence) return std::nullopt;
-  return ActorSighting{ray_through(model, pose, cv::Rect2d(found->box)), found->confidence};
+  ActorRay ray = ray_through(model, pose, cv::Rect2d(found->box));
+  ray.confidence = found->confidence;
+  return ray;
 }
 
 }  // namespace cinemesh

@@ -80,7 +80,8 @@ LocalCosts LocalPlanner::evaluate(const LocalPlanInput& input, const std::vector
       const double s = (k + 1.0) / samples;  // the last sample is waypoint i itself
       Vec3 sdf_gradient;
       double slope = 0.0;
-      const double c = margin_cost(field_.value(w[i - 1] + s * step, sdf_gradient), config_.obstacle_margin, slope);
+      const double c = margin_cost(field_.value(w[i - 1] + s * step, sdf_gradient) - config_.obstacle_clearance,
+                                   config_.obstacle_margin, slope);
       if (c == 0.0) continue;
       const double weight = config_.obstacle / samples;
       costs.obstacle += weight * c * length;

@@ -138,7 +138,7 @@ TEST(LocalPlanner, PushesAPathOutOfAnObstacle) {
       closest = std::min(closest, field.value(plan.waypoints[i - 1] + 0.1 * k * (plan.waypoints[i] - plan.waypoints[i - 1])));
     }
   }
-  EXPECT_GE(closest, 0.9 * config.obstacle_margin);
+  EXPECT_GE(closest, config.obstacle_clearance + 0.9 * config.obstacle_margin) << "the body clear of the box by the margin";
   EXPECT_LT(plan.costs.total(), plan.start_costs.total());
 }
 

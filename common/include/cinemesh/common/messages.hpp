@@ -44,8 +44,7 @@ struct ActorObservation {
   double stamp = 0.0;
   double frame_stamp = -1.0;  ///< Negative: no frame yet.
   bool seen = false;
-  ActorRay ray;               ///< Only when seen.
-  double confidence = 0.0;
+  ActorRay ray;               ///< Only when seen (its confidence the detection's).
   double wall_stamp = 0.0;
 };
 

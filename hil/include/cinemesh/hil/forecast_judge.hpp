@@ -2,7 +2,9 @@
 /// @file
 /// Scores a flight's actor estimates against the bench's ground truth (in-process
 /// perception, or the master's forecasts over DDS): the position error while two or
-/// more cameras see her, and the error of the 2 s forecast once its time comes.
+/// more cameras see her, and the error of the 2 s forecast once its time comes: its
+/// mean (the final displacement error trajectory forecasting reports) and its RMS, which
+/// the few forecasts made just before a turn or a stop dominate.
 
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
@@ -19,7 +21,8 @@ inline constexpr double kJudgedForecastAhead = 2.0;
 /// How well perception did (metrics.json).
 struct PerceptionFigures {
   double actor_position_rms_m = 0.0;  ///< Estimate vs truth (ground point) while seen by 2+ cameras.
-  double forecast_2s_error_m = 0.0;   ///< RMS of the 2 s-ahead forecast vs where she was 2 s later.
+  double forecast_2s_error_m = 0.0;   ///< Mean distance of the 2 s-ahead forecast from where she was 2 s later.
+  double forecast_2s_rms_m = 0.0;     ///< The same distances' RMS.
   std::uint64_t judged = 0;           ///< Estimates scored.
   FusionCounts fusion;                ///< What the fusion made of the frame sets (in-process only).
 };
@@ -35,7 +38,7 @@ class ForecastJudge {
 
  private:
   std::deque<std::pair<double, Vec3>> pending_;  // {time it is for, ground point}
-  double position_sq_ = 0.0, forecast_sq_ = 0.0;
+  double position_sq_ = 0.0, forecast_sum_ = 0.0, forecast_sq_ = 0.0;
   std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0;
 };
 

@@ -2,17 +2,21 @@
 /// @file
 /// Where the actor is, from the cameras that see her, and where she will be: rays
 /// from each camera's detection are intersected (least squares) when two or more
-/// see her, a single camera gives range from her apparent size, and a
-/// constant-velocity Kalman filter on her ground position (Eigen) smooths the fixes,
-/// gives her heading from motion and forecasts her path.
+/// see her; a single camera gives range from where its ray comes down to her middle's
+/// height over the ground, or, looking level, from her apparent size (either fix sure
+/// across the line of sight and less sure along it); and an interacting-multiple-model
+/// Kalman filter on her ground position (Eigen) smooths the fixes, gives her heading
+/// from motion and forecasts her path.
 
 #include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/actor_script.hpp"
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace cinemesh {
@@ -22,9 +26,23 @@ namespace cinemesh {
 /// to fix a range.
 std::optional<Vec3> triangulate(const std::vector<ActorRay>& rays);
 
+/// The spread of @p point triangulated from @p rays when each ray's direction is off by
+/// @p angle_sigma [rad] (plus @p floor [m] across it): tight across the rays, long along
+/// them when they are close to parallel. Its ground block is the fix's covariance.
+Eigen::Matrix3d triangulation_covariance(const std::vector<ActorRay>& rays, const Vec3& point, double angle_sigma,
+                                         double floor);
+
 /// The actor's middle from one ray, at the range where an actor @p actor_height tall
 /// looks ray.angular_height tall; nullopt for a non-positive angle.
 std::optional<Vec3> range_from_size(const ActorRay& ray, double actor_height);
+
+/// The actor's middle from one ray, where it comes down to the height of her middle
+/// (half @p actor_height over flat ground); nullopt for a ray less than
+/// kMinDepressionDeg below the horizontal, whose range the angle no longer fixes.
+std::optional<Vec3> range_from_ground(const ActorRay& ray, double actor_height);
+
+/// The least angle below the horizontal for range_from_ground [deg].
+inline constexpr double kMinDepressionDeg = 8.0;
 
 /// The actor's estimated ground state.
 struct ActorEstimate {
@@ -33,45 +51,74 @@ struct ActorEstimate {
   Vec3 velocity = Vec3::Zero();  ///< [m/s] (z = 0).
   double heading = 0.0;          ///< From her motion; kept while she stands still [rad].
   double position_sigma = 0.0;   ///< Standard deviation of the position estimate [m].
+  double standing = 0.0;         ///< Probability that she stands still (0..1).
 };
 
-/// Constant-velocity Kalman filter over (x, y, vx, vy).
+/// A position fix's covariance on the ground (x, y) [m^2].
+using FixCovariance = Eigen::Matrix2d;
+
+/// @p sigma [m] the same way in every direction.
+FixCovariance round_fix(double sigma);
+
+/// An interacting-multiple-model filter over her ground state (x, y, vx, vy), of three
+/// motion models: walking on (constant velocity, little acceleration), manoeuvring
+/// (constant velocity, a turn's or a start's acceleration) and standing still. Each fix
+/// weighs the models by how well they foresaw it, so the filter is smooth on a straight
+/// walk and still quick at a stop or a turn; the forecast is the models' forecasts
+/// weighted by their probabilities. A fix far outside every model's prediction (a bad
+/// detection) is believed only as far as the gate.
 class ActorTracker {
  public:
-  /// @p acceleration_sigma: the white-noise acceleration the model allows [m/s^2] (a
-  /// walker turns and changes pace at about 0.3 m/s^2).
-  explicit ActorTracker(double acceleration_sigma = 0.3);
+  ActorTracker();
 
-  /// Folds in a position fix (its z is ignored) of standard deviation @p sigma [m] at
-  /// @p stamp; the first fix starts the track. A fix older than the estimate is dropped
-  /// (returns false).
-  bool update(const Vec3& position, double sigma, double stamp);
+  /// Folds in a position fix (its z is ignored) of ground covariance @p covariance at
+  /// @p stamp; the first fix starts the track. Returns false for a fix older than the
+  /// estimate (dropped).
+  bool update(const Vec3& position, const FixCovariance& covariance, double stamp);
   bool started() const { return started_; }
   /// The estimate carried forward to @p stamp (not before the newest fix).
   ActorEstimate estimate(double stamp) const;
   /// Positions from @p stamp every @p step seconds, @p count of them (the planner's
   /// horizon: 2 s steps; the local planners': 0.5 s).
   std::vector<Vec3> forecast(double stamp, double step, int count) const;
+  /// Fixes so far that were outliers (believed only as far as the gate).
+  std::uint64_t outliers() const { return outliers_; }
 
  private:
   using State = Eigen::Vector4d;
   using Covariance = Eigen::Matrix4d;
-  void predict_to(double stamp, State& x, Covariance& p) const;
+  static constexpr int kModels = 3;
+  struct Mode {
+    State x = State::Zero();
+    Covariance p = Covariance::Identity();
+  };
+  void start(const Vec3& position, const FixCovariance& covariance, double stamp);
+  /// A state carried @p dt seconds on by motion model @p model.
+  static void predict(int model, double dt, State& x, Covariance& p);
+  /// The @p weights' mean and spread of @p modes.
+  static Mode blend(const std::array<Mode, kModels>& modes, const std::array<double, kModels>& weights);
+  /// Every mode carried on to @p stamp by its own model.
+  std::array<Mode, kModels> carried(double stamp) const;
 
-  double acceleration_sigma_;
   bool started_ = false;
   double stamp_ = 0.0;
-  State x_ = State::Zero();
-  Covariance p_ = Covariance::Identity();
+  std::array<Mode, kModels> modes_{};
+  std::array<double, kModels> weight_{};
   double heading_ = 0.0;
+  std::uint64_t outliers_ = 0;
 };
 
 /// What fusion made of the frame sets it was given.
 struct FusionCounts {
   std::uint64_t triangulated = 0;  ///< Fixes from two or more cameras.
-  std::uint64_t from_size = 0;     ///< Fixes from one camera's range by size.
+  std::uint64_t from_ground = 0;   ///< Fixes from one camera, her middle's height over the ground.
+  std::uint64_t from_size = 0;     ///< Fixes from one camera's range by size (looking level).
   std::uint64_t unseen = 0;        ///< Frame sets in which no camera saw her.
+  std::uint64_t outliers = 0;      ///< Fixes the tracker found to be outliers.
 };
+
+/// "N triangulated, N from the ground, N from size (N outliers), N frame sets without her".
+std::string describe(const FusionCounts& counts);
 
 /// The master's actor: every frame set's rays (one per camera that saw her) make a fix
 /// (triangulated from two or more, else range from size), folded into the tracker; the
@@ -87,14 +134,14 @@ class ActorFusion {
   /// Cameras that saw her in the newest frame set.
   int seen_by() const { return seen_by_; }
   const ActorTracker& tracker() const { return tracker_; }
-  FusionCounts counts() const { return counts_; }
+  FusionCounts counts() const;
   /// @p count states from @p stamp every @p step s (body centre, heading); before the
   /// first fix, standing at @p fallback (where the call sheet puts her).
   std::vector<ActorState> forecast(double stamp, double step, int count, const Vec3& fallback) const;
 
  private:
   double actor_height_;
-  ActorTracker tracker_{1.0};  // camera fixes are precise (about 0.1 m): follow her turns quickly
+  ActorTracker tracker_;
   int seen_by_ = 0;
   FusionCounts counts_;
 };

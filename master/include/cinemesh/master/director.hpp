@@ -4,8 +4,10 @@
 /// quality score. The live camera's score decays exponentially while it is live,
 /// so that the film moves on; a camera that is not live recovers. A shot lasts at
 /// least min_shot_s and at most max_shot_s, except that losing the actor forces a
-/// cut at once.
+/// cut at once. A camera that another drone is foreseen to fly into the frame of
+/// before a shot's least length is passed over while a clear one sees her.
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -23,6 +25,8 @@ struct CameraView {
   int camera = 0;
   double quality = 0.0;     ///< Q_i in [0, 1] (shot_quality).
   bool sees_actor = false;  ///< The actor is in the frame and not hidden.
+  /// How long no other drone is foreseen in the frame [s] (infinity: none is).
+  double clear_ahead_s = std::numeric_limits<double>::infinity();
 };
 
 /// Q_i from what the frame shows: @p actor_visible the fraction of the actor seen
@@ -61,7 +65,8 @@ class Director {
   const std::vector<Cut>& cuts() const { return cuts_; }
 
  private:
-  /// The camera's score as the director weighs it now: its quality times its multiplier.
+  /// The camera's score as the director weighs it now: its quality times its multiplier,
+  /// and a fraction of that when a drone will spoil it before a shot's least length.
   double weighted(const CameraView& view) const;
   void cut_to(double t, const CameraView& view, bool forced);
   /// Adds the live camera's quality at this update to the shot's mean.

@@ -43,17 +43,12 @@ class ActorDetector {
 };
 
 /// The actor as one camera sees her: the ray to her middle and how sure the detector is.
-struct ActorSighting {
-  ActorRay ray;
-  double confidence = 0.0;
-};
-
 /// Detections less sure than this are not sightings.
 inline constexpr double kMinSightingConfidence = 0.2;
 
 /// The actor in @p bgr as the camera @p model at @p pose sees her, or nullopt (not in
 /// view, or not sure enough).
-std::optional<ActorSighting> sight_actor(const ActorDetector& detector, const CameraModel& model, const CameraPose& pose,
+std::optional<ActorRay> sight_actor(const ActorDetector& detector, const CameraModel& model, const CameraPose& pose,
                                          const cv::Mat& bgr);
 
 }  // namespace cinemesh

@@ -21,8 +21,14 @@ struct LocalPlannerConfig {
   double obstacle = 100.0;         ///< lambda of the obstacle cost.
   double occlusion = 20.0;         ///< lambda of the occlusion cost.
   double shot = 1.0;               ///< lambda_shot: pull towards the master's waypoints.
-  double separation = 20.0;        ///< lambda of keeping clear of the other drones and the actor.
-  double obstacle_margin = 1.0;    ///< epsilon: obstacle cost starts this far from a surface [m].
+  /// lambda of keeping clear of the other drones and the actor (at 20, two drones chasing
+  /// the footballer side by side closed to 0.7 m).
+  double separation = 40.0;
+  /// The drone's body (a Bebop 2 fits in a 0.25 m sphere): the distance field measures
+  /// from its centre, so the obstacle cost is taken on the world inflated by it, its
+  /// steep inside part starting where the body would touch [m].
+  double obstacle_clearance = 0.25;
+  double obstacle_margin = 1.0;    ///< epsilon: obstacle cost starts this far beyond the clearance [m].
   double occlusion_margin = 0.5;   ///< epsilon on the camera-actor segment [m].
   double separation_distance = 2.0;///< Stay at least this far from other drones' waypoints [m].
   double actor_clearance = 1.5;    ///< ... and from the actor's forecast (a runner can turn into us) [m].
