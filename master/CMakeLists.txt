@@ -22,7 +22,8 @@ target_link_libraries(cinemesh_fusion PUBLIC cinemesh_common PRIVATE cinemesh_wa
 
 # cinemesh_director: the live camera from the cameras' quality scores (paper, Sec. IV-C).
 add_library(cinemesh_director src/director.cpp)
-target_include_directories(cinemesh_director PUBLIC include)
+# The rules it follows are a scenario's (common/director_config.hpp, a plain struct).
+target_include_directories(cinemesh_director PUBLIC include ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(cinemesh_director PRIVATE cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)

@@ -98,6 +98,7 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 97.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
   EXPECT_EQ(m["cuts_published"], m["shots"]) << "every cut went out on cinemesh/cut";
+  EXPECT_EQ(m["shots_off_length"], 0) << "every shot 3-8 s but the forced ones";
   if (on_cameras) {
     EXPECT_EQ(m["actor_source"], "cameras");
     EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.3) << "while two or more cameras see her";

@@ -286,6 +286,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     d.reject_unknown_keys();
   }
   scenario.planner = read_planner(top.mapping("planner"));
+  {
+    YamlFields d = top.mapping("director");
+    DirectorConfig& director = scenario.director;
+    director.min_shot_s = d.number("min_shot_s", director.min_shot_s, 0.5, 600.0);
+    director.max_shot_s = d.number("max_shot_s", director.max_shot_s, 0.5, 3600.0);
+    if (director.max_shot_s < director.min_shot_s) d.fail("max_shot_s", "must be at least min_shot_s");
+    director.decay_s = d.number("decay_s", director.decay_s, 0.1, 600.0);
+    director.recovery_s = d.number("recovery_s", director.recovery_s, 0.1, 600.0);
+    d.reject_unknown_keys();
+  }
 
   const double script_end = ActorScript(scenario.actor, 0.0).end_time();
   const bool erratic = scenario.actor.mode == ActorSpec::Mode::Erratic;

@@ -48,6 +48,13 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(s.planner.weights.diversity, 1.0);
   EXPECT_DOUBLE_EQ(s.duration, 5.0);  // the end of the script
   EXPECT_EQ(s.drones.count, 2);
+  EXPECT_DOUBLE_EQ(s.director.min_shot_s, 3.0);  // the director's defaults
+  EXPECT_DOUBLE_EQ(s.director.max_shot_s, 8.0);
+  const Scenario cut = parse_scenario(kValid + "director: {min_shot_s: 2, max_shot_s: 5, decay_s: 3}\n", "test.yaml");
+  EXPECT_DOUBLE_EQ(cut.director.min_shot_s, 2.0);
+  EXPECT_DOUBLE_EQ(cut.director.max_shot_s, 5.0);
+  EXPECT_DOUBLE_EQ(cut.director.decay_s, 3.0);
+  EXPECT_DOUBLE_EQ(cut.director.recovery_s, 2.0);
 }
 
 TEST(Scenario, DroneDynamicsDefaultToTheBebopAndCanBeSet) {
@@ -145,6 +152,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line}]\n",
                 "planner.priors: action_line and region priors are relative to the actor's heading: they need "
                 "lattice.frame: heading"},
+        BadCase{"  weights: {collision: 4}\n", "  weights: {collision: 4}\ndirector: {min_shot_s: 5, max_shot_s: 4}\n",
+                "director.max_shot_s: must be at least min_shot_s"},
+        BadCase{"  weights: {collision: 4}\n", "  weights: {collision: 4}\ndirector: {shot: 4}\n", "director.shot: unknown key"},
+        BadCase{"  weights: {collision: 4}\n", "  weights: {collision: 4}\ndirector: {decay_s: 0}\n",
+                "director.decay_s: expected a number in [0.1, 600]"},
         BadCase{"", "name: [unclosed", "(syntax)"},
         BadCase{"", "", "the file is empty"}),
     [](const ::testing::TestParamInfo<BadCase>& param) { return "case" + std::to_string(param.index); });

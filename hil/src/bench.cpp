@@ -97,7 +97,9 @@ nlohmann::json to_json(const BenchMetrics& m) {
            }()},
           {"shots", m.film ? nlohmann::json(m.film->cuts.size()) : nlohmann::json()},
           {"live_actor_visible_pct", m.film ? nlohmann::json(m.film->live_actor_visible_pct) : nlohmann::json()},
-          {"live_other_drone_pct", m.film ? nlohmann::json(m.film->live_other_drone_pct) : nlohmann::json()}};
+          {"live_other_drone_pct", m.film ? nlohmann::json(m.film->live_other_drone_pct) : nlohmann::json()},
+          {"forced_cuts", m.film ? nlohmann::json(m.film->forced_cuts) : nlohmann::json()},
+          {"shots_off_length", m.film ? nlohmann::json(m.film->shots_off_length) : nlohmann::json()}};
 }
 
 Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> airframes, BenchConfig config)
@@ -130,7 +132,7 @@ void Bench::start_shoot() {
   shoot_start_ = time_;
   if (config_.render) {
     film_ = std::make_unique<Film>(config_.video_dir, drone_count(), config_.frame_rate,
-                                   cv::Size(config_.camera.width, config_.camera.height));
+                                   cv::Size(config_.camera.width, config_.camera.height), scenario_.director);
     film_->pin(pinned_camera_);
   }
 }

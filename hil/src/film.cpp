@@ -124,7 +124,16 @@ FilmFigures Film::finish(double t) {
   }
   live_video_.release();
   tiled_video_.release();
-  return {cuts_, percent(live_actor_, live_frames_), percent(live_other_drone_, live_frames_)};
+  FilmFigures figures{cuts_, percent(live_actor_, live_frames_), percent(live_other_drone_, live_frames_), 0, 0};
+  const DirectorConfig& rules = director_.config();
+  for (std::size_t s = 0; s < cuts_.size(); ++s) {
+    const Cut& c = cuts_[s];
+    if (c.forced) ++figures.forced_cuts;
+    if (c.forced || c.pinned || s + 1 == cuts_.size()) continue;
+    const double length = c.end_s - c.start_s;
+    if (length < rules.min_shot_s - 1e-6 || length > rules.max_shot_s + 1e-6) ++figures.shots_off_length;
+  }
+  return figures;
 }
 
 }  // namespace cinemesh::hil

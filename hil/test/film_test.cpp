@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -42,6 +43,9 @@ TEST(Film, CutsTheCamerasIntoVideosASheetAndACsv) {
     EXPECT_GE(c.end_s - c.start_s, 3.0 - 1e-9);
     EXPECT_LE(c.end_s - c.start_s, 8.0 + 1e-9);
   }
+  EXPECT_EQ(figures.shots_off_length, 0);
+  EXPECT_EQ(figures.forced_cuts, static_cast<int>(std::count_if(figures.cuts.begin(), figures.cuts.end(),
+                                                                [](const Cut& c) { return c.forced; })));
   EXPECT_EQ(figures.cuts.back().camera, 1) << "camera 0 lost her at 12 s";
   EXPECT_DOUBLE_EQ(figures.live_actor_visible_pct, 100.0);
   for (const char* file : {"live_cut.mp4", "cameras.mp4", "shots.png", "cuts.csv"}) {

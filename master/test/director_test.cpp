@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <functional>
 
@@ -43,6 +45,24 @@ TEST(Director, ABetterCameraWaitsForTheMinimumShot) {
   EXPECT_NEAR(cuts[0].end_s, 3.0, 1e-9);
   EXPECT_EQ(cuts[1].camera, 1);
   EXPECT_DOUBLE_EQ(cuts[0].score, 0.5);
+}
+
+TEST(Director, PassesOverACameraADroneWillFlyIntoBeforeTheShortestShot) {
+  // Camera 1 sees her best, but another drone is foreseen in its frame within 1 s;
+  // camera 2, nearly as good and clear, gets the shot. Once camera 1 is clear it wins
+  // at the next cut.
+  Director director;
+  const auto cuts = direct(director, 7.0, [](double t) {
+    const double drone_in_one = t < 3.0 ? 1.0 : std::numeric_limits<double>::infinity();
+    return std::vector<CameraView>{{0, 0.3, true}, {1, 1.0, true, drone_in_one}, {2, 0.8, true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 2);
+  EXPECT_NEAR(cuts[0].end_s, 3.0, 1e-9);
+  EXPECT_EQ(cuts[1].camera, 1);
+  // A spoilt camera is still better than none.
+  Director alone;
+  EXPECT_EQ(alone.update(0.0, {{0, 0.9, true, 0.5}, {1, 0.9, false}}), 0);
 }
 
 TEST(Director, APinnedCameraStaysLivePastTheLongestShotUntilReleased) {

@@ -4,6 +4,7 @@
 /// the planner parameters. YAML, validated on load; the format is documented in
 /// `scenarios/README.md`.
 
+#include "cinemesh/common/director_config.hpp"
 #include "cinemesh/common/obstacles.hpp"
 #include "cinemesh/common/planner_config.hpp"
 
@@ -91,6 +92,7 @@ struct Scenario {
   ActorSpec actor;
   DronesSpec drones;
   PlannerConfig planner;
+  DirectorConfig director;  ///< The live cut's shot lengths and score time constants.
   double duration = 0.0;    ///< Length of the shoot [s]; defaults to the end of the actor's script.
 };
 

@@ -28,6 +28,10 @@ struct FilmFigures {
   std::vector<Cut> cuts;
   double live_actor_visible_pct = 0.0;
   double live_other_drone_pct = 0.0;
+  int forced_cuts = 0;       ///< Shots ended early: the camera lost the actor, or the operator pinned another.
+  /// Shots outside the director's [min_shot_s, max_shot_s] that were neither forced nor
+  /// pinned, the film's last (the shoot's end cuts it) left out: 0 when the rules held.
+  int shots_off_length = 0;
 };
 
 /// A camera's view as the director scores it, from its frame alone: the actor as the

@@ -7,18 +7,13 @@
 /// cut at once. A camera that another drone is foreseen to fly into the frame of
 /// before a shot's least length is passed over while a clear one sees her.
 
+#include "cinemesh/common/director_config.hpp"
+
 #include <limits>
 #include <optional>
 #include <vector>
 
 namespace cinemesh {
-
-struct DirectorConfig {
-  double min_shot_s = 3.0;
-  double max_shot_s = 8.0;
-  double decay_s = 4.0;     ///< Time constant of the live camera's decay.
-  double recovery_s = 2.0;  ///< Time constant of an idle camera's recovery to its full score.
-};
 
 /// One camera's view at one instant.
 struct CameraView {
@@ -59,6 +54,7 @@ class Director {
   /// pinned shot going on until the rules cut it).
   void pin(std::optional<int> camera) { pinned_ = camera; }
   std::optional<int> pinned() const { return pinned_; }
+  const DirectorConfig& config() const { return config_; }
   /// Closes the last shot at @p t and returns every shot.
   std::vector<Cut> finish(double t);
   /// The shots so far (the live one not included).
