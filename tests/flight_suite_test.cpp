@@ -93,9 +93,9 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   if (drones == 3) {
     EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
   }
-  // The director's live camera shows the actor (target 98 %: narrow-gap with 3 drones
-  // gives 97.3-98.1 % from run to run, docs/targets.md); its other-drone share is reported.
-  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 97.0);
+  // The director's live camera: the actor in it, another drone not (issue 6's targets).
+  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
+  EXPECT_LE(m["live_other_drone_pct"].get<double>(), 2.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
   EXPECT_EQ(m["cuts_published"], m["shots"]) << "every cut went out on cinemesh/cut";
   EXPECT_EQ(m["shots_off_length"], 0) << "every shot 3-8 s but the forced ones";

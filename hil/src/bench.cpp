@@ -254,7 +254,8 @@ void Bench::shoot_frames() {
                                     : (std::cos(actor.heading) * to_camera.x() + std::sin(actor.heading) * to_camera.y()) /
                                           std::hypot(to_camera.x(), to_camera.y());
       views.push_back(view_from_frame(static_cast<int>(i), frames_[i], detector_, from_front));
-      views.back().clear_ahead_s = foreseen_clear_s(config_.camera, i, states, actor, config_.visible_drone_range);
+      views.back().clear_ahead_s = std::min(views.back().clear_ahead_s,
+                                            foreseen_clear_s(config_.camera, i, states, actor, config_.visible_drone_range));
     }
     if (!airborne(states[i]) || !shooting()) continue;
     ++airborne_frames_[i];

@@ -48,6 +48,7 @@ CameraView view_from_frame(int camera, const cv::Mat& frame, const ActorDetector
   const double drone_share = static_cast<double>(cv::countNonZero(drones)) / static_cast<double>(frame.total());
   const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
   view.quality = shot_quality(actor ? actor->confidence : 0.0, drone_share, prior_cost);
+  if (drone_share > 0.0) view.clear_ahead_s = 0.0;  // spoilt already
   return view;
 }
 

@@ -37,7 +37,8 @@ struct FilmFigures {
 /// A camera's view as the director scores it, from its frame alone: the actor as the
 /// detector finds her, the share of the image other drones cover, and the prior
 /// (0 seen from the front, 1 from behind: @p from_front is the cosine of the angle
-/// between her heading and the direction from her to the camera).
+/// between her heading and the direction from her to the camera). A frame with a drone
+/// in it is clear for 0 s.
 CameraView view_from_frame(int camera, const cv::Mat& frame, const ActorDetector& detector, double from_front);
 
 class Film {

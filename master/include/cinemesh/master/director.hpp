@@ -20,7 +20,8 @@ struct CameraView {
   int camera = 0;
   double quality = 0.0;     ///< Q_i in [0, 1] (shot_quality).
   bool sees_actor = false;  ///< The actor is in the frame and not hidden.
-  /// How long no other drone is foreseen in the frame [s] (infinity: none is).
+  /// How long no other drone is foreseen in the frame [s] (infinity: none is; 0: one is
+  /// in it now).
   double clear_ahead_s = std::numeric_limits<double>::infinity();
 };
 
