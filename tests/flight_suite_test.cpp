@@ -256,8 +256,11 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   EXPECT_EQ(m["dds_security"], true);
   EXPECT_TRUE(m["rejected_messages"].empty()) << m["rejected_messages"].dump();
   EXPECT_TRUE(std::filesystem::exists(secure_dir / "keys" / "permissions.p7s"));
-  // Lock-step: encryption and access control change nothing of what is flown.
-  EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(open_dir))), "");
+  // Lock-step: encryption and access control change nothing of what is flown. Within
+  // 2 %: on a loaded machine a camera frame can reach its drone a tick late, and the
+  // master then fuses that frame set from one camera (measured: the closest drone pair
+  // 5.42 m against 5.35 m, three of these flights at once on two cores).
+  EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(open_dir)), 0.02), "");
 }
 
 // ---- the mesh -----------------------------------------------------------------

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 namespace cinemesh::hil {
@@ -11,6 +12,7 @@ namespace {
 
 constexpr int kShift = 4;  // sub-pixel bits for OpenCV's polygon fill
 constexpr double kScale = 1 << kShift;
+constexpr int kSphereOutline = 64;  // corners of a sphere's outline polygon
 constexpr int kCylinderSides = 12;
 constexpr double kDrawDistance = 150.0;  // bodies farther than this are not drawn [m]
 const cv::Scalar kTrunk{40, 70, 100};
@@ -146,13 +148,25 @@ void CameraRenderer::draw_ground(const CameraFrame& frame, cv::Mat& image) const
 
 void CameraRenderer::draw(const Solid& solid, const CameraFrame& frame, cv::Mat& image) const {
   if (solid.sphere) {
+    // Its outline: the circle where the lines of sight graze it, filled as a polygon. Off
+    // the optical axis a sphere's image is an ellipse, and one beside the camera reaches
+    // into view: a circle about its projected centre drew such a crown over the whole image.
     const Vec3 c = frame.to_camera(solid.sphere->center);
-    if (c.z() < model_.near + solid.sphere->radius) return;  // the camera is inside or right at it
-    const cv::Point2d centre(model_.width / 2.0 + model_.fx() * c.x() / c.z(), model_.height / 2.0 + model_.fy() * c.y() / c.z());
-    const double radius = model_.fx() * solid.sphere->radius / std::sqrt(c.z() * c.z() - solid.sphere->radius * solid.sphere->radius);
-    if (std::abs(centre.x) > 1e5 || std::abs(centre.y) > 1e5 || radius > 1e5) return;
-    cv::circle(image, cv::Point(static_cast<int>(centre.x * kScale), static_cast<int>(centre.y * kScale)),
-               static_cast<int>(radius * kScale), shade(solid.colour, Vec3::UnitZ() * 0.6), cv::FILLED, cv::LINE_8, kShift);
+    const double d = c.norm();
+    const double r = solid.sphere->radius;
+    if (d <= r + model_.near) return;  // the camera is inside or right at it
+    const Vec3 axis = c / d;
+    const Vec3 middle = c * (1.0 - r * r / (d * d));
+    const double rim = r * std::sqrt(d * d - r * r) / d;
+    const Vec3 side = axis.cross(std::abs(axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).normalized();
+    const Vec3 up = axis.cross(side);
+    std::vector<Vec3> outline;
+    outline.reserve(kSphereOutline);
+    for (int k = 0; k < kSphereOutline; ++k) {
+      const double angle = 2.0 * std::numbers::pi * k / kSphereOutline;
+      outline.push_back(middle + rim * (std::cos(angle) * side + std::sin(angle) * up));
+    }
+    fill(model_, outline, shade(solid.colour, Vec3::UnitZ() * 0.6), image);
     return;
   }
   std::vector<Vec3> camera_face;
