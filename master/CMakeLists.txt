@@ -15,7 +15,7 @@ target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_w
 # operations may be executed unconditionally; nothing here reads errno or FP traps.
 target_compile_options(cinemesh_planner PRIVATE -fno-math-errno -fno-trapping-math)
 
-# cinemesh_fusion: the actor from the cameras' rays (triangulation, range from size) and her filter and forecast.
+# cinemesh_fusion: the actor from the cameras' rays (triangulation, range from the ground or size) and her filter and forecast.
 add_library(cinemesh_fusion src/actor_fusion.cpp)
 target_include_directories(cinemesh_fusion PUBLIC include)
 target_link_libraries(cinemesh_fusion PUBLIC cinemesh_common PRIVATE cinemesh_warnings)

@@ -10,4 +10,5 @@ gtest_discover_tests(planner_tests)
 # The actor's fusion and forecast, and the director, on synthetic inputs.
 add_executable(fusion_director_tests actor_fusion_test.cpp director_test.cpp)
 target_link_libraries(fusion_director_tests PRIVATE cinemesh_fusion cinemesh_director GTest::gtest_main cinemesh_warnings)
+target_compile_definitions(fusion_director_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(fusion_director_tests)

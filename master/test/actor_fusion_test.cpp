@@ -3,6 +3,9 @@
 
 #include "cinemesh/master/actor_fusion.hpp"
 
+#include "cinemesh/common/actor_script.hpp"
+#include "cinemesh/common/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -143,6 +146,25 @@ TEST(ActorTracker, SeesAStopAndAStartWithinAboutASecond) {
       EXPECT_LT((tracker.forecast(t, 2.0, 2)[1] - walk(t + 2.0)).norm(), 0.6);
     }
   }
+}
+
+TEST(ActorTracker, NoMotionForecastMeetsAnRmsTargetOnARectangleWalk) {
+  // The 2 s forecast from her true position and velocity (no filter at all), every 0.2 s
+  // of open-field's rectangle: the few forecasts made just before a right-angle turn or
+  // a stop dominate the RMS; the mean miss is small. Hence forecast_2s_error_m is the
+  // mean (docs/targets.md).
+  const Scenario scenario = load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/open-field.yaml");
+  const ActorScript script(scenario.actor, scenario.duration);
+  double sum = 0.0, squares = 0.0;
+  int n = 0;
+  for (double t = 0.0; t + 2.0 <= script.end_time() + 1e-9; t += 0.2, ++n) {
+    const ActorState now = script.state_at(t);
+    const double miss = (now.position + 2.0 * now.velocity - script.state_at(t + 2.0).position).norm();
+    sum += miss;
+    squares += miss * miss;
+  }
+  EXPECT_NEAR(std::sqrt(squares / n), 0.87, 0.02) << "RMS";
+  EXPECT_NEAR(sum / n, 0.32, 0.02) << "mean";
 }
 
 TEST(ActorTracker, ABadFixMovesTheEstimateLittle) {
