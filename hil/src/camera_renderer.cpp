@@ -164,7 +164,7 @@ void CameraRenderer::draw(const Solid& solid, const CameraFrame& frame, cv::Mat&
     outline.reserve(kSphereOutline);
     for (int k = 0; k < kSphereOutline; ++k) {
       const double angle = 2.0 * std::numbers::pi * k / kSphereOutline;
-      outline.push_back(middle + rim * (std::cos(angle) * side + std::sin(angle) * up));
+      outline.emplace_back(middle + rim * (std::cos(angle) * side + std::sin(angle) * up));
     }
     fill(model_, outline, shade(solid.colour, Vec3::UnitZ() * 0.6), image);
     return;
