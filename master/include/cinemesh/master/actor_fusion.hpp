@@ -121,8 +121,9 @@ struct FusionCounts {
 std::string describe(const FusionCounts& counts);
 
 /// The master's actor: every frame set's rays (one per camera that saw her) make a fix
-/// (triangulated from two or more, else range from size), folded into the tracker; the
-/// planners get forecasts of her body centre from it.
+/// (triangulated from two or more, else one camera's range from the ground or size),
+/// with its spread, folded into the tracker; the planners get forecasts of her body
+/// centre from it.
 class ActorFusion {
  public:
   /// @p actor_height: her height [m] (the call sheet's), for range from size and her middle.
