@@ -24,10 +24,7 @@ using hil::DynamicScene;
 
 /// A camera @p distance m from the actor at @p bearing, @p height m up, looking at her middle.
 CameraPose looking_at(const Vec3& actor_middle, double distance, double bearing, double height) {
-  const Vec3 position = actor_middle + Vec3(distance * std::cos(bearing), distance * std::sin(bearing), height);
-  const Vec3 to_actor = actor_middle - position;
-  return CameraPose{position, std::atan2(to_actor.y(), to_actor.x()),
-                    std::atan2(to_actor.z(), std::hypot(to_actor.x(), to_actor.y())), 0.0};
+  return aimed_at(actor_middle + Vec3(distance * std::cos(bearing), distance * std::sin(bearing), height), actor_middle);
 }
 
 struct Shot {

@@ -25,6 +25,11 @@ std::optional<cv::Point2d> project(const CameraModel& model, const CameraPose& p
   return cv::Point2d(model.width / 2.0 + model.fx() * c.x() / c.z(), model.height / 2.0 + model.fy() * c.y() / c.z());
 }
 
+CameraPose aimed_at(const Vec3& position, const Vec3& target) {
+  const Vec3 to = target - position;
+  return CameraPose{position, std::atan2(to.y(), to.x()), std::atan2(to.z(), std::hypot(to.x(), to.y())), 0.0};
+}
+
 bool in_view(const CameraModel& model, const CameraPose& pose, const Vec3& world) {
   const auto pixel = project(model, pose, world);
   return pixel && pixel->x >= 0.0 && pixel->x < model.width && pixel->y >= 0.0 && pixel->y < model.height;

@@ -33,8 +33,7 @@ double foreseen_clear_s(const CameraModel& camera, std::size_t i, const std::vec
                         const ActorState& actor, double visible_range) {
   for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
     const Vec3 from = states[i].position + states[i].velocity * ahead;
-    const Vec3 to = actor.position + actor.velocity * ahead - from;
-    const CameraPose pose{from, std::atan2(to.y(), to.x()), std::atan2(to.z(), std::hypot(to.x(), to.y())), 0.0};
+    const CameraPose pose = aimed_at(from, actor.position + actor.velocity * ahead);
     for (std::size_t j = 0; j < states.size(); ++j) {
       if (j == i || !airborne(states[j])) continue;
       const Vec3 other = states[j].position + states[j].velocity * ahead;

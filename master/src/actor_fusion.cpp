@@ -290,21 +290,16 @@ void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
     ++counts_.triangulated;
   } else if (rays.size() == 1) {
     const ActorRay& ray = rays.front();
-    if (const std::optional<Vec3> grounded = range_from_ground(ray, actor_height_)) {
-      const double range = (*grounded - ray.origin).norm();
-      const double depression = -ray.direction.normalized().z();
-      tracker_.update(*grounded,
-                      along_line_of_sight(ray.direction, (kAlongSigma + range * kRayAngleSigma / depression) / sureness(ray),
-                                          (kAcrossSigma + kAcrossSigmaPerMetre * range) / sureness(ray)),
-                      stamp);
-      ++counts_.from_ground;
-    } else if (const std::optional<Vec3> sized = range_from_size(ray, actor_height_)) {
-      const double range = (*sized - ray.origin).norm();
-      tracker_.update(*sized,
-                      along_line_of_sight(ray.direction, (kAlongSigma + kAlongSigmaPerMetre * range) / sureness(ray),
-                                          (kAcrossSigma + kAcrossSigmaPerMetre * range) / sureness(ray)),
-                      stamp);
-      ++counts_.from_size;
+    std::optional<Vec3> one = range_from_ground(ray, actor_height_);
+    const bool grounded = one.has_value();
+    if (!grounded) one = range_from_size(ray, actor_height_);
+    if (one) {
+      const double range = (*one - ray.origin).norm();
+      const double along = grounded ? kAlongSigma + range * kRayAngleSigma / -ray.direction.normalized().z()
+                                    : kAlongSigma + kAlongSigmaPerMetre * range;
+      const double across = kAcrossSigma + kAcrossSigmaPerMetre * range;
+      tracker_.update(*one, along_line_of_sight(ray.direction, along / sureness(ray), across / sureness(ray)), stamp);
+      ++(grounded ? counts_.from_ground : counts_.from_size);
     }
   } else if (rays.empty()) {
     ++counts_.unseen;

@@ -41,6 +41,10 @@ struct CameraFrame {
   Vec3 to_camera(const Vec3& world) const;
 };
 
+/// A camera at @p position whose heading and tilt put @p target in the image's middle
+/// (no pan).
+CameraPose aimed_at(const Vec3& position, const Vec3& target);
+
 /// The pixel of a world point, if it is in front of the camera (it may lie outside the image).
 std::optional<cv::Point2d> project(const CameraModel& model, const CameraPose& pose, const Vec3& world);
 
