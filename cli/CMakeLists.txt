@@ -7,6 +7,7 @@ add_executable(cinemesh
   bench_command.cpp
   keys_command.cpp
   main.cpp
+  mission_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
   cinemesh_autopilot cinemesh_dds CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json cinemesh_warnings)

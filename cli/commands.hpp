@@ -38,6 +38,9 @@ int run_hil_bench(bool json, bool quick);
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 
+/// `cinemesh mission ACTION [DRONE]`: the operator's mission commands and status over DDS.
+Runner add_mission_command(CLI::App& app);
+
 /// `cinemesh keys init DIR`: the DDS Security credentials of a secure team.
 Runner add_keys_command(CLI::App& app);
 

@@ -94,8 +94,11 @@ struct Publishes {
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
   if (identity == "bench") return {{kClock, kHeartbeat, kCut}, {}};
-  if (identity == "ground") return {{kOperator, kHeartbeat}, {}};  // only the operator changes the settings
-  if (identity == "master" || identity.rfind("standby-", 0) == 0) return {{kPlan, kActor, kSettings, kTickDone, kHeartbeat}, {}};
+  // Only the operator changes the settings and commands the mission.
+  if (identity == "ground") return {{kOperator, kMissionCommand, kHeartbeat}, {}};
+  if (identity == "master" || identity.rfind("standby-", 0) == 0) {
+    return {{kPlan, kActor, kSettings, kMission, kTickDone, kHeartbeat}, {}};
+  }
   return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation, kCamera}};
 }
 

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   // Each subcommand's name and what runs it; the desktop build adds the bench's.
   std::map<std::string, cli::Runner> commands{{"bench", cli::add_bench_command(app)},
                                               {"bebop", cli::add_bebop_command(app)},
-                                              {"keys", cli::add_keys_command(app)}};
+                                              {"keys", cli::add_keys_command(app)},
+                                              {"mission", cli::add_mission_command(app)}};
 #ifdef CINEMESH_WITH_BENCH
   commands.emplace("bebop-emulator", cli::add_bebop_emulator_command(app));
   commands.emplace("plan", cli::add_plan_command(app));

@@ -628,7 +628,6 @@ int run_distributed(const RunOptions& o) {
   }
   if (mesh) bench_args.insert(bench_args.end(), {"--listen", bench_address});
   if (o.realtime) bench_args.emplace_back("--realtime");
-  if (o.duration > 0.0) bench_args.insert(bench_args.end(), {"--duration", fmt::format("{}", o.duration)});
   if (o.no_video) bench_args.emplace_back("--no-video");
   // With the ground station a person watches: lock-step at real time unless told otherwise.
   const double pace = o.pace >= 0.0 ? o.pace : (o.ground ? 1.0 : 0.0);
@@ -656,7 +655,9 @@ int run_distributed(const RunOptions& o) {
     std::cerr << "run: ground station at " << log.substr(from, log.find_first_of(" \n", from) - from) << "\n";
   }
   std::vector<std::string> planner_args = common;
-  planner_args.insert(planner_args.end(), {"--actor", o.actor});
+  // The mission runs in the planners; a bench run flies it without an operator.
+  planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", "automatic"});
+  if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
   start_node("master", node_command("master", "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
@@ -672,12 +673,20 @@ int run_distributed(const RunOptions& o) {
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
+  std::optional<Child> land_all;  // the first Ctrl-C's `cinemesh mission land-all`
   std::size_t shown = 0;
   double bench_time = -1.0;  // the bench's clock in its newest progress line
   while (!reap(children[0], false)) {
     if (g_interrupted > forwarded) {
-      kill(children[0].pid, SIGINT);  // the bench lands the drones, then ends the run
       forwarded = g_interrupted;
+      if (forwarded == 1) {  // the operator's land-all, as `cinemesh mission` sends it; the run ends when they are down
+        std::cerr << "\nrun: interrupted: land-all sent to the mission (interrupt again to stop at once)\n";
+        std::vector<std::string> args{"mission", "land-all", "--sender", "cinemesh-run"};
+        args.insert(args.end(), common.begin() + 4, common.end());  // --domain, --dds-config[, --keys]
+        land_all = spawn("land-all", command("bench", bin / "cinemesh", args), logs / "land-all.log");
+      } else {
+        kill(children[0].pid, SIGINT);  // the bench stops at once
+      }
     }
     // Show the bench's progress lines.
     const std::string log = read_file(logs / "hil.log");

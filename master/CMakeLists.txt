@@ -26,6 +26,11 @@ add_library(cinemesh_director src/director.cpp)
 target_include_directories(cinemesh_director PUBLIC include ${PROJECT_SOURCE_DIR}/common/include)
 target_link_libraries(cinemesh_director PRIVATE cinemesh_warnings)
 
+# cinemesh_mission: the mission controller (phases, preflight, the operator's commands).
+add_library(cinemesh_mission src/mission_controller.cpp)
+target_include_directories(cinemesh_mission PUBLIC include)
+target_link_libraries(cinemesh_mission PUBLIC cinemesh_common PRIVATE fmt::fmt cinemesh_warnings)
+
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
@@ -46,6 +51,6 @@ endif()
 # cinemesh-master: the planner as a DDS node.
 if(CINEMESH_WITH_NODES)
   add_executable(cinemesh-master node/master_main.cpp)
-  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
+  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_mission cinemesh_dds CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
   install(TARGETS cinemesh-master RUNTIME DESTINATION bin)
 endif()

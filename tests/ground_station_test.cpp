@@ -79,6 +79,7 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
     cameras.push_back(std::make_unique<dds::Writer<cinemesh_msg_CameraImage>>(team.participant, team.camera, camera_qos));
   }
   const dds::Reader<cinemesh_msg_OperatorSettings> wanted(team.participant, team.operator_settings, team.operator_qos);
+  const dds::Reader<cinemesh_msg_MissionCommand> commands(team.participant, team.mission_command, team.command_qos);
   settings.write(msg::to_message(msg::PlannerSettings{0, 1, 0, "scenario", {}, 0.0}));
 
   // The team: a clock, drone states and camera images, 50 times a second.
@@ -87,7 +88,7 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
     const msg::CameraImage image{0, 0.0, {0xFF, 0xD8, 0xFF, 0xD9}};
     for (std::uint64_t tick = 0; flying; ++tick) {
       const double t = 0.02 * static_cast<double>(tick);
-      clock.write(cinemesh_msg_SimClock{tick, t, 0.02, 0.0, 2, {}, {}});
+      clock.write(cinemesh_msg_SimClock{tick, t, 0.02, false, 0, {}, {}});
       for (int i = 0; i < 3; ++i) {
         states[static_cast<std::size_t>(i)]->write(msg::to_message(msg::DroneState{i, t, Vec3(i, 0, 3), Vec3::Zero(), 0.0, 3, 90, 0}));
         msg::CameraImage mine = image;
@@ -169,6 +170,25 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
   EXPECT_NE(missing->body.find("no such page: /no/such/page"), std::string::npos) << missing->body;
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(wanted.take([](const cinemesh_msg_OperatorSettings&) {}), 0) << "the refused land-alls sent nothing";
+  EXPECT_EQ(commands.take([](const cinemesh_msg_MissionCommand&) {}), 0) << "the refused land-alls sent no command";
+  // An accepted land-all goes to the mission as a command from the operator.
+  const auto land_all = probe.Post("/api/land-all", "{}", "application/json");
+  ASSERT_TRUE(land_all);
+  EXPECT_EQ(land_all->status, 200) << land_all->body;
+  const auto bad_command = probe.Post("/api/mission", R"({"command": "land", "drone": 9})", "application/json");
+  ASSERT_TRUE(bad_command);
+  EXPECT_EQ(bad_command->status, 422) << bad_command->body;
+  int land_alls = 0;
+  const auto command_deadline = std::chrono::steady_clock::now() + 5s;
+  while (land_alls == 0 && std::chrono::steady_clock::now() < command_deadline) {
+    commands.take([&](const cinemesh_msg_MissionCommand& m) {
+      EXPECT_EQ(m.command, static_cast<int>(MissionCommandKind::LandAll));
+      EXPECT_STREQ(m.sender, "tester");
+      ++land_alls;
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(land_alls, 1);
 }
 
 }  // namespace

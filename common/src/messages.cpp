@@ -92,7 +92,7 @@ std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, c
     return std::nullopt;
   }
   return DroneState{m.drone,         m.stamp, vec(m.position), vec(m.velocity), m.yaw, m.flying_state, m.battery_percent,
-                    m.failsafe};
+                    m.failsafe,    m.position_fix};
 }
 
 std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why) {
@@ -210,13 +210,18 @@ void copy_string(const std::string& text, char* buffer, std::size_t capacity) {
   buffer[length] = '\0';
 }
 
-ShotSettings settings_from(const cinemesh_msg_CostWeights& w, const cinemesh_msg_ShotRules& r, long pinned, bool land_all) {
+bool planner_id(long planner, std::string& why) {
+  if (planner >= 0 && planner <= static_cast<long>(kMaxPlanDrones)) return true;
+  why = "planner " + std::to_string(planner) + " is neither the master (0) nor a drone's standby";
+  return false;
+}
+
+ShotSettings settings_from(const cinemesh_msg_CostWeights& w, const cinemesh_msg_ShotRules& r, long pinned) {
   ShotSettings s;
   s.weights = {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
   s.rules = {r.no_overhead, r.no_overhead_max_phi, r.action_line, static_cast<int>(r.action_line_side), r.preferred_distance,
              r.distance};
   s.pinned_camera = static_cast<int>(pinned);
-  s.land_all = land_all;
   return s;
 }
 
@@ -228,7 +233,6 @@ void put_settings(const ShotSettings& s, Message& m) {
   m.weights = {w.diversity, w.collision, w.visibility, w.obstacle, w.occlusion, w.prior};
   m.rules = {r.no_overhead, r.no_overhead_max_phi, r.action_line, r.action_line_side, r.preferred_distance, r.distance};
   m.pinned_camera = s.pinned_camera;
-  m.land_all = s.land_all;
 }
 
 // Every number finite (the ranges are check_shot_settings()'s).
@@ -251,7 +255,7 @@ std::optional<OperatorSettings> accept(const cinemesh_msg_OperatorSettings& m, s
   OperatorSettings out;
   out.counter = m.counter;
   out.wall_stamp = m.wall_stamp;
-  out.settings = settings_from(m.weights, m.rules, m.pinned_camera, m.land_all);
+  out.settings = settings_from(m.weights, m.rules, m.pinned_camera);
   if (!printable(m.operator_name, sizeof m.operator_name, "operator_name", why, out.operator_name)) return std::nullopt;
   if (!finite_settings(out.settings, why)) return std::nullopt;
   if (!std::isfinite(m.wall_stamp)) {
@@ -267,18 +271,142 @@ std::optional<PlannerSettings> accept(const cinemesh_msg_PlannerSettings& m, std
   out.version = m.version;
   out.operator_counter = m.operator_counter;
   out.stamp = m.stamp;
-  out.settings = settings_from(m.weights, m.rules, m.pinned_camera, m.land_all);
+  out.settings = settings_from(m.weights, m.rules, m.pinned_camera);
   if (!printable(m.changed_by, sizeof m.changed_by, "changed_by", why, out.changed_by)) return std::nullopt;
   if (!finite_settings(out.settings, why)) return std::nullopt;
   if (!std::isfinite(m.stamp)) {
     why = "stamp is not finite";
     return std::nullopt;
   }
-  if (m.planner < 0 || m.planner > static_cast<int>(kMaxPlanDrones)) {
-    why = "planner " + std::to_string(m.planner) + " is neither the master (0) nor a drone's standby";
+  if (!planner_id(m.planner, why)) return std::nullopt;
+  return out;
+}
+
+std::string planner_name(int planner) { return planner == 0 ? std::string("master") : "standby-" + std::to_string(planner - 1); }
+
+namespace {
+
+// A command's number and the drone it names (-1: none; else a drone id).
+bool command_fields(long command, long drone, std::string& why, MissionCommandKind& kind) {
+  const std::optional<MissionCommandKind> known = mission_command_of(static_cast<int>(command));
+  if (!known) {
+    why = "command " + std::to_string(command) + " is not a mission command (0.." + std::to_string(kMissionCommandCount - 1) + ")";
+    return false;
+  }
+  if (drone < -1 || drone >= static_cast<long>(kMaxPlanDrones)) {
+    why = "drone " + std::to_string(drone) + " is neither -1 nor a drone id";
+    return false;
+  }
+  kind = *known;
+  return true;
+}
+
+}  // namespace
+
+std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::string& why) {
+  MissionState out;
+  if (!planner_id(m.planner, why)) return std::nullopt;
+  const std::optional<MissionPhase> phase = mission_phase_of(m.phase);
+  if (!phase) {
+    why = "phase " + std::to_string(m.phase) + " is not a mission phase (0.." + std::to_string(kMissionPhaseCount - 1) + ")";
+    return std::nullopt;
+  }
+  for (double v : {m.stamp, m.phase_start, m.shoot_start, m.shoot_duration, m.wall_stamp}) {
+    if (!std::isfinite(v)) {
+      why = "a time is not finite";
+      return std::nullopt;
+    }
+  }
+  if (m.orders._length > kMaxPlanDrones || m.commands._length > kMaxMissionRecords) {
+    why = "more orders or command records than the IDL bounds";
+    return std::nullopt;
+  }
+  for (std::uint32_t i = 0; i < m.orders._length; ++i) {
+    const std::optional<DroneOrder> order = drone_order_of(m.orders._buffer[i]);
+    if (!order) {
+      why = "orders[" + std::to_string(i) + "] " + std::to_string(m.orders._buffer[i]) + " is not a drone order (0..2)";
+      return std::nullopt;
+    }
+    out.orders.push_back(*order);
+  }
+  if (!printable(m.no_go, sizeof m.no_go, "no_go", why, out.no_go)) return std::nullopt;
+  for (std::uint32_t i = 0; i < m.commands._length; ++i) {
+    const cinemesh_msg_MissionCommandRecord& r = m.commands._buffer[i];
+    MissionRecord record{r.id, {}, static_cast<int>(r.drone), {}, r.accepted, {}, r.stamp};
+    if (!command_fields(r.command, r.drone, why, record.command) ||
+        !printable(r.sender, sizeof r.sender, "commands.sender", why, record.sender) ||
+        !printable(r.outcome, sizeof r.outcome, "commands.outcome", why, record.outcome)) {
+      return std::nullopt;
+    }
+    if (!std::isfinite(r.stamp)) {
+      why = "commands.stamp is not finite";
+      return std::nullopt;
+    }
+    out.commands.push_back(std::move(record));
+  }
+  out.planner = m.planner;
+  out.counter = m.counter;
+  out.stamp = m.stamp;
+  out.phase = *phase;
+  out.phase_start = m.phase_start;
+  if (m.shoot_start >= 0.0) out.shoot_start = m.shoot_start;
+  out.shoot_duration = m.shoot_duration;
+  out.go = m.go;
+  out.wall_stamp = m.wall_stamp;
+  return out;
+}
+
+std::optional<MissionCommand> accept(const cinemesh_msg_MissionCommand& m, std::string& why) {
+  MissionCommand out{m.id, {}, static_cast<int>(m.drone), {}, m.wall_stamp};
+  if (!command_fields(m.command, m.drone, why, out.command)) return std::nullopt;
+  if (!printable(m.sender, sizeof m.sender, "sender", why, out.sender)) return std::nullopt;
+  if (!std::isfinite(m.wall_stamp)) {
+    why = "wall_stamp is not finite";
     return std::nullopt;
   }
   return out;
+}
+
+cinemesh_msg_MissionCommand to_message(const MissionCommand& v) {
+  cinemesh_msg_MissionCommand m{};
+  m.id = v.id;
+  m.command = static_cast<int>(v.command);
+  m.drone = v.drone;
+  copy_string(v.sender, m.sender, sizeof m.sender);
+  m.wall_stamp = v.wall_stamp;
+  return m;
+}
+
+MissionStateMessage::MissionStateMessage(const MissionState& v) {
+  message_.master = 0;
+  message_.planner = v.planner;
+  message_.counter = v.counter;
+  message_.stamp = v.stamp;
+  message_.phase = static_cast<int>(v.phase);
+  message_.phase_start = v.phase_start;
+  message_.shoot_start = v.shoot_start.value_or(-1.0);
+  message_.shoot_duration = v.shoot_duration;
+  for (DroneOrder order : v.orders) orders_.push_back(static_cast<std::int32_t>(order));
+  message_.orders._buffer = orders_.data();
+  message_.orders._length = message_.orders._maximum = static_cast<std::uint32_t>(orders_.size());
+  message_.go = v.go;
+  copy_string(v.no_go, message_.no_go, sizeof message_.no_go);
+  const std::size_t first = v.commands.size() > kMaxMissionRecords ? v.commands.size() - kMaxMissionRecords : 0;
+  for (std::size_t i = first; i < v.commands.size(); ++i) {
+    const MissionRecord& r = v.commands[i];
+    cinemesh_msg_MissionCommandRecord out{};
+    out.id = r.id;
+    out.command = static_cast<int>(r.command);
+    out.drone = r.drone;
+    copy_string(r.sender, out.sender, sizeof out.sender);
+    out.accepted = r.accepted;
+    copy_string(r.outcome, out.outcome, sizeof out.outcome);
+    out.stamp = r.stamp;
+    records_.push_back(out);
+  }
+  message_.commands._buffer = records_.data();
+  message_.commands._length = message_.commands._maximum = static_cast<std::uint32_t>(records_.size());
+  message_.wall_stamp = v.wall_stamp;
 }
 
 std::optional<CameraImage> accept(const cinemesh_msg_CameraImage& m, double now, const Limits& limits, std::string& why) {
@@ -296,7 +424,8 @@ double wall_seconds() {
 }
 
 cinemesh_msg_DroneState to_message(const DroneState& v) {
-  return {v.drone, v.stamp, vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent, v.failsafe};
+  return {v.drone,        v.stamp,           vec(v.position), vec(v.velocity), v.yaw, v.flying_state, v.battery_percent,
+          v.failsafe,     v.position_fix};
 }
 
 cinemesh_msg_OperatorSettings to_message(const OperatorSettings& v) {

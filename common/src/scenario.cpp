@@ -4,9 +4,11 @@
 #include "cinemesh/common/actor_script.hpp"
 #include "yaml_fields.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace cinemesh {
@@ -17,16 +19,135 @@ using detail::YamlFields;
 constexpr double kFar = 1.0e4;          // largest coordinate accepted [m]
 constexpr double kMaxVoxels = 64.0e6;   // a larger world grid is almost surely a typo
 
+// The drones' starts (see DronesSpec).
+constexpr double kDroneBodyRadius = 0.25;     // a Bebop 2 fits in a 0.25 m sphere (the bench's drone_radius)
+constexpr double kActorClearance = 1.0;       // beyond her radius: nobody takes off or hovers on the actor
+constexpr double kMinStartSeparation = 2.0;   // between two drones' starts [m]
+constexpr double kRingStartSeparation = 3.0;  // what a further drone keeps where there is room [m]
+constexpr double kRingObstacleClearance = 2.0;
+constexpr int kRingCandidates = 400;          // places tried for one further drone before giving up
+
 std::string location(int line, int column) {
   if (line < 0) return "";
   return ":" + std::to_string(line) + ":" + std::to_string(column);
 }
 
+std::string point_text(const Vec3& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return out.str();
+}
+
+std::string point_text(const Vec2& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ")";
+  return out.str();
+}
+
+std::string metres(double value) {
+  std::ostringstream out;
+  out << value << " m";
+  return out.str();
+}
+
 void require_inside(YamlFields& fields, const std::string& key, const Vec3& p, const AlignedBox& bounds) {
-  if (!bounds.contains(p)) {
-    std::ostringstream out;
-    out << "point (" << p.x() << ", " << p.y() << ", " << p.z() << ") lies outside world.bounds";
-    fields.fail(key, out.str());
+  if (!bounds.contains(p)) fields.fail(key, "point " + point_text(p) + " lies outside world.bounds");
+}
+
+// As the YAML has it: "obstacle #3 (box)" is obstacles[3].
+std::string obstacle_name(const Scenario& scenario, std::size_t index) {
+  return "obstacle #" + std::to_string(index) + " (" + scenario.obstacles[index].kind + ")";
+}
+
+// How near the vertical segment from @p bottom up to @p top_z comes to @p part. Every part is a
+// vertical prism (box, cylinder) or a sphere, so the segment's point at the height of the part's
+// middle, clamped to the segment, is its point nearest to the part.
+double column_distance(const ConvexPart& part, const Vec3& bottom, double top_z) {
+  const AlignedBox extent = bounding_box(part);
+  const Vec3 q(bottom.x(), bottom.y(), std::clamp((extent.min.z() + extent.max.z()) / 2.0, bottom.z(), top_z));
+  return (closest_point(part, q) - q).norm();
+}
+
+// "inside obstacle #3 (box)", or how near it comes when within a drone's body of it.
+std::string obstacle_contact(const Scenario& scenario, std::size_t index, double distance) {
+  if (distance <= 0.0) return "inside " + obstacle_name(scenario, index);
+  return metres(distance) + " from " + obstacle_name(scenario, index) + ", within a drone's body radius (" +
+         metres(kDroneBodyRadius) + ")";
+}
+
+// Why drone @p drone may not start at @p start, or nothing: the rules of DronesSpec that need
+// no other drone. It takes off at (x, y, 0) and climbs straight up to the start.
+std::optional<std::string> start_problem(const Scenario& scenario, int drone, const Vec3& start) {
+  const std::string who = "drone " + std::to_string(drone);
+  const std::string at = who + "'s start " + point_text(start);
+  if (!scenario.world.bounds.contains(start)) return at + " lies outside world.bounds";
+  if (start.z() < 0.0) return at + " is below the ground (z < 0)";
+  if (start.z() < scenario.planner.min_altitude) {
+    return at + " is below planner.min_altitude (" + metres(scenario.planner.min_altitude) + ")";
+  }
+  const Vec2 actor = scenario.actor.start;
+  const double from_actor = (start.head<2>() - actor).norm();
+  const double actor_clearance = scenario.actor.radius + kActorClearance;
+  if (from_actor < actor_clearance) {  // at any height: she stands there at the start
+    return at + " is on the actor: " + metres(from_actor) + " across from her start " + point_text(actor) +
+           ", closer than her radius + " + metres(kActorClearance) + " (" + metres(actor_clearance) + ")";
+  }
+  // Nearest of the obstacle's parts, by @p distance_to_part.
+  const auto nearest = [&](std::size_t index, const auto& distance_to_part) {
+    double d = kFar;
+    for (const ConvexPart& part : scenario.obstacles[index].parts) d = std::min(d, distance_to_part(part));
+    return d;
+  };
+  const Vec3 takeoff(start.x(), start.y(), 0.0);
+  for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
+    const double d = nearest(i, [&](const ConvexPart& part) { return (closest_point(part, start) - start).norm(); });
+    if (d < kDroneBodyRadius) return at + " is " + obstacle_contact(scenario, i, d);
+  }
+  for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
+    const double d =
+        nearest(i, [&](const ConvexPart& part) { return (closest_point(part, takeoff) - takeoff).norm(); });
+    if (d < kDroneBodyRadius) {
+      return who + "'s take-off spot " + point_text(takeoff) + ", under its start " + point_text(start) + ", is " +
+             obstacle_contact(scenario, i, d);
+    }
+  }
+  for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
+    const double d = nearest(i, [&](const ConvexPart& part) { return column_distance(part, takeoff, start.z()); });
+    if (d < kDroneBodyRadius) {
+      return who + "'s climb from its take-off spot " + point_text(takeoff) + " to its start " + point_text(start) +
+             " passes " + (d <= 0.0 ? "through " + obstacle_name(scenario, i) : obstacle_contact(scenario, i, d));
+    }
+  }
+  return std::nullopt;
+}
+
+// Why drone @p drone may not start at @p start beside the drones before it, or nothing.
+std::optional<std::string> separation_problem(const std::vector<Vec3>& others, int drone, const Vec3& start) {
+  for (std::size_t j = 0; j < others.size(); ++j) {
+    const double d = (others[j] - start).norm();
+    if (d < kMinStartSeparation) {
+      return "drone " + std::to_string(drone) + "'s start " + point_text(start) + " is " + metres(d) +
+             " from drone " + std::to_string(j) + "'s start " + point_text(others[j]) + ", closer than " +
+             metres(kMinStartSeparation);
+    }
+  }
+  return std::nullopt;
+}
+
+// Refuses a listed start that breaks a rule of DronesSpec, naming its entry (drones.start[i])
+// at the entry's own line, as YamlFields does for keys. Needs the planner's min_altitude.
+void check_listed_starts(const Scenario& scenario, const YAML::Node& start_list) {
+  const std::vector<Vec3>& starts = scenario.drones.starts;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const int drone = static_cast<int>(i);
+    std::optional<std::string> problem = start_problem(scenario, drone, starts[i]);
+    if (!problem) {
+      problem = separation_problem(std::vector<Vec3>(starts.begin(), starts.begin() + drone), drone, starts[i]);
+    }
+    if (!problem) continue;
+    const YAML::Mark mark = start_list[i].Mark();
+    throw ScenarioError(scenario.source, "drones.start[" + std::to_string(i) + "]", *problem,
+                        mark.line >= 0 ? mark.line + 1 : -1, mark.line >= 0 ? mark.column + 1 : -1);
   }
 }
 
@@ -267,10 +388,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   {
     YamlFields d = top.mapping("drones");
     scenario.drones.count = d.integer("count", scenario.drones.count, 1, 16);
-    scenario.drones.starts = d.list_of_vec3("start");
-    for (std::size_t i = 0; i < scenario.drones.starts.size(); ++i) {
-      require_inside(d, "start", scenario.drones.starts[i], scenario.world.bounds);
-    }
+    scenario.drones.starts = d.list_of_vec3("start");  // checked once the planner's min_altitude is read
     if (d.has("dynamics")) {
       YamlFields y = d.mapping("dynamics");
       DroneDynamicsSpec& dyn = scenario.drones.dynamics;
@@ -286,6 +404,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     d.reject_unknown_keys();
   }
   scenario.planner = read_planner(top.mapping("planner"));
+  if (!scenario.drones.starts.empty()) {
+    const YAML::Node& document = root;  // const: looking the list up must not add keys
+    check_listed_starts(scenario, document["drones"]["start"]);
+  }
   {
     YamlFields d = top.mapping("director");
     DirectorConfig& director = scenario.director;
@@ -318,29 +440,53 @@ std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count) {
                            scenario.drones.starts.begin() +
                                static_cast<std::ptrdiff_t>(std::min<std::size_t>(scenario.drones.starts.size(),
                                                                                  static_cast<std::size_t>(count))));
-  // Extra drones take off on rings round the actor, at golden-angle spacing, each
-  // at least 3 m from the others' spots and 2 m from any obstacle.
-  const auto clear = [&](const Vec3& p) {
+  // Further drones start on rings round the actor, at golden-angle spacing: each where it
+  // keeps 3 m from the others' starts and 2 m from any obstacle, else (a crowded world) at the
+  // first place that obeys the rules of DronesSpec.
+  const auto roomy = [&](const Vec3& p) {
     for (const Vec3& s : starts) {
-      if ((s - p).norm() < 3.0) return false;
+      if ((s - p).norm() < kRingStartSeparation) return false;
     }
     for (const Obstacle& obstacle : scenario.obstacles) {
       for (const ConvexPart& part : obstacle.parts) {
-        if ((closest_point(part, p) - p).norm() < 2.0) return false;
+        if ((closest_point(part, p) - p).norm() < kRingObstacleClearance) return false;
       }
     }
     return true;
   };
   const Vec2 center = scenario.actor.start;
+  const double height = std::max(3.0, scenario.planner.min_altitude);
   int k = 0;
   while (static_cast<int>(starts.size()) < count) {
-    const int ring = k / 16;  // farther out once a ring is full
-    const double radius = 6.0 + 2.0 * ring;
-    const double angle = scenario.actor.start_heading + std::numbers::pi + k * 2.39996322972865332;
-    Vec3 p(center.x() + radius * std::cos(angle), center.y() + radius * std::sin(angle), 3.0);
-    p = p.cwiseMax(scenario.world.bounds.min).cwiseMin(scenario.world.bounds.max);
-    if (clear(p) || k > 400) starts.push_back(p);  // (a world with no room: the last candidate)
-    ++k;
+    const int drone = static_cast<int>(starts.size());
+    std::optional<Vec3> crowded;  // the first place that obeys the rules without room to spare
+    std::string last_problem;
+    bool placed = false;
+    for (int tried = 0; tried < kRingCandidates && !placed; ++tried, ++k) {
+      const int ring = k / 16;  // farther out once a ring is full
+      const double radius = 6.0 + 2.0 * ring;
+      const double angle = scenario.actor.start_heading + std::numbers::pi + k * 2.39996322972865332;
+      Vec3 p(center.x() + radius * std::cos(angle), center.y() + radius * std::sin(angle), height);
+      p = p.cwiseMax(scenario.world.bounds.min).cwiseMin(scenario.world.bounds.max);
+      std::optional<std::string> problem = start_problem(scenario, drone, p);
+      if (!problem) problem = separation_problem(starts, drone, p);
+      if (problem) {
+        last_problem = *problem;
+      } else if (roomy(p)) {
+        starts.push_back(p);
+        placed = true;
+      } else if (!crowded) {
+        crowded = p;
+      }
+    }
+    if (placed) continue;
+    if (!crowded) {
+      throw ScenarioError(scenario.source, "drones.start",
+                          "drone " + std::to_string(drone) + " is not listed and no place on the rings round the " +
+                              "actor suits it (" + std::to_string(kRingCandidates) + " tried; the last: " +
+                              last_problem + "): list a start for it");
+    }
+    starts.push_back(*crowded);
   }
   return starts;
 }

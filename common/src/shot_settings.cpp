@@ -116,7 +116,6 @@ std::string describe_change(const ShotSettings& before, const ShotSettings& afte
   add("rules.preferred_distance", number(r.preferred_distance), number(q.preferred_distance));
   add("rules.distance", number(r.distance), number(q.distance));
   add("pinned_camera", camera(before.pinned_camera), camera(after.pinned_camera));
-  add("land_all", before.land_all ? "yes" : "no", after.land_all ? "yes" : "no");
   return text;
 }
 

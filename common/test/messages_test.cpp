@@ -129,7 +129,6 @@ TEST(Messages, OperatorAndPlannerSettingsRoundTripAndBadNamesAreRejected) {
   OperatorSettings wanted{7, "director", {}, 1.0e9};
   wanted.settings.weights.visibility = 30.0;
   wanted.settings.pinned_camera = 2;
-  wanted.settings.land_all = true;
   std::string why;
   const auto back = accept(to_message(wanted), why);
   ASSERT_TRUE(back) << why;

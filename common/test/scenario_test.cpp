@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace cinemesh {
 namespace {
@@ -16,7 +18,7 @@ world:
   resolution: 0.5
 obstacles:
   - {type: box, center: [3, 3, 1], size: [1, 1, 2]}
-  - {type: tree, base: [-3, 2], trunk_height: 2, crown_radius: 1}
+  - {type: tree, base: [-5, 2], trunk_height: 2, crown_radius: 1}
 actor:
   start: [0, 0]
   path:
@@ -29,12 +31,15 @@ planner:
   weights: {collision: 4}
 )";
 
-std::string replaced(const std::string& from, const std::string& to) {
-  std::string text = kValid;
+// @p text with its first @p from replaced by @p to.
+std::string replaced_in(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
+  if (at == std::string::npos) return text;
   return text.replace(at, from.size(), to);
 }
+
+std::string replaced(const std::string& from, const std::string& to) { return replaced_in(kValid, from, to); }
 
 TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   const Scenario s = parse_scenario(kValid, "test.yaml");
@@ -134,7 +139,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "duration: required for an erratic actor"},
         BadCase{"count: 2", "count: 0", "drones.count: expected an integer in [1, 16]"},
         BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2], [-2, 2, 2]]", "drones.start[0]: expected a point [x, y, z]"},
-        BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-2, 2, 20]]", "drones.start: point (-2, 2, 20) lies outside"},
+        BadCase{"[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-2, 2, 20]]",
+                "drones.start[1]: drone 1's start (-2, 2, 20) lies outside world.bounds"},
         BadCase{"count: 2", "count: 2\n  dynamics: {max_tilt_deg: 45}", "drones.dynamics.max_tilt_deg: expected a number in [5, 30]"},
         BadCase{"count: 2", "count: 2\n  dynamics: {max_speed: 3}", "drones.dynamics.max_speed: unknown key"},
         BadCase{"{n_theta: 8}", "{n_theta: 2}", "planner.lattice.n_theta: expected an integer in [3, 256]"},
@@ -192,6 +198,163 @@ TEST(Scenario, EveryShippedScenarioLoadsAndHasItsFeatures) {
   EXPECT_EQ(count, 5);
   EXPECT_EQ(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/soccer.yaml").actor.mode, ActorSpec::Mode::Erratic);
   EXPECT_GE(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/suburban.yaml").obstacles.size(), 41U);
+}
+
+// Drones' starts: each refusal names the entry (drones.start[i], at its line), the drone, the
+// point and what is in the way. kValid's list is on line 14.
+
+// kValid with @p starts as its drones.start list.
+std::string with_starts(const std::string& starts) { return replaced("[[-2, -2, 2], [-2, 2, 2]]", starts); }
+
+// What parse_scenario refuses @p text with ("" when it loads).
+std::string refusal(const std::string& text) {
+  try {
+    parse_scenario(text, "bad.yaml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+bool names(const std::string& message, const std::string& part) { return message.find(part) != std::string::npos; }
+
+TEST(ScenarioStart, AStartInsideOrAgainstABoxIsRefused) {
+  const std::string inside = refusal(with_starts("[[-2, -2, 2], [3, 3, 1.5]]"));
+  EXPECT_EQ(inside.rfind("bad.yaml:14:", 0), 0U) << inside;
+  EXPECT_TRUE(names(inside, "drones.start[1]: drone 1's start (3, 3, 1.5) is inside obstacle #0 (box)")) << inside;
+  const std::string against = refusal(with_starts("[[-2, -2, 2], [3, 3, 2.1]]"));  // 0.1 m over its top
+  EXPECT_TRUE(names(against, "drones.start[1]: drone 1's start (3, 3, 2.1) is 0.1 m from obstacle #0 (box), "
+                             "within a drone's body radius (0.25 m)"))
+      << against;
+}
+
+TEST(ScenarioStart, AStartInATreeCrownIsRefused) {
+  const std::string message = refusal(with_starts("[[-5, 2.5, 2.5], [-2, 2, 2]]"));
+  EXPECT_EQ(message.rfind("bad.yaml:14:", 0), 0U) << message;
+  EXPECT_TRUE(names(message, "drones.start[0]: drone 0's start (-5, 2.5, 2.5) is inside obstacle #1 (tree)"))
+      << message;
+}
+
+TEST(ScenarioStart, ATakeOffSpotInsideABoxIsRefused) {
+  // Clear over the box, but the drone is spawned on the ground under its start.
+  const std::string message = refusal(with_starts("[[-2, -2, 2], [3, 3, 4]]"));
+  EXPECT_TRUE(names(message, "drones.start[1]: drone 1's take-off spot (3, 3, 0), under its start (3, 3, 4), is "
+                             "inside obstacle #0 (box)"))
+      << message;
+}
+
+TEST(ScenarioStart, AClimbThroughARaisedBoxIsRefused) {
+  // A roof 2.5..3.5 m up: clear on the ground and at the start above it, not on the way up.
+  std::string text = replaced("actor:", "  - {type: box, center: [-6, -6, 3], size: [2, 2, 1]}\nactor:");
+  text = replaced_in(text, "[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-6, -6, 5]]");
+  const std::string through = refusal(text);
+  EXPECT_TRUE(names(through, "drones.start[1]: drone 1's climb from its take-off spot (-6, -6, 0) to its start "
+                             "(-6, -6, 5) passes through obstacle #2 (box)"))
+      << through;
+  // Beside the roof's edge, within a body radius of it.
+  text = replaced_in(text, "[-6, -6, 5]", "[-4.9, -6, 5]");
+  const std::string beside = refusal(text);
+  EXPECT_TRUE(names(beside, "drone 1's climb from its take-off spot (-4.9, -6, 0) to its start (-4.9, -6, 5) "
+                            "passes 0.1 m from obstacle #2 (box)"))
+      << beside;
+  text = replaced_in(text, "[-4.9, -6, 5]", "[-4.5, -6, 5]");  // 0.5 m clear: it may
+  EXPECT_EQ(refusal(text), "");
+}
+
+TEST(ScenarioStart, AStartBelowTheMinimumAltitudeIsRefused) {
+  const std::string low = refusal(with_starts("[[-2, -2, 2], [-2, 2, 1]]"));  // the default 1.5 m
+  EXPECT_TRUE(names(low, "drones.start[1]: drone 1's start (-2, 2, 1) is below planner.min_altitude (1.5 m)")) << low;
+  // The planner's section comes after the drones' in the file, and still counts.
+  const std::string raised =
+      refusal(replaced("  weights: {collision: 4}\n", "  weights: {collision: 4}\n  min_altitude: 2.5\n"));
+  EXPECT_TRUE(names(raised, "drones.start[0]: drone 0's start (-2, -2, 2) is below planner.min_altitude (2.5 m)"))
+      << raised;
+}
+
+TEST(ScenarioStart, AStartBelowTheGroundOrOutsideTheWorldIsRefused) {
+  std::string text = replaced("min: [-10, -10, 0]", "min: [-10, -10, -3]");  // a world reaching underground
+  text = replaced_in(text, "[[-2, -2, 2], [-2, 2, 2]]", "[[-2, -2, 2], [-2, 2, -1]]");
+  const std::string underground = refusal(text);
+  EXPECT_TRUE(names(underground, "drones.start[1]: drone 1's start (-2, 2, -1) is below the ground (z < 0)"))
+      << underground;
+  const std::string outside = refusal(with_starts("[[12, -2, 2], [-2, 2, 2]]"));
+  EXPECT_TRUE(names(outside, "drones.start[0]: drone 0's start (12, -2, 2) lies outside world.bounds")) << outside;
+}
+
+TEST(ScenarioStart, AStartOnTheActorIsRefusedAtAnyHeight) {
+  const std::string message = refusal(with_starts("[[-2, -2, 2], [0.5, -0.5, 6]]"));
+  EXPECT_TRUE(names(message, "drones.start[1]: drone 1's start (0.5, -0.5, 6) is on the actor: 0.707107 m across "
+                             "from her start (0, 0), closer than her radius + 1 m (1.3 m)"))
+      << message;
+}
+
+TEST(ScenarioStart, StartsCloserThanTwoMetresAreRefused) {
+  const std::string message = refusal(with_starts("[[-2, -2, 2], [-2, -0.5, 2]]"));
+  EXPECT_TRUE(names(message, "drones.start[1]: drone 1's start (-2, -0.5, 2) is 1.5 m from drone 0's start "
+                             "(-2, -2, 2), closer than 2 m"))
+      << message;
+  EXPECT_EQ(refusal(with_starts("[[-2, -2, 2], [-2, 0, 2]]")), "") << "2 m apart is enough";
+}
+
+TEST(ScenarioStart, AnUnlistedDroneWithNoRoomIsRefusedNamingWhatIsInTheWay) {
+  // A roof over the whole world at the height further drones take: nowhere to put drone 2.
+  const std::string roofed = replaced("actor:", "  - {type: box, center: [0, 0, 3], size: [30, 30, 1]}\nactor:");
+  const Scenario s = parse_scenario(roofed, "roofed.yaml");
+  EXPECT_EQ(drone_start_positions(s, 2).size(), 2U);
+  try {
+    drone_start_positions(s, 3);
+    FAIL() << "placed drone 2 under the roof";
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("roofed.yaml: drones.start: drone 2 is not listed and no place on the rings", 0), 0U)
+        << message;
+    EXPECT_TRUE(names(message, "drone 2's start (")) << message;
+    EXPECT_TRUE(names(message, ", 3) is inside obstacle #2 (box)")) << message;
+  }
+}
+
+TEST(ScenarioStart, FurtherDronesStartAboveTheMinimumAltitude) {
+  const std::string text =
+      replaced_in(with_starts("[[-2, -2, 4.5], [-2, 2, 4.5]]"), "  weights:", "  min_altitude: 4\n  weights:");
+  const std::vector<Vec3> starts = drone_start_positions(parse_scenario(text, "high.yaml"), 4);
+  ASSERT_EQ(starts.size(), 4U);
+  EXPECT_DOUBLE_EQ(starts[2].z(), 4.0);
+  EXPECT_DOUBLE_EQ(starts[3].z(), 4.0);
+}
+
+// Every start a team of @p count flies from obeys the rules, checked here on their own terms:
+// the obstacles' parts sampled along each climb every 5 cm or less.
+void expect_safe_starts(const Scenario& s, int count) {
+  const std::vector<Vec3> starts = drone_start_positions(s, count);
+  ASSERT_EQ(starts.size(), static_cast<std::size_t>(count)) << s.name;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const Vec3& p = starts[i];
+    const std::string where = s.name + " with " + std::to_string(count) + ", drone " + std::to_string(i);
+    EXPECT_TRUE(s.world.bounds.contains(p)) << where;
+    EXPECT_GE(p.z(), s.planner.min_altitude) << where;
+    EXPECT_GE((p.head<2>() - s.actor.start).norm(), s.actor.radius + 1.0) << where;
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((p - starts[j]).norm(), 2.0) << where << " and " << j;
+    const int samples = static_cast<int>(std::ceil(p.z() / 0.05));
+    for (int k = 0; k <= samples; ++k) {
+      const Vec3 q(p.x(), p.y(), samples > 0 ? p.z() * k / samples : p.z());
+      for (const Obstacle& obstacle : s.obstacles) {
+        for (const ConvexPart& part : obstacle.parts) {
+          ASSERT_GE((closest_point(part, q) - q).norm(), 0.25) << where << " at height " << q.z();
+        }
+      }
+    }
+  }
+}
+
+TEST(ScenarioStart, EveryShippedScenarioStartsTwoThreeFiveAndSixteenDronesSafely) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(CINEMESH_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++count;
+    const Scenario s = load_scenario(entry.path());
+    for (const int drones : {2, 3, 5, 16}) expect_safe_starts(s, drones);
+  }
+  EXPECT_EQ(count, 5);
 }
 
 }  // namespace

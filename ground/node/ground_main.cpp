@@ -1,10 +1,12 @@
 // cinemesh-ground: the ground station. It joins the DDS network like any node, keeps
 // the newest of everything the team publishes (ground::Console) and serves the web
 // console on --listen (127.0.0.1 only unless told otherwise): the map, every camera,
-// the live cut, each drone's flying and failsafe state, the key figures. The
-// operator's changes (cost weights, priors, a pinned camera, land-all) go out as
-// OperatorSettings to the planners, which apply them and publish what they plan with;
-// every change and every refused request is logged.
+// the live cut, each drone's flying and failsafe state, the mission and its preflight,
+// the key figures. The operator's changes (cost weights, priors, a pinned camera) go
+// out as OperatorSettings to the planners, which apply them and publish what they plan
+// with; the operator's mission commands (take-off, shoot, land-all, ...) go out as
+// MissionCommands, which the mission controller carries out or refuses. Every change,
+// every command's outcome and every refused request is logged.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -19,6 +21,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <random>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -131,6 +134,10 @@ int main(int argc, char** argv) {
     const dds::Reader<cinemesh_msg_CameraImage> cameras(topics.participant, topics.camera, every_camera);
     const dds::Writer<cinemesh_msg_OperatorSettings> operator_writer(topics.participant, topics.operator_settings,
                                                                      topics.operator_qos);
+    const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
+    const dds::Writer<cinemesh_msg_MissionCommand> command_writer(topics.participant, topics.mission_command, topics.command_qos);
+    std::mt19937 command_ids{std::random_device{}()};
+    std::map<std::uint32_t, std::string> commands_sent;  // id -> what, until the mission answers it
     dds::WriterPartitions state_writers, trajectory_writers, camera_writers;
 
     std::mutex mutex;  // guards console, wanted, counter
@@ -230,8 +237,31 @@ int main(int argc, char** argv) {
     server.Post("/api/pin", operator_request("pin", [&](const std::string& body, const ShotSettings& current) {
                   return ground::pin_request(body, current, context);
                 }));
-    server.Post("/api/land-all", operator_request("land-all", [](const std::string& body, const ShotSettings& current) {
-                  return ground::land_all_request(body, current);
+    // The operator's mission commands: checked, then sent; the mission's answer is logged when it comes.
+    const auto mission_request = [&](const char* what, auto parse) {
+      return [&, what, parse](const httplib::Request& req, httplib::Response& res) {
+        const std::lock_guard lock(mutex);
+        const ground::MissionRequestResult result = parse(req.body);
+        if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+          log("warn", fmt::format("refused {} from {}: {} ({})", what, req.remote_addr, error->message, error->status));
+          return send_json(res, error->status, {{"error", error->message}});
+        }
+        if (command_writer.matched() == 0) {
+          return send_json(res, 503, {{"error", "no planner is listening for mission commands: is the master running?"}});
+        }
+        const ground::MissionRequest& request = std::get<ground::MissionRequest>(result);
+        const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(command_ids);
+        command_writer.write(msg::to_message(msg::MissionCommand{id, request.command, request.drone, operator_name, msg::wall_seconds()}));
+        const std::string named = names_a_drone(request.command) ? fmt::format("{} {}", to_string(request.command), request.drone)
+                                                                : std::string(to_string(request.command));
+        commands_sent[id] = named;
+        log("info", fmt::format("sent mission command {} (#{}) by {}", named, id, operator_name));
+        send_json(res, 200, {{"sent", named}, {"id", id}});
+      };
+    };
+    server.Post("/api/land-all", mission_request("land-all", [](const std::string& body) { return ground::land_all_request(body); }));
+    server.Post("/api/mission", mission_request("mission", [&](const std::string& body) {
+                  return ground::mission_request(body, context);
                 }));
     const ServerThread http(server);
     std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, bound, n, node.domain)
@@ -246,6 +276,7 @@ int main(int argc, char** argv) {
     waitset.attach(cuts);
     waitset.attach(settings);
     waitset.attach(cameras);
+    waitset.attach(missions);
     msg::Limits limits;
     limits.max_age = 10.0;  // the console shows what is late too
     limits.max_future = 5.0;  // the clock may lag the team by a few ticks here
@@ -255,8 +286,23 @@ int main(int argc, char** argv) {
       waitset.wait(std::chrono::milliseconds(100));
       const std::lock_guard lock(mutex);
       clock.take([&](const cinemesh_msg_SimClock& c) {
-        console.on_clock(c.time, c.phase, c.script_time);
-        done = done || c.phase == 5;
+        console.on_clock(c.time);
+        done = done || c.over;
+      });
+      missions.take([&](const cinemesh_msg_MissionState& m) {
+        std::string refused;
+        const std::optional<msg::MissionState> mission = msg::accept(m, refused);
+        if (!mission) return rejected.add("mission", refused);
+        for (const msg::MissionRecord& r : mission->commands) {
+          const auto sent = commands_sent.find(r.id);
+          if (sent == commands_sent.end()) continue;
+          log(r.accepted ? "info" : "warn", fmt::format("mission command {} (#{}) {} by {}: {}", sent->second, r.id,
+                                                        r.accepted ? "carried out" : "refused", msg::planner_name(mission->planner),
+                                                        r.outcome));
+          commands_sent.erase(sent);
+        }
+        console.on_mission(*mission);
+        done = done || mission->phase == MissionPhase::Done;
       });
       const double now = console.time();
       std::string why;
@@ -289,7 +335,7 @@ int main(int argc, char** argv) {
         if (!s || !why.empty()) return rejected.add("settings", why);
         const std::optional<msg::PlannerSettings>& before = console.settings();
         if (!before || before->version != s->version || before->planner != s->planner) {
-          log("info", fmt::format("{} plans with settings v{} ({})", ground::planner_name(s->planner), s->version,
+          log("info", fmt::format("{} plans with settings v{} ({})", msg::planner_name(s->planner), s->version,
                                   s->changed_by));
         }
         if (!wanted) wanted = s->settings;

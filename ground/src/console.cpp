@@ -34,11 +34,6 @@ const char* failsafe_name(int mode) {
   return mode >= 0 && mode < 5 ? names[mode] : "unknown";
 }
 
-const char* phase_name(int phase) {
-  static const char* const names[] = {"take-off", "climb", "shoot", "return", "land", "done"};
-  return phase >= 0 && phase < 6 ? names[phase] : "waiting for the bench";
-}
-
 Json obstacle_part(const ConvexPart& part, double occupancy) {
   return std::visit(
       [&](const auto& p) -> Json {
@@ -59,15 +54,14 @@ Json obstacle_part(const ConvexPart& part, double occupancy) {
 
 }  // namespace
 
-std::string planner_name(int planner) { return planner == 0 ? std::string("master") : "standby-" + std::to_string(planner - 1); }
-
 Console::Console(const Scenario& scenario, int drones)
     : scenario_(scenario), drones_(drones), launches_(drone_start_positions(scenario, drones)) {}
 
-void Console::on_clock(double time, int phase, double script_time) {
-  time_ = time;
-  phase_ = phase;
-  script_time_ = script_time;
+void Console::on_clock(double time) { time_ = std::max(time_, time); }
+
+void Console::on_mission(const msg::MissionState& mission) {
+  on_clock(mission.stamp);
+  mission_ = mission;
 }
 
 void Console::on_state(const msg::DroneState& state) { states_[state.drone] = state; }
@@ -149,9 +143,24 @@ nlohmann::json Console::state(double wall_now) const {
     }
     drones.push_back(d);
   }
-  Json out{{"time", time_}, {"phase", phase_name(phase_)}, {"script_time", script_time_}, {"drones", drones}};
+  const double script_time = mission_ && mission_->shoot_start ? std::max(0.0, time_ - *mission_->shoot_start) : 0.0;
+  Json out{{"time", time_},
+           {"phase", mission_ ? to_string(mission_->phase) : "waiting for the mission"},
+           {"script_time", mission_ ? std::min(script_time, mission_->shoot_duration) : 0.0},
+           {"drones", drones}};
+  if (mission_) {
+    Json orders = Json::array(), commands = Json::array();
+    for (DroneOrder o : mission_->orders) orders.push_back(to_string(o));
+    for (const msg::MissionRecord& r : mission_->commands) {
+      commands.push_back({{"command", to_string(r.command)}, {"drone", r.drone}, {"sender", r.sender},
+                          {"accepted", r.accepted}, {"outcome", r.outcome}, {"at", r.stamp}});
+    }
+    out["mission"] = {{"phase", to_string(mission_->phase)}, {"since", mission_->phase_start},
+                      {"decided_by", msg::planner_name(mission_->planner)}, {"go", mission_->go},
+                      {"no_go", mission_->no_go}, {"orders", orders}, {"commands", commands}};
+  }
   if (plan_) {
-    out["plan"] = {{"planner", planner_name(plan_->planner)},
+    out["plan"] = {{"planner", msg::planner_name(plan_->planner)},
                    {"stamp", plan_->stamp},
                    {"total_cost", plan_->total_cost},
                    {"settings_version", plan_->settings_version},

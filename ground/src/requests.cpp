@@ -125,14 +125,42 @@ RequestResult pin_request(const std::string& body, const ShotSettings& current, 
   });
 }
 
-RequestResult land_all_request(const std::string& body, const ShotSettings& current) {
-  return guarded([&]() -> RequestResult {
+MissionRequestResult mission_request(const std::string& body, const RequestContext& context) {
+  try {
+    const Json json = parse_object(body.empty() ? std::string("{}") : body);
+    for (const auto& [key, value] : json.items()) {
+      if (key != "command" && key != "drone") refuse(400, fmt::format("unknown field '{}' (known: command, drone)", key));
+    }
+    if (!json.contains("command") || !json["command"].is_string()) {
+      refuse(400, "command must be one of takeoff, shoot, stop, hold, land-all, land, emergency");
+    }
+    const std::optional<MissionCommandKind> kind = mission_command_named(json["command"].get<std::string>());
+    if (!kind) refuse(422, "unknown command (known: takeoff, shoot, stop, hold, land-all, land, emergency)");
+    MissionRequest request{*kind, -1};
+    if (names_a_drone(*kind)) {
+      if (!json.contains("drone") || !json["drone"].is_number_integer()) refuse(400, "drone must be a drone number");
+      const auto drone = json["drone"].get<std::int64_t>();
+      if (drone < 0 || drone >= context.cameras) {
+        refuse(422, fmt::format("drone {} is not in the team (drones 0..{})", drone, context.cameras - 1));
+      }
+      request.drone = static_cast<int>(drone);
+    } else if (json.contains("drone")) {
+      refuse(400, fmt::format("{} takes no drone", to_string(*kind)));
+    }
+    return request;
+  } catch (const Refusal& r) {
+    return r.error;
+  }
+}
+
+MissionRequestResult land_all_request(const std::string& body) {
+  try {
     const Json json = parse_object(body.empty() ? std::string("{}") : body);
     if (!json.empty()) refuse(400, fmt::format("land-all takes no fields (got '{}')", json.begin().key()));
-    ShotSettings next = current;
-    next.land_all = true;
-    return next;
-  });
+    return MissionRequest{MissionCommandKind::LandAll, -1};
+  } catch (const Refusal& r) {
+    return r.error;
+  }
 }
 
 namespace {
@@ -157,8 +185,7 @@ nlohmann::json settings_json(const ShotSettings& s) {
             {"action_line_side", r.action_line_side > 0 ? "left" : "right"},
             {"preferred_distance", r.preferred_distance},
             {"distance", r.distance}}},
-          {"pinned_camera", s.pinned_camera < 0 ? nlohmann::json() : nlohmann::json(s.pinned_camera)},
-          {"land_all", s.land_all}};
+          {"pinned_camera", s.pinned_camera < 0 ? nlohmann::json() : nlohmann::json(s.pinned_camera)}};
 }
 
 }  // namespace cinemesh::ground

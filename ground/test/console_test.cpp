@@ -25,7 +25,14 @@ TEST(Console, WorldHasTheScenariosObstaclesAndLaunchSpots) {
 
 TEST(Console, StateShowsTheNewestSamples) {
   Console console(suburban(), 2);
-  console.on_clock(12.5, 2, 4.0);
+  msg::MissionState mission;
+  mission.phase = MissionPhase::Shoot;
+  mission.stamp = 12.5;
+  mission.shoot_start = 8.5;
+  mission.shoot_duration = 30.0;
+  mission.orders = {DroneOrder::Fly, DroneOrder::Land};
+  mission.commands = {{7, MissionCommandKind::Land, 1, "operator", true, "drone 1 ordered to land", 12.0}};
+  console.on_mission(mission);
   console.on_state({0, 12.48, Vec3(1, 2, 3), Vec3(3, 4, 0), 0.5, 3, 77, 2});
   console.on_state({1, 12.48, Vec3(4, 6, 3), Vec3::Zero(), 0.0, 2, 80, 0});
   msg::Plan plan;
@@ -37,6 +44,9 @@ TEST(Console, StateShowsTheNewestSamples) {
   console.on_camera({1, 12.4, {0xFF, 0xD8, 0xFF, 0xD9}});
   const nlohmann::json state = console.state(0.0);
   EXPECT_EQ(state["phase"], "shoot");
+  EXPECT_DOUBLE_EQ(state["script_time"].get<double>(), 4.0);
+  EXPECT_EQ(state["mission"]["orders"][1], "land");
+  EXPECT_EQ(state["mission"]["commands"][0]["outcome"], "drone 1 ordered to land");
   EXPECT_EQ(state["drones"][0]["flying_state"], "flying");
   EXPECT_EQ(state["drones"][0]["failsafe"], "hold");
   EXPECT_DOUBLE_EQ(state["drones"][0]["speed"].get<double>(), 5.0);

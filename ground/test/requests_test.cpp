@@ -86,9 +86,37 @@ TEST(PinRequest, PinsAndReleasesACameraOfTheTeam) {
 }
 
 TEST(LandAllRequest, TakesNoFields) {
-  EXPECT_TRUE(settings_of(land_all_request("{}", {})).land_all);
-  EXPECT_TRUE(settings_of(land_all_request("", {})).land_all);
-  EXPECT_EQ(error_of(land_all_request(R"({"drone": 1})", {})).status, 400);
+  for (const char* body : {"{}", ""}) {
+    const auto result = land_all_request(body);
+    ASSERT_TRUE(std::holds_alternative<MissionRequest>(result)) << body;
+    EXPECT_EQ(std::get<MissionRequest>(result).command, MissionCommandKind::LandAll);
+  }
+  const auto refused = land_all_request(R"({"drone": 1})");
+  ASSERT_TRUE(std::holds_alternative<RequestError>(refused));
+  EXPECT_EQ(std::get<RequestError>(refused).status, 400);
+}
+
+TEST(MissionRequest, NamesACommandAndForOneDroneItsNumber) {
+  const auto command_of = [](const std::string& body) {
+    const auto result = mission_request(body, team_of_three());
+    EXPECT_TRUE(std::holds_alternative<MissionRequest>(result)) << body;
+    return std::holds_alternative<MissionRequest>(result) ? std::get<MissionRequest>(result) : MissionRequest{};
+  };
+  const auto status_of = [](const std::string& body) {
+    const auto result = mission_request(body, team_of_three());
+    EXPECT_TRUE(std::holds_alternative<RequestError>(result)) << body;
+    return std::holds_alternative<RequestError>(result) ? std::get<RequestError>(result).status : 0;
+  };
+  EXPECT_EQ(command_of(R"({"command": "takeoff"})").command, MissionCommandKind::TakeOff);
+  const MissionRequest land = command_of(R"({"command": "land", "drone": 2})");
+  EXPECT_EQ(land.command, MissionCommandKind::Land);
+  EXPECT_EQ(land.drone, 2);
+  EXPECT_EQ(status_of(R"({"command": "dance"})"), 422);
+  EXPECT_EQ(status_of(R"({"command": "land", "drone": 3})"), 422);
+  EXPECT_EQ(status_of(R"({"command": "land"})"), 400);
+  EXPECT_EQ(status_of(R"({"command": "shoot", "drone": 1})"), 400);
+  EXPECT_EQ(status_of(R"({"command": "stop", "now": true})"), 400);
+  EXPECT_EQ(status_of(R"({"command": 4})"), 400);
 }
 
 TEST(SettingsJson, RoundTripsThroughASettingsRequest) {

@@ -1,9 +1,11 @@
-// cinemesh-hil: the HIL bench as a process. It serves one emulated Bebop 2 per
-// drone on loopback (discovery port --port-base + i), owns simulated time and
-// the mission, publishes the clock over DDS and, in lock-step, advances only when
-// the master and every drone answered the tick; it judges the flight (the master's
-// actor forecasts against her true walk too), publishes the director's cuts, and
-// writes metrics.json, topdown.png, the camera videos and the film.
+// cinemesh-hil: the HIL bench as a process: the hardware and the world, never the
+// conductor. It serves one emulated Bebop 2 per drone on loopback (discovery port
+// --port-base + i), offers simulated time (the clock over DDS; in lock-step it advances
+// only when the master and every drone answered the tick), and watches the mission the
+// stack runs: the actor's walk starts when the shoot does (she hears "action"), and the
+// run ends when the mission is done. It judges the flight (the master's actor forecasts
+// against her true walk too), publishes the director's cuts, and writes metrics.json
+// (with the mission's log), topdown.png, the camera videos and the film.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -11,7 +13,6 @@
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/hil/bench.hpp"
 #include "cinemesh/hil/forecast_judge.hpp"
-#include "cinemesh/hil/mission.hpp"
 #include "cinemesh/onboard/tracker.hpp"
 
 #include <fmt/format.h>
@@ -28,8 +29,12 @@ using namespace cinemesh;
 
 namespace {
 
-// First Ctrl-C: land now; the second, or SIGTERM: stop at once.
+// Ctrl-C or SIGTERM: stop at once (landing is the mission's: `cinemesh mission land-all`).
 volatile std::sig_atomic_t g_interrupts = 0;
+
+/// The bench ends a run whose mission fell silent (no planner left) once every drone is
+/// down for this long [s].
+constexpr double kSilentMissionEnd = 10.0;
 
 }  // namespace
 
@@ -43,7 +48,6 @@ int main(int argc, char** argv) {
   std::string out = "out/run";
   int port_base = 44500;
   std::string listen = "127.0.0.1";
-  double duration = 0.0;
   bool realtime = false;
   bool video = true;
   double tick_timeout = 5.0;
@@ -54,7 +58,6 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "IPv4 address the emulators listen on (a mesh test's bench address)")
       ->check(CLI::ValidIPV4)
       ->capture_default_str();
-  app.add_option("--duration", duration, "Seconds of script to film (default: all)")->check(CLI::PositiveNumber);
   auto* realtime_flag = app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
   double pace = 0.0;
   app.add_option("--pace", pace,
@@ -68,14 +71,13 @@ int main(int argc, char** argv) {
   app.add_option("--freeze-telemetry", freeze_specs,
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_interrupts = g_interrupts + 1; });
-  std::signal(SIGTERM, [](int) { g_interrupts = 2; });
-  const auto stopped = [] { return g_interrupts >= 2; };
+  std::signal(SIGINT, [](int) { g_interrupts = 1; });
+  std::signal(SIGTERM, [](int) { g_interrupts = 1; });
+  const auto stopped = [] { return g_interrupts >= 1; };
   try {
     node.apply();
     const Scenario scenario = load_scenario(node.scenario);
     const int n = node.drones > 0 ? node.drones : scenario.drones.count;
-    const double shoot = duration > 0.0 ? std::min(duration, scenario.duration) : scenario.duration;
     const std::vector<Vec3> starts = drone_start_positions(scenario, n);
     const Vec3 actor_start(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
     std::vector<DroneWindow> freezes;
@@ -105,7 +107,6 @@ int main(int argc, char** argv) {
     hil::BenchConfig config;
     if (video) config.video_dir = out;
     hil::Bench bench(scenario, std::move(airframes), config);
-    hil::Mission mission(starts, shoot);
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"));
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -123,11 +124,20 @@ int main(int argc, char** argv) {
     forecast_qos.reliable().keep_last(8).exclusive_ownership();
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     hil::ForecastJudge judge;
-    // The settings the planners apply for the operator: a pinned camera for the director
-    // (it runs here) and land-all for the mission.
+    // The settings the planners apply for the operator: a pinned camera for the director (it runs here).
     dds::Qos settings_qos(topics.settings_qos);
     const dds::Reader<cinemesh_msg_PlannerSettings> planner_settings(topics.participant, topics.settings, settings_qos);
-    bool operator_landed = false;
+    // The mission as the stack runs it (the strongest planner's): watched, never decided here.
+    const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
+    std::map<std::uint32_t, msg::MissionState> mission_by_counter;
+    MissionPhase mission_phase = MissionPhase::Preflight;
+    std::optional<int> mission_planner;
+    nlohmann::json mission_phases = nlohmann::json::array(), mission_commands = nlohmann::json::array();
+    std::set<std::uint32_t> commands_logged;
+    double mission_heard_at = 0.0;
+    bool all_landed = false;
+    std::uint32_t master_mission = 0;  // the newest mission counter the master answered with
+    double shoot = 0.0;                // the mission's length of shoot [s], for the progress line
     std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
     std::uint32_t judged_counter = 0;
     Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
@@ -171,10 +181,6 @@ int main(int argc, char** argv) {
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
-      if (g_interrupts == 1 && mission.phase() != hil::Phase::Land && mission.phase() != hil::Phase::Done) {
-        spdlog::warn("bench: interrupted: landing every drone (interrupt again to stop at once)");
-        mission.land_now(bench);
-      }
       planner_settings.take([&](const cinemesh_msg_PlannerSettings& m) {
         std::string why;
         const std::optional<msg::PlannerSettings> settings = msg::accept(m, why);
@@ -188,21 +194,14 @@ int main(int argc, char** argv) {
                        pin ? "camera " + std::to_string(*pin) + " pinned live" : std::string("no camera pinned"),
                        settings->changed_by);
         }
-        if (settings->settings.land_all && !operator_landed && mission.phase() != hil::Phase::Land &&
-            mission.phase() != hil::Phase::Done) {
-          operator_landed = true;
-          spdlog::warn("bench: t {:.2f} s: land-all from {}: landing every drone", bench.time(), settings->changed_by);
-          mission.land_now(bench);
-        }
       });
-      if (mission.update(bench)) spdlog::info("bench: t {:.2f} s: {}", bench.time(), hil::to_string(mission.phase()));
       for (const DroneWindow& freeze : freezes) {
         const bool frozen = bench.time() >= freeze.from && bench.time() < freeze.from + freeze.duration;
         if (frozen == emulators[static_cast<std::size_t>(freeze.drone)]->telemetry_frozen()) continue;
         emulators[static_cast<std::size_t>(freeze.drone)]->freeze_telemetry(frozen);
         spdlog::warn("bench: t {:.2f} s: drone {}'s telemetry {}", bench.time(), freeze.drone, frozen ? "frozen" : "flows again");
       }
-      cinemesh_msg_SimClock now{tick, bench.time(), dt, bench.script_time(), static_cast<int>(mission.phase()), {}, {}};
+      cinemesh_msg_SimClock now{tick, bench.time(), dt, false, master_mission, {}, {}};
       now.published._buffer = published.data();
       now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());
       for (int i = 0; i < n; ++i) {
@@ -212,7 +211,6 @@ int main(int argc, char** argv) {
       now.sent._buffer = sent.data();
       now.sent._length = now.sent._maximum = static_cast<std::uint32_t>(sent.size());
       clock.write(now);
-      if (mission.phase() == hil::Phase::Done) break;
       // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
       std::set<int> answered;
       const auto deadline = std::chrono::steady_clock::now() +
@@ -254,6 +252,7 @@ int main(int argc, char** argv) {
           answered.insert(m.drone);
           missed[m.drone] = 0;
           published[static_cast<std::size_t>(m.drone) + 1] = m.published;
+          if (m.drone == dds::kMasterTickId) master_mission = m.mission;
           if (m.drone >= 0 && m.drone < n) link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
@@ -294,16 +293,76 @@ int main(int argc, char** argv) {
           }
         });
       };
+      // The mission state the master wrote before its last answer (lock-step), else the newest.
+      const auto take_missions = [&] {
+        missions.take([&](const cinemesh_msg_MissionState& m) {
+          std::string why;
+          std::optional<msg::MissionState> state = msg::accept(m, why);
+          if (!state) return spdlog::warn("bench: mission state rejected: {}", why);
+          const std::uint32_t key = state->counter;
+          mission_by_counter.insert_or_assign(key, std::move(*state));
+          while (mission_by_counter.size() > 16) mission_by_counter.erase(mission_by_counter.begin());
+        });
+      };
+      const bool master_in = answered.count(dds::kMasterTickId) != 0 && master_mission != 0;
+      const auto have_mission = [&] { return !master_in || mission_by_counter.count(master_mission) != 0; };
       const std::uint32_t master_wrote = published[0];
       const bool new_forecast = dds::barrier_waits_for(master_wrote) && master_wrote > judged_counter;
       const auto have_forecast = [&] { return !new_forecast || forecast_by_counter.count(master_wrote) != 0; };
       take_trajectories();
       take_forecasts();
+      take_missions();
       const auto data_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
-      while (!realtime && (!have_trajectories() || !have_forecast()) && std::chrono::steady_clock::now() < data_deadline) {
+      while (!realtime && (!have_trajectories() || !have_forecast() || !have_mission()) &&
+             std::chrono::steady_clock::now() < data_deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         take_trajectories();
         take_forecasts();
+        take_missions();
+      }
+      // What the mission decided: the actor walks from the shoot's start; its log goes into metrics.json.
+      if (!mission_by_counter.empty()) {
+        const auto chosen = master_in && mission_by_counter.count(master_mission) != 0 ? mission_by_counter.find(master_mission)
+                                                                                        : std::prev(mission_by_counter.end());
+        const msg::MissionState& state = chosen->second;
+        mission_heard_at = bench.time();
+        shoot = state.shoot_duration;
+        if (state.phase != mission_phase || mission_planner != state.planner) {
+          if (state.phase != mission_phase) {
+            spdlog::info("bench: t {:.2f} s: mission {} (decided by {})", bench.time(), to_string(state.phase),
+                         msg::planner_name(state.planner));
+            mission_phases.push_back({{"phase", to_string(state.phase)},
+                                      {"at_s", state.phase_start},
+                                      {"decided_by", msg::planner_name(state.planner)}});
+          }
+          mission_phase = state.phase;
+          mission_planner = state.planner;
+        }
+        for (const msg::MissionRecord& r : state.commands) {
+          if (!commands_logged.insert(r.id).second) continue;
+          mission_commands.push_back({{"command", to_string(r.command)},
+                                      {"drone", r.drone},
+                                      {"sender", r.sender},
+                                      {"at_s", r.stamp},
+                                      {"accepted", r.accepted},
+                                      {"outcome", r.outcome}});
+        }
+        if (mission_phase == MissionPhase::Shoot) bench.start_shoot();
+        if (mission_phase != MissionPhase::Shoot && mission_phase != MissionPhase::Hold) bench.stop_shoot();
+      }
+      if (mission_phase == MissionPhase::Done) {
+        all_landed = true;
+        for (int i = 0; i < n; ++i) all_landed = all_landed && bench.airframe(i).state().flying_state == arsdk::FlyingState::Landed;
+        break;
+      }
+      if (bench.time() - mission_heard_at > kSilentMissionEnd) {
+        bool down = true;
+        for (int i = 0; i < n; ++i) down = down && !arsdk::piloted(bench.airframe(i).state().flying_state);
+        if (down) {
+          spdlog::error("bench: t {:.2f} s: no mission for {:.0f} s and every drone down: ending the run", bench.time(),
+                        kSilentMissionEnd);
+          break;
+        }
       }
       // Lock-step: the forecast the master wrote before its last answer; real time: the newest.
       const auto judged = realtime ? (forecast_by_counter.empty() || forecast_by_counter.rbegin()->first <= judged_counter
@@ -334,7 +393,7 @@ int main(int argc, char** argv) {
       }
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);
-        bench.set_reference(i, found != references.end() && mission.phase() == hil::Phase::Shoot
+        bench.set_reference(i, found != references.end() && mission_phase == MissionPhase::Shoot
                                    ? std::optional<Vec3>(found->second.position(bench.time()))
                                    : std::nullopt);
       }
@@ -358,7 +417,7 @@ int main(int argc, char** argv) {
       if (bench.time() >= next_progress) {
         const hil::BenchMetrics m = bench.metrics();
         std::cout << fmt::format("t {:6.1f} s  {:<8} shoot {:5.1f}/{:.1f} s  in frame {:5.1f}%  collisions {}  {:4.1f}x",
-                                 bench.time(), hil::to_string(mission.phase()), bench.script_time(), shoot,
+                                 bench.time(), to_string(mission_phase), bench.script_time(), shoot,
                                  m.actor_in_frame_pct, m.collisions.size(), m.sim_speed)
                   << std::endl;
         next_progress += 1.0;
@@ -366,8 +425,8 @@ int main(int argc, char** argv) {
     }
     // Tell everyone it is over, a few times (a node may be between waits).
     for (int k = 0; k < 5; ++k) {
-      clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt,
-                                        bench.script_time(), static_cast<int>(hil::Phase::Done), {}, {}});
+      clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt, true,
+                                        master_mission, {}, {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     bench.write_outputs(out);
@@ -376,11 +435,14 @@ int main(int argc, char** argv) {
     metrics["scenario"] = scenario.name;
     metrics["mode"] = realtime ? "realtime" : "lockstep";
     metrics["late_ticks"] = late_ticks;
-    metrics["all_landed"] = mission.all_landed();
+    metrics["all_landed"] = all_landed;
     metrics["lost_nodes"] = lost_nodes;
     metrics["actor_source"] = actor_source.value_or("none");
     metrics["cuts_published"] = cuts_published;
-    metrics["operator_land_all"] = operator_landed;
+    bool operator_land_all = false;
+    for (const auto& c : mission_commands) operator_land_all = operator_land_all || (c["command"] == "land-all" && c["accepted"] == true);
+    metrics["operator_land_all"] = operator_land_all;
+    metrics["mission"] = {{"phases", mission_phases}, {"commands", mission_commands}};
     if (actor_source == "cameras") {
       const hil::PerceptionFigures figures = judge.figures();
       metrics["actor_position_rms_m"] = figures.actor_position_rms_m;

@@ -1,6 +1,6 @@
 #include "cinemesh/hil/in_process_flight.hpp"
 
-#include "cinemesh/hil/mission.hpp"
+#include "cinemesh/master/mission_controller.hpp"
 
 #include "cinemesh/common/signed_distance_field.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
@@ -75,9 +75,24 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
     }
     return Trajectory(bench.time(), local.dt, std::move(points));
   };
-  // Phases: take off; climb to the start positions; film; return to the start positions
-  // (they were clear for the take-off); land.
-  Mission mission(starts, shoot_duration);
+  // The mission, automatic as on the bench's distributed runs: take off at go; climb to the
+  // start positions; film; return to the start positions (they were clear for the take-off); land.
+  MissionConfig mission_config;
+  mission_config.starts = starts;
+  mission_config.shoot_duration = shoot_duration;
+  mission_config.automatic = true;
+  MissionController mission(mission_config, "in-process");
+  // The drones as their Bebops report them (here: the airframes themselves); the actor on the call sheet.
+  const auto mission_inputs = [&] {
+    MissionInputs in;
+    in.time = bench.time();
+    in.actor_seen = true;
+    for (LocalAirframe* drone : drones) {
+      const BebopState s = drone->state();
+      in.drones.push_back({true, s.position, static_cast<int>(s.flying_state), static_cast<int>(std::ceil(s.battery)), true});
+    }
+    return in;
+  };
   const auto hold_starts = [&] {
     for (int i = 0; i < n; ++i) {
       controllers[i]->set_shot(Trajectory(bench.time(), 1.0, {starts[i]}));
@@ -105,23 +120,28 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   // Every command passes the same guard as on the drones (cinemesh-onboard).
   const CommandLimits envelope = command_limits_for(scenario.world.bounds);
   GuardCounts& guard_counts = report.guard;
-  for (LocalAirframe* drone : drones) drone->model().take_off();
   hold_starts();
   double next_progress = 1.0;
   std::uint64_t tick = 0;
   const auto wall_start = std::chrono::steady_clock::now();
   for (;;) {
-    if (mission.update(bench)) {
-      for (auto& controller : controllers) controller->set_filming(mission.phase() == Phase::Shoot);
-      if (mission.phase() == Phase::Return) return_to_starts();
-      if (mission.phase() == Phase::Land) {
+    if (mission.update(mission_inputs())) {
+      const MissionPhase now = mission.phase();
+      if (now == MissionPhase::TakeOff) {
+        for (LocalAirframe* drone : drones) drone->model().take_off();
+      }
+      if (now == MissionPhase::Shoot) bench.start_shoot();
+      if (now == MissionPhase::Return || now == MissionPhase::Land) bench.stop_shoot();
+      for (auto& controller : controllers) controller->set_filming(now == MissionPhase::Shoot);
+      if (now == MissionPhase::Return) return_to_starts();
+      if (now == MissionPhase::Land) {
         for (LocalAirframe* drone : drones) drone->model().land();
       }
     }
-    if (mission.phase() == Phase::Done) break;
+    if (mission.phase() == MissionPhase::Done) break;
     const double t = bench.time();
-    const Phase phase = mission.phase();
-    const bool landing = phase == Phase::Land;
+    const MissionPhase phase = mission.phase();
+    const bool landing = phase == MissionPhase::Land;
 
     // Perception on each new set of camera frames (the cameras film at 15 fps).
     if (perception && bench.frames_rendered() != frames_seen) {
@@ -136,7 +156,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       if (bench.shooting()) perception->judge(t, bench.actor().position);
     }
     // The master at 5 Hz, on the actor's script or on what the cameras see.
-    if (phase == Phase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
+    if (phase == MissionPhase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
       PlanningInput input;
       input.actor = perception ? perception->forecast(t, planner_config.lattice.step_dt, planner_config.lattice.steps + 1, call_sheet)
                                : actor_forecast(bench.script(), bench.script_time(), planner_config.lattice.steps,
@@ -154,7 +174,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       }
     }
     // Outside the shoot the drones still keep clear of each other's trajectories.
-    if (phase == Phase::Return && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
+    if (phase == MissionPhase::Return && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {
       for (int i = 0; i < n; ++i) controllers[i]->set_others(trajectories_but(i));
     }
     // Each drone's onboard tick.

@@ -1,9 +1,10 @@
-// cinemesh-master: the master drone's process. On every bench clock tick it takes
-// the drones' states and their cameras' sightings of the actor, fuses the sightings
-// of each new frame set (triangulation, Kalman filter); during the shoot it re-plans
-// the team at 5 Hz (greedy planner on the fused forecast) and publishes the plan and
-// the forecast, then answers the tick. With --actor script it plans on the actor's
-// script instead (the oracle, for comparison).
+// cinemesh-master: the master drone's process. On every tick it takes the drones'
+// states and their cameras' sightings of the actor, fuses the sightings of each new
+// frame set (triangulation, Kalman filter), runs the mission (preflight, take-off,
+// climb, shoot, return, landing: master/mission_controller.hpp) and the operator's
+// mission commands; during the shoot it re-plans the team at 5 Hz (greedy planner on
+// the fused forecast) and publishes the plan and the forecast, then answers the tick.
+// With --actor script it plans on the actor's script instead (the oracle, for comparison).
 //
 // It applies the ground station's operator settings (cost weights, priors, a pinned
 // camera, land-all) as they come, and publishes the settings it plans with.
@@ -11,7 +12,9 @@
 // With --standby I it is drone I's standby planner, run beside that drone's onboard
 // process: it plans the same way but with a lower ownership strength, so the
 // drones take its plans only once the master's writers have lost their liveliness
-// (DDS exclusive ownership: no election of ours). A standby does not answer ticks.
+// (DDS exclusive ownership: no election of ours). Its mission controller follows the
+// master's published mission, so a standby that takes over goes on in the master's
+// phase. A standby does not answer ticks.
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -19,6 +22,7 @@
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
+#include "cinemesh/master/mission_controller.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -31,6 +35,17 @@ using namespace cinemesh;
 namespace {
 /// How stale a drone's newest state may be before the planner leaves the drone out [s].
 constexpr double kStateLease = 1.0;
+/// The mission state is written on every change and at least this often [s].
+constexpr double kMissionPeriod = 0.5;
+/// A standby follows a stronger planner's mission until none came for this long [s].
+constexpr double kFollowLease = 1.0;
+/// A camera's sighting counts for the preflight's "actor seen" this long [s].
+constexpr double kActorSeenLease = 2.0;
+
+msg::MissionRecord record_of(const CommandRecord& r) {
+  return {r.command.id, r.command.kind, r.command.drone, r.command.sender, r.accepted, r.outcome, r.time};
+}
+
 }  // namespace
 
 // Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
@@ -50,13 +65,26 @@ int main(int argc, char** argv) {
                  "Where the actor's forecast comes from: the drones' cameras (fused sightings) or her script (the oracle)")
       ->check(CLI::IsMember({"cameras", "script"}))
       ->capture_default_str();
+  std::string mission_mode = "operator";
+  app.add_option("--mission", mission_mode,
+                 "operator: take-off and the shoot wait for the operator's commands; automatic: take off at go, shoot "
+                 "at the starts (a rehearsal, the bench's flights)")
+      ->check(CLI::IsMember({"operator", "automatic"}))
+      ->capture_default_str();
+  int min_battery = 30;
+  app.add_option("--min-battery", min_battery, "Preflight: every battery at least this full [%]")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  double duration = 0.0;
+  app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   const bool from_cameras = actor_source == "cameras";
   const bool standby = standby_of >= 0;
   const int planner_id = standby ? 1 + standby_of : 0;
   // The master is strongest; drone 0's standby is next, then drone 1's, ...
   const int strength = standby ? dds::kStandbyStrength - standby_of : dds::kMasterStrength;
-  const std::string name = standby ? fmt::format("standby-{}", standby_of) : std::string("master");
+  const std::string name = msg::planner_name(planner_id);
   try {
     node.apply();
     const Scenario scenario = load_scenario(node.scenario);
@@ -69,6 +97,15 @@ int main(int argc, char** argv) {
     ActorFusion fusion(scenario.actor.height);
     // Before the first sighting she stands where the call sheet puts her.
     const Vec3 call_sheet(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2.0);
+    MissionConfig mission_config;
+    mission_config.starts = drone_start_positions(scenario, n);
+    mission_config.shoot_duration = duration > 0.0 ? std::min(duration, scenario.duration) : scenario.duration;
+    mission_config.min_battery_percent = min_battery;
+    mission_config.automatic = mission_mode == "automatic";
+    MissionController mission(mission_config, name);
+    // An automatic flight takes her position from the call sheet; an operator's waits for a camera to see her.
+    const bool actor_given = mission_config.automatic;
+    double actor_seen_at = -1e9;
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
     const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
@@ -90,14 +127,27 @@ int main(int argc, char** argv) {
     dds::Qos settings_qos(topics.settings_qos);
     settings_qos.exclusive_ownership(strength);
     const dds::Writer<cinemesh_msg_PlannerSettings> settings_writer(topics.participant, topics.settings, settings_qos);
+    dds::Qos mission_qos(topics.mission_qos);
+    mission_qos.exclusive_ownership(strength);
+    const dds::Writer<cinemesh_msg_MissionState> mission_writer(topics.participant, topics.mission, mission_qos);
+    // The strongest planner's mission (a standby follows the master's).
+    const dds::Reader<cinemesh_msg_MissionState> mission_reader(topics.participant, topics.mission, topics.mission_qos);
+    const dds::Reader<cinemesh_msg_MissionCommand> commands(topics.participant, topics.mission_command, topics.command_qos);
+    std::uint32_t mission_counter = 0;  // the newest mission state written: its tick + 1
+    double mission_written_at = -1e9;
+    std::size_t mission_commands_written = 0;
+    std::vector<DroneOrder> mission_orders_written;
+    std::vector<msg::MissionRecord> mission_records;
+    double stronger_seen_at = -1e9;  // a standby: when the strongest planner's mission last came
+    bool following = false;
     msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
     // First published on the first tick, after the operator's stored settings were taken
     // in: a restarted planner does not undo them for a moment.
     bool settings_published = false;
     dds::WaitSet waitset(topics.participant);
     waitset.attach(clock);
-    spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}", name, n, node.domain,
-                 plan_period, strength);
+    spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}, mission {}", name, n,
+                 node.domain, plan_period, strength, mission_mode);
 
     std::map<int, std::map<double, msg::DroneState>> received;  // per drone, by stamp (a few)
     std::map<int, std::map<double, msg::ActorObservation>> sightings;  // per drone, by stamp (a few)
@@ -118,7 +168,9 @@ int main(int argc, char** argv) {
       std::optional<cinemesh_msg_SimClock> tick;
       std::set<int> lost;  // drones the bench has given up on: planned without
       std::set<int> late;  // drones that did not answer the last tick: not waited for
+      bool clock_over = false;
       clock.take([&](const cinemesh_msg_SimClock& c) {
+        clock_over = clock_over || c.over;
         tick = c;
         for (std::uint32_t j = 1; j < c.published._length; ++j) {
           if (c.published._buffer[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
@@ -126,6 +178,7 @@ int main(int argc, char** argv) {
         }
         tick->published = {};  // DDS's loan: not kept past take()
       });
+      if (clock_over) break;
       if (!tick) continue;
       if (last_tick && tick->tick <= *last_tick) {
         // The bench sends a tick again when an answer is missing: answer again.
@@ -184,7 +237,7 @@ int main(int argc, char** argv) {
       take_sightings();
       const double previous_time = last_time;
       last_time = tick->time;
-      const bool plan_due = tick->phase == 2 && tick->time + 1e-9 >= next_plan;
+      const bool plan_due = mission.phase() == MissionPhase::Shoot && tick->time + 1e-9 >= next_plan;
       // Lock-step barrier: plan on every drone's state of the last tick.
       // Each drone's newest state (or sighting) from before this tick (the last tick's, once it is in).
       const auto newest_before = [&](const auto& by_drone, int drone) {
@@ -251,14 +304,99 @@ int main(int argc, char** argv) {
           if (o->seen) rays.push_back(o->ray);
         }
         if (new_frames) fusion.add(frame_stamp, rays);
+        if (!rays.empty()) actor_seen_at = tick->time;
+      }
+      // The mission: the drones' reports of the last tick, the operator's commands, then its own clock.
+      MissionInputs mission_in;
+      mission_in.time = tick->time;
+      mission_in.actor_seen = actor_given || !from_cameras || tick->time - actor_seen_at <= kActorSeenLease;
+      for (int i = 0; i < n; ++i) {
+        const msg::DroneState* s = lost.count(i) != 0 ? nullptr : state_before(i);
+        DroneReport report;
+        if (s != nullptr && s->stamp + kStateLease >= previous_time) {
+          report = {true, s->position, s->flying_state, s->battery_percent, s->position_fix};
+        }
+        mission_in.drones.push_back(report);
+      }
+      // A standby follows the strongest planner's mission while one writes it, and is in
+      // charge (commands, its own clock) once none has for kFollowLease.
+      std::optional<msg::MissionState> stronger;
+      if (standby) {
+        mission_reader.take([&](const cinemesh_msg_MissionState& m) {
+          std::string why;
+          std::optional<msg::MissionState> state = msg::accept(m, why);
+          if (!state) return rejected.add("mission", why);
+          if (state->planner != planner_id) stronger = std::move(state);  // not its own, once it is the strongest
+        });
+        if (stronger) stronger_seen_at = tick->time;
+      }
+      const bool follows = standby && tick->time - stronger_seen_at <= kFollowLease;
+      if (standby && follows != following) {
+        following = follows;
+        spdlog::log(follows ? spdlog::level::info : spdlog::level::warn, "{}: t {:.2f} s: {}", name, tick->time,
+                    follows ? "following the master's mission" : "no stronger planner's mission: in charge of it");
+      }
+      const std::size_t phases_before = mission.phases().size();
+      if (stronger) {
+        mission.adopt({stronger->phase, stronger->phase_start, stronger->shoot_start, stronger->orders,
+                       msg::planner_name(stronger->planner)},
+                      tick->time);
+        mission_records = stronger->commands;
+        mission_commands_written = mission_records.size();
+      }
+      if (!follows) commands.take([&](const cinemesh_msg_MissionCommand& m) {
+        std::string why;
+        const std::optional<msg::MissionCommand> wanted = msg::accept(m, why);
+        if (!wanted) {
+          spdlog::warn("{}: mission command refused: {}", name, why);
+          return rejected.add("mission_command", why);
+        }
+        const CommandRecord r = mission.command({wanted->id, wanted->command, wanted->drone, wanted->sender}, mission_in);
+        mission_records.push_back(record_of(r));
+        const auto level = r.accepted ? spdlog::level::info : spdlog::level::warn;
+        spdlog::log(level, "{}: t {:.2f} s: mission command '{}'{} #{} from '{}': {}: {}", name, tick->time,
+                    to_string(r.command.kind), names_a_drone(r.command.kind) ? fmt::format(" {}", r.command.drone) : "",
+                    r.command.id, r.command.sender, r.accepted ? "accepted" : "refused", r.outcome);
+      });
+      if (!follows) mission.update(mission_in);
+      for (std::size_t k = phases_before; k < mission.phases().size(); ++k) {
+        const PhaseChange& change = mission.phases()[k];
+        spdlog::info("{}: t {:.2f} s: mission: {} ({}, decided by {})", name, change.time, to_string(change.phase),
+                     change.reason, change.decided_by);
+      }
+      if (mission.phases().size() != phases_before || mission_records.size() != mission_commands_written ||
+          mission.orders() != mission_orders_written || tick->time - mission_written_at >= kMissionPeriod - 1e-9) {
+        const std::vector<PreflightCheck> checks = mission.preflight(mission_in);
+        std::string no_go;
+        for (const PreflightCheck& c : checks) {
+          if (!c.ok) no_go += (no_go.empty() ? "" : "; ") + c.name + ": " + c.detail;
+        }
+        mission_counter = static_cast<std::uint32_t>(tick->tick + 1);
+        const msg::MissionState state{planner_id,
+                                      mission_counter,
+                                      tick->time,
+                                      mission.phase(),
+                                      mission.phase_start(),
+                                      mission.shoot_start(),
+                                      mission_config.shoot_duration,
+                                      mission.orders(),
+                                      MissionController::go(checks),
+                                      no_go.substr(0, 255),
+                                      mission_records,
+                                      msg::wall_seconds()};
+        mission_writer.write(msg::MissionStateMessage(state).get());
+        mission_written_at = tick->time;
+        mission_commands_written = mission_records.size();
+        mission_orders_written = mission.orders();
       }
       // The drones planned for, in planning order: those the bench has not lost whose
       // newest state is at most kStateLease old (a drone that falls silent drops out
       // within it; a restarted one is back with its first state).
       std::vector<int> team;
       for (int i = 0; i < n; ++i) {
-        const msg::DroneState* s = state_before(i);
-        if (lost.count(i) == 0 && s != nullptr && s->stamp + kStateLease >= previous_time) team.push_back(i);
+        if (mission.orders()[static_cast<std::size_t>(i)] == DroneOrder::Fly && mission_in.drones[static_cast<std::size_t>(i)].reporting) {
+          team.push_back(i);
+        }
       }
       if (plan_due && !team.empty()) {
         next_plan = tick->time + plan_period;
@@ -267,7 +405,7 @@ int main(int argc, char** argv) {
         const double observed = from_cameras ? newest_sighting_wall : msg::wall_seconds();
         input.actor = from_cameras ? fusion.forecast(tick->time, scenario.planner.lattice.step_dt,
                                                      scenario.planner.lattice.steps + 1, call_sheet)
-                                   : actor_forecast(script, tick->script_time, scenario.planner.lattice.steps,
+                                   : actor_forecast(script, mission.shoot_time(tick->time), scenario.planner.lattice.steps,
                                                     scenario.planner.lattice.step_dt);
         for (int i : team) input.drones.push_back(state_before(i)->position);
         const Plan plan = planner->plan(input);
@@ -285,14 +423,16 @@ int main(int argc, char** argv) {
         if (from_cameras) {
           for (const ActorState& a : fusion.forecast(tick->time, 0.5, 21, call_sheet)) forecast.points.push_back(a.position);
         } else {
-          for (int k = 0; k <= 20; ++k) forecast.points.push_back(script.state_at(tick->script_time + 0.5 * k).position);
+          for (int k = 0; k <= 20; ++k) {
+            forecast.points.push_back(script.state_at(mission.shoot_time(tick->time) + 0.5 * k).position);
+          }
         }
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0};
+      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter};
       if (!standby) done.write(last_answer);
-      if (tick->phase == 5) break;
+      if (mission.phase() == MissionPhase::Done) break;
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
     if (from_cameras) {

@@ -12,3 +12,8 @@ add_executable(fusion_director_tests actor_fusion_test.cpp director_test.cpp)
 target_link_libraries(fusion_director_tests PRIVATE cinemesh_fusion cinemesh_director GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(fusion_director_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(fusion_director_tests)
+
+# The mission controller on plain drone reports.
+add_executable(mission_tests mission_controller_test.cpp)
+target_link_libraries(mission_tests PRIVATE cinemesh_mission GTest::gtest_main cinemesh_warnings)
+gtest_discover_tests(mission_tests)

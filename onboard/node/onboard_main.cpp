@@ -1,8 +1,9 @@
 // cinemesh-onboard --drone N: one drone's companion-computer process. It flies its
-// Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every bench
-// clock tick: takes in the telemetry, the master's plan and forecast and the other
-// drones' expected trajectories, looks for the actor in the camera's newest frame,
-// runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the mission
+// Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every tick: takes
+// in the telemetry, the mission (its phase and this drone's order), the master's plan
+// and forecast and the other drones' expected trajectories, looks for the actor in the
+// camera's newest frame, carries out the mission's take-off and landing on its own
+// Bebop, runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the
 // phase's manoeuvre, sends the piloting command, publishes its actor observation,
 // state and trajectory, and answers the tick.
 
@@ -28,8 +29,6 @@
 using namespace cinemesh;
 
 namespace {
-
-enum Phase { kTakeOff = 0, kClimb = 1, kShoot = 2, kReturn = 3, kLand = 4, kDone = 5 };
 
 Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp, t.dt, t.points); }
 
@@ -114,6 +113,7 @@ int main(int argc, char** argv) {
     forecast_qos.reliable().keep_last(8).exclusive_ownership();
     const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_history_qos);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
+    const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     dds::WriterPartitions trajectory_writers;
     // This drone's state and trajectory go in its own partition (its permissions allow no other).
@@ -136,6 +136,7 @@ int main(int argc, char** argv) {
     dds::WaitSet data_waitset(topics.participant);  // the lock-step data barrier
     data_waitset.attach(plans);
     data_waitset.attach(forecasts);
+    data_waitset.attach(missions);
     data_waitset.attach(trajectories);
 
     msg::Rejections rejected;
@@ -148,6 +149,7 @@ int main(int argc, char** argv) {
     // Received samples by counter (a few of each), and what the controller was last given.
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
     std::map<std::uint32_t, int> plan_planner;  // who planned each plan received, by counter
+    std::map<std::uint32_t, msg::MissionState> mission_history;  // the strongest planner's, by counter
     // When the plans flown started coming from another planner (a failover): {t, planner}.
     std::vector<std::pair<double, int>> planner_changes;
     std::optional<int> flown_planner;
@@ -178,15 +180,21 @@ int main(int argc, char** argv) {
     };
     std::optional<std::uint64_t> last_tick, first_tick;
     cinemesh_msg_TickDone last_answer{};
-    int phase = -1;
+    std::optional<MissionPhase> phase;             // the phase this drone acts in
+    MissionPhase mission_phase = MissionPhase::Preflight;  // the mission's newest
+    std::optional<int> mission_planner;            // who decides it
+    DroneOrder order = DroneOrder::Fly;
     bool took_off = false;
     bool landing = false;
+    bool stopped_motors = false;
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
       std::vector<std::uint32_t> published;  // the sample's sequence is DDS's loan: copy it
       std::uint32_t bebop_sent = 0;          // datagrams this drone's Bebop has sent of its own so far
+      bool clock_over = false;
       clock.take([&](const cinemesh_msg_SimClock& c) {
+        clock_over = clock_over || c.over;
         if (c.published._length > 18) return rejected.add("clock", "more published counts than nodes");
         tick = c;
         tick->published = {};
@@ -194,6 +202,7 @@ int main(int argc, char** argv) {
         published.assign(c.published._buffer, c.published._buffer + c.published._length);
         bebop_sent = static_cast<std::uint32_t>(drone) < c.sent._length ? c.sent._buffer[drone] : 0U;
       });
+      if (clock_over) break;
       if (!tick) continue;
       if (last_tick && tick->tick <= *last_tick) {
         // The bench sends a tick again when an answer is missing: answer again.
@@ -235,6 +244,13 @@ int main(int argc, char** argv) {
           remember(forecast_history, forecast->counter, trajectory_of(*forecast));
           remember(forecast_observed, forecast->counter, forecast->wall_stamp);
         });
+        missions.take([&](const cinemesh_msg_MissionState& m) {
+          std::string why;
+          std::optional<msg::MissionState> state = msg::accept(m, why);
+          if (!state) return rejected.add("mission", why);
+          const std::uint32_t key = state->counter;
+          remember(mission_history, key, std::move(*state));
+        });
         trajectories.take_from([&](const cinemesh_msg_ExpectedTrajectory& m, dds_instance_handle_t writer) {
           std::string why;
           if (!dds::from_drone_partition(m.drone, trajectory_writers, trajectories.get(), writer, why)) {
@@ -254,11 +270,17 @@ int main(int argc, char** argv) {
       const auto too_old = [&](std::uint32_t counter) {
         return static_cast<double>(tick->tick + 1 - std::min<std::uint64_t>(counter, tick->tick + 1)) * tick->dt > limits.max_age;
       };
+      // The master answered the last tick (it is neither lost nor late).
+      const auto master_answered = [&] { return wanted(0) != dds::kLostNode && wanted(0) != dds::kLateNode; };
       // What the barrier still waits for (empty: nothing).
       const auto missing = [&]() -> std::string {
         const auto waits_for = [&](std::size_t j) {
           return dds::barrier_waits_for(wanted(j)) && wanted(j) > *first_tick && !too_old(wanted(j));
         };
+        if (master_answered() && tick->mission > *first_tick && !too_old(tick->mission) &&
+            mission_history.count(tick->mission) == 0) {
+          return fmt::format("the mission state #{}", tick->mission);
+        }
         if (waits_for(0)) {
           const auto planner = plan_planner.find(wanted(0));
           if (planner == plan_planner.end() || planner->second != 0) return fmt::format("the master's plan #{}", wanted(0));
@@ -281,6 +303,25 @@ int main(int argc, char** argv) {
       if (const std::string what = missing(); !what.empty()) {
         spdlog::warn("{}: tick {}: going on without {}", name, tick->tick, what);
       }
+      // The mission: the state the master wrote before its last answer; without the master, the newest.
+      {
+        const std::uint32_t wanted_mission = master_answered() ? tick->mission : 0U;
+        auto chosen = wanted_mission != 0 ? mission_history.find(wanted_mission) : mission_history.end();
+        if (chosen == mission_history.end()) {
+          const auto after = mission_history.upper_bound(static_cast<std::uint32_t>(std::min<std::uint64_t>(tick->tick, 0xFFFFFFFFU)));
+          if (after != mission_history.begin()) chosen = std::prev(after);
+        }
+        if (chosen != mission_history.end()) {
+          const msg::MissionState& state = chosen->second;
+          const std::size_t me = static_cast<std::size_t>(drone);
+          mission_phase = state.phase;
+          order = me < state.orders.size() ? state.orders[me] : DroneOrder::Fly;
+          if (mission_planner != state.planner) {
+            if (mission_planner) spdlog::warn("{}: t {:.2f} s: the mission now from {}", name, t, msg::planner_name(state.planner));
+            mission_planner = state.planner;
+          }
+        }
+      }
       // With the master lost (or late), the newest plan and forecast: a standby planner's.
       const std::uint32_t wanted_plan = dds::barrier_waits_for(wanted(0)) ? wanted(0) : 0U;
       if (const auto plan = pick(plan_history, wanted_plan, tick->tick); plan && plan->first > applied_plan) {
@@ -290,7 +331,7 @@ int main(int argc, char** argv) {
           planner_changes.emplace_back(t, planner);
           flown_planner = planner;
         }
-        if (phase == kShoot || tick->phase == kShoot) {
+        if (mission_phase == MissionPhase::Shoot) {
           controller.set_shot(plan->second);
           last_plan_t = t;
           shot_end = plan->second.end_time();
@@ -360,36 +401,43 @@ int main(int argc, char** argv) {
           }
         }
       }
-      if (tick->phase != phase) {
-        phase = tick->phase;
-        controller.set_filming(phase == kShoot);
-        if (phase == kShoot) last_plan_t = t;  // the failsafe counts from the shoot's start
-        spdlog::info("{}: t {:.2f} s phase {}", name, t, phase);
-        if (estimate && (phase == kClimb || phase == kTakeOff)) {
+      if (mission_phase != phase) {
+        phase = mission_phase;
+        controller.set_filming(*phase == MissionPhase::Shoot);
+        if (*phase == MissionPhase::Shoot) last_plan_t = t;  // the failsafe counts from the shoot's start
+        spdlog::info("{}: t {:.2f} s: mission {}", name, t, to_string(*phase));
+        if (estimate && (*phase == MissionPhase::Climb || *phase == MissionPhase::TakeOff)) {
           controller.set_shot(Trajectory(t, 1.0, {launch}));
           controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
         }
+        if (estimate && *phase == MissionPhase::Hold) controller.set_shot(Trajectory(t, 1.0, {estimate->position}));
         // The camera streams while there is an actor to film: from take-off to the shoot's end.
-        if (phase == kReturn) autopilot.enable_video(false);
-        if (estimate && phase == kReturn) {
+        if (*phase == MissionPhase::Return) autopilot.enable_video(false);
+        if (estimate && *phase == MissionPhase::Return) {
           const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);
           controller.set_shot(Trajectory(t, 0.5, return_to_launch_path(estimate->position, launch, height, field)));
         }
       }
       const bool landed = telemetry.flying_state == arsdk::FlyingState::Landed;
-      if (phase == kTakeOff && landed && !took_off) {
+      if (phase == MissionPhase::TakeOff && order == DroneOrder::Fly && landed && !took_off) {
         autopilot.take_off();
         took_off = true;
         controller.set_shot(Trajectory(t, 1.0, {launch}));
       }
-      if (phase == kLand && !landing) {
+      if ((phase == MissionPhase::Land || order == DroneOrder::Land) && !landing && !landed) {
+        if (order == DroneOrder::Land) spdlog::warn("{}: t {:.2f} s: ordered to land", name, t);
         autopilot.land();
         landing = true;
+      }
+      if (order == DroneOrder::Emergency && !stopped_motors) {
+        spdlog::error("{}: t {:.2f} s: emergency ordered: motors stopped", name, t);
+        autopilot.emergency();
+        stopped_motors = landing = true;
       }
       const bool flying = telemetry.flying_state && arsdk::piloted(*telemetry.flying_state);
       // The failsafe while filming: a lost plan, then a lost link.
       FailsafeMode mode = FailsafeMode::Nominal;
-      if (phase == kShoot && flying && !landing) {
+      if (phase == MissionPhase::Shoot && flying && !landing) {
         const FailsafeMode before = failsafe.mode();
         mode = failsafe.update({t, last_plan_t, shot_end, last_telemetry_t});
         if (mode != before) {
@@ -428,12 +476,13 @@ int main(int argc, char** argv) {
       if (estimate) {
         msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
                               static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
-                              telemetry.battery_percent.value_or(0), static_cast<int>(failsafe.mode())};
+                              telemetry.battery_percent.value_or(0), static_cast<int>(failsafe.mode()),
+                              telemetry.position.has_value()};
         states.write(msg::to_message(state));
       }
-      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent())};
+      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()), 0};
       done.write(last_answer);
-      if (phase == kDone) break;
+      if (phase == MissionPhase::Done) break;
     }
     const LinkStatus link = autopilot.link_status();
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,

@@ -142,7 +142,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.weights = {any_double(in), any_double(in), any_double(in), any_double(in), any_double(in), any_double(in)};
       m.rules = {any_double(in), any_double(in), any_double(in), in.ConsumeIntegral<int>(), any_double(in), any_double(in)};
       m.pinned_camera = in.ConsumeIntegral<int>();
-      m.land_all = in.ConsumeBool();
       m.wall_stamp = any_double(in);
       if (const auto settings = msg::accept(m, why)) {
         check(settings->operator_name.size() < sizeof m.operator_name);

@@ -21,9 +21,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ground::RequestContext context{3, {}};
   context.planner.lattice.follow_heading = size % 2 == 0;
   const ShotSettings current;
+  for (const ground::MissionRequestResult& result : {ground::mission_request(body, context), ground::land_all_request(body)}) {
+    if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+      check(error->status >= 400 && error->status < 500 && !error->message.empty());
+    } else {
+      const ground::MissionRequest& request = std::get<ground::MissionRequest>(result);
+      check(names_a_drone(request.command) ? request.drone >= 0 && request.drone < context.cameras : request.drone == -1);
+    }
+  }
   for (const ground::RequestResult& result :
-       {ground::settings_request(body, current, context), ground::pin_request(body, current, context),
-        ground::land_all_request(body, current)}) {
+       {ground::settings_request(body, current, context), ground::pin_request(body, current, context)}) {
     if (const auto* error = std::get_if<ground::RequestError>(&result)) {
       check(error->status >= 400 && error->status < 500 && !error->message.empty());
     } else {

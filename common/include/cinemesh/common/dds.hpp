@@ -54,6 +54,8 @@ CINEMESH_MESSAGE(ActorObservation);
 CINEMESH_MESSAGE(OperatorSettings);
 CINEMESH_MESSAGE(PlannerSettings);
 CINEMESH_MESSAGE(CameraImage);
+CINEMESH_MESSAGE(MissionState);
+CINEMESH_MESSAGE(MissionCommand);
 #undef CINEMESH_MESSAGE
 
 /// An owned DDS entity, deleted on destruction.

@@ -8,6 +8,7 @@
 
 #include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/geometry.hpp"
+#include "cinemesh/common/mission.hpp"
 #include "cinemesh/common/shot_settings.hpp"
 #include "cinemesh_messages.h"
 
@@ -36,6 +37,7 @@ struct DroneState {
   int flying_state = 0;
   int battery_percent = 0;
   int failsafe = 0;  ///< FailsafeMode: 0 nominal, 1 last shot, 2 hold, 3 land, 4 link lost.
+  bool position_fix = false;  ///< The Bebop reports a known GPS position.
 };
 
 /// One camera's sighting of the actor (see the IDL's ActorObservation).
@@ -78,6 +80,46 @@ struct PlannerSettings {
   double stamp = 0.0;
 };
 
+/// One operator command and what the mission did with it (see the IDL's MissionCommandRecord).
+struct MissionRecord {
+  std::uint32_t id = 0;
+  MissionCommandKind command = MissionCommandKind::LandAll;
+  int drone = -1;
+  std::string sender;
+  bool accepted = false;
+  std::string outcome;
+  double stamp = 0.0;
+};
+
+/// The mission as the strongest planner has it (see the IDL's MissionState).
+struct MissionState {
+  int planner = 0;  ///< 0 the master, 1 + i drone i's standby.
+  std::uint32_t counter = 0;
+  double stamp = 0.0;
+  MissionPhase phase = MissionPhase::Preflight;
+  double phase_start = 0.0;
+  std::optional<double> shoot_start;
+  double shoot_duration = 0.0;
+  std::vector<DroneOrder> orders;
+  bool go = false;
+  std::string no_go;
+  std::vector<MissionRecord> commands;  ///< The newest (at most kMaxMissionRecords).
+  double wall_stamp = 0.0;
+};
+inline constexpr std::size_t kMaxMissionRecords = 8;
+
+/// An operator's command to the mission (see the IDL's MissionCommand).
+struct MissionCommand {
+  std::uint32_t id = 0;
+  MissionCommandKind command = MissionCommandKind::LandAll;
+  int drone = -1;
+  std::string sender;
+  double wall_stamp = 0.0;
+};
+
+/// The planner's name as logs and the mission log print it: "master", "standby-I".
+std::string planner_name(int planner);
+
 /// The largest CameraImage (the IDL's bound) [bytes].
 inline constexpr std::size_t kMaxCameraImageBytes = 131072;
 
@@ -117,6 +159,10 @@ std::optional<TimedPoints> accept(const cinemesh_msg_ActorForecast& m, double no
 /// numbers and names are checked (check_shot_settings() then checks them against the team).
 std::optional<OperatorSettings> accept(const cinemesh_msg_OperatorSettings& m, std::string& why);
 std::optional<PlannerSettings> accept(const cinemesh_msg_PlannerSettings& m, std::string& why);
+/// The mission's state and commands carry no stamp to gate against a receiver's clock (the
+/// CLI has none): their numbers, names and enumerations are checked.
+std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::string& why);
+std::optional<MissionCommand> accept(const cinemesh_msg_MissionCommand& m, std::string& why);
 /// A camera image must be a JPEG (it starts with the JPEG start-of-image marker).
 std::optional<CameraImage> accept(const cinemesh_msg_CameraImage& m, double now, const Limits& limits, std::string& why);
 
@@ -145,6 +191,7 @@ cinemesh_msg_DroneState to_message(const DroneState& value);
 cinemesh_msg_ActorObservation to_message(const ActorObservation& value);
 cinemesh_msg_OperatorSettings to_message(const OperatorSettings& value);
 cinemesh_msg_PlannerSettings to_message(const PlannerSettings& value);
+cinemesh_msg_MissionCommand to_message(const MissionCommand& value);
 /// The C struct points into @p value's bytes: keep @p value alive while it is written.
 cinemesh_msg_CameraImage to_message(const CameraImage& value);
 
@@ -159,6 +206,19 @@ class PlanMessage {
   std::vector<std::vector<cinemesh_msg_Vector3>> points_;
   std::vector<cinemesh_msg_DroneWaypoints> drones_;
   cinemesh_msg_Plan message_{};
+};
+
+class MissionStateMessage {
+ public:
+  explicit MissionStateMessage(const MissionState& state);
+  MissionStateMessage(const MissionStateMessage&) = delete;
+  MissionStateMessage& operator=(const MissionStateMessage&) = delete;
+  const cinemesh_msg_MissionState& get() const { return message_; }
+
+ private:
+  std::vector<std::int32_t> orders_;
+  std::vector<cinemesh_msg_MissionCommandRecord> records_;
+  cinemesh_msg_MissionState message_{};
 };
 
 class TrajectoryMessage {

@@ -76,6 +76,13 @@ struct DroneDynamicsSpec {
 };
 
 /// The drone team.
+///
+/// Each drone takes off from the ground under its start, (x, y, 0), and climbs straight up
+/// to it. parse_scenario refuses a listed start that lies outside world.bounds, below the
+/// ground or below planner.min_altitude, within the actor's radius + 1 m of her start
+/// (horizontally: she stands there), within a drone's body radius (0.25 m) of an obstacle
+/// (at the start, at the take-off spot or anywhere on the climb between them), or less
+/// than 2 m from another listed start.
 struct DronesSpec {
   int count = 3;             ///< Drones flying by default.
   std::vector<Vec3> starts;  ///< Hover positions after take-off; may be fewer than the drones flown.
@@ -108,7 +115,11 @@ std::filesystem::path resolve_scenario(const std::string& name_or_path);
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source);
 
 /// Start positions for @p count drones: the scenario's list, then further ones spaced on a
-/// ring of 6 m around the actor's start at 3 m height, in the order the list leaves off.
+/// ring of 6 m around the actor's start at 3 m height (planner.min_altitude if higher), in the
+/// order the list leaves off. A further start obeys the rules of DronesSpec and keeps 3 m from
+/// every other start where the world has room (2 m at least).
+/// @throws ScenarioError (key `drones.start`) naming the drone, its point and what is in the
+///   way when a further drone finds no start that obeys the rules.
 std::vector<Vec3> drone_start_positions(const Scenario& scenario, int count);
 
 }  // namespace cinemesh

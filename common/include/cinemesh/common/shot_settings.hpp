@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// What the ground station's operator may change during a shoot: the planner's cost
-/// weights, three cinematography priors, a camera pinned live, and land-all. One
+/// weights, three cinematography priors and a camera pinned live (land-all is a mission
+/// command: common/mission.hpp). One
 /// definition of the allowed ranges serves the web console's requests and the
 /// planners' DDS gate.
 
@@ -27,7 +28,6 @@ struct ShotSettings {
   CostWeights weights;
   ShotRules rules;
   int pinned_camera = -1;  ///< The camera the director keeps live; -1: the director chooses.
-  bool land_all = false;   ///< Land every drone where it is.
   bool operator==(const ShotSettings&) const = default;
 };
 

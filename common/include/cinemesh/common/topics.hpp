@@ -26,6 +26,8 @@ inline constexpr const char* kCut = "cinemesh/cut";
 inline constexpr const char* kOperator = "cinemesh/operator";
 inline constexpr const char* kSettings = "cinemesh/settings";
 inline constexpr const char* kCamera = "cinemesh/camera";
+inline constexpr const char* kMission = "cinemesh/mission";
+inline constexpr const char* kMissionCommand = "cinemesh/mission_command";
 }  // namespace topic
 
 /// Drone I writes its state, trajectory and actor observations in partition "drone-I" (with DDS Security,
@@ -107,7 +109,7 @@ struct Topics {
   /// observation_qos is like state_qos (a drone's partition).
   /// settings_qos is exclusive like plan_qos; camera_qos is a drone's, like state_qos.
   Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos,
-      operator_qos, settings_qos, camera_qos;
+      operator_qos, settings_qos, camera_qos, mission_qos, command_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
   Topic<cinemesh_msg_ActorForecast> actor;
@@ -124,6 +126,11 @@ struct Topics {
   Topic<cinemesh_msg_PlannerSettings> settings;
   /// Each drone's newest camera frame, best effort (a lost one is replaced within a second).
   Topic<cinemesh_msg_CameraImage> camera;
+  /// The mission as the strongest planner has it: state, transient local, exclusive ownership
+  /// (a planner writes it with mission_qos given its strength).
+  Topic<cinemesh_msg_MissionState> mission;
+  /// The operator's commands: reliable, volatile (a command is for the mission now, not a late joiner).
+  Topic<cinemesh_msg_MissionCommand> mission_command;
 };
 
 }  // namespace cinemesh::dds

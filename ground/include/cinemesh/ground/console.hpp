@@ -25,15 +25,14 @@ struct LogEntry {
   std::string text;
 };
 
-/// A planner's name from its id in plans and settings: "master" (0) or "standby-I" (1 + I).
-std::string planner_name(int planner);
-
 class Console {
  public:
   /// The console of @p drones drones flying @p scenario.
   Console(const Scenario& scenario, int drones);
 
-  void on_clock(double time, int phase, double script_time);
+  /// The team's clock (a bench's simulated time, or the mission's stamps on the wall clock).
+  void on_clock(double time);
+  void on_mission(const msg::MissionState& mission);
   void on_state(const msg::DroneState& state);
   void on_plan(const msg::Plan& plan);
   void on_forecast(const msg::TimedPoints& forecast);
@@ -66,8 +65,8 @@ class Console {
   Scenario scenario_;
   int drones_;
   std::vector<Vec3> launches_;
-  double time_ = 0.0, script_time_ = 0.0;
-  int phase_ = -1;
+  double time_ = 0.0;
+  std::optional<msg::MissionState> mission_;
   std::map<int, msg::DroneState> states_;
   std::optional<msg::Plan> plan_;
   std::uint64_t plans_ = 0;

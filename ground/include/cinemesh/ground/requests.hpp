@@ -4,6 +4,7 @@
 /// or a 4xx status with a message naming what was wrong. Nothing here changes
 /// anything: the caller publishes a result only when it is one.
 
+#include "cinemesh/common/mission.hpp"
 #include "cinemesh/common/planner_config.hpp"
 #include "cinemesh/common/shot_settings.hpp"
 
@@ -41,11 +42,22 @@ RequestResult settings_request(const std::string& body, const ShotSettings& curr
 /// POST /api/pin: {"camera": I} keeps camera I live; {"camera": null} lets the director choose.
 RequestResult pin_request(const std::string& body, const ShotSettings& current, const RequestContext& context);
 
+/// A mission command the operator asked for (the ground station sends it as a MissionCommand).
+struct MissionRequest {
+  MissionCommandKind command = MissionCommandKind::LandAll;
+  int drone = -1;  ///< For land and emergency.
+};
+using MissionRequestResult = std::variant<MissionRequest, RequestError>;
+
+/// POST /api/mission: {"command": "takeoff" | "shoot" | "stop" | "hold" | "land-all" |
+/// "land" | "emergency", "drone": I (land and emergency only)}.
+MissionRequestResult mission_request(const std::string& body, const RequestContext& context);
+
 /// POST /api/land-all: {} (an empty object): every drone lands where it is.
-RequestResult land_all_request(const std::string& body, const ShotSettings& current);
+MissionRequestResult land_all_request(const std::string& body);
 
 /// The settings as the console shows them and settings_request() takes them (plus
-/// pinned_camera and land_all).
+/// pinned_camera).
 nlohmann::json settings_json(const ShotSettings& settings);
 
 }  // namespace cinemesh::ground

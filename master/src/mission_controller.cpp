@@ -1,0 +1,226 @@
+#include "cinemesh/master/mission_controller.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+
+namespace cinemesh {
+namespace {
+
+// ARSDK3 flying states (onboard/arsdk_codec.hpp's FlyingState; the controller keeps to numbers).
+constexpr int kLanded = 0;
+constexpr int kHovering = 2;
+constexpr int kFlying = 3;
+constexpr int kEmergency = 5;
+
+bool up(const DroneReport& d, DroneOrder order) {
+  return order != DroneOrder::Fly || (d.reporting && (d.flying_state == kHovering || d.flying_state == kFlying));
+}
+
+bool down(const DroneReport& d, DroneOrder order) {
+  return order == DroneOrder::Emergency || (d.reporting && (d.flying_state == kLanded || d.flying_state == kEmergency));
+}
+
+bool landed(const DroneReport& d, DroneOrder /*order*/) { return d.reporting && d.flying_state == kLanded; }
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string out;
+  for (const std::string& part : parts) out += (out.empty() ? "" : ", ") + part;
+  return out;
+}
+
+}  // namespace
+
+MissionController::MissionController(MissionConfig config, std::string name)
+    : config_(std::move(config)),
+      name_(std::move(name)),
+      orders_(config_.starts.size(), DroneOrder::Fly),
+      homes_(config_.starts.size()) {
+  phases_.push_back({MissionPhase::Preflight, 0.0, name_, "started"});
+}
+
+void MissionController::enter(MissionPhase next, double time, std::string reason) {
+  phase_ = next;
+  phase_start_ = time;
+  if (next == MissionPhase::Shoot && !shoot_start_) shoot_start_ = time;
+  phases_.push_back({next, time, name_, std::move(reason)});
+}
+
+double MissionController::shoot_time(double time) const { return shoot_start_ ? std::max(0.0, time - *shoot_start_) : 0.0; }
+
+bool MissionController::every(const MissionInputs& in, bool (*test)(const DroneReport&, DroneOrder)) const {
+  for (std::size_t i = 0; i < orders_.size(); ++i) {
+    const DroneReport none;
+    if (!test(i < in.drones.size() ? in.drones[i] : none, orders_[i])) return false;
+  }
+  return true;
+}
+
+bool MissionController::at_starts(const MissionInputs& in) const {
+  for (std::size_t i = 0; i < orders_.size(); ++i) {
+    if (orders_[i] != DroneOrder::Fly) continue;
+    if (i >= in.drones.size() || !in.drones[i].reporting) return false;
+    if ((in.drones[i].position - config_.starts[i]).norm() > config_.at_start_tolerance) return false;
+  }
+  return true;
+}
+
+std::vector<PreflightCheck> MissionController::preflight(const MissionInputs& in) const {
+  std::vector<std::string> silent, unfixed, low, homeless;
+  for (std::size_t i = 0; i < orders_.size(); ++i) {
+    const std::string drone = fmt::format("drone {}", i);
+    if (i >= in.drones.size() || !in.drones[i].reporting) {
+      silent.push_back(drone);
+      continue;
+    }
+    const DroneReport& d = in.drones[i];
+    if (!d.position_fix) unfixed.push_back(drone);
+    if (d.battery_percent < config_.min_battery_percent) {
+      low.push_back(fmt::format("{} at {} % (needs {} %)", drone, d.battery_percent, config_.min_battery_percent));
+    }
+    if (!homes_[i]) homeless.push_back(drone);
+  }
+  const auto check = [](std::string name, const std::vector<std::string>& failing, const std::string& what) {
+    return PreflightCheck{std::move(name), failing.empty(), failing.empty() ? "" : joined(failing) + what};
+  };
+  return {check("drones reporting", silent, ": no state on DDS (node down, or its Bebop not answering)"),
+          check("position fix", unfixed, ": no position fix"),
+          check("battery", low, ""),
+          check("home recorded", homeless, ": no landed position with a fix yet"),
+          PreflightCheck{"actor seen", in.actor_seen, in.actor_seen ? "" : "no camera sees the actor"}};
+}
+
+bool MissionController::go(const std::vector<PreflightCheck>& checks) {
+  for (const PreflightCheck& c : checks) {
+    if (!c.ok) return false;
+  }
+  return true;
+}
+
+bool MissionController::update(const MissionInputs& in) {
+  for (std::size_t i = 0; i < homes_.size() && i < in.drones.size(); ++i) {
+    const DroneReport& d = in.drones[i];
+    if (!homes_[i] && d.reporting && d.position_fix && d.flying_state == kLanded) homes_[i] = d.position;
+  }
+  const double t = in.time;
+  const double in_phase = t - phase_start_;
+  const MissionPhase before = phase_;
+  switch (phase_) {
+    case MissionPhase::Preflight:
+      if (config_.automatic && go(preflight(in))) enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
+      break;
+    case MissionPhase::TakeOff:
+      if (every(in, up)) {
+        enter(MissionPhase::Climb, t, "every drone in the air");
+      } else if (in_phase > config_.phase_timeout) {
+        enter(MissionPhase::Climb, t, fmt::format("take-off cut short after {:.0f} s", config_.phase_timeout));
+      }
+      break;
+    case MissionPhase::Climb:
+      if (!config_.automatic) break;  // the operator starts the shoot
+      if (at_starts(in)) {
+        enter(MissionPhase::Shoot, t, "every drone at its start (automatic)");
+      } else if (in_phase > config_.phase_timeout) {
+        enter(MissionPhase::Shoot, t, fmt::format("climb cut short after {:.0f} s", config_.phase_timeout));
+      }
+      break;
+    case MissionPhase::Shoot:
+    case MissionPhase::Hold:
+      if (shoot_time(t) + 1e-9 >= config_.shoot_duration) enter(MissionPhase::Return, t, "the script is over");
+      break;
+    case MissionPhase::Return:
+      if (at_starts(in)) {
+        enter(MissionPhase::Land, t, "every drone above its take-off spot");
+      } else if (in_phase > config_.return_timeout) {
+        enter(MissionPhase::Land, t, fmt::format("return cut short after {:.0f} s", config_.return_timeout));
+      }
+      break;
+    case MissionPhase::Land:
+      if (every(in, down)) {
+        all_landed_ = every(in, landed);
+        enter(MissionPhase::Done, t, all_landed_ ? "every drone landed" : "every drone down (not all landed)");
+      } else if (in_phase > config_.phase_timeout) {
+        enter(MissionPhase::Done, t, fmt::format("landing cut short after {:.0f} s", config_.phase_timeout));
+      }
+      break;
+    case MissionPhase::Done:
+      break;
+  }
+  return phase_ != before;
+}
+
+std::string MissionController::refusal(const MissionCommand& c, const MissionInputs& in) const {
+  const int n = static_cast<int>(orders_.size());
+  const std::string now = fmt::format("the mission is in {}", to_string(phase_));
+  if (names_a_drone(c.kind)) {
+    if (c.drone < 0 || c.drone >= n) return fmt::format("drone {} is not in the team (drones 0..{})", c.drone, n - 1);
+    const DroneOrder order = orders_[static_cast<std::size_t>(c.drone)];
+    if (order == DroneOrder::Emergency) return fmt::format("drone {}'s motors are already stopped", c.drone);
+    if (!airborne(phase_)) return fmt::format("drone {} is not flying: {}", c.drone, now);
+    if (c.kind == MissionCommandKind::Land && order == DroneOrder::Land) return fmt::format("drone {} is already landing", c.drone);
+    return {};
+  }
+  switch (c.kind) {
+    case MissionCommandKind::TakeOff: {
+      if (phase_ != MissionPhase::Preflight) return "take-off: " + now + " (the team took off already)";
+      std::vector<std::string> failing;
+      for (const PreflightCheck& check : preflight(in)) {
+        if (!check.ok) failing.push_back(check.name + ": " + check.detail);
+      }
+      return failing.empty() ? std::string() : "preflight is no-go: " + joined(failing);
+    }
+    case MissionCommandKind::Shoot:
+      if (phase_ == MissionPhase::Hold) return {};
+      if (phase_ != MissionPhase::Climb) return "shoot: " + now + " (the shoot starts from the start positions, after take-off)";
+      return at_starts(in) ? std::string() : "shoot: not every drone is at its start position yet";
+    case MissionCommandKind::Stop:
+      if (phase_ != MissionPhase::Climb && phase_ != MissionPhase::Shoot && phase_ != MissionPhase::Hold) {
+        return "stop: " + now + " (there is no shoot to stop)";
+      }
+      return {};
+    case MissionCommandKind::Hold:
+      return phase_ == MissionPhase::Shoot ? std::string() : "hold: " + now + " (only a shoot can be held)";
+    case MissionCommandKind::LandAll:
+      if (phase_ == MissionPhase::Land) return "land-all: the team is landing already";
+      return airborne(phase_) ? std::string() : "land-all: " + now + " (nothing is in the air)";
+    default:
+      return "unknown command";
+  }
+}
+
+CommandRecord MissionController::command(const MissionCommand& c, const MissionInputs& in) {
+  CommandRecord record{c, in.time, false, refusal(c, in)};
+  if (record.outcome.empty()) {
+    record.accepted = true;
+    const std::string by = fmt::format("{} from {}", to_string(c.kind), c.sender);
+    switch (c.kind) {
+      case MissionCommandKind::TakeOff: enter(MissionPhase::TakeOff, in.time, by); break;
+      case MissionCommandKind::Shoot:
+        enter(MissionPhase::Shoot, in.time, by);
+        break;
+      case MissionCommandKind::Stop: enter(MissionPhase::Return, in.time, by); break;
+      case MissionCommandKind::Hold: enter(MissionPhase::Hold, in.time, by); break;
+      case MissionCommandKind::LandAll: enter(MissionPhase::Land, in.time, by); break;
+      case MissionCommandKind::Land: orders_[static_cast<std::size_t>(c.drone)] = DroneOrder::Land; break;
+      case MissionCommandKind::Emergency: orders_[static_cast<std::size_t>(c.drone)] = DroneOrder::Emergency; break;
+    }
+    record.outcome = names_a_drone(c.kind)
+                         ? fmt::format("drone {} ordered to {}", c.drone, to_string(orders_[static_cast<std::size_t>(c.drone)]))
+                         : fmt::format("mission now in {}", to_string(phase_));
+  }
+  commands_.push_back(record);
+  return record;
+}
+
+void MissionController::adopt(const MissionSnapshot& s, double time) {
+  if (s.orders.size() == orders_.size()) orders_ = s.orders;
+  if (s.shoot_start) shoot_start_ = s.shoot_start;
+  if (s.phase == phase_ && std::abs(s.phase_start - phase_start_) < 1e-9) return;
+  const bool changed = s.phase != phase_;
+  phase_ = s.phase;
+  phase_start_ = s.phase_start;
+  if (changed) phases_.push_back({s.phase, time, s.decided_by, "followed " + s.decided_by});
+}
+
+}  // namespace cinemesh
