@@ -562,6 +562,7 @@ int run_distributed(const RunOptions& o) {
   const std::filesystem::path scenario_file = resolve_scenario(o.scenario);
   const Scenario scenario = load_scenario(scenario_file);  // fail here, clearly, before any process starts
   const int n = o.drones > 0 ? o.drones : scenario.drones.count;
+  drone_start_positions(scenario, n);  // every drone's start checked too (ScenarioError: exit 2)
   std::vector<Fault> faults;
   for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
   check_faults(faults, o.mesh);

@@ -134,7 +134,8 @@ int main(int argc, char** argv) {
     std::optional<int> mission_planner;
     nlohmann::json mission_phases = nlohmann::json::array(), mission_commands = nlohmann::json::array();
     std::set<std::uint32_t> commands_logged;
-    double mission_heard_at = 0.0;
+    double mission_heard_at = 0.0;  // when a new mission state last came
+    std::uint32_t mission_seen = 0;  // the newest mission counter taken
     bool all_landed = false;
     std::uint32_t master_mission = 0;  // the newest mission counter the master answered with
     double shoot = 0.0;                // the mission's length of shoot [s], for the progress line
@@ -157,6 +158,7 @@ int main(int argc, char** argv) {
     // The lock-step data barrier: samples each node had written at its last answer ([0] master, [1 + i] drone i).
     std::vector<std::uint32_t> published(static_cast<std::size_t>(n) + 1, 0);
     std::vector<std::uint32_t> sent(static_cast<std::size_t>(n), 0);  // each emulator's own datagrams so far
+    std::vector<std::uint32_t> state_ticks(static_cast<std::size_t>(n), 0);  // each drone's newest state: its tick + 1
     // The datagrams each drone said it had sent its Bebop, and those that never came.
     std::vector<std::uint64_t> link_sent(static_cast<std::size_t>(n), 0), controller_lost(static_cast<std::size_t>(n), 0);
     std::map<int, std::uint32_t> reference_counters;
@@ -201,7 +203,9 @@ int main(int argc, char** argv) {
         emulators[static_cast<std::size_t>(freeze.drone)]->freeze_telemetry(frozen);
         spdlog::warn("bench: t {:.2f} s: drone {}'s telemetry {}", bench.time(), freeze.drone, frozen ? "frozen" : "flows again");
       }
-      cinemesh_msg_SimClock now{tick, bench.time(), dt, false, master_mission, {}, {}};
+      cinemesh_msg_SimClock now{tick, bench.time(), dt, false, master_mission, {}, {}, {}};
+      now.states._buffer = state_ticks.data();
+      now.states._length = now.states._maximum = static_cast<std::uint32_t>(state_ticks.size());
       now.published._buffer = published.data();
       now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());
       for (int i = 0; i < n; ++i) {
@@ -253,7 +257,10 @@ int main(int argc, char** argv) {
           missed[m.drone] = 0;
           published[static_cast<std::size_t>(m.drone) + 1] = m.published;
           if (m.drone == dds::kMasterTickId) master_mission = m.mission;
-          if (m.drone >= 0 && m.drone < n) link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
+          if (m.drone >= 0 && m.drone < n) {
+            link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
+            state_ticks[static_cast<std::size_t>(m.drone)] = m.state;
+          }
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
           clock.write(now);
@@ -325,7 +332,8 @@ int main(int argc, char** argv) {
         const auto chosen = master_in && mission_by_counter.count(master_mission) != 0 ? mission_by_counter.find(master_mission)
                                                                                         : std::prev(mission_by_counter.end());
         const msg::MissionState& state = chosen->second;
-        mission_heard_at = bench.time();
+        if (chosen->first > mission_seen) mission_heard_at = bench.time();
+        mission_seen = std::max(mission_seen, chosen->first);
         shoot = state.shoot_duration;
         if (state.phase != mission_phase || mission_planner != state.planner) {
           if (state.phase != mission_phase) {
@@ -350,15 +358,16 @@ int main(int argc, char** argv) {
         if (mission_phase == MissionPhase::Shoot) bench.start_shoot();
         if (mission_phase != MissionPhase::Shoot && mission_phase != MissionPhase::Hold) bench.stop_shoot();
       }
-      if (mission_phase == MissionPhase::Done) {
-        all_landed = true;
-        for (int i = 0; i < n; ++i) all_landed = all_landed && bench.airframe(i).state().flying_state == arsdk::FlyingState::Landed;
-        break;
-      }
+      const auto all_drones = [&](auto test) {
+        for (int i = 0; i < n; ++i) {
+          if (!test(bench.airframe(i).state().flying_state)) return false;
+        }
+        return true;
+      };
+      all_landed = all_drones([](arsdk::FlyingState s) { return s == arsdk::FlyingState::Landed; });
+      if (mission_phase == MissionPhase::Done) break;
       if (bench.time() - mission_heard_at > kSilentMissionEnd) {
-        bool down = true;
-        for (int i = 0; i < n; ++i) down = down && !arsdk::piloted(bench.airframe(i).state().flying_state);
-        if (down) {
+        if (all_drones([](arsdk::FlyingState s) { return s == arsdk::FlyingState::Landed || s == arsdk::FlyingState::Emergency; })) {
           spdlog::error("bench: t {:.2f} s: no mission for {:.0f} s and every drone down: ending the run", bench.time(),
                         kSilentMissionEnd);
           break;
@@ -426,7 +435,7 @@ int main(int argc, char** argv) {
     // Tell everyone it is over, a few times (a node may be between waits).
     for (int k = 0; k < 5; ++k) {
       clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt, true,
-                                        master_mission, {}, {}});
+                                        master_mission, {}, {}, {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     bench.write_outputs(out);

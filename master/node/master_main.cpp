@@ -168,6 +168,7 @@ int main(int argc, char** argv) {
       std::optional<cinemesh_msg_SimClock> tick;
       std::set<int> lost;  // drones the bench has given up on: planned without
       std::set<int> late;  // drones that did not answer the last tick: not waited for
+      std::set<int> wrote_state;  // drones that wrote a state on the last tick (the barrier waits for it)
       bool clock_over = false;
       clock.take([&](const cinemesh_msg_SimClock& c) {
         clock_over = clock_over || c.over;
@@ -176,7 +177,12 @@ int main(int argc, char** argv) {
           if (c.published._buffer[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
           if (c.published._buffer[j] == dds::kLateNode) late.insert(static_cast<int>(j) - 1);
         }
+        for (std::uint32_t i = 0; i < c.states._length; ++i) {
+          if (c.states._buffer[i] == c.tick) wrote_state.insert(static_cast<int>(i));
+        }
         tick->published = {};  // DDS's loan: not kept past take()
+        tick->sent = {};
+        tick->states = {};
       });
       if (clock_over) break;
       if (!tick) continue;
@@ -262,7 +268,7 @@ int main(int argc, char** argv) {
       const auto have_last_states = [&] {
         for (int i = 0; i < n; ++i) {
           if (lost.count(i) != 0 || late.count(i) != 0) continue;
-          if (steady_in(received, i)) {
+          if (steady_in(received, i) || wrote_state.count(i) != 0) {
             const msg::DroneState* s = state_before(i);
             if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
           }
@@ -430,7 +436,7 @@ int main(int argc, char** argv) {
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter};
+      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter, 0};
       if (!standby) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }

@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
     bool took_off = false;
     bool landing = false;
     bool stopped_motors = false;
+    std::uint32_t state_written = 0;  // the tick + 1 of the newest DroneState written
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
       std::optional<cinemesh_msg_SimClock> tick;
@@ -199,6 +200,7 @@ int main(int argc, char** argv) {
         tick = c;
         tick->published = {};
         tick->sent = {};
+        tick->states = {};
         published.assign(c.published._buffer, c.published._buffer + c.published._length);
         bebop_sent = static_cast<std::uint32_t>(drone) < c.sent._length ? c.sent._buffer[drone] : 0U;
       });
@@ -479,8 +481,10 @@ int main(int argc, char** argv) {
                               telemetry.battery_percent.value_or(0), static_cast<int>(failsafe.mode()),
                               telemetry.position.has_value()};
         states.write(msg::to_message(state));
+        state_written = static_cast<std::uint32_t>(tick->tick + 1);
       }
-      last_answer = cinemesh_msg_TickDone{drone, tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()), 0};
+      last_answer = cinemesh_msg_TickDone{drone,   tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()),
+                                          0,       state_written};
       done.write(last_answer);
       if (phase == MissionPhase::Done) break;
     }
