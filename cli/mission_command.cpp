@@ -28,6 +28,7 @@ struct MissionOptions {
   std::string keys;
   std::string sender = "operator";
   double timeout = 5.0;
+  bool when_go = false;
   bool json = false;
 };
 
@@ -40,6 +41,7 @@ nlohmann::json state_json(const msg::MissionState& s) {
   }
   return {{"phase", to_string(s.phase)},
           {"phase_start_s", s.phase_start},
+          {"phase_reason", s.phase_reason},
           {"time_s", s.stamp},
           {"shoot_start_s", s.shoot_start ? nlohmann::json(*s.shoot_start) : nlohmann::json()},
           {"shoot_duration_s", s.shoot_duration},
@@ -51,8 +53,8 @@ nlohmann::json state_json(const msg::MissionState& s) {
 }
 
 void print_state(const msg::MissionState& s) {
-  std::cout << fmt::format("mission: {} since t {:.1f} s (now t {:.1f} s), decided by {}\n", to_string(s.phase),
-                           s.phase_start, s.stamp, msg::planner_name(s.planner));
+  std::cout << fmt::format("mission: {} since t {:.1f} s (now t {:.1f} s), decided by {}: {}\n", to_string(s.phase),
+                           s.phase_start, s.stamp, msg::planner_name(s.planner), s.phase_reason);
   std::cout << (s.go ? std::string("preflight: go\n") : "preflight: no-go: " + s.no_go + "\n");
   for (std::size_t i = 0; i < s.orders.size(); ++i) {
     if (s.orders[i] != DroneOrder::Fly) std::cout << fmt::format("drone {}: ordered to {}\n", i, to_string(s.orders[i]));
@@ -107,6 +109,17 @@ int run_mission(const MissionOptions& o) {
       print_state(*newest);
     }
     return 0;
+  }
+  if (o.when_go) {  // hold the command until the preflight says go
+    while ((!newest || !newest->go) && Clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      take();
+    }
+    if (!newest || !newest->go) {
+      std::cerr << fmt::format("mission: no go within {:.1f} s{}: {} not sent\n", o.timeout,
+                               newest ? " (" + newest->no_go + ")" : std::string(" (no planner's mission state)"), o.action);
+      return 1;
+    }
   }
   const dds::Writer<cinemesh_msg_MissionCommand> writer(topics.participant, topics.mission_command, topics.command_qos);
   // A volatile command reaches only the planners matched when it is written.
@@ -168,6 +181,7 @@ Runner add_mission_command(CLI::App& app) {
   cmd->add_option("--timeout", options->timeout, "Wait this long for the planners [s]")
       ->check(CLI::Range(0.1, 600.0))
       ->capture_default_str();
+  cmd->add_flag("--when-go", options->when_go, "Send the command once the preflight says go (within --timeout)");
   cmd->add_flag("--json", options->json, "Print JSON");
   return [options] { return run_mission(*options); };
 }

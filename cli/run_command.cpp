@@ -9,6 +9,7 @@
 #include "mesh_network.hpp"
 #include "cinemesh/common/statistics.hpp"
 
+#include "cinemesh/common/mission.hpp"
 #include "cinemesh/common/net.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
@@ -22,6 +23,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <sstream>
@@ -46,6 +48,7 @@ struct RunOptions {
   bool secure = false;  // DDS Security on every node
   std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
+  std::string commands;           // the operator's mission commands, scripted (empty: an automatic mission)
   std::string actor = "cameras";  // the master's actor: fused camera sightings, or the script (oracle)
   std::string nodes_from;         // where cinemesh-master and cinemesh-onboard are; empty: beside this program
   std::string nodes_emulator;     // what runs them ("qemu-aarch64 -L SYSROOT"); empty: nothing
@@ -67,6 +70,7 @@ struct Fault {
   std::optional<DroneWindow> partition = std::nullopt;  // partition:I@T+D: drone I's mesh link down (--mesh)
   bool healed = false;                                  // the partition's link is up again
   double applied_at_s = 0.0;                            // the bench's clock when the launcher applied it
+  std::vector<std::string> bench_args = {};  // what the bench injects: freeze-telemetry, low-battery, no-fix
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
@@ -93,7 +97,27 @@ Fault parse_fault(const std::string& spec, int drones) {
     }
     const std::string node = "drone " + std::to_string(window->drone);
     if (kind == "partition:") return {spec, false, {}, node, window->from, false, 0.0, std::nullopt, window};
-    return {spec, false, {}, node, window->from, true, 0.0, window};  // the bench injects it
+    Fault freeze{spec, false, {}, node, window->from, true, 0.0, window};  // the bench injects it
+    freeze.bench_args = {"--freeze-telemetry", spec.substr(kind.size())};
+    return freeze;
+  }
+  // Preflight faults: the bench's Bebop reports them from the start.
+  for (const std::string kind : {"low-battery:", "no-fix:"}) {
+    if (spec.rfind(kind, 0) != 0) continue;
+    const std::string rest = spec.substr(kind.size());
+    const std::string index = rest.substr(0, rest.find(':'));
+    const std::string percent = rest.find(':') == std::string::npos ? "15" : rest.substr(rest.find(':') + 1);
+    const bool digits = !index.empty() && index.size() <= 2 && index.find_first_not_of("0123456789") == std::string::npos;
+    const bool charge = !percent.empty() && percent.size() <= 3 && percent.find_first_not_of("0123456789") == std::string::npos &&
+                        std::stoi(percent) <= 100;
+    if (!digits || std::stoi(index) >= drones || (kind == "no-fix:" && rest.find(':') != std::string::npos) || !charge) {
+      throw std::invalid_argument("--fault " + spec + ": expected " + (kind == "no-fix:" ? "no-fix:I" : "low-battery:I[:P]") +
+                                  " with I a drone of the " + std::to_string(drones) + (kind == "no-fix:" ? "" : " and P in 0..100 % (default 15)"));
+    }
+    Fault fault{spec, false, {}, "drone " + index, 0.0, true};
+    fault.bench_args = kind == "no-fix:" ? std::vector<std::string>{"--no-fix", index}
+                                         : std::vector<std::string>{"--battery", index + ":" + percent};
+    return fault;
   }
   const auto at = spec.find('@');
   if (at == std::string::npos) throw std::invalid_argument("--fault " + spec + ": expected WHAT@T");
@@ -119,7 +143,58 @@ Fault parse_fault(const std::string& spec, int drones) {
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
                               "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D, "
-                              "partition:I@T+D and link-loss:P)");
+                              "partition:I@T+D, link-loss:P, low-battery:I[:P] and no-fix:I)");
+}
+
+/// One line of a --commands file: when, then what `cinemesh mission` sends.
+struct ScriptedCommand {
+  std::optional<double> at;  ///< Seconds on the flight's clock; nullopt: once the preflight says go.
+  std::string action;        ///< takeoff, shoot, stop, hold, land-all, land, emergency.
+  std::optional<int> drone;  ///< For land and emergency.
+};
+
+/// Reads a --commands file: a command a line, `WHEN ACTION [DRONE]`, WHEN seconds on the
+/// flight's clock or `go`; `#` starts a comment. Throws std::invalid_argument naming the line.
+std::vector<ScriptedCommand> read_commands(const std::filesystem::path& file, int drones) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("--commands " + file.string() + ": cannot open the file");
+  std::vector<ScriptedCommand> script;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string when, action, drone, extra;
+    if (!(words >> when)) continue;
+    const auto fail = [&](const std::string& why) {
+      throw std::invalid_argument(fmt::format("--commands {}:{}: {} (expected WHEN ACTION [DRONE], WHEN seconds or go)",
+                                              file.string(), number, why));
+    };
+    words >> action >> drone >> extra;
+    ScriptedCommand c{std::nullopt, action, std::nullopt};
+    if (when != "go") {
+      try {
+        std::size_t used = 0;
+        c.at = std::stod(when, &used);
+        if (used != when.size() || !std::isfinite(*c.at) || *c.at < 0.0) fail("'" + when + "' is not a time >= 0 s");
+      } catch (const std::logic_error&) {
+        fail("'" + when + "' is neither seconds nor go");
+      }
+    }
+    const std::optional<MissionCommandKind> kind = mission_command_named(action);
+    if (!kind) fail("unknown command '" + action + "'");
+    if (names_a_drone(*kind)) {
+      if (drone.empty() || drone.find_first_not_of("0123456789") != std::string::npos || drone.size() > 2 ||
+          std::stoi(drone) >= drones) {
+        fail(action + " needs a drone of the " + std::to_string(drones));
+      }
+      c.drone = std::stoi(drone);
+    } else if (!drone.empty()) {
+      fail(action + " takes no drone");
+    }
+    if (!extra.empty()) fail("'" + extra + "' is one word too many");
+    script.push_back(c);
+  }
+  return script;
 }
 
 /// The DDS configuration @p base (loopback only, or the mesh's); with link-loss:P, every
@@ -498,6 +573,15 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
       records.push_back(record);
       continue;
     }
+    if (!fault.bench_args.empty()) {  // a preflight fault: what the mission made of it
+      record["at_s"] = 0.0;
+      const nlohmann::json phases = metrics.value("mission", nlohmann::json::object()).value("phases", nlohmann::json::array());
+      const bool took_off = std::any_of(phases.begin(), phases.end(), [](const auto& p) { return p.value("phase", "") == "takeoff"; });
+      record["action"] = took_off ? std::string("the team took off all the same")
+                                  : (phases.empty() ? std::string("no mission") : phases.back().value("reason", ""));
+      records.push_back(record);
+      continue;
+    }
     if (fault.partition) {
       if (fault.done) add_partition(record, metrics, reports, fault);
       records.push_back(record);
@@ -565,6 +649,7 @@ int run_distributed(const RunOptions& o) {
   drone_start_positions(scenario, n);  // every drone's start checked too (ScenarioError: exit 2)
   std::vector<Fault> faults;
   for (const std::string& spec : o.faults) faults.push_back(parse_fault(spec, n));
+  const std::vector<ScriptedCommand> script = o.commands.empty() ? std::vector<ScriptedCommand>{} : read_commands(o.commands, n);
   check_faults(faults, o.mesh);
   if (o.ground && o.mesh) {
     throw std::invalid_argument("--ground with --mesh: the console would serve inside the bench's network namespace, "
@@ -635,9 +720,7 @@ int run_distributed(const RunOptions& o) {
   if (pace > 0.0 && !o.realtime) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
   if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
-  for (const Fault& f : faults) {
-    if (f.freeze) bench_args.insert(bench_args.end(), {"--freeze-telemetry", f.spec.substr(17)});
-  }
+  for (const Fault& f : faults) bench_args.insert(bench_args.end(), f.bench_args.begin(), f.bench_args.end());
   children.push_back(spawn("hil", command("bench", bin / "cinemesh-hil", bench_args), logs / "hil.log"));
   // The bench listens for the drones before they are started.
   wait_until_ready(children[0], logs / "hil.log", "bench ready", "the bench");
@@ -656,8 +739,8 @@ int run_distributed(const RunOptions& o) {
     std::cerr << "run: ground station at " << log.substr(from, log.find_first_of(" \n", from) - from) << "\n";
   }
   std::vector<std::string> planner_args = common;
-  // The mission runs in the planners; a bench run flies it without an operator.
-  planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", "automatic"});
+  // The mission runs in the planners; a bench run flies it without an operator unless --commands plays one.
+  planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", o.commands.empty() ? "automatic" : "operator"});
   if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
   start_node("master", node_command("master", "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
@@ -675,6 +758,14 @@ int run_distributed(const RunOptions& o) {
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
   int forwarded = 0;
   std::optional<Child> land_all;  // the first Ctrl-C's `cinemesh mission land-all`
+  // The scripted operator: each command sent with `cinemesh mission`, one after another, as an operator would.
+  std::size_t next_command = 0;
+  std::optional<Child> command_child;
+  const auto mission_args = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "mission");
+    args.insert(args.end(), common.begin() + 4, common.end());  // --domain, --dds-config[, --keys]
+    return command("bench", bin / "cinemesh", args);
+  };
   std::size_t shown = 0;
   double bench_time = -1.0;  // the bench's clock in its newest progress line
   while (!reap(children[0], false)) {
@@ -682,12 +773,25 @@ int run_distributed(const RunOptions& o) {
       forwarded = g_interrupted;
       if (forwarded == 1) {  // the operator's land-all, as `cinemesh mission` sends it; the run ends when they are down
         std::cerr << "\nrun: interrupted: land-all sent to the mission (interrupt again to stop at once)\n";
-        std::vector<std::string> args{"mission", "land-all", "--sender", "cinemesh-run"};
-        args.insert(args.end(), common.begin() + 4, common.end());  // --domain, --dds-config[, --keys]
-        land_all = spawn("land-all", command("bench", bin / "cinemesh", args), logs / "land-all.log");
+        land_all = spawn("land-all", mission_args({"land-all", "--sender", "cinemesh-run"}), logs / "land-all.log");
       } else {
         kill(children[0].pid, SIGINT);  // the bench stops at once
       }
+    }
+    if (command_child && reap(*command_child, false)) {
+      command_child.reset();
+      ++next_command;
+    }
+    if (!command_child && next_command < script.size() &&
+        (!script[next_command].at || bench_time + 1e-9 >= *script[next_command].at)) {
+      const ScriptedCommand& c = script[next_command];
+      std::vector<std::string> args{c.action};
+      if (c.drone) args.push_back(std::to_string(*c.drone));
+      args.insert(args.end(), {"--sender", "operator", "--timeout", c.at ? "10" : "120"});
+      if (!c.at) args.emplace_back("--when-go");
+      std::cerr << fmt::format("\nrun: t {:.1f} s: mission {}{}\n", std::max(bench_time, 0.0), c.action,
+                               c.drone ? fmt::format(" {}", *c.drone) : (c.at ? "" : " (once preflight says go)"));
+      command_child = spawn("mission", mission_args(args), logs / fmt::format("command-{}.log", next_command + 1));
     }
     // Show the bench's progress lines.
     const std::string log = read_file(logs / "hil.log");
@@ -822,6 +926,10 @@ Runner add_run_command(CLI::App& app) {
   auto* ground = cmd->add_flag("--ground", options->ground,
                                "Start the ground station with the flight (cinemesh-ground: the web console) and print its "
                                "URL; lock-step then runs at real time (--pace 1) unless --pace says otherwise");
+  cmd->add_option("--commands", options->commands,
+                  "Fly the mission as an operator commands it: a file of `WHEN ACTION [DRONE]` lines (WHEN seconds on the "
+                  "flight's clock, or go), each sent with `cinemesh mission` (default: an automatic mission)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--ground-listen", options->ground_listen, "Where the ground station serves its console (HOST:PORT; port 0: any free one)")
       ->needs(ground)
       ->capture_default_str();

@@ -329,7 +329,10 @@ std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::stri
     }
     out.orders.push_back(*order);
   }
-  if (!printable(m.no_go, sizeof m.no_go, "no_go", why, out.no_go)) return std::nullopt;
+  if (!printable(m.no_go, sizeof m.no_go, "no_go", why, out.no_go) ||
+      !printable(m.phase_reason, sizeof m.phase_reason, "phase_reason", why, out.phase_reason)) {
+    return std::nullopt;
+  }
   for (std::uint32_t i = 0; i < m.commands._length; ++i) {
     const cinemesh_msg_MissionCommandRecord& r = m.commands._buffer[i];
     MissionRecord record{r.id, {}, static_cast<int>(r.drone), {}, r.accepted, {}, r.stamp};
@@ -384,6 +387,7 @@ MissionStateMessage::MissionStateMessage(const MissionState& v) {
   message_.stamp = v.stamp;
   message_.phase = static_cast<int>(v.phase);
   message_.phase_start = v.phase_start;
+  copy_string(v.phase_reason, message_.phase_reason, sizeof message_.phase_reason);
   message_.shoot_start = v.shoot_start.value_or(-1.0);
   message_.shoot_duration = v.shoot_duration;
   for (DroneOrder order : v.orders) orders_.push_back(static_cast<std::int32_t>(order));

@@ -56,6 +56,6 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
       camera(participant, topic::kCamera, camera_qos.best_effort().keep_last(1)),
       mission(participant, topic::kMission,
               mission_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
-      mission_command(participant, topic::kMissionCommand, command_qos.reliable().keep_last(32)) {}
+      mission_command(participant, topic::kMissionCommand, command_qos.reliable().transient_local().keep_last(8)) {}
 
 }  // namespace cinemesh::dds

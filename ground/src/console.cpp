@@ -155,7 +155,7 @@ nlohmann::json Console::state(double wall_now) const {
       commands.push_back({{"command", to_string(r.command)}, {"drone", r.drone}, {"sender", r.sender},
                           {"accepted", r.accepted}, {"outcome", r.outcome}, {"at", r.stamp}});
     }
-    out["mission"] = {{"phase", to_string(mission_->phase)}, {"since", mission_->phase_start},
+    out["mission"] = {{"phase", to_string(mission_->phase)}, {"since", mission_->phase_start}, {"reason", mission_->phase_reason},
                       {"decided_by", msg::planner_name(mission_->planner)}, {"go", mission_->go},
                       {"no_go", mission_->no_go}, {"orders", orders}, {"commands", commands}};
   }

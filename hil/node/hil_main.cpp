@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-video", video, "Do not write the camera videos");
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
       ->check(CLI::PositiveNumber);
+  std::vector<std::string> battery_specs;
+  app.add_option("--battery", battery_specs, "Fault (repeatable): drone I's battery starts at P %, as I:P");
+  std::vector<int> no_fix;
+  app.add_option("--no-fix", no_fix, "Fault (repeatable): drone I's Bebop has no GPS fix")->check(CLI::Range(0, 15));
   std::vector<std::string> freeze_specs;
   app.add_option("--freeze-telemetry", freeze_specs,
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
@@ -103,6 +107,28 @@ int main(int argc, char** argv) {
                                                            std::atan2(to_actor.y(), to_actor.x()), GeoOrigin{}, link);
       emulators.push_back(emulator.get());
       airframes.push_back(std::move(emulator));
+    }
+    for (const std::string& spec : battery_specs) {
+      const auto colon = spec.find(':');
+      int drone = -1;
+      double percent = -1.0;
+      try {
+        std::size_t used_drone = 0, used_percent = 0;
+        drone = std::stoi(spec.substr(0, colon), &used_drone);
+        percent = std::stod(spec.substr(colon + 1), &used_percent);
+        if (colon == std::string::npos || used_drone != colon || used_percent != spec.size() - colon - 1) drone = -1;
+      } catch (const std::exception&) {
+        drone = -1;
+      }
+      if (drone < 0 || drone >= n || !(percent >= 0.0 && percent <= 100.0)) {
+        throw std::invalid_argument("--battery " + spec + ": expected I:P with I a drone of the " + std::to_string(n) +
+                                    " and P a charge in 0..100 %");
+      }
+      emulators[static_cast<std::size_t>(drone)]->set_battery(percent);
+    }
+    for (int drone : no_fix) {
+      if (drone >= n) throw std::invalid_argument("--no-fix " + std::to_string(drone) + ": not a drone of the " + std::to_string(n));
+      emulators[static_cast<std::size_t>(drone)]->set_gps_fix(false);
     }
     hil::BenchConfig config;
     if (video) config.video_dir = out;
@@ -337,11 +363,12 @@ int main(int argc, char** argv) {
         shoot = state.shoot_duration;
         if (state.phase != mission_phase || mission_planner != state.planner) {
           if (state.phase != mission_phase) {
-            spdlog::info("bench: t {:.2f} s: mission {} (decided by {})", bench.time(), to_string(state.phase),
-                         msg::planner_name(state.planner));
+            spdlog::info("bench: t {:.2f} s: mission {} (decided by {}: {})", bench.time(), to_string(state.phase),
+                         msg::planner_name(state.planner), state.phase_reason);
             mission_phases.push_back({{"phase", to_string(state.phase)},
                                       {"at_s", state.phase_start},
-                                      {"decided_by", msg::planner_name(state.planner)}});
+                                      {"decided_by", msg::planner_name(state.planner)},
+                                      {"reason", state.phase_reason}});
           }
           mission_phase = state.phase;
           mission_planner = state.planner;

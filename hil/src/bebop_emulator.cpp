@@ -163,6 +163,18 @@ std::optional<std::uint32_t> BebopEmulator::last_pcmd_stamp() const {
   return last_pcmd_stamp_;
 }
 
+void BebopFlightModel::set_battery(double percent) { state_.battery = std::clamp(percent, 0.0, 100.0); }
+
+void BebopEmulator::set_battery(double percent) {
+  const std::lock_guard lock(mutex_);
+  flight_.set_battery(percent);
+}
+
+void BebopEmulator::set_gps_fix(bool fix) {
+  const std::lock_guard lock(mutex_);
+  gps_fix_ = fix;
+}
+
 void BebopEmulator::freeze_telemetry(bool frozen) {
   std::lock_guard lock(mutex_);
   telemetry_frozen_ = frozen;
@@ -271,7 +283,7 @@ void BebopEmulator::send_telemetry(double time) {
     next_attitude_report_ = std::max(next_attitude_report_ + 1.0 / model.attitude_rate, time);
   }
   if (everything || time >= next_position_report_) {
-    const Vec3 gps = local_to_gps(origin_, s.position);
+    const Vec3 gps = gps_fix_ ? local_to_gps(origin_, s.position) : Vec3(500.0, 500.0, 500.0);  // 500: unknown
     link_.send_event(arsdk::encode_position({gps.x(), gps.y(), gps.z()}), false);
     next_position_report_ = std::max(next_position_report_ + 1.0 / model.position_rate, time);
   }

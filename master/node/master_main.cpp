@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
     std::size_t mission_commands_written = 0;
     std::vector<DroneOrder> mission_orders_written;
     std::vector<msg::MissionRecord> mission_records;
+    std::set<std::uint32_t> decided_commands;  // the commands' ids decided (or taken over from the master)
     double stronger_seen_at = -1e9;  // a standby: when the strongest planner's mission last came
     bool following = false;
     msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
@@ -349,13 +350,22 @@ int main(int argc, char** argv) {
                       tick->time);
         mission_records = stronger->commands;
         mission_commands_written = mission_records.size();
+        for (const msg::MissionRecord& r : mission_records) decided_commands.insert(r.id);
       }
-      if (!follows) commands.take([&](const cinemesh_msg_MissionCommand& m) {
+      // While it follows, a standby's commands are the master's to decide: taken and left.
+      commands.take([&](const cinemesh_msg_MissionCommand& m) {
+        if (follows) return;
         std::string why;
         const std::optional<msg::MissionCommand> wanted = msg::accept(m, why);
         if (!wanted) {
           spdlog::warn("{}: mission command refused: {}", name, why);
           return rejected.add("mission_command", why);
+        }
+        if (!decided_commands.insert(wanted->id).second) return;  // one already decided (a copy)
+        if (const double age = msg::wall_seconds() - wanted->wall_stamp; age > dds::kMissionCommandLifetime) {
+          spdlog::warn("{}: mission command '{}' #{} from '{}' ignored: sent {:.1f} s ago", name, to_string(wanted->command),
+                       wanted->id, wanted->sender, age);
+          return rejected.add("mission_command", fmt::format("sent {:.1f} s ago", age));
         }
         const CommandRecord r = mission.command({wanted->id, wanted->command, wanted->drone, wanted->sender}, mission_in);
         mission_records.push_back(record_of(r));
@@ -383,6 +393,7 @@ int main(int argc, char** argv) {
                                       tick->time,
                                       mission.phase(),
                                       mission.phase_start(),
+                                      mission.phases().back().reason,
                                       mission.shoot_start(),
                                       mission_config.shoot_duration,
                                       mission.orders(),
@@ -400,7 +411,8 @@ int main(int argc, char** argv) {
       // within it; a restarted one is back with its first state).
       std::vector<int> team;
       for (int i = 0; i < n; ++i) {
-        if (mission.orders()[static_cast<std::size_t>(i)] == DroneOrder::Fly && mission_in.drones[static_cast<std::size_t>(i)].reporting) {
+        const DroneReport& report = mission_in.drones[static_cast<std::size_t>(i)];
+        if (mission.orders()[static_cast<std::size_t>(i)] == DroneOrder::Fly && report.reporting && report.position_fix) {
           team.push_back(i);
         }
       }

@@ -99,6 +99,11 @@ bool MissionController::go(const std::vector<PreflightCheck>& checks) {
 }
 
 bool MissionController::update(const MissionInputs& in) {
+  if (!started_) {  // the preflight starts with the first look at the team (the wall clock's time, or a bench's)
+    started_ = true;
+    phase_start_ = in.time;
+    phases_.front().time = in.time;
+  }
   for (std::size_t i = 0; i < homes_.size() && i < in.drones.size(); ++i) {
     const DroneReport& d = in.drones[i];
     if (!homes_[i] && d.reporting && d.position_fix && d.flying_state == kLanded) homes_[i] = d.position;
@@ -108,7 +113,16 @@ bool MissionController::update(const MissionInputs& in) {
   const MissionPhase before = phase_;
   switch (phase_) {
     case MissionPhase::Preflight:
-      if (config_.automatic && go(preflight(in))) enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
+      if (!config_.automatic) break;  // the operator takes off
+      if (const std::vector<PreflightCheck> checks = preflight(in); go(checks)) {
+        enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
+      } else if (in_phase > config_.preflight_timeout) {
+        std::vector<std::string> failing;
+        for (const PreflightCheck& c : checks) {
+          if (!c.ok) failing.push_back(c.name + ": " + c.detail);
+        }
+        enter(MissionPhase::Done, t, fmt::format("no-go for {:.0f} s, nothing took off: {}", config_.preflight_timeout, joined(failing)));
+      }
       break;
     case MissionPhase::TakeOff:
       if (every(in, up)) {
@@ -118,9 +132,10 @@ bool MissionController::update(const MissionInputs& in) {
       }
       break;
     case MissionPhase::Climb:
-      if (!config_.automatic) break;  // the operator starts the shoot
+      if (!config_.automatic && !shoot_armed_) break;  // the operator starts the shoot
       if (at_starts(in)) {
-        enter(MissionPhase::Shoot, t, "every drone at its start (automatic)");
+        enter(MissionPhase::Shoot, t, shoot_armed_ ? "every drone at its start (shoot armed by the operator)"
+                                                   : "every drone at its start (automatic)");
       } else if (in_phase > config_.phase_timeout) {
         enter(MissionPhase::Shoot, t, fmt::format("climb cut short after {:.0f} s", config_.phase_timeout));
       }
@@ -173,7 +188,7 @@ std::string MissionController::refusal(const MissionCommand& c, const MissionInp
     case MissionCommandKind::Shoot:
       if (phase_ == MissionPhase::Hold) return {};
       if (phase_ != MissionPhase::Climb) return "shoot: " + now + " (the shoot starts from the start positions, after take-off)";
-      return at_starts(in) ? std::string() : "shoot: not every drone is at its start position yet";
+      return shoot_armed_ ? "shoot: armed already (it starts once every drone is at its start)" : std::string();
     case MissionCommandKind::Stop:
       if (phase_ != MissionPhase::Climb && phase_ != MissionPhase::Shoot && phase_ != MissionPhase::Hold) {
         return "stop: " + now + " (there is no shoot to stop)";
@@ -197,7 +212,11 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
     switch (c.kind) {
       case MissionCommandKind::TakeOff: enter(MissionPhase::TakeOff, in.time, by); break;
       case MissionCommandKind::Shoot:
-        enter(MissionPhase::Shoot, in.time, by);
+        if (phase_ == MissionPhase::Climb && !at_starts(in)) {
+          shoot_armed_ = true;
+        } else {
+          enter(MissionPhase::Shoot, in.time, by);
+        }
         break;
       case MissionCommandKind::Stop: enter(MissionPhase::Return, in.time, by); break;
       case MissionCommandKind::Hold: enter(MissionPhase::Hold, in.time, by); break;
@@ -207,6 +226,8 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
     }
     record.outcome = names_a_drone(c.kind)
                          ? fmt::format("drone {} ordered to {}", c.drone, to_string(orders_[static_cast<std::size_t>(c.drone)]))
+                     : shoot_armed_ && phase_ == MissionPhase::Climb
+                         ? std::string("shoot armed: it starts once every drone is at its start")
                          : fmt::format("mission now in {}", to_string(phase_));
   }
   commands_.push_back(record);

@@ -76,6 +76,18 @@ TEST(MissionController, WaitsForTheOperatorUnlessAutomatic) {
   EXPECT_EQ(mission.phases().back().reason, "shoot from operator");
 }
 
+TEST(MissionController, AnAutomaticFlightThatNeverGetsGoEndsOnTheGround) {
+  MissionController mission(two_drones(true), "master");
+  MissionInputs low = on_the_ground(0.0);
+  low.drones[0].battery_percent = 10;
+  EXPECT_FALSE(mission.update(low));
+  low.time = 31.0;
+  EXPECT_TRUE(mission.update(low));
+  EXPECT_EQ(mission.phase(), MissionPhase::Done);
+  EXPECT_NE(mission.phases().back().reason.find("nothing took off: battery: drone 0 at 10 %"), std::string::npos)
+      << mission.phases().back().reason;
+}
+
 TEST(MissionController, TakeOffWithAFailingCheckIsRefusedNamingIt) {
   MissionController mission(two_drones(true), "master");
   MissionInputs low = on_the_ground(0.0);
@@ -126,8 +138,16 @@ TEST(MissionController, NonsenseCommandsAreRefusedAndChangeNothing) {
   ASSERT_TRUE(mission.command({6, MissionCommandKind::TakeOff, -1, "op"}, on_the_ground(2.0)).accepted);
   refused({7, MissionCommandKind::TakeOff, -1, "op"}, on_the_ground(2.5), "the team took off already");
   mission.update(at_starts(3.0));
-  refused({8, MissionCommandKind::Shoot, -1, "op"}, on_the_ground(3.5), "not every drone is at its start");
-  EXPECT_EQ(mission.commands().size(), 8U);
+  EXPECT_EQ(mission.phase(), MissionPhase::Climb);
+  // A shoot asked for on the way up is armed: it starts once the team is in place.
+  const CommandRecord armed = mission.command({8, MissionCommandKind::Shoot, -1, "op"}, on_the_ground(3.5));
+  EXPECT_TRUE(armed.accepted);
+  EXPECT_NE(armed.outcome.find("shoot armed"), std::string::npos) << armed.outcome;
+  EXPECT_EQ(mission.phase(), MissionPhase::Climb);
+  refused({9, MissionCommandKind::Shoot, -1, "op"}, on_the_ground(3.6), "armed already");
+  EXPECT_TRUE(mission.update(at_starts(4.0)));
+  EXPECT_EQ(mission.phase(), MissionPhase::Shoot);
+  EXPECT_EQ(mission.commands().size(), 9U);
 }
 
 TEST(MissionController, LandAllAndOneDronesOrders) {

@@ -475,11 +475,18 @@ int main(int argc, char** argv) {
       }
       sighting.stamp = t;
       observations.write(msg::to_message(sighting));
-      if (estimate) {
-        msg::DroneState state{drone, t, estimate->position, estimate->velocity, estimate->yaw,
+      // Its state, also without a position fix (the preflight names what is missing; a drone
+      // without a fix is never planned for).
+      if (estimate || telemetry.flying_state) {
+        msg::DroneState state{drone,
+                              t,
+                              estimate ? estimate->position : Vec3::Zero(),
+                              estimate ? estimate->velocity : Vec3::Zero(),
+                              estimate ? estimate->yaw : 0.0,
                               static_cast<int>(telemetry.flying_state.value_or(arsdk::FlyingState::Landed)),
-                              telemetry.battery_percent.value_or(0), static_cast<int>(failsafe.mode()),
-                              telemetry.position.has_value()};
+                              telemetry.battery_percent.value_or(0),
+                              static_cast<int>(failsafe.mode()),
+                              estimate.has_value()};
         states.write(msg::to_message(state));
         state_written = static_cast<std::uint32_t>(tick->tick + 1);
       }

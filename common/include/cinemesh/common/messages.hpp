@@ -98,6 +98,7 @@ struct MissionState {
   double stamp = 0.0;
   MissionPhase phase = MissionPhase::Preflight;
   double phase_start = 0.0;
+  std::string phase_reason;  ///< Why the mission entered the phase.
   std::optional<double> shoot_start;
   double shoot_duration = 0.0;
   std::vector<DroneOrder> orders;

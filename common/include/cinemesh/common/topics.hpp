@@ -44,6 +44,9 @@ std::optional<int> partition_drone(const std::string& partition);
 bool from_drone_partition(int drone, WriterPartitions& writers, dds_entity_t reader, dds_instance_handle_t writer,
                           std::string& why);
 
+/// How old (wall clock) a mission command may be when a planner takes it.
+inline constexpr double kMissionCommandLifetime = 5.0;
+
 /// TickDone's drone id for the master (onboard nodes use their drone index).
 inline constexpr int kMasterTickId = -1;
 
@@ -129,7 +132,9 @@ struct Topics {
   /// The mission as the strongest planner has it: state, transient local, exclusive ownership
   /// (a planner writes it with mission_qos given its strength).
   Topic<cinemesh_msg_MissionState> mission;
-  /// The operator's commands: reliable, volatile (a command is for the mission now, not a late joiner).
+  /// The operator's commands: reliable and transient local, so that a planner matched a moment
+  /// after the command was written still gets it; planners take only commands younger than
+  /// kMissionCommandLifetime (a command is for the mission now, not for a planner that restarts later).
   Topic<cinemesh_msg_MissionCommand> mission_command;
 };
 

@@ -58,6 +58,8 @@ class BebopFlightModel {
   /// Gimbal target [degrees], clamped to tilt [-83, 17] and pan [-35, 35].
   void set_camera(double tilt_deg, double pan_deg);
   void step(double dt);
+  /// The battery's charge now [%, 0..100] (a preflight fault: a drone brought half charged).
+  void set_battery(double percent);
   const BebopState& state() const { return state_; }
   const BebopModel& model() const { return model_; }
 
@@ -98,6 +100,10 @@ class BebopEmulator final : public Airframe {
   /// Stops (or restarts) telemetry, as a frozen sensor link would (fault injection).
   void freeze_telemetry(bool frozen);
   bool telemetry_frozen() const;
+  /// The battery's charge now [%] (fault injection: a low battery at the preflight).
+  void set_battery(double percent);
+  /// Without a fix the Bebop reports its GPS position unknown (500, 500, 500), as indoors.
+  void set_gps_fix(bool fix);
   /// A crash: motors cut (the bench calls this on a collision).
   void crash() override;
   /// Streams @p bgr to the controller, once it asked for video (MediaStreaming.VideoEnable):
@@ -118,6 +124,7 @@ class BebopEmulator final : public Airframe {
   double next_position_report_ = 0.0;
   int reported_battery_ = -1;
   bool telemetry_frozen_ = false;
+  bool gps_fix_ = true;
   bool all_states_requested_ = false;
   bool video_enabled_ = false;
   std::uint16_t video_frame_number_ = 0;

@@ -6,7 +6,7 @@
 /// takes over goes on in the phase the master left. Plain inputs and outputs: the
 /// master node adapts it to DDS, the in-process flight calls it directly.
 ///
-/// preflight --takeoff (go)--> takeoff --(all up)--> climb --(at the starts, shoot)--> shoot
+/// preflight --takeoff (go)--> takeoff --(all up)--> climb --(shoot, then all at the starts)--> shoot
 ///   <--shoot-- hold <--hold--   shoot --(script over, stop)--> return --(above home)--> land --> done
 /// land-all goes to land from any phase in the air; land I / emergency I order one drone.
 
@@ -29,6 +29,7 @@ struct MissionConfig {
   double phase_timeout = 20.0;      ///< A take-off, climb or landing that takes longer is cut short [s].
   double return_timeout = 60.0;     ///< Likewise the return (it climbs over the obstacles) [s].
   double at_start_tolerance = 0.5;  ///< A drone this close to its start is there [m].
+  double preflight_timeout = 30.0;  ///< Automatic: no go for this long ends the mission on the ground [s].
 };
 
 /// One drone as its onboard node reports it (DroneState), as fresh as the master has it.
@@ -136,6 +137,8 @@ class MissionController {
   std::vector<PhaseChange> phases_;
   std::vector<CommandRecord> commands_;
   bool all_landed_ = false;
+  bool started_ = false;      ///< update() has run once.
+  bool shoot_armed_ = false;  ///< The operator said shoot during the climb: it starts once every drone is at its start.
 };
 
 }  // namespace cinemesh
