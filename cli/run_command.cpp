@@ -740,7 +740,9 @@ int run_distributed(const RunOptions& o) {
   }
   std::vector<std::string> planner_args = common;
   // The mission runs in the planners; a bench run flies it without an operator unless --commands plays one.
-  planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", o.commands.empty() ? "automatic" : "operator"});
+  // (A bench run always ends: a team that never takes off ends it after 30 s.)
+  planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", o.commands.empty() ? "automatic" : "operator",
+                                           "--preflight-timeout", "30"});
   if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
   start_node("master", node_command("master", "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.

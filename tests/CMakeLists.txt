@@ -46,6 +46,10 @@ add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.
 add_test(NAME faults.freeze-telemetry COMMAND flight_suite_tests --gtest_filter=Faults.FrozenTelemetryIsALostLinkUntilItFlowsAgain)
 set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.freeze-telemetry faults.kill-restart-drone
                      faults.link-loss PROPERTIES LABELS faults TIMEOUT 300)
+# The mission as an operator commands it (cinemesh run --commands), and the preflight's no-go.
+add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission.AnOperatorCommands*)
+add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)
+set_tests_properties(mission.land-all mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer)

@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -160,6 +162,14 @@ TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
     EXPECT_NE(action.find("drone " + std::to_string(drone) + ": plans from standby-"), std::string::npos) << action;
   }
   EXPECT_EQ(action.find("hold"), std::string::npos) << "the shoot goes on: no failsafe\n" << action;
+  // The mission goes on from a standby's controller: the return, the landing and the end are its decisions.
+  std::vector<std::string> after_kill;
+  for (const auto& phase : m["mission"]["phases"]) {
+    if (phase["at_s"].get<double>() <= 15.0) continue;
+    after_kill.push_back(phase["phase"].get<std::string>());
+    EXPECT_EQ(phase["decided_by"].get<std::string>().rfind("standby-", 0), 0U) << phase.dump();
+  }
+  EXPECT_EQ(after_kill, (std::vector<std::string>{"return", "land", "done"})) << m["mission"].dump();
 }
 
 TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
@@ -240,6 +250,75 @@ TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
   std::ifstream report(dir / "report.md");
   const std::string text((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("| kill-master@15 |"), std::string::npos) << text;
+}
+
+// ---- the mission, commanded --------------------------------------------------
+
+/// The highest any drone flew at @p time (paths.csv: t, the actor's x y z, then each drone's).
+double highest_drone_at(const std::filesystem::path& paths_csv, double time) {
+  std::ifstream in(paths_csv);
+  std::string line;
+  std::getline(in, line);  // the header
+  double highest = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) v.push_back(std::stod(cell));
+    if (v.empty() || v[0] < time) continue;
+    for (std::size_t z = 6; z < v.size(); z += 3) highest = std::max(highest, v[z]);
+    break;
+  }
+  return highest;
+}
+
+TEST(Mission, AnOperatorCommandsTheShootAndLandAllLandsEveryDroneWhereItIs) {
+  const auto dir = fresh_dir("mission_land_all");
+  const std::filesystem::path commands = dir.parent_path() / "mission_land_all.commands";
+  std::ofstream(commands) << "# take off at go, shoot once the team is up, land all mid-shoot\n"
+                             "go takeoff\ngo shoot\n14 land-all\n";
+  const auto r = run("run --no-video --scenario suburban --drones 3 --commands " + commands.string() + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_TRUE(m["operator_land_all"].get<bool>());
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  const nlohmann::json& mission = m["mission"];
+  ASSERT_EQ(mission["commands"].size(), 3U) << mission.dump();
+  for (const auto& c : mission["commands"]) {
+    EXPECT_TRUE(c["accepted"].get<bool>()) << c.dump();
+    EXPECT_EQ(c["sender"], "operator");
+  }
+  std::map<std::string, nlohmann::json> phase;
+  for (const auto& p : mission["phases"]) phase[p["phase"].get<std::string>()] = p;
+  for (const char* name : {"takeoff", "climb", "shoot", "land", "done"}) ASSERT_TRUE(phase.count(name)) << name << mission.dump();
+  EXPECT_EQ(phase.count("return"), 0U) << "land-all lands where they are";
+  EXPECT_EQ(phase["takeoff"]["reason"], "takeoff from operator");
+  EXPECT_EQ(phase["land"]["reason"], "land-all from operator");
+  EXPECT_GE(phase["land"]["at_s"].get<double>(), 14.0);
+  // Landed within the height they had / the Bebop's descent rate (0.6 m/s) + 3 s.
+  const double land_at = phase["land"]["at_s"].get<double>();
+  const double landing_s = phase["done"]["at_s"].get<double>() - land_at;
+  EXPECT_LE(landing_s, highest_drone_at(dir / "paths.csv", land_at) / 0.6 + 3.0) << mission.dump();
+}
+
+TEST(Mission, ALowBatteryOrNoFixKeepsEveryDroneOnTheGroundNamingTheCheck) {
+  for (const auto& [fault, named] : std::vector<std::pair<std::string, std::string>>{
+           {"low-battery:1:12", "battery: drone 1 at 12 % (needs 30 %)"}, {"no-fix:0", "position fix: drone 0"}}) {
+    const auto dir = fresh_dir("mission_no_go");
+    const std::filesystem::path commands = dir.parent_path() / "mission_no_go.commands";
+    std::ofstream(commands) << "1 takeoff\n";
+    const auto r = run("run --no-video --scenario open-field --drones 2 --fault " + fault + " --commands " + commands.string() +
+                       " --out " + dir.string());
+    const nlohmann::json m = read_metrics(dir);
+    ASSERT_EQ(m["mission"]["commands"].size(), 1U) << flight_story(r, dir);
+    const nlohmann::json& takeoff = m["mission"]["commands"][0];
+    EXPECT_FALSE(takeoff["accepted"].get<bool>()) << takeoff.dump();
+    EXPECT_NE(takeoff["outcome"].get<std::string>().find(named), std::string::npos) << takeoff.dump();
+    for (const auto& p : m["mission"]["phases"]) EXPECT_NE(p["phase"], "takeoff") << m["mission"].dump();
+    EXPECT_DOUBLE_EQ(m["filmed_s"].get<double>(), 0.0);
+    EXPECT_TRUE(m["collisions"].empty());
+  }
 }
 
 // ---- security -----------------------------------------------------------------

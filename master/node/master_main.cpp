@@ -75,6 +75,11 @@ int main(int argc, char** argv) {
   app.add_option("--min-battery", min_battery, "Preflight: every battery at least this full [%]")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  double preflight_timeout = -1.0;
+  app.add_option("--preflight-timeout", preflight_timeout,
+                 "No take-off for this long ends the mission on the ground [s]; 0: wait for ever (default: 30 s "
+                 "automatic, 0 operator)")
+      ->check(CLI::Range(0.0, 86400.0));
   double duration = 0.0;
   app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
       ->check(CLI::PositiveNumber);
@@ -102,6 +107,7 @@ int main(int argc, char** argv) {
     mission_config.shoot_duration = duration > 0.0 ? std::min(duration, scenario.duration) : scenario.duration;
     mission_config.min_battery_percent = min_battery;
     mission_config.automatic = mission_mode == "automatic";
+    mission_config.preflight_timeout = preflight_timeout >= 0.0 ? preflight_timeout : (mission_config.automatic ? 30.0 : 0.0);
     MissionController mission(mission_config, name);
     // An automatic flight takes her position from the call sheet; an operator's waits for a camera to see her.
     const bool actor_given = mission_config.automatic;

@@ -44,6 +44,7 @@ void MissionController::enter(MissionPhase next, double time, std::string reason
   phase_ = next;
   phase_start_ = time;
   if (next == MissionPhase::Shoot && !shoot_start_) shoot_start_ = time;
+  if (next == MissionPhase::Shoot) shoot_armed_ = false;
   phases_.push_back({next, time, name_, std::move(reason)});
 }
 
@@ -113,15 +114,16 @@ bool MissionController::update(const MissionInputs& in) {
   const MissionPhase before = phase_;
   switch (phase_) {
     case MissionPhase::Preflight:
-      if (!config_.automatic) break;  // the operator takes off
-      if (const std::vector<PreflightCheck> checks = preflight(in); go(checks)) {
+      if (const std::vector<PreflightCheck> checks = preflight(in); config_.automatic && go(checks)) {
         enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
-      } else if (in_phase > config_.preflight_timeout) {
+      } else if (config_.preflight_timeout > 0.0 && in_phase > config_.preflight_timeout) {
         std::vector<std::string> failing;
         for (const PreflightCheck& c : checks) {
           if (!c.ok) failing.push_back(c.name + ": " + c.detail);
         }
-        enter(MissionPhase::Done, t, fmt::format("no-go for {:.0f} s, nothing took off: {}", config_.preflight_timeout, joined(failing)));
+        enter(MissionPhase::Done, t,
+              fmt::format("no take-off within {:.0f} s, nothing took off{}{}", config_.preflight_timeout,
+                          failing.empty() ? "" : ": ", joined(failing)));
       }
       break;
     case MissionPhase::TakeOff:
@@ -187,7 +189,9 @@ std::string MissionController::refusal(const MissionCommand& c, const MissionInp
     }
     case MissionCommandKind::Shoot:
       if (phase_ == MissionPhase::Hold) return {};
-      if (phase_ != MissionPhase::Climb) return "shoot: " + now + " (the shoot starts from the start positions, after take-off)";
+      if (phase_ != MissionPhase::Climb && phase_ != MissionPhase::TakeOff) {
+        return "shoot: " + now + " (the shoot starts from the start positions, after take-off)";
+      }
       return shoot_armed_ ? "shoot: armed already (it starts once every drone is at its start)" : std::string();
     case MissionCommandKind::Stop:
       if (phase_ != MissionPhase::Climb && phase_ != MissionPhase::Shoot && phase_ != MissionPhase::Hold) {
@@ -212,7 +216,7 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
     switch (c.kind) {
       case MissionCommandKind::TakeOff: enter(MissionPhase::TakeOff, in.time, by); break;
       case MissionCommandKind::Shoot:
-        if (phase_ == MissionPhase::Climb && !at_starts(in)) {
+        if (phase_ == MissionPhase::TakeOff || (phase_ == MissionPhase::Climb && !at_starts(in))) {
           shoot_armed_ = true;
         } else {
           enter(MissionPhase::Shoot, in.time, by);
@@ -226,7 +230,7 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
     }
     record.outcome = names_a_drone(c.kind)
                          ? fmt::format("drone {} ordered to {}", c.drone, to_string(orders_[static_cast<std::size_t>(c.drone)]))
-                     : shoot_armed_ && phase_ == MissionPhase::Climb
+                     : c.kind == MissionCommandKind::Shoot && shoot_armed_
                          ? std::string("shoot armed: it starts once every drone is at its start")
                          : fmt::format("mission now in {}", to_string(phase_));
   }

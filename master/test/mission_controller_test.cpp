@@ -76,8 +76,10 @@ TEST(MissionController, WaitsForTheOperatorUnlessAutomatic) {
   EXPECT_EQ(mission.phases().back().reason, "shoot from operator");
 }
 
-TEST(MissionController, AnAutomaticFlightThatNeverGetsGoEndsOnTheGround) {
-  MissionController mission(two_drones(true), "master");
+TEST(MissionController, AFlightThatNeverGetsGoEndsOnTheGround) {
+  MissionConfig config = two_drones(true);
+  config.preflight_timeout = 30.0;
+  MissionController mission(config, "master");
   MissionInputs low = on_the_ground(0.0);
   low.drones[0].battery_percent = 10;
   EXPECT_FALSE(mission.update(low));

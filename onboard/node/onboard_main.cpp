@@ -187,6 +187,7 @@ int main(int argc, char** argv) {
     bool took_off = false;
     bool landing = false;
     bool stopped_motors = false;
+    std::optional<Vec3> landing_spot;  // where it lands, once told to
     std::uint32_t state_written = 0;  // the tick + 1 of the newest DroneState written
     for (;;) {
       waitset.wait(std::chrono::milliseconds(500));
@@ -426,10 +427,23 @@ int main(int argc, char** argv) {
         took_off = true;
         controller.set_shot(Trajectory(t, 1.0, {launch}));
       }
-      if ((phase == MissionPhase::Land || order == DroneOrder::Land) && !landing && !landed) {
-        if (order == DroneOrder::Land) spdlog::warn("{}: t {:.2f} s: ordered to land", name, t);
-        autopilot.land();
-        landing = true;
+      // Land where it is; over an obstacle (a tree crown), first to the nearest open column.
+      if ((phase == MissionPhase::Land || order == DroneOrder::Land) && !landing && !landed && estimate) {
+        if (!landing_spot) {
+          if (order == DroneOrder::Land) spdlog::warn("{}: t {:.2f} s: ordered to land", name, t);
+          const std::vector<Vec3> path = landing_path(estimate->position, field);
+          landing_spot = path.back();
+          if (path.size() > 1) {
+            spdlog::warn("{}: t {:.2f} s: the column below is not clear: landing {:.1f} m away", name, t,
+                         (path.back() - path.front()).norm());
+            controller.set_filming(false);
+            controller.set_shot(Trajectory(t, 0.5, path));
+          }
+        }
+        if ((estimate->position - *landing_spot).head<2>().norm() < 0.4) {
+          autopilot.land();
+          landing = true;
+        }
       }
       if (order == DroneOrder::Emergency && !stopped_motors) {
         spdlog::error("{}: t {:.2f} s: emergency ordered: motors stopped", name, t);

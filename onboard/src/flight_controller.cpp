@@ -39,15 +39,15 @@ std::optional<DroneEstimate> StateEstimator::update(const Telemetry& telemetry, 
 
 namespace {
 
-/// The way out from under the trees: the shortest path at the height of @p from,
-/// over a horizontal grid of the field's voxels, to the nearest spot whose column up to
-/// @p height is clear, never closer to an obstacle than @p from is (or than 0.7 m),
-/// then pulled straight where the way is clear. Empty when @p from's own column is
-/// clear or no such spot lies within 40 m of path.
-std::vector<Vec3> way_out(const Vec3& from, double height, const SignedDistanceField& field) {
-  const auto column_clear = [&](const Vec3& foot) {
-    for (double z = foot.z(); z <= height; z += 0.5) {
-      if (!(field.value(Vec3(foot.x(), foot.y(), z)) > 1.0)) return false;
+/// The way out from under (or from over) the trees: the shortest path at the height of
+/// @p from, over a horizontal grid of the field's voxels, to the nearest spot whose column
+/// from @p low to @p high is clear, never closer to an obstacle than @p from is (or than
+/// 0.7 m), then pulled straight where the way is clear. Empty when @p from's own column
+/// is clear or no such spot lies within reach.
+std::vector<Vec3> way_out(const Vec3& from, double low, double high, const SignedDistanceField& field) {
+  const auto column_clear = [&](const Vec3& at) {
+    for (double z = low; z <= high; z += 0.5) {
+      if (!(field.value(Vec3(at.x(), at.y(), z)) > 1.0)) return false;
     }
     return true;
   };
@@ -133,11 +133,21 @@ std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, do
     for (int k = 1; k <= steps; ++k) path.emplace_back(start + (to - start) * (static_cast<double>(k) / steps));
   };
   // Get out from under the trees first, at this height, then climb where the sky is open.
-  for (const Vec3& corner : way_out(from, height, field)) go(corner, 1.0);
+  for (const Vec3& corner : way_out(from, from.z(), height, field)) go(corner, 1.0);
   const double cruise = std::max(from.z(), height);
   go(Vec3(path.back().x(), path.back().y(), cruise), 1.0);
   go(Vec3(launch.x(), launch.y(), cruise), 2.0);
   go(launch, 1.0);
+  return path;
+}
+
+std::vector<Vec3> landing_path(const Vec3& from, const SignedDistanceField& field) {
+  std::vector<Vec3> path{from};
+  for (const Vec3& corner : way_out(from, 0.5, from.z(), field)) {
+    const Vec3 start = path.back();
+    const int steps = std::max(1, static_cast<int>(std::ceil((corner - start).norm() / 0.5)));  // 1 m/s
+    for (int k = 1; k <= steps; ++k) path.emplace_back(start + (corner - start) * (static_cast<double>(k) / steps));
+  }
   return path;
 }
 

@@ -59,5 +59,27 @@ TEST(ReturnToLaunch, UnderOpenSkyClimbsWhereItIs) {
   for (std::size_t k = 1; k < path.size(); ++k) EXPECT_LE((path[k] - path[k - 1]).norm(), 1.0 + 1e-9);
 }
 
+TEST(LandingPath, LandsWhereItIsUnderOpenSky) {
+  const SignedDistanceField field(rasterize({box(Vec3(5, 5, 1), Vec3(1, 1, 2))}, {Vec3(-12, -8, 0), Vec3(12, 8, 10)}, 0.2));
+  const std::vector<Vec3> path = landing_path(Vec3(0, 0, 4), field);
+  ASSERT_EQ(path.size(), 1U);
+  EXPECT_EQ(path.front(), Vec3(0, 0, 4));
+}
+
+TEST(LandingPath, OverARoofItFirstFliesToTheNearestOpenColumn) {
+  // A roof 2 m up under a drone at 4 m: landing straight down would put it on the roof.
+  const SignedDistanceField field(rasterize({box(Vec3(0, 0, 2), Vec3(4, 4, 0.4))}, {Vec3(-12, -8, 0), Vec3(12, 8, 10)}, 0.2));
+  const Vec3 from(0.5, 0, 4);
+  const std::vector<Vec3> path = landing_path(from, field);
+  ASSERT_GE(path.size(), 2U);
+  EXPECT_EQ(path.front(), from);
+  for (const Vec3& p : path) EXPECT_NEAR(p.z(), 4.0, 1e-9) << "it keeps its height until it is clear";
+  for (std::size_t k = 1; k < path.size(); ++k) EXPECT_LE((path[k] - path[k - 1]).norm(), 0.5 + 1e-9) << "1 m/s";
+  const Vec3 spot = path.back();
+  EXPECT_GT(std::max(std::abs(spot.x()), std::abs(spot.y())), 2.0) << "off the roof";
+  EXPECT_LT((spot - from).head<2>().norm(), 5.0) << "the nearest open column, not a far one";
+  for (double z = 0.5; z <= 4.0; z += 0.25) EXPECT_GT(field.value(Vec3(spot.x(), spot.y(), z)), 0.9) << z;
+}
+
 }  // namespace
 }  // namespace cinemesh

@@ -35,7 +35,7 @@ bool airborne(MissionPhase phase);
 /// What an operator can ask of the mission (MissionCommand::command).
 enum class MissionCommandKind {
   TakeOff = 0,    ///< Preflight: take off (refused unless every preflight check passes).
-  Shoot = 1,      ///< Climb: start the shoot once every drone is at its start; Hold: resume it.
+  Shoot = 1,      ///< Take-off or climb: start the shoot once every drone is at its start; hold: resume it.
   Stop = 2,       ///< Shoot or Hold: end the shoot: return, then land.
   Hold = 3,       ///< Shoot: every drone hovers where it is.
   LandAll = 4,    ///< Any phase in the air: every drone lands where it is, now.

@@ -29,7 +29,7 @@ struct MissionConfig {
   double phase_timeout = 20.0;      ///< A take-off, climb or landing that takes longer is cut short [s].
   double return_timeout = 60.0;     ///< Likewise the return (it climbs over the obstacles) [s].
   double at_start_tolerance = 0.5;  ///< A drone this close to its start is there [m].
-  double preflight_timeout = 30.0;  ///< Automatic: no go for this long ends the mission on the ground [s].
+  double preflight_timeout = 0.0;   ///< No take-off for this long ends the mission on the ground [s]; 0: wait.
 };
 
 /// One drone as its onboard node reports it (DroneState), as fresh as the master has it.

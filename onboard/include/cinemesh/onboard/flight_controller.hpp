@@ -45,6 +45,11 @@ class StateEstimator {
 std::vector<Vec3> return_to_launch_path(const Vec3& from, const Vec3& launch, double height,
                                         const SignedDistanceField& field);
 
+/// Where to land from @p from, as waypoints every 0.5 s at 1 m/s at this height: @p from
+/// alone when the column below it is clear (a Bebop lands straight down), else the way to
+/// the nearest spot whose column down to the ground is (out from over a tree crown).
+std::vector<Vec3> landing_path(const Vec3& from, const SignedDistanceField& field);
+
 /// The return height of drone @p index: 1.5 m over the highest obstacle, one metre
 /// more per drone so that crossing paths pass apart, below @p ceiling.
 double return_height(const std::vector<Obstacle>& obstacles, int index, double ceiling);
