@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -434,6 +435,72 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
   }
   EXPECT_EQ(flight_difference(runs[0], runs[1]), "")
       << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
+}
+
+/// The loopback Cyclone DDS configuration every DDS test uses (ctest gives cli_tests no
+/// CYCLONEDDS_URI, so the mission commands are pointed at it with --dds-config).
+std::string loopback_dds_config() {
+#ifdef CINEMESH_DDS_CONFIG
+  return CINEMESH_DDS_CONFIG;
+#else
+  return (std::filesystem::path(CINEMESH_SCENARIO_DIR).parent_path() / "config" / "cyclonedds-loopback.xml").string();
+#endif
+}
+
+/// A DDS domain of this test process that no other test's team uses (each test runs in
+/// its own process under ctest).
+int fresh_domain(int offset) { return 20 + (::getpid() * 13 + offset) % 200; }
+
+/// `cinemesh mission ARGUMENTS` on @p domain, over loopback only.
+CommandResult mission(const std::string& arguments, int domain) {
+  return run("mission " + arguments + " --domain " + std::to_string(domain) + " --dds-config " + loopback_dds_config());
+}
+
+TEST(CinemeshMission, HelpNamesEveryAction) {
+  const CommandResult r = run("mission --help");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* action : {"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency"}) {
+    EXPECT_NE(r.out.find(action), std::string::npos) << action << "\n" << r.out;
+  }
+  EXPECT_NE(r.out.find("--domain"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--when-go"), std::string::npos) << r.out;
+}
+
+TEST(CinemeshMission, AnUnknownActionIsRefused) {
+  const CommandResult r = run("mission dance");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.err + r.out).find("dance"), std::string::npos) << "the refusal names the action\n" << r.err << r.out;
+}
+
+TEST(CinemeshMission, LandAndEmergencyNeedTheDroneAndTheOthersTakeNone) {
+  CommandResult r = run("mission land");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("needs the drone"), std::string::npos) << r.err;
+  r = run("mission emergency");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("needs the drone"), std::string::npos) << r.err;
+  r = run("mission land-all 1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("takes no drone"), std::string::npos) << r.err;
+  r = run("mission land 16");
+  EXPECT_NE(r.exit_code, 0) << "drone ids are 0..15";
+}
+
+TEST(CinemeshMission, StatusWithNoPlannerSaysSoWithinTheTimeout) {
+  const auto start = std::chrono::steady_clock::now();
+  const CommandResult r = mission("status --timeout 0.5", fresh_domain(1));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("no planner's mission state"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "") << "no state to print";
+  EXPECT_LT(seconds, 10.0) << "it gives up after --timeout";
+}
+
+TEST(CinemeshMission, ACommandWithNoPlannerIsNotSent) {
+  const CommandResult r = mission("land-all --timeout 0.5", fresh_domain(2));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("not sent"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("land-all"), std::string::npos) << "it names the command\n" << r.err;
 }
 
 }  // namespace

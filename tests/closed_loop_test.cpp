@@ -2,6 +2,7 @@
 // simulated clock, with telemetry at the Bebop's rates (GPS 1 Hz, the rest 5 Hz).
 
 #include "cinemesh/hil/bebop_emulator.hpp"
+#include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
 #include <gtest/gtest.h>
@@ -22,17 +23,23 @@ struct Flight {
   double yaw_error_rms = 0.0;  ///< Heading vs the bearing to the actor.
   std::uint64_t replans = 0;
   double seconds = 0.0;
+  Vec3 highest_corner = Vec3::Constant(-1e9);  ///< The largest x, y and z the drone reached.
 };
 
-// Flies a hovering drone at `start` along `shot` (a function of time) filming `actor` for `seconds`.
+// Flies a hovering drone at `start` along `shot` (a function of time) filming `actor` for
+// `seconds`; with `limits`, as cinemesh-onboard does: shots in its flight box, commands guarded.
 template <typename Shot, typename Actor>
-Flight fly(const SignedDistanceField& field, const Vec3& start, Shot shot, Actor actor, double seconds) {
+Flight fly(const SignedDistanceField& field, const Vec3& start, Shot shot, Actor actor, double seconds,
+           const std::optional<CommandLimits>& limits = std::nullopt) {
   hil::BebopFlightModel drone({}, start, 0.0);
   drone.take_off();
   for (int i = 0; i < 800; ++i) drone.step(kPhysicsDt);  // 4 s: it hovers at 1 m
   EXPECT_EQ(drone.state().flying_state, arsdk::FlyingState::Hovering);
 
-  FlightController controller({}, field);
+  FlightControllerConfig config;
+  if (limits) config.geofence = flight_box(*limits);
+  FlightController controller(config, field);
+  GuardCounts guarded;
   StateEstimator estimator;
   Telemetry telemetry;
   Flight flight;
@@ -64,9 +71,11 @@ Flight fly(const SignedDistanceField& field, const Vec3& start, Shot shot, Actor
     }
     const std::optional<DroneEstimate> estimate = estimator.update(telemetry, t);
     EXPECT_TRUE(estimate.has_value());
-    const FlightCommand command = controller.tick(t, *estimate, kControlDt);
+    FlightCommand command = controller.tick(t, *estimate, kControlDt);
+    if (limits) command.piloting = guard_command(command.piloting, *estimate, *limits, guarded);
     drone.set_pcmd(arsdk::Pcmd{1, command.piloting.roll, command.piloting.pitch, command.piloting.yaw,
                                command.piloting.gaz, 0});
+    flight.highest_corner = flight.highest_corner.cwiseMax(drone.state().position);
     for (int i = 0; i < 4; ++i) drone.step(kPhysicsDt);
     if (std::getenv("CLOSED_LOOP_TRACE") != nullptr && std::fmod(t + 1e-9, 0.5) < kControlDt) {
       const Vec3 p = drone.state().position;
@@ -105,6 +114,23 @@ TEST(ClosedLoop, FollowsAMovingShotAndFacesTheActor) {
   EXPECT_NEAR(static_cast<double>(flight.replans), flight.seconds / 0.2, 2.0) << "replans at 5 Hz";
   std::cout << "closed loop: tracking RMS " << flight.rms_error << " m, heading RMS " << flight.yaw_error_rms
             << " rad, " << flight.replans << " replans in " << flight.seconds << " s\n";
+}
+
+TEST(ClosedLoop, AShotBeyondTheGeofenceAndCeilingHoldsTheDroneInside) {
+  const SignedDistanceField field = open_field();
+  WorldSpec world;
+  world.bounds = {Vec3(-30, -30, 0), Vec3(30, 30, 10)};
+  world.ceiling = 6.0;
+  const CommandLimits limits = command_limits_for(world);
+  // A plan gone wrong (or a failsafe's last shot): east at 3 m/s and up, 15 m past the fence, 4 m over the ceiling.
+  const auto actor = [](double t) -> Vec3 { return Vec3(15.0 + 2.0 * t, 0.0, 1.0); };
+  const auto shot = [](double t) -> Vec3 { return Vec3(std::min(20.0 + 3.0 * t, 45.0), -4.0, std::min(3.0 + 0.5 * t, 10.0)); };
+  const Flight flight = fly(field, Vec3(20.0, -4.0, 0.0), shot, actor, 20.0, limits);
+  EXPECT_LT(flight.highest_corner.x(), world.bounds.max.x()) << "it held inside the fence";
+  EXPECT_LT(flight.highest_corner.z(), world.ceiling) << "and under the ceiling";
+  EXPECT_GT(flight.highest_corner.x(), world.bounds.max.x() - 2.5) << "at its edge, not short of it";
+  std::cout << "geofence: farthest east " << flight.highest_corner.x() << " m (fence at 30 m), highest "
+            << flight.highest_corner.z() << " m (ceiling 6 m)\n";
 }
 
 TEST(ClosedLoop, APillarOnTheShotIsFlownAround) {

@@ -179,6 +179,43 @@ TEST_F(Security, OnlyTheGroundStationMayPublishOperatorSettings) {
   EXPECT_NO_THROW(Writer<cinemesh_msg_OperatorSettings>(ground, topic, qos)) << "the operator's own credentials";
 }
 
+// Only the ground station's operator commands the mission, and only the planners (the
+// master and the standbys) publish its state: the writers with the QoS the nodes use
+// (dds::Topics' command_qos; mission_qos with a planner's ownership strength).
+TEST_F(Security, OnlyTheGroundStationCommandsTheMissionAndOnlyPlannersPublishItsState) {
+  const dds_domainid_t domain = fresh_domain(8);
+  for (const char* identity : {"drone-0", "master", "bench"}) {
+    const Topics intruder(domain, as(identity));
+    try {
+      const Writer<cinemesh_msg_MissionCommand> forged(intruder.participant, intruder.mission_command, intruder.command_qos);
+      ADD_FAILURE() << identity << "'s credentials made a mission command writer";
+    } catch (const DdsError& e) {
+      EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << identity << ": " << e.what();
+    }
+  }
+  for (const char* identity : {"drone-0", "ground", "bench"}) {
+    const Topics intruder(domain, as(identity));
+    Qos strongest(intruder.mission_qos);
+    strongest.exclusive_ownership(kMasterStrength);
+    try {
+      const Writer<cinemesh_msg_MissionState> forged(intruder.participant, intruder.mission, strongest);
+      ADD_FAILURE() << identity << "'s credentials made a mission state writer";
+    } catch (const DdsError& e) {
+      EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << identity << ": " << e.what();
+    }
+  }
+  const Topics ground(domain, as("ground"));
+  EXPECT_NO_THROW(Writer<cinemesh_msg_MissionCommand>(ground.participant, ground.mission_command, ground.command_qos))
+      << "the operator's own credentials";
+  for (const auto& [identity, strength] : {std::pair{"master", kMasterStrength}, std::pair{"standby-0", kStandbyStrength}}) {
+    const Topics planner(domain, as(identity));
+    Qos qos(planner.mission_qos);
+    qos.exclusive_ownership(strength);
+    EXPECT_NO_THROW(Writer<cinemesh_msg_MissionState>(planner.participant, planner.mission, qos))
+        << identity << ": a planner's own credentials";
+  }
+}
+
 TEST_F(Security, MissingCredentialsAreNamed) {
   try {
     const Participant p(fresh_domain(6), as("drone-7"));

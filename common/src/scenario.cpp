@@ -166,6 +166,7 @@ WorldSpec read_world(YamlFields world) {
   if (spec.bounds.min.z() > 0.0) bounds.fail("min", "the world must include the ground (min z <= 0)");
   bounds.reject_unknown_keys();
   spec.resolution = world.number("resolution", spec.resolution, 0.05, 5.0);
+  spec.ceiling = world.number("ceiling", spec.bounds.max.z(), 1.0, spec.bounds.max.z());
   const Vec3 extent = spec.bounds.max - spec.bounds.min;
   const double voxels = std::ceil(extent.x() / spec.resolution) * std::ceil(extent.y() / spec.resolution) *
                         std::ceil(extent.z() / spec.resolution);

@@ -49,7 +49,10 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   Bench bench(scenario, std::move(airframes), options.bench);
   std::vector<std::unique_ptr<FlightController>> controllers;
   std::vector<StateEstimator> estimators(static_cast<std::size_t>(n));
-  const FlightControllerConfig onboard = flight_config_for(scenario.drones.dynamics, options.onboard);
+  // Every command passes the same guard, and every shot the same geofence, as on the drones (cinemesh-onboard).
+  const CommandLimits envelope = command_limits_for(scenario.world);
+  FlightControllerConfig onboard = flight_config_for(scenario.drones.dynamics, options.onboard);
+  onboard.geofence = flight_box(envelope);
   controllers.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) controllers.push_back(std::make_unique<FlightController>(onboard, field));
 
@@ -117,8 +120,6 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       controllers[i]->set_actor_forecast(Trajectory(bench.time(), 1.0, {bench.actor().position}));
     }
   };
-  // Every command passes the same guard as on the drones (cinemesh-onboard).
-  const CommandLimits envelope = command_limits_for(scenario.world.bounds);
   GuardCounts& guard_counts = report.guard;
   hold_starts();
   double next_progress = 1.0;

@@ -72,11 +72,13 @@ int main(int argc, char** argv) {
     if (drone >= n) throw std::runtime_error("--drone " + std::to_string(drone) + " is not in a team of " + std::to_string(n));
     const Vec3 launch = drone_start_positions(scenario, n)[static_cast<std::size_t>(drone)];
     const SignedDistanceField field(rasterize(scenario.obstacles, scenario.world.bounds, scenario.world.resolution));
-    const FlightControllerConfig config = flight_config_for(scenario.drones.dynamics);
+    // The geofence and ceiling, enforced here whatever the planners send (also without them).
+    const CommandLimits envelope = command_limits_for(scenario.world);
+    FlightControllerConfig config = flight_config_for(scenario.drones.dynamics);
+    config.geofence = flight_box(envelope);
     FlightController controller(config, field);
     StateEstimator estimator;
     Failsafe failsafe(failsafe_config);
-    const CommandLimits envelope = command_limits_for(scenario.world.bounds);
     GuardCounts guard_counts;
     double last_plan_t = 0.0, shot_end = 0.0, last_telemetry_t = 0.0;
     std::uint64_t altitude_updates = 0;

@@ -64,12 +64,22 @@ std::int8_t percent(double value, int limit) {
 
 }  // namespace
 
-CommandLimits command_limits_for(const AlignedBox& world) {
+CommandLimits command_limits_for(const WorldSpec& world) {
   CommandLimits limits;
-  limits.geofence = world;
-  limits.geofence.min.z() = world.min.z() + 0.5;
-  limits.geofence.max.z() = world.max.z() - 0.5;
+  limits.geofence = world.bounds;
+  limits.geofence.min.z() = world.bounds.min.z() + 0.5;
+  limits.geofence.max.z() = std::min(world.bounds.max.z(), world.ceiling) - 0.5;
   return limits;
+}
+
+AlignedBox flight_box(const CommandLimits& limits) {
+  AlignedBox box = limits.geofence;
+  const Vec3 margin = Vec3::Constant(limits.fence_margin);
+  box.min += margin;
+  box.max -= margin;
+  box.max = box.max.cwiseMax(box.min);  // a world narrower than two margins: its middle
+  box.min.z() = limits.geofence.min.z();  // the floor: landings go through it
+  return box;
 }
 
 PilotingCommand guard_command(const PilotingCommand& wanted, const DroneEstimate& state, const CommandLimits& limits,

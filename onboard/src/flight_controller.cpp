@@ -170,7 +170,7 @@ FlightControllerConfig flight_config_for(const DroneDynamicsSpec& dynamics, Flig
 FlightController::FlightController(FlightControllerConfig config, const SignedDistanceField& field)
     : config_(config), planner_(config.local, field), tracker_(config.tracker) {}
 
-void FlightController::set_shot(Trajectory shot) { shot_ = std::move(shot); }
+void FlightController::set_shot(Trajectory shot) { shot_ = config_.geofence ? shot.clamped(*config_.geofence) : std::move(shot); }
 void FlightController::set_actor_forecast(Trajectory forecast) { forecast_ = std::move(forecast); }
 void FlightController::set_others(std::vector<Trajectory> others) { others_ = std::move(others); }
 

@@ -22,6 +22,12 @@ Trajectory::Trajectory(double t0, double dt, std::vector<Vec3> waypoints)
 
 double Trajectory::end_time() const { return t0_ + dt_ * static_cast<double>(waypoints_.size() - 1); }
 
+Trajectory Trajectory::clamped(const AlignedBox& box) const {
+  Trajectory out = *this;
+  for (Vec3& p : out.waypoints_) p = p.cwiseMax(box.min).cwiseMin(box.max);
+  return out;
+}
+
 Vec3 Trajectory::position(double t) const {
   const double u = std::clamp((t - t0_) / dt_, 0.0, static_cast<double>(waypoints_.size() - 1));
   const auto i = std::min(static_cast<std::size_t>(u), waypoints_.size() - 1);

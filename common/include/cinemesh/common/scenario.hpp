@@ -34,6 +34,7 @@ class ScenarioError : public std::runtime_error {
 struct WorldSpec {
   AlignedBox bounds{Vec3(-20.0, -20.0, 0.0), Vec3(20.0, 20.0, 12.0)};
   double resolution = 0.25;  ///< Voxel edge [m].
+  double ceiling = 1e9;      ///< The flight ceiling [m] (world.ceiling; default: the bounds' top): enforced onboard.
 };
 
 /// One leg of a scripted walk.

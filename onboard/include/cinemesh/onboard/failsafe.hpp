@@ -8,6 +8,7 @@
 /// to a hover by itself when PCMD stops: 0.5 s in the emulator).
 
 #include "cinemesh/common/geometry.hpp"
+#include "cinemesh/common/scenario.hpp"
 #include "cinemesh/onboard/autopilot.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
@@ -72,9 +73,13 @@ struct CommandLimits {
   int max_tilt_percent = 100;    ///< Roll and pitch are clamped to this % of the Bebop's max tilt.
 };
 
-/// The envelope of a shoot in @p world: its box, from 0.5 m over the ground to 0.5 m
-/// under its top.
-CommandLimits command_limits_for(const AlignedBox& world);
+/// The envelope of a shoot in @p world: its bounds, from 0.5 m over the ground to 0.5 m
+/// under its top or its ceiling, whichever is lower.
+CommandLimits command_limits_for(const WorldSpec& world);
+
+/// Where shots are flown inside @p limits: the geofence less its margin on every side
+/// (the guard cuts commands within the margin), so that a drone told to leave holds inside.
+AlignedBox flight_box(const CommandLimits& limits);
 
 /// Why the guard changed commands, by kind, for logs and reports.
 using GuardCounts = std::map<std::string, std::uint64_t>;

@@ -60,6 +60,9 @@ struct FlightControllerConfig {
   TrackerConfig tracker;
   double replan_period = 0.2;          ///< Local replanning period [s] (5 Hz).
   double restart_distance = 1.0;       ///< Replan from the drone, not the reference, when this far off it [m].
+  /// Where every shot is flown: waypoints outside are moved in, so that a plan or a failsafe's
+  /// shot beyond the geofence holds the drone at its edge (flight_box()); none: anywhere.
+  std::optional<AlignedBox> geofence;
 };
 
 /// @p base with the tracker set to the limits the drones' Bebops are set to.

@@ -25,6 +25,8 @@ class Trajectory {
   double start_time() const { return t0_; }
   double end_time() const;
   bool empty() const { return waypoints_.empty(); }
+  /// The same trajectory with every waypoint moved into @p box (a geofence).
+  Trajectory clamped(const AlignedBox& box) const;
 
  private:
   double t0_ = 0.0;
