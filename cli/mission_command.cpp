@@ -122,7 +122,7 @@ int run_mission(const MissionOptions& o) {
     }
   }
   const dds::Writer<cinemesh_msg_MissionCommand> writer(topics.participant, topics.mission_command, topics.command_qos);
-  // A volatile command reaches only the planners matched when it is written.
+  // Wait for a planner: a command written before any matched would reach none.
   while (writer.matched() == 0 && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   if (writer.matched() == 0) {
     std::cerr << fmt::format("mission: no planner on domain {} within {:.1f} s: {} not sent\n", o.domain, o.timeout, o.action);

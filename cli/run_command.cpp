@@ -41,6 +41,7 @@ struct RunOptions {
   std::string out = "out/run";
   bool realtime = false;
   bool lockstep = false;  // the default; the flag is there to say it
+  bool field = false;     // a field rehearsal: every node on the wall clock, the bench only hardware and world
   double duration = 0.0;
   bool no_video = false;
   int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
@@ -705,7 +706,8 @@ int run_distributed(const RunOptions& o) {
   std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} ({}{}), {} -> {}/\n",
                            scenario.name, n, standbys, n + 2 + standbys, domain,
                            mesh ? fmt::format("{} network namespaces around a router", n + 2) : "loopback only",
-                           o.secure ? ", DDS Security" : "", o.realtime ? "real time" : "lock-step", out.string());
+                           o.secure ? ", DDS Security" : "",
+                           o.field ? "field rehearsal on the wall clock" : o.realtime ? "real time" : "lock-step", out.string());
   const auto start = Clock::now();
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
@@ -714,10 +716,11 @@ int run_distributed(const RunOptions& o) {
   }
   if (mesh) bench_args.insert(bench_args.end(), {"--listen", bench_address});
   if (o.realtime) bench_args.emplace_back("--realtime");
+  if (o.field) bench_args.emplace_back("--field");
   if (o.no_video) bench_args.emplace_back("--no-video");
   // With the ground station a person watches: lock-step at real time unless told otherwise.
   const double pace = o.pace >= 0.0 ? o.pace : (o.ground ? 1.0 : 0.0);
-  if (pace > 0.0 && !o.realtime) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
+  if (pace > 0.0 && !o.realtime && !o.field) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
   if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
   for (const Fault& f : faults) bench_args.insert(bench_args.end(), f.bench_args.begin(), f.bench_args.end());
@@ -743,6 +746,8 @@ int run_distributed(const RunOptions& o) {
   // (A bench run always ends: a team that never takes off ends it after 30 s.)
   planner_args.insert(planner_args.end(), {"--actor", o.actor, "--mission", o.commands.empty() ? "automatic" : "operator",
                                            "--preflight-timeout", "30"});
+  // The nodes keep the bench's simulated time, except in a field rehearsal (the wall clock, as on a field).
+  if (!o.field) planner_args.emplace_back("--sim-time");
   if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
   start_node("master", node_command("master", "cinemesh-master", planner_args));
   // Each drone's companion computer also runs a standby planner.
@@ -755,6 +760,7 @@ int run_distributed(const RunOptions& o) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("{}:{}", bench_address, port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
+    if (!o.field) args.emplace_back("--sim-time");
     start_node(fmt::format("onboard-{}", i), node_command(dds::drone_partition(i), "cinemesh-onboard", args));
   }
   std::signal(SIGINT, [](int) { g_interrupted = g_interrupted + 1; });
@@ -894,8 +900,14 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
   cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
   auto* realtime = cmd->add_flag("--realtime", options->realtime, "Free-running real time");
-  cmd->add_flag("--lockstep", options->lockstep, "Lock-step: time advances when every node answered the tick (the default)")
-      ->excludes(realtime);
+  auto* lockstep = cmd->add_flag("--lockstep", options->lockstep,
+                                 "Lock-step: time advances when every node answered the tick (the default)")
+                       ->excludes(realtime);
+  cmd->add_flag("--field", options->field,
+                "A field rehearsal: every node on the wall clock as on a field, the bench only the Bebops and the world; "
+                "the mission commanded by --commands or automatic")
+      ->excludes(realtime)
+      ->excludes(lockstep);
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");

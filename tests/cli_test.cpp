@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -459,8 +460,17 @@ CommandResult mission(const std::string& arguments, int domain) {
 TEST(CinemeshMission, HelpNamesEveryAction) {
   const CommandResult r = run("mission --help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Each action as a word of its own ("land" not only inside "land-all").
+  const auto names = [&](const std::string& action) {
+    const auto word_char = [](char c) { return std::islower(static_cast<unsigned char>(c)) != 0 || c == '-'; };
+    for (std::size_t at = r.out.find(action); at != std::string::npos; at = r.out.find(action, at + 1)) {
+      const std::size_t end = at + action.size();
+      if ((at == 0 || !word_char(r.out[at - 1])) && (end == r.out.size() || !word_char(r.out[end]))) return true;
+    }
+    return false;
+  };
   for (const char* action : {"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency"}) {
-    EXPECT_NE(r.out.find(action), std::string::npos) << action << "\n" << r.out;
+    EXPECT_TRUE(names(action)) << action << "\n" << r.out;
   }
   EXPECT_NE(r.out.find("--domain"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--when-go"), std::string::npos) << r.out;

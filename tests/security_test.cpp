@@ -204,9 +204,13 @@ TEST_F(Security, OnlyTheGroundStationCommandsTheMissionAndOnlyPlannersPublishIts
       EXPECT_EQ(e.code(), DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) << identity << ": " << e.what();
     }
   }
-  const Topics ground(domain, as("ground"));
-  EXPECT_NO_THROW(Writer<cinemesh_msg_MissionCommand>(ground.participant, ground.mission_command, ground.command_qos))
-      << "the operator's own credentials";
+  // One participant at a time: this process's secure participants on a domain take the
+  // access control of the first one alive (the nodes each have one).
+  {
+    const Topics ground(domain, as("ground"));
+    EXPECT_NO_THROW(Writer<cinemesh_msg_MissionCommand>(ground.participant, ground.mission_command, ground.command_qos))
+        << "the operator's own credentials";
+  }
   for (const auto& [identity, strength] : {std::pair{"master", kMasterStrength}, std::pair{"standby-0", kStandbyStrength}}) {
     const Topics planner(domain, as(identity));
     Qos qos(planner.mission_qos);

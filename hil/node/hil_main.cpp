@@ -10,6 +10,7 @@
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/hil/bench.hpp"
 #include "cinemesh/hil/forecast_judge.hpp"
@@ -59,6 +60,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ValidIPV4)
       ->capture_default_str();
   auto* realtime_flag = app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
+  bool field = false;
+  app.add_flag("--field", field,
+               "A field rehearsal: hardware and world on the wall clock, no clock published (the nodes keep their own)")
+      ->excludes(realtime_flag);
   double pace = 0.0;
   app.add_option("--pace", pace,
                  "Lock-step no faster than this many times real time (1: a watchable flight; 0, the default: as fast as it goes)")
@@ -79,6 +84,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, [](int) { g_interrupts = 1; });
   const auto stopped = [] { return g_interrupts >= 1; };
   try {
+    realtime = realtime || field;  // the world runs on the wall clock either way
     node.apply();
     const Scenario scenario = load_scenario(node.scenario);
     const int n = node.drones > 0 ? node.drones : scenario.drones.count;
@@ -176,6 +182,10 @@ int main(int argc, char** argv) {
               << ", domain " << node.domain << std::endl;
 
     const double dt = 0.02;  // the onboard tick
+    // The stack's clock against the bench's: in a field rehearsal the nodes keep the mission
+    // clock (the wall's), which the bench's time (0 at its start) is offset from.
+    const double stack_offset = field ? mission_time() : 0.0;
+    const auto stack_time = [&] { return bench.time() + stack_offset; };
     const int physics_per_tick = static_cast<int>(std::lround(dt / config.physics_dt));
     std::set<int> expected;
     for (int i = 0; i < n; ++i) expected.insert(i);
@@ -240,7 +250,7 @@ int main(int argc, char** argv) {
       }
       now.sent._buffer = sent.data();
       now.sent._length = now.sent._maximum = static_cast<std::uint32_t>(sent.size());
-      clock.write(now);
+      if (!field) clock.write(now);
       // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
       std::set<int> answered;
       const auto deadline = std::chrono::steady_clock::now() +
@@ -289,7 +299,7 @@ int main(int argc, char** argv) {
           }
         });
         if (std::chrono::steady_clock::now() > resend) {  // a node that joined late gets the tick again
-          clock.write(now);
+          if (!field) clock.write(now);
           resend = std::chrono::steady_clock::now() + std::chrono::milliseconds(200);
         }
       }
@@ -303,7 +313,7 @@ int main(int argc, char** argv) {
           std::string why;
           if (!dds::from_drone_partition(m.drone, trajectory_writers, trajectories.get(), writer, why)) {
             spdlog::warn("bench: trajectory rejected: {}", why);
-          } else if (auto t = msg::accept(m, bench.time(), msg::Limits{}, why)) {
+          } else if (auto t = msg::accept(m, stack_time(), msg::Limits{}, why)) {
             reference_counters[t->id] = std::max(reference_counters[t->id], t->counter);
             references.insert_or_assign(t->id, Trajectory(t->stamp, t->dt, t->points));
           }
@@ -320,7 +330,7 @@ int main(int argc, char** argv) {
       const auto take_forecasts = [&] {
         forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
           std::string why;
-          if (auto f = msg::accept(m, bench.time(), msg::Limits{}, why); f && f->id == -1) {
+          if (auto f = msg::accept(m, stack_time(), msg::Limits{}, why); f && f->id == -1) {
             forecast_by_counter.insert_or_assign(f->counter, *f);
             while (forecast_by_counter.size() > 16) forecast_by_counter.erase(forecast_by_counter.begin());
           }
@@ -366,7 +376,7 @@ int main(int argc, char** argv) {
             spdlog::info("bench: t {:.2f} s: mission {} (decided by {}: {})", bench.time(), to_string(state.phase),
                          msg::planner_name(state.planner), state.phase_reason);
             mission_phases.push_back({{"phase", to_string(state.phase)},
-                                      {"at_s", state.phase_start},
+                                      {"at_s", state.phase_start - stack_offset},
                                       {"decided_by", msg::planner_name(state.planner)},
                                       {"reason", state.phase_reason}});
           }
@@ -378,7 +388,7 @@ int main(int argc, char** argv) {
           mission_commands.push_back({{"command", to_string(r.command)},
                                       {"drone", r.drone},
                                       {"sender", r.sender},
-                                      {"at_s", r.stamp},
+                                      {"at_s", r.stamp - stack_offset},
                                       {"accepted", r.accepted},
                                       {"outcome", r.outcome}});
         }
@@ -411,7 +421,7 @@ int main(int argc, char** argv) {
         if (!actor_source) actor_source = f.seen_by < 0 ? "script" : "cameras";
         const std::size_t ahead = static_cast<std::size_t>(std::lround(hil::kJudgedForecastAhead / f.dt));
         if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size()) {
-          judge.add(f.stamp, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick);
+          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick);
         }
       }
       actor_at_last_tick = bench.actor().position;
@@ -430,13 +440,13 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) {
         const auto found = references.find(i);
         bench.set_reference(i, found != references.end() && mission_phase == MissionPhase::Shoot
-                                   ? std::optional<Vec3>(found->second.position(bench.time()))
+                                   ? std::optional<Vec3>(found->second.position(stack_time()))
                                    : std::nullopt);
       }
       for (int k = 0; k < physics_per_tick; ++k) bench.step();
       if (const auto live = bench.live_camera(); live && live->first != cut_to) {
         cut_to = live->first;
-        cuts.write(cinemesh_msg_DirectorCut{0, bench.time(), live->first, live->second});
+        cuts.write(cinemesh_msg_DirectorCut{0, stack_time(), live->first, live->second});
         ++cuts_published;
       }
       // Lock-step's pace [x real time; 0: none]: --pace, and at most real time while a drone is lost.
@@ -460,7 +470,7 @@ int main(int argc, char** argv) {
       }
     }
     // Tell everyone it is over, a few times (a node may be between waits).
-    for (int k = 0; k < 5; ++k) {
+    for (int k = 0; k < 5 && !field; ++k) {
       clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt, true,
                                         master_mission, {}, {}, {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -469,7 +479,7 @@ int main(int argc, char** argv) {
     nlohmann::json metrics = hil::to_json(bench.metrics());
     metrics["drones"] = n;
     metrics["scenario"] = scenario.name;
-    metrics["mode"] = realtime ? "realtime" : "lockstep";
+    metrics["mode"] = field ? "field" : realtime ? "realtime" : "lockstep";
     metrics["late_ticks"] = late_ticks;
     metrics["all_landed"] = all_landed;
     metrics["lost_nodes"] = lost_nodes;

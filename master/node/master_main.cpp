@@ -19,6 +19,7 @@
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
@@ -55,8 +56,9 @@ int main(int argc, char** argv) {
   CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
   NodeOptions node;
   node.add_to(app);
+  node.add_clock_to(app);
   double plan_period = 0.2;
-  app.add_option("--plan-period", plan_period, "Re-planning period [s] (simulated)")->check(CLI::Range(0.02, 5.0));
+  app.add_option("--plan-period", plan_period, "Re-planning period [s]")->check(CLI::Range(0.02, 5.0));
   int standby_of = -1;
   app.add_option("--standby", standby_of, "Be drone I's standby planner (ownership strength below the master's)")
       ->check(CLI::Range(0, 15));
@@ -114,7 +116,7 @@ int main(int argc, char** argv) {
     double actor_seen_at = -1e9;
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
-    const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    TickSource ticks(topics, node.sim_time);
     // A short history: in lock-step the plan uses each drone's state of the last tick
     // exactly, and a drone may already have written this tick's.
     dds::Qos history;
@@ -151,8 +153,6 @@ int main(int argc, char** argv) {
     // First published on the first tick, after the operator's stored settings were taken
     // in: a restarted planner does not undo them for a moment.
     bool settings_published = false;
-    dds::WaitSet waitset(topics.participant);
-    waitset.attach(clock);
     spdlog::info("{}: {} drones on domain {}, planning every {:.2f} s, ownership strength {}, mission {}", name, n,
                  node.domain, plan_period, strength, mission_mode);
 
@@ -171,28 +171,19 @@ int main(int argc, char** argv) {
     state_waitset.attach(states);
     state_waitset.attach(observations);
     for (;;) {
-      waitset.wait(std::chrono::milliseconds(500));
-      std::optional<cinemesh_msg_SimClock> tick;
+      const std::optional<Tick> tick = ticks.next();
+      if (!tick) continue;
+      if (tick->over) break;
       std::set<int> lost;  // drones the bench has given up on: planned without
       std::set<int> late;  // drones that did not answer the last tick: not waited for
       std::set<int> wrote_state;  // drones that wrote a state on the last tick (the barrier waits for it)
-      bool clock_over = false;
-      clock.take([&](const cinemesh_msg_SimClock& c) {
-        clock_over = clock_over || c.over;
-        tick = c;
-        for (std::uint32_t j = 1; j < c.published._length; ++j) {
-          if (c.published._buffer[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
-          if (c.published._buffer[j] == dds::kLateNode) late.insert(static_cast<int>(j) - 1);
-        }
-        for (std::uint32_t i = 0; i < c.states._length; ++i) {
-          if (c.states._buffer[i] == c.tick) wrote_state.insert(static_cast<int>(i));
-        }
-        tick->published = {};  // DDS's loan: not kept past take()
-        tick->sent = {};
-        tick->states = {};
-      });
-      if (clock_over) break;
-      if (!tick) continue;
+      for (std::size_t j = 1; j < tick->published.size(); ++j) {
+        if (tick->published[j] == dds::kLostNode) lost.insert(static_cast<int>(j) - 1);
+        if (tick->published[j] == dds::kLateNode) late.insert(static_cast<int>(j) - 1);
+      }
+      for (std::size_t i = 0; i < tick->states.size(); ++i) {
+        if (tick->states[i] == tick->tick) wrote_state.insert(static_cast<int>(i));
+      }
       if (last_tick && tick->tick <= *last_tick) {
         // The bench sends a tick again when an answer is missing: answer again.
         if (tick->tick == *last_tick && !standby) done.write(last_answer);
@@ -290,8 +281,9 @@ int main(int argc, char** argv) {
       // come: it plans on what it has rather than wait.
       const auto barrier_deadline =
           std::chrono::steady_clock::now() + (standby ? std::chrono::milliseconds(50) : dds::kBarrierTimeout);
-      // Fusion takes every frame set, from take-off on, so with the cameras it waits on every tick.
-      const bool barrier_due = plan_due || from_cameras;
+      // Fusion takes every frame set, from take-off on, so with the cameras it waits on every
+      // tick (lock-step only: on the wall clock it plans on what has come).
+      const bool barrier_due = tick->simulated && (plan_due || from_cameras);
       while (barrier_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();
@@ -455,7 +447,7 @@ int main(int argc, char** argv) {
         forecasts.write(forecast_message.get());
       }
       last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter, 0};
-      if (!standby) done.write(last_answer);
+      if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());

@@ -11,6 +11,7 @@
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/occupancy_grid.hpp"
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cinemesh-onboard: one drone's local planner, tracker and Bebop link, over DDS"};
   NodeOptions node;
   node.add_to(app);
+  node.add_clock_to(app);
   int drone = 0;
   std::string bebop = "192.168.42.1:44444";
   double connect_timeout = 10.0;
@@ -104,7 +106,7 @@ int main(int argc, char** argv) {
     }
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
-    const dds::Reader<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    TickSource ticks(topics, node.sim_time);
     // Lock-step picks the exact samples the others wrote before the last tick's answer,
     // so the readers keep a short history (the others may already be writing this tick's).
     // (Durability as each topic's writer has it: a transient-local reader never matches a volatile writer.)
@@ -133,8 +135,6 @@ int main(int argc, char** argv) {
     const dds::Writer<cinemesh_msg_CameraImage> camera_images(topics.participant, topics.camera, camera_qos);
     constexpr double kCameraImagePeriod = 0.5;  // [s]
     double next_camera_image = 0.0;
-    dds::WaitSet waitset(topics.participant);
-    waitset.attach(clock);
     dds::WaitSet data_waitset(topics.participant);  // the lock-step data barrier
     data_waitset.attach(plans);
     data_waitset.attach(forecasts);
@@ -192,26 +192,19 @@ int main(int argc, char** argv) {
     std::optional<Vec3> landing_spot;  // where it lands, once told to
     std::uint32_t state_written = 0;  // the tick + 1 of the newest DroneState written
     for (;;) {
-      waitset.wait(std::chrono::milliseconds(500));
-      std::optional<cinemesh_msg_SimClock> tick;
-      std::vector<std::uint32_t> published;  // the sample's sequence is DDS's loan: copy it
-      std::uint32_t bebop_sent = 0;          // datagrams this drone's Bebop has sent of its own so far
-      bool clock_over = false;
-      clock.take([&](const cinemesh_msg_SimClock& c) {
-        clock_over = clock_over || c.over;
-        if (c.published._length > 18) return rejected.add("clock", "more published counts than nodes");
-        tick = c;
-        tick->published = {};
-        tick->sent = {};
-        tick->states = {};
-        published.assign(c.published._buffer, c.published._buffer + c.published._length);
-        bebop_sent = static_cast<std::uint32_t>(drone) < c.sent._length ? c.sent._buffer[drone] : 0U;
-      });
-      if (clock_over) break;
+      const std::optional<Tick> tick = ticks.next();
       if (!tick) continue;
+      if (tick->over) break;
+      if (tick->published.size() > 18) {
+        rejected.add("clock", "more published counts than nodes");
+        continue;
+      }
+      const std::vector<std::uint32_t>& published = tick->published;
+      // Datagrams this drone's Bebop has sent of its own so far (lock-step; 0 on the wall clock: nothing to wait for).
+      const std::uint32_t bebop_sent = static_cast<std::size_t>(drone) < tick->sent.size() ? tick->sent[static_cast<std::size_t>(drone)] : 0U;
       if (last_tick && tick->tick <= *last_tick) {
         // The bench sends a tick again when an answer is missing: answer again.
-        if (tick->tick == *last_tick) done.write(last_answer);
+        if (tick->tick == *last_tick && tick->simulated) done.write(last_answer);
         continue;
       }
       last_tick = tick->tick;
@@ -508,7 +501,7 @@ int main(int argc, char** argv) {
       }
       last_answer = cinemesh_msg_TickDone{drone,   tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()),
                                           0,       state_written};
-      done.write(last_answer);
+      if (tick->simulated) done.write(last_answer);
       if (phase == MissionPhase::Done) break;
     }
     const LinkStatus link = autopilot.link_status();

@@ -18,7 +18,7 @@ enum class MissionPhase {
   TakeOff = 1,    ///< Every drone takes off.
   Climb = 2,      ///< Every drone flies to its start position and waits there for the shoot.
   Shoot = 3,      ///< The actor's script runs; the planners plan, the drones film.
-  Hold = 4,       ///< The shoot paused: every drone hovers where it is (the shoot command resumes it).
+  Hold = 4,       ///< Every drone hovers where it is (the shoot command resumes); the shoot's clock runs on, as the actor does.
   Return = 5,     ///< Every drone flies back above its take-off spot.
   Land = 6,       ///< Every drone lands where it is.
   Done = 7,       ///< Every drone is on the ground: the processes end.

@@ -18,6 +18,7 @@ struct NodeOptions {
   int domain = 0;          ///< DDS domain id (0..230).
   std::string dds_config;  ///< Cyclone DDS XML; default: $CYCLONEDDS_URI.
   std::string keys;        ///< DDS Security: the folder `cinemesh keys init` made; empty: not secure.
+  bool sim_time = false;   ///< Follow the bench's simulated time (cinemesh/clock), not the wall clock.
 
   void add_to(CLI::App& app) {
     app.add_option("--scenario", scenario, "Scenario file")->required()->check(CLI::ExistingFile);
@@ -28,6 +29,11 @@ struct NodeOptions {
     app.add_option("--keys", keys,
                    "Secure mode: DDS Security with the credentials in this folder (made by `cinemesh keys init DIR`)")
         ->check(CLI::ExistingDirectory);
+  }
+  /// --sim-time, for the nodes whose loop runs on ticks (master, onboard).
+  void add_clock_to(CLI::App& app) {
+    app.add_flag("--sim-time", sim_time,
+                 "Follow a bench's simulated time (cinemesh/clock, lock-step) instead of the wall clock");
   }
   /// Points Cyclone DDS at the configuration before the first participant.
   void apply() const {
