@@ -1,5 +1,5 @@
 # The `cinemesh` command. A companion computer's build (CINEMESH_BUILD=nodes) has the
-# commands a field day needs there (bebop: the pre-flight check, keys, bench planner);
+# commands a field day needs there (bebop: the pre-flight check, mission, keys, bench planner);
 # the desktop's (all) adds the bench's: run, fly, plan, bebop-emulator, bench hil and
 # bench local-planner.
 add_executable(cinemesh

@@ -1,7 +1,7 @@
 #pragma once
 // Subcommands of the `cinemesh` tool. Each registers its options on the app and
 // returns the function that runs it once the command line is parsed. A companion
-// computer's build (CINEMESH_BUILD=nodes) has bebop, keys and bench planner; the
+// computer's build (CINEMESH_BUILD=nodes) has bebop, mission, keys and bench planner; the
 // desktop's (all) has every command.
 
 #include <CLI/CLI.hpp>

@@ -131,6 +131,7 @@ int run_mission(const MissionOptions& o) {
   std::random_device entropy;
   const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(entropy);
   writer.write(msg::to_message(msg::MissionCommand{id, *kind, o.drone, o.sender, msg::wall_seconds()}));
+  const auto answer_deadline = Clock::now() + std::chrono::duration<double>(o.timeout);  // its own wait: after discovery
   for (;;) {
     take();
     if (newest) {
@@ -149,7 +150,7 @@ int run_mission(const MissionOptions& o) {
         return r.accepted ? 0 : 3;
       }
     }
-    if (Clock::now() > deadline) break;
+    if (Clock::now() > answer_deadline) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   std::cerr << fmt::format("mission: {} sent, but no planner answered within {:.1f} s\n", o.action, o.timeout);

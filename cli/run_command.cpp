@@ -173,13 +173,13 @@ std::vector<ScriptedCommand> read_commands(const std::filesystem::path& file, in
     words >> action >> drone >> extra;
     ScriptedCommand c{std::nullopt, action, std::nullopt};
     if (when != "go") {
+      std::size_t used = 0;
       try {
-        std::size_t used = 0;
         c.at = std::stod(when, &used);
-        if (used != when.size() || !std::isfinite(*c.at) || *c.at < 0.0) fail("'" + when + "' is not a time >= 0 s");
       } catch (const std::logic_error&) {
         fail("'" + when + "' is neither seconds nor go");
       }
+      if (used != when.size() || !std::isfinite(*c.at) || *c.at < 0.0) fail("'" + when + "' is not a time >= 0 s");
     }
     const std::optional<MissionCommandKind> kind = mission_command_named(action);
     if (!kind) fail("unknown command '" + action + "'");

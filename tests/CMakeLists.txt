@@ -4,7 +4,7 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json opencv_vide
 target_compile_definitions(cli_tests PRIVATE
   CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
   CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(cli_tests cinemesh)
+add_dependencies(cli_tests cinemesh cinemesh-hil cinemesh-master cinemesh-onboard cinemesh-ground)
 gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300)
 
 # The onboard Bebop link against the drone side the HIL bench serves, on loopback.

@@ -88,7 +88,7 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
     const msg::CameraImage image{0, 0.0, {0xFF, 0xD8, 0xFF, 0xD9}};
     for (std::uint64_t tick = 0; flying; ++tick) {
       const double t = 0.02 * static_cast<double>(tick);
-      clock.write(cinemesh_msg_SimClock{tick, t, 0.02, false, 0, {}, {}, {}});
+      clock.write(cinemesh_msg_SimClock{tick, t, 0.02, false, 0, 0, {}, {}, {}});
       for (int i = 0; i < 3; ++i) {
         states[static_cast<std::size_t>(i)]->write(msg::to_message(msg::DroneState{i, t, Vec3(i, 0, 3), Vec3::Zero(), 0.0, 3, 90, 0}));
         msg::CameraImage mine = image;

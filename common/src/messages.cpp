@@ -354,6 +354,7 @@ std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::stri
   out.phase_start = m.phase_start;
   if (m.shoot_start >= 0.0) out.shoot_start = m.shoot_start;
   out.shoot_duration = m.shoot_duration;
+  out.shoot_armed = m.shoot_armed;
   out.go = m.go;
   out.wall_stamp = m.wall_stamp;
   return out;
@@ -390,6 +391,7 @@ MissionStateMessage::MissionStateMessage(const MissionState& v) {
   copy_string(v.phase_reason, message_.phase_reason, sizeof message_.phase_reason);
   message_.shoot_start = v.shoot_start.value_or(-1.0);
   message_.shoot_duration = v.shoot_duration;
+  message_.shoot_armed = v.shoot_armed;
   for (DroneOrder order : v.orders) orders_.push_back(static_cast<std::int32_t>(order));
   message_.orders._buffer = orders_.data();
   message_.orders._length = message_.orders._maximum = static_cast<std::uint32_t>(orders_.size());

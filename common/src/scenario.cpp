@@ -167,6 +167,13 @@ WorldSpec read_world(YamlFields world) {
   bounds.reject_unknown_keys();
   spec.resolution = world.number("resolution", spec.resolution, 0.05, 5.0);
   spec.ceiling = world.number("ceiling", spec.bounds.max.z(), 1.0, spec.bounds.max.z());
+  if (world.has("origin")) {
+    YamlFields origin = world.mapping("origin");
+    spec.origin.latitude = origin.number("latitude", spec.origin.latitude, -89.0, 89.0);
+    spec.origin.longitude = origin.number("longitude", spec.origin.longitude, -180.0, 180.0);
+    spec.origin.altitude = origin.number("altitude", spec.origin.altitude, -500.0, 9000.0);
+    origin.reject_unknown_keys();
+  }
   const Vec3 extent = spec.bounds.max - spec.bounds.min;
   const double voxels = std::ceil(extent.x() / spec.resolution) * std::ceil(extent.y() / spec.resolution) *
                         std::ceil(extent.z() / spec.resolution);

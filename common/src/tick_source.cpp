@@ -43,6 +43,7 @@ std::optional<Tick> TickSource::next() {
     t.dt = c.dt;
     t.simulated = true;
     t.mission = c.mission;
+    t.forecast = c.forecast;
     t.published.assign(c.published._buffer, c.published._buffer + c.published._length);
     t.sent.assign(c.sent._buffer, c.sent._buffer + c.sent._length);
     t.states.assign(c.states._buffer, c.states._buffer + c.states._length);

@@ -357,5 +357,20 @@ TEST(ScenarioStart, EveryShippedScenarioStartsTwoThreeFiveAndSixteenDronesSafely
   EXPECT_EQ(count, 5);
 }
 
+TEST(ScenarioWorld, ACeilingAndAGpsOriginAreReadAndCheckedAgainstTheWorld) {
+  const std::string world = "name: w\nworld:\n  bounds: {min: [-10, -10, 0], max: [10, 10, 12]}\n";
+  const std::string rest = "actor:\n  start: [0, 0]\n  path:\n    - {to: [5, 0], speed: 1}\n";
+  const Scenario s = parse_scenario(world + "  ceiling: 8\n  origin: {latitude: 47.37, longitude: 8.54, altitude: 408}\n" + rest, "w.yaml");
+  EXPECT_DOUBLE_EQ(s.world.ceiling, 8.0);
+  EXPECT_DOUBLE_EQ(s.world.origin.latitude, 47.37);
+  EXPECT_DOUBLE_EQ(s.world.origin.longitude, 8.54);
+  EXPECT_DOUBLE_EQ(s.world.origin.altitude, 408.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(world + rest, "w.yaml").world.ceiling, 12.0) << "default: the bounds' top";
+  for (const std::string& bad : {std::string("  ceiling: 20\n"), std::string("  origin: {latitude: 95, longitude: 0}\n"),
+                                 std::string("  origin: {lat: 47, longitude: 8}\n")}) {
+    EXPECT_THROW(parse_scenario(world + bad + rest, "w.yaml"), ScenarioError) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace cinemesh

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
       const Vec3 to_actor = actor_start - starts[static_cast<std::size_t>(i)];
       auto emulator = std::make_unique<hil::BebopEmulator>(hil::bebop_model_for(scenario.drones.dynamics),
                                                            starts[static_cast<std::size_t>(i)],
-                                                           std::atan2(to_actor.y(), to_actor.x()), GeoOrigin{}, link);
+                                                           std::atan2(to_actor.y(), to_actor.x()), scenario.world.origin, link);
       emulators.push_back(emulator.get());
       airframes.push_back(std::move(emulator));
     }
@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
     std::uint32_t mission_seen = 0;  // the newest mission counter taken
     bool all_landed = false;
     std::uint32_t master_mission = 0;  // the newest mission counter the master answered with
+    std::uint32_t master_forecast = 0;  // and forecast counter
     double shoot = 0.0;                // the mission's length of shoot [s], for the progress line
     std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
     std::uint32_t judged_counter = 0;
@@ -239,7 +240,7 @@ int main(int argc, char** argv) {
         emulators[static_cast<std::size_t>(freeze.drone)]->freeze_telemetry(frozen);
         spdlog::warn("bench: t {:.2f} s: drone {}'s telemetry {}", bench.time(), freeze.drone, frozen ? "frozen" : "flows again");
       }
-      cinemesh_msg_SimClock now{tick, bench.time(), dt, false, master_mission, {}, {}, {}};
+      cinemesh_msg_SimClock now{tick, bench.time(), dt, false, master_mission, master_forecast, {}, {}, {}};
       now.states._buffer = state_ticks.data();
       now.states._length = now.states._maximum = static_cast<std::uint32_t>(state_ticks.size());
       now.published._buffer = published.data();
@@ -292,7 +293,10 @@ int main(int argc, char** argv) {
           answered.insert(m.drone);
           missed[m.drone] = 0;
           published[static_cast<std::size_t>(m.drone) + 1] = m.published;
-          if (m.drone == dds::kMasterTickId) master_mission = m.mission;
+          if (m.drone == dds::kMasterTickId) {
+            master_mission = m.mission;
+            master_forecast = m.forecast;
+          }
           if (m.drone >= 0 && m.drone < n) {
             link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
             state_ticks[static_cast<std::size_t>(m.drone)] = m.state;
@@ -347,10 +351,11 @@ int main(int argc, char** argv) {
           while (mission_by_counter.size() > 16) mission_by_counter.erase(mission_by_counter.begin());
         });
       };
-      const bool master_in = answered.count(dds::kMasterTickId) != 0 && master_mission != 0;
+      const bool master_in_barrier = answered.count(dds::kMasterTickId) != 0;
+      const bool master_in = master_in_barrier && master_mission != 0;
       const auto have_mission = [&] { return !master_in || mission_by_counter.count(master_mission) != 0; };
-      const std::uint32_t master_wrote = published[0];
-      const bool new_forecast = dds::barrier_waits_for(master_wrote) && master_wrote > judged_counter;
+      const std::uint32_t master_wrote = master_forecast;
+      const bool new_forecast = master_in_barrier && master_wrote > judged_counter;
       const auto have_forecast = [&] { return !new_forecast || forecast_by_counter.count(master_wrote) != 0; };
       take_trajectories();
       take_forecasts();
@@ -472,7 +477,7 @@ int main(int argc, char** argv) {
     // Tell everyone it is over, a few times (a node may be between waits).
     for (int k = 0; k < 5 && !field; ++k) {
       clock.write(cinemesh_msg_SimClock{1000000000ULL + static_cast<unsigned long long>(k), bench.time(), dt, true,
-                                        master_mission, {}, {}, {}});
+                                        master_mission, master_forecast, {}, {}, {}});
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     bench.write_outputs(out);

@@ -145,8 +145,10 @@ int main(int argc, char** argv) {
     double mission_written_at = -1e9;
     std::size_t mission_commands_written = 0;
     std::vector<DroneOrder> mission_orders_written;
+    bool armed_written = false;
     std::vector<msg::MissionRecord> mission_records;
     std::set<std::uint32_t> decided_commands;  // the commands' ids decided (or taken over from the master)
+    std::map<std::uint32_t, msg::MissionCommand> undecided;  // taken, not yet decided (a standby's: by the master)
     double stronger_seen_at = -1e9;  // a standby: when the strongest planner's mission last came
     bool following = false;
     msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
@@ -163,9 +165,10 @@ int main(int argc, char** argv) {
     msg::Rejections rejected;
     std::optional<std::uint64_t> last_tick;
     cinemesh_msg_TickDone last_answer{};
-    double last_time = 0.0;  // the previous tick's time
+    double last_time = -1e9;  // the previous tick's time (none before the first: no state is from before it)
     std::uint32_t counter = 0;  // the newest plan's: its tick's number + 1, the same in every planner
     std::uint32_t plans_written = 0;
+    std::uint32_t forecast_counter = 0;  // the newest forecast's: its tick's number + 1
     double next_plan = 0.0;
     dds::WaitSet state_waitset(topics.participant);
     state_waitset.attach(states);
@@ -241,7 +244,8 @@ int main(int argc, char** argv) {
       take_sightings();
       const double previous_time = last_time;
       last_time = tick->time;
-      const bool plan_due = mission.phase() == MissionPhase::Shoot && tick->time + 1e-9 >= next_plan;
+      const bool plan_due_phase = mission.phase() == MissionPhase::Shoot;
+      const bool plan_due = plan_due_phase && tick->time + 1e-9 >= next_plan;
       // Lock-step barrier: plan on every drone's state of the last tick.
       // Each drone's newest state (or sighting) from before this tick (the last tick's, once it is in).
       const auto newest_before = [&](const auto& by_drone, int drone) {
@@ -292,6 +296,7 @@ int main(int argc, char** argv) {
       if (barrier_due && !have_last_states() && !standby) {
         spdlog::warn("{}: tick {}: going on without every drone's last state and sighting", name, tick->tick);
       }
+      bool fused_new_frames = false;
       if (from_cameras) {
         // The frames that arrived since the last tick make one frame set (the cameras shoot together).
         std::vector<ActorRay> rays;
@@ -310,6 +315,7 @@ int main(int argc, char** argv) {
         }
         if (new_frames) fusion.add(frame_stamp, rays);
         if (!rays.empty()) actor_seen_at = tick->time;
+        fused_new_frames = new_frames;
       }
       // The mission: the drones' reports of the last tick, the operator's commands, then its own clock.
       MissionInputs mission_in;
@@ -344,26 +350,37 @@ int main(int argc, char** argv) {
       const std::size_t phases_before = mission.phases().size();
       if (stronger) {
         mission.adopt({stronger->phase, stronger->phase_start, stronger->shoot_start, stronger->orders,
-                       msg::planner_name(stronger->planner)},
+                       msg::planner_name(stronger->planner), stronger->shoot_armed},
                       tick->time);
         mission_records = stronger->commands;
         mission_commands_written = mission_records.size();
-        for (const msg::MissionRecord& r : mission_records) decided_commands.insert(r.id);
+        for (const msg::MissionRecord& r : mission_records) {
+          decided_commands.insert(r.id);
+          undecided.erase(r.id);
+        }
       }
-      // While it follows, a standby's commands are the master's to decide: taken and left.
+      // While it follows, a standby keeps the commands for the master to decide; one the master
+      // had not decided when it died, the standby decides once in charge (while still fresh).
       commands.take([&](const cinemesh_msg_MissionCommand& m) {
-        if (follows) return;
         std::string why;
-        const std::optional<msg::MissionCommand> wanted = msg::accept(m, why);
+        std::optional<msg::MissionCommand> wanted = msg::accept(m, why);
         if (!wanted) {
           spdlog::warn("{}: mission command refused: {}", name, why);
           return rejected.add("mission_command", why);
         }
-        if (!decided_commands.insert(wanted->id).second) return;  // one already decided (a copy)
+        if (decided_commands.count(wanted->id) == 0) undecided.insert_or_assign(wanted->id, std::move(*wanted));
+      });
+      std::erase_if(undecided, [](const auto& entry) {  // a stale one no longer goes to anyone
+        return msg::wall_seconds() - entry.second.wall_stamp > dds::kMissionCommandLifetime;
+      });
+      for (auto it = undecided.begin(); !follows && it != undecided.end(); it = undecided.erase(it)) {
+        const msg::MissionCommand* wanted = &it->second;
+        if (!decided_commands.insert(wanted->id).second) continue;  // one already decided (a copy)
         if (const double age = msg::wall_seconds() - wanted->wall_stamp; age > dds::kMissionCommandLifetime) {
           spdlog::warn("{}: mission command '{}' #{} from '{}' ignored: sent {:.1f} s ago", name, to_string(wanted->command),
                        wanted->id, wanted->sender, age);
-          return rejected.add("mission_command", fmt::format("sent {:.1f} s ago", age));
+          rejected.add("mission_command", fmt::format("sent {:.1f} s ago", age));
+          continue;
         }
         const CommandRecord r = mission.command({wanted->id, wanted->command, wanted->drone, wanted->sender}, mission_in);
         mission_records.push_back(record_of(r));
@@ -371,7 +388,7 @@ int main(int argc, char** argv) {
         spdlog::log(level, "{}: t {:.2f} s: mission command '{}'{} #{} from '{}': {}: {}", name, tick->time,
                     to_string(r.command.kind), names_a_drone(r.command.kind) ? fmt::format(" {}", r.command.drone) : "",
                     r.command.id, r.command.sender, r.accepted ? "accepted" : "refused", r.outcome);
-      });
+      }
       if (!follows) mission.update(mission_in);
       for (std::size_t k = phases_before; k < mission.phases().size(); ++k) {
         const PhaseChange& change = mission.phases()[k];
@@ -379,6 +396,7 @@ int main(int argc, char** argv) {
                      change.reason, change.decided_by);
       }
       if (mission.phases().size() != phases_before || mission_records.size() != mission_commands_written ||
+          mission.shoot_armed() != armed_written ||
           mission.orders() != mission_orders_written || tick->time - mission_written_at >= kMissionPeriod - 1e-9) {
         const std::vector<PreflightCheck> checks = mission.preflight(mission_in);
         std::string no_go;
@@ -394,6 +412,7 @@ int main(int argc, char** argv) {
                                       mission.phases().back().reason,
                                       mission.shoot_start(),
                                       mission_config.shoot_duration,
+                                      mission.shoot_armed(),
                                       mission.orders(),
                                       MissionController::go(checks),
                                       no_go.substr(0, 255),
@@ -403,6 +422,7 @@ int main(int argc, char** argv) {
         mission_written_at = tick->time;
         mission_commands_written = mission_records.size();
         mission_orders_written = mission.orders();
+        armed_written = mission.shoot_armed();
       }
       // The drones planned for, in planning order: those the bench has not lost whose
       // newest state is at most kStateLease old (a drone that falls silent drops out
@@ -414,11 +434,11 @@ int main(int argc, char** argv) {
           team.push_back(i);
         }
       }
+      bool planned = false;
       if (plan_due && !team.empty()) {
         next_plan = tick->time + plan_period;
+        planned = true;
         PlanningInput input;
-        // When the actor was observed: the newest frame fused arrived onboard (the script: now).
-        const double observed = from_cameras ? newest_sighting_wall : msg::wall_seconds();
         input.actor = from_cameras ? fusion.forecast(tick->time, scenario.planner.lattice.step_dt,
                                                      scenario.planner.lattice.steps + 1, call_sheet)
                                    : actor_forecast(script, mission.shoot_time(tick->time), scenario.planner.lattice.steps,
@@ -433,20 +453,26 @@ int main(int argc, char** argv) {
         out.settings_version = applied.version;
         const msg::PlanMessage plan_message(out);
         plans.write(plan_message.get());
-        // The actor's forecast for the local planners: every 0.5 s over 10 s.
-        msg::TimedPoints forecast{-1, counter, tick->time, 0.5, input.actor.front().heading, {}, observed,
-                                  from_cameras ? fusion.seen_by() : -1};
+      }
+      // The actor's forecast for the local planners, every 0.5 s over 10 s: with each plan and,
+      // in the shoot, after each new frame set fused (the drones follow her within a frame).
+      if (planned || (from_cameras && fused_new_frames && plan_due_phase && !team.empty())) {
+        forecast_counter = static_cast<std::uint32_t>(tick->tick + 1);
+        // When the actor was observed: the newest frame fused arrived onboard (the script: now).
+        const double observed = from_cameras ? newest_sighting_wall : msg::wall_seconds();
+        std::vector<ActorState> ahead;
         if (from_cameras) {
-          for (const ActorState& a : fusion.forecast(tick->time, 0.5, 21, call_sheet)) forecast.points.push_back(a.position);
+          ahead = fusion.forecast(tick->time, 0.5, 21, call_sheet);
         } else {
-          for (int k = 0; k <= 20; ++k) {
-            forecast.points.push_back(script.state_at(mission.shoot_time(tick->time) + 0.5 * k).position);
-          }
+          for (int k = 0; k <= 20; ++k) ahead.push_back(script.state_at(mission.shoot_time(tick->time) + 0.5 * k));
         }
+        msg::TimedPoints forecast{-1, forecast_counter, tick->time, 0.5, ahead.front().heading, {}, observed,
+                                  from_cameras ? fusion.seen_by() : -1};
+        for (const ActorState& a : ahead) forecast.points.push_back(a.position);
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter, 0};
+      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter, 0, forecast_counter};
       if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }

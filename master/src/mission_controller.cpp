@@ -241,6 +241,7 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
 void MissionController::adopt(const MissionSnapshot& s, double time) {
   if (s.orders.size() == orders_.size()) orders_ = s.orders;
   if (s.shoot_start) shoot_start_ = s.shoot_start;
+  shoot_armed_ = s.shoot_armed;
   if (s.phase == phase_ && std::abs(s.phase_start - phase_start_) < 1e-9) return;
   const bool changed = s.phase != phase_;
   phase_ = s.phase;

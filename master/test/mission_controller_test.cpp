@@ -178,7 +178,7 @@ TEST(MissionController, LandAllAndOneDronesOrders) {
 
 TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
   MissionController standby(two_drones(true), "standby-0");
-  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master"}, 4.02);
+  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master", false}, 4.02);
   EXPECT_EQ(standby.phase(), MissionPhase::Shoot);
   EXPECT_EQ(standby.orders()[1], DroneOrder::Land);
   EXPECT_EQ(standby.phases().back().decided_by, "master");
@@ -186,6 +186,14 @@ TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
   EXPECT_TRUE(standby.update(at_starts(14.0)));
   EXPECT_EQ(standby.phase(), MissionPhase::Return);
   EXPECT_EQ(standby.phases().back().decided_by, "standby-0");
+}
+
+TEST(MissionController, AStandbyKeepsAShootTheOperatorArmed) {
+  MissionController standby(two_drones(false), "standby-1");
+  standby.adopt({MissionPhase::Climb, 2.0, std::nullopt, {DroneOrder::Fly, DroneOrder::Fly}, "master", true}, 3.0);
+  EXPECT_TRUE(standby.shoot_armed());
+  EXPECT_TRUE(standby.update(at_starts(6.0))) << "the master died armed: the standby starts the shoot";
+  EXPECT_EQ(standby.phase(), MissionPhase::Shoot);
 }
 
 }  // namespace

@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
     double last_plan_t = 0.0, shot_end = 0.0, last_telemetry_t = 0.0;
     std::uint64_t altitude_updates = 0;
 
-    BebopAutopilot autopilot(bebop_config_for(bebop));
+    BebopConfig bebop_config = bebop_config_for(bebop);
+    bebop_config.origin = scenario.world.origin;  // the Bebop's GPS fixes, in the shoot's frame
+    BebopAutopilot autopilot(bebop_config);
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::duration<double>(connect_timeout);
     for (;;) {
       try {
@@ -282,7 +284,10 @@ int main(int argc, char** argv) {
         if (waits_for(0)) {
           const auto planner = plan_planner.find(wanted(0));
           if (planner == plan_planner.end() || planner->second != 0) return fmt::format("the master's plan #{}", wanted(0));
-          if (forecast_history.count(wanted(0)) == 0) return fmt::format("the actor forecast #{}", wanted(0));
+        }
+        if (master_answered() && tick->forecast > *first_tick && !too_old(tick->forecast) &&
+            forecast_history.count(tick->forecast) == 0) {
+          return fmt::format("the actor forecast #{}", tick->forecast);
         }
         for (std::size_t j = 1; j < published.size(); ++j) {
           const int other = static_cast<int>(j) - 1;
@@ -335,7 +340,8 @@ int main(int argc, char** argv) {
           shot_end = plan->second.end_time();
         }
       }
-      if (const auto forecast = pick(forecast_history, wanted_plan, tick->tick); forecast && forecast->first > applied_forecast) {
+      const std::uint32_t wanted_forecast = master_answered() ? tick->forecast : 0U;
+      if (const auto forecast = pick(forecast_history, wanted_forecast, tick->tick); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
         if (const auto observed = forecast_observed.find(forecast->first);
@@ -500,7 +506,7 @@ int main(int argc, char** argv) {
         state_written = static_cast<std::uint32_t>(tick->tick + 1);
       }
       last_answer = cinemesh_msg_TickDone{drone,   tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()),
-                                          0,       state_written};
+                                          0,       state_written, 0};
       if (tick->simulated) done.write(last_answer);
       if (phase == MissionPhase::Done) break;
     }

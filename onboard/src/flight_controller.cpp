@@ -171,7 +171,10 @@ FlightController::FlightController(FlightControllerConfig config, const SignedDi
     : config_(config), planner_(config.local, field), tracker_(config.tracker) {}
 
 void FlightController::set_shot(Trajectory shot) { shot_ = config_.geofence ? shot.clamped(*config_.geofence) : std::move(shot); }
-void FlightController::set_actor_forecast(Trajectory forecast) { forecast_ = std::move(forecast); }
+void FlightController::set_actor_forecast(Trajectory forecast) {
+  forecast_ = std::move(forecast);
+  fresh_forecast_ = true;
+}
 void FlightController::set_others(std::vector<Trajectory> others) { others_ = std::move(others); }
 
 void FlightController::reset() {
@@ -214,9 +217,11 @@ void FlightController::replan(double now, const DroneEstimate& state) {
 FlightCommand FlightController::tick(double now, const DroneEstimate& state, double dt) {
   FlightCommand out;
   ++statistics_.ticks;
-  const bool due = !last_replan_ || now - *last_replan_ >= config_.replan_period - 1e-9;
+  const bool due = !last_replan_ || now - *last_replan_ >= config_.replan_period - 1e-9 ||
+                   (fresh_forecast_ && now - *last_replan_ >= config_.fresh_forecast_gap - 1e-9);
   if (shot_ && forecast_ && due) {
     replan(now, state);
+    fresh_forecast_ = false;
     out.replanned = true;
   } else if (trajectory_.empty()) {
     trajectory_ = Trajectory(now, 1.0, {state.position});  // nothing to film yet: hold here

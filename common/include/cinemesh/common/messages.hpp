@@ -101,6 +101,7 @@ struct MissionState {
   std::string phase_reason;  ///< Why the mission entered the phase.
   std::optional<double> shoot_start;
   double shoot_duration = 0.0;
+  bool shoot_armed = false;  ///< The shoot starts once every drone is at its start.
   std::vector<DroneOrder> orders;
   bool go = false;
   std::string no_go;

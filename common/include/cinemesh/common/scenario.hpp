@@ -5,6 +5,7 @@
 /// `scenarios/README.md`.
 
 #include "cinemesh/common/director_config.hpp"
+#include "cinemesh/common/geodesy.hpp"
 #include "cinemesh/common/obstacles.hpp"
 #include "cinemesh/common/planner_config.hpp"
 
@@ -35,6 +36,7 @@ struct WorldSpec {
   AlignedBox bounds{Vec3(-20.0, -20.0, 0.0), Vec3(20.0, 20.0, 12.0)};
   double resolution = 0.25;  ///< Voxel edge [m].
   double ceiling = 1e9;      ///< The flight ceiling [m] (world.ceiling; default: the bounds' top): enforced onboard.
+  GeoOrigin origin;          ///< The GPS point at ENU (0, 0, 0) (world.origin): where the shoot is on Earth.
 };
 
 /// One leg of a scripted walk.

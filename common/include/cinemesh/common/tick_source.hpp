@@ -28,7 +28,8 @@ struct Tick {
   double dt = 0.02;
   bool simulated = false;  ///< From the bench's SimClock (lock-step barrier counts below), not the wall clock.
   bool over = false;       ///< The bench closed its clock: a node following it ends.
-  std::uint32_t mission = 0;  ///< SimClock::mission (0 on the wall clock: nobody to wait for).
+  std::uint32_t mission = 0;   ///< SimClock::mission (0 on the wall clock: nobody to wait for).
+  std::uint32_t forecast = 0;  ///< SimClock::forecast (likewise).
   std::vector<std::uint32_t> published, sent, states;  ///< SimClock's barrier counts (empty on the wall clock).
 };
 

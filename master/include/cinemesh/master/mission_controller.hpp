@@ -86,6 +86,7 @@ struct MissionSnapshot {
   std::optional<double> shoot_start;
   std::vector<DroneOrder> orders;
   std::string decided_by;
+  bool shoot_armed = false;
 };
 
 class MissionController {
@@ -112,6 +113,8 @@ class MissionController {
   /// Seconds into the shoot at @p time (0 before it).
   double shoot_time(double time) const;
   const std::vector<DroneOrder>& orders() const { return orders_; }
+  /// The operator said shoot during the take-off or climb: it starts once every drone is at its start.
+  bool shoot_armed() const { return shoot_armed_; }
   /// Drone @p i's take-off spot, once recorded (its first landed, fixed report).
   const std::optional<Vec3>& home(int i) const { return homes_[static_cast<std::size_t>(i)]; }
   const std::vector<PhaseChange>& phases() const { return phases_; }

@@ -59,6 +59,9 @@ struct FlightControllerConfig {
   LocalPlannerConfig local;
   TrackerConfig tracker;
   double replan_period = 0.2;          ///< Local replanning period [s] (5 Hz).
+  /// A new actor forecast is replanned on at the next tick once this long has passed since the
+  /// last replan [s]: the forecasts come with the cameras' frames, and the shot follows her sooner.
+  double fresh_forecast_gap = 0.06;
   double restart_distance = 1.0;       ///< Replan from the drone, not the reference, when this far off it [m].
   /// Where every shot is flown: waypoints outside are moved in, so that a plan or a failsafe's
   /// shot beyond the geofence holds the drone at its edge (flight_box()); none: anywhere.
@@ -99,7 +102,8 @@ class FlightController {
   /// otherwise (take-off, return, landing) it only keeps clear of them.
   void set_filming(bool filming) { filming_ = filming; }
 
-  /// Runs one control tick at @p now [s]; replans when replan_period has passed.
+  /// Runs one control tick at @p now [s]; replans when replan_period has passed, or
+  /// fresh_forecast_gap has and a new forecast came.
   /// Without a shot yet, it holds the position where it first ticked.
   FlightCommand tick(double now, const DroneEstimate& state, double dt);
 
@@ -121,6 +125,7 @@ class FlightController {
   std::vector<Trajectory> others_;
   Trajectory trajectory_;
   std::optional<double> last_replan_;
+  bool fresh_forecast_ = false;  ///< A forecast came since the last replan.
   FlightControllerStatistics statistics_;
 };
 
