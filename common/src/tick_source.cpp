@@ -10,7 +10,7 @@ namespace cinemesh {
 
 double mission_time() { return msg::wall_seconds() - kMissionEpoch; }
 
-TickSource::TickSource(const dds::Topics& topics, bool sim_time, double dt) : dt_(dt) {
+TickSource::TickSource(const dds::Topics& topics, bool sim_time, double dt, double lead) : dt_(dt), lead_(lead) {
   if (!sim_time) return;
   clock_.emplace(topics.participant, topics.clock, topics.clock_qos);
   waitset_.emplace(topics.participant);
@@ -20,7 +20,7 @@ TickSource::TickSource(const dds::Topics& topics, bool sim_time, double dt) : dt
 std::optional<Tick> TickSource::next() {
   if (!clock_) {
     // The next multiple of dt on the mission clock; a node that fell behind goes on from now.
-    const double now = mission_time();
+    const double now = mission_time() + lead_;
     auto tick = static_cast<std::uint64_t>(std::floor(now / dt_)) + 1;
     if (last_wall_tick_ && tick <= *last_wall_tick_) tick = *last_wall_tick_ + 1;
     const double at = static_cast<double>(tick) * dt_;

@@ -35,8 +35,10 @@ struct Tick {
 
 class TickSource {
  public:
-  /// Follows the bench's clock on @p topics when @p sim_time, else ticks every @p dt of the wall clock.
-  TickSource(const dds::Topics& topics, bool sim_time, double dt = 0.02);
+  /// Follows the bench's clock on @p topics when @p sim_time, else ticks every @p dt of the wall
+  /// clock, each tick @p lead seconds before its time (the master wakes before the drones, so
+  /// that its plan of tick k is in before they take tick k's data).
+  TickSource(const dds::Topics& topics, bool sim_time, double dt = 0.02, double lead = 0.0);
 
   /// The next tick: the bench's newest (nullopt when none came within half a second; a
   /// tick may come again when the bench resends it), or the wall clock's next one.
@@ -47,6 +49,7 @@ class TickSource {
   std::optional<dds::Reader<cinemesh_msg_SimClock>> clock_;
   std::optional<dds::WaitSet> waitset_;
   double dt_;
+  double lead_;
   std::optional<std::uint64_t> last_wall_tick_;
 };
 
