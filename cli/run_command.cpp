@@ -420,13 +420,21 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.log << ") |\n";
 }
 
-/// Each drone's --report file, parsed (null for a drone that wrote none: its log says why).
-std::vector<nlohmann::json> read_drone_reports(const std::filesystem::path& logs, int drones) {
+/// Each drone's --report file, parsed (null for a drone that wrote none: its log says why),
+/// its times on the bench's clock (a field rehearsal's nodes keep the mission clock, @p offset ahead).
+std::vector<nlohmann::json> read_drone_reports(const std::filesystem::path& logs, int drones, double offset) {
   std::vector<nlohmann::json> reports;
   for (int i = 0; i < drones; ++i) {
     std::ifstream in(logs / fmt::format("onboard-{}.json", i));
     nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
-    reports.push_back(report.is_object() ? std::move(report) : nlohmann::json());
+    if (!report.is_object()) report = nlohmann::json();
+    for (const char* events : {"planners", "failsafe"}) {
+      if (!report.is_object() || !report.contains(events) || !report[events].is_array()) continue;
+      for (auto& event : report[events]) {
+        if (event.contains("at_s") && event["at_s"].is_number()) event["at_s"] = event["at_s"].get<double>() - offset;
+      }
+    }
+    reports.push_back(std::move(report));
   }
   return reports;
 }
@@ -869,7 +877,7 @@ int run_distributed(const RunOptions& o) {
   nlohmann::json metrics;
   if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
-  const std::vector<nlohmann::json> reports = read_drone_reports(logs, n);
+  const std::vector<nlohmann::json> reports = read_drone_reports(logs, n, metrics.value("stack_clock_offset_s", 0.0));
   add_latency_figures(metrics, reports);
   add_rejected_messages(metrics, reports);
   add_fault_records(metrics, reports, faults);

@@ -321,6 +321,64 @@ TEST(Mission, ALowBatteryOrNoFixKeepsEveryDroneOnTheGroundNamingTheCheck) {
   }
 }
 
+// ---- field rehearsals: every node on the wall clock, the bench only hardware and world ----
+
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The mission's phases in order, each after the one before (metrics.json's mission.phases).
+std::vector<std::string> phase_names(const nlohmann::json& mission) {
+  std::vector<std::string> names;
+  double before = -1.0;
+  for (const auto& p : mission["phases"]) {
+    names.push_back(p["phase"].get<std::string>());
+    EXPECT_GE(p["at_s"].get<double>(), before) << mission.dump();
+    before = p["at_s"].get<double>();
+  }
+  return names;
+}
+
+TEST(Field, ARehearsalFliesTheWholeShootOnTheWallClock) {
+  const auto dir = fresh_dir("field_suburban");
+  const auto r = run("run --no-video --field --scenario suburban --drones 3 --duration 12 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_EQ(m["mode"], "field");
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
+  EXPECT_EQ(phase_names(m["mission"]), (std::vector<std::string>{"takeoff", "climb", "shoot", "return", "land", "done"}));
+  for (const auto& p : m["mission"]["phases"]) EXPECT_EQ(p["decided_by"], "master") << p.dump();
+  // Go (the automatic take-off) to every drone in the air: the climb's start.
+  const auto& phases = m["mission"]["phases"];
+  EXPECT_LE(phases[1]["at_s"].get<double>() - phases[0]["at_s"].get<double>(), 10.0) << phases.dump();
+  EXPECT_GT(m["plan_age_ms"]["samples"].get<int>(), 0);
+  EXPECT_NE(read_file(dir / "logs" / "hil.log").find("mission shoot (decided by master"), std::string::npos);
+}
+
+TEST(Field, AKilledMastersMissionGoesOnFromAStandby) {
+  const auto dir = fresh_dir("field_failover");
+  const auto r = run("run --no-video --field --scenario open-field --drones 2 --duration 14 --fault kill-master@10 --out " +
+                     dir.string());
+  ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_EQ(phase_names(m["mission"]), (std::vector<std::string>{"takeoff", "climb", "shoot", "return", "land", "done"}));
+  std::map<std::string, std::string> decided;
+  for (const auto& p : m["mission"]["phases"]) decided[p["phase"].get<std::string>()] = p["decided_by"].get<std::string>();
+  EXPECT_EQ(decided["shoot"], "master");
+  for (const char* after : {"return", "land", "done"}) EXPECT_EQ(decided[after].rfind("standby-", 0), 0U) << after;
+  // The standby's mission in charge within seconds of the kill (the target, 1.5 s, is in the notes: wall-clock figures).
+  const auto& planners = m["mission"]["planners"];
+  ASSERT_EQ(planners.size(), 2U) << planners.dump();
+  ASSERT_EQ(m["faults"].size(), 1U);
+  EXPECT_LE(planners[1]["at_s"].get<double>() - m["faults"][0]["at_s"].get<double>(), 3.0) << planners.dump() << m["faults"].dump();
+}
+
 // ---- security -----------------------------------------------------------------
 
 TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {

@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
     MissionPhase mission_phase = MissionPhase::Preflight;
     std::optional<int> mission_planner;
     nlohmann::json mission_phases = nlohmann::json::array(), mission_commands = nlohmann::json::array();
+    nlohmann::json mission_planners = nlohmann::json::array();  // who wrote the mission, from when (the bench's clock)
     std::set<std::uint32_t> commands_logged;
     double mission_heard_at = 0.0;  // when a new mission state last came
     std::uint32_t mission_seen = 0;  // the newest mission counter taken
@@ -385,6 +386,9 @@ int main(int argc, char** argv) {
                                       {"decided_by", msg::planner_name(state.planner)},
                                       {"reason", state.phase_reason}});
           }
+          if (mission_planner != state.planner) {
+            mission_planners.push_back({{"planner", msg::planner_name(state.planner)}, {"at_s", bench.time()}});
+          }
           mission_phase = state.phase;
           mission_planner = state.planner;
         }
@@ -485,6 +489,7 @@ int main(int argc, char** argv) {
     metrics["drones"] = n;
     metrics["scenario"] = scenario.name;
     metrics["mode"] = field ? "field" : realtime ? "realtime" : "lockstep";
+    metrics["stack_clock_offset_s"] = stack_offset;  // the nodes' clock minus the bench's (a field rehearsal's)
     metrics["late_ticks"] = late_ticks;
     metrics["all_landed"] = all_landed;
     metrics["lost_nodes"] = lost_nodes;
@@ -493,7 +498,7 @@ int main(int argc, char** argv) {
     bool operator_land_all = false;
     for (const auto& c : mission_commands) operator_land_all = operator_land_all || (c["command"] == "land-all" && c["accepted"] == true);
     metrics["operator_land_all"] = operator_land_all;
-    metrics["mission"] = {{"phases", mission_phases}, {"commands", mission_commands}};
+    metrics["mission"] = {{"phases", mission_phases}, {"commands", mission_commands}, {"planners", mission_planners}};
     if (actor_source == "cameras") {
       const hil::PerceptionFigures figures = judge.figures();
       metrics["actor_position_rms_m"] = figures.actor_position_rms_m;

@@ -473,7 +473,13 @@ int main(int argc, char** argv) {
         const msg::ForecastMessage forecast_message(forecast);
         forecasts.write(forecast_message.get());
       }
-      last_answer = cinemesh_msg_TickDone{dds::kMasterTickId, tick->tick, counter, 0, mission_counter, 0, forecast_counter};
+      last_answer = cinemesh_msg_TickDone{.drone = dds::kMasterTickId,
+                                          .tick = tick->tick,
+                                          .published = counter,
+                                          .link_sent = 0,
+                                          .mission = mission_counter,
+                                          .forecast = forecast_counter,
+                                          .state = 0};
       if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }

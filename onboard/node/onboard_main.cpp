@@ -505,8 +505,13 @@ int main(int argc, char** argv) {
         states.write(msg::to_message(state));
         state_written = static_cast<std::uint32_t>(tick->tick + 1);
       }
-      last_answer = cinemesh_msg_TickDone{drone,   tick->tick, written, static_cast<std::uint32_t>(autopilot.datagrams_sent()),
-                                          0,       state_written, 0};
+      last_answer = cinemesh_msg_TickDone{.drone = drone,
+                                          .tick = tick->tick,
+                                          .published = written,
+                                          .link_sent = static_cast<std::uint32_t>(autopilot.datagrams_sent()),
+                                          .mission = 0,
+                                          .forecast = 0,
+                                          .state = state_written};
       if (tick->simulated) done.write(last_answer);
       if (phase == MissionPhase::Done) break;
     }
