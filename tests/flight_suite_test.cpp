@@ -375,6 +375,8 @@ TEST(Field, AKilledMastersMissionGoesOnFromAStandby) {
   // The standby's mission in charge within seconds of the kill (the target, 1.5 s, is in the notes: wall-clock figures).
   const auto& planners = m["mission"]["planners"];
   ASSERT_EQ(planners.size(), 2U) << planners.dump();
+  EXPECT_EQ(planners[0]["planner"], "master") << planners.dump();
+  EXPECT_EQ(planners[1]["planner"].get<std::string>().rfind("standby-", 0), 0U) << planners.dump();
   ASSERT_EQ(m["faults"].size(), 1U);
   EXPECT_LE(planners[1]["at_s"].get<double>() - m["faults"][0]["at_s"].get<double>(), 3.0) << planners.dump() << m["faults"].dump();
 }

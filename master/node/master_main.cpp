@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
     std::map<std::uint32_t, msg::MissionCommand> undecided;  // taken, not yet decided (a standby's: by the master)
     double stronger_seen_at = -1e9;  // a standby: when the strongest planner's mission last came
     bool following = false;
+    bool started = false;  // its first tick was taken
     msg::PlannerSettings applied{planner_id, 1, 0, "scenario", shot_settings_of(scenario.planner), 0.0};
     // First published on the first tick, after the operator's stored settings were taken
     // in: a restarted planner does not undo them for a moment.
@@ -333,12 +334,15 @@ int main(int argc, char** argv) {
       // A standby follows the strongest planner's mission while one writes it, and is in
       // charge (commands, its own clock) once none has for kFollowLease.
       std::optional<msg::MissionState> stronger;
+      if (standby && !started) stronger_seen_at = tick->time;  // at start, the master is given its lease to appear
+      started = true;
       if (standby) {
         mission_reader.take([&](const cinemesh_msg_MissionState& m) {
           std::string why;
           std::optional<msg::MissionState> state = msg::accept(m, why);
           if (!state) return rejected.add("mission", why);
-          if (state->planner != planner_id) stronger = std::move(state);  // not its own, once it is the strongest
+          // A stronger planner's (the master 0, then standby 0, 1, ...: lower ids are stronger), not its own nor a weaker one's.
+          if (state->planner < planner_id) stronger = std::move(state);
         });
         if (stronger) stronger_seen_at = tick->time;
       }
