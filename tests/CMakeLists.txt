@@ -31,7 +31,8 @@ add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cineme
 # The mesh: root and network namespaces (skipped, saying why, without them).
 add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.NamespacesOverVethFlyTheLoopbackFlight)
 add_test(NAME faults.partition COMMAND flight_suite_tests --gtest_filter=Mesh.APartitionedDroneIsFlownAroundThenRejoins)
-set_tests_properties(mesh.namespaces faults.partition PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
+add_test(NAME mesh.field COMMAND flight_suite_tests --gtest_filter=Mesh.AFieldRehearsalOverTheMesh*)
+set_tests_properties(mesh.namespaces faults.partition mesh.field PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
 # A secure flight (DDS Security on every node) against the same flight in the open.
 add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
 set_tests_properties(secure.flight PROPERTIES LABELS faults TIMEOUT 300)

@@ -438,6 +438,25 @@ TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
   EXPECT_NE(refused.err.find("it needs --mesh"), std::string::npos) << refused.err;
 }
 
+TEST(Mesh, AFieldRehearsalOverTheMeshFliesOnTheWallClock) {
+  if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
+  const auto dir = fresh_dir("mesh_field");
+  const auto r = run("run --no-video --mesh --field --scenario forest --drones 2 --duration 8 --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("field rehearsal on the wall clock"), std::string::npos) << r.err;
+  const nlohmann::json m = read_metrics(dir);
+  EXPECT_EQ(m["mode"], "field");
+  EXPECT_TRUE(m["collisions"].empty());
+  EXPECT_TRUE(m["all_landed"].get<bool>());
+  EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
+  std::vector<std::string> phases;
+  for (const auto& p : m["mission"]["phases"]) {
+    phases.push_back(p["phase"].get<std::string>());
+    EXPECT_FALSE(p["reason"].get<std::string>().find("cut short") != std::string::npos) << p.dump();
+  }
+  EXPECT_EQ(phases, (std::vector<std::string>{"takeoff", "climb", "shoot", "return", "land", "done"}));
+}
+
 TEST(Mesh, APartitionedDroneIsFlownAroundThenRejoins) {
   if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
   // Drone 1's link to the router down for 2 s of the bench's clock mid-shoot: the bench

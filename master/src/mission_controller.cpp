@@ -58,11 +58,12 @@ bool MissionController::every(const MissionInputs& in, bool (*test)(const DroneR
   return true;
 }
 
-bool MissionController::at_starts(const MissionInputs& in) const {
+bool MissionController::at_starts(const MissionInputs& in, double height_tolerance) const {
   for (std::size_t i = 0; i < orders_.size(); ++i) {
     if (orders_[i] != DroneOrder::Fly) continue;
     if (i >= in.drones.size() || !in.drones[i].reporting) return false;
-    if ((in.drones[i].position - config_.starts[i]).norm() > config_.at_start_tolerance) return false;
+    const Vec3 off = in.drones[i].position - config_.starts[i];
+    if (off.head<2>().norm() > config_.at_start_tolerance || std::abs(off.z()) > height_tolerance) return false;
   }
   return true;
 }
@@ -147,7 +148,8 @@ bool MissionController::update(const MissionInputs& in) {
       if (shoot_time(t) + 1e-9 >= config_.shoot_duration) enter(MissionPhase::Return, t, "the script is over");
       break;
     case MissionPhase::Return:
-      if (at_starts(in)) {
+      // Over the take-off spot is enough to land: a drone kept a little higher by a crown beside it is there.
+      if (at_starts(in, config_.above_home_tolerance)) {
         enter(MissionPhase::Land, t, "every drone above its take-off spot");
       } else if (in_phase > config_.return_timeout) {
         enter(MissionPhase::Land, t, fmt::format("return cut short after {:.0f} s", config_.return_timeout));

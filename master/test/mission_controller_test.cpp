@@ -60,6 +60,22 @@ TEST(MissionController, AnAutomaticFlightGoesThroughEveryPhase) {
   EXPECT_EQ(mission.phases()[3].decided_by, "master");
 }
 
+TEST(MissionController, TheReturnEndsOverTheTakeOffSpotsEvenALittleHigh) {
+  MissionController mission(two_drones(true), "master");
+  mission.update(on_the_ground(0.0));
+  mission.update(at_starts(1.0));
+  mission.update(at_starts(2.0));
+  mission.update(at_starts(12.0));
+  ASSERT_EQ(mission.phase(), MissionPhase::Return);
+  MissionInputs high = at_starts(20.0);
+  high.drones[1].position.z() += 1.2;  // a crown beside its spot keeps it up
+  high.drones[0].position.x() += 0.8;  // not over its spot yet
+  EXPECT_FALSE(mission.update(high));
+  high.drones[0].position.x() -= 0.8;
+  EXPECT_TRUE(mission.update(high));
+  EXPECT_EQ(mission.phase(), MissionPhase::Land);
+}
+
 TEST(MissionController, WaitsForTheOperatorUnlessAutomatic) {
   MissionController mission(two_drones(false), "master");
   EXPECT_FALSE(mission.update(on_the_ground(0.0)));

@@ -28,7 +28,8 @@ struct MissionConfig {
   bool automatic = false;           ///< Take off at go and shoot once at the starts (a rehearsal, the bench's runs).
   double phase_timeout = 20.0;      ///< A take-off, climb or landing that takes longer is cut short [s].
   double return_timeout = 60.0;     ///< Likewise the return (it climbs over the obstacles) [s].
-  double at_start_tolerance = 0.5;  ///< A drone this close to its start is there [m].
+  double at_start_tolerance = 0.5;  ///< A drone this close to its start is there [m] (horizontally).
+  double above_home_tolerance = 1.5;  ///< The return ends with every drone over its take-off spot, this near its start's height [m].
   double preflight_timeout = 0.0;   ///< No take-off for this long ends the mission on the ground [s]; 0: wait.
 };
 
@@ -128,7 +129,9 @@ class MissionController {
   /// Why @p command cannot be carried out now; empty: it can.
   std::string refusal(const MissionCommand& command, const MissionInputs& in) const;
   bool every(const MissionInputs& in, bool (*test)(const DroneReport&, DroneOrder)) const;
-  bool at_starts(const MissionInputs& in) const;
+  /// Every flying drone within at_start_tolerance of its start horizontally, @p height_tolerance vertically.
+  bool at_starts(const MissionInputs& in, double height_tolerance) const;
+  bool at_starts(const MissionInputs& in) const { return at_starts(in, config_.at_start_tolerance); }
 
   MissionConfig config_;
   std::string name_;
