@@ -394,6 +394,22 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
   row("DDS Security", m.value("dds_security", false) ? "on (authenticated, encrypted, access control)" : "off");
+  if (const auto mission = m.value("mission", nlohmann::json::object()); mission.is_object()) {
+    r << "\n## The mission\n\n| phase | from (bench's clock) | decided by | why |\n|---|---|---|---|\n";
+    for (const auto& p : mission.value("phases", nlohmann::json::array())) {
+      r << fmt::format("| {} | {:.2f} s | {} | {} |\n", p.value("phase", "?"), p.value("at_s", 0.0), p.value("decided_by", "?"),
+                       p.value("reason", ""));
+    }
+    if (const auto commands = mission.value("commands", nlohmann::json::array()); !commands.empty()) {
+      r << "\n| operator command | at | sent by | | outcome |\n|---|---|---|---|---|\n";
+      for (const auto& c : commands) {
+        const int drone = c.value("drone", -1);
+        r << fmt::format("| {}{} | {:.2f} s | {} | {} | {} |\n", c.value("command", "?"), drone >= 0 ? fmt::format(" {}", drone) : "",
+                         c.value("at_s", 0.0), c.value("sender", "?"), c.value("accepted", false) ? "accepted" : "refused",
+                         c.value("outcome", ""));
+      }
+    }
+  }
   if (const auto faults = m.value("faults", nlohmann::json::array()); !faults.empty()) {
     r << "\n## Faults\n\n| fault | at | noticed after | what happened |\n|---|---|---|---|\n";
     for (const auto& f : faults) {

@@ -371,12 +371,22 @@ std::optional<MissionCommand> accept(const cinemesh_msg_MissionCommand& m, std::
   return out;
 }
 
-cinemesh_msg_MissionCommand to_message(const MissionCommand& v) {
-  cinemesh_msg_MissionCommand m{};
+namespace {
+
+// The fields a command and its record share.
+template <typename Value, typename Message>
+void put_command(const Value& v, Message& m) {
   m.id = v.id;
   m.command = static_cast<int>(v.command);
   m.drone = v.drone;
   copy_string(v.sender, m.sender, sizeof m.sender);
+}
+
+}  // namespace
+
+cinemesh_msg_MissionCommand to_message(const MissionCommand& v) {
+  cinemesh_msg_MissionCommand m{};
+  put_command(v, m);
   m.wall_stamp = v.wall_stamp;
   return m;
 }
@@ -401,10 +411,7 @@ MissionStateMessage::MissionStateMessage(const MissionState& v) {
   for (std::size_t i = first; i < v.commands.size(); ++i) {
     const MissionRecord& r = v.commands[i];
     cinemesh_msg_MissionCommandRecord out{};
-    out.id = r.id;
-    out.command = static_cast<int>(r.command);
-    out.drone = r.drone;
-    copy_string(r.sender, out.sender, sizeof out.sender);
+    put_command(r, out);
     out.accepted = r.accepted;
     copy_string(r.outcome, out.outcome, sizeof out.outcome);
     out.stamp = r.stamp;

@@ -262,6 +262,28 @@ function wireControls() {
   $('land-all').addEventListener('click', () => {
     if (window.confirm('Land every drone where it is, now?')) post('/api/land-all', {});
   });
+  // The mission's commands; the two that name a drone take the one selected.
+  for (const button of document.querySelectorAll('button.mission')) {
+    button.addEventListener('click', () => {
+      const body = { command: button.dataset.command };
+      if (button.dataset.drone) body.drone = Number($('mission-drone').value);
+      if (body.command === 'emergency' && !window.confirm(`Stop drone ${body.drone}'s motors now? It falls.`)) return;
+      post('/api/mission', body);
+    });
+  }
+}
+
+function updateMission() {
+  const select = $('mission-drone');
+  if (select.options.length !== state.drones.length) {
+    select.innerHTML = state.drones.map((d) => `<option value="${d.id}">${d.id}</option>`).join('');
+  }
+  const m = state.mission;
+  if (!m) return;
+  const orders = m.orders.map((o, i) => (o === 'fly' ? '' : ` drone ${i}: ${o};`)).join('');
+  $('mission-status').textContent = `${m.phase} since t ${fixed(m.since)} s (${m.decided_by}: ${m.reason})${orders}`;
+  $('preflight').textContent = m.go ? 'preflight: go' : `preflight: no-go: ${m.no_go}`;
+  $('preflight').className = m.go ? 'ok' : 'alert';
 }
 
 // --- The loop ------------------------------------------------------------------------
@@ -279,6 +301,7 @@ async function poll() {
     drawMap();
     updateCameras();
     updateDrones();
+    updateMission();
     updateFigures();
   } catch (error) {
     $('connection').className = 'bad';

@@ -7,7 +7,7 @@
 // With --actor script it plans on the actor's script instead (the oracle, for comparison).
 //
 // It applies the ground station's operator settings (cost weights, priors, a pinned
-// camera, land-all) as they come, and publishes the settings it plans with.
+// camera) as they come, and publishes the settings it plans with.
 //
 // With --standby I it is drone I's standby planner, run beside that drone's onboard
 // process: it plans the same way but with a lower ownership strength, so the

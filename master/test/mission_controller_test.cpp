@@ -139,7 +139,7 @@ TEST(MissionController, PreflightNamesASilentDroneAndAnUnseenActor) {
 TEST(MissionController, NonsenseCommandsAreRefusedAndChangeNothing) {
   MissionController mission(two_drones(false), "master");
   mission.update(on_the_ground(0.0));
-  const auto refused = [&](MissionCommand c, const MissionInputs& in, const std::string& why) {
+  const auto refused = [&](const MissionCommand& c, const MissionInputs& in, const std::string& why) {
     const MissionPhase before = mission.phase();
     const std::vector<DroneOrder> orders = mission.orders();
     const CommandRecord r = mission.command(c, in);

@@ -327,7 +327,10 @@ int main(int argc, char** argv) {
       }
       // With the master lost (or late), the newest plan and forecast: a standby planner's.
       const std::uint32_t wanted_plan = dds::barrier_waits_for(wanted(0)) ? wanted(0) : 0U;
-      if (const auto plan = pick(plan_history, wanted_plan, tick->tick); plan && plan->first > applied_plan) {
+      // On the wall clock the planners tick ahead of the drones: their samples of this very tick
+      // (numbered tick + 1) are in, and flown now.
+      const std::uint64_t newest = tick->simulated ? tick->tick : tick->tick + 1;
+      if (const auto plan = pick(plan_history, wanted_plan, newest); plan && plan->first > applied_plan) {
         applied_plan = plan->first;
         if (const int planner = plan_planner[plan->first]; flown_planner != planner) {
           if (flown_planner) spdlog::warn("{}: t {:.2f} s: plans now from planner {}", name, t, planner);
@@ -341,7 +344,7 @@ int main(int argc, char** argv) {
         }
       }
       const std::uint32_t wanted_forecast = master_answered() ? tick->forecast : 0U;
-      if (const auto forecast = pick(forecast_history, wanted_forecast, tick->tick); forecast && forecast->first > applied_forecast) {
+      if (const auto forecast = pick(forecast_history, wanted_forecast, newest); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
         if (const auto observed = forecast_observed.find(forecast->first);
@@ -415,7 +418,7 @@ int main(int argc, char** argv) {
           controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
         }
         if (estimate && *phase == MissionPhase::Hold) controller.set_shot(Trajectory(t, 1.0, {estimate->position}));
-        // The camera streams while there is an actor to film: from take-off to the shoot's end.
+        // The camera streams from the connection (the preflight looks for her) to the shoot's end.
         if (*phase == MissionPhase::Return) autopilot.enable_video(false);
         if (estimate && *phase == MissionPhase::Return) {
           const double height = return_height(scenario.obstacles, drone, scenario.world.bounds.max.z() - 0.5);

@@ -168,7 +168,7 @@ FlightControllerConfig flight_config_for(const DroneDynamicsSpec& dynamics, Flig
 }
 
 FlightController::FlightController(FlightControllerConfig config, const SignedDistanceField& field)
-    : config_(config), planner_(config.local, field), tracker_(config.tracker) {}
+    : config_(std::move(config)), planner_(config_.local, field), tracker_(config_.tracker) {}
 
 void FlightController::set_shot(Trajectory shot) { shot_ = config_.geofence ? shot.clamped(*config_.geofence) : std::move(shot); }
 void FlightController::set_actor_forecast(Trajectory forecast) {

@@ -75,7 +75,7 @@ TEST(LandingPath, OverARoofItFirstFliesToTheNearestOpenColumn) {
   EXPECT_EQ(path.front(), from);
   for (const Vec3& p : path) EXPECT_NEAR(p.z(), 4.0, 1e-9) << "it keeps its height until it is clear";
   for (std::size_t k = 1; k < path.size(); ++k) EXPECT_LE((path[k] - path[k - 1]).norm(), 0.5 + 1e-9) << "1 m/s";
-  const Vec3 spot = path.back();
+  const Vec3& spot = path.back();
   EXPECT_GT(std::max(std::abs(spot.x()), std::abs(spot.y())), 2.0) << "off the roof";
   EXPECT_LT((spot - from).head<2>().norm(), 5.0) << "the nearest open column, not a far one";
   for (double z = 0.5; z <= 4.0; z += 0.25) EXPECT_GT(field.value(Vec3(spot.x(), spot.y(), z)), 0.9) << z;

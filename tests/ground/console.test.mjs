@@ -128,6 +128,16 @@ try {
   await page.screenshot({ path: join(out, 'console-pinned.png') });
   step(`camera ${pinned} pinned live`);
 
+  // The mission from the page: the preflight line, hold, then the shoot again.
+  assert.match(await page.textContent('#preflight'), /^preflight: (go|no-go)/);
+  await page.click('button[data-command=hold]');
+  await waitFor('the hold', async () => (await api('/api/state')).phase === 'hold');
+  await page.click('button[data-command=shoot]');
+  await waitFor('the shoot again', async () => (await api('/api/state')).phase === 'shoot');
+  const refused = await post('api/mission', '{"command": "land", "drone": 9}');
+  assert.equal(refused.status(), 422, 'a drone not in the team');
+  step('hold, then shoot again, from the page');
+
   // Land-all lands every drone.
   await page.click('#land-all');
   await waitFor('the landing', async () => (await api('/api/state')).phase === 'land');
@@ -135,7 +145,7 @@ try {
   const ended = await waitFor('the flight to end', () => Promise.race([finished, new Promise((r) => setTimeout(() => r(null), 200))]), 60);
   assert.equal(ended.code, 0, `cinemesh run exited with ${JSON.stringify(ended)}:\n${runOutput}`);
   const metrics = JSON.parse(readFileSync(join(out, 'metrics.json'), 'utf8'));
-  assert.equal(metrics.operator_land_all, true, 'the bench landed on the operator\'s land-all');
+  assert.equal(metrics.operator_land_all, true, 'the mission landed on the operator\'s land-all');
   assert.equal(metrics.all_landed, true);
   assert.ok(metrics.filmed_s < 14, `the shoot was cut short (${metrics.filmed_s} s of 14)`);
   assert.deepEqual(metrics.collisions, []);

@@ -212,7 +212,7 @@ class PlanMessage {
 
 class MissionStateMessage {
  public:
-  explicit MissionStateMessage(const MissionState& state);
+  explicit MissionStateMessage(const MissionState& v);
   MissionStateMessage(const MissionStateMessage&) = delete;
   MissionStateMessage& operator=(const MissionStateMessage&) = delete;
   const cinemesh_msg_MissionState& get() const { return message_; }
