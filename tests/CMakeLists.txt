@@ -50,7 +50,8 @@ set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.fre
 # The mission as an operator commands it (cinemesh run --commands), and the preflight's no-go.
 add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission.AnOperatorCommands*)
 add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)
-set_tests_properties(mission.land-all mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
+set_tests_properties(mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
+set_tests_properties(mission.land-all PROPERTIES LABELS field TIMEOUT 300)
 # Field rehearsals (cinemesh run --field): every node on the wall clock, so each takes its flight's real time.
 add_test(NAME field.rehearsal COMMAND flight_suite_tests --gtest_filter=Field.ARehearsal*)
 add_test(NAME field.kill-master COMMAND flight_suite_tests --gtest_filter=Field.AKilledMaster*)

@@ -276,7 +276,9 @@ TEST(Mission, AnOperatorCommandsTheShootAndLandAllLandsEveryDroneWhereItIs) {
   const std::filesystem::path commands = dir.parent_path() / "mission_land_all.commands";
   std::ofstream(commands) << "# take off at go, shoot once the team is up, land all mid-shoot\n"
                              "go takeoff\ngo shoot\n14 land-all\n";
-  const auto r = run("run --no-video --scenario suburban --drones 3 --commands " + commands.string() + " --out " + dir.string());
+  // A field rehearsal: on the wall clock, the commands sent as an operator would, with `cinemesh mission`.
+  const auto r = run("run --no-video --field --scenario suburban --drones 3 --commands " + commands.string() + " --out " +
+                     dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());

@@ -460,8 +460,10 @@ int main(int argc, char** argv) {
         plans.write(plan_message.get());
       }
       // The actor's forecast for the local planners, every 0.5 s over 10 s: with each plan and,
-      // in the shoot, after each new frame set fused (the drones follow her within a frame).
-      if (planned || (from_cameras && fused_new_frames && plan_due_phase && !team.empty())) {
+      // on the wall clock, in the shoot, after each new frame set fused (the drones follow her
+      // within a frame). In lock-step only with the plans: the master groups sightings by the
+      // tick they arrive in, which can differ under load, and lock-step runs must be alike.
+      if (planned || (!tick->simulated && from_cameras && fused_new_frames && plan_due_phase && !team.empty())) {
         forecast_counter = static_cast<std::uint32_t>(tick->tick + 1);
         // When the actor was observed: the newest frame fused arrived onboard (the script: now).
         const double observed = from_cameras ? newest_sighting_wall : msg::wall_seconds();

@@ -494,8 +494,10 @@ int main(int argc, char** argv) {
       sighting.stamp = t;
       observations.write(msg::to_message(sighting));
       // Its state, also without a position fix (the preflight names what is missing; a drone
-      // without a fix is never planned for).
-      if (estimate || telemetry.flying_state) {
+      // without a fix is never planned for). Lock-step: not on its first tick, whose telemetry
+      // the bench's count may not cover (it was written before this drone connected).
+      const bool settled = !tick->simulated || tick->tick != *first_tick;
+      if (settled && (estimate || telemetry.flying_state)) {
         msg::DroneState state{drone,
                               t,
                               estimate ? estimate->position : Vec3::Zero(),
