@@ -375,12 +375,23 @@ TEST(Field, AKilledMastersMissionGoesOnFromAStandby) {
   EXPECT_EQ(decided["shoot"], "master");
   for (const char* after : {"return", "land", "done"}) EXPECT_EQ(decided[after].rfind("standby-", 0), 0U) << after;
   // The standby's mission in charge within seconds of the kill (the target, 1.5 s, is in the notes: wall-clock figures).
+  // Who wrote the mission the bench took (a standby's mirror may come first, before the master's first sample).
   const auto& planners = m["mission"]["planners"];
-  ASSERT_EQ(planners.size(), 2U) << planners.dump();
-  EXPECT_EQ(planners[0]["planner"], "master") << planners.dump();
-  EXPECT_EQ(planners[1]["planner"].get<std::string>().rfind("standby-", 0), 0U) << planners.dump();
   ASSERT_EQ(m["faults"].size(), 1U);
-  EXPECT_LE(planners[1]["at_s"].get<double>() - m["faults"][0]["at_s"].get<double>(), 3.0) << planners.dump() << m["faults"].dump();
+  const double killed_at = m["faults"][0]["at_s"].get<double>();
+  std::string before_kill, after_kill;
+  double took_over_at = 0.0;
+  for (const auto& p : planners) {
+    if (p["at_s"].get<double>() <= killed_at) {
+      before_kill = p["planner"].get<std::string>();
+    } else if (after_kill.empty()) {
+      after_kill = p["planner"].get<std::string>();
+      took_over_at = p["at_s"].get<double>();
+    }
+  }
+  EXPECT_EQ(before_kill, "master") << planners.dump();
+  EXPECT_EQ(after_kill.rfind("standby-", 0), 0U) << planners.dump();
+  EXPECT_LE(took_over_at - killed_at, 3.0) << planners.dump() << m["faults"].dump();
 }
 
 // ---- security -----------------------------------------------------------------

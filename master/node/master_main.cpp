@@ -40,6 +40,9 @@ constexpr double kStateLease = 1.0;
 constexpr double kMissionPeriod = 0.5;
 /// A standby follows a stronger planner's mission until none came for this long [s].
 constexpr double kFollowLease = 1.0;
+/// A standby that has not yet heard of a stronger planner waits this long for one [s] (the
+/// master may start after it, slowly on a loaded computer).
+constexpr double kStartLease = 10.0;
 /// A camera's sighting counts for the preflight's "actor seen" this long [s].
 constexpr double kActorSeenLease = 2.0;
 
@@ -334,7 +337,8 @@ int main(int argc, char** argv) {
       // A standby follows the strongest planner's mission while one writes it, and is in
       // charge (commands, its own clock) once none has for kFollowLease.
       std::optional<msg::MissionState> stronger;
-      if (standby && !started) stronger_seen_at = tick->time;  // at start, the master is given its lease to appear
+      // At start, the master is given kStartLease to appear before a standby takes charge.
+      if (standby && !started) stronger_seen_at = tick->time + kStartLease - kFollowLease;
       started = true;
       if (standby) {
         mission_reader.take([&](const cinemesh_msg_MissionState& m) {
@@ -488,6 +492,10 @@ int main(int argc, char** argv) {
                                           .state = 0};
       if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
+    }
+    // The mission's end reaches everyone before this writer goes (else a follower's copy would be the last word).
+    if (!mission_writer.wait_for_acks(std::chrono::milliseconds(1000))) {
+      spdlog::warn("{}: the mission's last state was not acknowledged by every reader", name);
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
     if (from_cameras) {

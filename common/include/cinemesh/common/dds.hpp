@@ -145,6 +145,11 @@ class Writer {
   Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
       : entity_(check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
   void write(const T& sample) const { check(dds_write(entity_.get(), &sample), "dds_write"); }
+  /// Waits up to @p timeout for every matched reliable reader to acknowledge what was written
+  /// (a node's last words before it ends); false when one did not.
+  bool wait_for_acks(std::chrono::milliseconds timeout) const {
+    return dds_wait_for_acks(entity_.get(), DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+  }
   /// Readers currently matched (0 until discovery found one).
   int matched() const {
     dds_publication_matched_status_t status{};
