@@ -115,8 +115,11 @@ bool MissionController::update(const MissionInputs& in) {
   const MissionPhase before = phase_;
   switch (phase_) {
     case MissionPhase::Preflight:
+      // An automatic take-off waits for go to hold half a second, then goes on the next whole
+      // second: a flickering check takes no one up, and runs on a bench's clock are alike.
       if (const std::vector<PreflightCheck> checks = preflight(in); config_.automatic && go(checks)) {
-        enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
+        if (!go_since_) go_since_ = t;
+        if (t + 1e-9 >= std::ceil(*go_since_ + 0.5)) enter(MissionPhase::TakeOff, t, "preflight go (automatic)");
       } else if (config_.preflight_timeout > 0.0 && in_phase > config_.preflight_timeout) {
         std::vector<std::string> failing;
         for (const PreflightCheck& c : checks) {
@@ -126,6 +129,7 @@ bool MissionController::update(const MissionInputs& in) {
               fmt::format("no take-off within {:.0f} s, nothing took off{}{}", config_.preflight_timeout,
                           failing.empty() ? "" : ": ", joined(failing)));
       }
+      if (phase_ == MissionPhase::Preflight && !(config_.automatic && go(preflight(in)))) go_since_.reset();
       break;
     case MissionPhase::TakeOff:
       if (every(in, up)) {

@@ -35,7 +35,9 @@ MissionInputs at_starts(double t, int flying_state = kHovering) {
 TEST(MissionController, AnAutomaticFlightGoesThroughEveryPhase) {
   MissionController mission(two_drones(true), "master");
   EXPECT_EQ(mission.phase(), MissionPhase::Preflight);
-  EXPECT_TRUE(mission.update(on_the_ground(0.0)));
+  EXPECT_FALSE(mission.update(on_the_ground(0.0))) << "go must hold half a second, then the next whole second";
+  EXPECT_FALSE(mission.update(on_the_ground(0.98)));
+  EXPECT_TRUE(mission.update(on_the_ground(1.0)));
   EXPECT_EQ(mission.phase(), MissionPhase::TakeOff);
   EXPECT_TRUE(mission.home(1).has_value());
   MissionInputs up = on_the_ground(2.0);
@@ -63,7 +65,8 @@ TEST(MissionController, AnAutomaticFlightGoesThroughEveryPhase) {
 TEST(MissionController, TheReturnEndsOverTheTakeOffSpotsEvenALittleHigh) {
   MissionController mission(two_drones(true), "master");
   mission.update(on_the_ground(0.0));
-  mission.update(at_starts(1.0));
+  mission.update(on_the_ground(1.0));
+  mission.update(at_starts(1.5));
   mission.update(at_starts(2.0));
   mission.update(at_starts(12.0));
   ASSERT_EQ(mission.phase(), MissionPhase::Return);
@@ -171,7 +174,8 @@ TEST(MissionController, NonsenseCommandsAreRefusedAndChangeNothing) {
 TEST(MissionController, LandAllAndOneDronesOrders) {
   MissionController mission(two_drones(true), "master");
   mission.update(on_the_ground(0.0));
-  mission.update(at_starts(1.0));
+  mission.update(on_the_ground(1.0));
+  mission.update(at_starts(1.5));
   mission.update(at_starts(2.0));
   ASSERT_EQ(mission.phase(), MissionPhase::Shoot);
   EXPECT_TRUE(mission.command({1, MissionCommandKind::Land, 1, "op"}, at_starts(3.0)).accepted);

@@ -144,6 +144,7 @@ class MissionController {
   std::vector<CommandRecord> commands_;
   bool all_landed_ = false;
   bool started_ = false;      ///< update() has run once.
+  std::optional<double> go_since_;  ///< Automatic: when the preflight's go began (and has held since).
   bool shoot_armed_ = false;  ///< The operator said shoot during the climb: it starts once every drone is at its start.
 };
 
