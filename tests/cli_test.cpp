@@ -450,7 +450,8 @@ std::string loopback_dds_config() {
 
 /// A DDS domain of this test process that no other test's team uses (each test runs in
 /// its own process under ctest).
-int fresh_domain(int offset) { return 20 + (::getpid() * 13 + offset) % 200; }
+// 201..230: domains `cinemesh run` never picks (it takes 1..200), so no flight of another test is there.
+int fresh_domain(int offset) { return 201 + (::getpid() * 13 + offset) % 30; }
 
 /// `cinemesh mission ARGUMENTS` on @p domain, over loopback only.
 CommandResult mission(const std::string& arguments, int domain) {
