@@ -40,7 +40,11 @@ class Security : public ::testing::Test {
     delete keys_;
     delete other_ca_;
   }
-  static dds_domainid_t fresh_domain(int offset) { return static_cast<dds_domainid_t>(20 + (::getpid() * 7 + offset) % 200); }
+  // Domains 201..230, which `cinemesh run` never takes (an open flight's plans would reach the
+  // unauthenticated readers), and two tests with different offsets (1..9) never share one.
+  static dds_domainid_t fresh_domain(int offset) {
+    return static_cast<dds_domainid_t>(201 + (3 * offset + ::getpid() % 3) % 30);
+  }
   static Credentials as(const std::string& identity) { return Credentials{*keys_, identity}; }
 
   static std::filesystem::path* keys_;
