@@ -7,11 +7,11 @@ target_link_libraries(cinemesh_bebop_link
 
 # cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
 add_library(cinemesh_hil src/bebop_emulator.cpp src/bench.cpp src/camera_renderer.cpp src/film.cpp src/forecast_judge.cpp
-                        src/ground_truth.cpp)
+                        src/ground_truth.cpp src/h264_encoder.cpp)
 target_include_directories(cinemesh_hil PUBLIC include)
 target_link_libraries(cinemesh_hil
-  PUBLIC cinemesh_bebop_link cinemesh_camera cinemesh_common cinemesh_detection cinemesh_director cinemesh_fusion opencv_core opencv_videoio nlohmann_json::nlohmann_json
-  PRIVATE cinemesh_render ccd opencv_imgproc opencv_imgcodecs fmt::fmt cinemesh_warnings)
+  PUBLIC cinemesh_bebop_link cinemesh_rtp cinemesh_camera cinemesh_common cinemesh_detection cinemesh_director cinemesh_fusion opencv_core opencv_videoio nlohmann_json::nlohmann_json
+  PRIVATE cinemesh_render ccd opencv_imgproc opencv_imgcodecs ffmpeg::avcodec ffmpeg::swscale fmt::fmt cinemesh_warnings)
 
 # cinemesh_hil_flight: the whole stack in one process on the bench's clock (deterministic).
 add_library(cinemesh_hil_flight src/actor_perception.cpp src/in_process_flight.cpp)

@@ -3,11 +3,16 @@ add_library(cinemesh_arsdk src/arsdk_codec.cpp src/arsdk_session.cpp)
 target_include_directories(cinemesh_arsdk PUBLIC include)
 target_link_libraries(cinemesh_arsdk PRIVATE cinemesh_warnings)
 
-# cinemesh_autopilot: the Autopilot interface and the Bebop 2 over ARSDK3 (TCP discovery, UDP link).
+# cinemesh_rtp: the Bebop 2's video stream as bytes: RTP/RTCP, H.264 packetizer and depacketizer (RFC 6184).
+add_library(cinemesh_rtp src/rtp_h264.cpp)
+target_include_directories(cinemesh_rtp PUBLIC include)
+target_link_libraries(cinemesh_rtp PRIVATE cinemesh_warnings)
+
+# cinemesh_autopilot: the Autopilot interface and the Bebop 2 over ARSDK3 (TCP discovery, UDP link, RTP video).
 add_library(cinemesh_autopilot src/bebop_autopilot.cpp)
 target_include_directories(cinemesh_autopilot PUBLIC include)
 target_link_libraries(cinemesh_autopilot
-  PUBLIC cinemesh_arsdk cinemesh_net cinemesh_common
+  PUBLIC cinemesh_arsdk cinemesh_rtp cinemesh_net cinemesh_common
   PRIVATE nlohmann_json::nlohmann_json cinemesh_warnings)
 
 # cinemesh_tracker: trajectory sampling and the 50 Hz PID tracker producing PCMD.
@@ -36,9 +41,14 @@ if(CINEMESH_WITH_NODES)
   target_include_directories(cinemesh_detection PUBLIC include)
   target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
 
+  # cinemesh_video: H.264 access units to BGR images (libavcodec, libswscale).
+  add_library(cinemesh_video src/h264_decoder.cpp)
+  target_include_directories(cinemesh_video PUBLIC include)
+  target_link_libraries(cinemesh_video PUBLIC opencv_core PRIVATE ffmpeg::avcodec ffmpeg::swscale cinemesh_warnings)
+
   # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
   add_executable(cinemesh-onboard node/onboard_main.cpp)
-  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
+  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection cinemesh_video opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
                                                  nlohmann_json::nlohmann_json cinemesh_warnings)
   install(TARGETS cinemesh-onboard RUNTIME DESTINATION bin)
 endif()

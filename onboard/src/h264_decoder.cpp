@@ -1,0 +1,106 @@
+#include "cinemesh/onboard/h264_decoder.hpp"
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavutil/error.h>
+#include <libavutil/frame.h>
+#include <libswscale/swscale.h>
+}
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cinemesh {
+namespace {
+
+std::string av_message(int error) {
+  char text[AV_ERROR_MAX_STRING_SIZE] = {};
+  av_strerror(error, text, sizeof text);
+  return text;
+}
+
+}  // namespace
+
+struct H264Decoder::Codec {
+  AVCodecContext* context = nullptr;
+  AVPacket* packet = nullptr;
+  AVFrame* frame = nullptr;
+  SwsContext* scaler = nullptr;
+  int width = 0, height = 0, format = -1;  // what the scaler was made for
+
+  ~Codec() {
+    sws_freeContext(scaler);
+    av_frame_free(&frame);
+    av_packet_free(&packet);
+    avcodec_free_context(&context);
+  }
+};
+
+H264Decoder::H264Decoder() : codec_(std::make_unique<Codec>()) {
+  const AVCodec* h264 = avcodec_find_decoder(AV_CODEC_ID_H264);
+  if (h264 == nullptr) throw std::runtime_error("libavcodec has no H.264 decoder");
+  codec_->context = avcodec_alloc_context3(h264);
+  codec_->packet = av_packet_alloc();
+  codec_->frame = av_frame_alloc();
+  if (codec_->context == nullptr || codec_->packet == nullptr || codec_->frame == nullptr) {
+    throw std::runtime_error("H.264 decoder: out of memory");
+  }
+  // One thread, no frame reordering delay: each access unit's picture comes out at once
+  // (and the same way on every run: lock-step flights stay alike).
+  codec_->context->thread_count = 1;
+  codec_->context->flags |= AV_CODEC_FLAG_LOW_DELAY;
+  if (const int error = avcodec_open2(codec_->context, h264, nullptr); error < 0) {
+    throw std::runtime_error("cannot open the H.264 decoder: " + av_message(error));
+  }
+}
+
+H264Decoder::~H264Decoder() = default;
+
+std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> annex_b) {
+  ++statistics_.access_units;
+  if (annex_b.empty()) return std::nullopt;
+  Codec& c = *codec_;
+  // libavcodec reads up to AV_INPUT_BUFFER_PADDING_SIZE bytes past the end: a padded copy.
+  if (const int error = av_new_packet(c.packet, static_cast<int>(annex_b.size())); error < 0) {
+    ++statistics_.errors;
+    last_error_ = av_message(error);
+    return std::nullopt;
+  }
+  std::copy(annex_b.begin(), annex_b.end(), c.packet->data);
+  const int sent = avcodec_send_packet(c.context, c.packet);
+  av_packet_unref(c.packet);
+  if (sent < 0 && sent != AVERROR(EAGAIN)) {
+    ++statistics_.errors;
+    last_error_ = av_message(sent);
+  }
+  std::optional<cv::Mat> picture;
+  while (avcodec_receive_frame(c.context, c.frame) == 0) {
+    const AVFrame& f = *c.frame;
+    if (f.width <= 0 || f.height <= 0) continue;
+    if (f.width != c.width || f.height != c.height || f.format != c.format) {
+      if (c.width != 0) ++statistics_.size_changes;
+      sws_freeContext(c.scaler);
+      c.scaler = sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), f.width, f.height,
+                                AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr);
+      c.width = f.width;
+      c.height = f.height;
+      c.format = f.format;
+    }
+    if (c.scaler == nullptr) {
+      ++statistics_.errors;
+      last_error_ = "no conversion from pixel format " + std::to_string(f.format) + " to BGR";
+      av_frame_unref(c.frame);
+      continue;
+    }
+    cv::Mat bgr(f.height, f.width, CV_8UC3);
+    std::uint8_t* planes[] = {bgr.data};
+    const int strides[] = {static_cast<int>(bgr.step)};
+    sws_scale(c.scaler, f.data, f.linesize, 0, f.height, planes, strides);
+    av_frame_unref(c.frame);
+    ++statistics_.pictures;
+    picture = std::move(bgr);
+  }
+  return picture;
+}
+
+}  // namespace cinemesh
