@@ -1,13 +1,15 @@
 // `cinemesh bebop ADDRESS[:PORT] ACTION`: fly a Bebop 2 by hand (the pre-flight check
-// of a real drone, or a look at the HIL emulator).
+// of a real drone, or a look at the HIL emulator), or check its video stream.
 
 #include "commands.hpp"
 
 #include "cinemesh/onboard/bebop_autopilot.hpp"
+#include "cinemesh/onboard/camera_feed.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -22,9 +24,102 @@ struct BebopOptions {
   std::string action;
   std::vector<int> values;
   double seconds = 1.0;
+  bool seconds_given = false;
   double timeout = 10.0;
   bool json = false;
+  std::uint16_t stream_port = 0;  // video: our RTP port (RTCP on the next); 0: any free one, or 55004 with --sdp
+  std::string sdp;                // video: hand the stream to a player through this SDP file
 };
+
+/// Parrot's SDP for a Bebop 2's stream ("stream v2"): what ffplay, ffprobe or VLC play it with.
+std::string bebop_sdp(const std::string& drone_address, std::uint16_t stream_port) {
+  return fmt::format("v=0\no=- 0 0 IN IP4 {0}\ns=Bebop 2 (cinemesh)\nc=IN IP4 {0}\nt=0 0\n"
+                     "m=video {1} RTP/AVP 96\na=rtpmap:96 H264/90000\n",
+                     drone_address, stream_port);
+}
+
+/// `video`: asks the drone for its stream and either decodes it here, printing what came
+/// each second, or leaves it to a player on the ports of an SDP file. Exit 1 if no picture came.
+int run_video(const BebopOptions& o) {
+  BebopConfig config = bebop_config_for(o.address);
+  const double seconds = o.seconds_given ? o.seconds : 5.0;
+  if (!o.sdp.empty()) {
+    config.receive_video = false;
+    config.video_stream_port = o.stream_port != 0 ? o.stream_port : rtp::kStreamPort;
+    if (config.video_stream_port == 65535) throw std::runtime_error("--stream-port 65535 leaves no port for RTCP");
+    config.video_control_port = static_cast<std::uint16_t>(config.video_stream_port + 1);
+  } else if (o.stream_port != 0) {
+    if (o.stream_port == 65535) throw std::runtime_error("--stream-port 65535 leaves no port for RTCP");
+    config.video_stream_port = o.stream_port;
+    config.video_control_port = static_cast<std::uint16_t>(o.stream_port + 1);
+  }
+  BebopAutopilot autopilot(config);
+  autopilot.connect();
+  if (!o.sdp.empty()) {
+    std::ofstream file(o.sdp);
+    file << bebop_sdp(config.drone.address, config.video_stream_port);
+    if (!file) throw std::runtime_error("cannot write the SDP file " + o.sdp);
+    std::cout << fmt::format("SDP in {}: play it with ffplay -protocol_whitelist file,rtp,udp -i {}", o.sdp, o.sdp)
+              << std::endl;
+  }
+  if (autopilot.enable_video(true).get() != CommandOutcome::Acknowledged) {
+    std::cerr << "cinemesh: the drone did not acknowledge VideoEnable\n";
+    return 1;
+  }
+  CameraFeed feed;
+  std::optional<cv::Size> size;
+  const auto sender_clock = [&autopilot](std::uint32_t ts) { return autopilot.video_sender_wall_seconds(ts); };
+  const auto start = Clock::now();
+  auto next_print = start + 1s;
+  std::uint64_t printed_pictures = 0;
+  while (Clock::now() - start < std::chrono::duration<double>(seconds)) {
+    const std::vector<rtp::AccessUnit> units = autopilot.take_video();
+    if (const auto picture = feed.take(units, sender_clock)) size = picture->size();
+    if (Clock::now() >= next_print) {
+      next_print += 1s;
+      if (!o.json && o.sdp.empty()) {
+        const VideoStatistics v = autopilot.video_statistics();
+        std::cout << fmt::format("  {:4.0f} s  {} packets ({} lost)  {} pictures ({}/s){}",
+                                 std::chrono::duration<double>(Clock::now() - start).count(), v.stream.packets,
+                                 v.stream.lost, feed.statistics().pictures, feed.statistics().pictures - printed_pictures,
+                                 size ? fmt::format("  {} x {}", size->width, size->height) : std::string())
+                  << std::endl;
+        printed_pictures = feed.statistics().pictures;
+      }
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  autopilot.enable_video(false).wait_for(1s);
+  if (!o.sdp.empty()) return 0;  // the player has the stream: nothing came here
+  const VideoStatistics v = autopilot.video_statistics();
+  const CameraFeedStatistics& f = feed.statistics();
+  const auto median = [](std::vector<double> samples) {
+    if (samples.empty()) return nlohmann::json();
+    std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2), samples.end());
+    return nlohmann::json(samples[samples.size() / 2]);
+  };
+  const nlohmann::json summary{{"packets", v.stream.packets},          {"bytes", v.stream.bytes},
+                               {"packets_lost", v.stream.lost},        {"packets_late", v.stream.late},
+                               {"malformed", v.stream.malformed},      {"pictures", f.pictures},
+                               {"damaged_pictures", f.damaged_pictures},
+                               {"width", size ? nlohmann::json(size->width) : nlohmann::json()},
+                               {"height", size ? nlohmann::json(size->height) : nlohmann::json()},
+                               {"decode_ms_median", median(f.decode_ms)}, {"latency_ms_median", median(f.latency_ms)}};
+  if (o.json) {
+    std::cout << summary.dump(2) << std::endl;
+  } else {
+    std::cout << fmt::format("video: {} pictures{} in {:.0f} s, {} packets ({} lost), decode {} ms, latency {} ms (median)",
+                             f.pictures, size ? fmt::format(" of {} x {}", size->width, size->height) : std::string(), seconds,
+                             v.stream.packets, v.stream.lost, summary["decode_ms_median"].dump(),
+                             summary["latency_ms_median"].dump())
+              << std::endl;
+  }
+  if (f.pictures == 0) {
+    std::cerr << "cinemesh: no picture came from the drone's stream\n";
+    return 1;
+  }
+  return 0;
+}
 
 nlohmann::json telemetry_json(const Telemetry& t, const LinkStatus& link) {
   nlohmann::json j;
@@ -72,7 +167,13 @@ bool wait_for_state(const Autopilot& autopilot, arsdk::FlyingState wanted, doubl
 std::int8_t percent(int value) { return static_cast<std::int8_t>(value); }
 
 int run_bebop(const BebopOptions& o) {
+  if (o.action == "video") {
+    if (!o.values.empty()) throw std::runtime_error("'video' takes no values");
+    return run_video(o);
+  }
+  if (!o.sdp.empty() || o.stream_port != 0) throw std::runtime_error("--sdp and --stream-port are for 'video'");
   if (o.action == "pcmd") {
+    if (o.seconds > 60.0) throw std::runtime_error("pcmd --for: at most 60 s of one piloting command");
     if (o.values.size() != 4) throw std::runtime_error("pcmd needs four values: ROLL PITCH YAW GAZ, each in -100..100");
     for (const int v : o.values) {
       if (v < -100 || v > 100) throw std::runtime_error(fmt::format("pcmd value {} is outside -100..100", v));
@@ -138,15 +239,22 @@ int run_bebop(const BebopOptions& o) {
 
 Runner add_bebop_command(CLI::App& app) {
   auto options = std::make_shared<BebopOptions>();
-  CLI::App* cmd = app.add_subcommand("bebop", "Fly a Parrot Bebop 2 (or its emulator) by hand over ARSDK3");
+  CLI::App* cmd = app.add_subcommand("bebop", "Fly a Parrot Bebop 2 (or its emulator) by hand over ARSDK3, or check its video");
   cmd->add_option("address", options->address, "The drone: IPv4[:PORT] (a Bebop's own network: 192.168.42.1, port 44444)")
       ->required();
-  cmd->add_option("action", options->action, "takeoff | land | emergency | status | pcmd")
+  cmd->add_option("action", options->action, "takeoff | land | emergency | status | pcmd | video")
       ->required()
-      ->check(CLI::IsMember({"takeoff", "land", "emergency", "status", "pcmd"}));
+      ->check(CLI::IsMember({"takeoff", "land", "emergency", "status", "pcmd", "video"}));
   cmd->add_option("values", options->values, "For pcmd: ROLL PITCH YAW GAZ in percent (-100..100)");
-  cmd->add_option("--for", options->seconds, "For pcmd: how long to send it before hovering [s]")
-      ->check(CLI::Range(0.0, 60.0));
+  cmd->add_option("--for", options->seconds,
+                  "For pcmd: how long to send it before hovering; for video: how long to take the stream (default 5) [s]")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->each([options](const std::string&) { options->seconds_given = true; });
+  cmd->add_option("--stream-port", options->stream_port,
+                  "For video: our RTP port, RTCP on the next (default: any free one; with --sdp, 55004 as ARSDK's apps)")
+      ->check(CLI::Range(1, 65535));
+  cmd->add_option("--sdp", options->sdp,
+                  "For video: write Parrot's SDP here and leave the stream to a player (ffplay, ffprobe, VLC) on its ports");
   cmd->add_option("--timeout", options->timeout, "How long takeoff and land wait for the flying state [s]")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", options->json, "Print the final telemetry and link counters as JSON");

@@ -97,8 +97,9 @@ int run_hil_bench(bool json, bool quick) {
   } else {
     for (const auto& [label, ms] : {std::pair{"renderer", &frame_ms}, std::pair{"actor detection", &detect_ms},
                                     std::pair{"colour threshold alone", &threshold_ms}}) {
-      std::cout << fmt::format("{}: {:.3f} ms per 640x360 frame (median, p99 {:.3f}) over {} frames\n", label,
-                               percentile(*ms, 0.5), percentile(*ms, 0.99), frames);
+      std::cout << fmt::format("{}: {:.3f} ms per {}x{} frame (median, p99 {:.3f}) over {} frames\n", label,
+                               percentile(*ms, 0.5), renderer.model().width, renderer.model().height,
+                               percentile(*ms, 0.99), frames);
     }
     std::cout << fmt::format("actor detected in {} of {} frames\n", detections, frames);
   }

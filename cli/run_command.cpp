@@ -71,23 +71,27 @@ struct Fault {
   std::optional<DroneWindow> partition = std::nullopt;  // partition:I@T+D: drone I's mesh link down (--mesh)
   bool healed = false;                                  // the partition's link is up again
   double applied_at_s = 0.0;                            // the bench's clock when the launcher applied it
-  std::vector<std::string> bench_args = {};  // what the bench injects: freeze-telemetry, low-battery, no-fix
+  std::vector<std::string> bench_args = {};  // what the bench injects: freeze-telemetry, video-loss, low-battery, no-fix
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
 Fault parse_fault(const std::string& spec, int drones) {
-  if (spec.rfind("link-loss:", 0) == 0) {
+  for (const std::string kind : {"link-loss:", "video-loss:"}) {
+    if (spec.rfind(kind, 0) != 0) continue;
     double fraction = -1.0;
     try {
       std::size_t used = 0;
-      fraction = std::stod(spec.substr(10), &used);
-      if (used != spec.size() - 10) fraction = -1.0;
+      fraction = std::stod(spec.substr(kind.size()), &used);
+      if (used != spec.size() - kind.size()) fraction = -1.0;
     } catch (const std::exception&) {
     }
     if (!(fraction > 0.0 && fraction < 1.0)) {
-      throw std::invalid_argument("--fault " + spec + ": P must be a fraction of packets in (0, 1), e.g. link-loss:0.2");
+      throw std::invalid_argument("--fault " + spec + ": P must be a fraction of packets in (0, 1), e.g. " + kind + "0.1");
     }
-    return {spec, false, {}, "", 0.0, true, fraction};
+    if (kind == "link-loss:") return {spec, false, {}, "", 0.0, true, fraction};
+    Fault video{spec, false, {}, "", 0.0, true};  // every Bebop's video stream loses P of its RTP packets
+    video.bench_args = {"--video-loss", spec.substr(kind.size())};
+    return video;
   }
   for (const std::string kind : {"freeze-telemetry:", "partition:"}) {
     if (spec.rfind(kind, 0) != 0) continue;
@@ -144,7 +148,7 @@ Fault parse_fault(const std::string& spec, int drones) {
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
                               "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D, "
-                              "partition:I@T+D, link-loss:P, low-battery:I[:P] and no-fix:I)");
+                              "partition:I@T+D, link-loss:P, video-loss:P, low-battery:I[:P] and no-fix:I)");
 }
 
 /// One line of a --commands file: when, then what `cinemesh mission` sends.
@@ -598,6 +602,21 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
       records.push_back(record);
       continue;
     }
+    if (fault.spec.rfind("video-loss:", 0) == 0) {
+      record["at_s"] = 0.0;
+      std::uint64_t lost = 0, damaged = 0, decoded = 0;
+      for (const nlohmann::json& report : reports) {
+        const nlohmann::json video = report.is_object() ? report.value("video", nlohmann::json::object()) : nlohmann::json::object();
+        lost += video.value("packets_lost", std::uint64_t{0});
+        damaged += video.value("frames_lost", std::uint64_t{0});
+        decoded += video.value("frames_decoded", std::uint64_t{0});
+      }
+      record["action"] = fmt::format("every Bebop dropped {} of its RTP packets, the whole flight: the drones missed {} "
+                                     "packets, {} frames damaged, {} decoded whole",
+                                     fault.spec.substr(11), lost, damaged, decoded);
+      records.push_back(record);
+      continue;
+    }
     if (!fault.bench_args.empty()) {  // a preflight fault: what the mission made of it
       record["at_s"] = 0.0;
       const nlohmann::json phases = metrics.value("mission", nlohmann::json::object()).value("phases", nlohmann::json::array());
@@ -954,7 +973,8 @@ Runner add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
-                  "freeze-telemetry:I@T+D, partition:I@T+D (with --mesh), link-loss:P; T and D on the bench's clock [s]");
+                  "freeze-telemetry:I@T+D, partition:I@T+D (with --mesh), link-loss:P (DDS), video-loss:P (the Bebops' RTP), "
+                  "low-battery:I[:P], no-fix:I; T and D on the bench's clock [s]");
   auto* nodes_from = cmd->add_option("--nodes-from", options->nodes_from,
                   "Run cinemesh-master and cinemesh-onboard from this folder (a cross build's bin/, with --nodes-emulator)")
       ->check(CLI::ExistingDirectory);

@@ -9,7 +9,7 @@ target_include_directories(cinemesh_rtp PUBLIC include)
 target_link_libraries(cinemesh_rtp PRIVATE cinemesh_warnings)
 
 # cinemesh_autopilot: the Autopilot interface and the Bebop 2 over ARSDK3 (TCP discovery, UDP link, RTP video).
-add_library(cinemesh_autopilot src/bebop_autopilot.cpp)
+add_library(cinemesh_autopilot src/bebop_autopilot.cpp src/video_receiver.cpp)
 target_include_directories(cinemesh_autopilot PUBLIC include)
 target_link_libraries(cinemesh_autopilot
   PUBLIC cinemesh_arsdk cinemesh_rtp cinemesh_net cinemesh_common
@@ -41,10 +41,10 @@ if(CINEMESH_WITH_NODES)
   target_include_directories(cinemesh_detection PUBLIC include)
   target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
 
-  # cinemesh_video: H.264 access units to BGR images (libavcodec, libswscale).
-  add_library(cinemesh_video src/h264_decoder.cpp)
+  # cinemesh_video: H.264 access units to BGR images (libavcodec, libswscale) and the camera feed perception takes.
+  add_library(cinemesh_video src/camera_feed.cpp src/h264_decoder.cpp)
   target_include_directories(cinemesh_video PUBLIC include)
-  target_link_libraries(cinemesh_video PUBLIC opencv_core PRIVATE ffmpeg::avcodec ffmpeg::swscale cinemesh_warnings)
+  target_link_libraries(cinemesh_video PUBLIC cinemesh_rtp opencv_core PRIVATE ffmpeg::avcodec ffmpeg::swscale cinemesh_warnings)
 
   # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
   add_executable(cinemesh-onboard node/onboard_main.cpp)

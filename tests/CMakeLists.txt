@@ -19,8 +19,15 @@ gtest_discover_tests(closed_loop_tests)
 
 # Actor detection and perception on the bench's rendered frames, against ground truth.
 add_executable(detection_tests detection_test.cpp)
-target_link_libraries(detection_tests PRIVATE cinemesh_autopilot cinemesh_detection cinemesh_hil cinemesh_hil_flight GTest::gtest_main cinemesh_warnings)
+target_link_libraries(detection_tests PRIVATE cinemesh_video cinemesh_detection cinemesh_hil cinemesh_hil_flight GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(detection_tests)
+
+# The Bebop 2's video path: H.264 over RTP from the emulator's encoder to the onboard decoder.
+add_executable(video_tests video_test.cpp)
+target_link_libraries(video_tests PRIVATE cinemesh_autopilot cinemesh_video cinemesh_detection cinemesh_hil opencv_imgproc
+                                          GTest::gtest_main cinemesh_warnings)
+target_compile_definitions(video_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(video_tests PROPERTIES TIMEOUT 120)
 
 # The distributed flight as a whole (each case runs `cinemesh run`).
 add_executable(flight_suite_tests flight_suite_test.cpp)

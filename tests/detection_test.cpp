@@ -3,13 +3,12 @@
 // partial occlusion, other drones in the frame.
 
 #include "cinemesh/hil/actor_perception.hpp"
-#include "cinemesh/hil/bebop_emulator.hpp"
+#include "cinemesh/hil/h264_encoder.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
-#include "cinemesh/onboard/bebop_autopilot.hpp"
+#include "cinemesh/onboard/h264_decoder.hpp"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -86,15 +85,18 @@ TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
   EXPECT_LT(errors.back(), 6.0) << "worst pixel error";
 }
 
-TEST(ActorDetector, StaysAccurateOnTheStreamsJpegFrames) {
-  // The emulator streams JPEG (quality 90): its ringing must not cost the detector her.
+TEST(ActorDetector, StaysAccurateOnTheStreamsH264Pictures) {
+  // The emulator streams H.264 as a Bebop 2 does: its blocking and chroma subsampling
+  // must not cost the detector her (every view a new scene: the encoder's worst case).
   const ActorDetector detector;
+  hil::H264Encoder encoder({});
+  H264Decoder decoder;
   int hits = 0;
   std::vector<double> errors;
-  std::vector<std::uint8_t> jpeg;
   for (const Shot& shot : random_views()) {
-    ASSERT_TRUE(cv::imencode(".jpg", shot.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}));
-    const auto found = detector.detect(cv::imdecode(jpeg, cv::IMREAD_COLOR));
+    const std::optional<cv::Mat> picture = decoder.decode(encoder.encode(shot.image));
+    ASSERT_TRUE(picture);
+    const auto found = detector.detect(*picture);
     if (!found) continue;
     ++hits;
     errors.push_back(cv::norm(found->center - *shot.truth));
@@ -103,42 +105,6 @@ TEST(ActorDetector, StaysAccurateOnTheStreamsJpegFrames) {
   ASSERT_FALSE(errors.empty());
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
-}
-
-TEST(BebopVideo, TheEmulatorStreamsFramesOnceAskedAndTheyArriveWhole) {
-  using namespace std::chrono_literals;
-  const CameraRenderer renderer(CameraModel{}, {});
-  const Shot shot = render(renderer, looking_at(Vec3(0, 0, 0.9), 8.0, 0.3, 3.0), DynamicScene{});
-  hil::BebopEmulator drone(hil::BebopModel{}, Vec3::Zero(), 0.0, GeoOrigin{});
-  BebopConfig config;
-  config.drone = net::Endpoint{"127.0.0.1", drone.discovery_port()};
-  BebopAutopilot autopilot(config);
-  autopilot.connect();
-  // The camera streams a frame every 10 ms until one arrives (or 2 s pass).
-  const auto stream_until_received = [&] {
-    for (int i = 0; i < 200; ++i) {
-      drone.camera_frame(shot.image);
-      std::this_thread::sleep_for(10ms);
-      if (auto bytes = autopilot.take_video_frame()) return bytes;
-    }
-    return std::optional<std::vector<std::uint8_t>>{};
-  };
-  for (int i = 0; i < 20; ++i) drone.camera_frame(shot.image);
-  std::this_thread::sleep_for(100ms);
-  EXPECT_FALSE(autopilot.take_video_frame()) << "no stream before VideoEnable";
-  EXPECT_EQ(drone.statistics().video_frames_sent, 0U);
-  // The ack may come back before the emulator has acted on the command: the stream starts soon after.
-  ASSERT_EQ(autopilot.enable_video(true).get(), CommandOutcome::Acknowledged);
-  const auto bytes = stream_until_received();
-  ASSERT_TRUE(bytes);
-  const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
-  ASSERT_EQ(image.size(), shot.image.size());
-  const auto sent = ActorDetector().detect(shot.image), received = ActorDetector().detect(image);
-  ASSERT_TRUE(sent && received);
-  EXPECT_LT(cv::norm(sent->center - received->center), 1.0);
-  EXPECT_GE(drone.statistics().video_frames_sent, 1U);
-  EXPECT_GE(autopilot.link_status().video_frames, 1U);
-  EXPECT_EQ(autopilot.link_status().video_frames_dropped, 0U) << "loopback loses nothing";
 }
 
 TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {

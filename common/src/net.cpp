@@ -130,6 +130,11 @@ std::optional<Datagram> UdpSocket::receive(std::chrono::milliseconds timeout) co
   return try_receive();
 }
 
+void UdpSocket::set_receive_buffer(int bytes) const {
+  // Best effort: a smaller buffer only means more loss under a burst, which the video path survives.
+  ::setsockopt(fd_.get(), SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
+}
+
 bool UdpSocket::wait_readable(std::chrono::milliseconds timeout) const { return wait_for(fd_.get(), POLLIN, timeout); }
 
 std::optional<Datagram> UdpSocket::try_receive() const {

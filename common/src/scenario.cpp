@@ -426,6 +426,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     director.recovery_s = d.number("recovery_s", director.recovery_s, 0.1, 600.0);
     d.reject_unknown_keys();
   }
+  {
+    YamlFields c = top.mapping("camera");
+    const double rate = c.number("frame_rate", scenario.camera.frame_rate, 15.0, 30.0);
+    if (rate != 15.0 && rate != 24.0 && rate != 25.0 && rate != 30.0) {
+      c.fail("frame_rate", "expected 15 (the bench's) or a Bebop 2's 24, 25 or 30 frames per second");
+    }
+    scenario.camera.frame_rate = rate;
+    c.reject_unknown_keys();
+  }
 
   const double script_end = ActorScript(scenario.actor, 0.0).end_time();
   const bool erratic = scenario.actor.mode == ActorSpec::Mode::Erratic;

@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--battery", battery_specs, "Fault (repeatable): drone I's battery starts at P %, as I:P");
   std::vector<int> no_fix;
   app.add_option("--no-fix", no_fix, "Fault (repeatable): drone I's Bebop has no GPS fix")->check(CLI::Range(0, 15));
+  double video_loss = 0.0;
+  app.add_option("--video-loss", video_loss, "Fault: every Bebop drops this fraction of its RTP video packets (seeded)")
+      ->check(CLI::Range(0.0, 0.99));
   std::vector<std::string> freeze_specs;
   app.add_option("--freeze-telemetry", freeze_specs,
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
@@ -102,6 +105,10 @@ int main(int argc, char** argv) {
 
     std::vector<std::unique_ptr<hil::Airframe>> airframes;
     std::vector<hil::BebopEmulator*> emulators;
+    // The Bebops stream at the scenario's frame rate, an IDR picture every second.
+    hil::H264EncoderConfig video_config;
+    video_config.frame_rate = scenario.camera.frame_rate;
+    video_config.keyframe_interval = static_cast<int>(scenario.camera.frame_rate);
     for (int i = 0; i < n; ++i) {
       hil::BebopLinkConfig link;
       link.address = listen;
@@ -110,7 +117,9 @@ int main(int argc, char** argv) {
       const Vec3 to_actor = actor_start - starts[static_cast<std::size_t>(i)];
       auto emulator = std::make_unique<hil::BebopEmulator>(hil::bebop_model_for(scenario.drones.dynamics),
                                                            starts[static_cast<std::size_t>(i)],
-                                                           std::atan2(to_actor.y(), to_actor.x()), scenario.world.origin, link);
+                                                           std::atan2(to_actor.y(), to_actor.x()), scenario.world.origin, link,
+                                                           video_config);
+      if (video_loss > 0.0) emulator->set_video_filter(hil::BebopLinkServer::drop_fraction(video_loss, 1000 + static_cast<std::uint64_t>(i)));
       emulators.push_back(emulator.get());
       airframes.push_back(std::move(emulator));
     }
@@ -248,7 +257,7 @@ int main(int argc, char** argv) {
       now.published._length = now.published._maximum = static_cast<std::uint32_t>(published.size());
       for (int i = 0; i < n; ++i) {
         sent[static_cast<std::size_t>(i)] =
-            static_cast<std::uint32_t>(emulators[static_cast<std::size_t>(i)]->link().statistics().drone_datagrams_sent);
+            static_cast<std::uint32_t>(emulators[static_cast<std::size_t>(i)]->datagrams_sent());
       }
       now.sent._buffer = sent.data();
       now.sent._length = now.sent._maximum = static_cast<std::uint32_t>(sent.size());

@@ -1,6 +1,6 @@
 #include "cinemesh/hil/bebop_emulator.hpp"
 
-#include <opencv2/imgcodecs.hpp>
+#include <chrono>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +10,14 @@ namespace cinemesh::hil {
 namespace {
 
 constexpr double kGravity = 9.81;
+// A Bebop stops streaming to a controller it has not heard from for this long.
+constexpr auto kControllerGone = std::chrono::seconds(5);
+
+BebopLinkConfig with_video_ports(BebopLinkConfig link, const net::UdpSocket& stream, const net::UdpSocket& reports) {
+  link.video_server_stream_port = stream.local_port();
+  link.video_server_control_port = reports.local_port();
+  return link;
+}
 
 // First-order lag of @p value towards @p target over @p dt with time constant @p tau.
 double lag(double value, double target, double dt, double tau) {
@@ -143,10 +151,17 @@ void BebopFlightModel::step(double dt) {
   }
 }
 
-BebopEmulator::BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link)
+BebopEmulator::BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link,
+                             H264EncoderConfig video)
     : origin_(origin),
       flight_(model, std::move(start), yaw),
-      link_(std::move(link), [this](const arsdk::Frame& frame, BebopLinkServer::Clock::time_point) { on_command(frame); }) {}
+      video_config_(video),
+      // The stream's SSRC and first sequence number from its place on the bench: every run alike.
+      packetizer_(0x42450000U | link.discovery_port, static_cast<std::uint16_t>(link.discovery_port * 7U)),
+      video_socket_(net::UdpSocket::bind(link.address, 0)),
+      report_socket_(net::UdpSocket::bind(link.address, 0)),
+      link_(with_video_ports(std::move(link), video_socket_, report_socket_),
+            [this](const arsdk::Frame& frame, BebopLinkServer::Clock::time_point) { on_command(frame); }) {}
 
 BebopState BebopEmulator::state() const {
   std::lock_guard lock(mutex_);
@@ -236,21 +251,78 @@ void BebopEmulator::on_command(const arsdk::Frame& frame) {
   }
 }
 
+void BebopEmulator::set_video_filter(BebopLinkServer::OutgoingFilter filter) {
+  std::lock_guard lock(mutex_);
+  video_filter_ = std::move(filter);
+}
+
+std::uint64_t BebopEmulator::datagrams_sent() const {
+  std::lock_guard lock(mutex_);
+  return link_.statistics().drone_datagrams_sent + statistics_.video_packets_sent + statistics_.sender_reports_sent;
+}
+
 void BebopEmulator::camera_frame(const cv::Mat& bgr) {
+  // The frame's hand-over is its wall time in the sender report: latency counts from here.
+  const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  double time = 0.0;
   {
     std::lock_guard lock(mutex_);
     if (!video_enabled_ || bgr.empty()) return;
-    // Quality 90 keeps the actor's flat colour within the detector's tolerance.
-    if (!cv::imencode(".jpg", bgr, jpeg_, {cv::IMWRITE_JPEG_QUALITY, 90})) return;
-    ++statistics_.video_frames_sent;
+    if (const auto quiet = link_.since_controller_heard(); quiet && *quiet > kControllerGone) {
+      video_enabled_ = false;  // the controller went away: so does the stream
+      return;
+    }
+    time = time_;
   }
-  for (const arsdk::VideoFragment& fragment : arsdk::fragment_video_frame(video_frame_number_++, jpeg_)) {
-    link_.send_low_latency(arsdk::buffer::kVideoData, arsdk::encode_video_fragment(fragment));
+  const std::optional<BebopLinkServer::VideoClient> client = link_.video_client();
+  const std::uint64_t handshake = link_.statistics().handshakes;
+  if (!client) {
+    std::lock_guard lock(mutex_);
+    ++statistics_.video_frames_unsent;
+    return;
   }
+  // A new controller, or a new picture size (a new SPS), starts on an IDR picture.
+  bool keyframe = handshake != streamed_handshake_;
+  streamed_handshake_ = handshake;
+  if (!encoder_ || encoder_->config().width != bgr.cols || encoder_->config().height != bgr.rows) {
+    H264EncoderConfig config = video_config_;
+    config.width = bgr.cols;
+    config.height = bgr.rows;
+    encoder_ = std::make_unique<H264Encoder>(config);
+    keyframe = true;
+  }
+  const std::vector<std::uint8_t> access_unit = encoder_->encode(bgr, keyframe);
+  const auto timestamp = static_cast<std::uint32_t>(std::llround(time * rtp::kClockRate) & 0xFFFFFFFFLL);
+  const std::vector<std::vector<std::uint8_t>> packets = packetizer_.packetize(rtp::split_annex_b(access_unit), timestamp);
+  std::lock_guard lock(mutex_);
+  for (const std::vector<std::uint8_t>& packet : packets) {
+    if (video_filter_ && !video_filter_(packet)) {
+      ++statistics_.video_packets_dropped;
+      continue;
+    }
+    try {
+      video_socket_.send_to(packet, client->stream);
+      ++statistics_.video_packets_sent;
+      statistics_.video_bytes_sent += packet.size();
+    } catch (const net::NetError&) {
+      ++statistics_.video_packets_dropped;  // the network went away: the stream goes on without it
+    }
+  }
+  if (client->control) {
+    const rtp::SenderReport report{packetizer_.ssrc(), wall, timestamp, packetizer_.packets_sent(), packetizer_.octets_sent()};
+    try {
+      report_socket_.send_to(rtp::encode_sender_report(report), *client->control);
+      ++statistics_.sender_reports_sent;
+    } catch (const net::NetError&) {
+      // as above: a report lost costs one latency sample
+    }
+  }
+  ++statistics_.video_frames_sent;
 }
 
 void BebopEmulator::step(double time, double dt) {
   std::lock_guard lock(mutex_);
+  time_ = time;
   flight_.step(dt);
   report_flying_state();
   send_telemetry(time);

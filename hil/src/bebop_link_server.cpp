@@ -34,6 +34,18 @@ std::optional<net::Endpoint> BebopLinkServer::controller() const {
   return controller_;
 }
 
+std::optional<BebopLinkServer::VideoClient> BebopLinkServer::video_client() const {
+  std::lock_guard lock(mutex_);
+  return video_client_;
+}
+
+std::optional<BebopLinkServer::Clock::duration> BebopLinkServer::since_controller_heard() const {
+  std::lock_guard lock(mutex_);
+  const auto last = session_.last_received();
+  if (!last) return std::nullopt;
+  return Clock::now() - *last;
+}
+
 void BebopLinkServer::send_event(std::vector<std::uint8_t> payload, bool acknowledged) {
   std::lock_guard lock(mutex_);
   if (!controller_) return;
@@ -43,13 +55,6 @@ void BebopLinkServer::send_event(std::vector<std::uint8_t> payload, bool acknowl
     session_.send(arsdk::buffer::kEvent, std::move(payload));
   }
   flush(Clock::now(), !config_.paced);
-}
-
-void BebopLinkServer::send_low_latency(std::uint8_t buffer, std::vector<std::uint8_t> payload) {
-  std::lock_guard lock(mutex_);
-  if (!controller_) return;
-  session_.send(buffer, std::move(payload), arsdk::FrameType::LowLatency);
-  flush(Clock::now(), false);
 }
 
 void BebopLinkServer::pump() {
@@ -97,14 +102,30 @@ void BebopLinkServer::serve_discovery() {
         ++statistics_.rejected_handshakes;
         continue;
       }
-      const nlohmann::json answer = {{"status", 0},
-                                     {"c2d_port", c2d_port_},
-                                     {"arstream_fragment_size", 65000},
-                                     {"arstream_fragment_maximum_number", 4}};
+      nlohmann::json answer = {{"status", 0}, {"c2d_port", c2d_port_}};
+      if (config_.video_server_stream_port != 0) {
+        // A Bebop 2 names the ports its stream comes from.
+        answer["arstream2_server_stream_port"] = config_.video_server_stream_port;
+        answer["arstream2_server_control_port"] = config_.video_server_control_port;
+      }
+      // The controller's video ports: the stream goes nowhere without them.
+      const auto port_of = [&json](const char* key) -> std::uint16_t {
+        if (!json.contains(key) || !json[key].is_number_integer()) return 0;
+        const int port = json[key].get<int>();
+        return port >= 1 && port <= 65535 ? static_cast<std::uint16_t>(port) : 0;
+      };
       {
         // A new controller (or the same one restarted) starts a fresh session: its sequences restart.
         std::lock_guard lock(mutex_);
-        controller_ = net::Endpoint{stream->peer_endpoint().address, static_cast<std::uint16_t>(json["d2c_port"].get<int>())};
+        const std::string address = stream->peer_endpoint().address;
+        controller_ = net::Endpoint{address, static_cast<std::uint16_t>(json["d2c_port"].get<int>())};
+        video_client_.reset();
+        if (const std::uint16_t stream_port = port_of("arstream2_client_stream_port"); stream_port != 0) {
+          video_client_ = VideoClient{net::Endpoint{address, stream_port}, std::nullopt};
+          if (const std::uint16_t control_port = port_of("arstream2_client_control_port"); control_port != 0) {
+            video_client_->control = net::Endpoint{address, control_port};
+          }
+        }
         session_ = arsdk::Session(config_.session);
         ++statistics_.handshakes;
       }

@@ -130,7 +130,7 @@ void Bench::start_shoot() {
   if (shoot_start_) return;
   shoot_start_ = time_;
   if (config_.render) {
-    film_ = std::make_unique<Film>(config_.video_dir, drone_count(), config_.frame_rate,
+    film_ = std::make_unique<Film>(config_.video_dir, drone_count(), scenario_.camera.frame_rate,
                                    cv::Size(config_.camera.width, config_.camera.height), scenario_.director);
     film_->pin(pinned_camera_);
   }
@@ -173,7 +173,7 @@ void Bench::step() {
   judge_contacts();
   if (time_ + 1e-9 >= next_frame_) {
     shoot_frames();
-    next_frame_ += 1.0 / config_.frame_rate;
+    next_frame_ += 1.0 / scenario_.camera.frame_rate;
   }
 }
 
@@ -239,7 +239,7 @@ void Bench::shoot_frames() {
       if (!config_.video_dir.empty()) {
         if (!videos_[i].isOpened()) {
           const std::filesystem::path file = config_.video_dir / ("camera-" + std::to_string(i) + ".mp4");
-          videos_[i].open(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), config_.frame_rate,
+          videos_[i].open(file.string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), scenario_.camera.frame_rate,
                           cv::Size(config_.camera.width, config_.camera.height));
           if (!videos_[i].isOpened()) throw std::runtime_error("cannot write video " + file.string());
         }

@@ -4,6 +4,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/error.h>
 #include <libavutil/frame.h>
+#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -47,6 +48,7 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
   if (!(config_.frame_rate > 0.0 && config_.frame_rate <= 120.0)) {
     throw std::runtime_error("H.264 encoder: frame rate " + std::to_string(config_.frame_rate) + " is not in (0, 120]");
   }
+  av_log_set_level(AV_LOG_FATAL);  // libx264's statistics at the end are not the bench's output
   const AVCodec* x264 = avcodec_find_encoder_by_name("libx264");
   if (x264 == nullptr) throw std::runtime_error("libavcodec has no libx264 encoder (Debian's libavcodec59 has)");
   Codec& c = *codec_;

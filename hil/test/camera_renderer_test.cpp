@@ -18,19 +18,20 @@ TEST(Projection, KnownPointsLandOnTheExpectedPixels) {
   const CameraPose pose{Vec3(0, 0, 2), 0.0, 0.0, 0.0};  // at 2 m facing +x, level
   const auto centre = project(model, pose, Vec3(10, 0, 2));
   ASSERT_TRUE(centre);
-  EXPECT_NEAR(centre->x, 320.0, 1e-9);
-  EXPECT_NEAR(centre->y, 180.0, 1e-9);
+  EXPECT_NEAR(centre->x, 428.0, 1e-9);
+  EXPECT_NEAR(centre->y, 240.0, 1e-9);
   // 1 m to the left (+y) at 10 m: fx * 0.1 left of centre; 1 m up: fy * 0.1 above.
   const auto left_up = project(model, pose, Vec3(10, 1, 3));
   ASSERT_TRUE(left_up);
-  EXPECT_NEAR(left_up->x, 320.0 - model.fx() * 0.1, 1e-9);
-  EXPECT_NEAR(left_up->y, 180.0 - model.fy() * 0.1, 1e-9);
-  EXPECT_NEAR(model.fx(), 320.0 / std::tan(deg_to_rad(40.0)), 1e-9);
+  EXPECT_NEAR(left_up->x, 428.0 - model.fx() * 0.1, 1e-9);
+  EXPECT_NEAR(left_up->y, 240.0 - model.fy() * 0.1, 1e-9);
+  EXPECT_NEAR(model.fx(), 537.0, 1e-9);  // the Bebop 2 stream's intrinsics
+  EXPECT_NEAR(model.fy(), 527.0, 1e-9);
   // The image edge is the half field of view.
-  const auto edge = project(model, pose, Vec3(10, -10 * std::tan(deg_to_rad(40.0)), 2));
-  EXPECT_NEAR(edge->x, 640.0, 1e-9);
+  const auto edge = project(model, pose, Vec3(10, -10 * std::tan(model.horizontal_fov / 2.0), 2));
+  EXPECT_NEAR(edge->x, 856.0, 1e-9);
   EXPECT_FALSE(project(model, pose, Vec3(-1, 0, 2))) << "behind";
-  EXPECT_FALSE(in_view(model, pose, Vec3(10, 10, 2))) << "outside the 80 degree field";
+  EXPECT_FALSE(in_view(model, pose, Vec3(10, 10, 2))) << "outside the 77 degree field";
 }
 
 TEST(Projection, GimbalTiltAndPanMoveTheView) {
@@ -58,11 +59,11 @@ TEST(CameraRenderer, SkyGroundActorAndDepthOrder) {
   scene.actor_base = Vec3(10, 0, 0);
   cv::Mat image;
   renderer.render(pose, scene, image);
-  ASSERT_EQ(image.cols, 640);
-  ASSERT_EQ(image.rows, 360);
+  ASSERT_EQ(image.cols, 856);
+  ASSERT_EQ(image.rows, 480);
   EXPECT_TRUE(is(image, 5, 5, palette::kSky)) << "top-left is sky";
   // Straight down below the horizon, far from the box: ground (or a grid line).
-  const cv::Vec3b ground = image.at<cv::Vec3b>(350, 5);
+  const cv::Vec3b ground = image.at<cv::Vec3b>(470, 5);
   EXPECT_GT(ground[1], ground[0]) << "ground is green";
   // The actor's middle (0.9 m high at 10 m) is at the centre column, in the actor's colour.
   const auto actor = project(model, pose, Vec3(10, 0, 0.9));

@@ -2,7 +2,7 @@
 // Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every tick: takes
 // in the telemetry, the mission (its phase and this drone's order), the master's plan
 // and forecast and the other drones' expected trajectories, looks for the actor in the
-// camera's newest frame, carries out the mission's take-off and landing on its own
+// camera's newest picture (H.264 over RTP, decoded), carries out the mission's take-off and landing on its own
 // Bebop, runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the
 // phase's manoeuvre, sends the piloting command, publishes its actor observation,
 // state and trajectory, and answers the tick.
@@ -15,6 +15,7 @@
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/onboard/actor_detector.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
+#include "cinemesh/onboard/camera_feed.hpp"
 #include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 
@@ -147,6 +148,10 @@ int main(int argc, char** argv) {
     // The camera: the actor in the newest frame the Bebop streamed, sent every tick.
     const CameraModel camera_model;  // the Bebop 2's field of view
     const ActorDetector detector;
+    CameraFeed camera_feed;
+    const CameraFeed::SenderClock sender_clock = [&autopilot](std::uint32_t rtp_timestamp) {
+      return autopilot.video_sender_wall_seconds(rtp_timestamp);
+    };
     msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0};
     std::uint64_t frames_seen = 0, frames_with_actor = 0;
     std::uint64_t datagrams_lost = 0;  // the Bebop's datagrams that never came (lock-step waits for the rest)
@@ -374,11 +379,10 @@ int main(int argc, char** argv) {
         altitude_updates = telemetry.altitude_updates;
         last_telemetry_t = t;
       }
-      if (auto bytes = autopilot.take_video_frame(); bytes && estimate) {
-        const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
-        if (image.empty()) {
-          rejected.add("video", "a frame that does not decode as an image");
-        } else {
+      const std::vector<rtp::AccessUnit> access_units = autopilot.take_video();
+      if (const std::optional<cv::Mat> picture = camera_feed.take(access_units, sender_clock); picture && estimate) {
+        const cv::Mat& image = *picture;
+        {
           // The camera where this drone's own estimate has it, looking where the gimbal was told to.
           CameraModel model = camera_model;
           model.width = image.cols;
@@ -394,11 +398,14 @@ int main(int argc, char** argv) {
           frames_with_actor += found ? 1 : 0;
           if (t + 1e-9 >= next_camera_image) {
             next_camera_image = t + kCameraImagePeriod;
-            if (bytes->size() > msg::kMaxCameraImageBytes) {
-              rejected.add("camera", fmt::format("a frame of {} bytes, over the {} the camera topic takes", bytes->size(),
+            // The ground station's preview: a JPEG of the decoded picture, a few a second.
+            std::vector<std::uint8_t> jpeg;
+            cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
+            if (jpeg.empty() || jpeg.size() > msg::kMaxCameraImageBytes) {
+              rejected.add("camera", fmt::format("a preview of {} bytes, over the {} the camera topic takes", jpeg.size(),
                                                  msg::kMaxCameraImageBytes));
             } else {
-              const msg::CameraImage frame{drone, t, std::move(*bytes)};
+              const msg::CameraImage frame{drone, t, std::move(jpeg)};
               try {
                 camera_images.write(msg::to_message(frame));
               } catch (const dds::DdsError& e) {  // a preview for the ground station: never worth the flight
@@ -524,8 +531,11 @@ int main(int argc, char** argv) {
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
-    spdlog::info("{}: camera: {} frames received ({} lost), {} looked at, the actor in {}", name, link.video_frames,
-                 link.video_frames_dropped, frames_seen, frames_with_actor);
+    const VideoStatistics video = autopilot.video_statistics();
+    const CameraFeedStatistics& feed = camera_feed.statistics();
+    spdlog::info("{}: camera: {} RTP packets ({} lost, {} late), {} pictures decoded ({} damaged), {} looked at, the actor in {}",
+                 name, video.stream.packets, video.stream.lost, video.stream.late, feed.pictures, feed.damaged_pictures,
+                 frames_seen, frames_with_actor);
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
     }
@@ -547,7 +557,23 @@ int main(int argc, char** argv) {
                             {"obs_to_pcmd_ms", obs_to_pcmd_ms},
                             {"rejected", rejected_counts},
                             {"failsafe", transitions},
-                            {"guard", guard_counts}}
+                            {"guard", guard_counts},
+                            {"video", {{"packets", video.stream.packets},
+                                       {"bytes", video.stream.bytes},
+                                       {"packets_lost", video.stream.lost},
+                                       {"packets_late", video.stream.late},
+                                       {"packets_duplicated", video.stream.duplicates},
+                                       {"malformed", video.stream.malformed + video.stream.unsupported + video.malformed_reports},
+                                       {"frames_whole", video.stream.frames_complete},
+                                       {"frames_lost", video.stream.frames_incomplete},
+                                       {"frames_decoded", feed.pictures},
+                                       {"frames_damaged", feed.damaged_pictures},
+                                       {"frames_late", feed.late_pictures},
+                                       {"frames_looked_at", frames_seen},
+                                       {"decode_errors", camera_feed.decoder_statistics().errors},
+                                       {"stream_s", camera_feed.stream_seconds()},
+                                       {"decode_ms", feed.decode_ms},
+                                       {"latency_ms", feed.latency_ms}}}}
                  .dump(1)
           << "\n";
       if (!out) throw std::runtime_error("cannot write the report " + report);

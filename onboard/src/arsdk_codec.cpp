@@ -248,73 +248,7 @@ std::optional<std::uint8_t> decode_battery(std::span<const std::uint8_t> payload
 bool from_drone_stream(std::span<const std::uint8_t> datagram) {
   if (datagram.size() < kHeaderSize) return false;
   const std::uint8_t id = datagram[1];
-  return id == buffer::kEvent || id == buffer::kEventAck || id == buffer::kVideoData;
-}
-
-std::vector<VideoFragment> fragment_video_frame(std::uint16_t frame, std::span<const std::uint8_t> bytes) {
-  const std::size_t count = (bytes.size() + kVideoFragmentBytes - 1) / kVideoFragmentBytes;
-  if (count == 0 || count > 255) {
-    throw std::invalid_argument("a video frame of " + std::to_string(bytes.size()) + " bytes: 1 to " +
-                                std::to_string(255 * kVideoFragmentBytes) + " fit in its fragments");
-  }
-  std::vector<VideoFragment> fragments;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t begin = i * kVideoFragmentBytes, end = std::min(bytes.size(), begin + kVideoFragmentBytes);
-    fragments.push_back(VideoFragment{frame, 1, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(count),
-                                      std::vector<std::uint8_t>(bytes.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                                bytes.begin() + static_cast<std::ptrdiff_t>(end))});
-  }
-  return fragments;
-}
-
-std::vector<std::uint8_t> encode_video_fragment(const VideoFragment& fragment) {
-  std::vector<std::uint8_t> out{static_cast<std::uint8_t>(fragment.frame & 0xFF), static_cast<std::uint8_t>(fragment.frame >> 8),
-                                fragment.flags, fragment.index, fragment.count};
-  out.insert(out.end(), fragment.bytes.begin(), fragment.bytes.end());
-  return out;
-}
-
-std::optional<VideoFragment> decode_video_fragment(std::span<const std::uint8_t> payload) {
-  if (payload.size() < kVideoFragmentHeader) return std::nullopt;
-  VideoFragment f;
-  f.frame = static_cast<std::uint16_t>(payload[0] | (payload[1] << 8));
-  f.flags = payload[2];
-  f.index = payload[3];
-  f.count = payload[4];
-  if (f.count == 0 || f.index >= f.count) return std::nullopt;
-  f.bytes.assign(payload.begin() + kVideoFragmentHeader, payload.end());
-  return f;
-}
-
-std::optional<std::vector<std::uint8_t>> VideoAssembler::add(const VideoFragment& fragment) {
-  // Frame numbers wrap at 65536: "newer" is ahead by less than half of that.
-  const auto newer = [](std::uint16_t a, std::uint16_t b) { return a != b && static_cast<std::uint16_t>(a - b) < 0x8000; };
-  if (last_completed_ && !newer(fragment.frame, *last_completed_)) return std::nullopt;  // late or repeated
-  if (frame_ && fragment.frame != *frame_) {
-    if (!newer(fragment.frame, *frame_)) return std::nullopt;  // a fragment of a frame already given up on
-    ++dropped_;
-    frame_.reset();
-  }
-  if (!frame_) {
-    frame_ = fragment.frame;
-    parts_.assign(fragment.count, {});
-    have_.assign(fragment.count, false);
-    missing_ = fragment.count;
-  }
-  if (fragment.count != parts_.size()) {
-    ++rejected_;
-    return std::nullopt;
-  }
-  if (have_[fragment.index]) return std::nullopt;
-  have_[fragment.index] = true;
-  parts_[fragment.index] = fragment.bytes;
-  if (--missing_ > 0) return std::nullopt;
-  std::vector<std::uint8_t> whole;
-  for (const auto& part : parts_) whole.insert(whole.end(), part.begin(), part.end());
-  last_completed_ = *frame_;
-  frame_.reset();
-  ++frames_;
-  return whole;
+  return id == buffer::kEvent || id == buffer::kEventAck;
 }
 
 }  // namespace cinemesh::arsdk

@@ -73,10 +73,20 @@ void BebopAutopilot::connect() {
   try {
     const net::TcpStream discovery = net::TcpStream::connect(config_.drone, config_.connect_timeout);
     // Listen on the interface that reaches the drone, before telling it our port.
-    net::UdpSocket socket = net::UdpSocket::bind(discovery.local_endpoint().address, config_.d2c_port);
+    const std::string local = discovery.local_endpoint().address;
+    net::UdpSocket socket = net::UdpSocket::bind(local, config_.d2c_port);
+    std::unique_ptr<VideoReceiver> video;
+    if (config_.receive_video) {
+      video = std::make_unique<VideoReceiver>(local, config_.video_stream_port, config_.video_control_port,
+                                              config_.drone.address);
+    } else if (config_.video_stream_port == 0 || config_.video_control_port == 0) {
+      throw AutopilotError(where + ": the video goes to another program, but its stream and control ports are not set");
+    }
     const nlohmann::json request = {{"controller_type", "computer"},
                                     {"controller_name", config_.controller_name},
-                                    {"d2c_port", socket.local_port()}};
+                                    {"d2c_port", socket.local_port()},
+                                    {"arstream2_client_stream_port", video ? video->stream_port() : config_.video_stream_port},
+                                    {"arstream2_client_control_port", video ? video->control_port() : config_.video_control_port}};
     discovery.write_all(request.dump());
     discovery.write_all(std::string_view("\0", 1));
     const std::string answer = discovery.read_message(config_.connect_timeout);
@@ -96,6 +106,7 @@ void BebopAutopilot::connect() {
     std::lock_guard lock(mutex_);
     c2d_ = net::Endpoint{config_.drone.address, static_cast<std::uint16_t>(reply["c2d_port"].get<int>())};
     socket_.emplace(std::move(socket));
+    video_ = std::move(video);
     session_ = arsdk::Session(config_.session);
     started_ = Clock::now();
     next_pcmd_ = next_ping_ = next_camera_ = started_;
@@ -155,7 +166,7 @@ std::uint64_t BebopAutopilot::datagrams_sent() const {
 
 std::uint64_t BebopAutopilot::drone_datagrams_received() const {
   std::lock_guard lock(mutex_);
-  return drone_datagrams_;
+  return drone_datagrams_ + (video_ ? video_->datagrams() : 0);
 }
 
 std::optional<arsdk::CameraOrientation> BebopAutopilot::camera_orientation() const {
@@ -163,9 +174,25 @@ std::optional<arsdk::CameraOrientation> BebopAutopilot::camera_orientation() con
   return camera_;
 }
 
-std::optional<std::vector<std::uint8_t>> BebopAutopilot::take_video_frame() {
+std::vector<rtp::AccessUnit> BebopAutopilot::take_video() {
   std::lock_guard lock(mutex_);
-  return std::exchange(video_frame_, std::nullopt);
+  return video_ ? video_->take_access_units() : std::vector<rtp::AccessUnit>{};
+}
+
+std::optional<double> BebopAutopilot::video_sender_wall_seconds(std::uint32_t rtp_timestamp) const {
+  std::lock_guard lock(mutex_);
+  return video_ ? video_->sender_wall_seconds(rtp_timestamp) : std::nullopt;
+}
+
+VideoStatistics BebopAutopilot::video_statistics() const {
+  std::lock_guard lock(mutex_);
+  return video_ ? video_->statistics() : VideoStatistics{};
+}
+
+std::optional<std::pair<std::uint16_t, std::uint16_t>> BebopAutopilot::video_ports() const {
+  std::lock_guard lock(mutex_);
+  if (!video_) return std::nullopt;
+  return std::pair{video_->stream_port(), video_->control_port()};
 }
 
 void BebopAutopilot::set_piloting(const PilotingCommand& command) {
@@ -204,8 +231,6 @@ LinkStatus BebopAutopilot::link_status() const {
   status.pcmd_sent = pcmd_sent_;
   status.resends = s.resends;
   status.failed_commands = s.failed;
-  status.video_frames = video_.frames();
-  status.video_frames_dropped = video_.dropped_frames() + video_.rejected_fragments() + malformed_video_;
   status.last_error = !last_error_.empty() ? last_error_ : session_.last_error();
   return status;
 }
@@ -238,6 +263,8 @@ void BebopAutopilot::drain() {
   if (!running_) return;
   std::lock_guard receiving(receive_mutex_);
   process_queued();
+  std::lock_guard lock(mutex_);
+  if (video_) video_->drain();
 }
 
 void BebopAutopilot::process_queued() {
@@ -320,15 +347,6 @@ void BebopAutopilot::flush(Clock::time_point now) {
 
 void BebopAutopilot::handle(const arsdk::Frame& frame, Clock::time_point now) {
   namespace command = arsdk::command;
-  if (frame.buffer == arsdk::buffer::kVideoData) {
-    if (const auto fragment = arsdk::decode_video_fragment(frame.payload)) {
-      if (auto whole = video_.add(*fragment)) video_frame_ = std::move(*whole);
-    } else {
-      ++malformed_video_;
-      last_error_ = "a video fragment of " + std::to_string(frame.payload.size()) + " bytes with a bad header";
-    }
-    return;
-  }
   const std::optional<arsdk::CommandId> id = arsdk::command_of(frame.payload);
   if (!id) {
     ++malformed_commands_;

@@ -4,6 +4,7 @@ extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/error.h>
 #include <libavutil/frame.h>
+#include <libavutil/log.h>
 #include <libswscale/swscale.h>
 }
 
@@ -37,6 +38,8 @@ struct H264Decoder::Codec {
 };
 
 H264Decoder::H264Decoder() : codec_(std::make_unique<Codec>()) {
+  // libavcodec's complaints about a damaged stream are counted in statistics(), not printed.
+  av_log_set_level(AV_LOG_FATAL);
   const AVCodec* h264 = avcodec_find_decoder(AV_CODEC_ID_H264);
   if (h264 == nullptr) throw std::runtime_error("libavcodec has no H.264 decoder");
   codec_->context = avcodec_alloc_context3(h264);
@@ -92,7 +95,9 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> annex_b
       av_frame_unref(c.frame);
       continue;
     }
-    cv::Mat bgr(f.height, f.width, CV_8UC3);
+    // swscale's vector code writes a little past a row that is not a multiple of its
+    // width (856 x 3 bytes is not): a spare row takes that, the picture is the rows above.
+    cv::Mat bgr = cv::Mat(f.height + 1, f.width, CV_8UC3).rowRange(0, f.height);
     std::uint8_t* planes[] = {bgr.data};
     const int strides[] = {static_cast<int>(bgr.step)};
     sws_scale(c.scaler, f.data, f.linesize, 0, f.height, planes, strides);

@@ -129,77 +129,10 @@ TEST(ArsdkCodec, RandomBytesNeverCrashTheDecoder) {
   }
 }
 
-// ---- video (ARStream fragments on buffer 125) -------------------------------
-
-Bytes frame_bytes(std::size_t size, std::uint8_t seed) {
-  Bytes bytes(size);
-  for (std::size_t i = 0; i < size; ++i) bytes[i] = static_cast<std::uint8_t>(seed + i * 7);
-  return bytes;
-}
-
-TEST(ArsdkVideo, FragmentHeaderGoldenBytes) {
-  const VideoFragment f{0x0102, 1, 3, 9, {0xAA, 0xBB}};
-  EXPECT_EQ(encode_video_fragment(f), (Bytes{0x02, 0x01, 0x01, 0x03, 0x09, 0xAA, 0xBB}));
-  EXPECT_EQ(decode_video_fragment(encode_video_fragment(f)), f);
-  EXPECT_FALSE(decode_video_fragment(Bytes{1, 0, 1, 0}));            // shorter than the header
-  EXPECT_FALSE(decode_video_fragment(Bytes{1, 0, 1, 0, 0}));         // a frame of no fragments
-  EXPECT_FALSE(decode_video_fragment(Bytes{1, 0, 1, 4, 4, 9}));      // fragment 4 of 4 (0-based)
+TEST(ArsdkCodec, VideoEnableGoldenBytes) {
   EXPECT_EQ(encode_video_enable(true), (Bytes{1, 21, 0, 0, 1}));
   EXPECT_EQ(decode_video_enable(encode_video_enable(false)), false);
   EXPECT_FALSE(decode_video_enable(Bytes{1, 21, 0, 0, 2}));
-}
-
-TEST(ArsdkVideo, AFrameComesBackWholeInAnyOrderAndOnce) {
-  const Bytes jpeg = frame_bytes(2500, 3);
-  std::vector<VideoFragment> fragments = fragment_video_frame(7, jpeg);
-  ASSERT_EQ(fragments.size(), 3U);
-  EXPECT_EQ(fragments.back().bytes.size(), 500U);
-  VideoAssembler assembler;
-  EXPECT_FALSE(assembler.add(fragments[2]));
-  EXPECT_FALSE(assembler.add(fragments[0]));
-  EXPECT_FALSE(assembler.add(fragments[0])) << "a repeated fragment completes nothing";
-  const auto whole = assembler.add(fragments[1]);
-  ASSERT_TRUE(whole);
-  EXPECT_EQ(*whole, jpeg);
-  EXPECT_FALSE(assembler.add(fragments[1])) << "a late copy of a finished frame is not a new frame";
-  EXPECT_EQ(assembler.frames(), 1U);
-  EXPECT_THROW(fragment_video_frame(0, Bytes{}), std::invalid_argument);
-  EXPECT_THROW(fragment_video_frame(0, Bytes(256 * kVideoFragmentBytes)), std::invalid_argument);
-}
-
-TEST(ArsdkVideo, ALostFragmentCostsThatFrameOnlyAndTheStreamGoesOn) {
-  VideoAssembler assembler;
-  const auto first = fragment_video_frame(65535, frame_bytes(3000, 1));
-  const auto second = fragment_video_frame(0, frame_bytes(1200, 2));  // the number wrapped: newer
-  EXPECT_FALSE(assembler.add(first[0]));
-  EXPECT_FALSE(assembler.add(first[2]));  // first[1] lost
-  EXPECT_FALSE(assembler.add(second[0]));
-  const auto whole = assembler.add(second[1]);
-  ASSERT_TRUE(whole);
-  EXPECT_EQ(*whole, frame_bytes(1200, 2));
-  EXPECT_EQ(assembler.dropped_frames(), 1U);
-  EXPECT_FALSE(assembler.add(first[1])) << "the frame given up on stays given up";
-  // A fragment that disagrees with its frame's fragment count is refused, not trusted.
-  VideoFragment odd = fragment_video_frame(1, frame_bytes(3000, 4))[0];
-  EXPECT_FALSE(assembler.add(odd));
-  odd.index = 1;
-  odd.count = 5;
-  EXPECT_FALSE(assembler.add(odd));
-  EXPECT_EQ(assembler.rejected_fragments(), 1U);
-}
-
-TEST(ArsdkVideo, RandomFragmentsNeverCrashTheAssembler) {
-  std::mt19937 random(5);
-  VideoAssembler assembler;
-  for (int i = 0; i < 20000; ++i) {
-    Bytes payload(random() % 12);
-    for (auto& b : payload) b = static_cast<std::uint8_t>(random() % 4);
-    if (const auto fragment = decode_video_fragment(payload)) {
-      if (const auto whole = assembler.add(*fragment)) {
-        EXPECT_LE(whole->size(), 255U * 7U);
-      }
-    }
-  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 # libFuzzer targets (Clang; the `fuzz` presets): the scenario loader, the DDS message
-# validators, the ARSDK3 codec and the web console's requests. Each runs as a ctest
+# validators, the ARSDK3 codec, the RTP video receive path and the web console's requests. Each runs as a ctest
 # (label `fuzz`) for a bounded time from its seed corpus; a crash, an abort or a
 # sanitizer report fails it.
 set(CINEMESH_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz test runs [s]")
@@ -21,3 +21,4 @@ cinemesh_fuzz_target(scenario_fuzz LIBRARIES cinemesh_common SEEDS ${PROJECT_SOU
 cinemesh_fuzz_target(messages_fuzz LIBRARIES cinemesh_dds)
 cinemesh_fuzz_target(arsdk_fuzz LIBRARIES cinemesh_arsdk)
 cinemesh_fuzz_target(requests_fuzz LIBRARIES cinemesh_ground SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/request-seeds)
+cinemesh_fuzz_target(rtp_fuzz LIBRARIES cinemesh_rtp cinemesh_video SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/rtp-seeds)

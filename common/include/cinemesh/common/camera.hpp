@@ -10,16 +10,18 @@
 
 #include <opencv2/core/types.hpp>
 
+#include <cmath>
 #include <optional>
 
 namespace cinemesh {
 
-/// Image size and field of view (Bebop 2: about 80 x 50 degrees).
+/// Image size and field of view. The defaults are the Bebop 2's video stream: 856 x 480
+/// with fx about 537 and fy about 527 px (bebop_autonomy's calibration), 77 x 49 degrees.
 struct CameraModel {
-  int width = 640;
-  int height = 360;
-  double horizontal_fov = deg_to_rad(80.0);
-  double vertical_fov = deg_to_rad(50.0);
+  int width = 856;
+  int height = 480;
+  double horizontal_fov = 2.0 * std::atan(428.0 / 537.0);
+  double vertical_fov = 2.0 * std::atan(240.0 / 527.0);
   double near = 0.1;  ///< Nearer geometry is clipped [m].
   double fx() const;
   double fy() const;

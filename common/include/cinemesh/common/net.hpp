@@ -72,6 +72,8 @@ class UdpSocket {
   bool wait_readable(std::chrono::milliseconds timeout) const;
   /// Takes one queued datagram, if any, without waiting.
   std::optional<Datagram> try_receive() const;
+  /// Asks the kernel for @p bytes of receive buffer (it may grant less: net.core.rmem_max).
+  void set_receive_buffer(int bytes) const;
   int fd() const { return fd_.get(); }
 
  private:

@@ -92,6 +92,11 @@ struct DronesSpec {
   DroneDynamicsSpec dynamics;
 };
 
+/// The drones' cameras as they stream (camera.frame_rate).
+struct CameraSpec {
+  double frame_rate = 15.0;  ///< Frames per second: the bench's 15, or a Bebop 2's 24, 25 or 30.
+};
+
 /// A whole scenario.
 struct Scenario {
   std::string name;
@@ -103,6 +108,7 @@ struct Scenario {
   DronesSpec drones;
   PlannerConfig planner;
   DirectorConfig director;  ///< The live cut's shot lengths and score time constants.
+  CameraSpec camera;
   double duration = 0.0;    ///< Length of the shoot [s]; defaults to the end of the actor's script.
 };
 

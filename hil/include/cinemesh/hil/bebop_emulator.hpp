@@ -6,7 +6,8 @@
 /// emergency); PCMD percentages -> commanded tilt, vertical speed and yaw rate under
 /// the configured limits; first-order attitude and climb response; linear drag;
 /// an active brake to a hover when roll/pitch are not used or PCMD stops; the
-/// gimbal within its range; telemetry at the Bebop's rates. Time is the caller's:
+/// gimbal within its range; telemetry at the Bebop's rates; the camera as H.264 over RTP
+/// (stream v2, as a Bebop 2 sends it). Time is the caller's:
 /// step() advances it, so the bench runs lock-step or real time.
 
 #include "cinemesh/common/geodesy.hpp"
@@ -14,8 +15,11 @@
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/hil/airframe.hpp"
 #include "cinemesh/hil/bebop_link_server.hpp"
+#include "cinemesh/hil/h264_encoder.hpp"
 #include "cinemesh/onboard/arsdk_codec.hpp"
+#include "cinemesh/onboard/rtp_h264.hpp"
 
+#include <memory>
 #include <mutex>
 
 namespace cinemesh::hil {
@@ -79,14 +83,21 @@ struct BebopEmulatorStatistics {
   std::uint64_t commands_received = 0;   ///< Every command frame, PCMD included.
   std::uint64_t unknown_commands = 0;    ///< Not an ardrone3/common command the emulator models.
   std::uint64_t malformed_commands = 0;  ///< A known command with bad arguments.
-  std::uint64_t video_frames_sent = 0;   ///< Camera frames streamed (JPEG, in ARStream fragments).
+  std::uint64_t video_frames_sent = 0;      ///< Camera frames encoded and streamed (H.264 over RTP).
+  std::uint64_t video_packets_sent = 0;     ///< RTP packets put on the wire.
+  std::uint64_t video_packets_dropped = 0;  ///< RTP packets the video filter dropped (video-loss faults).
+  std::uint64_t video_bytes_sent = 0;       ///< Their datagrams' bytes.
+  std::uint64_t sender_reports_sent = 0;    ///< RTCP sender reports, one after each frame.
+  std::uint64_t video_frames_unsent = 0;    ///< Frames while streaming was asked for but the controller named no port.
 };
 
 /// The flight model behind a Bebop's ARSDK3 link, with telemetry at the Bebop's rates.
 class BebopEmulator final : public Airframe {
  public:
-  /// A landed drone at @p start facing @p yaw; its link listens at once.
-  BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link = {});
+  /// A landed drone at @p start facing @p yaw; its link listens at once. @p video sets the
+  /// stream's encoder (its size follows the frames given to camera_frame).
+  BebopEmulator(BebopModel model, Vec3 start, double yaw, GeoOrigin origin, BebopLinkConfig link = {},
+                H264EncoderConfig video = {});
 
   std::uint16_t discovery_port() const { return link_.discovery_port(); }
   /// Advances the flight by @p dt seconds to @p time (the bench's clock) and sends the telemetry due.
@@ -106,9 +117,16 @@ class BebopEmulator final : public Airframe {
   void set_gps_fix(bool fix);
   /// A crash: motors cut (the bench calls this on a collision).
   void crash() override;
-  /// Streams @p bgr to the controller, once it asked for video (MediaStreaming.VideoEnable):
-  /// JPEG (a real Bebop sends H.264) cut into ARStream fragments on buffer 125.
+  /// Streams @p bgr as a Bebop 2 does, once the controller asked (MediaStreaming.VideoEnable)
+  /// and while it is heard from: H.264 (an IDR picture first, and on every new size) in RTP
+  /// packets to its arstream2_client_stream_port, then an RTCP sender report dating the
+  /// frame to its control port. Called by one thread (the bench's).
   void camera_frame(const cv::Mat& bgr) override;
+  /// Returns false to drop an RTP packet (the video-loss fault; seeded: repeatable).
+  void set_video_filter(BebopLinkServer::OutgoingFilter filter);
+  /// Datagrams of the drone's own sent so far (events on the link, video packets and
+  /// reports put on the wire): what a lock-step controller waits to have.
+  std::uint64_t datagrams_sent() const;
 
  private:
   void on_command(const arsdk::Frame& frame);
@@ -127,9 +145,16 @@ class BebopEmulator final : public Airframe {
   bool gps_fix_ = true;
   bool all_states_requested_ = false;
   bool video_enabled_ = false;
-  std::uint16_t video_frame_number_ = 0;
-  std::vector<std::uint8_t> jpeg_;  // scratch, reused between frames
+  double time_ = 0.0;  ///< The bench's clock at the last step: the frames' RTP time.
+  BebopLinkServer::OutgoingFilter video_filter_;
   BebopEmulatorStatistics statistics_;
+  // The video stream: touched by camera_frame's thread only.
+  H264EncoderConfig video_config_;
+  std::unique_ptr<H264Encoder> encoder_;
+  rtp::H264Packetizer packetizer_;
+  std::uint64_t streamed_handshake_ = 0;  ///< The handshake whose controller the stream goes to.
+  net::UdpSocket video_socket_;   ///< RTP leaves from here,
+  net::UdpSocket report_socket_;  ///< RTCP from here.
   BebopLinkServer link_;  // last: its threads call on_command and must stop first
 };
 

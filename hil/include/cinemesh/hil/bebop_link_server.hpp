@@ -26,6 +26,10 @@ struct BebopLinkConfig {
   /// Lock-step: acknowledged events start (and resend) only on pump(), called by
   /// the bench's step, never when an ack happens to arrive between steps.
   bool paced = false;
+  /// The UDP ports the drone's video (RTP) and its sender reports (RTCP) leave from, told
+  /// to the controller in the handshake (arstream2_server_stream_port, _control_port); 0: not told.
+  std::uint16_t video_server_stream_port = 0;
+  std::uint16_t video_server_control_port = 0;
 };
 
 /// Counters of the server's side.
@@ -61,11 +65,19 @@ class BebopLinkServer {
   std::uint16_t c2d_port() const { return c2d_port_; }
   /// The controller's UDP endpoint, once one has connected.
   std::optional<net::Endpoint> controller() const;
+  /// Where a controller wants the video: its arstream2_client_stream_port (RTP) and
+  /// arstream2_client_control_port (RTCP, optional) at its address.
+  struct VideoClient {
+    net::Endpoint stream;
+    std::optional<net::Endpoint> control;
+  };
+  /// The connected controller's video ports, if its handshake named them.
+  std::optional<VideoClient> video_client() const;
+  /// How long since anything came from the controller (nothing yet: nullopt).
+  std::optional<Clock::duration> since_controller_heard() const;
 
   /// Sends an event payload to the controller (no controller yet: dropped).
   void send_event(std::vector<std::uint8_t> payload, bool acknowledged);
-  /// Sends @p payload as a low-latency frame on @p buffer (video), at once.
-  void send_low_latency(std::uint8_t buffer, std::vector<std::uint8_t> payload);
   /// Sends raw bytes as one datagram to the controller (malformed-input tests).
   void send_raw(std::vector<std::uint8_t> datagram);
   void set_outgoing_filter(OutgoingFilter filter);
@@ -95,6 +107,7 @@ class BebopLinkServer {
   mutable std::mutex mutex_;  // guards the session, the controller, the filter and the counters
   arsdk::Session session_;
   std::optional<net::Endpoint> controller_;
+  std::optional<VideoClient> video_client_;
   OutgoingFilter filter_;
   BebopLinkStatistics statistics_;
   std::atomic<bool> running_{true};

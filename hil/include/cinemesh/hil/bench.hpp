@@ -48,7 +48,6 @@ class LocalAirframe final : public Airframe {
 /// Rates and rules of the bench.
 struct BenchConfig {
   double physics_dt = 0.005;          ///< Flight model step [s].
-  double frame_rate = 15.0;           ///< Camera frames per simulated second.
   double drone_radius = 0.25;         ///< A Bebop 2 fits in a 0.25 m sphere.
   double safety_margin = 0.5;  ///< Clearance a drone's body must keep from obstacles (reported, judged by the suite) [m].
   double visible_drone_range = 40.0;  ///< Another drone farther than this is a speck, not "in frame" [m].

@@ -20,7 +20,7 @@ namespace cinemesh::arsdk {
 enum class FrameType : std::uint8_t {
   Ack = 1,          ///< Acknowledges a DataWithAck frame; payload: the sequence number.
   Data = 2,         ///< Fire and forget.
-  LowLatency = 3,   ///< Fire and forget, prioritized (video).
+  LowLatency = 3,   ///< Fire and forget, prioritized (the Bebop 1's ARStream video).
   DataWithAck = 4,  ///< Must be acknowledged; resent until it is.
 };
 
@@ -31,7 +31,6 @@ inline constexpr std::uint8_t kPong = 1;            ///< Answers to pings.
 inline constexpr std::uint8_t kCommandNoAck = 10;   ///< Controller to drone, e.g. PCMD.
 inline constexpr std::uint8_t kCommandAck = 11;     ///< Controller to drone, acknowledged.
 inline constexpr std::uint8_t kEmergency = 12;      ///< Controller to drone, acknowledged, first served.
-inline constexpr std::uint8_t kVideoData = 125;     ///< Drone to controller: video fragments (ARStream), low latency.
 inline constexpr std::uint8_t kEventAck = 126;      ///< Drone to controller, acknowledged.
 inline constexpr std::uint8_t kEvent = 127;         ///< Drone to controller, not acknowledged.
 /// The buffer that acknowledgements of frames on buffer @p id travel on.
@@ -64,7 +63,8 @@ struct Decoded {
 Decoded decode(std::span<const std::uint8_t> bytes);
 
 /// Whether a datagram's first frame is on one of the drone's own buffers (events,
-/// acknowledged or not, and video): what the drone sends of itself, not in answer.
+/// acknowledged or not): what the drone sends of itself, not in answer. (A Bebop 2's
+/// video is not on this link: RTP, see rtp_h264.hpp.)
 bool from_drone_stream(std::span<const std::uint8_t> datagram);
 
 /// The acknowledgement of @p frame (a DataWithAck frame), with its own @p sequence on the ack buffer.
@@ -139,46 +139,6 @@ struct Vector3Event {
 struct Position {
   double latitude = 500.0, longitude = 500.0, altitude = 500.0;
   bool operator==(const Position&) const = default;
-};
-
-/// One fragment of a video frame on buffer kVideoData (the ARStream header: frame number
-/// u16, flags u8, fragment index u8, fragments in the frame u8, then the bytes).
-struct VideoFragment {
-  std::uint16_t frame = 0;
-  std::uint8_t flags = 0;  ///< Bit 0: a frame that stands alone (every frame here: JPEG).
-  std::uint8_t index = 0;
-  std::uint8_t count = 1;
-  std::vector<std::uint8_t> bytes;
-  bool operator==(const VideoFragment&) const = default;
-};
-inline constexpr std::size_t kVideoFragmentHeader = 5;
-inline constexpr std::size_t kVideoFragmentBytes = 1000;  ///< Bytes of a frame per fragment (at most).
-
-/// A frame's bytes cut into fragments numbered @p frame; throws std::invalid_argument for
-/// an empty frame or one of more than 255 fragments.
-std::vector<VideoFragment> fragment_video_frame(std::uint16_t frame, std::span<const std::uint8_t> bytes);
-std::vector<std::uint8_t> encode_video_fragment(const VideoFragment& fragment);
-/// Nothing for a payload shorter than the header, a zero count or an index past it.
-std::optional<VideoFragment> decode_video_fragment(std::span<const std::uint8_t> payload);
-
-/// Puts frames back together from their fragments, which may come in any order, twice, or
-/// not at all: a frame is whole once each of its fragments came; a newer frame number
-/// drops an unfinished older one (a live stream does not wait for what was lost).
-class VideoAssembler {
- public:
-  /// The whole frame, when @p fragment completed one.
-  std::optional<std::vector<std::uint8_t>> add(const VideoFragment& fragment);
-  std::uint64_t frames() const { return frames_; }             ///< Frames completed.
-  std::uint64_t dropped_frames() const { return dropped_; }    ///< Unfinished frames given up on.
-  std::uint64_t rejected_fragments() const { return rejected_; }  ///< Fragments that disagreed with their frame.
-
- private:
-  std::optional<std::uint16_t> frame_;
-  std::vector<std::vector<std::uint8_t>> parts_;
-  std::vector<bool> have_;
-  std::size_t missing_ = 0;
-  std::optional<std::uint16_t> last_completed_;
-  std::uint64_t frames_ = 0, dropped_ = 0, rejected_ = 0;
 };
 
 /// Command payloads.

@@ -67,8 +67,6 @@ struct LinkStatus {
   std::uint64_t pcmd_sent = 0;
   std::uint64_t resends = 0;
   std::uint64_t failed_commands = 0;
-  std::uint64_t video_frames = 0;          ///< Camera frames received whole.
-  std::uint64_t video_frames_dropped = 0;  ///< Camera frames given up on (a fragment lost) or malformed fragments.
   std::string last_error;  ///< Why the last malformed input was rejected.
 };
 

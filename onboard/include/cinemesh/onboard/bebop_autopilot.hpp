@@ -1,17 +1,21 @@
 #pragma once
 /// @file
 /// The Parrot Bebop 2 as an Autopilot, over its ARSDK3 network protocol: a TCP
-/// discovery handshake (JSON with our UDP port; the drone answers with status
+/// discovery handshake (JSON with our UDP ports; the drone answers with status
 /// and its own port), then UDP frames. One I/O thread resends PCMD every 50 ms,
-/// resends unacknowledged commands, answers pings and decodes telemetry.
+/// resends unacknowledged commands, answers pings and decodes telemetry. The camera
+/// comes as a Bebop 2 sends it: H.264 over RTP to the ports named in the handshake
+/// (VideoReceiver), once asked for with VideoEnable.
 
 #include "cinemesh/common/geodesy.hpp"
 #include "cinemesh/common/net.hpp"
 #include "cinemesh/onboard/arsdk_session.hpp"
 #include "cinemesh/onboard/autopilot.hpp"
+#include "cinemesh/onboard/video_receiver.hpp"
 
 #include <atomic>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -24,6 +28,14 @@ struct BebopConfig {
   /// Our UDP port for the drone's frames, told to it in the handshake; 0 (default):
   /// any free port, so that several controllers share a host (ARSDK's apps use 43210).
   std::uint16_t d2c_port = 0;
+  /// Our RTP (H.264) and RTCP ports for the drone's video, told to it in the handshake
+  /// (arstream2_client_stream_port / _control_port; ARSDK's apps use 55004 and 55005);
+  /// 0 (default): any free port.
+  std::uint16_t video_stream_port = 0;
+  std::uint16_t video_control_port = 0;
+  /// False: the ports above (both set) are named in the handshake but another program
+  /// listens on them (a player reading Parrot's SDP); take_video() stays empty.
+  bool receive_video = true;
   std::chrono::milliseconds connect_timeout{3000};      ///< For the TCP handshake.
   std::chrono::milliseconds pcmd_period{50};            ///< PCMD resend period (the Bebop expects 50 ms).
   std::chrono::milliseconds ping_period{1000};          ///< Our pings, for the round trip.
@@ -61,10 +73,16 @@ class BebopAutopilot final : public Autopilot {
 
   /// Asks the drone to stream its camera (ardrone3 MediaStreaming.VideoEnable).
   std::future<CommandOutcome> enable_video(bool on);
-  /// The newest whole camera frame (the stream's bytes: JPEG from the HIL bench) that
-  /// came since the last call; nothing if none did.
-  std::optional<std::vector<std::uint8_t>> take_video_frame();
-  /// Datagrams of the drone's own (events and video, resends included) received so far:
+  /// The camera's access units (H.264) that came whole or damaged since the last call,
+  /// oldest first; nothing before connect().
+  std::vector<rtp::AccessUnit> take_video();
+  /// The drone's wall clock when it sent the picture of @p rtp_timestamp (RTCP sender reports).
+  std::optional<double> video_sender_wall_seconds(std::uint32_t rtp_timestamp) const;
+  /// What came in on the video ports.
+  VideoStatistics video_statistics() const;
+  /// The video ports we listen on (known once connected).
+  std::optional<std::pair<std::uint16_t, std::uint16_t>> video_ports() const;
+  /// Datagrams of the drone's own (events, video and its reports, resends included) received so far:
   /// lock-step waits until it has every one the bench says the drone sent.
   std::uint64_t drone_datagrams_received() const;
   /// Datagrams sent to the drone so far (commands, resends, acks, pings): lock-step's
@@ -110,9 +128,7 @@ class BebopAutopilot final : public Autopilot {
   std::uint64_t malformed_commands_ = 0;
   std::uint64_t foreign_datagrams_ = 0;
   std::uint64_t pcmd_sent_ = 0;
-  arsdk::VideoAssembler video_;
-  std::optional<std::vector<std::uint8_t>> video_frame_;  ///< Newest whole frame, not yet taken.
-  std::uint64_t malformed_video_ = 0;
+  std::unique_ptr<VideoReceiver> video_;  ///< Made at connect() (unless another program takes the video).
   std::uint64_t drone_datagrams_ = 0;
   std::uint64_t datagrams_sent_ = 0;
   std::string last_error_;
