@@ -21,6 +21,7 @@ if(CINEMESH_WITH_BENCH)
     bebop_emulator_command.cpp
     bench_hil.cpp
     bench_local_planner.cpp
+    bench_video.cpp
     fly_command.cpp
     mesh_network.cpp
     plan_command.cpp

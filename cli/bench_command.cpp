@@ -56,9 +56,16 @@ Runner add_bench_command(CLI::App& app) {
       "hil", "HIL bench speed: the whole stack flown in lock-step, with and without cameras and videos");
   hil_bench->add_flag("--json", hil->json, "Print the results as JSON on stdout");
   hil_bench->add_flag("--quick", hil->quick, "A 4 s shoot and fewer frames (a smoke run, not for figures)");
-  return [local, hil, planner, hil_bench]() {
+  auto video = std::make_shared<BenchFlags>();
+  CLI::App* video_bench = bench->add_subcommand(
+      "video", "The Bebop 2's video path at 856 x 480: H.264 encode/decode per frame (JPEG beside it) and its latency "
+               "over loopback");
+  video_bench->add_flag("--json", video->json, "Print the results as JSON on stdout");
+  video_bench->add_flag("--quick", video->quick, "3 s of stream instead of 30 (a smoke run, not for figures)");
+  return [local, hil, video, planner, hil_bench, video_bench]() {
     if (planner->parsed()) return exec_planner_bench(planner->remaining());
     if (hil_bench->parsed()) return run_hil_bench(hil->json, hil->quick);
+    if (video_bench->parsed()) return run_video_bench(video->json, video->quick);
     return run_local_planner_bench(local->json, local->quick);
   };
 #else

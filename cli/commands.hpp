@@ -34,6 +34,9 @@ Runner add_fly_command(CLI::App& app);
 
 /// `cinemesh bench hil`: the bench's speed with and without cameras, and the renderer's frame time.
 int run_hil_bench(bool json, bool quick);
+/// `cinemesh bench video`: H.264 encode/decode per 856 x 480 frame (JPEG beside it), and the
+/// stream's latency over loopback in real time.
+int run_video_bench(bool json, bool quick);
 
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);

@@ -436,6 +436,23 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   }
   r << "\n## Cameras\n\n";
   for (int i = 0; i < m.value("drones", 0); ++i) r << "- [camera " << i << "](camera-" << i << ".mp4)\n";
+  if (const auto video = m.value("video", nlohmann::json::array()); !video.empty()) {
+    r << "\nEach Bebop's stream (H.264 over RTP) as its drone took it:\n\n| drone | packets (lost, late) | frames decoded "
+         "(lost, overtaken) | kB/s | decode p50 | latency p50 / p99 |\n|---|---|---|---|---|---|\n";
+    for (const auto& v : video) {
+      if (!v.is_object()) continue;
+      const auto ms = [&](const char* key, const char* at) {
+        return v.contains(key) && v[key].is_object() ? fmt::format("{:.1f} ms", v[key].value(at, 0.0)) : std::string("-");
+      };
+      r << fmt::format("| {} | {} ({}, {}) | {} ({}, {}) | {} | {} | {} / {} |\n", v.value("drone", 0), v.value("packets", 0),
+                       v.value("packets_lost", 0), v.value("packets_late", 0), v.value("frames_decoded", 0),
+                       v.value("frames_lost", 0), v.value("frames_late", 0),
+                       v.contains("bytes_per_s") && v["bytes_per_s"].is_number()
+                           ? fmt::format("{:.0f}", v["bytes_per_s"].get<double>() / 1000.0)
+                           : std::string("-"),
+                       ms("decode_ms", "p50"), ms("latency_ms", "p50"), ms("latency_ms", "p99"));
+    }
+  }
   r << "\n## Processes\n\n| process | exit | log |\n|---|---|---|\n";
   for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.log << ") |\n";
 }
@@ -473,6 +490,32 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
   };
   metrics["plan_age_ms"] = summary(plan_age);
   metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
+}
+
+/// metrics["video"]: each drone's camera stream as its onboard process took it (H.264
+/// over RTP from its Bebop): packets and frames lost, late and decoded, bytes per second
+/// of stream, decode time and the latency from the Bebop's hand-over to the decoded picture.
+void add_video_figures(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports) {
+  nlohmann::json drones = nlohmann::json::array();
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const nlohmann::json& report = reports[i];
+    if (!report.is_object() || !report.contains("video") || !report["video"].is_object()) {
+      drones.push_back(nullptr);
+      continue;
+    }
+    nlohmann::json video = report["video"];
+    for (const char* samples : {"decode_ms", "latency_ms"}) {
+      const std::vector<double> values = video.value(samples, std::vector<double>{});
+      video[samples] = values.empty() ? nlohmann::json(nullptr)
+                                      : nlohmann::json{{"p50", percentile(values, 0.5)}, {"p99", percentile(values, 0.99)},
+                                                       {"samples", values.size()}};
+    }
+    const double seconds = video.value("stream_s", 0.0);
+    video["bytes_per_s"] = seconds > 0.0 ? nlohmann::json(video.value("bytes", 0.0) / seconds) : nlohmann::json(nullptr);
+    video["drone"] = i;
+    drones.push_back(std::move(video));
+  }
+  metrics["video"] = drones;
 }
 
 /// What a fault record's actions say, one after the other.
@@ -914,6 +957,7 @@ int run_distributed(const RunOptions& o) {
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
   const std::vector<nlohmann::json> reports = read_drone_reports(logs, n, metrics.value("stack_clock_offset_s", 0.0));
   add_latency_figures(metrics, reports);
+  add_video_figures(metrics, reports);
   add_rejected_messages(metrics, reports);
   add_fault_records(metrics, reports, faults);
   metrics["dds_security"] = o.secure;

@@ -24,9 +24,10 @@ gtest_discover_tests(detection_tests)
 
 # The Bebop 2's video path: H.264 over RTP from the emulator's encoder to the onboard decoder.
 add_executable(video_tests video_test.cpp)
-target_link_libraries(video_tests PRIVATE cinemesh_autopilot cinemesh_video cinemesh_detection cinemesh_hil opencv_imgproc
+target_link_libraries(video_tests PRIVATE cinemesh_autopilot cinemesh_video cinemesh_detection cinemesh_hil opencv_imgproc fmt::fmt
                                           GTest::gtest_main cinemesh_warnings)
-target_compile_definitions(video_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+target_compile_definitions(video_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+                                              CINEMESH_BIN="$<TARGET_FILE:cinemesh>")
 gtest_discover_tests(video_tests PROPERTIES TIMEOUT 120)
 
 # The distributed flight as a whole (each case runs `cinemesh run`).

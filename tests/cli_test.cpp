@@ -168,6 +168,24 @@ TEST(CinemeshBench, QuickLocalPlannerBenchReportsBothScenariosAndTheTracker) {
   EXPECT_GT(j["tracker_step_us"].get<double>(), 0.0);
 }
 
+TEST(CinemeshBench, QuickVideoBenchMeasuresBothCodecsAndTheStream) {
+  const CommandResult r = run("bench video --quick --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frame_size"], nlohmann::json::array({856, 480}));
+  for (const char* codec : {"h264", "jpeg_q90_baseline"}) {
+    for (const char* step : {"encode_ms", "decode_ms"}) {
+      EXPECT_GT(j[codec][step]["p50"].get<double>(), 0.0) << codec << " " << step;
+      EXPECT_GE(j[codec][step]["p99"].get<double>(), j[codec][step]["p50"].get<double>());
+    }
+  }
+  EXPECT_LT(j["h264"]["bytes_per_frame"].get<double>(), j["jpeg_q90_baseline"]["bytes_per_frame"].get<double>())
+      << "inter-frame coding is what H.264 is for";
+  EXPECT_EQ(j["stream"]["pictures"], j["frames"]) << "loopback loses nothing";
+  EXPECT_GT(j["stream"]["latency_ms"]["p50"].get<double>(), 0.0);
+  EXPECT_GT(j["stream"]["bytes_per_s"].get<double>(), 0.0);
+}
+
 /// A `cinemesh` process left running (an emulator) whose first stdout line is read; stopped on destruction.
 class Background {
  public:
@@ -202,12 +220,18 @@ class Background {
   FILE* out_ = nullptr;
 };
 
+/// The discovery address a standalone emulator's banner names (empty if it printed none).
+std::string emulator_address(Background& emulator) {
+  const std::string banner = emulator.first_line();
+  const auto colon = banner.find(':');
+  if (colon == std::string::npos) return "";
+  return "127.0.0.1:" + std::to_string(std::stoi(banner.substr(colon + 1)));
+}
+
 TEST(CinemeshBebop, FliesTheEmulatorByHand) {
   Background emulator("bebop-emulator --port 0 --for 60 --status-every 0");
-  const std::string banner = emulator.first_line();
-  const auto colon = banner.rfind(':');
-  ASSERT_NE(colon, std::string::npos) << "banner: " << banner;
-  const std::string address = "127.0.0.1:" + std::to_string(std::stoi(banner.substr(colon + 1)));
+  const std::string address = emulator_address(emulator);
+  ASSERT_FALSE(address.empty());
 
   CommandResult r = run("bebop " + address + " status --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -235,6 +259,56 @@ TEST(CinemeshBebop, FliesTheEmulatorByHand) {
   r = run("bebop " + address + " land");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("landed"), std::string::npos) << r.out;
+}
+
+TEST(CinemeshBebop, VideoDecodesTheEmulatorsH264Stream) {
+  Background emulator("bebop-emulator --port 0 --for 60 --status-every 0 --scenario open-field");
+  const std::string address = emulator_address(emulator);
+  ASSERT_FALSE(address.empty());
+  const CommandResult r = run("bebop " + address + " video --for 3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 856);
+  EXPECT_EQ(j["height"], 480);
+  EXPECT_GE(j["pictures"].get<int>(), 30) << "3 s at 15 fps";
+  EXPECT_EQ(j["packets_lost"], 0);
+  EXPECT_TRUE(j["latency_ms_median"].is_number());
+}
+
+TEST(Interop, FfprobeAndFfmpegPlayTheEmulatorsStreamWithParrotsSdp) {
+  if (cinemesh::testing::run_command("command -v ffprobe").exit_code != 0) {
+    GTEST_SKIP() << "no ffprobe (scripts/install-deps installs ffmpeg)";
+  }
+  Background emulator("bebop-emulator --port 0 --for 60 --status-every 0 --scenario suburban");
+  const std::string address = emulator_address(emulator);
+  ASSERT_FALSE(address.empty());
+  const auto dir = fresh_dir("sdp");
+  std::filesystem::create_directories(dir);
+  const std::string sdp = (dir / "bebop.sdp").string();
+  // A port of this test process's own range, apart from other tests' (RTCP on the next).
+  const int port = 40000 + 2 * (static_cast<int>(::getpid()) % 5000);
+  Background viewer("bebop " + address + " video --for 15 --stream-port " + std::to_string(port) + " --sdp " + sdp);
+  ASSERT_NE(viewer.first_line().find("SDP in"), std::string::npos);
+  std::ifstream file(sdp);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("m=video " + std::to_string(port) + " RTP/AVP 96"), std::string::npos) << text;
+  EXPECT_NE(text.find("a=rtpmap:96 H264/90000"), std::string::npos) << text;
+  // Players no one here wrote: ffprobe names the stream, ffmpeg decodes 20 pictures of it.
+  CommandResult r = cinemesh::testing::run_command(
+      "timeout 10 ffprobe -v error -protocol_whitelist file,rtp,udp -select_streams v -show_entries "
+      "stream=codec_name,width,height -of json -i " + sdp);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["streams"].size(), 1U) << r.out;
+  EXPECT_EQ(j["streams"][0]["codec_name"], "h264");
+  EXPECT_EQ(j["streams"][0]["width"], 856);
+  EXPECT_EQ(j["streams"][0]["height"], 480);
+  const std::string raw = (dir / "frames.gray").string();
+  r = cinemesh::testing::run_command("timeout 10 ffmpeg -v error -protocol_whitelist file,rtp,udp -i " + sdp +
+                                     " -frames:v 20 -f rawvideo -pix_fmt gray -y " + raw);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::filesystem::file_size(raw), 20U * 856U * 480U);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(CinemeshBebop, BadArgumentsAndUnreachableDronesFailClearly) {

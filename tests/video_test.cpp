@@ -2,7 +2,8 @@
 // Bebop 2 does (libx264), cut into RTP, put back together and decoded as onboard
 // (libavcodec); what a real link does to it (loss, reordering, duplicates, truncated and
 // garbage datagrams, a new resolution, a viewer joining late); the emulator streaming
-// over loopback on VideoEnable and stopping on VideoEnable(0).
+// over loopback on VideoEnable and stopping on VideoEnable(0); and the receiver taking a
+// stream that Debian's ffmpeg sends, not our emulator.
 
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/hil/bebop_emulator.hpp"
@@ -13,12 +14,17 @@
 #include "cinemesh/onboard/camera_feed.hpp"
 #include "cinemesh/onboard/h264_decoder.hpp"
 #include "cinemesh/onboard/rtp_h264.hpp"
+#include "cinemesh/onboard/video_receiver.hpp"
+
+#include "command_runner.hpp"
 
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <random>
+#include <future>
 #include <thread>
 
 namespace cinemesh {
@@ -275,6 +281,34 @@ TEST(BebopVideo, ALossyStreamIsCountedAndLockStepWaitsForNoDroppedPacket) {
   EXPECT_EQ(received.stream.packets, sent.video_packets_sent);
   EXPECT_GT(received.stream.frames_incomplete, 0U);
   EXPECT_GT(feed.statistics().pictures, 5U) << "frames whose packets all came are decoded";
+}
+
+TEST(Interop, TheOnboardReceiverDecodesAStreamDebiansFfmpegSends) {
+  if (testing::run_command("command -v ffmpeg").exit_code != 0) GTEST_SKIP() << "no ffmpeg (scripts/install-deps installs it)";
+  VideoReceiver receiver("127.0.0.1", 0, 0);
+  // libx264 as ffmpeg's RTP muxer packs it: parameter sets and slices as single NAL units,
+  // the larger slices in FU-A fragments (its packets are at most 1472 bytes).
+  const std::string command = fmt::format(
+      "ffmpeg -v error -re -f lavfi -i testsrc=size=856x480:rate=30 -t 3 -c:v libx264 -preset ultrafast -bf 0 -g 30 "
+      "-f rtp rtp://127.0.0.1:{}",
+      receiver.stream_port());
+  auto sender = std::async(std::launch::async, [&] { return testing::run_command(command); });
+  CameraFeed feed;
+  std::optional<cv::Size> size;
+  const auto give_up = std::chrono::steady_clock::now() + 30s;
+  while (sender.wait_for(10ms) != std::future_status::ready && std::chrono::steady_clock::now() < give_up) {
+    if (const auto picture = feed.take(receiver.take_access_units(), nullptr)) size = picture->size();
+  }
+  if (const auto picture = feed.take(receiver.take_access_units(), nullptr)) size = picture->size();
+  const testing::CommandResult sent = sender.get();
+  ASSERT_EQ(sent.exit_code, 0) << sent.err;
+  const VideoStatistics s = receiver.statistics();
+  ASSERT_TRUE(size);
+  EXPECT_EQ(*size, cv::Size(856, 480));
+  EXPECT_GE(feed.statistics().pictures, 80U) << "3 s at 30 fps";
+  EXPECT_EQ(s.stream.lost, 0U);
+  EXPECT_EQ(s.stream.malformed, 0U);
+  EXPECT_EQ(feed.statistics().damaged_pictures, 0U);
 }
 
 }  // namespace
