@@ -505,8 +505,7 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
     const CommandResult r = run("run --scenario narrow-gap --drones 2 --duration 3 --no-video --out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
     std::ifstream in(dir / "metrics.json");
-    runs[k] = nlohmann::json::parse(in);
-    for (const char* wall_clock_dependent : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) runs[k].erase(wall_clock_dependent);
+    runs[k] = cinemesh::testing::without_wall_clock_figures(nlohmann::json::parse(in));
   }
   EXPECT_EQ(flight_difference(runs[0], runs[1]), "")
       << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";

@@ -104,7 +104,8 @@ TEST(ActorDetector, StaysAccurateOnTheStreamsH264Pictures) {
   EXPECT_GE(hits, 190) << hits << " of 200";
   ASSERT_FALSE(errors.empty());
   std::sort(errors.begin(), errors.end());
-  EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
+  // 2 px of an 856 x 480 picture: the 1.5 px the JPEG stream held at 640 x 360.
+  EXPECT_LT(errors[errors.size() / 2], 2.0) << "median pixel error";
 }
 
 TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {
@@ -145,7 +146,7 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   for (std::size_t i = 0; i < 2; ++i) renderer.render(poses[i], scene, frames[i]);
   hil::ActorPerception perception(CameraModel{}, scene.actor_height);
   // A box around the image centre points along the camera's axis.
-  const ActorRay axis = ray_through(CameraModel{}, poses[0], cv::Rect2d(310, 150, 20, 60));
+  const ActorRay axis = ray_through(CameraModel{}, poses[0], cv::Rect2d(418, 210, 20, 60));
   EXPECT_LT((axis.direction.normalized() - CameraFrame(poses[0]).forward).norm(), 1e-9);
   EXPECT_GT(axis.angular_height, 0.0);
   EXPECT_FALSE(perception.tracking());

@@ -9,6 +9,21 @@
 
 namespace cinemesh::testing {
 
+/// @p metrics without what depends on the wall clock: the flight's speed, the latency
+/// figures, and each drone's video decode time and latency (its counts stay).
+inline nlohmann::json without_wall_clock_figures(nlohmann::json metrics) {
+  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms"}) metrics.erase(key);
+  if (metrics.contains("video") && metrics["video"].is_array()) {
+    for (auto& drone : metrics["video"]) {
+      if (drone.is_object()) {
+        drone.erase("decode_ms");
+        drone.erase("latency_ms");
+      }
+    }
+  }
+  return metrics;
+}
+
 /// Where two flights' figures differ, or empty when they are the same flight: every key
 /// and every count alike, every number within @p tolerance of the other (relative, and
 /// absolute near zero). Lock-step runs fly the same flight but not to the last bit: a

@@ -24,6 +24,7 @@ using cinemesh::testing::flight_difference;
 using cinemesh::testing::fresh_dir;
 using cinemesh::testing::run;
 using cinemesh::testing::run_command;
+using cinemesh::testing::without_wall_clock_figures;
 
 nlohmann::json read_metrics(const std::filesystem::path& dir) {
   std::ifstream in(dir / "metrics.json");
@@ -59,8 +60,8 @@ std::string flight_story(const cinemesh::testing::CommandResult& r, const std::f
 /// of a lock-step flight is exact.
 nlohmann::json flight_figures(nlohmann::json m) {
   // Wall-clock figures, and what only the launcher adds from the drones' reports.
-  for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "faults", "rejected_messages", "dds_security"}) m.erase(key);
-  return m;
+  for (const char* key : {"faults", "rejected_messages", "dds_security"}) m.erase(key);
+  return without_wall_clock_figures(std::move(m));
 }
 
 // ---- the scenario suite -------------------------------------------------------

@@ -60,6 +60,8 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(cut.director.max_shot_s, 5.0);
   EXPECT_DOUBLE_EQ(cut.director.decay_s, 3.0);
   EXPECT_DOUBLE_EQ(cut.director.recovery_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.camera.frame_rate, 15.0);  // the bench's
+  EXPECT_DOUBLE_EQ(parse_scenario(kValid + "camera: {frame_rate: 30}\n", "test.yaml").camera.frame_rate, 30.0);
 }
 
 TEST(Scenario, DroneDynamicsDefaultToTheBebopAndCanBeSet) {
@@ -119,6 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"name: test", "name: test\ntitle: x", "title: unknown key"},
         BadCase{"name: test\n", "", "name: required key is missing"},
+        BadCase{"name: test", "name: test\ncamera: {frame_rate: 20}", "camera.frame_rate: expected 15 (the bench's) or a Bebop 2's 24, 25 or 30"},
+        BadCase{"name: test", "name: test\ncamera: {frame_rate: 60}", "camera.frame_rate: expected a number in [15, 30]"},
         BadCase{"resolution: 0.5", "resolution: fine", "world.resolution: expected a number, got 'fine'"},
         BadCase{"resolution: 0.5", "resolution: 0.01", "world.resolution: expected a number in [0.05, 5]"},
         BadCase{"resolution: 0.5", "resolution: .nan", "world.resolution: expected a finite number"},

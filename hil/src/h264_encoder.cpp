@@ -1,8 +1,9 @@
 #include "cinemesh/hil/h264_encoder.hpp"
 
+#include "cinemesh/onboard/ffmpeg_error.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
-#include <libavutil/error.h>
 #include <libavutil/frame.h>
 #include <libavutil/log.h>
 #include <libavutil/opt.h>
@@ -16,16 +17,6 @@ extern "C" {
 #include <string>
 
 namespace cinemesh::hil {
-namespace {
-
-std::string av_message(int error) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(error, text, sizeof text);
-  return text;
-}
-
-}  // namespace
-
 struct H264Encoder::Codec {
   AVCodecContext* context = nullptr;
   AVFrame* frame = nullptr;
@@ -74,13 +65,13 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
                              ":min-keyint=" + std::to_string(config_.keyframe_interval);
   av_opt_set(c.context->priv_data, "x264-params", params.c_str(), 0);
   if (const int error = avcodec_open2(c.context, x264, nullptr); error < 0) {
-    throw std::runtime_error("cannot open libx264: " + av_message(error));
+    throw std::runtime_error("cannot open libx264: " + ffmpeg_error(error));
   }
   c.frame->format = AV_PIX_FMT_YUV420P;
   c.frame->width = config_.width;
   c.frame->height = config_.height;
   if (const int error = av_frame_get_buffer(c.frame, 0); error < 0) {
-    throw std::runtime_error("H.264 encoder: no frame buffer: " + av_message(error));
+    throw std::runtime_error("H.264 encoder: no frame buffer: " + ffmpeg_error(error));
   }
   c.scaler = sws_getContext(config_.width, config_.height, AV_PIX_FMT_BGR24, config_.width, config_.height,
                             AV_PIX_FMT_YUV420P, SWS_BILINEAR, nullptr, nullptr, nullptr);
@@ -99,7 +90,7 @@ std::vector<std::uint8_t> H264Encoder::encode(const cv::Mat& bgr, bool keyframe)
     if (input.empty()) throw std::runtime_error("H.264 encoder: a frame that is not 8-bit BGR");
   }
   if (const int error = av_frame_make_writable(c.frame); error < 0) {
-    throw std::runtime_error("H.264 encoder: frame not writable: " + av_message(error));
+    throw std::runtime_error("H.264 encoder: frame not writable: " + ffmpeg_error(error));
   }
   const std::uint8_t* source[] = {input.data};
   const int strides[] = {static_cast<int>(input.step)};
@@ -107,7 +98,7 @@ std::vector<std::uint8_t> H264Encoder::encode(const cv::Mat& bgr, bool keyframe)
   c.frame->pts = frames_++;
   c.frame->pict_type = keyframe ? AV_PICTURE_TYPE_I : AV_PICTURE_TYPE_NONE;
   if (const int error = avcodec_send_frame(c.context, c.frame); error < 0) {
-    throw std::runtime_error("H.264 encoder refused a frame: " + av_message(error));
+    throw std::runtime_error("H.264 encoder refused a frame: " + ffmpeg_error(error));
   }
   std::vector<std::uint8_t> access_unit;
   while (avcodec_receive_packet(c.context, c.packet) == 0) {

@@ -40,13 +40,13 @@ TEST(Projection, GimbalTiltAndPanMoveTheView) {
   const CameraPose down{Vec3(0, 0, 5), 0.0, deg_to_rad(-30.0), 0.0};
   const auto p = project(model, down, Vec3(10, 0, 5 - 10 * std::tan(deg_to_rad(30.0))));
   ASSERT_TRUE(p);
-  EXPECT_NEAR(p->x, 320.0, 1e-6);
-  EXPECT_NEAR(p->y, 180.0, 1e-6);
+  EXPECT_NEAR(p->x, model.width / 2.0, 1e-6);
+  EXPECT_NEAR(p->y, model.height / 2.0, 1e-6);
   // Facing north (yaw 90 deg) and panned 90 deg right: looking east.
   const CameraPose panned{Vec3(0, 0, 2), deg_to_rad(90.0), 0.0, deg_to_rad(90.0)};
   const auto q = project(model, panned, Vec3(10, 0, 2));
   ASSERT_TRUE(q);
-  EXPECT_NEAR(q->x, 320.0, 1e-6);
+  EXPECT_NEAR(q->x, model.width / 2.0, 1e-6);
 }
 
 TEST(CameraRenderer, SkyGroundActorAndDepthOrder) {
@@ -97,7 +97,7 @@ TEST(CameraRenderer, OtherDronesAppearAndAnEmptyViewIsSkyAndGround) {
   scene.drones.emplace_back(5, 0, 3);
   cv::Mat image;
   renderer.render(pose, scene, image);
-  EXPECT_TRUE(is(image, 320, 180, palette::kDrone, 40.0)) << "the drone 5 m ahead at the centre";
+  EXPECT_TRUE(is(image, 428, 240, palette::kDrone, 40.0)) << "the drone 5 m ahead at the centre";
   scene.drones.clear();
   renderer.render(pose, scene, image);
   EXPECT_TRUE(is(image, 320, 100, palette::kSky));

@@ -1,8 +1,9 @@
 #include "cinemesh/onboard/h264_decoder.hpp"
 
+#include "cinemesh/onboard/ffmpeg_error.hpp"
+
 extern "C" {
 #include <libavcodec/avcodec.h>
-#include <libavutil/error.h>
 #include <libavutil/frame.h>
 #include <libavutil/log.h>
 #include <libswscale/swscale.h>
@@ -12,16 +13,6 @@ extern "C" {
 #include <stdexcept>
 
 namespace cinemesh {
-namespace {
-
-std::string av_message(int error) {
-  char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  av_strerror(error, text, sizeof text);
-  return text;
-}
-
-}  // namespace
-
 struct H264Decoder::Codec {
   AVCodecContext* context = nullptr;
   AVPacket* packet = nullptr;
@@ -53,7 +44,7 @@ H264Decoder::H264Decoder() : codec_(std::make_unique<Codec>()) {
   codec_->context->thread_count = 1;
   codec_->context->flags |= AV_CODEC_FLAG_LOW_DELAY;
   if (const int error = avcodec_open2(codec_->context, h264, nullptr); error < 0) {
-    throw std::runtime_error("cannot open the H.264 decoder: " + av_message(error));
+    throw std::runtime_error("cannot open the H.264 decoder: " + ffmpeg_error(error));
   }
 }
 
@@ -66,7 +57,7 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> annex_b
   // libavcodec reads up to AV_INPUT_BUFFER_PADDING_SIZE bytes past the end: a padded copy.
   if (const int error = av_new_packet(c.packet, static_cast<int>(annex_b.size())); error < 0) {
     ++statistics_.errors;
-    last_error_ = av_message(error);
+    last_error_ = ffmpeg_error(error);
     return std::nullopt;
   }
   std::copy(annex_b.begin(), annex_b.end(), c.packet->data);
@@ -74,7 +65,7 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> annex_b
   av_packet_unref(c.packet);
   if (sent < 0 && sent != AVERROR(EAGAIN)) {
     ++statistics_.errors;
-    last_error_ = av_message(sent);
+    last_error_ = ffmpeg_error(sent);
   }
   std::optional<cv::Mat> picture;
   while (avcodec_receive_frame(c.context, c.frame) == 0) {
@@ -83,8 +74,11 @@ std::optional<cv::Mat> H264Decoder::decode(std::span<const std::uint8_t> annex_b
     if (f.width != c.width || f.height != c.height || f.format != c.format) {
       if (c.width != 0) ++statistics_.size_changes;
       sws_freeContext(c.scaler);
+      // Bit-exact conversion: a companion computer's ARM build sees the very pixels an x86 one
+      // does (H.264 decoding itself is bit-exact by the standard).
       c.scaler = sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), f.width, f.height,
-                                AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr);
+                                AV_PIX_FMT_BGR24, SWS_BILINEAR | SWS_BITEXACT | SWS_ACCURATE_RND, nullptr, nullptr,
+                                nullptr);
       c.width = f.width;
       c.height = f.height;
       c.format = f.format;
