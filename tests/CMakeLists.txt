@@ -52,9 +52,10 @@ add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)
 add_test(NAME faults.kill-restart-drone COMMAND flight_suite_tests --gtest_filter=Faults.AKilledDroneIsFlownAroundThenRejoinsWhenRestarted)
 add_test(NAME faults.link-loss COMMAND flight_suite_tests --gtest_filter=Faults.TwentyPercentPacketLossForTheWholeFlight)
+add_test(NAME faults.video-loss COMMAND flight_suite_tests --gtest_filter=Faults.TenPercentVideoLoss*)
 add_test(NAME faults.freeze-telemetry COMMAND flight_suite_tests --gtest_filter=Faults.FrozenTelemetryIsALostLinkUntilItFlowsAgain)
 set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.freeze-telemetry faults.kill-restart-drone
-                     faults.link-loss PROPERTIES LABELS faults TIMEOUT 300)
+                     faults.link-loss faults.video-loss PROPERTIES LABELS faults TIMEOUT 300)
 # The mission as an operator commands it (cinemesh run --commands), and the preflight's no-go.
 add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission.AnOperatorCommands*)
 add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)

@@ -210,6 +210,33 @@ TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
   EXPECT_NE(m["faults"][0]["action"].get<std::string>().find("dropped 20 %"), std::string::npos) << m["faults"].dump();
 }
 
+TEST(Faults, TenPercentVideoLossCostsTheActorEstimateUnderATenthOfAMetre) {
+  // The same flight with every Bebop's RTP video losing 10 % of its packets, and without.
+  const std::string flight = "run --no-video --scenario suburban --drones 3 --out ";
+  const auto clean_dir = fresh_dir("video_clean"), lossy_dir = fresh_dir("video_loss");
+  const auto clean = run(flight + clean_dir.string());
+  ASSERT_EQ(clean.exit_code, 0) << flight_story(clean, clean_dir);
+  const auto lossy = run(flight + lossy_dir.string() + " --fault video-loss:0.1");
+  ASSERT_EQ(lossy.exit_code, 0) << flight_story(lossy, lossy_dir);
+  const nlohmann::json a = read_metrics(clean_dir), b = read_metrics(lossy_dir);
+  EXPECT_TRUE(b["collisions"].empty());
+  EXPECT_TRUE(b["all_landed"].get<bool>());
+  EXPECT_LT(std::abs(b["actor_position_rms_m"].get<double>() - a["actor_position_rms_m"].get<double>()), 0.1)
+      << a["actor_position_rms_m"] << " m without loss";
+  std::uint64_t lost = 0, damaged = 0, decoded = 0;
+  for (const auto& drone : b["video"]) {
+    lost += drone["packets_lost"].get<std::uint64_t>();
+    damaged += drone["frames_lost"].get<std::uint64_t>();
+    decoded += drone["frames_decoded"].get<std::uint64_t>();
+  }
+  EXPECT_GT(lost, 0U);
+  EXPECT_GT(damaged, 0U);
+  EXPECT_GT(decoded, 0U) << "the frames whose packets all came are looked at";
+  for (const auto& drone : a["video"]) EXPECT_EQ(drone["packets_lost"], 0) << "loopback loses nothing";
+  ASSERT_EQ(b["faults"].size(), 1U);
+  EXPECT_NE(b["faults"][0]["action"].get<std::string>().find("RTP packets"), std::string::npos) << b["faults"].dump();
+}
+
 TEST(Faults, FrozenTelemetryIsALostLinkUntilItFlowsAgain) {
   const auto dir = fresh_dir("fault_freeze");
   const auto r = run("run --no-video --scenario open-field --drones 2 --duration 20 --fault freeze-telemetry:1@10+3 --out " +
@@ -517,8 +544,17 @@ TEST(Cross, TheCompanionComputersBuildFliesTheNativeFlight) {
   const nlohmann::json m = read_metrics(cross_dir);
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_TRUE(m["all_landed"].get<bool>());
-  // Not to the last bit: aarch64 contracts a * b + c into one fused multiply-add.
-  EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(native_dir))), "");
+  // Not to the last bit: aarch64 contracts a * b + c into one fused multiply-add, so the
+  // drones fly a hair apart and their cameras' pictures code into a few bytes more or less.
+  const auto figures = [](const nlohmann::json& metrics) {
+    nlohmann::json f = flight_figures(metrics);
+    for (auto& drone : f["video"]) {
+      drone.erase("bytes");
+      drone.erase("packets");
+    }
+    return f;
+  };
+  EXPECT_EQ(flight_difference(figures(m), figures(read_metrics(native_dir))), "");
 }
 
 }  // namespace
