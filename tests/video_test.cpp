@@ -250,6 +250,20 @@ TEST(BebopVideo, TheEmulatorStreamsOnVideoEnableAndStopsOnVideoEnableOff) {
   const std::uint64_t sent = drone.statistics().video_frames_sent;
   for (int i = 0; i < 10; ++i) drone.camera_frame(frames[0]);
   EXPECT_EQ(drone.statistics().video_frames_sent, sent) << "VideoEnable(0) stops the stream";
+
+  // Turned on again, the stream starts on an IDR picture: a decoder that joins now
+  // (a fresh one) has a picture from the first frame or two, not a second later.
+  ASSERT_EQ(autopilot.enable_video(true).get(), CommandOutcome::Acknowledged);
+  CameraFeed fresh;
+  int frames_until_picture = 0;
+  for (int i = 0; i < 100 && fresh.statistics().pictures == 0; ++i) {
+    drone.camera_frame(frames[0]);
+    std::this_thread::sleep_for(10ms);
+    fresh.take(autopilot.take_video(), sender_clock);
+    if (drone.statistics().video_frames_sent > sent) ++frames_until_picture;
+  }
+  EXPECT_GE(fresh.statistics().pictures, 1U);
+  EXPECT_LE(frames_until_picture, 2);
 }
 
 TEST(BebopVideo, ALossyStreamIsCountedAndLockStepWaitsForNoDroppedPacket) {

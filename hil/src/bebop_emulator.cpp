@@ -232,8 +232,12 @@ void BebopEmulator::on_command(const arsdk::Frame& frame) {
     if (const auto camera = arsdk::decode_camera_orientation(frame.payload)) flight_.set_camera(camera->tilt, camera->pan);
     else ++statistics_.malformed_commands;
   } else if (is(command::kVideoEnable)) {
-    if (const auto enable = arsdk::decode_video_enable(frame.payload)) video_enabled_ = *enable;
-    else ++statistics_.malformed_commands;
+    if (const auto enable = arsdk::decode_video_enable(frame.payload)) {
+      video_restarted_ = video_restarted_ || (*enable && !video_enabled_);  // a new viewer starts on an IDR picture
+      video_enabled_ = *enable;
+    } else {
+      ++statistics_.malformed_commands;
+    }
   } else if (is(command::kTakeOff) || is(command::kLanding) || is(command::kEmergency) || is(command::kFlatTrim) ||
              is(command::kAllStates)) {
     if (!bare) {
@@ -265,6 +269,7 @@ void BebopEmulator::camera_frame(const cv::Mat& bgr) {
   // The frame's hand-over is its wall time in the sender report: latency counts from here.
   const double wall = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   double time = 0.0;
+  bool keyframe = false;
   {
     std::lock_guard lock(mutex_);
     if (!video_enabled_ || bgr.empty()) return;
@@ -273,6 +278,7 @@ void BebopEmulator::camera_frame(const cv::Mat& bgr) {
       return;
     }
     time = time_;
+    keyframe = std::exchange(video_restarted_, false);
   }
   const std::optional<BebopLinkServer::VideoClient> client = link_.video_client();
   const std::uint64_t handshake = link_.statistics().handshakes;
@@ -281,8 +287,8 @@ void BebopEmulator::camera_frame(const cv::Mat& bgr) {
     ++statistics_.video_frames_unsent;
     return;
   }
-  // A new controller, or a new picture size (a new SPS), starts on an IDR picture.
-  bool keyframe = handshake != streamed_handshake_;
+  // A new controller, the stream turned on again, or a new picture size (a new SPS) starts on an IDR picture.
+  keyframe = keyframe || handshake != streamed_handshake_;
   streamed_handshake_ = handshake;
   if (!encoder_ || encoder_->config().width != bgr.cols || encoder_->config().height != bgr.rows) {
     H264EncoderConfig config = video_config_;

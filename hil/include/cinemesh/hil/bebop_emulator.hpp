@@ -145,6 +145,7 @@ class BebopEmulator final : public Airframe {
   bool gps_fix_ = true;
   bool all_states_requested_ = false;
   bool video_enabled_ = false;
+  bool video_restarted_ = false;  ///< VideoEnable(1) after none or (0): the next frame is an IDR picture.
   double time_ = 0.0;  ///< The bench's clock at the last step: the frames' RTP time.
   BebopLinkServer::OutgoingFilter video_filter_;
   BebopEmulatorStatistics statistics_;
