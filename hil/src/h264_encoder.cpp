@@ -1,11 +1,10 @@
 #include "cinemesh/hil/h264_encoder.hpp"
 
-#include "cinemesh/onboard/ffmpeg_error.hpp"
+#include "cinemesh/onboard/ffmpeg.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/frame.h>
-#include <libavutil/log.h>
 #include <libavutil/opt.h>
 #include <libswscale/swscale.h>
 }
@@ -39,7 +38,7 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
   if (!(config_.frame_rate > 0.0 && config_.frame_rate <= 120.0)) {
     throw std::runtime_error("H.264 encoder: frame rate " + std::to_string(config_.frame_rate) + " is not in (0, 120]");
   }
-  av_log_set_level(AV_LOG_FATAL);  // libx264's statistics at the end are not the bench's output
+  quiet_ffmpeg_log();  // libx264's statistics at the end are not the bench's output
   const AVCodec* x264 = avcodec_find_encoder_by_name("libx264");
   if (x264 == nullptr) throw std::runtime_error("libavcodec has no libx264 encoder (Debian's libavcodec59 has)");
   Codec& c = *codec_;

@@ -1,11 +1,10 @@
 #include "cinemesh/onboard/h264_decoder.hpp"
 
-#include "cinemesh/onboard/ffmpeg_error.hpp"
+#include "cinemesh/onboard/ffmpeg.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/frame.h>
-#include <libavutil/log.h>
 #include <libswscale/swscale.h>
 }
 
@@ -29,8 +28,7 @@ struct H264Decoder::Codec {
 };
 
 H264Decoder::H264Decoder() : codec_(std::make_unique<Codec>()) {
-  // libavcodec's complaints about a damaged stream are counted in statistics(), not printed.
-  av_log_set_level(AV_LOG_FATAL);
+  quiet_ffmpeg_log();  // a damaged stream's complaints are counted in statistics()
   const AVCodec* h264 = avcodec_find_decoder(AV_CODEC_ID_H264);
   if (h264 == nullptr) throw std::runtime_error("libavcodec has no H.264 decoder");
   codec_->context = avcodec_alloc_context3(h264);
