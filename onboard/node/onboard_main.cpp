@@ -2,8 +2,8 @@
 // Bebop 2 over ARSDK3 (a real one, or the bench's emulator) and, on every tick: takes
 // in the telemetry, the mission (its phase and this drone's order), the master's plan
 // and forecast and the other drones' expected trajectories, looks for the actor in the
-// camera's newest picture (H.264 over RTP, decoded), carries out the mission's take-off and landing on its own
-// Bebop, runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the
+// camera's newest picture (H.264 over RTP, decoded), carries out the mission's take-off
+// and landing on its own Bebop, runs the FlightController (local replans at 5 Hz, tracking at 50 Hz) or the
 // phase's manoeuvre, sends the piloting command, publishes its actor observation,
 // state and trajectory, and answers the tick.
 
@@ -382,35 +382,33 @@ int main(int argc, char** argv) {
       const std::vector<rtp::AccessUnit> access_units = autopilot.take_video();
       if (const std::optional<cv::Mat> picture = camera_feed.take(access_units, sender_clock); picture && estimate) {
         const cv::Mat& image = *picture;
-        {
-          // The camera where this drone's own estimate has it, looking where the gimbal was told to.
-          CameraModel model = camera_model;
-          model.width = image.cols;
-          model.height = image.rows;
-          const arsdk::CameraOrientation gimbal = autopilot.camera_orientation().value_or(arsdk::CameraOrientation{});
-          const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
-          const std::optional<ActorRay> found = sight_actor(detector, model, pose, image);
-          sighting.frame_stamp = t;
-          sighting.wall_stamp = msg::wall_seconds();
-          sighting.seen = found.has_value();
-          sighting.ray = found.value_or(ActorRay{});
-          ++frames_seen;
-          frames_with_actor += found ? 1 : 0;
-          if (t + 1e-9 >= next_camera_image) {
-            next_camera_image = t + kCameraImagePeriod;
-            // The ground station's preview: a JPEG of the decoded picture, a few a second.
-            std::vector<std::uint8_t> jpeg;
-            cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
-            if (jpeg.empty() || jpeg.size() > msg::kMaxCameraImageBytes) {
-              rejected.add("camera", fmt::format("a preview of {} bytes, over the {} the camera topic takes", jpeg.size(),
-                                                 msg::kMaxCameraImageBytes));
-            } else {
-              const msg::CameraImage frame{drone, t, std::move(jpeg)};
-              try {
-                camera_images.write(msg::to_message(frame));
-              } catch (const dds::DdsError& e) {  // a preview for the ground station: never worth the flight
-                rejected.add("camera", e.what());
-              }
+        // The camera where this drone's own estimate has it, looking where the gimbal was told to.
+        CameraModel model = camera_model;
+        model.width = image.cols;
+        model.height = image.rows;
+        const arsdk::CameraOrientation gimbal = autopilot.camera_orientation().value_or(arsdk::CameraOrientation{});
+        const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
+        const std::optional<ActorRay> found = sight_actor(detector, model, pose, image);
+        sighting.frame_stamp = t;
+        sighting.wall_stamp = msg::wall_seconds();
+        sighting.seen = found.has_value();
+        sighting.ray = found.value_or(ActorRay{});
+        ++frames_seen;
+        frames_with_actor += found ? 1 : 0;
+        if (t + 1e-9 >= next_camera_image) {
+          next_camera_image = t + kCameraImagePeriod;
+          // The ground station's preview: a JPEG of the decoded picture, a few a second.
+          std::vector<std::uint8_t> jpeg;
+          cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
+          if (jpeg.empty() || jpeg.size() > msg::kMaxCameraImageBytes) {
+            rejected.add("camera", fmt::format("a preview of {} bytes, over the {} the camera topic takes", jpeg.size(),
+                                               msg::kMaxCameraImageBytes));
+          } else {
+            const msg::CameraImage frame{drone, t, std::move(jpeg)};
+            try {
+              camera_images.write(msg::to_message(frame));
+            } catch (const dds::DdsError& e) {  // a preview for the ground station: never worth the flight
+              rejected.add("camera", e.what());
             }
           }
         }
