@@ -58,6 +58,7 @@ int run_video(const BebopOptions& o) {
   if (!o.sdp.empty()) {
     std::ofstream file(o.sdp);
     file << bebop_sdp(config.drone.address, config.video_stream_port);
+    file.close();  // whole on disk before a player is told it is there
     if (!file) throw std::runtime_error("cannot write the SDP file " + o.sdp);
     std::cout << fmt::format("SDP in {}: play it with ffplay -protocol_whitelist file,rtp,udp -i {}", o.sdp, o.sdp)
               << std::endl;
