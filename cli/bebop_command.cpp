@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 
+#include "cinemesh/common/statistics.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 #include "cinemesh/onboard/camera_feed.hpp"
 
@@ -43,15 +44,13 @@ std::string bebop_sdp(const std::string& drone_address, std::uint16_t stream_por
 int run_video(const BebopOptions& o) {
   BebopConfig config = bebop_config_for(o.address);
   const double seconds = o.seconds_given ? o.seconds : 5.0;
-  if (!o.sdp.empty()) {
-    config.receive_video = false;
-    config.video_stream_port = o.stream_port != 0 ? o.stream_port : rtp::kStreamPort;
-    if (config.video_stream_port == 65535) throw std::runtime_error("--stream-port 65535 leaves no port for RTCP");
-    config.video_control_port = static_cast<std::uint16_t>(config.video_stream_port + 1);
-  } else if (o.stream_port != 0) {
-    if (o.stream_port == 65535) throw std::runtime_error("--stream-port 65535 leaves no port for RTCP");
-    config.video_stream_port = o.stream_port;
-    config.video_control_port = static_cast<std::uint16_t>(o.stream_port + 1);
+  config.receive_video = o.sdp.empty();
+  // With --sdp a player binds the ports it reads from the file: ARSDK's by default.
+  const std::uint16_t stream_port = o.stream_port != 0 ? o.stream_port : (o.sdp.empty() ? 0 : rtp::kStreamPort);
+  if (stream_port == 65535) throw std::runtime_error("--stream-port 65535 leaves no port for RTCP");
+  if (stream_port != 0) {
+    config.video_stream_port = stream_port;
+    config.video_control_port = static_cast<std::uint16_t>(stream_port + 1);
   }
   BebopAutopilot autopilot(config);
   autopilot.connect();
@@ -94,10 +93,8 @@ int run_video(const BebopOptions& o) {
   if (!o.sdp.empty()) return 0;  // the player has the stream: nothing came here
   const VideoStatistics v = autopilot.video_statistics();
   const CameraFeedStatistics& f = feed.statistics();
-  const auto median = [](std::vector<double> samples) {
-    if (samples.empty()) return nlohmann::json();
-    std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2), samples.end());
-    return nlohmann::json(samples[samples.size() / 2]);
+  const auto median = [](const std::vector<double>& samples) {
+    return samples.empty() ? nlohmann::json() : nlohmann::json(percentile(samples, 0.5));
   };
   const nlohmann::json summary{{"packets", v.stream.packets},          {"bytes", v.stream.bytes},
                                {"packets_lost", v.stream.lost},        {"packets_late", v.stream.late},

@@ -45,7 +45,6 @@ int run_emulator(const EmulatorOptions& o) {
   const double yaw = std::atan2(scenario.actor.start.y() - hover.y(), scenario.actor.start.x() - hover.x());
   hil::H264EncoderConfig video;
   video.frame_rate = scenario.camera.frame_rate;
-  video.keyframe_interval = static_cast<int>(scenario.camera.frame_rate);
   hil::BebopEmulator emulator(hil::bebop_model_for(scenario.drones.dynamics), hover, yaw, scenario.world.origin, link, video);
   const hil::CameraRenderer renderer(CameraModel{}, scenario.obstacles);
   cv::Mat frame;

@@ -55,10 +55,9 @@ int run_video_bench(bool json, bool quick) {
   // Encode and decode alone, one thread each: H.264 as the Bebop 2, JPEG as the old stream.
   std::vector<double> h264_encode, h264_decode, jpeg_encode, jpeg_decode;
   std::size_t h264_bytes = 0, jpeg_bytes = 0;
+  hil::H264EncoderConfig config;
+  config.frame_rate = frame_rate;
   {
-    hil::H264EncoderConfig config;
-    config.frame_rate = frame_rate;
-    config.keyframe_interval = static_cast<int>(frame_rate);
     hil::H264Encoder encoder(config);
     H264Decoder decoder;
     std::vector<std::uint8_t> jpeg;
@@ -82,9 +81,6 @@ int run_video_bench(bool json, bool quick) {
 
   // The stream in real time over loopback: an emulated Bebop 2 on one thread, the
   // onboard receiver and decoder polling every 2 ms on this one.
-  hil::H264EncoderConfig config;
-  config.frame_rate = frame_rate;
-  config.keyframe_interval = static_cast<int>(frame_rate);
   hil::BebopEmulator drone(hil::BebopModel{}, Vec3::Zero(), 0.0, GeoOrigin{}, {}, config);
   BebopConfig link;
   link.drone = net::Endpoint{"127.0.0.1", drone.discovery_port()};

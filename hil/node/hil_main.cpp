@@ -105,10 +105,9 @@ int main(int argc, char** argv) {
 
     std::vector<std::unique_ptr<hil::Airframe>> airframes;
     std::vector<hil::BebopEmulator*> emulators;
-    // The Bebops stream at the scenario's frame rate, an IDR picture every second.
+    // The Bebops stream at the scenario's frame rate.
     hil::H264EncoderConfig video_config;
     video_config.frame_rate = scenario.camera.frame_rate;
-    video_config.keyframe_interval = static_cast<int>(scenario.camera.frame_rate);
     for (int i = 0; i < n; ++i) {
       hil::BebopLinkConfig link;
       link.address = listen;

@@ -11,6 +11,7 @@ extern "C" {
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -52,7 +53,7 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
   c.context->pix_fmt = AV_PIX_FMT_YUV420P;
   c.context->time_base = AVRational{1000, rate};
   c.context->framerate = AVRational{rate, 1000};
-  c.context->gop_size = config_.keyframe_interval;
+  c.context->gop_size = keyframe_interval();
   c.context->max_b_frames = 0;
   c.context->thread_count = 1;
   av_opt_set(c.context->priv_data, "preset", "ultrafast", 0);
@@ -60,8 +61,8 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
   av_opt_set_int(c.context->priv_data, "crf", config_.crf, 0);
   av_opt_set(c.context->priv_data, "forced-idr", "1", 0);
   const std::string params = "scenecut=0:slice-max-size=" + std::to_string(config_.max_slice_bytes) +
-                             ":keyint=" + std::to_string(config_.keyframe_interval) +
-                             ":min-keyint=" + std::to_string(config_.keyframe_interval);
+                             ":keyint=" + std::to_string(keyframe_interval()) +
+                             ":min-keyint=" + std::to_string(keyframe_interval());
   av_opt_set(c.context->priv_data, "x264-params", params.c_str(), 0);
   if (const int error = avcodec_open2(c.context, x264, nullptr); error < 0) {
     throw std::runtime_error("cannot open libx264: " + ffmpeg_error(error));
@@ -78,6 +79,10 @@ H264Encoder::H264Encoder(H264EncoderConfig config) : config_(config), codec_(std
 }
 
 H264Encoder::~H264Encoder() = default;
+
+int H264Encoder::keyframe_interval() const {
+  return std::max(1, static_cast<int>(std::lround(config_.frame_rate * config_.keyframe_period)));
+}
 
 std::vector<std::uint8_t> H264Encoder::encode(const cv::Mat& bgr, bool keyframe) {
   Codec& c = *codec_;

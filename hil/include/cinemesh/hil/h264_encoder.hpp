@@ -19,7 +19,7 @@ struct H264EncoderConfig {
   int width = 856;              ///< The Bebop 2's stream.
   int height = 480;
   double frame_rate = 15.0;     ///< Frames per second (the RTP clock advances by 90000 / rate).
-  int keyframe_interval = 15;   ///< Frames from one IDR picture to the next.
+  double keyframe_period = 1.0; ///< Seconds from one IDR picture to the next (in frames: rounded, at least 1).
   int max_slice_bytes = 1200;   ///< A slice fits one RTP packet with room for its headers.
   int crf = 23;                 ///< libx264's constant rate factor (lower: better, larger).
 };
@@ -37,6 +37,8 @@ class H264Encoder {
   /// Annex-B bytes. @p keyframe forces an IDR picture.
   std::vector<std::uint8_t> encode(const cv::Mat& bgr, bool keyframe = false);
   const H264EncoderConfig& config() const { return config_; }
+  /// Frames from one IDR picture to the next.
+  int keyframe_interval() const;
 
  private:
   struct Codec;
