@@ -19,17 +19,20 @@ install(TARGETS cinemesh RUNTIME DESTINATION bin)
 if(CINEMESH_WITH_BENCH)
   target_sources(cinemesh PRIVATE
     bebop_emulator_command.cpp
+    bench_detection.cpp
     bench_hil.cpp
     bench_local_planner.cpp
     bench_video.cpp
+    detect_command.cpp
     fly_command.cpp
     mesh_network.cpp
     plan_command.cpp
     run_command.cpp)
   target_link_libraries(cinemesh PRIVATE
     cinemesh_planner cinemesh_detection cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner
-    cinemesh_tracker cinemesh_render spdlog::spdlog)
-  target_compile_definitions(cinemesh PRIVATE CINEMESH_WITH_BENCH)
+    cinemesh_tracker cinemesh_render opencv_objdetect opencv_videoio spdlog::spdlog)
+  target_compile_definitions(cinemesh PRIVATE CINEMESH_WITH_BENCH
+                             CINEMESH_VTEST_LABELS="${PROJECT_SOURCE_DIR}/tests/data/vtest-people.json")
 
   # The launcher writes the loopback (or the mesh's) DDS configuration into every run's folder.
   file(READ ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml CINEMESH_DDS_XML)

@@ -64,9 +64,7 @@ int run_emulator(const EmulatorOptions& o) {
       next_frame += 1.0 / scenario.camera.frame_rate;
       const hil::BebopState s = emulator.state();
       hil::DynamicScene scene;
-      scene.actor_base = actor.state_at(t).position - Vec3(0, 0, scenario.actor.height / 2.0);
-      scene.actor_height = scenario.actor.height;
-      scene.actor_radius = scenario.actor.radius;
+      scene.actor = hil::person_pose(actor.state_at(t), scenario.actor.height, t, 0);
       renderer.render(CameraPose{s.position, s.yaw, s.camera_tilt, s.camera_pan}, scene, frame);
       emulator.camera_frame(frame);  // streamed only while a controller asks for it
     }

@@ -62,7 +62,18 @@ Runner add_bench_command(CLI::App& app) {
                "over loopback");
   video_bench->add_flag("--json", video->json, "Print the results as JSON on stdout");
   video_bench->add_flag("--quick", video->quick, "3 s of stream instead of 30 (a smoke run, not for figures)");
-  return [local, hil, video, planner, hil_bench, video_bench]() {
+  auto detection = std::make_shared<DetectionBenchOptions>();
+  CLI::App* detection_bench = bench->add_subcommand(
+      "detection", "The person detector on labelled real footage (OpenCV's vtest.avi) against plain full-frame HOG, "
+                   "and the actor tracked on the bench's 856 x 480 camera");
+  detection_bench->add_flag("--json", detection->json, "Print the results as JSON on stdout");
+  detection_bench->add_flag("--quick", detection->quick, "10 labelled frames of the clip (a smoke run, not for figures)");
+  detection_bench->add_option("--detector", detection->detector, "hog, haar[:CASCADE.xml] or onnx:NETWORK.onnx[@SIZE]")
+      ->capture_default_str();
+  detection_bench->add_option("--labels", detection->labels, "The labels (default: the shipped vtest-people.json)");
+  detection_bench->add_option("--video", detection->video, "The clip (default: the labels' source)");
+  return [local, hil, video, detection, planner, hil_bench, video_bench, detection_bench]() {
+    if (detection_bench->parsed()) return run_detection_bench(*detection);
     if (planner->parsed()) return exec_planner_bench(planner->remaining());
     if (hil_bench->parsed()) return run_hil_bench(hil->json, hil->quick);
     if (video_bench->parsed()) return run_video_bench(video->json, video->quick);

@@ -1,13 +1,12 @@
 // `cinemesh bench hil`: how fast the HIL bench flies the whole stack in lock-step,
 // geometry only, with the cameras rendered at 15 frames per simulated second, and
-// with every camera's video written too; plus the renderer's and the actor
-// detector's time per frame (against the colour threshold alone, its floor).
+// with every camera's video written too; plus the renderer's time per frame
+// (`cinemesh bench detection` times the person tracker).
 
 #include "commands.hpp"
 #include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/hil/in_process_flight.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -62,46 +61,29 @@ int run_hil_bench(bool json, bool quick) {
   // The renderer alone: one camera's frame of the street from the drones' typical viewpoints.
   const hil::CameraRenderer renderer(CameraModel{}, scenario.obstacles);
   hil::DynamicScene scene;
-  scene.actor_base = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
+  scene.actor.feet = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
   scene.drones = {Vec3(0, 6, 3), Vec3(6, 0, 3)};
-  cv::Mat image, mask;
-  std::vector<double> frame_ms, detect_ms, threshold_ms;
-  const DetectorConfig detection;
-  const ActorDetector detector(detection);
-  const cv::Scalar tolerance = cv::Scalar::all(detection.tolerance);
-  int detections = 0;
+  cv::Mat image;
+  std::vector<double> frame_ms;
   const int frames = quick ? 50 : 500;
   for (int k = 0; k < frames; ++k) {
     const double angle = 2.0 * std::numbers::pi * k / frames;
-    const Vec3 position = scene.actor_base + Vec3(6.0 * std::cos(angle), 6.0 * std::sin(angle), 3.0);
-    auto start = Clock::now();
+    const Vec3 position = scene.actor.feet + Vec3(6.0 * std::cos(angle), 6.0 * std::sin(angle), 3.0);
+    const auto start = Clock::now();
     renderer.render(CameraPose{position, angle + std::numbers::pi, deg_to_rad(-20.0), 0.0}, scene, image);
     frame_ms.push_back(milliseconds_since(start));
-    // Detection, against its floor: the colour threshold alone over the same frame.
-    start = Clock::now();
-    detections += detector.detect(image).has_value() ? 1 : 0;
-    detect_ms.push_back(milliseconds_since(start));
-    start = Clock::now();
-    cv::inRange(image, detection.actor_bgr - tolerance, detection.actor_bgr + tolerance, mask);
-    threshold_ms.push_back(milliseconds_since(start));
   }
   const auto summary = [&](const std::vector<double>& ms) {
     return nlohmann::json{{"median", percentile(ms, 0.5)}, {"p99", percentile(ms, 0.99)}, {"frames", frames}};
   };
   if (json) {
     std::cout << nlohmann::json{{"scenario", "suburban"}, {"drones", 3},          {"duration_s", duration},
-                                {"runs", runs},           {"render_ms", summary(frame_ms)}, {"detect_ms", summary(detect_ms)},
-                                {"threshold_ms", summary(threshold_ms)}, {"detections", detections}}
+                                {"runs", runs},           {"render_ms", summary(frame_ms)}}
                      .dump(2)
               << std::endl;
   } else {
-    for (const auto& [label, ms] : {std::pair{"renderer", &frame_ms}, std::pair{"actor detection", &detect_ms},
-                                    std::pair{"colour threshold alone", &threshold_ms}}) {
-      std::cout << fmt::format("{}: {:.3f} ms per {}x{} frame (median, p99 {:.3f}) over {} frames\n", label,
-                               percentile(*ms, 0.5), renderer.model().width, renderer.model().height,
-                               percentile(*ms, 0.99), frames);
-    }
-    std::cout << fmt::format("actor detected in {} of {} frames\n", detections, frames);
+    std::cout << fmt::format("renderer: {:.3f} ms per {}x{} frame (median, p99 {:.3f}) over {} frames\n", percentile(frame_ms, 0.5),
+                             renderer.model().width, renderer.model().height, percentile(frame_ms, 0.99), frames);
   }
   return 0;
 }

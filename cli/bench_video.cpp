@@ -29,8 +29,8 @@ std::vector<cv::Mat> orbit_frames(int count, double frame_rate) {
   const Scenario scenario = load_scenario(resolve_scenario("suburban"));
   const hil::CameraRenderer renderer(CameraModel{}, scenario.obstacles);
   hil::DynamicScene scene;
-  scene.actor_base = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
-  const Vec3 middle = scene.actor_base + Vec3(0, 0, 0.9);
+  scene.actor.feet = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
+  const Vec3 middle = scene.actor.feet + Vec3(0, 0, 0.9);
   std::vector<cv::Mat> frames(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     const double bearing = 0.3 * k / frame_rate;

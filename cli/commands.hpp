@@ -38,6 +38,21 @@ int run_hil_bench(bool json, bool quick);
 /// stream's latency over loopback in real time.
 int run_video_bench(bool json, bool quick);
 
+/// What `cinemesh bench detection` runs.
+struct DetectionBenchOptions {
+  bool json = false;
+  bool quick = false;               ///< 10 labelled frames from the tracked person's first.
+  std::string detector = "hog";     ///< cinemesh's detector (--detector).
+  std::filesystem::path labels;     ///< Empty: the shipped vtest-people.json.
+  std::filesystem::path video;      ///< Empty: the labels' source.
+};
+/// `cinemesh bench detection`: the person detector and tracker on labelled real footage
+/// (vtest.avi) against plain full-frame HOG, and her tracked on the bench's camera.
+int run_detection_bench(const DetectionBenchOptions& options);
+
+/// `cinemesh detect VIDEO|IMAGE...`: every person's box and score per frame, as JSON lines.
+Runner add_detect_command(CLI::App& app);
+
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 

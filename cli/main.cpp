@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
                                               {"mission", cli::add_mission_command(app)}};
 #ifdef CINEMESH_WITH_BENCH
   commands.emplace("bebop-emulator", cli::add_bebop_emulator_command(app));
+  commands.emplace("detect", cli::add_detect_command(app));
   commands.emplace("plan", cli::add_plan_command(app));
   commands.emplace("fly", cli::add_fly_command(app));
   commands.emplace("run", cli::add_run_command(app));

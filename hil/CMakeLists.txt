@@ -7,7 +7,7 @@ target_link_libraries(cinemesh_bebop_link
 
 # cinemesh_hil: the HIL bench (Bebop emulator, world, cameras, metrics).
 add_library(cinemesh_hil src/bebop_emulator.cpp src/bench.cpp src/camera_renderer.cpp src/film.cpp src/forecast_judge.cpp
-                        src/ground_truth.cpp src/h264_encoder.cpp)
+                        src/ground_truth.cpp src/h264_encoder.cpp src/person_figure.cpp)
 target_include_directories(cinemesh_hil PUBLIC include)
 target_link_libraries(cinemesh_hil
   PUBLIC cinemesh_bebop_link cinemesh_rtp cinemesh_camera cinemesh_common cinemesh_detection cinemesh_director cinemesh_fusion opencv_core opencv_videoio nlohmann_json::nlohmann_json

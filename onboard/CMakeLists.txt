@@ -36,10 +36,12 @@ endif()
 
 # The detector (OpenCV) and the node: not in the libraries-only build.
 if(CINEMESH_WITH_NODES)
-  # cinemesh_detection: the actor in a camera frame (OpenCV).
-  add_library(cinemesh_detection src/actor_detector.cpp)
+  # cinemesh_detection: people in a camera frame (HOG, Haar or an ONNX network), tracked
+  # from frame to frame, the actor among them, and the scoring of a detector against labels.
+  add_library(cinemesh_detection src/person_detector.cpp src/person_tracker.cpp src/detection_score.cpp)
   target_include_directories(cinemesh_detection PUBLIC include)
-  target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core PRIVATE opencv_imgproc cinemesh_warnings)
+  target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core
+                        PRIVATE opencv_imgproc opencv_objdetect opencv_dnn Threads::Threads cinemesh_warnings)
 
   # cinemesh_video: H.264 access units to BGR images (libavcodec, libswscale) and the camera feed perception takes.
   add_library(cinemesh_video src/camera_feed.cpp src/h264_decoder.cpp)

@@ -22,6 +22,10 @@ add_executable(detection_tests detection_test.cpp)
 target_link_libraries(detection_tests PRIVATE cinemesh_video cinemesh_detection cinemesh_hil cinemesh_hil_flight GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(detection_tests)
 
+add_executable(person_detector_tests person_detector_test.cpp)
+target_link_libraries(person_detector_tests PRIVATE cinemesh_detection opencv_imgproc GTest::gtest_main cinemesh_warnings)
+gtest_discover_tests(person_detector_tests)
+
 # The Bebop 2's video path: H.264 over RTP from the emulator's encoder to the onboard decoder.
 add_executable(video_tests video_test.cpp)
 target_link_libraries(video_tests PRIVATE cinemesh_autopilot cinemesh_video cinemesh_detection cinemesh_hil opencv_imgproc fmt::fmt

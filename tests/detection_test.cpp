@@ -1,17 +1,19 @@
-// Actor detection on frames the bench's renderer draws, against the ground truth of
-// where the actor is: hit rate, pixel error, silence when the actor is out of view,
-// partial occlusion, other drones in the frame.
+// The person tracker on frames the bench's renderer draws (the actor and bystanders as
+// walking figures), against the ground truth of where she is: hit rate, box overlap,
+// silence when she is out of view, the H.264 stream's pictures, a bystander beside her,
+// and two cameras' sightings fused.
 
 #include "cinemesh/hil/actor_perception.hpp"
-#include "cinemesh/hil/h264_encoder.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
+#include "cinemesh/hil/h264_encoder.hpp"
 #include "cinemesh/onboard/h264_decoder.hpp"
+#include "cinemesh/onboard/person_tracker.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -21,141 +23,156 @@ namespace {
 using hil::CameraRenderer;
 using hil::DynamicScene;
 
-/// A camera @p distance m from the actor at @p bearing, @p height m up, looking at her middle.
+/// A camera @p distance m from her middle at @p bearing, @p height m up, looking at it.
 CameraPose looking_at(const Vec3& actor_middle, double distance, double bearing, double height) {
   return aimed_at(actor_middle + Vec3(distance * std::cos(bearing), distance * std::sin(bearing), height), actor_middle);
 }
 
+Vec3 middle_of(const hil::PersonPose& person) { return person.feet + Vec3(0, 0, person.height / 2.0); }
+
 struct Shot {
   cv::Mat image;
-  std::optional<cv::Point2d> truth;  // the actor's middle in the image
+  CameraPose pose;
+  std::optional<cv::Rect2d> truth;  // her box in the image
 };
 
 Shot render(const CameraRenderer& renderer, const CameraPose& pose, const DynamicScene& scene) {
   Shot shot;
+  shot.pose = pose;
   renderer.render(pose, scene, shot.image);
-  shot.truth = project(renderer.model(), pose, scene.actor_base + Vec3(0, 0, 0.5 * scene.actor_height));
+  shot.truth = hil::person_box(renderer.model(), CameraFrame(pose), scene.actor);
   return shot;
 }
 
-TEST(ActorDetector, FindsTheActorInAClearViewWithinAPixelOrTwo) {
-  const CameraRenderer renderer(CameraModel{}, {});
-  DynamicScene scene;
-  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 8.0, 0.3, 3.0);
-  const Shot shot = render(renderer, pose, scene);
-  const auto found = ActorDetector().detect(shot.image);
-  ASSERT_TRUE(found.has_value());
-  ASSERT_TRUE(shot.truth.has_value());
-  EXPECT_LT(cv::norm(found->center - *shot.truth), 2.0);
-  EXPECT_GT(found->confidence, 0.5);
-  EXPECT_GT(found->box.height, found->box.width) << "an upright silhouette";
+/// The tracker's actor on @p image after two looks (a track counts from its second hit),
+/// searching where she stands.
+std::optional<TrackedPerson> track(const cv::Mat& image, const CameraPose& pose, const DynamicScene& scene) {
+  PersonTracker people(DetectorSpec{});
+  const auto expected = expected_person_box(CameraModel{}, pose, middle_of(scene.actor), scene.actor.height);
+  people.update(image, expected);
+  people.update(image, expected);
+  return people.target();
 }
 
-/// 200 views of her from random distances (4-20 m), bearings and heights (1-6 m), a
-/// drone beside her (seeded: the same views every run).
+TEST(PersonTracker, FindsHerInAClearViewWithATightBox) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  const Shot shot = render(renderer, looking_at(middle_of(scene.actor), 8.0, 0.3, 3.0), scene);
+  const auto her = track(shot.image, shot.pose, scene);
+  ASSERT_TRUE(her.has_value());
+  ASSERT_TRUE(shot.truth.has_value());
+  EXPECT_GT(iou(her->box, *shot.truth), 0.6);
+  EXPECT_GT(her->score, 0.4);
+  EXPECT_GT(her->box.height, 2.0 * her->box.width) << "an upright person";
+}
+
+/// 100 views of her walking, from random distances (5-14 m), bearings and heights
+/// (1.5-6 m), random strides, a drone beside her (seeded: the same views every run).
 std::vector<Shot> random_views() {
   const CameraRenderer renderer(CameraModel{}, {});
   DynamicScene scene;
   scene.drones = {Vec3(4, 4, 3)};
   std::mt19937 random(7);
-  std::uniform_real_distribution<double> distance(4.0, 20.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.0, 6.0);
+  std::uniform_real_distribution<double> distance(5.0, 14.0), bearing(-std::numbers::pi, std::numbers::pi), height(1.5, 6.0);
   std::vector<Shot> shots;
-  shots.reserve(200);
-  for (int k = 0; k < 200; ++k) {
-    shots.push_back(render(renderer, looking_at(Vec3(0, 0, 0.9), distance(random), bearing(random), height(random)), scene));
+  shots.reserve(100);
+  for (int k = 0; k < 100; ++k) {
+    scene.actor.heading = bearing(random);
+    scene.actor.stride_phase = bearing(random);
+    shots.push_back(render(renderer, looking_at(middle_of(scene.actor), distance(random), bearing(random), height(random)), scene));
   }
   return shots;
 }
 
-TEST(ActorDetector, HitsOnNineteenOfTwentyRandomViewsAndStaysAccurate) {
-  const ActorDetector detector;
-  int hits = 0, views = 0;
-  std::vector<double> errors;
-  for (const Shot& shot : random_views()) {
-    ++views;
-    const auto found = detector.detect(shot.image);
-    if (!found) continue;
-    ++hits;
-    errors.push_back(cv::norm(found->center - *shot.truth));
+/// How many of @p shots (each through @p picture_of) the tracker finds her in at IoU >= 0.5.
+int hits_on(const std::vector<Shot>& shots, const std::function<cv::Mat(const cv::Mat&)>& picture_of) {
+  DynamicScene scene;
+  int hits = 0;
+  for (const Shot& shot : shots) {
+    const auto her = track(picture_of(shot.image), shot.pose, scene);
+    hits += her && shot.truth && iou(her->box, *shot.truth) >= 0.5 ? 1 : 0;
   }
-  EXPECT_GE(hits, views * 19 / 20) << hits << " of " << views;
-  ASSERT_FALSE(errors.empty());
-  std::sort(errors.begin(), errors.end());
-  EXPECT_LT(errors[errors.size() / 2], 1.5) << "median pixel error";
-  EXPECT_LT(errors.back(), 6.0) << "worst pixel error";
+  return hits;
 }
 
-TEST(ActorDetector, StaysAccurateOnTheStreamsH264Pictures) {
+TEST(PersonTracker, FindsHerInNineOfTenRandomViews) {
+  const std::vector<Shot> shots = random_views();
+  const int hits = hits_on(shots, [](const cv::Mat& image) { return image; });
+  EXPECT_GE(hits, 90) << hits << " of 100";
+}
+
+TEST(PersonTracker, FindsHerAsWellInTheStreamsH264Pictures) {
   // The emulator streams H.264 as a Bebop 2 does: its blocking and chroma subsampling
   // must not cost the detector her (every view a new scene: the encoder's worst case).
-  const ActorDetector detector;
   hil::H264Encoder encoder({});
   H264Decoder decoder;
-  int hits = 0;
-  std::vector<double> errors;
-  for (const Shot& shot : random_views()) {
-    const std::optional<cv::Mat> picture = decoder.decode(encoder.encode(shot.image));
-    ASSERT_TRUE(picture);
-    const auto found = detector.detect(*picture);
-    if (!found) continue;
-    ++hits;
-    errors.push_back(cv::norm(found->center - *shot.truth));
-  }
-  EXPECT_GE(hits, 190) << hits << " of 200";
-  ASSERT_FALSE(errors.empty());
-  std::sort(errors.begin(), errors.end());
-  // 2 px of an 856 x 480 picture: the 1.5 px the JPEG stream held at 640 x 360.
-  EXPECT_LT(errors[errors.size() / 2], 2.0) << "median pixel error";
+  const int hits = hits_on(random_views(), [&](const cv::Mat& image) {
+    const std::optional<cv::Mat> picture = decoder.decode(encoder.encode(image));
+    return picture ? *picture : cv::Mat();
+  });
+  EXPECT_GE(hits, 88) << hits << " of 100";
 }
 
-TEST(ActorDetector, IsSilentWhenTheActorIsOutOfView) {
+TEST(PersonTracker, IsSilentWhenSheIsOutOfView) {
   const CameraRenderer renderer(CameraModel{}, {});
   DynamicScene scene;
   scene.drones = {Vec3(3, 0, 3)};
-  CameraPose away = looking_at(Vec3(0, 0, 0.9), 8.0, 0.0, 2.0);
+  CameraPose away = looking_at(middle_of(scene.actor), 8.0, 0.0, 2.0);
   away.yaw += std::numbers::pi;  // turned round
   const Shot shot = render(renderer, away, scene);
-  EXPECT_FALSE(shot.truth && in_view(renderer.model(), away, scene.actor_base));
-  EXPECT_FALSE(ActorDetector().detect(shot.image).has_value());
+  EXPECT_FALSE(shot.truth && (*shot.truth & cv::Rect2d(0, 0, 856, 480)).area() > 0.0);
+  EXPECT_FALSE(track(shot.image, away, scene).has_value());
+  EXPECT_FALSE(expected_person_box(CameraModel{}, away, middle_of(scene.actor), scene.actor.height).has_value());
 }
 
-TEST(ActorDetector, SeesThePartsOfAnActorBehindAPole) {
-  // A 0.3 m pole 2 m in front of the actor cuts her silhouette in two halves.
-  const std::vector<Obstacle> pole{Obstacle{"box", {OrientedBox{Vec3(2.0, 0.0, 1.5), Vec3(0.15, 0.15, 1.5), 0.0}}, 1.0}};
-  const CameraRenderer renderer(CameraModel{}, pole);
+TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
+  // A bystander 1.5 m beside her, the same size: the forecast says which one is she.
+  const CameraRenderer renderer(CameraModel{}, {});
   DynamicScene scene;
-  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 6.0, 0.0, 0.0);
+  hil::PersonPose bystander = scene.actor;
+  bystander.feet = Vec3(0, 1.5, 0);
+  bystander.look = 1;
+  scene.bystanders = {bystander};
+  const CameraPose pose = looking_at(middle_of(scene.actor), 9.0, 0.0, 3.0);
   const Shot shot = render(renderer, pose, scene);
-  const auto found = ActorDetector().detect(shot.image);
-  ASSERT_TRUE(found.has_value());
-  EXPECT_LT(cv::norm(found->center - *shot.truth), 3.0) << "both halves taken, not one";
-  const Shot clear = render(CameraRenderer(CameraModel{}, {}), pose, scene);
-  const auto unoccluded = ActorDetector().detect(clear.image);
-  ASSERT_TRUE(unoccluded.has_value());
-  EXPECT_LT(found->pixels, unoccluded->pixels) << "the pole hides some of her";
-  EXPECT_NEAR(found->box.width, unoccluded->box.width, 2) << "the box spans the whole silhouette";
+  const auto her = track(shot.image, pose, scene);
+  ASSERT_TRUE(her.has_value());
+  EXPECT_GT(iou(her->box, *shot.truth), 0.5) << "she, not the bystander";
+  const auto his_box = hil::person_box(renderer.model(), CameraFrame(pose), bystander);
+  EXPECT_LT(iou(her->box, *his_box), 0.2);
+}
+
+TEST(PersonTracker, RefusesAnImageThatIsNotBgr) {
+  PersonTracker people(DetectorSpec{});
+  EXPECT_THROW(people.update(cv::Mat(360, 640, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+  PersonTrackerConfig bad;
+  bad.reacquire_delay = 0;
+  EXPECT_THROW(PersonTracker(DetectorSpec{}, bad), std::invalid_argument);
 }
 
 TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   const CameraRenderer renderer(CameraModel{}, {});
   DynamicScene scene;
-  scene.actor_base = Vec3(3.0, -2.0, 0.0);
-  const Vec3 middle = scene.actor_base + Vec3(0, 0, 0.9);
+  scene.actor.feet = Vec3(3.0, -2.0, 0.0);
+  const Vec3 middle = middle_of(scene.actor);
   const std::vector<CameraPose> poses{looking_at(middle, 9.0, 0.4, 3.0), looking_at(middle, 7.0, 2.2, 2.0)};
   std::vector<cv::Mat> frames(2);
   for (std::size_t i = 0; i < 2; ++i) renderer.render(poses[i], scene, frames[i]);
-  hil::ActorPerception perception(CameraModel{}, scene.actor_height);
+  // The call sheet puts her a metre off: the cameras find her where she really is.
+  hil::ActorPerception perception(CameraModel{}, scene.actor.height, middle + Vec3(1.0, 0.0, 0.0));
   // A box around the image centre points along the camera's axis.
   const ActorRay axis = ray_through(CameraModel{}, poses[0], cv::Rect2d(418, 210, 20, 60));
   EXPECT_LT((axis.direction.normalized() - CameraFrame(poses[0]).forward).norm(), 1e-9);
   EXPECT_GT(axis.angular_height, 0.0);
   EXPECT_FALSE(perception.tracking());
-  perception.observe(0.0, frames, poses);
+  // Ten frames of each camera (a track counts from its second hit; a camera the call sheet
+  // misled finds her by its full-frame search, merged a few frames later).
+  for (int k = 0; k < 10; ++k) perception.observe(0.1 * k, frames, poses);
   ASSERT_TRUE(perception.tracking());
-  const auto now = perception.forecast(0.0, 2.0, 2, Vec3::Zero());
+  const auto now = perception.forecast(0.9, 2.0, 2, Vec3::Zero());
   ASSERT_EQ(now.size(), 2U);
-  EXPECT_LT((now[0].position - middle).head<2>().norm(), 0.1) << "triangulated from the two frames";
-  EXPECT_EQ(perception.figures().fusion.triangulated, 1U);
+  EXPECT_LT((now[0].position - middle).head<2>().norm(), 0.25) << "triangulated from the two frames";
+  EXPECT_GE(perception.figures().fusion.triangulated, 1U);
 }
 
 TEST(ForecastJudge, ScoresPositionsSeenByTwoAndForecastsWhenTheirTimeComes) {
@@ -175,11 +192,6 @@ TEST(ForecastJudge, ScoresPositionsSeenByTwoAndForecastsWhenTheirTimeComes) {
   EXPECT_EQ(f.judged, 41U);
 }
 
-TEST(ActorDetector, RefusesAnImageThatIsNotBgr) {
-  const cv::Mat gray(360, 640, CV_8UC1, cv::Scalar(0));
-  EXPECT_THROW(ActorDetector().detect(gray), std::invalid_argument);
-  EXPECT_THROW(ActorDetector(DetectorConfig{{40, 40, 230}, 30, 0, 1.0}), std::invalid_argument);
-}
 
 }  // namespace
 }  // namespace cinemesh

@@ -9,7 +9,7 @@
 #include "cinemesh/hil/bebop_emulator.hpp"
 #include "cinemesh/hil/camera_renderer.hpp"
 #include "cinemesh/hil/h264_encoder.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
+#include "cinemesh/onboard/person_detector.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 #include "cinemesh/onboard/camera_feed.hpp"
 #include "cinemesh/onboard/h264_decoder.hpp"
@@ -38,11 +38,11 @@ std::vector<cv::Mat> suburban_frames(int count, CameraModel model = {}) {
   const Scenario scenario = load_scenario(CINEMESH_SCENARIO_DIR "/suburban.yaml");
   const hil::CameraRenderer renderer(model, scenario.obstacles);
   hil::DynamicScene scene;
-  scene.actor_base = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
+  scene.actor.feet = Vec3(scenario.actor.start.x(), scenario.actor.start.y(), 0.0);
   std::vector<cv::Mat> frames(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     const double bearing = 0.02 * k;  // about 2.4 m/s of camera motion at 15 fps
-    const Vec3 middle = scene.actor_base + Vec3(0, 0, 0.9);
+    const Vec3 middle = scene.actor.feet + Vec3(0, 0, 0.9);
     renderer.render(aimed_at(middle + Vec3(8 * std::cos(bearing), 8 * std::sin(bearing), 3.0), middle), scene,
                     frames[static_cast<std::size_t>(k)]);
   }
@@ -74,7 +74,9 @@ TEST(H264, RenderedFramesComeBackAt856x480WithTheActorWhereSheWas) {
   const std::vector<Datagrams> stream = stream_of(frames);
   rtp::H264Depacketizer depacketizer;
   H264Decoder decoder;
-  const ActorDetector detector;
+  // She is 100-120 px tall from 8 m: the detector looks for that much, on every third frame.
+  const std::unique_ptr<PersonDetector> detector = make_person_detector(DetectorSpec{});
+  const HeightRange her_size{80.0, 160.0, 1.2};
   std::size_t decoded = 0, seen = 0;
   for (std::size_t k = 0; k < stream.size(); ++k) {
     for (const auto& datagram : stream[k]) {
@@ -90,15 +92,16 @@ TEST(H264, RenderedFramesComeBackAt856x480WithTheActorWhereSheWas) {
     ASSERT_EQ(picture->cols, 856);
     ASSERT_EQ(picture->rows, 480);
     EXPECT_GT(psnr(*picture, frames[k]), 30.0) << k;
-    const auto sent = detector.detect(frames[k]), received = detector.detect(*picture);
     ++decoded;
-    ASSERT_EQ(sent.has_value(), received.has_value()) << k;
-    if (!sent) continue;  // a house hides her from part of the circle
-    EXPECT_LT(cv::norm(sent->center - received->center), 1.0) << k;
+    if (k % 3 != 0) continue;
+    const std::vector<PersonBox> sent = detector->detect(frames[k], her_size), received = detector->detect(*picture, her_size);
+    if (sent.empty()) continue;  // a house hides her from part of the circle
+    ASSERT_FALSE(received.empty()) << k;
+    EXPECT_GT(iou(sent.front().box, received.front().box), 0.8) << k;
     ++seen;
   }
   EXPECT_EQ(decoded, 30U);
-  EXPECT_GE(seen, 10U);
+  EXPECT_GE(seen, 4U);
   EXPECT_EQ(depacketizer.statistics().lost, 0U);
 }
 

@@ -393,6 +393,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   for (YamlFields& o : top.list_of_mappings("obstacles")) scenario.obstacles.push_back(read_obstacle(o));
   if (!top.has("actor")) top.fail("actor", "required key is missing (start and path or erratic)");
   scenario.actor = read_actor(top.mapping("actor"), scenario.world.bounds);
+  for (YamlFields& b : top.list_of_mappings("bystanders")) scenario.bystanders.push_back(read_actor(b, scenario.world.bounds));
   {
     YamlFields d = top.mapping("drones");
     scenario.drones.count = d.integer("count", scenario.drones.count, 1, 16);

@@ -6,19 +6,19 @@
 namespace cinemesh {
 namespace {
 
-/// Where shipped scenarios are: beside an installed executable (bin/../share/cinemesh/scenarios,
-/// as `cmake --install` lays them out), else the source tree's scenarios/.
-std::filesystem::path shipped_scenario_dir() {
+std::filesystem::path shipped_scenario_dir() { return shipped_path("scenarios", CINEMESH_SCENARIO_DIR); }
+
+}  // namespace
+
+std::filesystem::path shipped_path(const std::filesystem::path& installed, const std::filesystem::path& in_source_tree) {
   std::error_code error;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
   if (!error) {
-    std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "cinemesh" / "scenarios";
-    if (std::filesystem::is_directory(installed, error)) return installed;
+    std::filesystem::path beside = exe.parent_path().parent_path() / "share" / "cinemesh" / installed;
+    if (std::filesystem::exists(beside, error)) return beside;
   }
-  return CINEMESH_SCENARIO_DIR;
+  return in_source_tree;
 }
-
-}  // namespace
 
 std::filesystem::path resolve_scenario(const std::string& name_or_path) {
   std::filesystem::path given(name_or_path);

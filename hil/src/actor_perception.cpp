@@ -1,15 +1,20 @@
 #include "cinemesh/hil/actor_perception.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace cinemesh::hil {
-ActorPerception::ActorPerception(CameraModel camera, double actor_height) : camera_(camera), fusion_(actor_height) {}
+ActorPerception::ActorPerception(CameraModel camera, double actor_height, const Vec3& call_sheet, DetectorSpec detector)
+    : camera_(camera), actor_height_(actor_height), call_sheet_(call_sheet), detector_(std::move(detector)), fusion_(actor_height) {}
 
 void ActorPerception::observe(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraPose>& poses) {
   std::vector<ActorRay> rays;
+  const Vec3 middle = fusion_.tracking() ? fusion_.tracker().estimate(t).position : call_sheet_;
   for (std::size_t i = 0; i < frames.size() && i < poses.size(); ++i) {
     if (frames[i].empty()) continue;
-    if (const auto sighting = sight_actor(detector_, camera_, poses[i], frames[i])) rays.push_back(*sighting);
+    while (people_.size() <= i) people_.push_back(std::make_unique<PersonTracker>(detector_));
+    people_[i]->update(frames[i], expected_person_box(camera_, poses[i], middle, actor_height_));
+    if (const auto sighting = actor_ray(*people_[i], camera_, poses[i])) rays.push_back(*sighting);
   }
   fusion_.add(t, rays);
 }

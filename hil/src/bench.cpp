@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 namespace cinemesh::hil {
@@ -105,6 +106,11 @@ Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> ai
     : scenario_(scenario),
       config_(std::move(config)),
       script_(scenario.actor, scenario.duration),
+      bystander_scripts_([&] {
+        std::vector<ActorScript> scripts;
+        for (const ActorSpec& b : scenario.bystanders) scripts.emplace_back(b, scenario.duration);
+        return scripts;
+      }()),
       truth_(scenario.obstacles),
       renderer_(config_.camera, scenario.obstacles),
       airframes_(std::move(airframes)),
@@ -133,6 +139,8 @@ void Bench::start_shoot() {
     film_ = std::make_unique<Film>(config_.video_dir, drone_count(), scenario_.camera.frame_rate,
                                    cv::Size(config_.camera.width, config_.camera.height), scenario_.director);
     film_->pin(pinned_camera_);
+    film_people_.clear();
+    for (int i = 0; i < drone_count(); ++i) film_people_.push_back(std::make_unique<PersonTracker>(DetectorSpec{}));
   }
 }
 
@@ -215,7 +223,13 @@ void Bench::judge_contacts() {
 
 void Bench::shoot_frames() {
   const ActorState actor = this->actor();
-  const Vec3 actor_base = actor.position - Vec3(0, 0, scenario_.actor.height / 2.0);
+  // Everyone in the scene as the cameras draw them: her (look 0), then the bystanders.
+  DynamicScene everyone;
+  everyone.actor = person_pose(actor, scenario_.actor.height, script_time(), 0);
+  for (std::size_t b = 0; b < bystander_scripts_.size(); ++b) {
+    everyone.bystanders.push_back(person_pose(bystander_scripts_[b].state_at(script_time()), scenario_.bystanders[b].height,
+                                            script_time() + 0.37 * static_cast<double>(b + 1), static_cast<int>(b + 1)));
+  }
   std::vector<BebopState> states;
   for (const auto& airframe : airframes_) states.push_back(airframe->state());
   path_times_.push_back(time_);
@@ -225,10 +239,7 @@ void Bench::shoot_frames() {
   for (std::size_t i = 0; i < states.size(); ++i) {
     paths_[i].push_back(states[i].position);
     const CameraPose pose{states[i].position, states[i].yaw, states[i].camera_tilt, states[i].camera_pan};
-    DynamicScene scene;
-    scene.actor_base = actor_base;
-    scene.actor_height = scenario_.actor.height;
-    scene.actor_radius = scenario_.actor.radius;
+    DynamicScene scene = everyone;
     for (std::size_t j = 0; j < states.size(); ++j) {
       if (j != i) scene.drones.push_back(states[j].position);
     }
@@ -252,7 +263,9 @@ void Bench::shoot_frames() {
                                     ? 1.0
                                     : (std::cos(actor.heading) * to_camera.x() + std::sin(actor.heading) * to_camera.y()) /
                                           std::hypot(to_camera.x(), to_camera.y());
-      views.push_back(view_from_frame(static_cast<int>(i), frames_[i], detector_, from_front));
+      PersonTracker& people = *film_people_[i];
+      people.update(frames_[i], expected_person_box(config_.camera, pose, actor.position, scenario_.actor.height));
+      views.push_back(view_from_frame(static_cast<int>(i), frames_[i], people.target(), from_front));
       views.back().clear_ahead_s = std::min(views.back().clear_ahead_s,
                                             foreseen_clear_s(config_.camera, i, states, actor, config_.visible_drone_range));
     }

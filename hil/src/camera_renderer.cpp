@@ -58,6 +58,17 @@ void fill(const CameraModel& model, const std::vector<Vec3>& camera_polygon, con
 
 }  // namespace
 
+PersonPose person_pose(const ActorState& state, double height, double t, int look) {
+  PersonPose pose;
+  pose.feet = state.position - Vec3(0, 0, height / 2.0);
+  pose.heading = state.heading;
+  pose.height = height;
+  pose.stride_phase = 2.0 * std::numbers::pi * t;
+  pose.stride_amplitude = std::clamp(state.velocity.head<2>().norm() / 1.4, 0.0, 1.0);
+  pose.look = look;
+  return pose;
+}
+
 CameraRenderer::Solid CameraRenderer::box_solid(const OrientedBox& box, const cv::Scalar& colour) {
   Solid solid;
   solid.centre = box.center;
@@ -147,6 +158,10 @@ void CameraRenderer::draw_ground(const CameraFrame& frame, cv::Mat& image) const
 }
 
 void CameraRenderer::draw(const Solid& solid, const CameraFrame& frame, cv::Mat& image) const {
+  if (solid.person) {
+    draw_person(model_, frame, *solid.person, image);
+    return;
+  }
   if (solid.sphere) {
     // Its outline: the circle where the lines of sight graze it, filled as a polygon. Off
     // the optical axis a sphere's image is an ellipse, and one beside the camera reaches
@@ -190,8 +205,14 @@ void CameraRenderer::render(const CameraPose& pose, const DynamicScene& scene, c
 
   // Painter's order: far bodies first. The static ones are kept; the moving ones are added per frame.
   std::vector<Solid> moving;
-  moving.push_back(cylinder_solid(VerticalCylinder{scene.actor_base, scene.actor_radius, scene.actor_height}, palette::kActor));
-  moving.back().flat = true;  // one exact colour, for detection
+  const auto add_person = [&](const PersonPose& person) {
+    Solid solid;
+    solid.centre = person.feet + Vec3(0, 0, person.height / 2.0);
+    solid.person = person;
+    moving.push_back(std::move(solid));
+  };
+  add_person(scene.actor);
+  for (const PersonPose& bystander : scene.bystanders) add_person(bystander);
   for (const Vec3& drone : scene.drones) {
     moving.push_back(box_solid(OrientedBox{drone, Vec3(0.18, 0.18, 0.05), 0.0}, palette::kDrone));
     moving.back().flat = true;  // one exact colour: the director measures how much of a frame drones cover

@@ -37,17 +37,17 @@ cv::VideoWriter open_video(const std::filesystem::path& file, double rate, cv::S
 
 }  // namespace
 
-CameraView view_from_frame(int camera, const cv::Mat& frame, const ActorDetector& detector, double from_front) {
+CameraView view_from_frame(int camera, const cv::Mat& frame, const std::optional<TrackedPerson>& actor, double from_front) {
   CameraView view;
   view.camera = camera;
   if (frame.empty()) return view;
-  const std::optional<ActorDetection> actor = detector.detect(frame);
-  view.sees_actor = actor.has_value();
+  const bool seen = actor && actor->misses == 0;
+  view.sees_actor = seen;
   cv::Mat drones;
   cv::inRange(frame, palette::kDrone - cv::Scalar::all(4), palette::kDrone + cv::Scalar::all(4), drones);
   const double drone_share = static_cast<double>(cv::countNonZero(drones)) / static_cast<double>(frame.total());
   const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
-  view.quality = shot_quality(actor ? actor->confidence : 0.0, drone_share, prior_cost);
+  view.quality = shot_quality(seen ? actor->score : 0.0, drone_share, prior_cost);
   if (drone_share > 0.0) view.clear_ahead_s = 0.0;  // spoilt already
   return view;
 }

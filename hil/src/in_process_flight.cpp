@@ -61,9 +61,9 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   const int physics_per_tick = std::max(1, static_cast<int>(std::lround(options.control_period / options.bench.physics_dt)));
   const int ticks_per_plan = std::max(1, static_cast<int>(std::lround(options.plan_period / options.control_period)));
   if (options.perception && !options.bench.render) throw std::invalid_argument("perception needs the cameras rendered");
-  std::optional<ActorPerception> perception;
-  if (options.perception) perception.emplace(options.bench.camera, scenario.actor.height);
   const Vec3 call_sheet = bench.actor().position;  // where the actor stands before the shoot
+  std::optional<ActorPerception> perception;
+  if (options.perception) perception.emplace(options.bench.camera, scenario.actor.height, call_sheet);
   std::uint64_t frames_seen = 0;
   // The actor's forecast for the local planners: from her script, or from perception.
   const auto forecast_trajectory = [&](double script_t) {

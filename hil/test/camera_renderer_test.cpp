@@ -56,7 +56,7 @@ TEST(CameraRenderer, SkyGroundActorAndDepthOrder) {
   const CameraRenderer renderer(model, world);
   const CameraPose pose{Vec3(0, 0, 1.5), 0.0, 0.0, 0.0};
   DynamicScene scene;
-  scene.actor_base = Vec3(10, 0, 0);
+  scene.actor.feet = Vec3(10, 0, 0);
   cv::Mat image;
   renderer.render(pose, scene, image);
   ASSERT_EQ(image.cols, 856);
@@ -65,35 +65,39 @@ TEST(CameraRenderer, SkyGroundActorAndDepthOrder) {
   // Straight down below the horizon, far from the box: ground (or a grid line).
   const cv::Vec3b ground = image.at<cv::Vec3b>(470, 5);
   EXPECT_GT(ground[1], ground[0]) << "ground is green";
-  // The actor's middle (0.9 m high at 10 m) is at the centre column, in the actor's colour.
-  const auto actor = project(model, pose, Vec3(10, 0, 0.9));
-  const cv::Vec3b a = image.at<cv::Vec3b>(static_cast<int>(actor->y), static_cast<int>(actor->x));
-  EXPECT_GT(a[2], 150) << "red channel of the actor";
-  EXPECT_LT(a[1], 80);
   // Beside the actor but on the box: grey.
   const auto box = project(model, pose, Vec3(19.5, 1.5, 3.0));
   const cv::Vec3b b = image.at<cv::Vec3b>(static_cast<int>(box->y), static_cast<int>(box->x));
   EXPECT_NEAR(b[0], b[1], 15) << "grey: channels alike";
   EXPECT_GT(b[0], 70);
 
-  // Move the actor behind the box: it disappears from the image.
-  scene.actor_base = Vec3(30, 0, 0);
+  // She covers her box and nothing else: the frame against one with her behind the camera.
+  DynamicScene nobody = scene;
+  nobody.actor.feet = Vec3(-10, 0, 0);
+  cv::Mat empty, changed;
+  renderer.render(pose, nobody, empty);
+  cv::inRange(image - empty + (empty - image), cv::Scalar::all(1), cv::Scalar::all(255), changed);
+  const auto her = person_box(model, CameraFrame(pose), scene.actor);
+  ASSERT_TRUE(her.has_value());
+  const cv::Rect inside = cv::Rect(*her) & cv::Rect(0, 0, image.cols, image.rows);
+  EXPECT_GT(cv::countNonZero(changed(inside)), inside.area() / 4) << "she fills her box";
+  EXPECT_EQ(cv::countNonZero(changed) - cv::countNonZero(changed(cv::Rect(*her + cv::Size2d(4, 4) - cv::Point2d(2, 2)) &
+                                                                   cv::Rect(0, 0, image.cols, image.rows))),
+            0)
+      << "and nothing outside it (but her anti-aliased edge)";
+  EXPECT_GT(her->height, 2.0 * her->width) << "an upright person";
+
+  // Move the actor behind the box: she disappears from the image.
+  scene.actor.feet = Vec3(30, 0, 0);
   renderer.render(pose, scene, image);
-  int actor_pixels = 0;
-  for (int v = 0; v < image.rows; ++v) {
-    for (int u = 0; u < image.cols; ++u) {
-      const cv::Vec3b p = image.at<cv::Vec3b>(v, u);
-      if (p[2] > 150 && p[1] < 80 && p[0] < 80) ++actor_pixels;
-    }
-  }
-  EXPECT_EQ(actor_pixels, 0) << "hidden behind the box";
+  EXPECT_EQ(cv::norm(image, empty, cv::NORM_INF), 0.0) << "hidden behind the box";
 }
 
 TEST(CameraRenderer, OtherDronesAppearAndAnEmptyViewIsSkyAndGround) {
   const CameraRenderer renderer(CameraModel{}, {});
   const CameraPose pose{Vec3(0, 0, 3), 0.0, 0.0, 0.0};
   DynamicScene scene;
-  scene.actor_base = Vec3(-10, 0, 0);  // behind the camera
+  scene.actor.feet = Vec3(-10, 0, 0);  // behind the camera
   scene.drones.emplace_back(5, 0, 3);
   cv::Mat image;
   renderer.render(pose, scene, image);

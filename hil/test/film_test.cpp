@@ -20,8 +20,9 @@ TEST(Film, CutsTheCamerasIntoVideosASheetAndACsv) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const CameraRenderer renderer(CameraModel{}, {});
-  const ActorDetector detector;
+  PersonTracker front_people(DetectorSpec{}), side_people(DetectorSpec{});
   DynamicScene scene;
+  const Vec3 middle = scene.actor.feet + Vec3(0, 0, scene.actor.height / 2.0);
   const CameraModel model;
   Film film(dir, 2, 10.0, cv::Size(model.width, model.height));
   // Camera 0 films her from the front until it turns away at 12 s; camera 1 from the side.
@@ -32,7 +33,10 @@ TEST(Film, CutsTheCamerasIntoVideosASheetAndACsv) {
     const CameraPose side{Vec3(0, 8, 2), -std::numbers::pi / 2, -0.1, 0.0};
     renderer.render(front, scene, frames[0]);
     renderer.render(side, scene, frames[1]);
-    const std::vector<CameraView> views{view_from_frame(0, frames[0], detector, 1.0), view_from_frame(1, frames[1], detector, 0.0)};
+    front_people.update(frames[0], expected_person_box(model, front, middle, scene.actor.height));
+    side_people.update(frames[1], expected_person_box(model, side, middle, scene.actor.height));
+    const std::vector<CameraView> views{view_from_frame(0, frames[0], front_people.target(), 1.0),
+                                        view_from_frame(1, frames[1], side_people.target(), 0.0)};
     film.add(t, frames, views, {{views[0].sees_actor, false}, {true, false}});
   }
   const FilmFigures figures = film.finish(20.0);
@@ -57,7 +61,8 @@ TEST(Film, CutsTheCamerasIntoVideosASheetAndACsv) {
   EXPECT_EQ(header, "start_s,end_s,camera,score");
   cv::VideoCapture live((dir / "live_cut.mp4").string());
   ASSERT_TRUE(live.isOpened());
-  EXPECT_EQ(static_cast<int>(live.get(cv::CAP_PROP_FRAME_COUNT)), 201);
+  // Live from the second frame on: a camera's track of her counts from its second hit.
+  EXPECT_EQ(static_cast<int>(live.get(cv::CAP_PROP_FRAME_COUNT)), 200);
   EXPECT_EQ(static_cast<int>(live.get(cv::CAP_PROP_FRAME_WIDTH)), model.width);
   const cv::Mat sheet = cv::imread((dir / "shots.png").string());
   EXPECT_EQ(sheet.cols, 4 * model.width / 2) << "four shots a row at half size";
@@ -66,20 +71,27 @@ TEST(Film, CutsTheCamerasIntoVideosASheetAndACsv) {
 
 TEST(Film, ScoresAFrameByTheActorOtherDronesAndTheAngle) {
   const CameraRenderer renderer(CameraModel{}, {});
-  const ActorDetector detector;
   DynamicScene scene;
   cv::Mat frame;
   const CameraPose pose{Vec3(8, 0, 2), std::numbers::pi, -0.1, 0.0};
   renderer.render(pose, scene, frame);
-  const CameraView front = view_from_frame(3, frame, detector, 1.0);
+  TrackedPerson her;  // as the camera's tracker found her in this frame
+  her.box = cv::Rect2d(410, 180, 40, 120);
+  her.score = 0.8;
+  her.hits = 5;
+  const CameraView front = view_from_frame(3, frame, her, 1.0);
   EXPECT_EQ(front.camera, 3);
   EXPECT_TRUE(front.sees_actor);
   EXPECT_GT(front.quality, 0.5);
-  EXPECT_LT(view_from_frame(3, frame, detector, -1.0).quality, front.quality) << "from behind";
+  EXPECT_LT(view_from_frame(3, frame, her, -1.0).quality, front.quality) << "from behind";
+  TrackedPerson lost = her;
+  lost.misses = 1;
+  EXPECT_FALSE(view_from_frame(3, frame, lost, 1.0).sees_actor) << "not found in this very frame";
+  EXPECT_FALSE(view_from_frame(3, frame, std::nullopt, 1.0).sees_actor);
   scene.drones = {Vec3(6.5, 0.3, 2.0)};  // a drone just in front of the camera
   renderer.render(pose, scene, frame);
-  EXPECT_LT(view_from_frame(3, frame, detector, 1.0).quality, 0.5 * front.quality) << "another drone in the shot";
-  EXPECT_FALSE(view_from_frame(3, cv::Mat(), detector, 1.0).sees_actor);
+  EXPECT_LT(view_from_frame(3, frame, her, 1.0).quality, 0.5 * front.quality) << "another drone in the shot";
+  EXPECT_FALSE(view_from_frame(3, cv::Mat(), her, 1.0).sees_actor);
 }
 
 }  // namespace

@@ -13,11 +13,11 @@
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
 #include "cinemesh/onboard/bebop_autopilot.hpp"
 #include "cinemesh/onboard/camera_feed.hpp"
 #include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
+#include "cinemesh/onboard/person_tracker.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -49,10 +49,13 @@ int main(int argc, char** argv) {
   double connect_timeout = 10.0;
   std::string report;
   FailsafeConfig failsafe_config;
+  std::string detector = "hog";
   app.add_option("--drone", drone, "This drone's index in the team")->required()->check(CLI::Range(0, 15));
   app.add_option("--bebop", bebop, "The Bebop's discovery endpoint IPv4[:PORT]")->capture_default_str();
   app.add_option("--connect-timeout", connect_timeout, "Keep trying to reach the Bebop this long [s]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--detector", detector, "The person detector: hog, haar[:CASCADE.xml] or onnx:NETWORK.onnx[@SIZE]")
+      ->capture_default_str();
   app.add_option("--report", report,
                  "Write this drone's latency samples and rejected-sample counts here (JSON) when it ends");
   app.add_option("--plan-loss", failsafe_config.plan_loss_s,
@@ -81,6 +84,9 @@ int main(int argc, char** argv) {
     config.geofence = flight_box(envelope);
     FlightController controller(config, field);
     StateEstimator estimator;
+    // The camera's people, the actor among them: a detector that cannot run stops the node here.
+    PersonTracker people(parse_detector_spec(detector));
+    std::optional<Trajectory> actor_forecast;  // the newest applied, to search where she should be
     Failsafe failsafe(failsafe_config);
     GuardCounts guard_counts;
     double last_plan_t = 0.0, shot_end = 0.0, last_telemetry_t = 0.0;
@@ -147,7 +153,6 @@ int main(int argc, char** argv) {
     msg::Rejections rejected;
     // The camera: the actor in the newest frame the Bebop streamed, sent every tick.
     const CameraModel camera_model;  // the Bebop 2's field of view
-    const ActorDetector detector;
     CameraFeed camera_feed;
     const CameraFeed::SenderClock sender_clock = [&autopilot](std::uint32_t rtp_timestamp) {
       return autopilot.video_sender_wall_seconds(rtp_timestamp);
@@ -352,6 +357,7 @@ int main(int argc, char** argv) {
       if (const auto forecast = pick(forecast_history, wanted_forecast, newest); forecast && forecast->first > applied_forecast) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
+        actor_forecast = forecast->second;
         if (const auto observed = forecast_observed.find(forecast->first);
             observed != forecast_observed.end() && observed->second > 0.0) {
           observation_in_flight = observed->second;
@@ -388,7 +394,10 @@ int main(int argc, char** argv) {
         model.height = image.rows;
         const arsdk::CameraOrientation gimbal = autopilot.camera_orientation().value_or(arsdk::CameraOrientation{});
         const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
-        const std::optional<ActorRay> found = sight_actor(detector, model, pose, image);
+        const std::optional<cv::Rect2d> where_she_should_be =
+            actor_forecast ? expected_person_box(model, pose, actor_forecast->position(t), scenario.actor.height) : std::nullopt;
+        people.update(image, where_she_should_be);
+        const std::optional<ActorRay> found = actor_ray(people, model, pose);
         sighting.frame_stamp = t;
         sighting.wall_stamp = msg::wall_seconds();
         sighting.seen = found.has_value();
@@ -420,7 +429,9 @@ int main(int argc, char** argv) {
         spdlog::info("{}: t {:.2f} s: mission {}", name, t, to_string(*phase));
         if (estimate && (*phase == MissionPhase::Climb || *phase == MissionPhase::TakeOff)) {
           controller.set_shot(Trajectory(t, 1.0, {launch}));
-          controller.set_actor_forecast(Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)}));
+          // The scenario names her: where she starts is where the camera looks for her first.
+          actor_forecast = Trajectory(t, 1.0, {Vec3(scenario.actor.start.x(), scenario.actor.start.y(), scenario.actor.height / 2)});
+          controller.set_actor_forecast(*actor_forecast);
         }
         if (estimate && *phase == MissionPhase::Hold) controller.set_shot(Trajectory(t, 1.0, {estimate->position}));
         // The camera streams from the connection (the preflight looks for her) to the shoot's end.

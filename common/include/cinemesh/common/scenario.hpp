@@ -105,6 +105,9 @@ struct Scenario {
   WorldSpec world;
   std::vector<Obstacle> obstacles;
   ActorSpec actor;
+  /// Other people walking about (scripted like her): the bench renders them; no planner
+  /// knows of them, and the cameras must not take one for her.
+  std::vector<ActorSpec> bystanders;
   DronesSpec drones;
   PlannerConfig planner;
   DirectorConfig director;  ///< The live cut's shot lengths and score time constants.
@@ -119,6 +122,10 @@ Scenario load_scenario(const std::filesystem::path& file);
 /// scenarios are looked up beside an installed executable (bin/../share/cinemesh/scenarios),
 /// else in the source tree. Throws std::runtime_error naming what was looked for.
 std::filesystem::path resolve_scenario(const std::string& name_or_path);
+
+/// A file or folder the project ships: @p installed under share/cinemesh beside an installed
+/// executable (bin/../share/cinemesh, as `cmake --install` lays it out), else @p in_source_tree.
+std::filesystem::path shipped_path(const std::filesystem::path& installed, const std::filesystem::path& in_source_tree);
 
 /// Parses scenario YAML text; @p source names it in errors.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source);

@@ -1,14 +1,16 @@
 #pragma once
 /// @file
-/// The in-process flight's perception: the onboard sighting on each camera's newest
-/// frame and the master's fusion in one place, judged against the bench's ground truth.
+/// The in-process flight's perception: each camera's person tracker on its newest frame
+/// (searching where the fused estimate says she is) and the master's fusion in one
+/// place, judged against the bench's ground truth.
 
 #include "cinemesh/common/actor_script.hpp"
 #include "cinemesh/common/camera.hpp"
 #include "cinemesh/hil/forecast_judge.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
+#include "cinemesh/onboard/person_tracker.hpp"
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -16,7 +18,9 @@ namespace cinemesh::hil {
 
 class ActorPerception {
  public:
-  ActorPerception(CameraModel camera, double actor_height);
+  /// @p call_sheet: her middle where the scenario says she starts (the cameras look for her
+  /// there until the fusion has her).
+  ActorPerception(CameraModel camera, double actor_height, const Vec3& call_sheet, DetectorSpec detector = {});
 
   /// Every camera's newest frame and pose at @p t: sightings, a fix, the tracker.
   void observe(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraPose>& poses);
@@ -31,7 +35,10 @@ class ActorPerception {
 
  private:
   CameraModel camera_;
-  ActorDetector detector_;
+  double actor_height_;
+  Vec3 call_sheet_;
+  DetectorSpec detector_;
+  std::vector<std::unique_ptr<PersonTracker>> people_;  // one per camera, made as cameras come
   ActorFusion fusion_;
   ForecastJudge judge_;
 };

@@ -142,6 +142,7 @@ class Bench {
   const Scenario& scenario_;
   BenchConfig config_;
   ActorScript script_;
+  std::vector<ActorScript> bystander_scripts_;  ///< The scenario's bystanders, walking from the shoot's start.
   GroundTruth truth_;
   CameraRenderer renderer_;
   std::vector<std::unique_ptr<Airframe>> airframes_;
@@ -163,7 +164,8 @@ class Bench {
   double separation_sum_ = 0.0;
   std::uint64_t separation_samples_ = 0;
   std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
-  ActorDetector detector_;       ///< Scores each camera's frame for the director.
+  /// Each camera's people, for the director's score of its frame (made at the shoot's start).
+  std::vector<std::unique_ptr<PersonTracker>> film_people_;
   std::unique_ptr<Film> film_;  ///< From the start of the shoot, when rendering.
   std::optional<int> pinned_camera_;  ///< The operator's, for the film (set at any time).
   std::optional<FilmFigures> film_figures_;

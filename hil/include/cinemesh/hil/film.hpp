@@ -7,7 +7,7 @@
 /// often the live frame really showed the actor and another drone (ground truth).
 
 #include "cinemesh/master/director.hpp"
-#include "cinemesh/onboard/actor_detector.hpp"
+#include "cinemesh/onboard/person_tracker.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
@@ -35,11 +35,12 @@ struct FilmFigures {
 };
 
 /// A camera's view as the director scores it, from its frame alone: the actor as the
-/// detector finds her, the share of the image other drones cover, and the prior
+/// camera's person tracker found her in it (@p actor: nullopt, or not found in this very
+/// frame, when not seen), the share of the image other drones cover, and the prior
 /// (0 seen from the front, 1 from behind: @p from_front is the cosine of the angle
 /// between her heading and the direction from her to the camera). A frame with a drone
 /// in it is clear for 0 s.
-CameraView view_from_frame(int camera, const cv::Mat& frame, const ActorDetector& detector, double from_front);
+CameraView view_from_frame(int camera, const cv::Mat& frame, const std::optional<TrackedPerson>& actor, double from_front);
 
 class Film {
  public:

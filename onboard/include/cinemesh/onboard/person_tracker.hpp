@@ -1,0 +1,137 @@
+#pragma once
+/// @file
+/// Detect-then-track on one camera's frames: each person already seen is searched for
+/// only where she should be now (her last box moved by her image velocity, at the scale
+/// her box has), and the actor also where the master's forecast projects her; a
+/// full-frame search at every scale runs only to (re)acquire, on a thread of its own,
+/// and is merged a fixed number of frames after it started, so that the frames that
+/// follow are not held up and a lock-step flight stays deterministic. People are told
+/// apart by geometry (overlap with where each should be) and appearance (a colour
+/// histogram of the body); the actor is the track the operator selected, or the one the
+/// forecast agrees with.
+
+#include "cinemesh/common/actor_ray.hpp"
+#include "cinemesh/common/camera.hpp"
+#include "cinemesh/onboard/person_detector.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <future>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace cinemesh {
+
+/// How the tracker searches.
+struct PersonTrackerConfig {
+  HeightRange full_frame{48.0, 480.0, 1.2};  ///< The heights a full-frame search looks for [px].
+  /// Frames between full-frame searches while the actor is tracked (0: none then, only to
+  /// reacquire her); with no actor they run back to back.
+  int reacquire_every = 0;
+  int reacquire_delay = 6;     ///< A full-frame search started at frame k is merged at frame k + this.
+  double search_margin = 0.5;  ///< The local search: the predicted box grown by this share of its height on each side.
+  double scale_range = 1.25;   ///< The local search looks for heights within this factor of the box's.
+  double start_score = 0.4;    ///< A weaker detection starts no track.
+  double keep_score = 0.25;    ///< A weaker one does not keep a track going (she was a person a frame ago).
+  int confirm_hits = 2;        ///< Hits before a track counts as a person.
+  int max_misses = 5;          ///< A track not found this many frames running is dropped.
+  int coast_frames = 2;        ///< A person is still reported this many frames after her last hit (at her predicted box).
+  bool auto_target = true;     ///< With no actor selected and no forecast, the strongest person is taken for her.
+};
+
+/// A person followed through the frames.
+struct TrackedPerson {
+  int id = 0;             ///< Unique per tracker, never reused.
+  cv::Rect2d box;         ///< Where she is in the newest frame [px].
+  cv::Point2d velocity;   ///< Of the box's centre [px per frame].
+  double score = 0.0;     ///< Smoothed detector score, 0..1.
+  int hits = 0;           ///< Frames she was found in.
+  int misses = 0;         ///< Frames since she was last found.
+};
+
+/// Figures of a tracker's work.
+struct PersonTrackerStatistics {
+  std::uint64_t frames = 0;
+  std::uint64_t local_searches = 0;
+  std::uint64_t full_searches = 0;   ///< Full-frame searches merged.
+  std::vector<double> full_search_ms;  ///< Each one's duration on its own thread.
+};
+
+/// One camera's people. Not thread-safe (it runs its full-frame searches itself).
+class PersonTracker {
+ public:
+  /// Throws what make_person_detector throws for @p spec.
+  explicit PersonTracker(const DetectorSpec& spec, PersonTrackerConfig config = {});
+  ~PersonTracker();
+  PersonTracker(const PersonTracker&) = delete;
+  PersonTracker& operator=(const PersonTracker&) = delete;
+
+  /// Looks at the next frame (8-bit BGR, every frame the same size). @p expected: where
+  /// the actor should be in it (the forecast projected into this camera), searched too
+  /// and used to tell her from others.
+  void update(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected = std::nullopt);
+  /// The people in the newest frame (tracks confirmed and found at most coast_frames ago).
+  std::vector<TrackedPerson> people() const;
+  /// The actor in the newest frame, when she is one of people().
+  std::optional<TrackedPerson> target() const;
+  /// The operator picks the actor: the person whose box holds @p pixel (the nearest centre
+  /// if several do). False when nobody is there.
+  bool select(const cv::Point2d& pixel);
+  /// The actor is the person in @p box of the newest frame @p bgr: the track overlapping it, or
+  /// a new one started there (a scenario or a label naming her).
+  void select(const cv::Mat& bgr, const cv::Rect2d& box);
+  const PersonTrackerStatistics& statistics() const { return statistics_; }
+
+ private:
+  struct Track {
+    TrackedPerson person;
+    cv::Mat appearance;  // hue-saturation histogram of the body, normalized
+  };
+  struct FullSearch {
+    std::uint64_t merge_at = 0;
+    std::future<std::pair<std::vector<PersonBox>, double>> result;  // boxes, milliseconds
+    std::map<int, cv::Rect2d> boxes_then;                        // the tracks when it started
+  };
+
+  cv::Mat appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const;
+  double similarity(const cv::Mat& a, const cv::Mat& b) const;
+  Track& start_track(const cv::Mat& bgr, const PersonBox& found);
+  void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
+  void merge_full_search(const cv::Mat& bgr);
+  void start_full_search(const cv::Mat& bgr);
+  void choose_target(const std::optional<cv::Rect2d>& expected);
+  Track* find(int id);
+  const Track* find(int id) const;
+  bool reported(const Track& track) const;
+
+  PersonTrackerConfig config_;
+  std::unique_ptr<PersonDetector> detector_;       // the frame path's
+  std::shared_ptr<PersonDetector> full_detector_;  // the full-frame searches' (their own thread)
+  std::vector<Track> tracks_;
+  int next_id_ = 1;
+  std::optional<int> target_;
+  /// The actor's look and where she was, while she is lost: a new track like her takes her place.
+  std::optional<Track> lost_target_;
+  int expected_disagreements_ = 0;  // frames running the forecast has pointed elsewhere than the actor
+  std::optional<FullSearch> full_search_;
+  std::uint64_t frame_ = 0;
+  std::uint64_t last_full_start_ = 0;
+  bool any_full_search_ = false;
+  PersonTrackerStatistics statistics_;
+};
+
+/// Where a person of @p height whose middle is at @p middle appears in the camera (a box
+/// 0.4 of her height wide), or nullopt when she is behind it or her box is out of the image.
+std::optional<cv::Rect2d> expected_person_box(const CameraModel& model, const CameraPose& pose, const Vec3& middle, double height);
+
+/// Sightings below this confidence are not sent.
+inline constexpr double kMinSightingConfidence = 0.2;
+
+/// The actor's ray from the tracker's target in its newest frame, or nullopt (not found in
+/// this very frame, or not sure enough).
+std::optional<ActorRay> actor_ray(const PersonTracker& tracker, const CameraModel& model, const CameraPose& pose);
+
+}  // namespace cinemesh

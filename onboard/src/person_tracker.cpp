@@ -1,0 +1,345 @@
+#include "cinemesh/onboard/person_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+namespace cinemesh {
+namespace {
+
+constexpr double kMatchIou = 0.2;        // a detection this far over a track's predicted box may be her
+constexpr double kAppearanceWeight = 0.5;  // of appearance against overlap when telling people apart
+constexpr double kDuplicateIou = 0.6;    // two tracks this much on top of each other are one person
+constexpr double kSameLook = 0.6;        // appearance similarity for a new track to be the lost actor
+constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
+
+cv::Point2d centre(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
+
+cv::Rect2d moved(const cv::Rect2d& box, const cv::Point2d& by) { return {box.x + by.x, box.y + by.y, box.width, box.height}; }
+
+cv::Rect grown(const cv::Rect2d& box, double margin) {
+  return cv::Rect(cv::Point(static_cast<int>(std::floor(box.x - margin)), static_cast<int>(std::floor(box.y - margin))),
+                  cv::Point(static_cast<int>(std::ceil(box.br().x + margin)), static_cast<int>(std::ceil(box.br().y + margin))));
+}
+
+}  // namespace
+
+PersonTracker::PersonTracker(const DetectorSpec& spec, PersonTrackerConfig config)
+    : config_(config), detector_(make_person_detector(spec)), full_detector_(make_person_detector(spec)) {
+  if (config_.reacquire_every < 0 || config_.reacquire_delay < 1 || config_.confirm_hits < 1 || config_.max_misses < 1 ||
+      config_.coast_frames < 0 || !(config_.search_margin >= 0.0) || !(config_.scale_range >= 1.0) ||
+      !(config_.full_frame.min > 0.0 && config_.full_frame.max >= config_.full_frame.min)) {
+    throw std::invalid_argument("PersonTracker: a tracker configuration out of range");
+  }
+}
+
+PersonTracker::~PersonTracker() {
+  if (full_search_ && full_search_->result.valid()) full_search_->result.wait();
+}
+
+cv::Mat PersonTracker::appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const {
+  // The body without the head and the background beside it: the middle of the box's lower 80 %.
+  const cv::Rect body = cv::Rect(grown(cv::Rect2d(box.x + 0.25 * box.width, box.y + 0.2 * box.height, 0.5 * box.width,
+                                                  0.75 * box.height), 0.0)) &
+                        cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (body.width < 2 || body.height < 2) return {};
+  cv::Mat hsv;
+  cv::cvtColor(bgr(body), hsv, cv::COLOR_BGR2HSV);
+  const int channels[] = {0, 1};
+  const int bins[] = {12, 8};
+  const float hue[] = {0.0F, 180.0F};
+  const float saturation[] = {0.0F, 256.0F};
+  const float* ranges[] = {hue, saturation};
+  cv::Mat histogram;
+  cv::calcHist(&hsv, 1, channels, cv::Mat(), histogram, 2, bins, ranges);
+  cv::normalize(histogram, histogram, 1.0, 0.0, cv::NORM_L1);
+  return histogram;
+}
+
+double PersonTracker::similarity(const cv::Mat& a, const cv::Mat& b) const {
+  if (a.empty() || b.empty()) return 0.5;  // unknown: neither for nor against
+  return 1.0 - cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA);
+}
+
+PersonTracker::Track& PersonTracker::start_track(const cv::Mat& bgr, const PersonBox& found) {
+  Track track;
+  track.person.id = next_id_++;
+  track.person.box = found.box;
+  track.person.score = found.score;
+  track.person.hits = 1;
+  track.appearance = appearance_of(bgr, found.box);
+  tracks_.push_back(std::move(track));
+  return tracks_.back();
+}
+
+PersonTracker::Track* PersonTracker::find(int id) {
+  const auto it = std::find_if(tracks_.begin(), tracks_.end(), [id](const Track& t) { return t.person.id == id; });
+  return it == tracks_.end() ? nullptr : &*it;
+}
+
+const PersonTracker::Track* PersonTracker::find(int id) const { return const_cast<PersonTracker*>(this)->find(id); }
+
+bool PersonTracker::reported(const Track& track) const {
+  return track.person.hits >= config_.confirm_hits && track.person.misses <= config_.coast_frames;
+}
+
+void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected) {
+  // Each track where it should be, at its own scale; the forecast's box too.
+  std::vector<cv::Rect2d> predicted;
+  predicted.reserve(tracks_.size());
+  std::vector<PersonBox> found;
+  const auto search = [&](const cv::Rect2d& box) {
+    const cv::Rect region = grown(box, config_.search_margin * box.height);
+    const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range, 1.1};
+    for (const PersonBox& b : detector_->detect(bgr, region, heights)) {
+      if (b.score >= config_.keep_score) found.push_back(b);
+    }
+    ++statistics_.local_searches;
+  };
+  for (const Track& track : tracks_) {
+    predicted.push_back(moved(track.person.box, track.person.velocity));
+    search(predicted.back());
+  }
+  const bool expected_searched =
+      expected && std::any_of(predicted.begin(), predicted.end(), [&](const cv::Rect2d& p) { return iou(p, *expected) > 0.3; });
+  if (expected && !expected_searched) search(*expected);
+  found = suppress_overlaps(std::move(found), 0.3);
+
+  // Greedy assignment, best pair first: overlap with where she should be, and her look.
+  std::vector<cv::Mat> looks;
+  looks.reserve(found.size());
+  for (const PersonBox& b : found) looks.push_back(appearance_of(bgr, b.box));
+  std::vector<std::tuple<double, std::size_t, std::size_t>> pairs;
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    for (std::size_t d = 0; d < found.size(); ++d) {
+      const double overlap = iou(predicted[t], found[d].box);
+      if (overlap < kMatchIou) continue;
+      pairs.emplace_back(overlap + kAppearanceWeight * similarity(tracks_[t].appearance, looks[d]), t, d);
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+  std::vector<bool> track_taken(tracks_.size(), false), found_taken(found.size(), false);
+  for (const auto& [value, t, d] : pairs) {
+    if (track_taken[t] || found_taken[d]) continue;
+    track_taken[t] = found_taken[d] = true;
+    TrackedPerson& p = tracks_[t].person;
+    const cv::Rect2d& seen = found[d].box;
+    // Smoothed a little: a detector's box jitters by a stride of its window.
+    const cv::Rect2d box(0.7 * seen.x + 0.3 * predicted[t].x, 0.7 * seen.y + 0.3 * predicted[t].y,
+                         0.7 * seen.width + 0.3 * predicted[t].width, 0.7 * seen.height + 0.3 * predicted[t].height);
+    const cv::Point2d step = centre(box) - centre(p.box);
+    p.velocity = p.misses == 0 ? 0.5 * p.velocity + 0.5 * step : step * (1.0 / (p.misses + 1));
+    p.box = box;
+    p.score = 0.7 * p.score + 0.3 * found[d].score;
+    ++p.hits;
+    p.misses = 0;
+    if (!looks[d].empty()) {
+      if (tracks_[t].appearance.empty()) {
+        tracks_[t].appearance = looks[d];
+      } else {
+        tracks_[t].appearance = 0.9 * tracks_[t].appearance + 0.1 * looks[d];
+      }
+    }
+  }
+  for (std::size_t t = 0; t < tracks_.size(); ++t) {
+    if (track_taken[t]) continue;
+    tracks_[t].person.box = predicted[t];
+    ++tracks_[t].person.misses;
+  }
+  // Someone found near a track but not her: a person of her own.
+  for (std::size_t d = 0; d < found.size(); ++d) {
+    if (found_taken[d]) continue;
+    const bool known = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, found[d].box) > 0.3; });
+    if (!known && found[d].score >= config_.start_score) start_track(bgr, found[d]);
+  }
+}
+
+void PersonTracker::merge_full_search(const cv::Mat& bgr) {
+  if (!full_search_ || frame_ < full_search_->merge_at) return;
+  // Waited for only when it is late: the frame it is due at holds up, no other.
+  auto [boxes, ms] = full_search_->result.get();
+  statistics_.full_search_ms.push_back(ms);
+  ++statistics_.full_searches;
+  for (const PersonBox& b : boxes) {
+    if (b.score < config_.start_score) continue;
+    // Known if it was on a track then (where that track was when the search started).
+    const bool known = std::any_of(full_search_->boxes_then.begin(), full_search_->boxes_then.end(),
+                                   [&](const auto& then) { return iou(then.second, b.box) > 0.3; }) ||
+                       std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, b.box) > 0.3; });
+    if (!known) start_track(bgr, b);
+  }
+  full_search_.reset();
+}
+
+void PersonTracker::start_full_search(const cv::Mat& bgr) {
+  if (full_search_) return;
+  const bool searching_for_her = !target_.has_value();
+  const bool due = config_.reacquire_every > 0 && frame_ >= last_full_start_ + static_cast<std::uint64_t>(config_.reacquire_every);
+  if (any_full_search_ && !searching_for_her && !due) return;
+  FullSearch search;
+  search.merge_at = frame_ + static_cast<std::uint64_t>(config_.reacquire_delay);
+  for (const Track& t : tracks_) search.boxes_then.emplace(t.person.id, t.person.box);
+  search.result = std::async(std::launch::async, [detector = full_detector_, image = bgr.clone(), heights = config_.full_frame]() {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<PersonBox> boxes = detector->detect(image, heights);
+    return std::make_pair(std::move(boxes), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  });
+  full_search_ = std::move(search);
+  last_full_start_ = frame_;
+  any_full_search_ = true;
+}
+
+void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
+  // Her track gone: remember how she looked and where she went.
+  if (target_ && !find(*target_)) target_.reset();
+  if (target_) {
+    const Track& her = *find(*target_);
+    lost_target_ = her;
+  }
+  const auto agreeing = [&](const cv::Rect2d& box) -> const Track* {
+    const Track* best = nullptr;
+    double best_overlap = kMatchIou;
+    for (const Track& t : tracks_) {
+      if (!reported(t) || t.person.misses > 0) continue;
+      const double overlap = iou(t.person.box, box);
+      if (overlap > best_overlap) {
+        best_overlap = overlap;
+        best = &t;
+      }
+    }
+    return best;
+  };
+  if (expected) {
+    const Track* forecast_says = agreeing(*expected);
+    if (!target_) {
+      if (forecast_says) target_ = forecast_says->person.id;
+    } else if (forecast_says && forecast_says->person.id != *target_) {
+      // The forecast fuses every camera: when it keeps pointing at someone else, it is right.
+      if (++expected_disagreements_ >= kForecastPatience) {
+        target_ = forecast_says->person.id;
+        expected_disagreements_ = 0;
+      }
+    } else {
+      expected_disagreements_ = 0;
+    }
+  }
+  if (!target_ && lost_target_) {
+    // Someone new who looks like her, near where she was going: her again.
+    const cv::Rect2d reach = cv::Rect2d(grown(lost_target_->person.box, 2.0 * lost_target_->person.box.height));
+    const Track* best = nullptr;
+    double best_look = kSameLook;
+    for (const Track& t : tracks_) {
+      if (!reported(t) || t.person.misses > 0 || (t.person.box & reach).area() <= 0.0) continue;
+      const double look = similarity(t.appearance, lost_target_->appearance);
+      if (look > best_look) {
+        best_look = look;
+        best = &t;
+      }
+    }
+    if (best) target_ = best->person.id;
+  }
+  if (!target_ && !expected && !lost_target_ && config_.auto_target) {
+    const Track* strongest = nullptr;
+    for (const Track& t : tracks_) {
+      if (reported(t) && t.person.misses == 0 && (!strongest || t.person.score > strongest->person.score)) strongest = &t;
+    }
+    if (strongest) target_ = strongest->person.id;
+  }
+}
+
+void PersonTracker::update(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected) {
+  if (bgr.type() != CV_8UC3) throw std::invalid_argument("PersonTracker: an 8-bit BGR image expected");
+  ++frame_;
+  ++statistics_.frames;
+  search_locally(bgr, expected);
+  merge_full_search(bgr);
+  // One person, one track: the younger of two on top of each other goes.
+  for (std::size_t a = 0; a < tracks_.size(); ++a) {
+    for (std::size_t b = a + 1; b < tracks_.size(); ++b) {
+      if (iou(tracks_[a].person.box, tracks_[b].person.box) <= kDuplicateIou) continue;
+      const bool keep_a = tracks_[a].person.id == target_ || (tracks_[b].person.id != target_ && tracks_[a].person.hits >= tracks_[b].person.hits);
+      tracks_[keep_a ? b : a].person.misses = config_.max_misses + 1;
+    }
+  }
+  std::erase_if(tracks_, [&](const Track& t) {
+    const bool gone = t.person.misses > config_.max_misses;
+    const bool off_image = (t.person.box & cv::Rect2d(0, 0, bgr.cols, bgr.rows)).area() < 0.3 * t.person.box.area();
+    return gone || off_image;
+  });
+  choose_target(expected);
+  start_full_search(bgr);
+}
+
+std::vector<TrackedPerson> PersonTracker::people() const {
+  std::vector<TrackedPerson> out;
+  for (const Track& t : tracks_) {
+    if (reported(t)) out.push_back(t.person);
+  }
+  return out;
+}
+
+std::optional<TrackedPerson> PersonTracker::target() const {
+  if (!target_) return std::nullopt;
+  const Track* her = find(*target_);
+  if (!her || !reported(*her)) return std::nullopt;
+  return her->person;
+}
+
+bool PersonTracker::select(const cv::Point2d& pixel) {
+  const Track* best = nullptr;
+  for (const Track& t : tracks_) {
+    if (!reported(t) || !t.person.box.contains(pixel)) continue;
+    if (!best || cv::norm(centre(t.person.box) - pixel) < cv::norm(centre(best->person.box) - pixel)) best = &t;
+  }
+  if (!best) return false;
+  target_ = best->person.id;
+  lost_target_.reset();
+  expected_disagreements_ = 0;
+  return true;
+}
+
+void PersonTracker::select(const cv::Mat& bgr, const cv::Rect2d& box) {
+  Track* best = nullptr;
+  double best_overlap = 0.3;
+  for (Track& t : tracks_) {
+    const double overlap = iou(t.person.box, box);
+    if (overlap > best_overlap) {
+      best_overlap = overlap;
+      best = &t;
+    }
+  }
+  if (!best) {
+    best = &start_track(bgr, PersonBox{box, config_.start_score});
+    best->person.hits = config_.confirm_hits;
+  }
+  target_ = best->person.id;
+  lost_target_.reset();
+  expected_disagreements_ = 0;
+}
+
+std::optional<cv::Rect2d> expected_person_box(const CameraModel& model, const CameraPose& pose, const Vec3& middle, double height) {
+  const std::optional<cv::Point2d> top = project(model, pose, middle + Vec3(0, 0, height / 2.0));
+  const std::optional<cv::Point2d> bottom = project(model, pose, middle - Vec3(0, 0, height / 2.0));
+  if (!top || !bottom) return std::nullopt;
+  const double h = std::abs(bottom->y - top->y);
+  if (h < 1.0) return std::nullopt;
+  const double cx = (top->x + bottom->x) / 2.0;
+  const cv::Rect2d box(cx - 0.2 * h, std::min(top->y, bottom->y), 0.4 * h, h);
+  if ((box & cv::Rect2d(0, 0, model.width, model.height)).area() <= 0.0) return std::nullopt;
+  return box;
+}
+
+std::optional<ActorRay> actor_ray(const PersonTracker& tracker, const CameraModel& model, const CameraPose& pose) {
+  const std::optional<TrackedPerson> her = tracker.target();
+  if (!her || her->misses > 0 || her->score < kMinSightingConfidence) return std::nullopt;
+  ActorRay ray = ray_through(model, pose, her->box);
+  ray.confidence = her->score;
+  return ray;
+}
+
+}  // namespace cinemesh
