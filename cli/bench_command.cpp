@@ -67,7 +67,7 @@ Runner add_bench_command(CLI::App& app) {
       "detection", "The person detector on labelled real footage (OpenCV's vtest.avi) against plain full-frame HOG, "
                    "and the actor tracked on the bench's 856 x 480 camera");
   detection_bench->add_flag("--json", detection->json, "Print the results as JSON on stdout");
-  detection_bench->add_flag("--quick", detection->quick, "10 labelled frames of the clip (a smoke run, not for figures)");
+  detection_bench->add_flag("--quick", detection->quick, "Labelled frames 10-19 of the clip (frames 200-380 of vtest.avi): a smoke run, not for figures");
   detection_bench->add_option("--detector", detection->detector, "hog, haar[:CASCADE.xml] or onnx:NETWORK.onnx[@SIZE]")
       ->capture_default_str();
   detection_bench->add_option("--labels", detection->labels, "The labels (default: the shipped vtest-people.json)");

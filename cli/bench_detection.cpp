@@ -198,40 +198,38 @@ int run_detection_bench(const DetectionBenchOptions& options) {
   if (!video.isOpened()) {
     throw std::runtime_error("cannot read " + video_file.string() + " (Debian's opencv-doc ships vtest.avi: apt-get install opencv-doc)");
   }
-  // Her first labelled frame is where the operator picks her; --quick scores the 10 labelled frames from there.
+  // The frames scored: every labelled one, or with --quick the clip's second quarter
+  // (labelled frames 10 to 19), the tracker started kWarmUp frames before it.
+  constexpr int kWarmUp = 40;
+  std::vector<int> numbers;
+  for (const auto& entry : labels.frames) numbers.push_back(entry.first);
+  const std::size_t from = options.quick ? std::min<std::size_t>(10, numbers.size() - 1) : 0;
+  const int first = numbers[from];
+  const int last = numbers[options.quick ? std::min(from + 9, numbers.size() - 1) : numbers.size() - 1];
+  // Her first labelled frame scored is where the operator picks her.
   int selection = -1;
   for (const auto& [number, people] : labels.frames) {
     const bool there = std::any_of(people.begin(), people.end(), [&](const Labelled& l) { return l.person == labels.tracked_person; });
-    if (there) {
+    if (there && number >= first && number <= last) {
       selection = number;
       break;
     }
   }
   if (selection < 0) throw std::runtime_error("the labels never show the tracked person " + std::to_string(labels.tracked_person));
-  const int first = options.quick ? selection : 0;
-  int last = labels.frames.rbegin()->first;
-  if (options.quick) {
-    auto it = labels.frames.find(selection);
-    for (int k = 0; k < 9 && std::next(it) != labels.frames.end(); ++k) ++it;
-    last = it->first;
-  }
 
-  PersonTrackerConfig config;
-  config.full_frame = {48.0, 200.0, 1.2};  // vtest's people: 50 px far off to 150 near
-  config.reacquire_every = 10;        // 1 s of the clip: people walk in all the time
-  config.reacquire_delay = 4;         // 0.4 s
-  config.auto_target = false;         // the operator picks her
-  PersonTracker tracker(parse_detector_spec(options.detector), config);
+  // vtest's people: 50 px far off to 150 near; the operator picks her.
+  PersonTracker tracker(parse_detector_spec(options.detector), footage_tracking({48.0, 200.0, 1.2}));
   PlainHog baseline;
   Outcome ours, plain;
   Judge judge_ours(labels, ours), judge_plain(labels, plain);
   std::optional<cv::Rect2d> plain_actor;
   cv::Mat frame;
   for (int k = 0; video.read(frame) && k <= last; ++k) {
-    if (k < first) continue;
+    if (k < first - kWarmUp) continue;
     if (frame.type() != CV_8UC3) throw std::runtime_error(video_file.string() + ": frames are not 8-bit colour");
     Clock::time_point start = Clock::now();
     tracker.update(frame);
+    if (k < first) continue;
     ours.ms.push_back(milliseconds_since(start));
     start = Clock::now();
     const std::vector<cv::Rect2d> plain_found = baseline.detect(frame);

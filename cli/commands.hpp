@@ -41,7 +41,7 @@ int run_video_bench(bool json, bool quick);
 /// What `cinemesh bench detection` runs.
 struct DetectionBenchOptions {
   bool json = false;
-  bool quick = false;               ///< 10 labelled frames from the tracked person's first.
+  bool quick = false;               ///< Labelled frames 10-19 only (the clip's second quarter).
   std::string detector = "hog";     ///< cinemesh's detector (--detector).
   std::filesystem::path labels;     ///< Empty: the shipped vtest-people.json.
   std::filesystem::path video;      ///< Empty: the labels' source.

@@ -86,27 +86,24 @@ int run_detect(const DetectOptions& options) {
     if (cv::haveImageReader(input.string())) {
       const cv::Mat image = cv::imread(input.string(), cv::IMREAD_COLOR);
       if (image.empty()) throw std::runtime_error(input.string() + ": not an image OpenCV can read");
-      reporter.frame(input, 0, image, detector->detect(image, HeightRange{options.min_height, static_cast<double>(image.rows)}));
+      reporter.frame(input, 0, image, detector->detect(image, HeightRange{options.min_height, static_cast<double>(image.rows), 1.2}));
       continue;
     }
     cv::VideoCapture video(input.string());
     if (!video.isOpened()) throw std::runtime_error(input.string() + ": neither an image nor a video OpenCV can read");
-    PersonTrackerConfig config;
-    config.reacquire_every = 10;  // people walk into a crew's shot all the time
-    config.auto_target = false;
     std::unique_ptr<PersonTracker> tracker;
     cv::Mat frame;
     for (int k = 0; video.read(frame); ++k) {
       if (frame.type() != CV_8UC3) throw std::runtime_error(input.string() + ": frames are not 8-bit colour");
-      config.full_frame = {options.min_height, static_cast<double>(frame.rows)};
+      const HeightRange heights{options.min_height, static_cast<double>(frame.rows), 1.2};
       if (options.every == 1) {
-        if (!tracker) tracker = std::make_unique<PersonTracker>(spec, config);
+        if (!tracker) tracker = std::make_unique<PersonTracker>(spec, footage_tracking(heights));
         tracker->update(frame);
         std::vector<PersonBox> people;
         for (const TrackedPerson& p : tracker->people()) people.push_back({p.box, p.score});
         reporter.frame(input, k, frame, people);
       } else if (k % options.every == 0) {
-        reporter.frame(input, k, frame, detector->detect(frame, config.full_frame));
+        reporter.frame(input, k, frame, detector->detect(frame, heights));
       }
     }
   }

@@ -31,6 +31,7 @@ nlohmann::json perception_json(const hil::PerceptionFigures& p) {
   return {{"actor_position_rms_m", p.actor_position_rms_m},
           {"forecast_2s_error_m", p.forecast_2s_error_m},
           {"forecast_2s_rms_m", p.forecast_2s_rms_m},
+          {"actor_identity_switches", p.identity_switches},
           {"perception_fixes",
            {{"triangulated", p.fusion.triangulated},
             {"from_ground", p.fusion.from_ground},

@@ -388,6 +388,8 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("actor position error RMS (2+ cameras)", number("actor_position_rms_m", " m"));
   row("actor 2 s forecast error (mean)", number("forecast_2s_error_m", " m"));
   row("actor 2 s forecast error RMS", number("forecast_2s_rms_m", " m"));
+  row("estimates on someone else (bystanders)",
+      m.contains("actor_identity_switches") ? std::to_string(m["actor_identity_switches"].get<std::uint64_t>()) : "-");
   row("late lock-step ticks", std::to_string(m.value("late_ticks", 0)));
   row("flight speed", number("sim_speed", " x real time"));
   const auto latency = [&](const char* key) {

@@ -71,7 +71,7 @@ add_test(NAME field.kill-master COMMAND flight_suite_tests --gtest_filter=Field.
 set_tests_properties(field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
-foreach(scenario open-field narrow-gap suburban forest soccer)
+foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
   foreach(drones 2 3 5)
     string(REPLACE "-" "_" case "${scenario}_${drones}")
     add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})

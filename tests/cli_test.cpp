@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 #include <string>
 
@@ -184,6 +185,56 @@ TEST(CinemeshBench, QuickVideoBenchMeasuresBothCodecsAndTheStream) {
   EXPECT_EQ(j["stream"]["pictures"], j["frames"]) << "loopback loses nothing";
   EXPECT_GT(j["stream"]["latency_ms"]["p50"].get<double>(), 0.0);
   EXPECT_GT(j["stream"]["bytes_per_s"].get<double>(), 0.0);
+}
+
+TEST(CinemeshBench, QuickDetectionBenchMeetsTheTargetsOnTheLabelledClip) {
+  const CommandResult r = run("bench detection --quick --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& ours = j["cinemesh"];
+  EXPECT_GE(ours["recall"].get<double>(), 0.80) << j.dump(1);
+  EXPECT_GE(ours["precision"].get<double>(), 0.90) << j.dump(1);
+  // 95 % is the target; she is lost behind the lamp post once in this stretch (docs/detection.md).
+  EXPECT_GE(ours["track_kept_pct"].get<double>(), 85.0) << j.dump(1);
+  EXPECT_EQ(ours["identity_switches"], 0) << j.dump(1);
+  EXPECT_GT(ours["mean_iou"].get<double>(), 0.6);
+  // The baseline in the same run: plain full-frame HOG finds fewer people, more slowly.
+  const auto& plain = j["baseline"];
+  EXPECT_LT(plain["recall"].get<double>(), ours["recall"].get<double>());
+  EXPECT_EQ(plain["frames"], ours["frames"]);
+  EXPECT_GT(j["drone_tracking"]["found"].get<int>(), j["drone_tracking"]["frames"].get<int>() * 9 / 10) << "her on the bench's camera";
+}
+
+TEST(CinemeshDetect, WritesEveryPersonsBoxPerFrameAndTheFramesDrawn) {
+  const auto out = std::filesystem::path(testing::TempDir()) / "cinemesh_detect";
+  std::filesystem::remove_all(out);
+  const std::string data = "/usr/share/doc/opencv-doc/examples/data/";
+  const CommandResult r = run("detect " + data + "basketball1.png --json --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto line = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  EXPECT_EQ(line["frame"], 0);
+  ASSERT_TRUE(line["boxes"].is_array());
+  for (const auto& box : line["boxes"]) EXPECT_EQ(box.size(), 5U) << "x, y, w, h, score";
+  EXPECT_TRUE(std::filesystem::exists(out / "basketball1-000000.jpg"));
+  // A video, every 100th frame searched whole: one line each.
+  const CommandResult video = run("detect " + data + "vtest.avi --json --every 100");
+  ASSERT_EQ(video.exit_code, 0) << video.err;
+  std::istringstream lines(video.out);
+  int frames = 0, people = 0;
+  for (std::string l; std::getline(lines, l);) {
+    const auto j = nlohmann::json::parse(l);
+    EXPECT_EQ(j["frame"], 100 * frames);
+    people += static_cast<int>(j["boxes"].size());
+    ++frames;
+  }
+  EXPECT_EQ(frames, 8) << "vtest.avi: 795 frames";
+  EXPECT_GE(people, 8 * 3) << "vtest.avi has 4-8 people a frame";
+  // Bad input: a clear error naming it.
+  const CommandResult missing = run("detect /nonexistent.mp4");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("/nonexistent.mp4: no such file"), std::string::npos) << missing.err;
+  const CommandResult bad = run("detect " + data + "vtest.avi --detector sift");
+  EXPECT_NE(bad.err.find("unknown detector 'sift'"), std::string::npos) << bad.err;
 }
 
 /// A `cinemesh` process left running (an emulator) whose first stdout line is read; stopped on destruction.

@@ -110,6 +110,8 @@ TEST_P(FlightSuite, MeetsTheTargets) {
     // guarded, not a target.
     EXPECT_LE(m["forecast_2s_rms_m"].get<double>(), 1.2);
     EXPECT_GT(m["forecasts_judged"].get<int>(), 50);
+    // Bystanders (crossing, crowd) never taken for her.
+    EXPECT_EQ(m["actor_identity_switches"], 0) << "estimates that followed a bystander";
   } else {
     EXPECT_EQ(m["actor_source"], "script");
   }
@@ -135,7 +137,8 @@ TEST(Perception, TheFootballerOnTheCamerasIsFlownSafely) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
-                         ::testing::Combine(::testing::Values("open-field", "narrow-gap", "suburban", "forest", "soccer"),
+                         ::testing::Combine(::testing::Values("open-field", "narrow-gap", "suburban", "forest", "soccer",
+                                                              "crossing", "crowd"),
                                             ::testing::Values(2, 3, 5)),
                          [](const ::testing::TestParamInfo<SuiteCase>& param_info) {
                            std::string name = std::get<0>(param_info.param) + "_" + std::to_string(std::get<1>(param_info.param));

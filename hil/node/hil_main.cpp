@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
     std::optional<std::string> actor_source;  // "cameras" or "script", from the first forecast
     std::uint32_t judged_counter = 0;
     Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
+    std::vector<Vec3> bystanders_at_last_tick = bench.bystanders();
     bool shooting_at_last_tick = false;
     std::map<std::uint32_t, msg::TimedPoints> forecast_by_counter;
     dds::WaitSet waitset(topics.participant);
@@ -438,10 +439,12 @@ int main(int argc, char** argv) {
         if (!actor_source) actor_source = f.seen_by < 0 ? "script" : "cameras";
         const std::size_t ahead = static_cast<std::size_t>(std::lround(hil::kJudgedForecastAhead / f.dt));
         if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size()) {
-          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick);
+          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick,
+                    bystanders_at_last_tick);
         }
       }
       actor_at_last_tick = bench.actor().position;
+      bystanders_at_last_tick = bench.bystanders();
       shooting_at_last_tick = bench.shooting();
       // This tick's PCMDs: every datagram each drone says it sent its Bebop (one can lag
       // its answer on a busy machine); those lost on the way are waited for once.
@@ -513,6 +516,7 @@ int main(int argc, char** argv) {
       metrics["forecast_2s_error_m"] = figures.forecast_2s_error_m;
       metrics["forecast_2s_rms_m"] = figures.forecast_2s_rms_m;
       metrics["forecasts_judged"] = figures.judged;
+      metrics["actor_identity_switches"] = figures.identity_switches;
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);

@@ -19,10 +19,10 @@ void ActorPerception::observe(double t, const std::vector<cv::Mat>& frames, cons
   fusion_.add(t, rays);
 }
 
-void ActorPerception::judge(double t, const Vec3& truth) {
+void ActorPerception::judge(double t, const Vec3& truth, const std::vector<Vec3>& bystanders) {
   if (!fusion_.tracking()) return;
   const ActorTracker& tracker = fusion_.tracker();
-  judge_.add(t, tracker.estimate(t).position, fusion_.seen_by(), tracker.forecast(t, kJudgedForecastAhead, 2)[1], truth);
+  judge_.add(t, tracker.estimate(t).position, fusion_.seen_by(), tracker.forecast(t, kJudgedForecastAhead, 2)[1], truth, bystanders);
 }
 
 PerceptionFigures ActorPerception::figures() const {

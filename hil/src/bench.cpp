@@ -140,7 +140,10 @@ void Bench::start_shoot() {
                                    cv::Size(config_.camera.width, config_.camera.height), scenario_.director);
     film_->pin(pinned_camera_);
     film_people_.clear();
-    for (int i = 0; i < drone_count(); ++i) film_people_.push_back(std::make_unique<PersonTracker>(DetectorSpec{}));
+    // Searching only where she is (the bench knows): the director's score needs no reacquisition.
+    PersonTrackerConfig where_she_is;
+    where_she_is.reacquire = false;
+    for (int i = 0; i < drone_count(); ++i) film_people_.push_back(std::make_unique<PersonTracker>(DetectorSpec{}, where_she_is));
   }
 }
 
@@ -157,6 +160,12 @@ double Bench::script_time() const {
 }
 
 ActorState Bench::actor() const { return script_.state_at(script_time()); }
+
+std::vector<Vec3> Bench::bystanders() const {
+  std::vector<Vec3> where;
+  for (const ActorScript& script : bystander_scripts_) where.push_back(script.state_at(script_time()).position);
+  return where;
+}
 
 void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = std::move(reference); }
 

@@ -9,8 +9,16 @@ Vec3 ground(const Vec3& p) { return Vec3(p.x(), p.y(), 0.0); }
 
 }  // namespace
 
-void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth) {
+void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
+                        const std::vector<Vec3>& bystanders) {
   ++judged_;
+  const double from_her = (ground(estimate) - ground(truth)).norm();
+  for (const Vec3& other : bystanders) {
+    if (from_her > kFollowedSomeoneElse && (ground(estimate) - ground(other)).norm() < from_her) {
+      ++identity_switches_;
+      break;
+    }
+  }
   if (seen_by >= 2) {
     position_sq_ += (ground(estimate) - ground(truth)).squaredNorm();
     ++position_n_;
@@ -33,6 +41,7 @@ PerceptionFigures ForecastJudge::figures() const {
     f.forecast_2s_rms_m = std::sqrt(forecast_sq_ / static_cast<double>(forecast_n_));
   }
   f.judged = judged_;
+  f.identity_switches = identity_switches_;
   return f;
 }
 

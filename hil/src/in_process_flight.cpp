@@ -154,7 +154,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
         poses.push_back(bench.camera_pose(i));
       }
       perception->observe(t, frames, poses);
-      if (bench.shooting()) perception->judge(t, bench.actor().position);
+      if (bench.shooting()) perception->judge(t, bench.actor().position, bench.bystanders());
     }
     // The master at 5 Hz, on the actor's script or on what the cameras see.
     if (phase == MissionPhase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {

@@ -18,14 +18,15 @@ constexpr int kLimbSides = 8;
 constexpr int kTorsoSides = 10;
 constexpr int kHeadMeridians = 10;
 constexpr int kHeadBands = 7;  // pole to pole
-// Supersampling buffer budget [pixels]: a drone's view of a person (<= 200 px tall) gets 4x4
-// samples a pixel; only a person filling much of the frame gets fewer.
-constexpr double kSampleBudget = 1.5e6;
+// Supersampling: up to 4 x 4 samples a pixel, fewer for a near person, within a budget of
+// samples that keeps her under half a millisecond (4 x 4 up to about 80 px tall, 2 x 2 at 200).
+constexpr double kSampleBudget = 1.0e5;
 
 // Body measures [m] for a person 1.8 m tall (scaled with her height): adult averages, the
-// torso as deep and broad as in a jacket. HOG's template, trained on INRIA pedestrians,
-// wants a body about a quarter of the height wide from every side; a slim torso seen from
-// the side halved the detection rate there (a 0.22 m deep torso: 56 % of all views, 0.31 m: 77 %).
+// torso as deep and broad as in a jacket (0.32 x 0.47 m at the chest). HOG's template,
+// trained on INRIA pedestrians (many in coats), wants a body about a quarter of her height
+// wide from every side: with a slim torso (0.23 x 0.41 m) the test's views were found in
+// 92 % instead of 98 %, the side views the most often missed.
 // Legs.
 constexpr double kHipHalfSpacing = 0.095;
 constexpr double kThigh = 0.43;
@@ -40,8 +41,9 @@ constexpr double kHand = 0.17;
 constexpr double kNeckBase = 0.53, kNeckTop = 0.70;
 constexpr double kHeadCentre = 0.762;  // the top of the head 1.8 m above the soles
 constexpr double kHeadUp = 0.113, kHeadAcross = 0.082, kHeadForward = 0.097;
-// Walk cycle: peak swing of the thighs and arms [rad], knee bend in swing. A longer stride
-// (thighs +-0.4 rad) read less as a pedestrian to HOG, which mostly saw short steps.
+// Walk cycle: peak swing of the thighs and arms [rad], knee bend in swing: a short, easy
+// step. A long one (thighs +-0.4 rad, knees bending 0.75 rad) read less as a pedestrian to
+// HOG (90 % of the views found instead of 98 %).
 constexpr double kThighSwing = 0.24;
 constexpr double kArmSwing = 0.40;
 constexpr double kKneeSwingBend = 0.40;
@@ -49,7 +51,7 @@ constexpr double kKneeStanceBend = 0.08;
 constexpr double kArmSpread = 0.10;  // arms hang a little away from the body [rad]
 // The shirt (torso and sleeves) is lit evenly, as loose fabric in daylight looks: HOG's block
 // normalisation turns even faint facet edges inside the torso into strong features that its
-// template penalises (shaded like the rest, 4 % fewer views were detected).
+// template penalises (shaded like the rest, the views were found in 93 % instead of 98 %).
 constexpr double kEvenLight = 0.9;
 
 // The renderer's light and shading (camera_renderer.cpp), so that she is lit like the world.
@@ -95,9 +97,14 @@ void add_facet(Part& part, std::vector<Vec3> corners, const Vec3& inside, const 
 // An elliptical cross-section: centre and its two semi-axes as vectors.
 struct Ring {
   Vec3 centre, a, b;
-  Vec3 at(int k, int sides) const {
-    const double t = 2.0 * std::numbers::pi * k / sides;
-    return centre + std::cos(t) * a + std::sin(t) * b;
+  std::vector<Vec3> points(int sides) const {
+    std::vector<Vec3> out;
+    out.reserve(sides);
+    for (int k = 0; k < sides; ++k) {
+      const double t = 2.0 * std::numbers::pi * k / sides;
+      out.emplace_back(centre + std::cos(t) * a + std::sin(t) * b);
+    }
+    return out;
   }
 };
 
@@ -106,15 +113,13 @@ Part frustum(const Ring& r0, const Ring& r1, int sides, const cv::Scalar& colour
   Part part;
   part.centre = (r0.centre + r1.centre) / 2.0;
   part.facets.reserve(sides + 2);
-  std::vector<Vec3> cap0, cap1;
+  std::vector<Vec3> p0 = r0.points(sides), p1 = r1.points(sides);
   for (int k = 0; k < sides; ++k) {
-    add_facet(part, {r0.at(k, sides), r0.at(k + 1, sides), r1.at(k + 1, sides), r1.at(k, sides)}, part.centre, colour,
-              light);
-    cap0.push_back(r0.at(k, sides));
-    cap1.push_back(r1.at(k, sides));
+    const int next = (k + 1) % sides;
+    add_facet(part, {p0[k], p0[next], p1[next], p1[k]}, part.centre, colour, light);
   }
-  add_facet(part, std::move(cap0), part.centre, colour, light);
-  add_facet(part, std::move(cap1), part.centre, colour, light);
+  add_facet(part, std::move(p0), part.centre, colour, light);
+  add_facet(part, std::move(p1), part.centre, colour, light);
   return part;
 }
 
@@ -136,12 +141,17 @@ Part head(const Vec3& centre, const Vec3& forward, const Vec3& left, const Vec3&
           const PersonLook& look) {
   Part part;
   part.centre = centre;
-  const auto point = [&](int band, int meridian) {
+  Vec3 grid[kHeadBands + 1][kHeadMeridians];
+  for (int band = 0; band <= kHeadBands; ++band) {
     const double lat = -std::numbers::pi / 2.0 + std::numbers::pi * band / kHeadBands;
-    const double lon = 2.0 * std::numbers::pi * meridian / kHeadMeridians;
-    return Vec3(centre + scale * (kHeadForward * std::cos(lat) * std::cos(lon) * forward +
-                                  kHeadAcross * std::cos(lat) * std::sin(lon) * left + kHeadUp * std::sin(lat) * up));
-  };
+    for (int m = 0; m < kHeadMeridians; ++m) {
+      const double lon = 2.0 * std::numbers::pi * m / kHeadMeridians;
+      grid[band][m] = centre + scale * (kHeadForward * std::cos(lat) * std::cos(lon) * forward +
+                                        kHeadAcross * std::cos(lat) * std::sin(lon) * left +
+                                        kHeadUp * std::sin(lat) * up);
+    }
+  }
+  const auto point = [&](int band, int meridian) { return grid[band][meridian]; };
   for (int band = 0; band < kHeadBands; ++band) {
     for (int m = 0; m < kHeadMeridians; ++m) {
       // Where on the head the facet is, as a direction: x forward, z up.
@@ -167,20 +177,21 @@ std::vector<Part> body(const PersonPose& pose) {
   const std::vector<PersonLook>& looks = person_looks();
   const int count = static_cast<int>(looks.size());
   const PersonLook& look = looks[((pose.look % count) + count) % count];
+  if (!(pose.height > 0.0)) return {};  // nobody
   const double s = pose.height / 1.8;
   const double amplitude = std::clamp(pose.stride_amplitude, 0.0, 1.5);
   const double phi = pose.stride_phase;
 
   // Legs in her own frame (x forward, y left, z up), hips at height 0 to begin with.
   struct Leg {
-    double side;
-    Vec3 hip, knee, ankle;
-    double foot_pitch;
+    double side = 1.0;  // left +1, right -1
+    Vec3 hip = Vec3::Zero(), knee = Vec3::Zero(), ankle = Vec3::Zero();
+    double foot_pitch = 0.0;
   };
   Leg legs[2];
   for (int i = 0; i < 2; ++i) {
     Leg& leg = legs[i];
-    leg.side = i == 0 ? 1.0 : -1.0;  // left, right
+    leg.side = i == 0 ? 1.0 : -1.0;
     const double phase = phi + (i == 0 ? 0.0 : std::numbers::pi);
     const double thigh = amplitude * kThighSwing * std::sin(phase);  // forward of vertical
     // The knee bends most while the leg swings forward (cos > 0), and a little in stance.
@@ -274,12 +285,6 @@ void clip_near(const std::vector<Vec3>& polygon, double near, std::vector<Vec3>&
   }
 }
 
-// A facet's outline in the image, ready to fill.
-struct Outline {
-  std::vector<cv::Point2d> pixels;
-  cv::Scalar colour;
-};
-
 // Projects a facet (clipped at the near plane) onto the image; false when nothing of it is
 // in front of the camera.
 bool project_facet(const CameraModel& model, const CameraFrame& frame, const Facet& facet, std::vector<Vec3>& scratch,
@@ -295,6 +300,69 @@ bool project_facet(const CameraModel& model, const CameraFrame& frame, const Fac
                         std::clamp(model.height / 2.0 + fy * c.y() / c.z(), -1e5, 1e5));
   }
   return true;
+}
+
+// Each pixel of @p coarse as an N x N block of @p fine (nearest neighbour, exactly).
+template <int N>
+void enlarge(const cv::Mat& coarse, cv::Mat& fine) {
+  fine.create(coarse.rows * N, coarse.cols * N, CV_8UC3);
+  const auto row_bytes = static_cast<std::size_t>(fine.cols) * 3;
+  for (int y = 0; y < coarse.rows; ++y) {
+    const uchar* in = coarse.ptr<uchar>(y);
+    uchar* const first = fine.ptr<uchar>(y * N);
+    uchar* out = first;
+    for (int x = 0; x < coarse.cols; ++x, in += 3) {
+      for (int j = 0; j < N; ++j, out += 3) std::copy_n(in, 3, out);
+    }
+    for (int k = 1; k < N; ++k) std::copy_n(first, row_bytes, fine.ptr<uchar>(y * N + k));
+  }
+}
+
+// The mean of each N x N block of @p fine into @p coarse (rounded): a block of one colour
+// gives that colour back exactly.
+template <int N>
+void reduce(const cv::Mat& fine, cv::Mat& coarse) {
+  std::vector<int> sums(static_cast<std::size_t>(coarse.cols) * 3);
+  for (int y = 0; y < coarse.rows; ++y) {
+    std::fill(sums.begin(), sums.end(), 0);
+    for (int k = 0; k < N; ++k) {
+      const uchar* in = fine.ptr<uchar>(y * N + k);
+      int* sum = sums.data();
+      for (int x = 0; x < coarse.cols; ++x, sum += 3) {
+        for (int j = 0; j < N; ++j, in += 3) sum[0] += in[0], sum[1] += in[1], sum[2] += in[2];
+      }
+    }
+    uchar* out = coarse.ptr<uchar>(y);
+    for (const int total : sums) *out++ = static_cast<uchar>((total + N * N / 2) / (N * N));
+  }
+}
+
+// Draws @p faces (their corners end to end in @p corners) into @p view, N x N samples a pixel.
+template <int N>
+void fill_supersampled(const std::vector<cv::Point2d>& corners,
+                       const std::vector<std::pair<std::size_t, cv::Scalar>>& faces, const cv::Point& origin,
+                       cv::Mat& view) {
+  cv::Mat fine;
+  if constexpr (N > 1) {
+    enlarge<N>(view, fine);
+  } else {
+    fine = view;
+  }
+  std::vector<cv::Point> points;
+  std::size_t begin = 0;
+  for (const auto& [end, colour] : faces) {
+    points.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      // The fine pixel whose centre is image point p: (p - origin + 0.5) * N - 0.5.
+      const double x = ((corners[i].x - origin.x + 0.5) * N - 0.5) * kSubpixel;
+      const double y = ((corners[i].y - origin.y + 0.5) * N - 0.5) * kSubpixel;
+      points.emplace_back(static_cast<int>(std::lround(std::clamp(x, -1e8, 1e8))),
+                          static_cast<int>(std::lround(std::clamp(y, -1e8, 1e8))));
+    }
+    cv::fillConvexPoly(fine, points, colour, cv::LINE_8, kShift);
+    begin = end;
+  }
+  if constexpr (N > 1) reduce<N>(fine, view);
 }
 
 }  // namespace figure
@@ -322,15 +390,18 @@ const std::vector<PersonLook>& person_looks() {
 
 void draw_person(const CameraModel& model, const CameraFrame& frame, const PersonPose& pose, cv::Mat& image) {
   CV_Assert(image.type() == CV_8UC3);
-  std::vector<figure::Part> parts = figure::body(pose);
+  const std::vector<figure::Part> parts = figure::body(pose);
   // Painter's order of her parts: far first.
   std::vector<std::pair<double, const figure::Part*>> order;
   order.reserve(parts.size());
   for (const figure::Part& part : parts) order.emplace_back((part.centre - frame.origin).norm(), &part);
   std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
 
-  std::vector<figure::Outline> outlines;
-  outlines.reserve(160);
+  // The front faces' outlines in the image, in drawing order: corners end to end.
+  std::vector<cv::Point2d> corners;
+  std::vector<std::pair<std::size_t, cv::Scalar>> faces;  // one past its last corner, colour
+  corners.reserve(600);
+  faces.reserve(160);
   std::vector<Vec3> scratch, clipped;
   std::vector<cv::Point2d> pixels;
   double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
@@ -341,10 +412,11 @@ void draw_person(const CameraModel& model, const CameraFrame& frame, const Perso
       for (const cv::Point2d& p : pixels) {
         u0 = std::min(u0, p.x), v0 = std::min(v0, p.y), u1 = std::max(u1, p.x), v1 = std::max(v1, p.y);
       }
-      outlines.push_back({pixels, facet.colour});
+      corners.insert(corners.end(), pixels.begin(), pixels.end());
+      faces.emplace_back(corners.size(), facet.colour);
     }
   }
-  if (outlines.empty()) return;
+  if (faces.empty()) return;
   // Only the pixels she covers are redrawn: her box, supersampled and averaged back, which
   // anti-aliases her outline and the edges between her faces alike (OpenCV's anti-aliased
   // fill leaves seams between neighbouring faces). Integer pixel centres, as in project().
@@ -352,29 +424,16 @@ void draw_person(const CameraModel& model, const CameraFrame& frame, const Perso
                                 cv::Point(static_cast<int>(std::ceil(u1)) + 2, static_cast<int>(std::ceil(v1)) + 2)) &
                        cv::Rect(0, 0, image.cols, image.rows);
   if (roi.empty()) return;
-  // A power of two, so that the nearest-neighbour enlargement and the area average give back
-  // exactly the pixels she does not cover.
-  int samples = 4;
-  while (samples > 1 && static_cast<double>(roi.area()) * samples * samples > figure::kSampleBudget) samples /= 2;
   cv::Mat view = image(roi);
-  cv::Mat fine;
-  cv::resize(view, fine, cv::Size(roi.width * samples, roi.height * samples), 0.0, 0.0, cv::INTER_NEAREST);
-  std::vector<cv::Point> points;
-  for (const figure::Outline& outline : outlines) {
-    points.clear();
-    for (const cv::Point2d& p : outline.pixels) {
-      // The fine pixel whose centre is image point p: (p - corner + 0.5) * samples - 0.5.
-      const double x = ((p.x - roi.x + 0.5) * samples - 0.5) * figure::kSubpixel;
-      const double y = ((p.y - roi.y + 0.5) * samples - 0.5) * figure::kSubpixel;
-      points.emplace_back(static_cast<int>(std::lround(std::clamp(x, -1e8, 1e8))),
-                          static_cast<int>(std::lround(std::clamp(y, -1e8, 1e8))));
-    }
-    cv::fillConvexPoly(fine, points, outline.colour, cv::LINE_8, figure::kShift);
-  }
-  if (samples == 1) {
-    fine.copyTo(view);
+  const double area = roi.area();
+  if (area * 16 <= figure::kSampleBudget) {
+    figure::fill_supersampled<4>(corners, faces, roi.tl(), view);
+  } else if (area * 9 <= figure::kSampleBudget) {
+    figure::fill_supersampled<3>(corners, faces, roi.tl(), view);
+  } else if (area * 4 <= figure::kSampleBudget) {
+    figure::fill_supersampled<2>(corners, faces, roi.tl(), view);
   } else {
-    cv::resize(fine, view, roi.size(), 0.0, 0.0, cv::INTER_AREA);
+    figure::fill_supersampled<1>(corners, faces, roi.tl(), view);  // she fills the frame: no smoothing needed
   }
 }
 

@@ -22,13 +22,16 @@ namespace cinemesh::hil {
 namespace {
 
 // Where the person sits in a HOG window (64 x 128 px), as fractions of the window: the
-// medians over this figure's detections in the views below (left 14 px, top 14 px, 36 x 95 px).
-constexpr double kInsetLeft = 0.22, kInsetTop = 0.11, kInsetWidth = 0.57, kInsetHeight = 0.74;
-// The detector's search, as the onboard one searches near a predicted box: a crop twice her
-// box, scaled so that she is kSearchHeight px tall, and a few scales below that.
+// medians over this figure's detections in 1000 views like those below (13 px left and
+// right of her, 14 px above, 18 px below: she is 96 px tall in it, as INRIA's people are).
+constexpr double kInsetLeft = 0.205, kInsetTop = 0.108, kInsetWidth = 0.59, kInsetHeight = 0.75;
+// A search near the box where she is expected: a crop twice her box, scaled so that she is
+// kSearchHeight px tall, and a few scales below that, through 110 down to 82 px (the range
+// of 4 levels a step of 1.1 apart, at half the step: at 1.1 the figure was found in 88 % of
+// 1000 views, at 1.05 in 98 %), OpenCV's grouping of at least 3 windows (finalThreshold 2).
 constexpr double kSearchHeight = 110.0;
-constexpr int kLevels = 7;        // 110 down to 82 px: the range of 4 levels of 1.1,
-constexpr double kLevelStep = 1.05;  // at half the step (at 1.1 the figure was found in 84 %)
+constexpr int kLevels = 7;
+constexpr double kLevelStep = 1.05;
 
 cv::Rect2d tight(const cv::Rect2d& window) {
   return {window.x + kInsetLeft * window.width, window.y + kInsetTop * window.height, kInsetWidth * window.width,
@@ -56,10 +59,13 @@ void fill_world(const CameraModel& model, const CameraFrame& frame, const std::v
     const Vec3& a = camera[i];
     const Vec3& b = camera[(i + 1) % camera.size()];
     if (a.z() >= model.near) clipped.push_back(a);
-    if ((a.z() >= model.near) != (b.z() >= model.near)) clipped.push_back(a + (model.near - a.z()) / (b.z() - a.z()) * (b - a));
+    if ((a.z() >= model.near) != (b.z() >= model.near)) {
+      clipped.emplace_back(a + (model.near - a.z()) / (b.z() - a.z()) * (b - a));
+    }
   }
   if (clipped.size() < 3) return;
   std::vector<cv::Point> points;
+  points.reserve(clipped.size());
   for (const Vec3& c : clipped) {
     points.emplace_back(static_cast<int>(std::lround((model.width / 2.0 + model.fx() * c.x() / c.z()) * 16.0)),
                         static_cast<int>(std::lround((model.height / 2.0 + model.fy() * c.y() / c.z()) * 16.0)));
@@ -75,12 +81,23 @@ cv::Mat backdrop(const CameraModel& model, const CameraFrame& frame, const std::
              {Vec3(c.x() - 400, c.y() - 400, 0), Vec3(c.x() + 400, c.y() - 400, 0), Vec3(c.x() + 400, c.y() + 400, 0),
               Vec3(c.x() - 400, c.y() + 400, 0)},
              palette::kGround, image);
+  // The 5 m grid, 1 px lines as the renderer draws them.
+  const auto line = [&](Vec3 a, Vec3 b) {
+    a = frame.to_camera(a), b = frame.to_camera(b);
+    if (a.z() < model.near && b.z() < model.near) return;
+    if (a.z() < model.near) a += (model.near - a.z()) / (b.z() - a.z()) * (b - a);
+    if (b.z() < model.near) b += (model.near - b.z()) / (a.z() - b.z()) * (a - b);
+    const auto pixel = [&](const Vec3& p) {
+      const double u = std::clamp(model.width / 2.0 + model.fx() * p.x() / p.z(), -1e5, 1e5);
+      const double v = std::clamp(model.height / 2.0 + model.fy() * p.y() / p.z(), -1e5, 1e5);
+      return cv::Point(static_cast<int>(std::lround(u * 16.0)), static_cast<int>(std::lround(v * 16.0)));
+    };
+    cv::line(image, pixel(a), pixel(b), palette::kGrid, 1, cv::LINE_8, 4);
+  };
   for (double k = -60.0; k <= 60.0; k += 5.0) {
     const double x = std::floor(c.x() / 5.0) * 5.0 + k, y = std::floor(c.y() / 5.0) * 5.0 + k;
-    fill_world(model, frame, {Vec3(x - 0.03, c.y() - 60, 0), Vec3(x + 0.03, c.y() - 60, 0), Vec3(x + 0.03, c.y() + 60, 0), Vec3(x - 0.03, c.y() + 60, 0)},
-               palette::kGrid, image);
-    fill_world(model, frame, {Vec3(c.x() - 60, y - 0.03, 0), Vec3(c.x() + 60, y - 0.03, 0), Vec3(c.x() + 60, y + 0.03, 0), Vec3(c.x() - 60, y + 0.03, 0)},
-               palette::kGrid, image);
+    line(Vec3(x, c.y() - 60, 0), Vec3(x, c.y() + 60, 0));
+    line(Vec3(c.x() - 60, y, 0), Vec3(c.x() + 60, y, 0));
   }
   if (box) {
     const auto corner = [&](double sx, double sy, double sz) {
@@ -150,7 +167,7 @@ struct Detection {
   double weight = 0.0;
 };
 
-// HOG's people detector near the @p expected box, as the onboard search will run it.
+// HOG's people detector near the @p expected box: its grouped windows, in the image.
 std::vector<Detection> detect_near(const cv::Mat& image, const cv::Rect2d& expected) {
   static const cv::HOGDescriptor hog = [] {
     cv::HOGDescriptor h;
@@ -160,9 +177,11 @@ std::vector<Detection> detect_near(const cv::Mat& image, const cv::Rect2d& expec
   }();
   const double centre_x = expected.x + expected.width / 2.0, centre_y = expected.y + expected.height / 2.0;
   const double width = std::max(2.0 * expected.width, expected.height), height = 2.0 * expected.height;
-  const cv::Rect crop = cv::Rect(cv::Point(static_cast<int>(std::floor(centre_x - width / 2.0)), static_cast<int>(std::floor(centre_y - height / 2.0))),
-                                 cv::Point(static_cast<int>(std::ceil(centre_x + width / 2.0)), static_cast<int>(std::ceil(centre_y + height / 2.0)))) &
-                        cv::Rect(0, 0, image.cols, image.rows);
+  const cv::Point corner(static_cast<int>(std::floor(centre_x - width / 2.0)),
+                         static_cast<int>(std::floor(centre_y - height / 2.0)));
+  const cv::Point far_corner(static_cast<int>(std::ceil(centre_x + width / 2.0)),
+                             static_cast<int>(std::ceil(centre_y + height / 2.0)));
+  const cv::Rect crop = cv::Rect(corner, far_corner) & cv::Rect(0, 0, image.cols, image.rows);
   const double scale = kSearchHeight / expected.height;
   cv::Mat scaled;
   cv::resize(image(crop), scaled, cv::Size(), scale, scale, scale > 1.0 ? cv::INTER_LINEAR : cv::INTER_AREA);
@@ -279,7 +298,9 @@ TEST(PersonFigure, DrawingIsDeterministicAndEveryLookDiffers) {
   const auto same = [](const PersonLook& a, const PersonLook& b) {
     return a.skin == b.skin && a.hair == b.hair && a.shirt == b.shirt && a.trousers == b.trousers && a.shoes == b.shoes;
   };
-  for (std::size_t i = 1; i < looks.size(); ++i) EXPECT_FALSE(same(looks[0], looks[i])) << "look " << i << " is the actor's";
+  for (std::size_t i = 1; i < looks.size(); ++i) {
+    EXPECT_FALSE(same(looks[0], looks[i])) << "look " << i << " is the actor's";
+  }
   // The look index wraps around.
   PersonPose a, b;
   a.feet = b.feet = Vec3(8, 0, 0);

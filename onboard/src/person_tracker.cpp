@@ -13,9 +13,11 @@ namespace cinemesh {
 namespace {
 
 constexpr double kMatchIou = 0.2;        // a detection this far over a track's predicted box may be her
-constexpr double kAppearanceWeight = 0.5;  // of appearance against overlap when telling people apart
+constexpr double kAppearanceWeight = 1.0;  // of appearance against overlap when telling people apart
+constexpr double kSameBody = 0.5;        // a detection looking less like a track than this is someone else
 constexpr double kDuplicateIou = 0.6;    // two tracks this much on top of each other are one person
-constexpr double kSameLook = 0.6;        // appearance similarity for a new track to be the lost actor
+constexpr double kSameLook = 0.7;        // appearance similarity for a new track to be the lost actor
+constexpr int kReidentifyFrames = 50;    // frames after her loss a track like her, where she would be, is she
 constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
 
 cv::Point2d centre(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
@@ -31,7 +33,7 @@ cv::Rect grown(const cv::Rect2d& box, double margin) {
 
 PersonTracker::PersonTracker(const DetectorSpec& spec, PersonTrackerConfig config)
     : config_(config), detector_(make_person_detector(spec)), full_detector_(make_person_detector(spec)) {
-  if (config_.reacquire_every < 0 || config_.reacquire_delay < 1 || config_.confirm_hits < 1 || config_.max_misses < 1 ||
+  if (config_.reacquire_every < 0 || config_.lost_reacquire_every < 1 || config_.reacquire_delay < 1 || config_.confirm_hits < 1 || config_.max_misses < 1 ||
       config_.coast_frames < 0 || !(config_.search_margin >= 0.0) || !(config_.scale_range >= 1.0) ||
       !(config_.full_frame.min > 0.0 && config_.full_frame.max >= config_.full_frame.min)) {
     throw std::invalid_argument("PersonTracker: a tracker configuration out of range");
@@ -118,8 +120,10 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     for (std::size_t d = 0; d < found.size(); ++d) {
       const double overlap = iou(predicted[t], found[d].box);
-      if (overlap < kMatchIou) continue;
-      pairs.emplace_back(overlap + kAppearanceWeight * similarity(tracks_[t].appearance, looks[d]), t, d);
+      const double look = similarity(tracks_[t].appearance, looks[d]);
+      // Walking past someone: the one standing there overlaps where she should be, but does not look like her.
+      if (overlap < kMatchIou || look < kSameBody) continue;
+      pairs.emplace_back(overlap + kAppearanceWeight * look, t, d);
     }
   }
   std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
@@ -133,7 +137,7 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
     const cv::Rect2d box(0.7 * seen.x + 0.3 * predicted[t].x, 0.7 * seen.y + 0.3 * predicted[t].y,
                          0.7 * seen.width + 0.3 * predicted[t].width, 0.7 * seen.height + 0.3 * predicted[t].height);
     const cv::Point2d step = centre(box) - centre(p.box);
-    p.velocity = p.misses == 0 ? 0.5 * p.velocity + 0.5 * step : step * (1.0 / (p.misses + 1));
+    p.velocity = p.misses == 0 ? 0.7 * p.velocity + 0.3 * step : step * (1.0 / (p.misses + 1));
     p.box = box;
     p.score = 0.7 * p.score + 0.3 * found[d].score;
     ++p.hits;
@@ -176,15 +180,20 @@ void PersonTracker::merge_full_search(const cv::Mat& bgr) {
   full_search_.reset();
 }
 
-void PersonTracker::start_full_search(const cv::Mat& bgr) {
-  if (full_search_) return;
-  const bool searching_for_her = !target_.has_value();
-  const bool due = config_.reacquire_every > 0 && frame_ >= last_full_start_ + static_cast<std::uint64_t>(config_.reacquire_every);
-  if (any_full_search_ && !searching_for_her && !due) return;
+void PersonTracker::start_full_search(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected) {
+  if (full_search_ || !config_.reacquire) return;
+  const int every = target_ ? config_.reacquire_every : config_.lost_reacquire_every;
+  const bool due = every > 0 && frame_ >= last_full_start_ + static_cast<std::uint64_t>(every);
+  if (any_full_search_ && !due) return;
+  HeightRange heights = config_.full_frame;
+  if (expected) {
+    heights.min = std::max(heights.min, expected->height / 1.5);
+    heights.max = std::max(heights.min, std::min(heights.max, expected->height * 1.5));
+  }
   FullSearch search;
   search.merge_at = frame_ + static_cast<std::uint64_t>(config_.reacquire_delay);
   for (const Track& t : tracks_) search.boxes_then.emplace(t.person.id, t.person.box);
-  search.result = std::async(std::launch::async, [detector = full_detector_, image = bgr.clone(), heights = config_.full_frame]() {
+  search.result = std::async(std::launch::async, [detector = full_detector_, image = bgr.clone(), heights]() {
     const auto start = std::chrono::steady_clock::now();
     std::vector<PersonBox> boxes = detector->detect(image, heights);
     return std::make_pair(std::move(boxes), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -199,7 +208,10 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
   if (target_ && !find(*target_)) target_.reset();
   if (target_) {
     const Track& her = *find(*target_);
-    lost_target_ = her;
+    if (her.person.misses == 0) {
+      lost_target_ = her;
+      target_seen_frame_ = frame_;
+    }
   }
   const auto agreeing = [&](const cv::Rect2d& box) -> const Track* {
     const Track* best = nullptr;
@@ -229,8 +241,11 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
     }
   }
   if (!target_ && lost_target_) {
-    // Someone new who looks like her, near where she was going: her again.
-    const cv::Rect2d reach = cv::Rect2d(grown(lost_target_->person.box, 2.0 * lost_target_->person.box.height));
+    // Someone new who looks like her, near where she would be by now: her again.
+    const double since = static_cast<double>(frame_ - target_seen_frame_);
+    const TrackedPerson& last = lost_target_->person;
+    const cv::Rect2d reach = since > kReidentifyFrames ? cv::Rect2d()
+                                                       : cv::Rect2d(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
     const Track* best = nullptr;
     double best_look = kSameLook;
     for (const Track& t : tracks_) {
@@ -272,7 +287,7 @@ void PersonTracker::update(const cv::Mat& bgr, const std::optional<cv::Rect2d>& 
     return gone || off_image;
   });
   choose_target(expected);
-  start_full_search(bgr);
+  start_full_search(bgr, expected);
 }
 
 std::vector<TrackedPerson> PersonTracker::people() const {
@@ -320,6 +335,16 @@ void PersonTracker::select(const cv::Mat& bgr, const cv::Rect2d& box) {
   target_ = best->person.id;
   lost_target_.reset();
   expected_disagreements_ = 0;
+}
+
+PersonTrackerConfig footage_tracking(HeightRange heights) {
+  PersonTrackerConfig config;
+  config.full_frame = heights;
+  config.reacquire_every = 4;
+  config.lost_reacquire_every = 4;
+  config.reacquire_delay = 4;
+  config.auto_target = false;
+  return config;
 }
 
 std::optional<cv::Rect2d> expected_person_box(const CameraModel& model, const CameraPose& pose, const Vec3& middle, double height) {

@@ -29,8 +29,8 @@ class ActorPerception {
   std::vector<ActorState> forecast(double t, double step, int count, const Vec3& fallback) const {
     return fusion_.forecast(t, step, count, fallback);
   }
-  /// Scores the estimate at @p t against @p truth (her body centre).
-  void judge(double t, const Vec3& truth);
+  /// Scores the estimate at @p t against @p truth (her body centre) and the @p bystanders.
+  void judge(double t, const Vec3& truth, const std::vector<Vec3>& bystanders = {});
   PerceptionFigures figures() const;
 
  private:

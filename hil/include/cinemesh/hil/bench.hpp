@@ -109,6 +109,8 @@ class Bench {
   /// Time into the actor's script [s] (0 before the shoot).
   double script_time() const;
   ActorState actor() const;
+  /// Where the scenario's bystanders are (their body centres), in its order.
+  std::vector<Vec3> bystanders() const;
   const ActorScript& script() const { return script_; }
 
   /// Where drone @p i's controller wants it now (for the tracking error); nothing: not counted.

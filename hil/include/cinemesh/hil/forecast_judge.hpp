@@ -12,11 +12,15 @@
 #include <cstdint>
 #include <deque>
 #include <utility>
+#include <vector>
 
 namespace cinemesh::hil {
 
 /// How far ahead the judged forecast looks [s].
 inline constexpr double kJudgedForecastAhead = 2.0;
+
+/// An estimate this far from her [m], and nearer a bystander, followed the bystander.
+inline constexpr double kFollowedSomeoneElse = 1.0;
 
 /// How well perception did (metrics.json).
 struct PerceptionFigures {
@@ -24,6 +28,9 @@ struct PerceptionFigures {
   double forecast_2s_error_m = 0.0;   ///< Mean distance of the 2 s-ahead forecast from where she was 2 s later.
   double forecast_2s_rms_m = 0.0;     ///< The same distances' RMS.
   std::uint64_t judged = 0;           ///< Estimates scored.
+  /// Estimates that followed someone else: nearer a bystander than her, and over
+  /// kFollowedSomeoneElse from her.
+  std::uint64_t identity_switches = 0;
   FusionCounts fusion;                ///< What the fusion made of the frame sets (in-process only).
 };
 
@@ -32,14 +39,15 @@ class ForecastJudge {
  public:
   /// At @p t the estimate of her ground point was @p estimate, made while @p seen_by cameras
   /// saw her, with @p ahead the forecast of her ground point at t + kJudgedForecastAhead;
-  /// @p truth is where she is at @p t (its height is ignored).
-  void add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth);
+  /// @p truth is where she is at @p t (its height is ignored), @p bystanders where the others are.
+  void add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
+           const std::vector<Vec3>& bystanders = {});
   PerceptionFigures figures() const;
 
  private:
   std::deque<std::pair<double, Vec3>> pending_;  // {time it is for, ground point}
   double position_sq_ = 0.0, forecast_sum_ = 0.0, forecast_sq_ = 0.0;
-  std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0;
+  std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0, identity_switches_ = 0;
 };
 
 }  // namespace cinemesh::hil

@@ -36,10 +36,11 @@ struct PersonPose {
 };
 
 /// Draws the person into @p image (CV_8UC3) as the camera at @p frame sees her: her parts
-/// in painter's order (far to near), back faces culled, faces shaded by a fixed light,
-/// edges anti-aliased; parts behind the camera's near plane are clipped. @p model gives
-/// the projection. Pixels she does not cover are left exactly as they were, and the same
-/// inputs always give the same pixels.
+/// in painter's order (far to near), back faces culled, faces shaded by the renderer's
+/// fixed light (her shirt evenly, as HOG likes it), edges anti-aliased by supersampling;
+/// parts behind the camera's near plane are clipped. @p model gives the projection. Pixels
+/// she does not cover are left exactly as they were, and the same inputs always give the
+/// same pixels. About 0.1-0.4 ms (20-200 px tall).
 void draw_person(const CameraModel& model, const CameraFrame& frame, const PersonPose& pose, cv::Mat& image);
 
 /// The person's tight image box (head top to soles, both arms) for the same camera: the

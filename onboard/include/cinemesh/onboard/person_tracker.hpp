@@ -27,20 +27,30 @@ namespace cinemesh {
 
 /// How the tracker searches.
 struct PersonTrackerConfig {
-  HeightRange full_frame{48.0, 480.0, 1.2};  ///< The heights a full-frame search looks for [px].
+  /// The heights a full-frame search looks for [px]; with her expected box known, only
+  /// those within a factor 1.5 of its height (the scale her distance says).
+  HeightRange full_frame{48.0, 480.0, 1.2};
+  bool reacquire = true;  ///< Search the whole frame to (re)acquire; false: only where people are and she is expected.
   /// Frames between full-frame searches while the actor is tracked (0: none then, only to
-  /// reacquire her); with no actor they run back to back.
+  /// reacquire her).
   int reacquire_every = 0;
+  int lost_reacquire_every = 10;  ///< Frames between full-frame searches while she is not tracked.
   int reacquire_delay = 6;     ///< A full-frame search started at frame k is merged at frame k + this.
   double search_margin = 0.5;  ///< The local search: the predicted box grown by this share of its height on each side.
   double scale_range = 1.25;   ///< The local search looks for heights within this factor of the box's.
   double start_score = 0.4;    ///< A weaker detection starts no track.
   double keep_score = 0.25;    ///< A weaker one does not keep a track going (she was a person a frame ago).
   int confirm_hits = 2;        ///< Hits before a track counts as a person.
-  int max_misses = 5;          ///< A track not found this many frames running is dropped.
-  int coast_frames = 2;        ///< A person is still reported this many frames after her last hit (at her predicted box).
+  int max_misses = 8;          ///< A track not found this many frames running is dropped.
+  int coast_frames = 4;        ///< A person is still reported this many frames after her last hit (at her predicted box).
   bool auto_target = true;     ///< With no actor selected and no forecast, the strongest person is taken for her.
 };
+
+/// The tracker for footage of many people coming and going, none of them expected
+/// anywhere (a crew's clip, vtest.avi): the whole frame searched every 4 frames for
+/// people of @p heights, each merged 4 frames later, and nobody taken for the actor
+/// until one is selected.
+PersonTrackerConfig footage_tracking(HeightRange heights);
 
 /// A person followed through the frames.
 struct TrackedPerson {
@@ -101,7 +111,7 @@ class PersonTracker {
   Track& start_track(const cv::Mat& bgr, const PersonBox& found);
   void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   void merge_full_search(const cv::Mat& bgr);
-  void start_full_search(const cv::Mat& bgr);
+  void start_full_search(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   void choose_target(const std::optional<cv::Rect2d>& expected);
   Track* find(int id);
   const Track* find(int id) const;
@@ -113,8 +123,10 @@ class PersonTracker {
   std::vector<Track> tracks_;
   int next_id_ = 1;
   std::optional<int> target_;
-  /// The actor's look and where she was, while she is lost: a new track like her takes her place.
+  /// The actor's look and where she was last seen: when she is lost, a new track like her,
+  /// where she would be by now, takes her place.
   std::optional<Track> lost_target_;
+  std::uint64_t target_seen_frame_ = 0;  // the frame she was last found in
   int expected_disagreements_ = 0;  // frames running the forecast has pointed elsewhere than the actor
   std::optional<FullSearch> full_search_;
   std::uint64_t frame_ = 0;

@@ -1,0 +1,29 @@
+# Crossing: on an open field a bystander walks across her path and passes her close
+# (half a metre apart as they cross). The cameras must keep her, not him: no planner
+# knows of him, and the fused track must not follow him.
+name: crossing
+description: Open field; a bystander crosses the actor's path half a metre from her.
+world:
+  bounds: {min: [-25, -25, 0], max: [25, 25, 12]}
+  resolution: 0.25
+actor:
+  start: [-12, 0]
+  path:
+    - {to: [12, 0], speed: 1.4}
+    - {to: [12, 6], speed: 1.4}
+bystanders:
+  # At the crossing point (0, 0) 8.6 s into the shoot, as she is.
+  - start: [0.5, -10.3]
+    path:
+      - {to: [0.5, 12], speed: 1.2}
+  # And another coming her way along her line, passing her on her left.
+  - start: [14, 1.2]
+    start_heading_deg: 180
+    path:
+      - {to: [-14, 1.2], speed: 1.3}
+drones:
+  count: 3
+  start: [[-16, -3, 3], [-16, 3, 3], [-9, -6, 3]]
+planner:
+  priors:
+    - {type: no_overhead, max_phi_deg: 30}
