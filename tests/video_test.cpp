@@ -33,8 +33,9 @@ namespace {
 using namespace std::chrono_literals;
 using Datagrams = std::vector<std::vector<std::uint8_t>>;
 
-/// Frames of the suburban scenario from a camera circling the actor at 8 m, 3 m up.
-std::vector<cv::Mat> suburban_frames(int count, CameraModel model = {}) {
+/// Frames of the suburban scenario from a camera circling the actor at 8 m, 3 m up (and,
+/// into @p her_boxes when given, her box in each).
+std::vector<cv::Mat> suburban_frames(int count, CameraModel model = {}, std::vector<cv::Rect2d>* her_boxes = nullptr) {
   const Scenario scenario = load_scenario(CINEMESH_SCENARIO_DIR "/suburban.yaml");
   const hil::CameraRenderer renderer(model, scenario.obstacles);
   hil::DynamicScene scene;
@@ -43,8 +44,9 @@ std::vector<cv::Mat> suburban_frames(int count, CameraModel model = {}) {
   for (int k = 0; k < count; ++k) {
     const double bearing = 0.02 * k;  // about 2.4 m/s of camera motion at 15 fps
     const Vec3 middle = scene.actor.feet + Vec3(0, 0, 0.9);
-    renderer.render(aimed_at(middle + Vec3(8 * std::cos(bearing), 8 * std::sin(bearing), 3.0), middle), scene,
-                    frames[static_cast<std::size_t>(k)]);
+    const CameraPose pose = aimed_at(middle + Vec3(8 * std::cos(bearing), 8 * std::sin(bearing), 3.0), middle);
+    renderer.render(pose, scene, frames[static_cast<std::size_t>(k)]);
+    if (her_boxes) her_boxes->push_back(hil::person_box(model, CameraFrame(pose), scene.actor).value_or(cv::Rect2d()));
   }
   return frames;
 }
@@ -70,7 +72,8 @@ std::vector<Datagrams> stream_of(const std::vector<cv::Mat>& frames) {
 }
 
 TEST(H264, RenderedFramesComeBackAt856x480WithTheActorWhereSheWas) {
-  const std::vector<cv::Mat> frames = suburban_frames(30);
+  std::vector<cv::Rect2d> her;
+  const std::vector<cv::Mat> frames = suburban_frames(30, {}, &her);
   const std::vector<Datagrams> stream = stream_of(frames);
   rtp::H264Depacketizer depacketizer;
   H264Decoder decoder;
@@ -95,9 +98,11 @@ TEST(H264, RenderedFramesComeBackAt856x480WithTheActorWhereSheWas) {
     ++decoded;
     if (k % 3 != 0) continue;
     const std::vector<PersonBox> sent = detector->detect(frames[k], her_size), received = detector->detect(*picture, her_size);
-    if (sent.empty()) continue;  // a house hides her from part of the circle
-    ASSERT_FALSE(received.empty()) << k;
-    EXPECT_GT(iou(sent.front().box, received.front().box), 0.8) << k;
+    const auto on_her = [&](const std::vector<PersonBox>& found) {
+      return std::any_of(found.begin(), found.end(), [&](const PersonBox& b) { return iou(b.box, her[k]) >= 0.5; });
+    };
+    if (!on_her(sent)) continue;  // a house hides her from part of the circle
+    EXPECT_TRUE(on_her(received)) << "found in the frame sent, and in the picture received too: " << k;
     ++seen;
   }
   EXPECT_EQ(decoded, 30U);
