@@ -45,4 +45,16 @@ ActorRay ray_through(const CameraModel& model, const CameraPose& pose, const cv:
   return ActorRay{pose.position, direction, bottom - top};
 }
 
+void clip_near(const std::vector<Vec3>& polygon, double near, std::vector<Vec3>& out) {
+  out.clear();
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i];
+    const Vec3& b = polygon[(i + 1) % polygon.size()];
+    const bool a_in = a.z() >= near;
+    const bool b_in = b.z() >= near;
+    if (a_in) out.push_back(a);
+    if (a_in != b_in) out.emplace_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
+  }
+}
+
 }  // namespace cinemesh

@@ -27,23 +27,10 @@ cv::Scalar shade(const cv::Scalar& colour, const Vec3& normal) {
 
 namespace {
 
-// Clips a polygon in camera coordinates to z >= near (Sutherland-Hodgman, one plane).
-std::vector<Vec3> clip_near(const std::vector<Vec3>& polygon, double near) {
-  std::vector<Vec3> out;
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vec3& a = polygon[i];
-    const Vec3& b = polygon[(i + 1) % polygon.size()];
-    const bool a_in = a.z() >= near;
-    const bool b_in = b.z() >= near;
-    if (a_in) out.push_back(a);
-    if (a_in != b_in) out.emplace_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
-  }
-  return out;
-}
-
 // Fills a convex polygon given in camera coordinates.
 void fill(const CameraModel& model, const std::vector<Vec3>& camera_polygon, const cv::Scalar& colour, cv::Mat& image) {
-  const std::vector<Vec3> clipped = clip_near(camera_polygon, model.near);
+  std::vector<Vec3> clipped;
+  clip_near(camera_polygon, model.near, clipped);
   if (clipped.size() < 3) return;
   std::vector<cv::Point> points;
   points.reserve(clipped.size());

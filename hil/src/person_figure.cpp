@@ -272,19 +272,6 @@ std::vector<Part> body(const PersonPose& pose) {
   return parts;
 }
 
-// Clips a polygon in camera coordinates to z >= near (Sutherland-Hodgman, one plane).
-void clip_near(const std::vector<Vec3>& polygon, double near, std::vector<Vec3>& out) {
-  out.clear();
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Vec3& a = polygon[i];
-    const Vec3& b = polygon[(i + 1) % polygon.size()];
-    const bool a_in = a.z() >= near;
-    const bool b_in = b.z() >= near;
-    if (a_in) out.push_back(a);
-    if (a_in != b_in) out.emplace_back(a + (near - a.z()) / (b.z() - a.z()) * (b - a));
-  }
-}
-
 // Projects a facet (clipped at the near plane) onto the image; false when nothing of it is
 // in front of the camera.
 bool project_facet(const CameraModel& model, const CameraFrame& frame, const Facet& facet, std::vector<Vec3>& scratch,

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace cinemesh {
 
@@ -52,6 +53,10 @@ std::optional<cv::Point2d> project(const CameraModel& model, const CameraPose& p
 
 /// Whether a world point is in front of the camera and inside the image.
 bool in_view(const CameraModel& model, const CameraPose& pose, const Vec3& world);
+
+/// @p polygon (camera coordinates) clipped to z >= @p near (Sutherland-Hodgman, one
+/// plane), into @p out: what of it is in front of the camera.
+void clip_near(const std::vector<Vec3>& polygon, double near, std::vector<Vec3>& out);
 
 /// The ray from a camera at @p pose through the middle of the pixel box @p box, and the
 /// box's angular height.
