@@ -153,6 +153,7 @@ class PlainHog {
     std::vector<cv::Rect> windows;
     hog_.detectMultiScale(frame, windows);
     std::vector<cv::Rect2d> people;
+    people.reserve(windows.size());
     // The same tight box inside the window as cinemesh's: the comparison is of finding, not of box conventions.
     for (const cv::Rect& w : windows) people.push_back(person_in_hog_window(cv::Rect2d(w)));
     return people;

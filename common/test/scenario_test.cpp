@@ -181,6 +181,17 @@ TEST(Scenario, ErrorsCarryTheLine) {
   }
 }
 
+TEST(Scenario, ABystanderIsCheckedLikeTheActor) {
+  const std::string with_bystander = replaced("drones:", "bystanders:\n  - {start: [1, 1], path: [{to: [2, 2], speed: 1.2}]}\ndrones:");
+  EXPECT_EQ(parse_scenario(with_bystander, "b.yaml").bystanders.size(), 1U);
+  try {
+    parse_scenario(replaced("drones:", "bystanders:\n  - {start: [1, 1], path: [{to: [2, 2], sped: 1.2}]}\ndrones:"), "b.yaml");
+    FAIL() << "a misspelt key in a bystander's path";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("sped"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Scenario, MissingFileIsAClearError) {
   EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), ScenarioError);
 }
@@ -197,9 +208,15 @@ TEST(Scenario, EveryShippedScenarioLoadsAndHasItsFeatures) {
     const ActorScript script(s.actor, s.duration);
     for (double t = 0.0; t <= s.duration; t += 0.5) {
       EXPECT_TRUE(s.world.bounds.contains(script.state_at(t).position)) << s.name << " at " << t;
+      for (const ActorSpec& b : s.bystanders) {
+        EXPECT_TRUE(s.world.bounds.contains(ActorScript(b, s.duration).state_at(t).position)) << s.name << " bystander at " << t;
+      }
     }
   }
-  EXPECT_EQ(count, 5);
+  EXPECT_EQ(count, 7);
+  EXPECT_EQ(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/crossing.yaml").bystanders.size(), 2U);
+  EXPECT_EQ(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/crowd.yaml").bystanders.size(), 5U);
+  EXPECT_TRUE(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/suburban.yaml").bystanders.empty());
   EXPECT_EQ(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/soccer.yaml").actor.mode, ActorSpec::Mode::Erratic);
   EXPECT_GE(load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/suburban.yaml").obstacles.size(), 41U);
 }
@@ -358,7 +375,7 @@ TEST(ScenarioStart, EveryShippedScenarioStartsTwoThreeFiveAndSixteenDronesSafely
     const Scenario s = load_scenario(entry.path());
     for (const int drones : {2, 3, 5, 16}) expect_safe_starts(s, drones);
   }
-  EXPECT_EQ(count, 5);
+  EXPECT_EQ(count, 7);
 }
 
 TEST(ScenarioWorld, ACeilingAndAGpsOriginAreReadAndCheckedAgainstTheWorld) {
