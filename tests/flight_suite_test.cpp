@@ -110,8 +110,14 @@ TEST_P(FlightSuite, MeetsTheTargets) {
     // guarded, not a target.
     EXPECT_LE(m["forecast_2s_rms_m"].get<double>(), 1.2);
     EXPECT_GT(m["forecasts_judged"].get<int>(), 50);
-    // Bystanders (crossing, crowd) never taken for her.
+    // Bystanders (crossing, crowd) never taken for her: by the fusion, nor by a camera.
     EXPECT_EQ(m["actor_identity_switches"], 0) << "estimates that followed a bystander";
+    if (scenario == "crossing" || scenario == "crowd") {
+      for (const auto& camera : m["per_camera"]) {
+        EXPECT_GE(camera["detection_precision"].get<double>(), 0.95) << "sightings on her, camera " << camera["drone"];
+        EXPECT_GE(camera["detection_recall"].get<double>(), 0.9) << "camera " << camera["drone"];
+      }
+    }
   } else {
     EXPECT_EQ(m["actor_source"], "script");
   }

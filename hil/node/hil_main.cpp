@@ -20,7 +20,10 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
+#include <deque>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -159,6 +162,22 @@ int main(int argc, char** argv) {
     every_drone.partition(dds::kEveryDronePartition);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, every_drone);
     dds::WriterPartitions trajectory_writers;
+    // Each drone's sightings of her (one per camera frame), judged against the truth of its newest frame.
+    dds::Qos sightings_qos(topics.observation_qos);
+    sightings_qos.partition(dds::kEveryDronePartition);
+    const dds::Reader<cinemesh_msg_ActorObservation> sightings(topics.participant, topics.observation, sightings_qos);
+    dds::WriterPartitions sighting_writers;
+    hil::SightingJudge sighting_judge;
+    std::map<int, double> sighting_frames;  // the frame stamp each drone's last judged sighting was of
+    // The truth at each recent tick (bench time, each camera's newest frame, her middle): a
+    // sighting is judged against its own tick's, whenever it arrives (lock-step stays exact).
+    struct TickTruth {
+      double t;
+      std::vector<hil::FrameTruth> frames;
+      Vec3 actor;
+    };
+    std::deque<TickTruth> recent_truth;
+    std::vector<msg::ActorObservation> pending_sightings;  // taken, their tick's truth not yet recorded
     // The master's actor forecasts, judged against her true walk (the strongest planner's, as the drones take them).
     dds::Qos forecast_qos;
     forecast_qos.reliable().keep_last(8).exclusive_ownership();
@@ -370,6 +389,16 @@ int main(int argc, char** argv) {
       take_trajectories();
       take_forecasts();
       take_missions();
+      sightings.take_from([&](const cinemesh_msg_ActorObservation& m, dds_instance_handle_t writer) {
+        std::string why;
+        if (!dds::from_drone_partition(m.drone, sighting_writers, sightings.get(), writer, why)) return;
+        const auto o = msg::accept(m, stack_time(), msg::Limits{}, why);
+        if (!o || o->frame_stamp < 0.0 || o->drone >= n) return;
+        auto [last, first] = sighting_frames.try_emplace(o->drone, -1.0);
+        if (!first && o->frame_stamp <= last->second) return;  // the same frame's sighting, sent again
+        last->second = o->frame_stamp;
+        pending_sightings.push_back(*o);
+      });
       const auto data_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
       while (!realtime && (!have_trajectories() || !have_forecast() || !have_mission()) &&
              std::chrono::steady_clock::now() < data_deadline) {
@@ -444,6 +473,18 @@ int main(int argc, char** argv) {
         }
       }
       actor_at_last_tick = bench.actor().position;
+      if (bench.shooting()) recent_truth.push_back({bench.time(), bench.frame_truth(), bench.actor().position});
+      while (recent_truth.size() > 250) recent_truth.pop_front();  // 5 s of ticks
+      // Each sighting against its own tick's truth, once that is recorded (this very tick's comes last).
+      std::erase_if(pending_sightings, [&](const msg::ActorObservation& o) {
+        const double at = o.frame_stamp - stack_offset;
+        if (!recent_truth.empty() && at > recent_truth.back().t + 1e-6) return false;  // its tick is yet to come
+        const auto then = std::find_if(recent_truth.begin(), recent_truth.end(), [&](const TickTruth& r) { return std::abs(r.t - at) < 1e-6; });
+        if (then != recent_truth.end() && static_cast<std::size_t>(o.drone) < then->frames.size()) {
+          sighting_judge.add(o.drone, o.seen, o.ray, then->actor, then->frames[static_cast<std::size_t>(o.drone)].actor_visible);
+        }
+        return true;
+      });
       bystanders_at_last_tick = bench.bystanders();
       shooting_at_last_tick = bench.shooting();
       // This tick's PCMDs: every datagram each drone says it sent its Bebop (one can lag
@@ -517,6 +558,13 @@ int main(int argc, char** argv) {
       metrics["forecast_2s_rms_m"] = figures.forecast_2s_rms_m;
       metrics["forecasts_judged"] = figures.judged;
       metrics["actor_identity_switches"] = figures.identity_switches;
+      // Each camera's sightings against the truth: how often the ray was on her, and she missed.
+      const auto& per_camera = sighting_judge.per_camera();
+      for (std::size_t i = 0; i < per_camera.size() && i < metrics["per_camera"].size(); ++i) {
+        metrics["per_camera"][i]["detection_precision"] = per_camera[i].precision();
+        metrics["per_camera"][i]["detection_recall"] = per_camera[i].recall();
+        metrics["per_camera"][i]["sightings_judged"] = per_camera[i].on_her + per_camera[i].on_someone_else + per_camera[i].missed;
+      }
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);

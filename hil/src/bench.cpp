@@ -308,6 +308,7 @@ void Bench::shoot_frames() {
     }
   }
   if (film_ && shooting() && views.size() == frames_.size()) film_->add(time_, frames_, views, truth);
+  frame_truth_ = std::move(truth);
 }
 
 BenchMetrics Bench::metrics() const {

@@ -45,4 +45,34 @@ PerceptionFigures ForecastJudge::figures() const {
   return f;
 }
 
+double SightingCounts::precision() const {
+  const std::uint64_t seen = on_her + on_someone_else;
+  return seen == 0 ? 1.0 : static_cast<double>(on_her) / static_cast<double>(seen);
+}
+
+double SightingCounts::recall() const {
+  const std::uint64_t there = on_her + missed;
+  return there == 0 ? 1.0 : static_cast<double>(on_her) / static_cast<double>(there);
+}
+
+void SightingJudge::add(int camera, bool seen, const ActorRay& ray, const Vec3& her_middle, bool visible) {
+  if (camera < 0) return;
+  if (counts_.size() <= static_cast<std::size_t>(camera)) counts_.resize(static_cast<std::size_t>(camera) + 1);
+  SightingCounts& c = counts_[static_cast<std::size_t>(camera)];
+  if (!seen) {
+    c.missed += visible ? 1 : 0;
+    return;
+  }
+  const double length = ray.direction.norm();
+  const Vec3 to_her = her_middle - ray.origin;
+  // Her middle's distance from the ray (from the line, ahead of the camera only).
+  const double along = length > 0.0 ? to_her.dot(ray.direction) / length : 0.0;
+  const double off = along > 0.0 ? (to_her - along * ray.direction / length).norm() : to_her.norm();
+  if (length > 0.0 && off <= kSightingOnHer) {
+    ++c.on_her;
+  } else {
+    ++c.on_someone_else;
+  }
+}
+
 }  // namespace cinemesh::hil

@@ -109,6 +109,8 @@ class Bench {
   /// Time into the actor's script [s] (0 before the shoot).
   double script_time() const;
   ActorState actor() const;
+  /// What the truth said of each camera's newest frame (all false before the shoot).
+  const std::vector<FrameTruth>& frame_truth() const { return frame_truth_; }
   /// Where the scenario's bystanders are (their body centres), in its order.
   std::vector<Vec3> bystanders() const;
   const ActorScript& script() const { return script_; }
@@ -144,7 +146,8 @@ class Bench {
   const Scenario& scenario_;
   BenchConfig config_;
   ActorScript script_;
-  std::vector<ActorScript> bystander_scripts_;  ///< The scenario's bystanders, walking from the shoot's start.
+  std::vector<ActorScript> bystander_scripts_;
+  std::vector<FrameTruth> frame_truth_;  ///< Of each camera's newest frame.  ///< The scenario's bystanders, walking from the shoot's start.
   GroundTruth truth_;
   CameraRenderer renderer_;
   std::vector<std::unique_ptr<Airframe>> airframes_;

@@ -6,6 +6,7 @@
 /// mean (the final displacement error trajectory forecasting reports) and its RMS, which
 /// the few forecasts made just before a turn or a stop dominate.
 
+#include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
 
@@ -48,6 +49,30 @@ class ForecastJudge {
   std::deque<std::pair<double, Vec3>> pending_;  // {time it is for, ground point}
   double position_sq_ = 0.0, forecast_sum_ = 0.0, forecast_sq_ = 0.0;
   std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0, identity_switches_ = 0;
+};
+
+/// A sighting's ray this close to her middle [m] was on her.
+inline constexpr double kSightingOnHer = 0.6;
+
+/// One camera's sightings against the bench's truth.
+struct SightingCounts {
+  std::uint64_t on_her = 0;       ///< Seen, and the ray through her.
+  std::uint64_t on_someone_else = 0;  ///< Seen, the ray elsewhere (a bystander, or nothing).
+  std::uint64_t missed = 0;       ///< Not seen while she was in its frame and not hidden.
+  double precision() const;       ///< 1 with nothing seen.
+  double recall() const;          ///< 1 with nothing to see.
+};
+
+/// Scores each camera's sightings (the onboard detector's, one per frame) against where she is.
+class SightingJudge {
+ public:
+  /// Camera @p camera's sighting of one frame: @p seen with @p ray, while she had her middle at
+  /// @p her_middle and was @p visible (in the frame, not hidden).
+  void add(int camera, bool seen, const ActorRay& ray, const Vec3& her_middle, bool visible);
+  const std::vector<SightingCounts>& per_camera() const { return counts_; }
+
+ private:
+  std::vector<SightingCounts> counts_;
 };
 
 }  // namespace cinemesh::hil
