@@ -38,7 +38,9 @@ inline const cv::Scalar kGround{80, 140, 90};
 inline const cv::Scalar kGrid{70, 120, 78};
 inline const cv::Scalar kObstacle{150, 150, 160};
 inline const cv::Scalar kFoliage{40, 110, 40};
-inline const cv::Scalar kDrone{30, 30, 30};
+// Magenta: no clothing, skin or hair of the people, nor any blend of their edges with the
+// world, comes near it (a dark grey did: the director took people's hair and trousers for drones).
+inline const cv::Scalar kDrone{255, 0, 255};
 }  // namespace palette
 
 /// Renders frames of one static world.
