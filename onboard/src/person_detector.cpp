@@ -50,14 +50,15 @@ class HogDetector final : public PersonDetector {
       // A region smaller than the window is searched padded (a person at the frame's edge).
       const int pad_x = std::max(0, hog_.winSize.width - level_.cols);
       const int pad_y = std::max(0, hog_.winSize.height - level_.rows);
+      const int left = pad_x / 2, top = pad_y / 2;  // whole pixels of border before the region
       if (pad_x > 0 || pad_y > 0) {
-        cv::copyMakeBorder(level_, level_, pad_y / 2, pad_y - pad_y / 2, pad_x / 2, pad_x - pad_x / 2, cv::BORDER_REPLICATE);
+        cv::copyMakeBorder(level_, level_, top, pad_y - top, left, pad_x - left, cv::BORDER_REPLICATE);
       }
       locations_.clear();
       weights_.clear();
       hog_.detect(level_, locations_, weights_, 0.0, cv::Size(8, 8), cv::Size(0, 0));
       for (std::size_t i = 0; i < locations_.size(); ++i) {
-        const cv::Rect2d window((locations_[i].x - pad_x / 2) / scale + area.x, (locations_[i].y - pad_y / 2) / scale + area.y,
+        const cv::Rect2d window((locations_[i].x - left) / scale + area.x, (locations_[i].y - top) / scale + area.y,
                                 hog_.winSize.width / scale, hog_.winSize.height / scale);
         found.push_back({person_in_hog_window(window), margin_score(weights_[i])});
       }
