@@ -75,7 +75,7 @@ std::filesystem::path write_network(const std::string& name, int size, const std
   graph.message(11, value_info("images", {1, 3, size, size}));
   graph.message(12, value_info("output", reshape.empty() ? std::vector<std::int64_t>{1, 3, size, size} : reshape));
   const Proto model = Proto().varint(1, 7).bytes(2, "cinemesh-test").message(7, graph).message(8, Proto().bytes(1, "").varint(2, 13));
-  const std::filesystem::path file = std::filesystem::path(testing::TempDir()) / name;
+  std::filesystem::path file = std::filesystem::path(testing::TempDir()) / name;
   std::ofstream(file, std::ios::binary) << model.str();
   return file;
 }
