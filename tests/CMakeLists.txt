@@ -76,8 +76,9 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
     string(REPLACE "-" "_" case "${scenario}_${drones}")
     add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})
     # The 5-drone cases are the scale runs (label `scale`): `ctest --preset suite` flies
-    # them, the dev preset (and so CI) leaves them out.
-    if(drones EQUAL 5)
+    # them, the dev preset (and so CI) leaves them out; so are the bystander scenarios'
+    # 3-drone cases (their 2-drone ones hold the identity targets in CI, for its time).
+    if(drones EQUAL 5 OR (drones EQUAL 3 AND scenario MATCHES "^(crossing|crowd)$"))
       set(labels "suite;scale")
     else()
       set(labels suite)
