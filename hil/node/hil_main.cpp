@@ -563,7 +563,8 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < per_camera.size() && i < metrics["per_camera"].size(); ++i) {
         metrics["per_camera"][i]["detection_precision"] = per_camera[i].precision();
         metrics["per_camera"][i]["detection_recall"] = per_camera[i].recall();
-        metrics["per_camera"][i]["sightings_judged"] = per_camera[i].on_her + per_camera[i].on_someone_else + per_camera[i].missed;
+        metrics["per_camera"][i]["sightings_judged"] =
+            per_camera[i].true_positives + per_camera[i].false_positives + per_camera[i].false_negatives;
       }
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";

@@ -45,22 +45,12 @@ PerceptionFigures ForecastJudge::figures() const {
   return f;
 }
 
-double SightingCounts::precision() const {
-  const std::uint64_t seen = on_her + on_someone_else;
-  return seen == 0 ? 1.0 : static_cast<double>(on_her) / static_cast<double>(seen);
-}
-
-double SightingCounts::recall() const {
-  const std::uint64_t there = on_her + missed;
-  return there == 0 ? 1.0 : static_cast<double>(on_her) / static_cast<double>(there);
-}
-
 void SightingJudge::add(int camera, bool seen, const ActorRay& ray, const Vec3& her_middle, bool visible) {
   if (camera < 0) return;
   if (counts_.size() <= static_cast<std::size_t>(camera)) counts_.resize(static_cast<std::size_t>(camera) + 1);
-  SightingCounts& c = counts_[static_cast<std::size_t>(camera)];
+  DetectionScore& c = counts_[static_cast<std::size_t>(camera)];
   if (!seen) {
-    c.missed += visible ? 1 : 0;
+    c.false_negatives += visible ? 1 : 0;
     return;
   }
   const double length = ray.direction.norm();
@@ -69,9 +59,9 @@ void SightingJudge::add(int camera, bool seen, const ActorRay& ray, const Vec3& 
   const double along = length > 0.0 ? to_her.dot(ray.direction) / length : 0.0;
   const double off = along > 0.0 ? (to_her - along * ray.direction / length).norm() : to_her.norm();
   if (length > 0.0 && off <= kSightingOnHer) {
-    ++c.on_her;
+    ++c.true_positives;
   } else {
-    ++c.on_someone_else;
+    ++c.false_positives;
   }
 }
 

@@ -9,6 +9,7 @@
 #include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
+#include "cinemesh/onboard/detection_score.hpp"
 
 #include <cstdint>
 #include <deque>
@@ -54,25 +55,19 @@ class ForecastJudge {
 /// A sighting's ray this close to her middle [m] was on her.
 inline constexpr double kSightingOnHer = 0.6;
 
-/// One camera's sightings against the bench's truth.
-struct SightingCounts {
-  std::uint64_t on_her = 0;       ///< Seen, and the ray through her.
-  std::uint64_t on_someone_else = 0;  ///< Seen, the ray elsewhere (a bystander, or nothing).
-  std::uint64_t missed = 0;       ///< Not seen while she was in its frame and not hidden.
-  double precision() const;       ///< 1 with nothing seen.
-  double recall() const;          ///< 1 with nothing to see.
-};
-
-/// Scores each camera's sightings (the onboard detector's, one per frame) against where she is.
+/// Scores each camera's sightings (the onboard detector's, one per frame) against where she
+/// is, as detections are scored: true positives the sightings whose ray passes through her,
+/// false positives those elsewhere (a bystander, or nothing), false negatives the frames
+/// with no sighting while she was in the image and not hidden.
 class SightingJudge {
  public:
   /// Camera @p camera's sighting of one frame: @p seen with @p ray, while she had her middle at
   /// @p her_middle and was @p visible (in the frame, not hidden).
   void add(int camera, bool seen, const ActorRay& ray, const Vec3& her_middle, bool visible);
-  const std::vector<SightingCounts>& per_camera() const { return counts_; }
+  const std::vector<DetectionScore>& per_camera() const { return counts_; }
 
  private:
-  std::vector<SightingCounts> counts_;
+  std::vector<DetectionScore> counts_;
 };
 
 }  // namespace cinemesh::hil
