@@ -142,6 +142,70 @@ TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
   EXPECT_LT(iou(her->box, *his_box), 0.2);
 }
 
+/// Frames in which @p people's actor is reported on her (its centre inside her true box),
+/// the camera rising from a side view to straight above her, then holding there.
+struct RisingView {
+  int on_her = 0;          // frames her box was on her
+  int followed = 0;        // of them, by her colours alone
+  int followed_off = 0;    // frames followed by colour but off her
+  bool at_the_end = true;  // still reported after the hold above her
+};
+
+RisingView rise_over_her(PersonTrackerConfig config) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  PersonTracker people(DetectorSpec{}, config);
+  RisingView out;
+  const int rise = 40, hold = 30;
+  for (int k = 0; k < rise + hold; ++k) {
+    const double elevation = deg_to_rad(15.0 + 74.0 * std::min(1.0, static_cast<double>(k) / rise));
+    const double range = 7.0;
+    const CameraPose pose = looking_at(middle_of(scene.actor), range * std::cos(elevation), 0.4, range * std::sin(elevation));
+    const Shot shot = render(renderer, pose, scene);
+    people.update(shot.image);
+    const auto her = people.target();
+    const bool on_her = her && shot.truth && shot.truth->contains(cv::Point2d(her->box.x + her->box.width / 2, her->box.y + her->box.height / 2));
+    out.on_her += on_her ? 1 : 0;
+    if (her && her->followed > 0) ++(on_her ? out.followed : out.followed_off);
+    if (k == rise + hold - 1) out.at_the_end = her.has_value();
+  }
+  return out;
+}
+
+TEST(PersonTracker, FollowsHerByHerColoursWhereTheDetectorCannotSeeAPerson) {
+  // From above, no people detector knows a person; her colours against the ground's
+  // keep her a few frames more (a runner passing under a drone), then she is given up.
+  PersonTrackerConfig detector_only;
+  detector_only.follow_frames = 0;
+  const RisingView without = rise_over_her(detector_only);
+  const RisingView with = rise_over_her(PersonTrackerConfig{});
+  EXPECT_EQ(without.followed, 0);
+  EXPECT_GT(with.followed, 5);
+  EXPECT_EQ(with.followed_off, 0) << "every frame followed was on her";
+  EXPECT_GE(with.on_her, without.on_her + 10) << "frames on her: " << with.on_her << " against " << without.on_her;
+  EXPECT_FALSE(with.at_the_end) << "followed for follow_frames at most";
+}
+
+TEST(PersonTracker, CatchesUpWithARunnerAFullSearchFoundFramesAgo) {
+  // 4.5 m/s across a still camera's view, 9 m away: a full-frame search merged
+  // reacquire_delay (6) frames after its picture is about a box's width behind her.
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 9.0, 0.0, 2.0);
+  PersonTracker people(DetectorSpec{});
+  int on_her = 0;
+  for (int k = 0; k < 24; ++k) {
+    scene.actor.feet = Vec3(0, -3.0 + 0.3 * k, 0);
+    scene.actor.heading = std::numbers::pi / 2.0;
+    scene.actor.stride_phase = 0.8 * k;
+    const Shot shot = render(renderer, pose, scene);
+    people.update(shot.image);
+    const auto her = people.target();
+    if (her && shot.truth && iou(her->box, *shot.truth) > 0.4) ++on_her;
+  }
+  EXPECT_GE(on_her, 12) << "tracked from soon after the first full search";
+}
+
 TEST(PersonTracker, RefusesAnImageThatIsNotBgr) {
   PersonTracker people(DetectorSpec{});
   EXPECT_THROW(people.update(cv::Mat(360, 640, CV_8UC1, cv::Scalar(0))), std::invalid_argument);

@@ -335,10 +335,12 @@ TEST(Mission, AnOperatorCommandsTheShootAndLandAllLandsEveryDroneWhereItIs) {
   EXPECT_EQ(phase["takeoff"]["reason"], "takeoff from operator");
   EXPECT_EQ(phase["land"]["reason"], "land-all from operator");
   EXPECT_GE(phase["land"]["at_s"].get<double>(), 14.0);
-  // Landed within the height they had / the Bebop's descent rate (0.6 m/s) + 3 s.
+  // Landed within the height they had / the Bebop's descent rate (0.6 m/s) + 4 s: the
+  // touchdown, the Bebop's landed state and the mission's tick take up to 3 s, and a
+  // wall-clock flight on a loaded 2-core CI machine was seen 0.2 s past that.
   const double land_at = phase["land"]["at_s"].get<double>();
   const double landing_s = phase["done"]["at_s"].get<double>() - land_at;
-  EXPECT_LE(landing_s, highest_drone_at(dir / "paths.csv", land_at) / 0.6 + 3.0) << mission.dump();
+  EXPECT_LE(landing_s, highest_drone_at(dir / "paths.csv", land_at) / 0.6 + 4.0) << mission.dump();
 }
 
 TEST(Mission, ALowBatteryOrNoFixKeepsEveryDroneOnTheGroundNamingTheCheck) {

@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
     // An automatic flight takes her position from the call sheet; an operator's waits for a camera to see her.
     const bool actor_given = mission_config.automatic;
     double actor_seen_at = -1e9;
+    bool actor_lost = false;
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
     // On the wall clock the planners tick half a tick ahead of the drones: a plan is in before they look.
@@ -320,6 +321,18 @@ int main(int argc, char** argv) {
         }
         if (new_frames) fusion.add(frame_stamp, rays);
         if (!rays.empty()) actor_seen_at = tick->time;
+        // The crew hears when every camera has lost her, and when one finds her again.
+        const bool lost_now = fusion.tracking() && fusion.tracker().lost(tick->time);
+        if (lost_now != actor_lost) {
+          const ActorEstimate held = fusion.tracker().estimate(tick->time);
+          if (lost_now) {
+            spdlog::warn("{}: t={:.2f}: the actor is lost (no camera has seen her for {:.1f} s); held at ({:.1f}, {:.1f})", name,
+                         tick->time, kLostAfter, held.position.x(), held.position.y());
+          } else {
+            spdlog::info("{}: t={:.2f}: the actor found again at ({:.1f}, {:.1f})", name, tick->time, held.position.x(), held.position.y());
+          }
+          actor_lost = lost_now;
+        }
         fused_new_frames = new_frames;
       }
       // The mission: the drones' reports of the last tick, the operator's commands, then its own clock.

@@ -153,9 +153,17 @@ ActorTracker::Mode ActorTracker::blend(const std::array<Mode, kModels>& modes, c
   return mean;
 }
 
-std::array<ActorTracker::Mode, ActorTracker::kModels> ActorTracker::carried(double stamp) const {
+bool ActorTracker::lost(double stamp) const { return started_ && stamp - stamp_ > kLostAfter; }
+
+std::array<ActorTracker::Mode, ActorTracker::kModels> ActorTracker::carried(double stamp, double now) const {
+  // A lost actor is not carried on at her last speed for ever: she ran on for
+  // kLostAfter at most, then is somewhere near there (the standing model's spread).
+  const double moving_until = lost(now) ? std::min(stamp, stamp_ + kLostAfter) : stamp;
   std::array<Mode, kModels> ahead = modes_;
-  for (Index m = 0; m < ahead.size(); ++m) predict(static_cast<int>(m), stamp - stamp_, ahead[m].x, ahead[m].p);
+  for (Index m = 0; m < ahead.size(); ++m) {
+    predict(static_cast<int>(m), moving_until - stamp_, ahead[m].x, ahead[m].p);
+    if (stamp > moving_until) predict(kStanding, stamp - moving_until, ahead[m].x, ahead[m].p);
+  }
   return ahead;
 }
 
@@ -232,7 +240,7 @@ bool ActorTracker::update(const Vec3& position, const FixCovariance& covariance,
 }
 
 ActorEstimate ActorTracker::estimate(double stamp) const {
-  const Mode now = blend(carried(stamp), weight_);
+  const Mode now = blend(carried(stamp, stamp), weight_);
   ActorEstimate e;
   e.stamp = std::max(stamp, stamp_);
   e.position = Vec3(now.x(0), now.x(1), 0.0);
@@ -240,6 +248,7 @@ ActorEstimate ActorTracker::estimate(double stamp) const {
   e.heading = heading_;
   e.position_sigma = std::sqrt(0.5 * (now.p(0, 0) + now.p(1, 1)));
   e.standing = weight_[kStanding];
+  e.lost = lost(stamp);
   return e;
 }
 
@@ -249,7 +258,7 @@ std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) c
   points.reserve(static_cast<std::size_t>(count));
   const double from = std::max(stamp, stamp_);
   for (int k = 0; k < count; ++k) {
-    const Mode ahead = blend(carried(from + step * k), weight_);
+    const Mode ahead = blend(carried(from + step * k, from), weight_);
     points.emplace_back(ahead.x(0), ahead.x(1), 0.0);
   }
   return points;

@@ -124,6 +124,26 @@ TEST(ActorTracker, KeepsTheHeadingWhileSheStandsAndDropsOldFixes) {
   EXPECT_THROW(tracker.update(Vec3(0, 0, 0), not_a_covariance, 13.0), std::invalid_argument);
 }
 
+TEST(ActorTracker, ALostActorIsHeldWhereHerLastRunTookHer) {
+  // 3 m/s east for 4 s, then no camera sees her: she is carried on for kLostAfter (1 s),
+  // then held there, not flown after at 3 m/s for the rest of the shoot.
+  ActorTracker tracker;
+  for (double t = 0.0; t <= 4.0 + 1e-9; t += 0.1) tracker.update(Vec3(3.0 * t, 0.0, 0.0), round_fix(0.05), t);
+  EXPECT_FALSE(tracker.lost(4.0 + kLostAfter));
+  EXPECT_TRUE(tracker.lost(4.0 + kLostAfter + 0.1));
+  const double ran_to = 3.0 * (4.0 + kLostAfter);
+  EXPECT_NEAR(tracker.estimate(4.5).position.x(), 13.5, 0.2) << "just out of sight: still running";
+  const ActorEstimate later = tracker.estimate(30.0);
+  EXPECT_TRUE(later.lost);
+  EXPECT_NEAR(later.position.x(), ran_to, 0.2);
+  EXPECT_LT(later.velocity.norm(), 0.1);
+  for (const Vec3& p : tracker.forecast(30.0, 2.0, 6)) EXPECT_NEAR(p.x(), ran_to, 0.2) << "every forecast holds";
+  const std::vector<Vec3> tracked = tracker.forecast(4.0, 2.0, 3);
+  EXPECT_NEAR(tracked[2].x(), 24.0, 0.3) << "while she is seen, the forecast runs on with her";
+  tracker.update(Vec3(20.0, 1.0, 0.0), round_fix(0.05), 30.0);
+  EXPECT_FALSE(tracker.estimate(30.0).lost) << "found again";
+}
+
 TEST(ActorTracker, SeesAStopAndAStartWithinAboutASecond) {
   // 1.4 m/s north for 6 s, 4 s standing, then on again. A constant-velocity filter
   // that is smooth on the walk overshoots a stop by metres; the standing model ends it.

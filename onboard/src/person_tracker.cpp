@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -18,7 +19,9 @@ constexpr double kSameBody = 0.5;        // a detection looking less like a trac
 constexpr double kDuplicateIou = 0.6;    // two tracks this much on top of each other are one person
 constexpr double kSameLook = 0.7;        // appearance similarity for a new track to be the lost actor
 constexpr int kReidentifyFrames = 50;    // frames after her loss a track like her, where she would be, is she
+constexpr double kSameLookAnywhere = 0.8;  // similarity for a track anywhere, after that, to be she
 constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
+constexpr double kColourHold = 0.35;     // mean weight of her colours in the window for her to be there
 
 cv::Point2d centre(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
 
@@ -29,12 +32,52 @@ cv::Rect grown(const cv::Rect2d& box, double margin) {
                   cv::Point(static_cast<int>(std::ceil(box.br().x + margin)), static_cast<int>(std::ceil(box.br().y + margin))));
 }
 
+// The appearance histogram: hue and saturation, 12 x 8 bins.
+constexpr int kHistogramChannels[] = {0, 1};
+constexpr int kHistogramBins[] = {12, 8};
+constexpr float kHueRange[] = {0.0F, 180.0F};
+constexpr float kSaturationRange[] = {0.0F, 256.0F};
+
+/// OpenCV's histogram calls take the ranges as a non-const array of pointers.
+std::array<const float*, 2> histogram_ranges() { return {kHueRange, kSaturationRange}; }
+
+/// The L1-normalized hue-saturation histogram of @p hsv where @p mask is set (all of it when empty).
+cv::Mat hue_saturation_histogram(const cv::Mat& hsv, const cv::Mat& mask = {}) {
+  cv::Mat histogram;
+  auto ranges = histogram_ranges();
+  cv::calcHist(&hsv, 1, kHistogramChannels, mask, histogram, 2, kHistogramBins, ranges.data());
+  cv::normalize(histogram, histogram, 1.0, 0.0, cv::NORM_L1);
+  return histogram;
+}
+
+/// @p window moved, at most @p steps times, to the centroid of @p weights under it (mean
+/// shift), until it moves under a pixel.
+cv::Rect mean_shift(const cv::Mat& weights, cv::Rect window, int steps) {
+  const cv::Rect image(0, 0, weights.cols, weights.rows);
+  for (int step = 0; step < steps; ++step) {
+    const cv::Moments m = cv::moments(weights(window & image));
+    if (m.m00 <= 0.0) break;
+    const cv::Point shift(static_cast<int>(std::lround(m.m10 / m.m00 - window.width / 2.0)),
+                          static_cast<int>(std::lround(m.m01 / m.m00 - window.height / 2.0)));
+    const cv::Point to(std::clamp(window.x + shift.x, 0, weights.cols - window.width), std::clamp(window.y + shift.y, 0, weights.rows - window.height));
+    if (to == window.tl()) break;
+    window.x = to.x;
+    window.y = to.y;
+  }
+  return window;
+}
+
+/// The body without the head and the background beside it: the middle of the box's lower 80 %.
+cv::Rect body_of(const cv::Rect2d& box) {
+  return grown(cv::Rect2d(box.x + 0.25 * box.width, box.y + 0.2 * box.height, 0.5 * box.width, 0.75 * box.height), 0.0);
+}
+
 }  // namespace
 
 PersonTracker::PersonTracker(const DetectorSpec& spec, PersonTrackerConfig config)
     : config_(config), detector_(make_person_detector(spec)), full_detector_(make_person_detector(spec)) {
   if (config_.reacquire_every < 0 || config_.lost_reacquire_every < 1 || config_.reacquire_delay < 1 || config_.confirm_hits < 1 || config_.max_misses < 1 ||
-      config_.coast_frames < 0 || !(config_.search_margin >= 0.0) || !(config_.scale_range >= 1.0) ||
+      config_.coast_frames < 0 || config_.follow_frames < 0 || !(config_.search_margin >= 0.0) || !(config_.scale_range >= 1.0) ||
       !(config_.full_frame.min > 0.0 && config_.full_frame.max >= config_.full_frame.min)) {
     throw std::invalid_argument("PersonTracker: a tracker configuration out of range");
   }
@@ -45,22 +88,40 @@ PersonTracker::~PersonTracker() {
 }
 
 cv::Mat PersonTracker::appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const {
-  // The body without the head and the background beside it: the middle of the box's lower 80 %.
-  const cv::Rect body = cv::Rect(grown(cv::Rect2d(box.x + 0.25 * box.width, box.y + 0.2 * box.height, 0.5 * box.width,
-                                                  0.75 * box.height), 0.0)) &
-                        cv::Rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect body = body_of(box) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (body.width < 2 || body.height < 2) return {};
   cv::Mat hsv;
   cv::cvtColor(bgr(body), hsv, cv::COLOR_BGR2HSV);
-  const int channels[] = {0, 1};
-  const int bins[] = {12, 8};
-  const float hue[] = {0.0F, 180.0F};
-  const float saturation[] = {0.0F, 256.0F};
-  const float* ranges[] = {hue, saturation};
-  cv::Mat histogram;
-  cv::calcHist(&hsv, 1, channels, cv::Mat(), histogram, 2, bins, ranges);
-  cv::normalize(histogram, histogram, 1.0, 0.0, cv::NORM_L1);
-  return histogram;
+  return hue_saturation_histogram(hsv);
+}
+
+std::optional<cv::Rect2d> PersonTracker::follow_by_colour(const cv::Mat& bgr, const Track& track, const cv::Rect2d& predicted) const {
+  if (track.appearance.empty()) return std::nullopt;
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect region = grown(predicted, config_.search_margin * predicted.height) & image;
+  const cv::Rect window = cv::Rect(grown(predicted, 0.0)) & region;
+  if (window.width < 4 || window.height < 4) return std::nullopt;
+  cv::Mat hsv;
+  cv::cvtColor(bgr(region), hsv, cv::COLOR_BGR2HSV);
+  // Her colours weighed against what is around her: a colour as common on the ground
+  // (a pitch's green) as on her body leads nowhere.
+  cv::Mat surround(region.size(), CV_8U, cv::Scalar(255));
+  surround(window - region.tl()).setTo(0);
+  const cv::Mat around = hue_saturation_histogram(hsv, surround);
+  cv::Mat weight;
+  cv::max(track.appearance, around, weight);
+  cv::divide(track.appearance, weight, weight, 255.0);  // 255 where she has the colour at least as much as the ground
+  cv::patchNaNs(weight, 0.0);
+  cv::Mat back_projection;
+  auto ranges = histogram_ranges();
+  cv::calcBackProject(&hsv, 1, kHistogramChannels, weight, back_projection, ranges.data());
+  const cv::Rect moved_to = mean_shift(back_projection, window - region.tl(), 10);
+  const double held = cv::mean(back_projection(body_of(moved_to) & cv::Rect(0, 0, region.width, region.height)))[0] / 255.0;
+  if (!(held >= kColourHold)) return std::nullopt;
+  const cv::Rect2d found(moved_to.x + region.x + (predicted.x - window.x), moved_to.y + region.y + (predicted.y - window.y),
+                         predicted.width, predicted.height);
+  if (similarity(track.appearance, appearance_of(bgr, found)) < kSameBody) return std::nullopt;
+  return found;
 }
 
 double PersonTracker::similarity(const cv::Mat& a, const cv::Mat& b) const {
@@ -142,6 +203,7 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
     p.score = 0.7 * p.score + 0.3 * found[d].score;
     ++p.hits;
     p.misses = 0;
+    p.followed = 0;
     if (!looks[d].empty()) {
       if (tracks_[t].appearance.empty()) {
         tracks_[t].appearance = looks[d];
@@ -152,8 +214,18 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   }
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     if (track_taken[t]) continue;
-    tracks_[t].person.box = predicted[t];
-    ++tracks_[t].person.misses;
+    TrackedPerson& p = tracks_[t].person;
+    const bool followable = reported(tracks_[t]) && p.misses == 0 && p.followed < config_.follow_frames;
+    const std::optional<cv::Rect2d> by_colour = followable ? follow_by_colour(bgr, tracks_[t], predicted[t]) : std::nullopt;
+    if (by_colour) {
+      p.velocity = 0.7 * p.velocity + 0.3 * (centre(*by_colour) - centre(p.box));
+      p.box = *by_colour;
+      ++p.followed;
+      ++statistics_.colour_follows;
+    } else {
+      p.box = predicted[t];
+      ++p.misses;
+    }
   }
   // Someone found near a track but not her: a person of her own.
   for (std::size_t d = 0; d < found.size(); ++d) {
@@ -175,7 +247,23 @@ void PersonTracker::merge_full_search(const cv::Mat& bgr) {
     const bool known = std::any_of(full_search_->boxes_then.begin(), full_search_->boxes_then.end(),
                                    [&](const auto& then) { return iou(then.second, b.box) > 0.3; }) ||
                        std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, b.box) > 0.3; });
-    if (!known) start_track(bgr, b);
+    if (known) continue;
+    // Found in a frame reacquire_delay old: a runner has gone on since. Look for her
+    // again in this frame, as far as she could have gone, before starting her track.
+    const double reach = config_.search_margin * b.box.height * (1.0 + config_.reacquire_delay / 2.0);
+    const cv::Rect region = grown(b.box, reach);
+    const HeightRange heights{b.box.height / config_.scale_range, b.box.height * config_.scale_range, 1.1};
+    const cv::Mat look = appearance_of(full_search_->image, b.box);
+    std::optional<PersonBox> now;
+    for (const PersonBox& candidate : detector_->detect(bgr, region, heights)) {
+      if (candidate.score < config_.keep_score || similarity(look, appearance_of(bgr, candidate.box)) < kSameBody) continue;
+      if (!now || cv::norm(centre(candidate.box) - centre(b.box)) < cv::norm(centre(now->box) - centre(b.box))) now = candidate;
+    }
+    ++statistics_.local_searches;
+    if (now && !std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, now->box) > 0.3; })) {
+      Track& track = start_track(bgr, PersonBox{now->box, b.score});
+      track.person.velocity = (centre(now->box) - centre(b.box)) * (1.0 / config_.reacquire_delay);
+    }
   }
   full_search_.reset();
 }
@@ -193,7 +281,8 @@ void PersonTracker::start_full_search(const cv::Mat& bgr, const std::optional<cv
   FullSearch search;
   search.merge_at = frame_ + static_cast<std::uint64_t>(config_.reacquire_delay);
   for (const Track& t : tracks_) search.boxes_then.emplace(t.person.id, t.person.box);
-  search.result = std::async(std::launch::async, [detector = full_detector_, image = bgr.clone(), heights]() {
+  search.image = bgr.clone();
+  search.result = std::async(std::launch::async, [detector = full_detector_, image = search.image, heights]() {
     const auto start = std::chrono::steady_clock::now();
     std::vector<PersonBox> boxes = detector->detect(image, heights);
     return std::make_pair(std::move(boxes), std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
@@ -241,15 +330,17 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
     }
   }
   if (!target_ && lost_target_) {
-    // Someone new who looks like her, near where she would be by now: her again.
+    // Someone new who looks like her, near where she would be by now: her again. Long
+    // after, nobody knows where she went (nor does the forecast, which only she fed):
+    // whoever looks most like her, anywhere, if nearly as much as she herself did.
     const double since = static_cast<double>(frame_ - target_seen_frame_);
     const TrackedPerson& last = lost_target_->person;
-    const cv::Rect2d reach = since > kReidentifyFrames ? cv::Rect2d()
-                                                       : cv::Rect2d(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
+    const bool long_gone = since > kReidentifyFrames;
+    const cv::Rect2d reach(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
     const Track* best = nullptr;
-    double best_look = kSameLook;
+    double best_look = long_gone ? kSameLookAnywhere : kSameLook;
     for (const Track& t : tracks_) {
-      if (!reported(t) || t.person.misses > 0 || (t.person.box & reach).area() <= 0.0) continue;
+      if (!reported(t) || t.person.misses > 0 || (!long_gone && (t.person.box & reach).area() <= 0.0)) continue;
       const double look = similarity(t.appearance, lost_target_->appearance);
       if (look > best_look) {
         best_look = look;

@@ -52,7 +52,13 @@ struct ActorEstimate {
   double heading = 0.0;          ///< From her motion; kept while she stands still [rad].
   double position_sigma = 0.0;   ///< Standard deviation of the position estimate [m].
   double standing = 0.0;         ///< Probability that she stands still (0..1).
+  bool lost = false;             ///< No fix for over kLostAfter: held where she was last heading.
 };
+
+/// How long an unseen actor is carried on at her last velocity [s]: past it she is
+/// lost, and her estimate and forecasts hold where that took her (a person out of
+/// every camera's sight has not run on in a straight line; the drones look there).
+inline constexpr double kLostAfter = 1.0;
 
 /// A position fix's covariance on the ground (x, y) [m^2].
 using FixCovariance = Eigen::Matrix2d;
@@ -78,8 +84,10 @@ class ActorTracker {
   bool started() const { return started_; }
   /// The estimate carried forward to @p stamp (not before the newest fix).
   ActorEstimate estimate(double stamp) const;
+  /// True when the newest fix is more than kLostAfter older than @p stamp.
+  bool lost(double stamp) const;
   /// Positions from @p stamp every @p step seconds, @p count of them (the planner's
-  /// horizon: 2 s steps; the local planners': 0.5 s).
+  /// horizon: 2 s steps; the local planners': 0.5 s); a lost actor's all hold.
   std::vector<Vec3> forecast(double stamp, double step, int count) const;
   /// Fixes so far that were outliers (believed only as far as the gate).
   std::uint64_t outliers() const { return outliers_; }
@@ -97,8 +105,9 @@ class ActorTracker {
   static void predict(int model, double dt, State& x, Covariance& p);
   /// The @p weights' mean and spread of @p modes.
   static Mode blend(const std::array<Mode, kModels>& modes, const std::array<double, kModels>& weights);
-  /// Every mode carried on to @p stamp by its own model.
-  std::array<Mode, kModels> carried(double stamp) const;
+  /// Every mode carried on to @p stamp by its own model, as known at @p now (when she
+  /// is lost then, only up to kLostAfter past the newest fix).
+  std::array<Mode, kModels> carried(double stamp, double now) const;
 
   bool started_ = false;
   double stamp_ = 0.0;

@@ -7,8 +7,9 @@
 /// and is merged a fixed number of frames after it started, so that the frames that
 /// follow are not held up and a lock-step flight stays deterministic. People are told
 /// apart by geometry (overlap with where each should be) and appearance (a colour
-/// histogram of the body); the actor is the track the operator selected, or the one the
-/// forecast agrees with.
+/// histogram of the body); a person the detector misses for a few frames (a view from
+/// above, which no people detector knows) is followed by her colours; the actor is the
+/// track the operator selected, or the one the forecast agrees with.
 
 #include "cinemesh/common/actor_ray.hpp"
 #include "cinemesh/common/camera.hpp"
@@ -43,6 +44,9 @@ struct PersonTrackerConfig {
   int confirm_hits = 2;        ///< Hits before a track counts as a person.
   int max_misses = 8;          ///< A track not found this many frames running is dropped.
   int coast_frames = 4;        ///< A person is still reported this many frames after her last hit (at her predicted box).
+  /// Frames running a confirmed person the detector misses is followed by her colours
+  /// alone (seen from above, turned side-on mid-stride, half hidden); 0: never.
+  int follow_frames = 15;
   bool auto_target = true;     ///< With no actor selected and no forecast, the strongest person is taken for her.
 };
 
@@ -60,6 +64,7 @@ struct TrackedPerson {
   double score = 0.0;     ///< Smoothed detector score, 0..1.
   int hits = 0;           ///< Frames she was found in.
   int misses = 0;         ///< Frames since she was last found.
+  int followed = 0;       ///< Frames running she was found by her colours alone, not by the detector.
 };
 
 /// Figures of a tracker's work.
@@ -67,6 +72,7 @@ struct PersonTrackerStatistics {
   std::uint64_t frames = 0;
   std::uint64_t local_searches = 0;
   std::uint64_t full_searches = 0;   ///< Full-frame searches merged.
+  std::uint64_t colour_follows = 0;  ///< Frames a person was followed by her colours alone.
   std::vector<double> full_search_ms;  ///< Each one's duration on its own thread.
 };
 
@@ -104,12 +110,16 @@ class PersonTracker {
     std::uint64_t merge_at = 0;
     std::future<std::pair<std::vector<PersonBox>, double>> result;  // boxes, milliseconds
     std::map<int, cv::Rect2d> boxes_then;                        // the tracks when it started
+    cv::Mat image;                                               // the frame it searches (shared, never written)
   };
 
   cv::Mat appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const;
   double similarity(const cv::Mat& a, const cv::Mat& b) const;
   Track& start_track(const cv::Mat& bgr, const PersonBox& found);
   void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
+  /// Where @p track's colours, against those around it, now are near @p predicted (mean
+  /// shift on their back-projection); nullopt when nothing there looks like her.
+  std::optional<cv::Rect2d> follow_by_colour(const cv::Mat& bgr, const Track& track, const cv::Rect2d& predicted) const;
   void merge_full_search(const cv::Mat& bgr);
   void start_full_search(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   void choose_target(const std::optional<cv::Rect2d>& expected);
