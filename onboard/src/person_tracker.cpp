@@ -19,7 +19,6 @@ constexpr double kSameBody = 0.5;        // a detection looking less like a trac
 constexpr double kDuplicateIou = 0.6;    // two tracks this much on top of each other are one person
 constexpr double kSameLook = 0.7;        // appearance similarity for a new track to be the lost actor
 constexpr int kReidentifyFrames = 50;    // frames after her loss a track like her, where she would be, is she
-constexpr double kSameLookAnywhere = 0.8;  // similarity for a track anywhere, after that, to be she
 constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
 constexpr double kColourHold = 0.35;     // mean weight of her colours in the window for her to be there
 
@@ -215,7 +214,11 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     if (track_taken[t]) continue;
     TrackedPerson& p = tracks_[t].person;
-    const bool followable = reported(tracks_[t]) && p.misses == 0 && p.followed < config_.follow_frames;
+    // Not where she crosses someone: colours cannot tell two people apart as they pass.
+    const bool crossing = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& other) {
+      return other.person.id != p.id && reported(other) && iou(other.person.box, predicted[t]) > 0.0;
+    });
+    const bool followable = reported(tracks_[t]) && p.misses == 0 && p.followed < config_.follow_frames && !crossing;
     const std::optional<cv::Rect2d> by_colour = followable ? follow_by_colour(bgr, tracks_[t], predicted[t]) : std::nullopt;
     if (by_colour) {
       p.velocity = 0.7 * p.velocity + 0.3 * (centre(*by_colour) - centre(p.box));
@@ -330,17 +333,15 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
     }
   }
   if (!target_ && lost_target_) {
-    // Someone new who looks like her, near where she would be by now: her again. Long
-    // after, nobody knows where she went (nor does the forecast, which only she fed):
-    // whoever looks most like her, anywhere, if nearly as much as she herself did.
+    // Someone new who looks like her, near where she would be by now: her again.
     const double since = static_cast<double>(frame_ - target_seen_frame_);
     const TrackedPerson& last = lost_target_->person;
-    const bool long_gone = since > kReidentifyFrames;
-    const cv::Rect2d reach(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
+    const cv::Rect2d reach = since > kReidentifyFrames ? cv::Rect2d()
+                                                       : cv::Rect2d(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
     const Track* best = nullptr;
-    double best_look = long_gone ? kSameLookAnywhere : kSameLook;
+    double best_look = kSameLook;
     for (const Track& t : tracks_) {
-      if (!reported(t) || t.person.misses > 0 || (!long_gone && (t.person.box & reach).area() <= 0.0)) continue;
+      if (!reported(t) || t.person.misses > 0 || (t.person.box & reach).area() <= 0.0) continue;
       const double look = similarity(t.appearance, lost_target_->appearance);
       if (look > best_look) {
         best_look = look;
