@@ -810,7 +810,13 @@ int run_distributed(const RunOptions& o) {
   const double pace = o.pace >= 0.0 ? o.pace : (o.ground ? 1.0 : 0.0);
   if (pace > 0.0 && !o.realtime && !o.field) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
-  if (!faults.empty()) bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
+  if (!faults.empty()) {
+    bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
+  } else if (!node_emulator.empty()) {
+    // Nodes under an instruction-set emulator run tens of times slower: one full-frame
+    // person search there took more than the 5 s a native node is given.
+    bench_args.insert(bench_args.end(), {"--tick-timeout", "60"});
+  }
   for (const Fault& f : faults) bench_args.insert(bench_args.end(), f.bench_args.begin(), f.bench_args.end());
   children.push_back(spawn("hil", command("bench", bin / "cinemesh-hil", bench_args), logs / "hil.log"));
   // The bench listens for the drones before they are started.
