@@ -559,7 +559,9 @@ TEST(Cross, TheCompanionComputersBuildFliesTheNativeFlight) {
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_TRUE(m["all_landed"].get<bool>());
   // Not to the last bit: aarch64 contracts a * b + c into one fused multiply-add, so the
-  // drones fly a hair apart and their cameras' pictures code into a few bytes more or less.
+  // drones fly a hair apart and their cameras' pictures code into a few bytes more or less;
+  // OpenCV's HOG runs its NEON code there, so her boxes move by fractions of a pixel and
+  // her forecast's error by a few per cent (2.5 % measured: 1.639 m against 1.598 m).
   const auto figures = [](const nlohmann::json& metrics) {
     nlohmann::json f = flight_figures(metrics);
     for (auto& drone : f["video"]) {
@@ -568,7 +570,7 @@ TEST(Cross, TheCompanionComputersBuildFliesTheNativeFlight) {
     }
     return f;
   };
-  EXPECT_EQ(flight_difference(figures(m), figures(read_metrics(native_dir))), "");
+  EXPECT_EQ(flight_difference(figures(m), figures(read_metrics(native_dir)), 0.05), "");
 }
 
 }  // namespace
