@@ -86,6 +86,14 @@ PersonTracker::~PersonTracker() {
   if (full_search_ && full_search_->result.valid()) full_search_->result.wait();
 }
 
+std::vector<PersonBox> PersonTracker::search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin) {
+  const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range, 1.1};
+  std::vector<PersonBox> kept = detector_->detect(bgr, grown(box, margin), heights);
+  std::erase_if(kept, [&](const PersonBox& b) { return b.score < config_.keep_score; });
+  ++statistics_.local_searches;
+  return kept;
+}
+
 cv::Mat PersonTracker::appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const {
   const cv::Rect body = body_of(box) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (body.width < 2 || body.height < 2) return {};
@@ -156,12 +164,8 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   predicted.reserve(tracks_.size());
   std::vector<PersonBox> found;
   const auto search = [&](const cv::Rect2d& box) {
-    const cv::Rect region = grown(box, config_.search_margin * box.height);
-    const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range, 1.1};
-    for (const PersonBox& b : detector_->detect(bgr, region, heights)) {
-      if (b.score >= config_.keep_score) found.push_back(b);
-    }
-    ++statistics_.local_searches;
+    const std::vector<PersonBox> near = search_around(bgr, box, config_.search_margin * box.height);
+    found.insert(found.end(), near.begin(), near.end());
   };
   for (const Track& track : tracks_) {
     predicted.push_back(moved(track.person.box, track.person.velocity));
@@ -254,15 +258,12 @@ void PersonTracker::merge_full_search(const cv::Mat& bgr) {
     // Found in a frame reacquire_delay old: a runner has gone on since. Look for her
     // again in this frame, as far as she could have gone, before starting her track.
     const double reach = config_.search_margin * b.box.height * (1.0 + config_.reacquire_delay / 2.0);
-    const cv::Rect region = grown(b.box, reach);
-    const HeightRange heights{b.box.height / config_.scale_range, b.box.height * config_.scale_range, 1.1};
     const cv::Mat look = appearance_of(full_search_->image, b.box);
     std::optional<PersonBox> now;
-    for (const PersonBox& candidate : detector_->detect(bgr, region, heights)) {
-      if (candidate.score < config_.keep_score || similarity(look, appearance_of(bgr, candidate.box)) < kSameBody) continue;
+    for (const PersonBox& candidate : search_around(bgr, b.box, reach)) {
+      if (similarity(look, appearance_of(bgr, candidate.box)) < kSameBody) continue;
       if (!now || cv::norm(centre(candidate.box) - centre(b.box)) < cv::norm(centre(now->box) - centre(b.box))) now = candidate;
     }
-    ++statistics_.local_searches;
     if (now && !std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, now->box) > 0.3; })) {
       Track& track = start_track(bgr, PersonBox{now->box, b.score});
       track.person.velocity = (centre(now->box) - centre(b.box)) * (1.0 / config_.reacquire_delay);

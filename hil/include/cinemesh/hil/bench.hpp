@@ -146,8 +146,8 @@ class Bench {
   const Scenario& scenario_;
   BenchConfig config_;
   ActorScript script_;
-  std::vector<ActorScript> bystander_scripts_;
-  std::vector<FrameTruth> frame_truth_;  ///< Of each camera's newest frame.  ///< The scenario's bystanders, walking from the shoot's start.
+  std::vector<ActorScript> bystander_scripts_;  ///< The scenario's bystanders, walking from the shoot's start.
+  std::vector<FrameTruth> frame_truth_;          ///< Of each camera's newest frame.
   GroundTruth truth_;
   CameraRenderer renderer_;
   std::vector<std::unique_ptr<Airframe>> airframes_;

@@ -116,6 +116,9 @@ class PersonTracker {
   cv::Mat appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const;
   double similarity(const cv::Mat& a, const cv::Mat& b) const;
   Track& start_track(const cv::Mat& bgr, const PersonBox& found);
+  /// The people detected in @p box grown by @p margin [px], at heights within
+  /// scale_range of its own, strong enough to keep a track (one local search).
+  std::vector<PersonBox> search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin);
   void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   /// Where @p track's colours, against those around it, now are near @p predicted (mean
   /// shift on their back-projection); nullopt when nothing there looks like her.
