@@ -10,8 +10,8 @@ add_executable(cinemesh
   mission_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
-  cinemesh_autopilot cinemesh_video cinemesh_dds CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json cinemesh_warnings)
-target_compile_definitions(cinemesh PRIVATE CINEMESH_VERSION="${PROJECT_VERSION}")
+  cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  cinemesh_warnings)
 # `cinemesh bench planner` runs it from its own folder.
 add_dependencies(cinemesh cinemesh-bench-planner)
 install(TARGETS cinemesh RUNTIME DESTINATION bin)

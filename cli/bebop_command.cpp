@@ -256,6 +256,7 @@ Runner add_bebop_command(CLI::App& app) {
   cmd->add_option("--timeout", options->timeout, "How long takeoff and land wait for the flying state [s]")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--json", options->json, "Print the final telemetry and link counters as JSON");
+  set_example(cmd, "cinemesh bebop 192.168.42.1:44444 status --json");
 
   return [options]() { return run_bebop(*options); };
 }

@@ -95,6 +95,7 @@ Runner add_bebop_emulator_command(CLI::App& app) {
   emu->add_option("--scenario", emulator->scenario,
                   "The world its camera sees (a shipped scenario's name or a file); it stands at the first drone's start")
       ->capture_default_str();
+  set_example(emu, "cinemesh bebop-emulator --port 44444 --scenario forest --for 60 --status-every 1");
 
   return [emulator]() { return run_emulator(*emulator); };
 }

@@ -4,6 +4,8 @@
 // computer's build (CINEMESH_BUILD=nodes) has bebop, mission, keys and bench planner; the
 // desktop's (all) has every command.
 
+#include "cinemesh/common/cli_help.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <filesystem>

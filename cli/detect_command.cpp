@@ -128,6 +128,7 @@ Runner add_detect_command(CLI::App& app) {
   detect->add_option("--min-height", options->min_height, "The smallest person looked for [px]")
       ->check(CLI::Range(24.0, 10000.0))
       ->capture_default_str();
+  set_example(detect, "cinemesh detect /usr/share/doc/opencv-doc/examples/data/vtest.avi --every 10 --out out/detect");
   return [options]() { return run_detect(*options); };
 }
 

@@ -129,6 +129,7 @@ Runner add_fly_command(CLI::App& app) {
   cmd->add_flag("--perception", options->perception,
                 "Plan on the actor as the cameras see her (detection, triangulation, Kalman forecast) instead of her script")
       ->excludes("--no-render");
+  set_example(cmd, "cinemesh fly --scenario forest --drones 3 --duration 10 --out out/fly");
   return [options]() { return run_fly(*options); };
 }
 

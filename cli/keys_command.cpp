@@ -208,6 +208,8 @@ Runner add_keys_command(CLI::App& app) {
   init->add_option("--days", options->days, "Validity of certificates and permissions")->check(CLI::Range(1, 3650))
       ->capture_default_str();
   init->add_flag("--force", options->force, "Overwrite the keys already in DIR");
+  set_example(init, "cinemesh keys init out/keys --drones 3 --days 30");
+  set_example(keys, "cinemesh keys init out/keys --drones 3");
   return [options]() { return init_keys(*options); };
 }
 

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/scenario.hpp"
 
 #include <iostream>
@@ -14,7 +15,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"cinemesh: a team of camera drones filming one actor (Bucker, Bonatti, Scherer, IROS 2021)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("cinemesh ") + CINEMESH_VERSION);
+  cinemesh::add_version_flag(app, "cinemesh");
   namespace cli = cinemesh::cli;
   // Each subcommand's name and what runs it; the desktop build adds the bench's.
   std::map<std::string, cli::Runner> commands{{"bench", cli::add_bench_command(app)},
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
   commands.emplace("plan", cli::add_plan_command(app));
   commands.emplace("fly", cli::add_fly_command(app));
   commands.emplace("run", cli::add_run_command(app));
+  cinemesh::set_example(&app, "cinemesh run --scenario soccer --drones 3 --out out/soccer");
+#else
+  cinemesh::set_example(&app, "cinemesh bebop 192.168.42.1 status");
 #endif
   try {
     app.parse(argc, argv);

@@ -162,13 +162,7 @@ int run_mission(const MissionOptions& o) {
 Runner add_mission_command(CLI::App& app) {
   auto options = std::make_shared<MissionOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "mission",
-      "The operator's mission commands over DDS, from any machine of the mesh.\n"
-      "  status                    the phase, preflight go/no-go, orders and the newest commands\n"
-      "  takeoff | shoot | stop | hold | land-all\n"
-      "  land I | emergency I      one drone lands where it is / stops its motors\n"
-      "Exit 0: done (accepted); 3: refused (the reason is printed); 1: no planner answered.\n"
-      "Example: cinemesh mission land-all --domain 7 --dds-config out/run/cyclonedds.xml");
+      "mission", "Send the operator's mission commands, or read the mission's status, over DDS from any machine of the mesh");
   cmd->add_option("action", options->action, "status, takeoff, shoot, stop, hold, land-all, land, emergency")
       ->required()
       ->check(CLI::IsMember({"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency"}));
@@ -184,6 +178,12 @@ Runner add_mission_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--when-go", options->when_go, "Send the command once the preflight says go (within --timeout)");
   cmd->add_flag("--json", options->json, "Print JSON");
+  set_example(cmd, "cinemesh mission land-all --domain 7 --dds-config out/run/cyclonedds.xml",
+              "Actions:\n"
+              "  status                    the phase, preflight go/no-go, orders and the newest commands\n"
+              "  takeoff | shoot | stop | hold | land-all\n"
+              "  land I | emergency I      one drone lands where it is / stops its motors\n"
+              "Exit 0: done (accepted); 3: refused (the reason is printed); 1: no planner answered.");
   return [options] { return run_mission(*options); };
 }
 

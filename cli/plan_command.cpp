@@ -252,6 +252,7 @@ Runner add_plan_command(CLI::App& app) {
   cmd->add_flag("--json", options->json, "Print the plan as JSON");
   cmd->add_option("--out", options->out,
                   "Re-plan every 0.2 s along the whole script and write plan.json and plan.png into this folder");
+  set_example(cmd, "cinemesh plan --scenario suburban --time 8 --json");
   return [options]() {
     const Scenario scenario = load_scenario(resolve_scenario(options->scenario));
     PlannerConfig config = scenario.planner;

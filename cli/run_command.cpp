@@ -1046,6 +1046,7 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--pace", options->pace, "Lock-step no faster than this many times real time (0: as fast as it goes)")
       ->check(CLI::Range(0.0, 100.0))
       ->excludes(realtime);
+  set_example(cmd, "cinemesh run --scenario soccer --drones 3 --out out/soccer");
   return [options]() { return run_distributed(*options); };
 }
 

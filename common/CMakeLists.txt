@@ -15,6 +15,9 @@ target_link_libraries(cinemesh_common
   PRIVATE yaml-cpp fmt::fmt cinemesh_warnings)
 target_compile_definitions(cinemesh_common PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
+# cinemesh_version: the version and git commit of every program's --version (cmake/version.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/version.cmake)
+
 # cinemesh_net: IPv4 UDP/TCP sockets for the Bebop link (onboard) and its emulator (hil).
 add_library(cinemesh_net src/net.cpp)
 target_include_directories(cinemesh_net PUBLIC include)

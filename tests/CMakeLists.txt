@@ -3,9 +3,14 @@ add_executable(cli_tests cli_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json opencv_videoio GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(cli_tests PRIVATE
   CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
-  CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-add_dependencies(cli_tests cinemesh cinemesh-hil cinemesh-master cinemesh-onboard cinemesh-ground)
+  CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  CINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CINEMESH_PROJECT_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_tests cinemesh cinemesh-bench-planner cinemesh-hil cinemesh-master cinemesh-onboard cinemesh-ground)
 gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300)
+# The docs against the tree and this build: every relative link resolves, every
+# `cinemesh SUBCOMMAND` a README code block shows exists (scripts/check-docs).
+add_test(NAME docs.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:cinemesh>)
 
 # The onboard Bebop link against the drone side the HIL bench serves, on loopback.
 add_executable(bebop_link_tests bebop_link_test.cpp)
@@ -50,7 +55,7 @@ add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
 set_tests_properties(secure.flight PROPERTIES LABELS faults TIMEOUT 300)
 # Faults injected into the distributed flight (label `faults`: run by the dev preset, and
 # with the scenario suite by the `suite` preset; they pass under the sanitizers too,
-# which CI leaves out for time: README).
+# which CI leaves out for time: docs/usage.md, building by hand).
 add_test(NAME faults.kill-master COMMAND flight_suite_tests --gtest_filter=Faults.AStandbyPlannerTakesOverFromAKilledMaster)
 add_test(NAME faults.kill-master-no-standby
          COMMAND flight_suite_tests --gtest_filter=Faults.WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes)

@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <chrono>
@@ -18,7 +19,10 @@
 #include <filesystem>
 #include <sstream>
 #include <fstream>
+#include <optional>
+#include <regex>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -636,6 +640,116 @@ TEST(CinemeshMission, ACommandWithNoPlannerIsNotSent) {
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("not sent"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("land-all"), std::string::npos) << "it names the command\n" << r.err;
+}
+
+// --version and --help (issue 23).
+
+/// The lines of @p text.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+/// The subcommands a --help lists under "Subcommands:": each name at two spaces, the
+/// further lines of its description deeper.
+std::vector<std::string> subcommands_in(const std::string& help) {
+  std::vector<std::string> names;
+  bool listing = false;
+  for (const std::string& line : lines_of(help)) {
+    if (!listing) {
+      listing = line == "Subcommands:" || line == "SUBCOMMANDS:";
+    } else if (line.empty()) {
+      break;
+    } else if (line.size() > 2 && line.compare(0, 2, "  ") == 0 && line[2] != ' ') {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    }
+  }
+  return names;
+}
+
+/// The line of @p help that starts with "Example: ", without that; nullopt if none.
+std::optional<std::string> example_in(const std::string& help) {
+  for (const std::string& line : lines_of(help)) {
+    if (line.rfind("Example: ", 0) == 0) return line.substr(9);
+  }
+  return std::nullopt;
+}
+
+/// Whether @p help names @p option ("--drone" not only inside "--drones").
+bool names_option(const std::string& help, const std::string& option) {
+  for (std::size_t at = help.find(option); at != std::string::npos; at = help.find(option, at + 1)) {
+    const std::size_t end = at + option.size();
+    if (end == help.size() || (std::isalnum(static_cast<unsigned char>(help[end])) == 0 && help[end] != '-')) return true;
+  }
+  return false;
+}
+
+/// What `PROGRAM --help` must say: what it does on its first line, its usage, and an example
+/// of its own (a command line of @p program whose every --option is one of its options).
+void expect_described_with_an_example(const std::string& program, const CommandResult& help) {
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  const std::size_t first_line = help.out.find('\n');
+  EXPECT_GT(first_line, 0U) << "it says what it does first\n" << help.out;
+  EXPECT_EQ(help.out.find("\nUsage:"), first_line) << "in one line, then its usage\n" << help.out;
+  const std::optional<std::string> example = example_in(help.out);
+  ASSERT_TRUE(example.has_value()) << "no line starting with 'Example: '\n" << help.out;
+  EXPECT_EQ(example->rfind(program + " ", 0), 0U) << "an example of " << program << " itself, not of another command\n"
+                                                  << help.out;
+  std::istringstream words(*example);
+  for (std::string word; words >> word;) {
+    if (word.rfind("--", 0) == 0) {
+      EXPECT_TRUE(names_option(help.out, word)) << "the example's " << word << " is no option\n" << help.out;
+    }
+  }
+}
+
+/// "PROGRAM 0.1.0 (git 168c52b)": the version and the commit built from ("-dirty" if the
+/// work tree had changes; "unknown" only built outside a git work tree).
+void expect_version(const std::string& program, const CommandResult& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_match(r.out, m, std::regex(R"(([^ ]+) ([0-9.]+) \(git ([0-9a-f]{7,}(-dirty)?|unknown)\)\n)")))
+      << "'" << r.out << "'";
+  EXPECT_EQ(m[1].str(), program);
+  EXPECT_EQ(m[2].str(), CINEMESH_PROJECT_VERSION);
+  if (std::filesystem::exists(std::filesystem::path(CINEMESH_SOURCE_DIR) / ".git")) {
+    EXPECT_NE(m[3].str(), "unknown") << "built in a git work tree: the commit is known";
+  }
+}
+
+TEST(CinemeshVersion, PrintsTheVersionAndTheCommit) { expect_version("cinemesh", run("--version")); }
+
+TEST(CinemeshHelp, EverySubcommandSaysWhatItDoesAndGivesAnExample) {
+  // Every subcommand the top-level --help lists, and theirs in turn: a new one is walked too.
+  std::vector<std::string> commands{""};
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    const std::string command = commands[k];  // a copy: the walk appends to commands
+    const std::string prefix = command.empty() ? "" : command + " ";
+    SCOPED_TRACE("cinemesh " + prefix + "--help");
+    const CommandResult help = run(prefix + "--help");
+    expect_described_with_an_example(command.empty() ? "cinemesh" : "cinemesh " + command, help);
+    for (const std::string& name : subcommands_in(help.out)) commands.push_back(prefix + name);
+  }
+  // The walk went down into the nested ones (`bench planner` is cinemesh-bench-planner's help).
+  for (const char* nested : {"bench planner", "bench local-planner", "bench hil", "bench video", "bench detection",
+                             "keys init", "mission", "run", "bebop-emulator"}) {
+    EXPECT_NE(std::find(commands.begin(), commands.end(), nested), commands.end()) << nested;
+  }
+}
+
+TEST(CinemeshVersion, EveryProgramPrintsItsVersionAndItsExample) {
+  const std::filesystem::path bin = std::filesystem::path(CINEMESH_BIN).parent_path();
+  for (const char* program :
+       {"cinemesh-master", "cinemesh-onboard", "cinemesh-ground", "cinemesh-hil", "cinemesh-bench-planner"}) {
+    SCOPED_TRACE(program);
+    const std::string path = (bin / program).string();
+    expect_version(program, cinemesh::testing::run_command(path + " --version"));
+    expect_described_with_an_example(program, cinemesh::testing::run_command(path + " --help"));
+  }
+  // `cinemesh bench planner` runs cinemesh-bench-planner, which prints its own version.
+  expect_version("cinemesh-bench-planner", run("bench planner --version"));
 }
 
 }  // namespace

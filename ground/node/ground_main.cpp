@@ -8,6 +8,7 @@
 // MissionCommands, which the mission controller carries out or refuses. Every change,
 // every command's outcome and every refused request is logged.
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
       })
       ->capture_default_str();
   app.add_flag("--stay", stay, "Keep serving after the flight has ended (until interrupted)");
+  add_version_flag(app, "cinemesh-ground");
+  set_example(&app, "cinemesh-ground --scenario scenarios/soccer.yaml --domain 7 --listen 0.0.0.0:8080 --operator ana");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });

@@ -7,6 +7,7 @@
 // against her true walk too), publishes the director's cuts, and writes metrics.json
 // (with the mission's log), topdown.png, the camera videos and the film.
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
@@ -85,6 +86,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> freeze_specs;
   app.add_option("--freeze-telemetry", freeze_specs,
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
+  add_version_flag(app, "cinemesh-hil");
+  set_example(&app, "cinemesh-hil --scenario scenarios/soccer.yaml --drones 3 --domain 7 --field --out out/bench");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_interrupts = 1; });
   std::signal(SIGTERM, [](int) { g_interrupts = 1; });

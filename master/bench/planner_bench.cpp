@@ -5,6 +5,7 @@
 // Every Table I measurement runs in a child process of its own, so that its peak
 // resident memory (VmHWM) belongs to that planner alone.
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/statistics.hpp"
 
@@ -380,8 +381,12 @@ int run_bench(const BenchOptions& options) {
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   cinemesh::BenchOptions options;
+  // `cinemesh bench planner` runs this program under that name (its argv[0]): the help says so.
+  const std::string via_cinemesh = "cinemesh bench planner";
+  const std::string program = argc > 0 && argv[0] == via_cinemesh ? via_cinemesh : "cinemesh-bench-planner";
   CLI::App app{"cinemesh-bench-planner: the planner benchmark (the paper's Table I side by side with the reference, "
-               "scaling, exact planner, greedy gap)"};
+               "scaling, exact planner, greedy gap)",
+               program};
   app.add_flag("--json", options.json, "Print the results as JSON on stdout (progress stays on stderr)");
   app.add_flag("--quick", options.quick, "Small lattices and few repetitions (a smoke run, not for figures)");
   app.add_option("--scenario", options.scenario, "World to plan in (default: suburban)");
@@ -389,6 +394,8 @@ int main(int argc, char** argv) {
                  "Skip the reference where its pair tables would exceed this many MB")
       ->check(CLI::PositiveNumber);
   app.add_option("--seeds", options.seeds, "Random instants for the greedy gap (default 200)")->check(CLI::Range(1, 100000));
+  cinemesh::add_version_flag(app, "cinemesh-bench-planner");
+  cinemesh::set_example(&app, program + " --quick --scenario forest --json");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,7 @@
 // master's published mission, so a standby that takes over goes on in the master's
 // phase. A standby does not answer ticks.
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
   double duration = 0.0;
   app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
       ->check(CLI::PositiveNumber);
+  add_version_flag(app, "cinemesh-master");
+  set_example(&app, "cinemesh-master --scenario scenarios/soccer.yaml --drones 3 --domain 7 --min-battery 40");
   CLI11_PARSE(app, argc, argv);
   const bool from_cameras = actor_source == "cameras";
   const bool standby = standby_of >= 0;

@@ -7,6 +7,7 @@
 // phase's manoeuvre, sends the piloting command, publishes its actor observation,
 // state and trajectory, and answers the tick.
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/occupancy_grid.hpp"
@@ -69,6 +70,8 @@ int main(int argc, char** argv) {
                  "Failsafe: no telemetry for this long: stop piloting (the Bebop brakes to a hover) [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  add_version_flag(app, "cinemesh-onboard");
+  set_example(&app, "cinemesh-onboard --scenario scenarios/soccer.yaml --drones 3 --drone 0 --bebop 192.168.42.1:44444 --domain 7");
   CLI11_PARSE(app, argc, argv);
   const std::string name = "onboard " + std::to_string(drone);
   try {
