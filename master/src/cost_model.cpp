@@ -230,9 +230,15 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
     const bool coincide = v2 <= 1e-12F;
     const float along_s2 = along_s * along_s;
     const float along_o2 = along_o * along_o;
-    const bool frustum_s = (std::abs(right_s) <= th * along_s) & (std::abs(up_s) <= tv * along_s);
+    // The comparisons are named first: Clang's -Wbitwise-instead-of-logical takes a call
+    // (std::abs) on the right of & for a side effect the && would skip.
+    const bool in_width_s = std::abs(right_s) <= th * along_s;
+    const bool in_height_s = std::abs(up_s) <= tv * along_s;
+    const bool frustum_s = in_width_s & in_height_s;
     const bool cone_s = v2 - along_s2 <= tw2 * along_s2;
-    const bool frustum_o = (std::abs(right_o) <= th * along_o) & (std::abs(up_o) <= tv * along_o);
+    const bool in_width_o = std::abs(right_o) <= th * along_o;
+    const bool in_height_o = std::abs(up_o) <= tv * along_o;
+    const bool frustum_o = in_width_o & in_height_o;
     const bool cone_o = v2 - along_o2 <= tw2 * along_o2;
     const bool level_s = level[s] > 0.5F;
     const bool in_s = (along_s > 0.0F) & ((level_s & frustum_s) | (!level_s & cone_s));
