@@ -69,11 +69,12 @@ set_tests_properties(faults.kill-master faults.kill-master-no-standby faults.fre
 add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission.AnOperatorCommands*)
 add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)
 set_tests_properties(mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
-set_tests_properties(mission.land-all PROPERTIES LABELS field TIMEOUT 300)
-# Field rehearsals (cinemesh run --field): every node on the wall clock, so each takes its flight's real time.
+# Field rehearsals (cinemesh run --field): every node on the wall clock, so each takes its
+# flight's real time, and each runs alone (RUN_SERIAL): they time what the drones do, and
+# a flight beside them on 2 cores slowed a landing past its bound (CI, 2026-12-17).
 add_test(NAME field.rehearsal COMMAND flight_suite_tests --gtest_filter=Field.ARehearsal*)
 add_test(NAME field.kill-master COMMAND flight_suite_tests --gtest_filter=Field.AKilledMaster*)
-set_tests_properties(field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300)
+set_tests_properties(mission.land-all field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300 RUN_SERIAL ON)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
