@@ -20,7 +20,6 @@
 #include <sstream>
 #include <fstream>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -709,14 +708,19 @@ void expect_described_with_an_example(const std::string& program, const CommandR
 /// work tree had changes; "unknown" only built outside a git work tree).
 void expect_version(const std::string& program, const CommandResult& r) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_match(r.out, m, std::regex(R"(([^ ]+) ([0-9.]+) \(git ([0-9a-f]{7,}(-dirty)?|unknown)\)\n)")))
-      << "'" << r.out << "'";
-  EXPECT_EQ(m[1].str(), program);
-  EXPECT_EQ(m[2].str(), CINEMESH_PROJECT_VERSION);
-  if (std::filesystem::exists(std::filesystem::path(CINEMESH_SOURCE_DIR) / ".git")) {
-    EXPECT_NE(m[3].str(), "unknown") << "built in a git work tree: the commit is known";
+  // "PROGRAM VERSION (git COMMIT)\n", COMMIT a short hash (maybe "-dirty") or "unknown".
+  // (Parsed by hand: with ASan, GCC 12 warns maybe-uninitialized inside std::regex.)
+  const std::string prefix = program + " " + CINEMESH_PROJECT_VERSION + " (git ";
+  ASSERT_TRUE(r.out.starts_with(prefix) && r.out.ends_with(")\n")) << "'" << r.out << "'";
+  std::string commit = r.out.substr(prefix.size(), r.out.size() - prefix.size() - 2);
+  if (commit.ends_with("-dirty")) commit.resize(commit.size() - 6);
+  if (commit == "unknown") {
+    EXPECT_FALSE(std::filesystem::exists(std::filesystem::path(CINEMESH_SOURCE_DIR) / ".git"))
+        << "built in a git work tree: the commit is known";
+    return;
   }
+  EXPECT_GE(commit.size(), 7U) << r.out;
+  EXPECT_EQ(commit.find_first_not_of("0123456789abcdef"), std::string::npos) << r.out;
 }
 
 TEST(CinemeshVersion, PrintsTheVersionAndTheCommit) { expect_version("cinemesh", run("--version")); }
