@@ -195,7 +195,11 @@ TEST(BebopEmulator, BadCommandsAreCountedAndIgnored) {
     socket.send_to(arsdk::encode({arsdk::FrameType::Data, arsdk::buffer::kCommandNoAck, sequence++, payload}), drone);
   }
   socket.send_to(std::vector<std::uint8_t>{4, 11, 0, 200, 0, 0, 0}, drone);  // size past the datagram
-  for (int i = 0; i < 200 && emulator.statistics().commands_received < 3; ++i) std::this_thread::sleep_for(5ms);
+  // The bad datagram is sent last, so wait for it too: the commands can all be counted before it is read.
+  const auto all_seen = [&] {
+    return emulator.statistics().commands_received >= 3 && emulator.link().statistics().session.malformed_datagrams >= 1;
+  };
+  for (int i = 0; i < 400 && !all_seen(); ++i) std::this_thread::sleep_for(5ms);
   const BebopEmulatorStatistics statistics = emulator.statistics();
   EXPECT_EQ(statistics.commands_received, 3U);
   EXPECT_EQ(statistics.malformed_commands, 2U);

@@ -153,8 +153,15 @@ TEST(Rtp, ReorderedAndDuplicatedPacketsChangeNothing) {
   const Received run = send_frames(12, [](Datagrams& d) {
     std::swap(d[3], d[4]);     // inside an access unit
     std::swap(d[10], d[12]);
-    d.insert(d.begin() + 7, d[5]);  // a duplicate, after its place was released
-    d.insert(d.begin() + 9, d[9]);  // one right after itself
+    // Not vector::insert: GCC 12 at -O3 warns (-Warray-bounds) inside its reallocation here.
+    const auto insert_copy = [&d](std::size_t at, std::size_t of) {
+      const auto copy = d[of];
+      d.resize(d.size() + 1);
+      std::move_backward(d.begin() + static_cast<std::ptrdiff_t>(at), d.end() - 1, d.end());
+      d[at] = copy;
+    };
+    insert_copy(7, 5);  // a duplicate, after its place was released
+    insert_copy(9, 9);  // one right after itself
   });
   ASSERT_EQ(run.units.size(), 12U);
   for (int k = 0; k < 12; ++k) {

@@ -1,4 +1,4 @@
-# libFuzzer targets (Clang; the `fuzz` presets): the scenario loader, the DDS message
+# libFuzzer targets (Clang; the `asan` preset builds them): the scenario loader, the DDS message
 # validators, the ARSDK3 codec, the RTP video receive path and the web console's requests. Each runs as a ctest
 # (label `fuzz`) for a bounded time from its seed corpus; a crash, an abort or a
 # sanitizer report fails it.
