@@ -81,10 +81,11 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
   foreach(drones 2 3 5)
     string(REPLACE "-" "_" case "${scenario}_${drones}")
     add_test(NAME suite.${scenario}.${drones} COMMAND flight_suite_tests --gtest_filter=Scenarios/FlightSuite.MeetsTheTargets/${case})
-    # The 5-drone cases are the scale runs (label `scale`): `ctest --preset suite` flies
-    # them, the dev preset (and so CI) leaves them out; so are the bystander scenarios'
-    # 3-drone cases (their 2-drone ones hold the identity targets in CI, for its time).
-    if(drones EQUAL 5 OR (drones EQUAL 3 AND scenario MATCHES "^(crossing|crowd)$"))
+    # CI (the dev preset) flies one team per world, for its time: 3 drones (the camera
+    # separation target), 2 in the bystander scenarios (the identity targets). The other
+    # cases are the scale runs (label `scale`), which `ctest --preset suite` flies too.
+    if(drones EQUAL 5 OR (drones EQUAL 3 AND scenario MATCHES "^(crossing|crowd)$")
+       OR (drones EQUAL 2 AND NOT scenario MATCHES "^(crossing|crowd)$"))
       set(labels "suite;scale")
     else()
       set(labels suite)

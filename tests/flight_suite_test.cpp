@@ -159,7 +159,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
 
 TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
   const auto dir = fresh_dir("fault_failover");
-  const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-master@15 --out " + dir.string());
+  const auto r = run("run --no-video --scenario open-field --drones 3 --duration 22 --fault kill-master@15 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
   EXPECT_TRUE(m["collisions"].empty());
@@ -187,7 +187,7 @@ TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
 
 TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
   const auto dir = fresh_dir("fault_restart");
-  const auto r = run("run --no-video --scenario open-field --drones 3 --fault kill-drone:1@12 --fault restart-drone:1@20 --out " +
+  const auto r = run("run --no-video --scenario open-field --drones 3 --duration 30 --fault kill-drone:1@12 --fault restart-drone:1@20 --out " +
                      dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   EXPECT_NE(r.err.find("fault restart-drone:1@20: restarted onboard-1 and standby-1"), std::string::npos) << r.err;
@@ -224,7 +224,7 @@ TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
 
 TEST(Faults, TenPercentVideoLossCostsTheActorEstimateUnderATenthOfAMetre) {
   // The same flight with every Bebop's RTP video losing 10 % of its packets, and without.
-  const std::string flight = "run --no-video --scenario suburban --drones 3 --out ";
+  const std::string flight = "run --no-video --scenario suburban --drones 3 --duration 25 --out ";
   const auto clean_dir = fresh_dir("video_clean"), lossy_dir = fresh_dir("video_loss");
   const auto clean = run(flight + clean_dir.string());
   ASSERT_EQ(clean.exit_code, 0) << flight_story(clean, clean_dir);
