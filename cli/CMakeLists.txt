@@ -26,6 +26,7 @@ if(CINEMESH_WITH_BENCH)
     detect_command.cpp
     fly_command.cpp
     mesh_network.cpp
+    output_folder.cpp
     plan_command.cpp
     run_command.cpp)
   target_link_libraries(cinemesh PRIVATE

@@ -1,6 +1,7 @@
 // `cinemesh fly`: the whole stack in one process on the HIL bench (lock-step).
 
 #include "commands.hpp"
+#include "output_folder.hpp"
 
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/hil/in_process_flight.hpp"
@@ -19,6 +20,7 @@ struct FlyOptions {
   int drones = 0;
   double duration = 0.0;
   std::string out = "out/fly";
+  bool force = false;  // write into a folder that holds files already
   bool no_video = false;
   bool no_render = false;
   bool json = false;
@@ -49,6 +51,7 @@ int run_fly(const FlyOptions& o) {
   options.realtime = o.realtime;
   options.perception = o.perception;
   const std::filesystem::path out(o.out);
+  prepare_output_folder(out, o.force);
   if (!o.no_video && !o.no_render) options.bench.video_dir = out;
   const double total = options.duration > 0.0 ? std::min(options.duration, scenario.duration) : scenario.duration;
   options.progress = [&](const hil::Bench& bench) {
@@ -121,7 +124,10 @@ Runner add_fly_command(CLI::App& app) {
   cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--out", options->out, "Output folder: metrics.json, topdown.png, camera-N.mp4")->capture_default_str();
+  cmd->add_option("--out", options->out,
+                  "Output folder: metrics.json, topdown.png, camera-N.mp4 (refused when it holds files already, but with --force)")
+      ->capture_default_str();
+  cmd->add_flag("--force", options->force, "Write into an --out folder that holds files already (same names are replaced)");
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
   cmd->add_flag("--no-render", options->no_render, "Judge from geometry only: no camera images at all");
   cmd->add_flag("--json", options->json, "Print metrics.json (and the planner figures) on stdout");

@@ -32,11 +32,7 @@ int main(int argc, char** argv) {
 #else
   cinemesh::set_example(&app, "cinemesh bebop 192.168.42.1 status");
 #endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const std::optional<int> stop = cinemesh::parse_command_line(app, argc, argv)) return *stop;
   try {
     for (const auto& [name, runner] : commands) {
       if (app.got_subcommand(name)) return runner();

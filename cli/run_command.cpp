@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "dds_config.hpp"
 #include "mesh_network.hpp"
+#include "output_folder.hpp"
 #include "cinemesh/common/statistics.hpp"
 
 #include "cinemesh/common/mission.hpp"
@@ -39,6 +40,7 @@ struct RunOptions {
   std::string scenario = "suburban";
   int drones = 0;
   std::string out = "out/run";
+  bool force = false;  // write into a folder that holds files already
   bool realtime = false;
   bool lockstep = false;  // the default; the flag is there to say it
   bool field = false;     // a field rehearsal: every node on the wall clock, the bench only hardware and world
@@ -745,6 +747,7 @@ int run_distributed(const RunOptions& o) {
                                 "out of a browser's reach; fly the mesh without it");
   }
   const std::filesystem::path out(o.out);
+  prepare_output_folder(out, o.force);
   const std::filesystem::path logs = out / "logs";
   std::filesystem::create_directories(logs);
   // --mesh: the namespaces exist for the run and go with it (also when it fails).
@@ -977,10 +980,12 @@ int run_distributed(const RunOptions& o) {
   }
   std::cout << fmt::format(
       "{}: {} drones, shoot {:.1f} s in {:.1f} s simulated, {:.1f} s wall; collisions {}; actor in frame {:.1f}%; "
-      "all landed: {}; processes: {}\nwrote {}/metrics.json, report.md, topdown.png, camera-N.mp4, the film (live_cut.mp4, cameras.mp4, shots.png, cuts.csv), logs/\n",
+      "all landed: {}; processes: {}\nwrote into {}/: {}\n",
       scenario.name, n, metrics.value("filmed_s", 0.0), metrics.value("duration_s", 0.0), wall,
       metrics["collisions"].size(), metrics.value("actor_in_frame_pct", 0.0), metrics.value("all_landed", false) ? "yes" : "no",
-      processes_ok ? "all exited cleanly" : "some failed (see report.md)", out.string());
+      processes_ok ? "all exited cleanly" : "some failed (see report.md)", out.string(),
+      present_in(out, {"metrics.json", "report.md", "topdown.png", "paths.csv", "camera-0.mp4", "live_cut.mp4", "cameras.mp4",
+                       "shots.png", "cuts.csv", "cyclonedds.xml", "logs/"}));
   if (!processes_ok) return 1;
   return metrics["collisions"].empty() && metrics.value("all_landed", false) ? 0 : 3;
 }
@@ -993,7 +998,9 @@ Runner add_run_command(CLI::App& app) {
       "run", "The distributed flight: bench, master and one onboard process per drone over DDS (loopback only)");
   cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one")->capture_default_str();
   cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
-  cmd->add_option("--out", options->out, "Output folder")->capture_default_str();
+  cmd->add_option("--out", options->out, "Output folder (refused when it holds files already, but with --force)")
+      ->capture_default_str();
+  cmd->add_flag("--force", options->force, "Write into an --out folder that holds files already (same names are replaced)");
   auto* realtime = cmd->add_flag("--realtime", options->realtime, "Free-running real time");
   auto* lockstep = cmd->add_flag("--lockstep", options->lockstep,
                                  "Lock-step: time advances when every node answered the tick (the default)")

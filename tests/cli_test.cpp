@@ -123,7 +123,25 @@ TEST(CinemeshPlan, UnknownScenarioAndBadOptionsFailClearly) {
   EXPECT_EQ(too_many.exit_code, 1);
   EXPECT_NE(too_many.err.find("joint states"), std::string::npos) << too_many.err;
   EXPECT_NE(run("plan --scenario suburban --exact --refine").exit_code, 0);
-  EXPECT_NE(run("plan").exit_code, 0);
+  EXPECT_EQ(run("plan").exit_code, 1);
+  const CommandResult unknown = run("plan --scenario suburban --no-such-option");
+  EXPECT_EQ(unknown.exit_code, 1) << "CLI11's own codes are 100 and up";
+  EXPECT_NE(unknown.err.find("--no-such-option"), std::string::npos) << unknown.err;
+}
+
+TEST(CinemeshCli, NoNumericOptionTakesANanOrAnInfinity) {
+  // CLI11 reads them as numbers, and a range check lets a NaN through.
+  for (const auto& [command, option] : std::vector<std::pair<std::string, std::string>>{
+           {"run --duration nan", "--duration: 'nan'"},
+           {"run --pace NaN", "--pace: 'NaN'"},
+           {"fly --duration inf", "--duration: 'inf'"},
+           {"plan --scenario suburban --time=-infinity", "--time: '-infinity'"},
+           {"bebop-emulator --for nan", "--for: 'nan'"}}) {
+    const CommandResult r = run(command);
+    EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.err;
+    EXPECT_NE(r.err.find(option + " is not a finite number"), std::string::npos) << command << "\n" << r.err;
+  }
+  EXPECT_EQ(run("plan --scenario suburban --time 1e400").exit_code, 1) << "beyond a double's range";
 }
 
 TEST(CinemeshBench, QuickPlannerBenchReportsEverySection) {
@@ -437,6 +455,8 @@ TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
   const CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.err.find("loopback only"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("metrics.json, report.md, topdown.png, paths.csv, camera-0.mp4, live_cut.mp4"), std::string::npos)
+      << "what it says it wrote\n" << r.out;
   std::ifstream metrics_file(dir / "metrics.json");
   ASSERT_TRUE(metrics_file.good());
   const auto m = nlohmann::json::parse(metrics_file);
@@ -533,16 +553,19 @@ TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
   };
   const std::string scenario = std::string(CINEMESH_SCENARIO_DIR) + "/open-field.yaml";
   auto [code, out] = node("cinemesh-onboard --scenario " + scenario);
-  EXPECT_NE(code, 0);
+  EXPECT_EQ(code, 1);
   EXPECT_NE(out.find("--drone is required"), std::string::npos) << out;
   std::tie(code, out) = node("cinemesh-onboard --scenario " + scenario + " --drones 2 --drone 5 --bebop 127.0.0.1:9");
   EXPECT_EQ(code, 1);
   EXPECT_NE(out.find("not in a team of 2"), std::string::npos) << out;
   std::tie(code, out) = node("cinemesh-master --scenario /no/such.yaml");
-  EXPECT_NE(code, 0);
+  EXPECT_EQ(code, 1);
   EXPECT_NE(out.find("such.yaml"), std::string::npos) << out;
+  std::tie(code, out) = node("cinemesh-master --scenario " + scenario + " --duration nan");
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(out.find("--duration: 'nan' is not a finite number"), std::string::npos) << out;
   std::tie(code, out) = node("cinemesh-hil --scenario " + scenario + " --domain 999");
-  EXPECT_NE(code, 0);
+  EXPECT_EQ(code, 1);
   EXPECT_NE(out.find("--domain"), std::string::npos) << out;
   std::tie(code, out) = node("cinemesh-ground --scenario " + scenario + " --listen localhost");
   EXPECT_EQ(code, 1);
@@ -558,11 +581,39 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
     const auto dir = fresh_dir("run_repeat_" + std::to_string(k));
     const CommandResult r = run("run --scenario narrow-gap --drones 2 --duration 3 --no-video --out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+    EXPECT_NE(r.out.find("wrote into " + dir.string() + "/: metrics.json, report.md"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find(".mp4"), std::string::npos) << "no video, and none said to be written\n" << r.out;
     std::ifstream in(dir / "metrics.json");
     runs[k] = cinemesh::testing::without_wall_clock_figures(nlohmann::json::parse(in));
   }
   EXPECT_EQ(flight_difference(runs[0], runs[1]), "")
       << "four processes over DDS and ARSDK3, in lock-step, fly the same flight twice";
+}
+
+TEST(CinemeshRun, TheOutFolderIsCheckedBeforeAnythingFlies) {
+  const auto dir = fresh_dir("out_checks");
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "a-file";
+  std::ofstream(file) << "not a folder\n";
+  CommandResult r = run("run --drones 2 --duration 3 --no-video --out " + file.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--out " + file.string() + ": not a folder"), std::string::npos) << r.err;
+  r = run("fly --drones 2 --duration 3 --no-render --out " + (file / "sub").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(": cannot make the folder"), std::string::npos) << r.err;
+  // An earlier flight's folder: refused, nothing started, nothing written.
+  r = run("run --drones 2 --duration 3 --no-video --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("holds files already"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "logs"));
+  r = run("fly --scenario open-field --drones 2 --duration 3 --no-render --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("or --force to write into it"), std::string::npos) << r.err;
+  r = run("fly --scenario open-field --drones 2 --duration 3 --no-render --force --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "metrics.json"));
+  EXPECT_TRUE(std::filesystem::exists(file)) << "--force replaces files of the same name only";
+  std::filesystem::remove_all(dir);
 }
 
 /// The loopback Cyclone DDS configuration every DDS test uses (ctest gives cli_tests no

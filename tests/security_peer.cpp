@@ -5,6 +5,7 @@
 // as an identity of a `cinemesh keys init` folder or with no credentials, and
 // prints what it managed: "ROLE: wrote N, matched M" or "ROLE: received N, accepted A".
 
+#include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/topics.hpp"
 
 #include <CLI/CLI.hpp>
@@ -32,7 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--as", identity, "identity in --keys");
   app.add_option("--partition", partition, "the state writer's partition");
   app.add_option("--drone", drone, "the drone id the states claim");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
   try {
     const dds::Participant participant(static_cast<dds_domainid_t>(domain), dds::credentials_in(keys, identity));
     dds::Qos qos;

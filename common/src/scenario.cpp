@@ -7,9 +7,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 namespace cinemesh {
 namespace {
@@ -30,6 +36,30 @@ constexpr int kRingCandidates = 400;          // places tried for one further dr
 std::string location(int line, int column) {
   if (line < 0) return "";
   return ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+// A key given twice in one mapping: yaml-cpp keeps both and a lookup finds the first, so
+// the second would be dropped without a word.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& path, const std::string& source) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) refuse_duplicate_keys(node[i], path + "[" + std::to_string(i) + "]", source);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::pair<std::string, int>> seen;  // each key and its line
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar()) continue;  // YamlFields names a key that is not text
+    const std::string& key = entry.first.Scalar();
+    const int line = entry.first.Mark().line + 1;
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    const auto first = std::find_if(seen.begin(), seen.end(), [&](const auto& k) { return k.first == key; });
+    if (first != seen.end()) {
+      throw ScenarioError(source, key_path, "given twice, on line " + std::to_string(first->second) + " and again here",
+                          line, entry.first.Mark().column + 1);
+    }
+    seen.emplace_back(key, line);
+    refuse_duplicate_keys(entry.second, key_path, source);
+  }
 }
 
 std::string point_text(const Vec3& p) {
@@ -380,6 +410,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
                         e.mark.column >= 0 ? e.mark.column + 1 : -1);
   }
   if (!root || root.IsNull()) throw ScenarioError(source, "(top level)", "the file is empty");
+  refuse_duplicate_keys(root, "", source);
   auto file = std::make_shared<const std::string>(source);
   YamlFields top(root, "", file);
 
@@ -446,6 +477,20 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(file, error);
+  if (status.type() == std::filesystem::file_type::not_found) throw ScenarioError(file.string(), "(file)", "no such file");
+  if (error) throw ScenarioError(file.string(), "(file)", "cannot open the file: " + error.message());
+  if (std::filesystem::is_directory(status)) throw ScenarioError(file.string(), "(file)", "a folder, not a scenario file");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw ScenarioError(file.string(), "(file)", "not a regular file (a device, a pipe or a socket): not read");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  if (!error && size > kMaxScenarioFileBytes) {
+    throw ScenarioError(file.string(), "(file)",
+                        std::to_string(size) + " bytes, over the " + std::to_string(kMaxScenarioFileBytes) +
+                            " a scenario file may have: not read");
+  }
   std::ifstream in(file);
   if (!in) throw ScenarioError(file.string(), "(file)", "cannot open the file");
   std::stringstream text;

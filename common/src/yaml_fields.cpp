@@ -2,12 +2,20 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 namespace cinemesh::detail {
 namespace {
 
+// A value as an error message shows it: whole up to a line's worth, else its start and its length.
+std::string shown_value(const std::string& value) {
+  constexpr std::size_t kShown = 60;
+  if (value.size() <= kShown) return "'" + value + "'";
+  return "'" + value.substr(0, kShown) + "...' (" + std::to_string(value.size()) + " characters)";
+}
+
 std::string describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return shown_value(node.Scalar());
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a mapping";
   return "nothing";
@@ -124,7 +132,7 @@ std::string YamlFields::choice(const std::string& key, const std::string& fallba
     if (value == option) return value;
     options += options.empty() ? option : std::string(", ") + option;
   }
-  fail(key, "expected one of " + options + ", got '" + value + "'");
+  fail(key, "expected one of " + options + ", got " + shown_value(value));
 }
 
 std::string YamlFields::required_choice(const std::string& key, std::initializer_list<const char*> allowed) {

@@ -127,6 +127,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"resolution: 0.5", "resolution: 0.01", "world.resolution: expected a number in [0.05, 5]"},
         BadCase{"resolution: 0.5", "resolution: .nan", "world.resolution: expected a finite number"},
         BadCase{"resolution: 0.5", "resolution: 0.5\n  resolutoin: 1", "world.resolutoin: unknown key"},
+        BadCase{"resolution: 0.5", "resolution: 0.5\n  resolution: 1", "bad.yaml:5:3: world.resolution: given twice, on line 4 and again here"},
+        BadCase{"{collision: 4}", "{collision: 4, collision: 5}", "planner.weights.collision: given twice"},
         BadCase{"min: [-10, -10, 0]", "min: [-10, -10, 1]", "world.bounds.min: the world must include the ground"},
         BadCase{"max: [10, 10, 8]", "max: [10, -20, 8]", "world.bounds.max: each coordinate must exceed min's"},
         BadCase{"min: [-10, -10, 0]", "min: [-10, -10]", "world.bounds.min: expected a list of 3 numbers"},
@@ -194,6 +196,46 @@ TEST(Scenario, ABystanderIsCheckedLikeTheActor) {
 
 TEST(Scenario, MissingFileIsAClearError) {
   EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), ScenarioError);
+}
+
+// What load_scenario says of @p path, or "" when it loads.
+std::string load_error(const std::filesystem::path& path) {
+  try {
+    load_scenario(path);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, OnlyARegularFileOfBoundedSizeIsRead) {
+  EXPECT_NE(load_error("/nonexistent/scenario.yaml").find("/nonexistent/scenario.yaml: (file): no such file"), std::string::npos);
+  const auto dir = std::filesystem::temp_directory_path() / "cinemesh_scenario_files";
+  std::filesystem::create_directories(dir);
+  EXPECT_NE(load_error(dir).find("(file): a folder, not a scenario file"), std::string::npos) << load_error(dir);
+  // A device would be read for ever (/dev/zero), or until memory runs out.
+  EXPECT_NE(load_error("/dev/zero").find("/dev/zero: (file): not a regular file"), std::string::npos) << load_error("/dev/zero");
+  const auto huge = dir / "huge.yaml";
+  std::ofstream(huge) << kValid;
+  std::filesystem::resize_file(huge, kMaxScenarioFileBytes + 1);  // sparse: nothing is written
+  EXPECT_NE(load_error(huge).find("16777217 bytes, over the 16777216 a scenario file may have"), std::string::npos)
+      << load_error(huge);
+  std::filesystem::resize_file(huge, 0);
+  std::ofstream(huge) << kValid;
+  EXPECT_EQ(load_error(huge), "") << "the same file, whole";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Scenario, AMessageShowsTheStartOfALongValue) {
+  const std::string value(5000, '9');
+  try {
+    parse_scenario(replaced("resolution: 0.5", "resolution: x" + value), "bad.yaml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_LT(message.size(), 200U) << message;
+    EXPECT_NE(message.find("got 'x" + value.substr(0, 59) + "...' (5001 characters)"), std::string::npos) << message;
+  }
 }
 
 TEST(Scenario, EveryShippedScenarioLoadsAndHasItsFeatures) {

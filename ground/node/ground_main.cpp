@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   app.add_flag("--stay", stay, "Keep serving after the flight has ended (until interrupted)");
   add_version_flag(app, "cinemesh-ground");
   set_example(&app, "cinemesh-ground --scenario scenarios/soccer.yaml --domain 7 --listen 0.0.0.0:8080 --operator ana");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   try {

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
   add_version_flag(app, "cinemesh-hil");
   set_example(&app, "cinemesh-hil --scenario scenarios/soccer.yaml --drones 3 --domain 7 --field --out out/bench");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
   std::signal(SIGINT, [](int) { g_interrupts = 1; });
   std::signal(SIGTERM, [](int) { g_interrupts = 1; });
   const auto stopped = [] { return g_interrupts >= 1; };

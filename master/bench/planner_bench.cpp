@@ -396,11 +396,7 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", options.seeds, "Random instants for the greedy gap (default 200)")->check(CLI::Range(1, 100000));
   cinemesh::add_version_flag(app, "cinemesh-bench-planner");
   cinemesh::set_example(&app, program + " --quick --scenario forest --json");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const std::optional<int> stop = cinemesh::parse_command_line(app, argc, argv)) return *stop;
   try {
     return cinemesh::run_bench(options);
   } catch (const cinemesh::ScenarioError& e) {

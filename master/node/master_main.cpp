@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   add_version_flag(app, "cinemesh-master");
   set_example(&app, "cinemesh-master --scenario scenarios/soccer.yaml --drones 3 --domain 7 --min-battery 40");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
   const bool from_cameras = actor_source == "cameras";
   const bool standby = standby_of >= 0;
   const int planner_id = standby ? 1 + standby_of : 0;

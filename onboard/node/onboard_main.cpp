@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   add_version_flag(app, "cinemesh-onboard");
   set_example(&app, "cinemesh-onboard --scenario scenarios/soccer.yaml --drones 3 --drone 0 --bebop 192.168.42.1:44444 --domain 7");
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
   const std::string name = "onboard " + std::to_string(drone);
   try {
     node.apply();

@@ -115,7 +115,13 @@ struct Scenario {
   double duration = 0.0;    ///< Length of the shoot [s]; defaults to the end of the actor's script.
 };
 
-/// Reads and validates a scenario file. Throws ScenarioError naming file, key and reason.
+/// The largest scenario file load_scenario reads [bytes]: 16 MiB, far above any world's
+/// (the shipped ones are under 4 KiB), so that a wrong path (a device, a log) is refused
+/// before it is read.
+inline constexpr std::uintmax_t kMaxScenarioFileBytes = 16U * 1024U * 1024U;
+
+/// Reads and validates a scenario file: a regular file of at most kMaxScenarioFileBytes,
+/// no key given twice in one mapping. Throws ScenarioError naming file, key and reason.
 Scenario load_scenario(const std::filesystem::path& file);
 
 /// A scenario given as a path, or as the name of a shipped one ("suburban"): shipped
