@@ -151,6 +151,35 @@ std::optional<std::string> start_problem(const Scenario& scenario, int drone, co
   return std::nullopt;
 }
 
+// Where the walk of @p person (her column: radius and height) first takes her into an
+// obstacle: refused, naming the leg; @p key names her ("actor", "bystanders[1]"). Sampled
+// every half radius along each leg.
+void check_walk(const Scenario& scenario, const ActorSpec& person, const std::string& key) {
+  if (person.mode != ActorSpec::Mode::Script) return;  // an erratic run goes where its seed says
+  const double step = std::max(0.05, person.radius / 2.0);
+  const auto refuse_at = [&](const Vec2& p, const std::string& where) {
+    for (std::size_t i = 0; i < scenario.obstacles.size(); ++i) {
+      for (const ConvexPart& part : scenario.obstacles[i].parts) {
+        if (column_distance(part, Vec3(p.x(), p.y(), 0.0), person.height) < person.radius) {
+          throw ScenarioError(scenario.source, key + where,
+                              "her body (radius " + metres(person.radius) + ", " + metres(person.height) +
+                                  " tall) at " + point_text(p) + " is inside " + obstacle_name(scenario, i));
+        }
+      }
+    }
+  };
+  refuse_at(person.start, ".start");
+  Vec2 from = person.start;
+  for (std::size_t leg = 0; leg < person.path.size(); ++leg) {
+    const Vec2 to = person.path[leg].to;
+    const double length = (to - from).norm();
+    const auto samples = static_cast<int>(std::ceil(length / step));
+    const std::string where = ".path[" + std::to_string(leg) + "]";
+    for (int k = 1; k <= samples; ++k) refuse_at(from + (to - from) * (static_cast<double>(k) / samples), where);
+    from = to;
+  }
+}
+
 // Why drone @p drone may not start at @p start beside the drones before it, or nothing.
 std::optional<std::string> separation_problem(const std::vector<Vec3>& others, int drone, const Vec3& start) {
   for (std::size_t j = 0; j < others.size(); ++j) {
@@ -444,6 +473,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     d.reject_unknown_keys();
   }
   scenario.planner = read_planner(top.mapping("planner"));
+  if (scenario.planner.min_altitude >= scenario.world.ceiling) {
+    top.mapping("planner").fail("min_altitude", metres(scenario.planner.min_altitude) + " is at or above the world's ceiling (" +
+                                                    metres(scenario.world.ceiling) + "): no drone could fly");
+  }
+  check_walk(scenario, scenario.actor, "actor");
+  for (std::size_t b = 0; b < scenario.bystanders.size(); ++b) {
+    check_walk(scenario, scenario.bystanders[b], "bystanders[" + std::to_string(b) + "]");
+  }
   if (!scenario.drones.starts.empty()) {
     const YAML::Node& document = root;  // const: looking the list up must not add keys
     check_listed_starts(scenario, document["drones"]["start"]);
