@@ -216,7 +216,9 @@ TcpListener TcpListener::listen(const std::string& address, std::uint16_t port) 
   const int yes = 1;
   ::setsockopt(fd.get(), SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   bind_to(fd, Endpoint{address, port});
-  if (::listen(fd.get(), 8) != 0) fail("listen");
+  // A backlog a burst of connections fits in: a connection the queue cannot take waits a
+  // whole SYN retransmission (1 s) before it is tried again.
+  if (::listen(fd.get(), 64) != 0) fail("listen");
   return TcpListener(std::move(fd));
 }
 

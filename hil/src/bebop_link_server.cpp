@@ -4,10 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <future>
+#include <vector>
+
 namespace cinemesh::hil {
 namespace {
 
 constexpr std::chrono::milliseconds kPollWait{10};
+constexpr std::size_t kMaxPendingHandshakes = 32;  // discovery connections served at once
 
 }  // namespace
 
@@ -86,55 +90,71 @@ BebopLinkStatistics BebopLinkServer::statistics() const {
 }
 
 void BebopLinkServer::serve_discovery() {
+  // Each connection is served on its own while the next is accepted: a connection that
+  // sends nothing holds up no controller (a Bebop's discovery serves several at once).
+  std::vector<std::future<void>> pending;
   while (running_) {
+    std::erase_if(pending, [](const std::future<void>& f) {
+      return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    });
     std::optional<net::TcpStream> stream = listener_.accept(kPollWait);
     if (!stream) continue;
-    try {
-      const std::string request = stream->read_message(std::chrono::milliseconds(2000));
-      const nlohmann::json json = nlohmann::json::parse(request, nullptr, /*allow_exceptions=*/false);
-      const bool valid = json.is_object() && json.contains("d2c_port") && json["d2c_port"].is_number_integer() &&
-                         json["d2c_port"].get<int>() >= 1 && json["d2c_port"].get<int>() <= 65535;
-      if (!valid) {
-        // A real Bebop answers a bad request with a non-zero status.
-        stream->write_all(nlohmann::json{{"status", -1}}.dump());
-        stream->write_all(std::string_view("\0", 1));
-        std::lock_guard lock(mutex_);
-        ++statistics_.rejected_handshakes;
-        continue;
-      }
-      nlohmann::json answer = {{"status", 0}, {"c2d_port", c2d_port_}};
-      if (config_.video_server_stream_port != 0) {
-        // A Bebop 2 names the ports its stream comes from.
-        answer["arstream2_server_stream_port"] = config_.video_server_stream_port;
-        answer["arstream2_server_control_port"] = config_.video_server_control_port;
-      }
-      // The controller's video ports: the stream goes nowhere without them.
-      const auto port_of = [&json](const char* key) -> std::uint16_t {
-        if (!json.contains(key) || !json[key].is_number_integer()) return 0;
-        const int port = json[key].get<int>();
-        return port >= 1 && port <= 65535 ? static_cast<std::uint16_t>(port) : 0;
-      };
-      {
-        // A new controller (or the same one restarted) starts a fresh session: its sequences restart.
-        std::lock_guard lock(mutex_);
-        const std::string address = stream->peer_endpoint().address;
-        controller_ = net::Endpoint{address, static_cast<std::uint16_t>(json["d2c_port"].get<int>())};
-        video_client_.reset();
-        if (const std::uint16_t stream_port = port_of("arstream2_client_stream_port"); stream_port != 0) {
-          video_client_ = VideoClient{net::Endpoint{address, stream_port}, std::nullopt};
-          if (const std::uint16_t control_port = port_of("arstream2_client_control_port"); control_port != 0) {
-            video_client_->control = net::Endpoint{address, control_port};
-          }
-        }
-        session_ = arsdk::Session(config_.session);
-        ++statistics_.handshakes;
-      }
-      stream->write_all(answer.dump());
-      stream->write_all(std::string_view("\0", 1));
-    } catch (const net::NetError&) {
+    if (pending.size() >= kMaxPendingHandshakes) {
       std::lock_guard lock(mutex_);
-      ++statistics_.rejected_handshakes;  // the controller hung up or never finished its request
+      ++statistics_.rejected_handshakes;  // closed at once
+      continue;
     }
+    pending.push_back(std::async(std::launch::async, [this, accepted = std::move(*stream)] { handshake(accepted); }));
+  }
+  for (std::future<void>& f : pending) f.wait();  // each within its read timeout
+}
+
+void BebopLinkServer::handshake(const net::TcpStream& stream) {
+  try {
+    const std::string request = stream.read_message(std::chrono::milliseconds(2000));
+    const nlohmann::json json = nlohmann::json::parse(request, nullptr, /*allow_exceptions=*/false);
+    const bool valid = json.is_object() && json.contains("d2c_port") && json["d2c_port"].is_number_integer() &&
+                       json["d2c_port"].get<int>() >= 1 && json["d2c_port"].get<int>() <= 65535;
+    if (!valid) {
+      // A real Bebop answers a bad request with a non-zero status.
+      stream.write_all(nlohmann::json{{"status", -1}}.dump());
+      stream.write_all(std::string_view("\0", 1));
+      std::lock_guard lock(mutex_);
+      ++statistics_.rejected_handshakes;
+      return;
+    }
+    nlohmann::json answer = {{"status", 0}, {"c2d_port", c2d_port_}};
+    if (config_.video_server_stream_port != 0) {
+      // A Bebop 2 names the ports its stream comes from.
+      answer["arstream2_server_stream_port"] = config_.video_server_stream_port;
+      answer["arstream2_server_control_port"] = config_.video_server_control_port;
+    }
+    // The controller's video ports: the stream goes nowhere without them.
+    const auto port_of = [&json](const char* key) -> std::uint16_t {
+      if (!json.contains(key) || !json[key].is_number_integer()) return 0;
+      const int port = json[key].get<int>();
+      return port >= 1 && port <= 65535 ? static_cast<std::uint16_t>(port) : 0;
+    };
+    {
+      // A new controller (or the same one restarted) starts a fresh session: its sequences restart.
+      std::lock_guard lock(mutex_);
+      const std::string address = stream.peer_endpoint().address;
+      controller_ = net::Endpoint{address, static_cast<std::uint16_t>(json["d2c_port"].get<int>())};
+      video_client_.reset();
+      if (const std::uint16_t stream_port = port_of("arstream2_client_stream_port"); stream_port != 0) {
+        video_client_ = VideoClient{net::Endpoint{address, stream_port}, std::nullopt};
+        if (const std::uint16_t control_port = port_of("arstream2_client_control_port"); control_port != 0) {
+          video_client_->control = net::Endpoint{address, control_port};
+        }
+      }
+      session_ = arsdk::Session(config_.session);
+      ++statistics_.handshakes;
+    }
+    stream.write_all(answer.dump());
+    stream.write_all(std::string_view("\0", 1));
+  } catch (const net::NetError&) {
+    std::lock_guard lock(mutex_);
+    ++statistics_.rejected_handshakes;  // the controller hung up or never finished its request
   }
 }
 

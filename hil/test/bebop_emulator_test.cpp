@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <vector>
 
 namespace cinemesh::hil {
 namespace {
@@ -208,6 +209,18 @@ TEST(BebopEmulator, BadCommandsAreCountedAndIgnored) {
   EXPECT_EQ(emulator.state().flying_state, FlyingState::Landed) << "a malformed TakeOff does not take off";
 }
 
+
+TEST(BebopEmulator, DiscoveryServesAControllerWhileIdleConnectionsAreOpen) {
+  BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{});
+  // Ten connections that never send their request: each was waited for 2 s in turn, so a
+  // controller behind them (whose own timeout is 1 s) was never answered.
+  std::vector<net::TcpStream> idle;
+  for (int i = 0; i < 10; ++i) idle.push_back(net::TcpStream::connect({"127.0.0.1", emulator.discovery_port()}, 1000ms));
+  std::this_thread::sleep_for(50ms);  // all accepted before the controller comes
+  const RawController controller(emulator.discovery_port());  // answers within 1000 ms, or throws
+  EXPECT_NE(controller.drone.port, 0);
+  EXPECT_EQ(emulator.link().statistics().handshakes, 1U);
+}
 
 TEST(BebopEmulator, AcksTakeOffWithTheGoldenFrameWithinATick) {
   BebopEmulator emulator({}, Vec3::Zero(), 0.0, GeoOrigin{});

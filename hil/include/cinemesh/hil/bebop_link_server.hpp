@@ -36,7 +36,8 @@ struct BebopLinkConfig {
 struct BebopLinkStatistics {
   arsdk::SessionStatistics session;
   std::uint64_t handshakes = 0;           ///< Controllers accepted.
-  std::uint64_t rejected_handshakes = 0;  ///< Discovery requests that were not valid JSON with a d2c_port.
+  std::uint64_t rejected_handshakes = 0;  ///< Discovery requests that were not valid JSON with a d2c_port,
+                                         ///< or not sent in time, or beyond the connections served at once.
   std::uint64_t foreign_datagrams = 0;    ///< UDP from another address than the controller's.
   std::uint64_t dropped_outgoing = 0;     ///< Datagrams the outgoing filter dropped.
   /// Datagrams of the drone's own (events, acknowledged or not, and video) sent to the
@@ -93,6 +94,7 @@ class BebopLinkServer {
 
  private:
   void serve_discovery();
+  void handshake(const net::TcpStream& stream);  // one controller's discovery request and the answer
   void serve_link();
   void process_queued();  // with receive_mutex_ held
   void flush(Clock::time_point now, bool everything);
