@@ -10,8 +10,11 @@
 
 namespace cinemesh::test {
 
-/// A 20 m x 20 m world at 0.25 m with a few obstacles near the origin and the
-/// given lattice; the grid is centred so that 90-degree turns map voxels onto voxels.
+/// A 20 m x 20 m world at 0.25 m with a few obstacles near the origin and the given
+/// lattice; the grid is centred so that 90-degree turns map voxels onto voxels. The tests
+/// plan at random instants near the origin (random_input): the scripted walk, in a corner
+/// away from every obstacle (the shifted ones of the planner tests too), only makes it a
+/// scenario.
 inline Scenario small_world(const std::string& lattice = "{n_theta: 8, n_phi: 3, n_rho: 3, steps: 3}",
                             const std::string& obstacles = "") {
   const std::string default_obstacles = R"(
@@ -25,10 +28,10 @@ world:
   resolution: 0.25
 obstacles:)" + (obstacles.empty() ? default_obstacles : obstacles) + R"(
 actor:
-  start: [0.1, 0.2]
+  start: [-6.0, 6.0]
   path:
-    - {to: [6.3, 0.2], speed: 1.1}
-    - {to: [6.3, 5.9], speed: 1.3}
+    - {to: [-4.0, 6.0], speed: 1.1}
+    - {to: [-4.0, 4.5], speed: 1.3}
 drones:
   count: 3
 planner:
