@@ -215,6 +215,7 @@ TEST(BebopEmulator, DiscoveryServesAControllerWhileIdleConnectionsAreOpen) {
   // Ten connections that never send their request: each was waited for 2 s in turn, so a
   // controller behind them (whose own timeout is 1 s) was never answered.
   std::vector<net::TcpStream> idle;
+  idle.reserve(10);
   for (int i = 0; i < 10; ++i) idle.push_back(net::TcpStream::connect({"127.0.0.1", emulator.discovery_port()}, 1000ms));
   std::this_thread::sleep_for(50ms);  // all accepted before the controller comes
   const RawController controller(emulator.discovery_port());  // answers within 1000 ms, or throws

@@ -118,7 +118,7 @@ struct Scenario {
 /// The largest scenario file load_scenario reads [bytes]: 16 MiB, far above any world's
 /// (the shipped ones are under 4 KiB), so that a wrong path (a device, a log) is refused
 /// before it is read.
-inline constexpr std::uintmax_t kMaxScenarioFileBytes = 16U * 1024U * 1024U;
+inline constexpr std::uintmax_t kMaxScenarioFileBytes = std::uintmax_t{16} * 1024 * 1024;
 
 /// Reads and validates a scenario file: a regular file of at most kMaxScenarioFileBytes,
 /// no key given twice in one mapping. Throws ScenarioError naming file, key and reason.
