@@ -1,5 +1,5 @@
-# The ground station: its console state and request checks (cinemesh_ground, no DDS
-# entities, no HTTP), the web console's files compiled in, and the node cinemesh-ground.
+# The ground station: its console state, request checks and HTTP server (cinemesh_ground,
+# no DDS entities), the web console's files compiled in, and the node cinemesh-ground.
 set(web_files ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html ${CMAKE_CURRENT_SOURCE_DIR}/web/console.js
               ${CMAKE_CURRENT_SOURCE_DIR}/web/console.css)
 set(web_assets_cpp ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)
@@ -10,7 +10,7 @@ add_custom_command(
   COMMENT "Embedding the web console's files"
   VERBATIM)
 
-add_library(cinemesh_ground src/console.cpp src/requests.cpp ${web_assets_cpp})
+add_library(cinemesh_ground src/console.cpp src/http_server.cpp src/requests.cpp ${web_assets_cpp})
 target_include_directories(cinemesh_ground PUBLIC include)
 target_link_libraries(cinemesh_ground
   PUBLIC cinemesh_dds cinemesh_common nlohmann_json::nlohmann_json
@@ -18,7 +18,7 @@ target_link_libraries(cinemesh_ground
 
 add_executable(cinemesh-ground node/ground_main.cpp)
 target_link_libraries(cinemesh-ground
-  PRIVATE cinemesh_ground cinemesh_dds cinemesh_version PkgConfig::HTTPLIB CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
+  PRIVATE cinemesh_ground cinemesh_dds cinemesh_version CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
 install(TARGETS cinemesh-ground RUNTIME DESTINATION bin)
 
 if(CINEMESH_BUILD_TESTS)

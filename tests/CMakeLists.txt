@@ -104,6 +104,7 @@ set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGUL
 # cinemesh-ground as a process, many HTTP clients at once while the team publishes.
 add_executable(ground_station_tests ground_station_test.cpp)
 target_link_libraries(ground_station_tests PRIVATE cinemesh_ground PkgConfig::HTTPLIB GTest::gtest_main cinemesh_warnings)
+target_include_directories(ground_station_tests PRIVATE ${PROJECT_SOURCE_DIR}/ground/test)
 target_compile_definitions(ground_station_tests PRIVATE
   CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
   CINEMESH_GROUND="$<TARGET_FILE:cinemesh-ground>"

@@ -5,6 +5,7 @@
 // numbered in order; refused ones send nothing.
 
 #include "command_runner.hpp"
+#include "raw_client.hpp"
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/topics.hpp"
@@ -189,6 +190,78 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
     std::this_thread::sleep_for(20ms);
   }
   EXPECT_EQ(land_alls, 1);
+}
+
+// Issue 24: the console stays up under floods, and a page of another site (DNS
+// rebinding: Host and Origin both name it) is refused before anything is sent.
+TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
+  dds::Topics team(static_cast<dds_domainid_t>(domain_));
+  const dds::Writer<cinemesh_msg_PlannerSettings> settings(team.participant, team.settings, team.settings_qos);
+  const dds::Reader<cinemesh_msg_MissionCommand> commands(team.participant, team.mission_command, team.command_qos);
+  settings.write(msg::to_message(msg::PlannerSettings{0, 1, 0, "scenario", {}, 0.0}));
+  httplib::Client probe("127.0.0.1", port_);
+  const auto matched_deadline = std::chrono::steady_clock::now() + 30s;
+  for (;;) {  // until the station hears a mission-command reader (this test's)
+    const auto answer = probe.Post("/api/mission", R"({"command": "land", "drone": 9})", "application/json");
+    if (answer && answer->status == 422) break;
+    ASSERT_LT(std::chrono::steady_clock::now(), matched_deadline) << "the station never matched the reader\n" << read_log();
+    std::this_thread::sleep_for(50ms);
+  }
+
+  const std::string rebound_host = "evil.example:" + std::to_string(port_);
+  const auto foreign = probe.Post("/api/land-all", httplib::Headers{{"Host", rebound_host}, {"Origin", "http://" + rebound_host}},
+                                  "{}", "application/json");
+  ASSERT_TRUE(foreign);
+  EXPECT_EQ(foreign->status, 421) << foreign->body;
+  const auto foreign_state = probe.Get("/api/state", httplib::Headers{{"Host", rebound_host}});
+  ASSERT_TRUE(foreign_state);
+  EXPECT_EQ(foreign_state->status, 421) << "nor is the state shown to it";
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(commands.take([](const cinemesh_msg_MissionCommand&) {}), 0) << "the foreign land-all sent nothing";
+
+  // 8 slow-loris sockets (a header line every 200 ms) and 200 idle connections.
+  std::vector<std::unique_ptr<testing::RawClient>> flood;
+  for (int k = 0; k < 208; ++k) {
+    flood.push_back(std::make_unique<testing::RawClient>(port_, k % 2 == 0 ? "127.0.0.1" : "127.0.0.2"));
+    if (k < 8) flood.back()->send("GET /api/state HTTP/1.1\r\nX-Slow: 0\r\n");
+  }
+  std::atomic<bool> flooding{true};
+  std::thread loris([&] {
+    for (int line = 1; flooding; ++line) {
+      for (int k = 0; k < 8; ++k) flood[static_cast<std::size_t>(k)]->send("X-Slow: " + std::to_string(line) + "\r\n");
+      std::this_thread::sleep_for(200ms);
+    }
+  });
+  for (int k = 0; k < 3; ++k) {
+    httplib::Client operator_client("127.0.0.1", port_);
+    operator_client.set_read_timeout(1, 0);
+    operator_client.set_connection_timeout(1, 0);
+    const auto asked = std::chrono::steady_clock::now();
+    const auto state = operator_client.Get("/api/state");
+    const auto land_all = operator_client.Post("/api/land-all", "{}", "application/json");
+    const auto took = std::chrono::steady_clock::now() - asked;
+    ASSERT_TRUE(state) << "round " << k << ": " << httplib::to_string(state.error());
+    EXPECT_EQ(state->status, 200);
+    ASSERT_TRUE(land_all) << "round " << k << ": " << httplib::to_string(land_all.error());
+    EXPECT_EQ(land_all->status, 200) << land_all->body;
+    EXPECT_LT(took, 1s) << "round " << k;
+    std::this_thread::sleep_for(500ms);
+  }
+  flooding = false;
+  loris.join();
+  int land_alls = 0;
+  const auto command_deadline = std::chrono::steady_clock::now() + 5s;
+  while (land_alls < 3 && std::chrono::steady_clock::now() < command_deadline) {
+    commands.take([&](const cinemesh_msg_MissionCommand& m) {
+      EXPECT_EQ(m.command, static_cast<int>(MissionCommandKind::LandAll));
+      ++land_alls;
+    });
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(land_alls, 3);
+  flood.clear();
+  std::this_thread::sleep_for(5500ms);  // the station reports a flood at most every 5 s
+  EXPECT_NE(read_log().find("closed to make room"), std::string::npos) << read_log();
 }
 
 }  // namespace

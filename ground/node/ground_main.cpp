@@ -14,18 +14,17 @@
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/ground/console.hpp"
+#include "cinemesh/ground/http_server.hpp"
 #include "cinemesh/ground/requests.hpp"
 #include "cinemesh/ground/web_assets.hpp"
 
-#include <httplib.h>
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <csignal>
 #include <random>
 #include <iostream>
 #include <mutex>
-#include <thread>
+#include <optional>
 
 using namespace cinemesh;
 
@@ -44,13 +43,22 @@ std::pair<std::string, int> parse_listen(const std::string& text) {
   return {text.substr(0, colon), std::stoi(port)};
 }
 
-/// @p body as JSON; text from the request (a path, a field name) may be any bytes:
-/// invalid UTF-8 is replaced, never thrown on (a throw here would end the process).
-std::string json_text(const nlohmann::json& body) { return body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+/// A JSON answer; text from the request (a path, a field name) may be any bytes:
+/// invalid UTF-8 is replaced, never thrown on.
+ground::HttpResponse json_response(int status, const nlohmann::json& body) {
+  return {status, "application/json", body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), {}};
+}
 
-void send_json(httplib::Response& res, int status, const nlohmann::json& body) {
-  res.status = status;
-  res.set_content(json_text(body), "application/json");
+/// N of "/api/camera/N.jpg" (one or two digits).
+std::optional<int> camera_in_path(const std::string& path) {
+  const std::string prefix = "/api/camera/", suffix = ".jpg";
+  if (path.size() <= prefix.size() + suffix.size() || path.rfind(prefix, 0) != 0 ||
+      path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return std::nullopt;
+  }
+  const std::string digits = path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
+  if (digits.size() > 2 || digits.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stoi(digits);
 }
 
 /// Control characters of @p text (a request's words) as '?': one log line per entry.
@@ -61,29 +69,38 @@ std::string printable(std::string text) {
   return text;
 }
 
-/// Stops the console's HTTP thread however the process leaves main.
-class ServerThread {
+/// Logs what the console's server refused since the last time, at most every 5 s:
+/// a flood shows as one line, not one per connection.
+class ConnectionReport {
  public:
-  explicit ServerThread(httplib::Server& server)
-      : server_(server), thread_([this] {
-          server_.listen_after_bind();
-          ended_ = true;
-        }) {
-    // stop() only takes effect once the server runs.
-    while (!server_.is_running() && !ended_) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  ServerThread(const ServerThread&) = delete;
-  ServerThread& operator=(const ServerThread&) = delete;
-  ~ServerThread() {
-    server_.stop();
-    thread_.join();
+  explicit ConnectionReport(const ground::HttpLimits& limits) : limits_(limits) {}
+  void update(const ground::HttpCounts& now) {
+    const bool news = now.closed_for_room != last_.closed_for_room || now.timed_out != last_.timed_out ||
+                      now.bad_requests != last_.bad_requests;
+    if (!news || std::chrono::steady_clock::now() < next_) return;
+    spdlog::warn("ground: console connections so far: {} accepted, {} closed to make room (at most {} per address, {} in all), "
+                 "{} timed out (a request within {} ms), {} bad requests",
+                 now.accepted, now.closed_for_room, limits_.max_per_client, limits_.max_connections, now.timed_out,
+                 limits_.request_deadline.count(), now.bad_requests);
+    last_ = now;
+    next_ = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   }
 
  private:
-  httplib::Server& server_;
-  std::atomic<bool> ended_{false};  // before thread_: the thread sets it
-  std::thread thread_;
+  ground::HttpLimits limits_;
+  ground::HttpCounts last_;
+  std::chrono::steady_clock::time_point next_;
 };
+
+/// A name --allow-host takes: a DNS name or an IPv4 address (letters, digits, '.', '-'),
+/// or an IPv6 address in brackets.
+std::string check_host_name(const std::string& name) {
+  const bool bracketed = name.size() > 2 && name.front() == '[' && name.back() == ']' &&
+                         name.find_first_not_of("0123456789abcdefABCDEF:.", 1) == name.size() - 1;
+  const bool plain = !name.empty() && name.size() <= 253 &&
+                     name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789.-") == std::string::npos;
+  return bracketed || plain ? std::string() : "a host name (letters, digits, '.', '-'; no port) or an IPv6 address in brackets";
+}
 
 }  // namespace
 
@@ -97,6 +114,7 @@ int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:8080";
   std::string operator_name = "operator";
   bool stay = false;
+  std::vector<std::string> allowed_hosts;
   app.add_option("--listen", listen, "Serve the console on HOST:PORT (port 0: any free one)")->capture_default_str();
   app.add_option("--operator", operator_name, "The operator's name in the planners' logs")
       ->check([](const std::string& name) {
@@ -104,6 +122,10 @@ int main(int argc, char** argv) {
         return !name.empty() && name.size() <= 32 && printable ? std::string() : std::string("1..32 printable ASCII characters");
       })
       ->capture_default_str();
+  app.add_option("--allow-host", allowed_hosts,
+                 "Another name the console answers to, e.g. a DNS name of this machine (repeatable; the --listen address "
+                 "always, every address of this machine when it listens on 0.0.0.0, localhost on a loopback address)")
+      ->check(check_host_name);
   app.add_flag("--stay", stay, "Keep serving after the flight has ended (until interrupted)");
   add_version_flag(app, "cinemesh-ground");
   set_example(&app, "cinemesh-ground --scenario scenarios/soccer.yaml --domain 7 --listen 0.0.0.0:8080 --operator ana");
@@ -117,11 +139,10 @@ int main(int argc, char** argv) {
     const int n = node.drones > 0 ? node.drones : scenario.drones.count;
     const ground::RequestContext context{n, scenario.planner};
     // The address first: a busy port or a foreign address stops the station before it joins the team.
-    httplib::Server server;
-    server.set_payload_max_length(ground::kMaxRequestBody);
-    const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
-    if (bound < 0) throw std::runtime_error(fmt::format("cannot listen on {}: is the address this host's, the port free?", listen));
-
+    ground::HttpLimits http_limits;
+    http_limits.max_body_bytes = ground::kMaxRequestBody;
+    ground::HttpServer http(host, port, http_limits);
+    const std::vector<std::string> hosts = ground::console_hosts(host, http.port(), allowed_hosts);
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "ground"));
     dds::Qos every_state(topics.state_qos), every_trajectory(topics.trajectory_qos), every_camera(topics.camera_qos);
     every_state.partition(dds::kEveryDronePartition);
@@ -158,116 +179,102 @@ int main(int argc, char** argv) {
       console.log(msg::wall_seconds(), level, text);
     };
 
-    // Before a POST's body is read: a known length (at most kMaxRequestBody, else 413
-    // from httplib), JSON (a cross-site form or no-cors fetch cannot send that without
-    // a preflight, which is never answered) and, from a browser, this console's own origin.
-    server.set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
-      if (req.method != "POST") return httplib::Server::HandlerResponse::Unhandled;
-      std::optional<std::pair<int, std::string>> refusal;
-      if (req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos || !req.has_header("Content-Length")) {
-        refusal = {411, "a POST needs a JSON body with its Content-Length ({} for land-all)"};
-      } else if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
-        refusal = {415, "a POST's body must be sent as Content-Type: application/json"};
-      } else if (req.has_header("Origin") && req.get_header_value("Origin") != "http://" + req.get_header_value("Host")) {
-        refusal = {403, "a request from another site's page (Origin " + req.get_header_value("Origin") + ")"};
-      }
-      if (!refusal) return httplib::Server::HandlerResponse::Unhandled;
-      spdlog::warn("ground: refused {} {} from {}: {}", req.method, printable(req.path), req.remote_addr, printable(refusal->second));
-      send_json(res, refusal->first, {{"error", refusal->second}});
-      return httplib::Server::HandlerResponse::Handled;
-    });
-
-    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-      if (!res.body.empty()) return;  // a handler's own answer
-      if (res.status == 413) spdlog::warn("ground: refused a body over {} bytes from {}", ground::kMaxRequestBody, req.remote_addr);
-      const std::string why = res.status == 413 ? fmt::format("the body is larger than {} bytes", ground::kMaxRequestBody)
-                              : res.status == 404 ? "no such page: " + req.path
-                                                  : fmt::format("HTTP {} for {} {}", res.status, req.method, req.path);
-      res.set_content(json_text({{"error", why}}), "application/json");
-    });
-    server.Get(R"(/(|index\.html|console\.js|console\.css))", [](const httplib::Request& req, httplib::Response& res) {
-      const std::optional<ground::WebAsset> asset = ground::web_asset(req.path == "/" ? "/index.html" : req.path);
-      if (!asset) return send_json(res, 404, {{"error", "no such page: " + req.path}});
-      res.set_header("Cache-Control", "no-store");
-      res.set_content(std::string(asset->body), std::string(asset->content_type));
-    });
-    server.Get("/api/world", [&](const httplib::Request&, httplib::Response& res) {
-      const std::lock_guard lock(mutex);
-      send_json(res, 200, console.world());
-    });
-    server.Get("/api/state", [&](const httplib::Request&, httplib::Response& res) {
-      const std::lock_guard lock(mutex);
-      send_json(res, 200, console.state(msg::wall_seconds()));
-    });
-    server.Get(R"(/api/camera/(\d{1,2})\.jpg)", [&](const httplib::Request& req, httplib::Response& res) {
-      const int drone = std::stoi(req.matches[1]);
-      std::shared_ptr<const std::vector<std::uint8_t>> jpeg;
-      {
-        const std::lock_guard lock(mutex);
-        jpeg = console.camera(drone);
-      }
-      if (!jpeg) return send_json(res, 404, {{"error", fmt::format("no image from camera {} yet", drone)}});
-      res.set_header("Cache-Control", "no-store");
-      res.set_content(reinterpret_cast<const char*>(jpeg->data()), jpeg->size(), "image/jpeg");
-    });
     // The operator's requests: checked, then the whole of the new settings goes out.
-    const auto operator_request = [&](const char* what, auto parse) {
-      return [&, what, parse](const httplib::Request& req, httplib::Response& res) {
-        const std::lock_guard lock(mutex);
-        if (!wanted) {
-          return send_json(res, 503, {{"error", "no planner has published its settings yet: is the master running?"}});
-        }
-        const ground::RequestResult result = parse(req.body, *wanted);
-        if (const auto* error = std::get_if<ground::RequestError>(&result)) {
-          log("warn", fmt::format("refused {} from {}: {} ({})", what, req.remote_addr, error->message, error->status));
-          return send_json(res, error->status, {{"error", error->message}});
-        }
-        const ShotSettings& next = std::get<ShotSettings>(result);
-        const std::string change = describe_change(*wanted, next);
-        if (next != *wanted) {
-          wanted = next;
-          const msg::OperatorSettings sample{++counter, operator_name, next, msg::wall_seconds()};
-          operator_writer.write(msg::to_message(sample));
-          log("info", fmt::format("change #{} by {}: {}", counter, operator_name, change));
-        }
-        send_json(res, 200, {{"change", counter}, {"changed", change.empty() ? "nothing" : change},
-                             {"settings", ground::settings_json(next)}});
-      };
+    using ground::HttpRequest;
+    using ground::HttpResponse;
+    const auto operator_request = [&](const HttpRequest& req, const char* what, auto parse) {
+      const std::lock_guard lock(mutex);
+      if (!wanted) return json_response(503, {{"error", "no planner has published its settings yet: is the master running?"}});
+      const ground::RequestResult result = parse(req.body, *wanted);
+      if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+        log("warn", fmt::format("refused {} from {}: {} ({})", what, req.client, error->message, error->status));
+        return json_response(error->status, {{"error", error->message}});
+      }
+      const ShotSettings& next = std::get<ShotSettings>(result);
+      const std::string change = describe_change(*wanted, next);
+      if (next != *wanted) {
+        wanted = next;
+        const msg::OperatorSettings sample{++counter, operator_name, next, msg::wall_seconds()};
+        operator_writer.write(msg::to_message(sample));
+        log("info", fmt::format("change #{} by {}: {}", counter, operator_name, change));
+      }
+      return json_response(200, {{"change", counter}, {"changed", change.empty() ? "nothing" : change},
+                                 {"settings", ground::settings_json(next)}});
     };
-    server.Post("/api/settings", operator_request("settings", [&](const std::string& body, const ShotSettings& current) {
-                  return ground::settings_request(body, current, context);
-                }));
-    server.Post("/api/pin", operator_request("pin", [&](const std::string& body, const ShotSettings& current) {
-                  return ground::pin_request(body, current, context);
-                }));
     // The operator's mission commands: checked, then sent; the mission's answer is logged when it comes.
-    const auto mission_request = [&](const char* what, auto parse) {
-      return [&, what, parse](const httplib::Request& req, httplib::Response& res) {
-        const std::lock_guard lock(mutex);
-        const ground::MissionRequestResult result = parse(req.body);
-        if (const auto* error = std::get_if<ground::RequestError>(&result)) {
-          log("warn", fmt::format("refused {} from {}: {} ({})", what, req.remote_addr, error->message, error->status));
-          return send_json(res, error->status, {{"error", error->message}});
-        }
-        if (command_writer.matched() == 0) {
-          return send_json(res, 503, {{"error", "no planner is listening for mission commands: is the master running?"}});
-        }
-        const ground::MissionRequest& request = std::get<ground::MissionRequest>(result);
-        const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(command_ids);
-        command_writer.write(msg::to_message(msg::MissionCommand{id, request.command, request.drone, operator_name, msg::wall_seconds()}));
-        const std::string named = names_a_drone(request.command) ? fmt::format("{} {}", to_string(request.command), request.drone)
-                                                                : std::string(to_string(request.command));
-        commands_sent[id] = named;
-        log("info", fmt::format("sent mission command {} (#{}) by {}", named, id, operator_name));
-        send_json(res, 200, {{"sent", named}, {"id", id}});
-      };
+    const auto mission_request = [&](const HttpRequest& req, const char* what, const ground::MissionRequestResult& result) {
+      const std::lock_guard lock(mutex);
+      if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+        log("warn", fmt::format("refused {} from {}: {} ({})", what, req.client, error->message, error->status));
+        return json_response(error->status, {{"error", error->message}});
+      }
+      if (command_writer.matched() == 0) {
+        return json_response(503, {{"error", "no planner is listening for mission commands: is the master running?"}});
+      }
+      const ground::MissionRequest& request = std::get<ground::MissionRequest>(result);
+      const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(command_ids);
+      command_writer.write(msg::to_message(msg::MissionCommand{id, request.command, request.drone, operator_name, msg::wall_seconds()}));
+      const std::string named = names_a_drone(request.command) ? fmt::format("{} {}", to_string(request.command), request.drone)
+                                                              : std::string(to_string(request.command));
+      commands_sent[id] = named;
+      log("info", fmt::format("sent mission command {} (#{}) by {}", named, id, operator_name));
+      return json_response(200, {{"sent", named}, {"id", id}});
     };
-    server.Post("/api/land-all", mission_request("land-all", [](const std::string& body) { return ground::land_all_request(body); }));
-    server.Post("/api/mission", mission_request("mission", [&](const std::string& body) {
-                  return ground::mission_request(body, context);
-                }));
-    const ServerThread http(server);
-    std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, bound, n, node.domain)
+    const auto route = [&](const HttpRequest& req) -> HttpResponse {
+      if (req.method == "GET") {
+        if (const std::optional<ground::WebAsset> asset = ground::web_asset(req.path == "/" ? "/index.html" : req.path)) {
+          return {200, std::string(asset->content_type), std::string(asset->body), {{"Cache-Control", "no-store"}}};
+        }
+        if (req.path == "/api/world") {
+          const std::lock_guard lock(mutex);
+          return json_response(200, console.world());
+        }
+        if (req.path == "/api/state") {
+          const std::lock_guard lock(mutex);
+          return json_response(200, console.state(msg::wall_seconds()));
+        }
+        if (const std::optional<int> drone = camera_in_path(req.path)) {
+          std::shared_ptr<const std::vector<std::uint8_t>> jpeg;
+          {
+            const std::lock_guard lock(mutex);
+            jpeg = console.camera(*drone);
+          }
+          if (!jpeg) return json_response(404, {{"error", fmt::format("no image from camera {} yet", *drone)}});
+          return {200, "image/jpeg", std::string(jpeg->begin(), jpeg->end()), {{"Cache-Control", "no-store"}}};
+        }
+      } else if (req.method == "POST") {
+        if (req.path == "/api/settings") {
+          return operator_request(req, "settings", [&](const std::string& body, const ShotSettings& current) {
+            return ground::settings_request(body, current, context);
+          });
+        }
+        if (req.path == "/api/pin") {
+          return operator_request(req, "pin", [&](const std::string& body, const ShotSettings& current) {
+            return ground::pin_request(body, current, context);
+          });
+        }
+        if (req.path == "/api/land-all") return mission_request(req, "land-all", ground::land_all_request(req.body));
+        if (req.path == "/api/mission") return mission_request(req, "mission", ground::mission_request(req.body, context));
+      }
+      const std::string page = req.method == "GET" ? req.path : req.method + " " + req.path;
+      return json_response(404, {{"error", "no such page: " + page}});
+    };
+    // Every request names this console (a page reached through DNS rebinding names
+    // its own site); a POST's body is JSON (a cross-site form or no-cors fetch cannot
+    // send that without a preflight, which is never answered).
+    const auto checked = [&](const HttpRequest& req) -> HttpResponse {
+      std::optional<ground::RequestError> refusal = ground::check_host_and_origin(req.header("host"), req.header("origin"), hosts);
+      const std::string* type = req.header("content-type");
+      if (!refusal && req.method == "POST" && (type == nullptr || type->rfind("application/json", 0) != 0)) {
+        refusal = ground::RequestError{415, "a POST's body must be sent as Content-Type: application/json"};
+      }
+      if (!refusal) return route(req);
+      spdlog::warn("ground: refused {} {} from {}: {}", printable(req.method), printable(req.target.substr(0, 64)), req.client,
+                   printable(refusal->message));
+      return json_response(refusal->status, {{"error", refusal->message}});
+    };
+    http.start(checked);
+    std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, http.port(), n, node.domain)
               << std::endl;
 
     dds::WaitSet waitset(topics.participant);
@@ -284,9 +291,11 @@ int main(int argc, char** argv) {
     limits.max_age = 10.0;  // the console shows what is late too
     limits.max_future = 5.0;  // the clock may lag the team by a few ticks here
     msg::Rejections rejected;
+    ConnectionReport connections(http_limits);
     bool done = false;
     while (g_stop == 0 && (!done || stay)) {
       waitset.wait(std::chrono::milliseconds(100));
+      connections.update(http.counts());
       const std::lock_guard lock(mutex);
       clock.take([&](const cinemesh_msg_SimClock& c) {
         console.on_clock(c.time);

@@ -1,7 +1,14 @@
 #include "cinemesh/ground/requests.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -186,6 +193,75 @@ nlohmann::json settings_json(const ShotSettings& s) {
             {"preferred_distance", r.preferred_distance},
             {"distance", r.distance}}},
           {"pinned_camera", s.pinned_camera < 0 ? nlohmann::json() : nlohmann::json(s.pinned_camera)}};
+}
+
+namespace {
+
+std::string lower_case(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+/// Every address of this machine's interfaces, IPv6 ones in brackets.
+std::vector<std::string> interface_addresses() {
+  std::vector<std::string> addresses;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return addresses;
+  for (const ifaddrs* a = list; a != nullptr; a = a->ifa_next) {
+    if (a->ifa_addr == nullptr) continue;
+    std::array<char, INET6_ADDRSTRLEN> text{};
+    if (a->ifa_addr->sa_family == AF_INET) {
+      const auto* ip = reinterpret_cast<const sockaddr_in*>(a->ifa_addr);
+      if (::inet_ntop(AF_INET, &ip->sin_addr, text.data(), text.size()) != nullptr) addresses.emplace_back(text.data());
+    } else if (a->ifa_addr->sa_family == AF_INET6) {
+      const auto* ip = reinterpret_cast<const sockaddr_in6*>(a->ifa_addr);
+      if (::inet_ntop(AF_INET6, &ip->sin6_addr, text.data(), text.size()) != nullptr) addresses.push_back(fmt::format("[{}]", text.data()));
+    }
+  }
+  ::freeifaddrs(list);
+  return addresses;
+}
+
+}  // namespace
+
+std::vector<std::string> console_hosts(const std::string& listen_host, int port, const std::vector<std::string>& extra_names) {
+  std::vector<std::string> names = extra_names;
+  const bool wildcard = listen_host.empty() || listen_host == "0.0.0.0" || listen_host == "::" || listen_host == "[::]";
+  if (wildcard) {
+    const std::vector<std::string> own = interface_addresses();
+    names.insert(names.end(), own.begin(), own.end());
+  } else {
+    names.push_back(listen_host.find(':') != std::string::npos && listen_host.front() != '[' ? "[" + listen_host + "]" : listen_host);
+  }
+  const bool loopback = wildcard || listen_host == "localhost" || listen_host.rfind("127.", 0) == 0 || listen_host == "::1" ||
+                        listen_host == "[::1]";
+  if (loopback) names.emplace_back("localhost");
+  std::vector<std::string> hosts;
+  for (const std::string& name : names) {
+    hosts.push_back(lower_case(fmt::format("{}:{}", name, port)));
+    if (port == 80) hosts.push_back(lower_case(name));
+  }
+  std::sort(hosts.begin(), hosts.end());
+  hosts.erase(std::unique(hosts.begin(), hosts.end()), hosts.end());
+  return hosts;
+}
+
+std::optional<RequestError> check_host_and_origin(const std::string* host, const std::string* origin,
+                                                  const std::vector<std::string>& allowed) {
+  const auto is_allowed = [&](const std::string& name) {
+    return std::find(allowed.begin(), allowed.end(), lower_case(name)) != allowed.end();
+  };
+  if (host == nullptr || !is_allowed(*host)) {
+    const std::vector<std::string> shown(allowed.begin(), allowed.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(allowed.size(), 4)));
+    return RequestError{421, fmt::format("this console does not answer to the host '{}' (it answers to {}{}; name others with --allow-host)",
+                                         host == nullptr ? "" : host->substr(0, 64), fmt::join(shown, ", "),
+                                         allowed.size() > shown.size() ? ", ..." : "")};
+  }
+  const std::string scheme = "http://";
+  if (origin != nullptr && (lower_case(origin->substr(0, scheme.size())) != scheme || !is_allowed(origin->substr(scheme.size())))) {
+    return RequestError{403, "a request from another site's page (Origin " + origin->substr(0, 64) + ")"};
+  }
+  return std::nullopt;
 }
 
 }  // namespace cinemesh::ground

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace cinemesh::ground {
 namespace {
 
@@ -150,6 +152,37 @@ TEST(ShotSettings, ReplaceTheScenariosPriorsButKeepItsRegions) {
   EXPECT_EQ(changed.priors[0].kind, PriorSpec::Kind::Region);
   EXPECT_EQ(changed.priors[1].kind, PriorSpec::Kind::PreferredDistance);
   EXPECT_EQ(describe_change(shot_settings_of(config), settings), "rules.no_overhead 3 -> 0, rules.preferred_distance 0 -> 2");
+}
+
+TEST(ConsoleHosts, NameTheListenAddressAndOnLoopbackLocalhost) {
+  const std::vector<std::string> hosts = console_hosts("127.0.0.1", 8080, {"Base.Local"});
+  EXPECT_EQ(hosts, (std::vector<std::string>{"127.0.0.1:8080", "base.local:8080", "localhost:8080"}));
+  const std::vector<std::string> field = console_hosts("10.1.2.3", 80, {});
+  EXPECT_EQ(field, (std::vector<std::string>{"10.1.2.3", "10.1.2.3:80"})) << "no localhost for a crew network's address";
+  const std::vector<std::string> any = console_hosts("0.0.0.0", 9000, {});
+  EXPECT_NE(std::find(any.begin(), any.end(), "127.0.0.1:9000"), any.end()) << "a wildcard takes every interface's address";
+  EXPECT_EQ(std::find(any.begin(), any.end(), "0.0.0.0:9000"), any.end());
+}
+
+TEST(ConsoleHosts, ARequestNamingAnotherSiteIsRefused) {
+  const std::vector<std::string> hosts = console_hosts("127.0.0.1", 8080, {});
+  const std::string own = "127.0.0.1:8080", own_upper = "LOCALHOST:8080", foreign = "evil.example:8080";
+  EXPECT_EQ(check_host_and_origin(&own, nullptr, hosts), std::nullopt);
+  EXPECT_EQ(check_host_and_origin(&own_upper, nullptr, hosts), std::nullopt) << "host names are case-insensitive";
+  const std::optional<RequestError> rebound = check_host_and_origin(&foreign, nullptr, hosts);
+  ASSERT_TRUE(rebound.has_value());
+  EXPECT_EQ(rebound->status, 421);
+  EXPECT_NE(rebound->message.find("'evil.example:8080'"), std::string::npos) << rebound->message;
+  EXPECT_NE(rebound->message.find("--allow-host"), std::string::npos) << rebound->message;
+  EXPECT_EQ(check_host_and_origin(nullptr, nullptr, hosts)->status, 421) << "a request without a Host";
+  // Host and Origin both naming the other site, as DNS rebinding sends them.
+  const std::string foreign_origin = "http://evil.example:8080";
+  EXPECT_EQ(check_host_and_origin(&foreign, &foreign_origin, hosts)->status, 421);
+  EXPECT_EQ(check_host_and_origin(&own, &foreign_origin, hosts)->status, 403);
+  const std::string own_origin = "http://127.0.0.1:8080", null_origin = "null", https_origin = "https://127.0.0.1:8080";
+  EXPECT_EQ(check_host_and_origin(&own, &own_origin, hosts), std::nullopt);
+  EXPECT_EQ(check_host_and_origin(&own, &null_origin, hosts)->status, 403);
+  EXPECT_EQ(check_host_and_origin(&own, &https_origin, hosts)->status, 403);
 }
 
 }  // namespace

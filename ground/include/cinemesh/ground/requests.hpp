@@ -10,8 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace cinemesh::ground {
 
@@ -55,6 +57,20 @@ MissionRequestResult mission_request(const std::string& body, const RequestConte
 
 /// POST /api/land-all: {} (an empty object): every drone lands where it is.
 MissionRequestResult land_all_request(const std::string& body);
+
+/// The Host header values that name this console, as "name:port" (and "name" alone on
+/// port 80): @p listen_host; for a wildcard address (0.0.0.0, ::) every address of
+/// this machine's interfaces; for a loopback address "localhost" too; and each of
+/// @p extra_names (--allow-host).
+std::vector<std::string> console_hosts(const std::string& listen_host, int port, const std::vector<std::string>& extra_names);
+
+/// Why a request naming @p host (its Host header; nullptr if it has none) and sent
+/// from @p origin (its Origin header; nullptr if none) is refused: 421 when the Host
+/// is not one of @p allowed (a page of another site, reached through DNS rebinding,
+/// names its own), 403 when the Origin is not "http://" and one of them. Case-insensitive;
+/// nullopt when both are right.
+std::optional<RequestError> check_host_and_origin(const std::string* host, const std::string* origin,
+                                                  const std::vector<std::string>& allowed);
 
 /// The settings as the console shows them and settings_request() takes them (plus
 /// pinned_camera).
