@@ -23,6 +23,7 @@
 #include <csignal>
 #include <random>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -274,6 +275,8 @@ int main(int argc, char** argv) {
       return json_response(refusal->status, {{"error", refusal->message}});
     };
     http.start(checked);
+    // The handlers use everything above: the server stops before any of it goes.
+    const std::unique_ptr<ground::HttpServer, void (*)(ground::HttpServer*)> stop_serving(&http, [](ground::HttpServer* s) { s->stop(); });
     std::cout << fmt::format("ground: console at http://{}:{}/ for {} drones on domain {}", host, http.port(), n, node.domain)
               << std::endl;
 

@@ -409,10 +409,11 @@ struct HttpServer::Impl {
     }
     for (const int fd : late) {
       Connection& connection = connections.at(fd);
-      // A connection between requests, or half-closed, just goes; one that started a
-      // request is told why before it goes.
+      // A connection between requests (a browser's idle keep-alive) or half-closed just
+      // goes; one whose answer is not read, or that started a request, counts as timed
+      // out, and the latter is told why before it goes.
       if (connection.answering() || connection.draining || connection.received.empty()) {
-        if (!connection.draining) ++timed_out;
+        if (connection.answering()) ++timed_out;
         close_connection(fd);
         continue;
       }
@@ -464,11 +465,15 @@ void HttpServer::start(Handler handler) {
   impl_->thread = std::thread([impl = impl_.get()] { impl->run(); });
 }
 
-HttpServer::~HttpServer() {
+HttpServer::~HttpServer() { stop(); }
+
+void HttpServer::stop() {
   if (!impl_->thread.joinable()) return;
-  const char stop = 1;
-  [[maybe_unused]] const ssize_t written = ::write(impl_->wake[1], &stop, 1);
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t written = ::write(impl_->wake[1], &byte, 1);
   impl_->thread.join();
+  for (auto& [fd, connection] : impl_->connections) close_quietly(fd);
+  impl_->connections.clear();
 }
 
 int HttpServer::port() const { return impl_->port; }

@@ -191,7 +191,7 @@ TEST_F(HttpServerTest, ASlowRequestIsCutAtItsDeadline) {
   EXPECT_NE(answer.find("within 400 ms"), std::string::npos) << answer;
   EXPECT_TRUE(slow.closed_by_server());
   EXPECT_TRUE(idle.closed_by_server(1000ms)) << "a connection that never sends is closed too";
-  EXPECT_EQ(server_->counts().timed_out, 2U);
+  EXPECT_EQ(server_->counts().timed_out, 1U) << "an idle connection closing is not news";
 }
 
 TEST_F(HttpServerTest, OneAddressHoldsAtMostItsShareAndItsNewestIsHeard) {

@@ -91,7 +91,7 @@ struct HttpCounts {
   std::uint64_t accepted = 0;
   std::uint64_t answered = 0;      ///< Requests answered (by the handler or with an error).
   std::uint64_t closed_for_room = 0;  ///< Closed to make room under max_per_client or max_connections.
-  std::uint64_t timed_out = 0;     ///< Closed at request_deadline or answer_deadline.
+  std::uint64_t timed_out = 0;     ///< Closed at request_deadline with a request begun, or at answer_deadline.
   std::uint64_t bad_requests = 0;  ///< Heads refused by parse_request_head().
 };
 
@@ -104,13 +104,16 @@ class HttpServer {
   /// Listens on @p host : @p port (0: any free port); connections wait in the backlog
   /// until start(). Throws std::runtime_error naming the address when it cannot.
   HttpServer(const std::string& host, int port, HttpLimits limits);
-  /// Stops the thread and closes every connection.
+  /// stop().
   ~HttpServer();
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
 
   /// Starts serving with @p handler; throws std::logic_error when called twice.
   void start(Handler handler);
+  /// Stops the thread (the handler is not called after it returns) and closes every
+  /// connection; nothing if not serving.
+  void stop();
   /// The port it listens on.
   [[nodiscard]] int port() const;
   /// The counts so far (safe from any thread).
