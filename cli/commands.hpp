@@ -61,11 +61,18 @@ Runner add_run_command(CLI::App& app);
 /// `cinemesh mission ACTION [DRONE]`: the operator's mission commands and status over DDS.
 Runner add_mission_command(CLI::App& app);
 
-/// `cinemesh keys init DIR`: the DDS Security credentials of a secure team.
+/// `cinemesh keys init DIR` and `cinemesh keys export DIR --for IDENTITY OUT`: the DDS
+/// Security credentials of a secure team, and one node's bundle of them.
 Runner add_keys_command(CLI::App& app);
 
 /// Writes the credentials of a team of up to @p drones into @p dir (what `keys init` does);
 /// throws std::runtime_error with openssl's message when it fails.
 void make_keys(const std::filesystem::path& dir, int drones, int valid_days);
+
+/// Writes into @p out the bundle one node needs of the team's keys in @p dir: the CA
+/// certificate, the signed governance and permissions, and @p identity's certificate
+/// and private key (in @p out / @p identity), nothing else. @p out must be missing or
+/// empty unless @p force. Throws std::runtime_error naming what is missing or in the way.
+void export_keys(const std::filesystem::path& dir, const std::string& identity, const std::filesystem::path& out, bool force);
 
 }  // namespace cinemesh::cli

@@ -1,7 +1,9 @@
 // `cinemesh keys init DIR`: the credentials of a secure team (DDS Security), made
 // with the openssl command: a certificate authority, one identity per node signed by
 // it, and the signed governance (authenticated peers only, everything encrypted,
-// access control on every topic) and permissions (who may publish what).
+// access control on every topic) and permissions (who may publish what). The folder
+// stays on the operator's laptop; `cinemesh keys export DIR --for IDENTITY OUT`
+// writes the bundle of one node, which is all that goes to its machine.
 
 #include "commands.hpp"
 #include "subprocess.hpp"
@@ -9,7 +11,9 @@
 #include "cinemesh/common/topics.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <ctime>
 #include <fstream>
 #include <iostream>
@@ -26,6 +30,8 @@ struct KeysOptions {
   int drones = 16;
   int days = 365;
   bool force = false;
+  std::string identity;  // export: whose bundle
+  std::string out;       // export: where
 };
 
 /// Runs openssl with @p arguments; returns what it printed.
@@ -178,12 +184,50 @@ void make_keys(const fs::path& dir, int drones, int valid_days) {
   sign(dir, dir / "governance.xml", dir / "governance.p7s");
   sign(dir, dir / "permissions.xml", dir / "permissions.p7s");
   std::cerr << fmt::format(
-      "keys: wrote {}/: ca.pem (+ ca.key: keep it off the drones), governance.p7s, permissions.p7s and {} identities "
-      "(bench, master, ground, standby-0..{}, drone-0..{}), valid {} days\n",
-      dir.string(), names.size(), drones - 1, drones - 1, valid_days);
+      "keys: wrote {}/: ca.pem, ca.key, governance.p7s, permissions.p7s and {} identities (bench, master, ground, "
+      "standby-0..{}, drone-0..{}), valid {} days. The folder stays here; each node gets its own bundle: "
+      "`cinemesh keys export {} --for IDENTITY OUT`\n",
+      dir.string(), names.size(), drones - 1, drones - 1, valid_days, dir.string());
+}
+
+void export_keys(const fs::path& dir, const std::string& identity, const fs::path& out, bool force) {
+  const std::vector<fs::path> shared{"ca.pem", "governance.p7s", "permissions.p7s"};
+  for (const fs::path& file : shared) {
+    if (!fs::is_regular_file(dir / file)) {
+      throw std::runtime_error(fmt::format("keys: {} has no {}: is it a folder `cinemesh keys init` made?", dir.string(), file.string()));
+    }
+  }
+  if (identity.empty() || identity.find('/') != std::string::npos || identity.front() == '.' ||
+      !fs::is_regular_file(dir / identity / "identity.key")) {
+    std::vector<std::string> known;
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+      if (fs::is_regular_file(entry.path() / "identity.key")) known.push_back(entry.path().filename().string());
+    }
+    std::sort(known.begin(), known.end());
+    throw std::runtime_error(fmt::format("keys: {} has no identity '{}' (it has: {})", dir.string(), identity, fmt::join(known, ", ")));
+  }
+  if (fs::exists(out) && !fs::is_directory(out)) throw std::runtime_error("keys: " + out.string() + " is a file, not a folder");
+  if (fs::exists(out) && !fs::is_empty(out)) {
+    if (!force) throw std::runtime_error("keys: " + out.string() + " is not empty; --force writes the bundle over it");
+    fs::remove_all(out);
+  }
+  fs::create_directories(out / identity);
+  fs::permissions(out, fs::perms::owner_all);
+  for (const fs::path& file : shared) fs::copy_file(dir / file, out / file);
+  fs::copy_file(dir / identity / "identity.pem", out / identity / "identity.pem");
+  fs::copy_file(dir / identity / "identity.key", out / identity / "identity.key");
+  fs::permissions(out / identity / "identity.key", fs::perms::owner_read | fs::perms::owner_write);
 }
 
 namespace {
+
+int export_bundle(const KeysOptions& o) {
+  export_keys(o.dir, o.identity, o.out, o.force);
+  std::cerr << fmt::format("keys: wrote {}/ for {}: ca.pem, governance.p7s, permissions.p7s, {}/identity.pem and identity.key; "
+                           "start the node there with --keys {}\n",
+                           o.out, o.identity, o.identity, o.out);
+  return 0;
+}
 
 int init_keys(const KeysOptions& o) {
   if (fs::exists(fs::path(o.dir) / "ca.pem") && !o.force) {
@@ -209,8 +253,16 @@ Runner add_keys_command(CLI::App& app) {
       ->capture_default_str();
   init->add_flag("--force", options->force, "Overwrite the keys already in DIR");
   set_example(init, "cinemesh keys init out/keys --drones 3 --days 30");
+  CLI::App* exported = keys->add_subcommand(
+      "export", "Write the bundle one node needs (the CA certificate, governance, permissions and that identity's "
+                "certificate and private key, nothing else): what goes to its machine");
+  exported->add_option("dir", options->dir, "The folder `cinemesh keys init` made")->required();
+  exported->add_option("--for", options->identity, "The node's identity: bench, master, ground, standby-I or drone-I")->required();
+  exported->add_option("out", options->out, "Folder to write the bundle into (missing or empty)")->required();
+  exported->add_flag("--force", options->force, "Write over a folder that is not empty");
+  set_example(exported, "cinemesh keys export out/keys --for drone-0 out/bundles/drone-0");
   set_example(keys, "cinemesh keys init out/keys --drones 3");
-  return [options]() { return init_keys(*options); };
+  return [options, init]() { return init->parsed() ? init_keys(*options) : export_bundle(*options); };
 }
 
 }  // namespace cinemesh::cli

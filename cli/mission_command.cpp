@@ -170,7 +170,7 @@ Runner add_mission_command(CLI::App& app) {
   cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--keys", options->keys, "Secure team: the ground station's credentials (a `cinemesh keys init` folder)")
+  cmd->add_option("--keys", options->keys, "Secure team: the ground identity's bundle (`cinemesh keys export DIR --for ground OUT`)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--sender", options->sender, "Who sends it, in the mission's log")->capture_default_str();
   cmd->add_option("--timeout", options->timeout, "Wait this long for the planners [s]")

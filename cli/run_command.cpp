@@ -784,6 +784,13 @@ int run_distributed(const RunOptions& o) {
   const int port_base = free_port_base(n);
   std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
                                   std::to_string(n), "--domain", std::to_string(domain), "--dds-config", dds_config.string()};
+  const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
+  // Secure: each node starts from its own bundle of the team's keys, as on a field
+  // (the team's folder, with the CA's key, stays with the operator).
+  const std::filesystem::path bundles = std::filesystem::absolute(out / "bundles");
+  const auto keys_of = [&](const std::string& identity) {
+    return o.secure ? std::vector<std::string>{"--keys", (bundles / identity).string()} : std::vector<std::string>{};
+  };
   if (o.secure) {
     const std::filesystem::path keys = std::filesystem::absolute(o.keys.empty() ? out / "keys" : std::filesystem::path(o.keys));
     if (!std::filesystem::exists(keys / "ca.pem")) make_keys(keys, n, 1);
@@ -791,9 +798,11 @@ int run_distributed(const RunOptions& o) {
       throw std::runtime_error("--keys " + keys.string() + " was made before the ground station had an identity (and the "
                                "planners their settings topic): make new ones with `cinemesh keys init DIR --force`");
     }
-    common.insert(common.end(), {"--keys", keys.string()});
+    std::vector<std::string> identities{"bench", "master", "ground"};
+    for (int i = 0; i < standbys; ++i) identities.push_back(fmt::format("standby-{}", i));
+    for (int i = 0; i < n; ++i) identities.push_back(dds::drone_partition(i));
+    for (const std::string& identity : identities) export_keys(keys, identity, bundles / identity, true);
   }
-  const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
   std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} ({}{}), {} -> {}/\n",
                            scenario.name, n, standbys, n + 2 + standbys, domain,
                            mesh ? fmt::format("{} network namespaces around a router", n + 2) : "loopback only",
@@ -802,6 +811,7 @@ int run_distributed(const RunOptions& o) {
   const auto start = Clock::now();
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
+  for (const std::string& a : keys_of("bench")) bench_args.push_back(a);
   for (const std::string& a : {std::string("--out"), out.string(), std::string("--port-base"), std::to_string(port_base)}) {
     bench_args.push_back(a);
   }
@@ -833,6 +843,7 @@ int run_distributed(const RunOptions& o) {
   if (o.ground) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--listen", o.ground_listen});
+    for (const std::string& a : keys_of("ground")) args.push_back(a);
     children.push_back(spawn("ground", command("bench", bin / "cinemesh-ground", args), logs / "ground.log"));
     const std::string log = wait_until_ready(children.back(), logs / "ground.log", "console at ", "the ground station");
     const auto from = log.find("http://");
@@ -846,17 +857,21 @@ int run_distributed(const RunOptions& o) {
   // The nodes keep the bench's simulated time, except in a field rehearsal (the wall clock, as on a field).
   if (!o.field) planner_args.emplace_back("--sim-time");
   if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
-  start_node("master", node_command("master", "cinemesh-master", planner_args));
+  std::vector<std::string> master_args = planner_args;
+  for (const std::string& a : keys_of("master")) master_args.push_back(a);
+  start_node("master", node_command("master", "cinemesh-master", master_args));
   // Each drone's companion computer also runs a standby planner.
   for (int i = 0; i < standbys; ++i) {
     std::vector<std::string> args = planner_args;
     args.insert(args.end(), {"--standby", std::to_string(i)});
+    for (const std::string& a : keys_of(fmt::format("standby-{}", i))) args.push_back(a);
     start_node(fmt::format("standby-{}", i), node_command(dds::drone_partition(i), "cinemesh-master", args));
   }
   for (int i = 0; i < n; ++i) {
     std::vector<std::string> args = common;
     args.insert(args.end(), {"--drone", std::to_string(i), "--bebop", fmt::format("{}:{}", bench_address, port_base + i),
                              "--report", (logs / fmt::format("onboard-{}.json", i)).string()});
+    for (const std::string& a : keys_of(dds::drone_partition(i))) args.push_back(a);
     if (!o.field) args.emplace_back("--sim-time");
     start_node(fmt::format("onboard-{}", i), node_command(dds::drone_partition(i), "cinemesh-onboard", args));
   }
@@ -868,7 +883,8 @@ int run_distributed(const RunOptions& o) {
   std::optional<Child> command_child;
   const auto mission_args = [&](std::vector<std::string> args) {
     args.insert(args.begin(), "mission");
-    args.insert(args.end(), common.begin() + 4, common.end());  // --domain, --dds-config[, --keys]
+    args.insert(args.end(), common.begin() + 4, common.end());  // --domain, --dds-config
+    for (const std::string& a : keys_of("ground")) args.push_back(a);  // the operator's commands, as the console's
     return command("bench", bin / "cinemesh", args);
   };
   std::size_t shown = 0;

@@ -450,6 +450,13 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   EXPECT_EQ(m["dds_security"], true);
   EXPECT_TRUE(m["rejected_messages"].empty()) << m["rejected_messages"].dump();
   EXPECT_TRUE(std::filesystem::exists(secure_dir / "keys" / "permissions.p7s"));
+  // Each node flew from its own bundle: its identity's key and no other.
+  for (const char* identity : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
+    const std::filesystem::path bundle = secure_dir / "bundles" / identity;
+    EXPECT_TRUE(std::filesystem::exists(bundle / identity / "identity.key")) << bundle;
+    EXPECT_FALSE(std::filesystem::exists(bundle / "ca.key")) << bundle;
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(bundle), std::filesystem::directory_iterator()), 4) << bundle;
+  }
   // Lock-step: encryption and access control change nothing of what is flown. Within
   // 2 %: on a loaded machine a camera frame can reach its drone a tick late, and the
   // master then fuses that frame set from one camera (measured: the closest drone pair

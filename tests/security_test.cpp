@@ -1,7 +1,8 @@
 // DDS Security as `cinemesh keys init` sets it up: secure nodes talk; a participant
 // without credentials (or with another CA's) neither reads nor injects; a drone's
-// credentials publish neither plans nor another drone's state. The peers run as
-// separate processes (security_peer), on loopback only.
+// credentials publish neither plans nor another drone's state; a node starts from
+// its own bundle (`cinemesh keys export`) only. The peers run as separate processes
+// (security_peer), on loopback only, each from its own bundle.
 
 #include "command_runner.hpp"
 
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -23,6 +25,11 @@ using cinemesh::testing::fresh_dir;
 /// (it takes well under a second); the refusal checks wait this long for nothing.
 constexpr auto kSettle = 3s;
 
+/// Where the suite exports @p identity's bundle of the keys in @p dir.
+std::filesystem::path bundle_of(const std::filesystem::path& dir, const std::string& identity) {
+  return dir.parent_path() / (dir.filename().string() + "-bundles") / identity;
+}
+
 class Security : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -32,11 +39,18 @@ class Security : public ::testing::Test {
     for (const auto* dir : {keys_, other_ca_}) {
       const auto made = cinemesh::testing::run("keys init " + dir->string() + " --drones 2 --days 1");
       ASSERT_EQ(made.exit_code, 0) << made.err;
+      for (const char* identity : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
+        const auto exported = cinemesh::testing::run("keys export " + dir->string() + " --for " + identity + " " +
+                                                     bundle_of(*dir, identity).string());
+        ASSERT_EQ(exported.exit_code, 0) << exported.err;
+      }
     }
   }
   static void TearDownTestSuite() {
-    std::filesystem::remove_all(*keys_);
-    std::filesystem::remove_all(*other_ca_);
+    for (const auto* dir : {keys_, other_ca_}) {
+      std::filesystem::remove_all(*dir);
+      std::filesystem::remove_all(bundle_of(*dir, "x").parent_path());
+    }
     delete keys_;
     delete other_ca_;
   }
@@ -45,7 +59,7 @@ class Security : public ::testing::Test {
   static dds_domainid_t fresh_domain(int offset) {
     return static_cast<dds_domainid_t>(201 + (3 * offset + ::getpid() % 3) % 30);
   }
-  static Credentials as(const std::string& identity) { return Credentials{*keys_, identity}; }
+  static Credentials as(const std::string& identity) { return Credentials{bundle_of(*keys_, identity), identity}; }
 
   static std::filesystem::path* keys_;
   static std::filesystem::path* other_ca_;
@@ -88,7 +102,7 @@ PeerCounts run_peers(dds_domainid_t domain, const std::vector<std::string>& peer
 }
 
 std::string keys_as(const std::filesystem::path& dir, const std::string& identity) {
-  return "--keys " + dir.string() + " --as " + identity;
+  return "--keys " + bundle_of(dir, identity).string() + " --as " + identity;
 }
 
 TEST_F(Security, SecureNodesTalkAndAnUnauthenticatedReaderGetsNothing) {
@@ -225,12 +239,75 @@ TEST_F(Security, OnlyTheGroundStationCommandsTheMissionAndOnlyPlannersPublishIts
 }
 
 TEST_F(Security, MissingCredentialsAreNamed) {
+  // A bundle of the team's shared files only.
+  const std::filesystem::path shared = fresh_dir("security_shared");
+  std::filesystem::copy(bundle_of(*keys_, "drone-0"), shared, std::filesystem::copy_options::recursive);
+  std::filesystem::remove_all(shared / "drone-0");
   try {
-    const Participant p(fresh_domain(6), as("drone-7"));
+    const Participant p(fresh_domain(6), Credentials{shared, "drone-7"});
     FAIL() << "a participant for an identity the keys do not have";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("drone-7/identity.pem"), std::string::npos) << e.what();
   }
+  std::filesystem::remove_all(shared);
+}
+
+/// Every file under @p dir, relative to it, sorted.
+std::vector<std::string> files_in(const std::filesystem::path& dir) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) files.push_back(std::filesystem::relative(entry.path(), dir).string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST_F(Security, AnExportedBundleHoldsOnlyWhatItsNodeNeeds) {
+  const std::filesystem::path bundle = bundle_of(*keys_, "drone-0");
+  EXPECT_EQ(files_in(bundle), (std::vector<std::string>{"ca.pem", "drone-0/identity.key", "drone-0/identity.pem", "governance.p7s",
+                                                        "permissions.p7s"}));
+  const auto key_perms = std::filesystem::status(bundle / "drone-0" / "identity.key").permissions();
+  EXPECT_EQ(key_perms & std::filesystem::perms::all, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+
+  const std::filesystem::path out = fresh_dir("security_export");
+  const auto unknown = cinemesh::testing::run("keys export " + keys_->string() + " --for drone-9 " + out.string());
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.err.find("has no identity 'drone-9' (it has: bench, drone-0, drone-1, ground, master, standby-0, standby-1)"),
+            std::string::npos)
+      << unknown.err;
+  const auto from_a_bundle = cinemesh::testing::run("keys export " + bundle.string() + " --for master " + out.string());
+  EXPECT_EQ(from_a_bundle.exit_code, 1) << "a bundle holds no other identity to export";
+  EXPECT_NE(from_a_bundle.err.find("has no identity 'master' (it has: drone-0)"), std::string::npos) << from_a_bundle.err;
+  ASSERT_EQ(cinemesh::testing::run("keys export " + keys_->string() + " --for master " + out.string()).exit_code, 0);
+  const auto again = cinemesh::testing::run("keys export " + keys_->string() + " --for ground " + out.string());
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("is not empty; --force"), std::string::npos) << again.err;
+  ASSERT_EQ(cinemesh::testing::run("keys export " + keys_->string() + " --for ground " + out.string() + " --force").exit_code, 0);
+  EXPECT_EQ(files_in(out).size(), 5U) << "--force replaces the bundle, it does not add to it";
+  std::filesystem::remove_all(out);
+}
+
+TEST_F(Security, ANodeRefusesAFolderWithOtherIdentitiesPrivateKeys) {
+  try {
+    const Participant p(fresh_domain(7), Credentials{*keys_, "master"});
+    FAIL() << "a participant from the team's whole folder";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the CA's private key (ca.key)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cinemesh keys export"), std::string::npos) << e.what();
+  }
+  // The whole folder without ca.key, as the README used to say to copy it.
+  const std::filesystem::path copied = fresh_dir("security_copied");
+  std::filesystem::copy(*keys_, copied, std::filesystem::copy_options::recursive);
+  std::filesystem::remove(copied / "ca.key");
+  try {
+    const Participant p(fresh_domain(7), Credentials{copied, "master"});
+    FAIL() << "a participant from a folder with every identity's key";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds the private keys of 6 other identities (bench, drone-0, drone-1, ground, ...)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(copied);
 }
 
 }  // namespace

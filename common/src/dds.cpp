@@ -1,6 +1,9 @@
 #include "cinemesh/common/dds.hpp"
 
+#include <algorithm>
+#include <string>
 #include <tuple>
+#include <vector>
 
 namespace cinemesh::dds {
 
@@ -100,6 +103,29 @@ void Credentials::check_files() const {
   const std::filesystem::path plugin = std::filesystem::path(CINEMESH_DDS_SECURITY_PLUGIN_DIR) / "libdds_security_auth.so";
   if (!std::filesystem::is_regular_file(plugin)) {
     throw std::runtime_error("DDS Security: no plugin " + plugin.string() + " (Debian package libddsc0debian)");
+  }
+  // A machine holds its own private key only: a folder with the CA's or another
+  // node's would let whoever takes the machine act as that node.
+  if (std::filesystem::exists(dir / "ca.key")) {
+    throw std::runtime_error("DDS Security: " + dir.string() + " holds the CA's private key (ca.key), which stays on the "
+                             "operator's laptop: start '" + identity + "' from its bundle, `cinemesh keys export " + dir.string() +
+                             " --for " + identity + " OUT`");
+  }
+  std::vector<std::string> others;
+  if (std::filesystem::is_directory(dir)) {
+    for (const std::filesystem::directory_entry& entry : std::filesystem::directory_iterator(dir)) {
+      const std::string name = entry.path().filename().string();
+      if (name != identity && std::filesystem::exists(entry.path() / "identity.key")) others.push_back(name);
+    }
+  }
+  if (!others.empty()) {
+    std::sort(others.begin(), others.end());
+    const std::size_t shown = std::min<std::size_t>(others.size(), 4);
+    std::string names;
+    for (std::size_t k = 0; k < shown; ++k) names += (k > 0 ? ", " : "") + others[k];
+    throw std::runtime_error("DDS Security: " + dir.string() + " holds the private keys of " + std::to_string(others.size()) +
+                             " other identities (" + names + (others.size() > shown ? ", ..." : "") +
+                             "): a node starts from its own bundle only, `cinemesh keys export DIR --for " + identity + " OUT`");
   }
   for (const std::filesystem::path& f : {dir / "ca.pem", dir / "governance.p7s", dir / "permissions.p7s",
                                          identity_file(*this, "identity.pem"), identity_file(*this, "identity.key")}) {

@@ -17,7 +17,7 @@ struct NodeOptions {
   int drones = 0;          ///< Team size; 0: the scenario's.
   int domain = 0;          ///< DDS domain id (0..230).
   std::string dds_config;  ///< Cyclone DDS XML; default: $CYCLONEDDS_URI.
-  std::string keys;        ///< DDS Security: the folder `cinemesh keys init` made; empty: not secure.
+  std::string keys;        ///< DDS Security: the node's bundle (`cinemesh keys export`); empty: not secure.
   bool sim_time = false;   ///< Follow the bench's simulated time (cinemesh/clock), not the wall clock.
 
   void add_to(CLI::App& app) {
@@ -27,7 +27,7 @@ struct NodeOptions {
     app.add_option("--dds-config", dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
         ->check(CLI::ExistingFile);
     app.add_option("--keys", keys,
-                   "Secure mode: DDS Security with the credentials in this folder (made by `cinemesh keys init DIR`)")
+                   "Secure mode: DDS Security with this node's bundle of the team's keys (`cinemesh keys export DIR --for IDENTITY OUT`)")
         ->check(CLI::ExistingDirectory);
   }
   /// --sim-time, for the nodes whose loop runs on ticks (master, onboard).
