@@ -91,21 +91,23 @@ std::string governance_xml() {
 )";
 }
 
-/// The topics @p identity may publish, in the default partition and in its own.
+/// The topics @p identity may publish: in the default partition, in any team's
+/// ("team-*": the team-wide topics) and in its own (a drone's).
 struct Publishes {
   std::vector<std::string> topics;
+  std::vector<std::string> team_topics;
   std::vector<std::string> own_partition_topics;  // drones: state, trajectory, observations in "drone-I" only
 };
 
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
-  if (identity == "bench") return {{kClock, kHeartbeat, kCut}, {}};
+  if (identity == "bench") return {{kClock, kHeartbeat}, {kCut}, {}};
   // Only the operator changes the settings and commands the mission.
-  if (identity == "ground") return {{kOperator, kMissionCommand, kHeartbeat}, {}};
+  if (identity == "ground") return {{kHeartbeat}, {kOperator, kMissionCommand}, {}};
   if (identity == "master" || identity.rfind("standby-", 0) == 0) {
-    return {{kPlan, kActor, kSettings, kMission, kTickDone, kHeartbeat}, {}};
+    return {{kHeartbeat}, {kPlan, kActor, kSettings, kMission, kTickDone}, {}};
   }
-  return {{kTickDone, kHeartbeat}, {kDroneState, kTrajectory, kActorObservation, kCamera}};
+  return {{kHeartbeat}, {kTickDone}, {kDroneState, kTrajectory, kActorObservation, kCamera}};
 }
 
 std::string topics_xml(const std::vector<std::string>& topics) {
@@ -114,8 +116,8 @@ std::string topics_xml(const std::vector<std::string>& topics) {
   return xml + "</topics>";
 }
 
-/// One grant per node: it may read every topic (default partition and the drones'),
-/// and publish only what publishes() lists; everything else is denied.
+/// One grant per node: it may read every topic (default partition, the drones' and the
+/// teams'), and publish only what publishes() lists; everything else is denied.
 std::string permissions_xml(const std::vector<std::pair<std::string, std::string>>& subjects, int days) {
   std::string xml = R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -130,13 +132,17 @@ std::string permissions_xml(const std::vector<std::pair<std::string, std::string
                        iso_date(days));
     xml += "      <allow_rule>\n        " + domains + "\n";
     xml += "        <publish>" + topics_xml(p.topics) + "</publish>\n";
+    xml += "        <publish>" + topics_xml(p.team_topics) + "<partitions><partition>" + dds::kEveryTeamPartition +
+           "</partition></partitions></publish>\n";
     if (!p.own_partition_topics.empty()) {
       xml += "        <publish>" + topics_xml(p.own_partition_topics) + "<partitions><partition>" + identity +
              "</partition></partitions></publish>\n";
     }
     xml += "        <subscribe><topics><topic>*</topic></topics></subscribe>\n";
-    xml += std::string("        <subscribe><topics><topic>*</topic></topics><partitions><partition>") +
-           dds::kEveryDronePartition + "</partition></partitions></subscribe>\n";
+    for (const char* every : {dds::kEveryDronePartition, dds::kEveryTeamPartition}) {
+      xml += std::string("        <subscribe><topics><topic>*</topic></topics><partitions><partition>") + every +
+             "</partition></partitions></subscribe>\n";
+    }
     xml += "      </allow_rule>\n      <default>DENY</default>\n    </grant>\n";
   }
   return xml + "  </permissions>\n</dds>\n";

@@ -26,6 +26,7 @@ struct MissionOptions {
   int domain = 0;
   std::string dds_config;
   std::string keys;
+  std::string team = kDefaultTeam;
   std::string sender = "operator";
   double timeout = 5.0;
   bool when_go = false;
@@ -78,7 +79,7 @@ int run_mission(const MissionOptions& o) {
   }
   if (!o.dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + o.dds_config).c_str(), 1);
   // Only the ground station's identity may command a secure team (its permissions).
-  dds::Topics topics(static_cast<dds_domainid_t>(o.domain), dds::credentials_in(o.keys, "ground"));
+  dds::Topics topics(static_cast<dds_domainid_t>(o.domain), dds::credentials_in(o.keys, "ground"), o.team);
   const dds::Reader<cinemesh_msg_MissionState> states(topics.participant, topics.mission, topics.mission_qos);
   std::optional<msg::MissionState> newest;
   std::uint32_t rejected = 0;
@@ -170,6 +171,7 @@ Runner add_mission_command(CLI::App& app) {
   cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--team", options->team, "The team to command (its nodes' --team)")->check(check_team_name)->capture_default_str();
   cmd->add_option("--keys", options->keys, "Secure team: the ground identity's bundle (`cinemesh keys export DIR --for ground OUT`)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--sender", options->sender, "Who sends it, in the mission's log")->capture_default_str();

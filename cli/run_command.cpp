@@ -27,6 +27,7 @@
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <iostream>
 #include <thread>
@@ -49,6 +50,7 @@ struct RunOptions {
   int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
   bool mesh = false;    // every node in a network namespace of its own (root)
   bool secure = false;  // DDS Security on every node
+  std::string team;     // every node's --team; empty: a fresh one for the run
   std::string keys;     // its credentials; empty: made in OUT/keys
   std::vector<std::string> faults;
   std::string commands;           // the operator's mission commands, scripted (empty: an automatic mission)
@@ -782,8 +784,11 @@ int run_distributed(const RunOptions& o) {
   const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
   const int domain = free_domain();
   const int port_base = free_port_base(n);
+  // A team of its own: another run's planners, or one started by hand, on this domain never reach it.
+  const std::string team = o.team.empty() ? fmt::format("run-{:08x}", std::random_device{}()) : o.team;
   std::vector<std::string> common{"--scenario", std::filesystem::absolute(scenario_file).string(), "--drones",
-                                  std::to_string(n), "--domain", std::to_string(domain), "--dds-config", dds_config.string()};
+                                  std::to_string(n), "--domain", std::to_string(domain), "--dds-config", dds_config.string(),
+                                  "--team", team};
   const int standbys = o.standbys < 0 ? n : std::min(o.standbys, n);
   // Secure: each node starts from its own bundle of the team's keys, as on a field
   // (the team's folder, with the CA's key, stays with the operator).
@@ -794,17 +799,19 @@ int run_distributed(const RunOptions& o) {
   if (o.secure) {
     const std::filesystem::path keys = std::filesystem::absolute(o.keys.empty() ? out / "keys" : std::filesystem::path(o.keys));
     if (!std::filesystem::exists(keys / "ca.pem")) make_keys(keys, n, 1);
-    if (!std::filesystem::exists(keys / "ground" / "identity.pem")) {
-      throw std::runtime_error("--keys " + keys.string() + " was made before the ground station had an identity (and the "
-                               "planners their settings topic): make new ones with `cinemesh keys init DIR --force`");
+    std::ifstream permissions(keys / "permissions.xml");
+    const std::string granted{std::istreambuf_iterator<char>(permissions), std::istreambuf_iterator<char>()};
+    if (!std::filesystem::exists(keys / "ground" / "identity.pem") || granted.find(dds::kEveryTeamPartition) == std::string::npos) {
+      throw std::runtime_error("--keys " + keys.string() + " was made before teams had partitions of their own (or the "
+                               "ground station an identity): make new ones with `cinemesh keys init DIR --force`");
     }
     std::vector<std::string> identities{"bench", "master", "ground"};
     for (int i = 0; i < standbys; ++i) identities.push_back(fmt::format("standby-{}", i));
     for (int i = 0; i < n; ++i) identities.push_back(dds::drone_partition(i));
     for (const std::string& identity : identities) export_keys(keys, identity, bundles / identity, true);
   }
-  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} ({}{}), {} -> {}/\n",
-                           scenario.name, n, standbys, n + 2 + standbys, domain,
+  std::cerr << fmt::format("run: {} with {} drones and {} standby planners, {} processes on DDS domain {} as team {} ({}{}), {} -> {}/\n",
+                           scenario.name, n, standbys, n + 2 + standbys, domain, team,
                            mesh ? fmt::format("{} network namespaces around a router", n + 2) : "loopback only",
                            o.secure ? ", DDS Security" : "",
                            o.field ? "field rehearsal on the wall clock" : o.realtime ? "real time" : "lock-step", out.string());
@@ -988,6 +995,7 @@ int run_distributed(const RunOptions& o) {
   add_rejected_messages(metrics, reports);
   add_fault_records(metrics, reports, faults);
   metrics["dds_security"] = o.secure;
+  metrics["team"] = team;
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
@@ -1041,6 +1049,8 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--keys", options->keys, "Credentials for --secure (`cinemesh keys init DIR`; default: new ones in OUT/keys)")
       ->check(CLI::ExistingDirectory)
       ->needs(secure);
+  cmd->add_option("--team", options->team, "Every node's team (default: a fresh one for this run, run-XXXXXXXX)")
+      ->check(check_team_name);
   cmd->add_option("--actor", options->actor,
                   "Where the planners' actor comes from: the drones' cameras (detection, fused on the master) or her "
                   "script (the oracle, for comparison)")

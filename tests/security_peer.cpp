@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     qos.reliable().keep_last(8);
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     if (role == "write-plans" || role == "read-plans") {
+      qos.partition(dds::team_partition(kDefaultTeam));  // a team's topic, as the nodes have it
       const dds::Topic<cinemesh_msg_Plan> topic(participant, dds::topic::kPlan, qos);
       if (role == "write-plans") {
         const dds::Writer<cinemesh_msg_Plan> writer(participant, topic, qos);

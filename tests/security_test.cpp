@@ -181,7 +181,7 @@ TEST_F(Security, ADroneMayNotPublishAPlanNorAnotherDronesState) {
 TEST_F(Security, OnlyTheGroundStationMayPublishOperatorSettings) {
   const dds_domainid_t domain = fresh_domain(7);
   Qos qos;
-  qos.reliable().transient_local().keep_last(1);
+  qos.reliable().transient_local().keep_last(1).partition(team_partition(kDefaultTeam));
   for (const char* identity : {"drone-0", "master", "bench"}) {
     const Participant intruder(domain, as(identity));
     const Topic<cinemesh_msg_OperatorSettings> topic(intruder, topic::kOperator, qos);

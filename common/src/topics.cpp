@@ -13,6 +13,8 @@ constexpr int kBarrierHistory = 4;
 
 std::string drone_partition(int drone) { return "drone-" + std::to_string(drone); }
 
+std::string team_partition(const std::string& team) { return "team-" + team; }
+
 std::optional<int> partition_drone(const std::string& partition) {
   const std::string prefix = "drone-";
   if (partition.rfind(prefix, 0) != 0) return std::nullopt;
@@ -35,27 +37,34 @@ bool from_drone_partition(int drone, WriterPartitions& writers, dds_entity_t rea
   return true;
 }
 
-Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials)
+Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials, const std::string& team)
     : participant(domain, credentials),
       clock(participant, topic::kClock, clock_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      tick_done(participant, topic::kTickDone, tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      tick_done(participant, topic::kTickDone,
+                tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
       actor(participant, topic::kActor,
-            actor_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
+            actor_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+                team_partition(team))),
       drone_state(participant, topic::kDroneState, state_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       observation(participant, topic::kActorObservation,
                   observation_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       plan(participant, topic::kPlan,
-           plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
+           plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+               team_partition(team))),
       trajectory(participant, topic::kTrajectory,
                  trajectory_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       heartbeat(participant, topic::kHeartbeat, heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      cut(participant, topic::kCut, cut_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
-      operator_settings(participant, topic::kOperator, operator_qos.reliable().transient_local().keep_last(1)),
+      cut(participant, topic::kCut,
+          cut_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
+      operator_settings(participant, topic::kOperator, operator_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))),
       settings(participant, topic::kSettings,
-               settings_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
+               settings_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+                   team_partition(team))),
       camera(participant, topic::kCamera, camera_qos.best_effort().keep_last(1)),
       mission(participant, topic::kMission,
-              mission_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership()),
-      mission_command(participant, topic::kMissionCommand, command_qos.reliable().transient_local().keep_last(8)) {}
+              mission_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+                  team_partition(team))),
+      mission_command(participant, topic::kMissionCommand,
+                      command_qos.reliable().transient_local().keep_last(8).partition(team_partition(team))) {}
 
 }  // namespace cinemesh::dds

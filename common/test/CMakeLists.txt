@@ -10,7 +10,7 @@ gtest_discover_tests(common_tests)
 
 if(CINEMESH_WITH_NODES)
   # The DDS layer, on loopback only (config/cyclonedds-loopback.xml).
-  add_executable(dds_tests dds_test.cpp messages_test.cpp)
+  add_executable(dds_tests dds_test.cpp messages_test.cpp planner_watch_test.cpp)
   target_link_libraries(dds_tests PRIVATE cinemesh_dds GTest::gtest_main cinemesh_warnings)
   target_compile_definitions(dds_tests PRIVATE CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
   gtest_discover_tests(dds_tests PROPERTIES TIMEOUT 60 ENVIRONMENT "CYCLONEDDS_URI=file://${CINEMESH_DDS_CONFIG}")

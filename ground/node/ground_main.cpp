@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     http_limits.max_body_bytes = ground::kMaxRequestBody;
     ground::HttpServer http(host, port, http_limits);
     const std::vector<std::string> hosts = ground::console_hosts(host, http.port(), allowed_hosts);
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "ground"));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "ground"), node.team);
     dds::Qos every_state(topics.state_qos), every_trajectory(topics.trajectory_qos), every_camera(topics.camera_qos);
     every_state.partition(dds::kEveryDronePartition);
     every_trajectory.partition(dds::kEveryDronePartition);

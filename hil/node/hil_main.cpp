@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     if (video) config.video_dir = out;
     hil::Bench bench(scenario, std::move(airframes), config);
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"), node.team);
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
     // The director's cuts (it runs here, where the camera feeds come in), for whoever shows the live image.
     const dds::Writer<cinemesh_msg_DirectorCut> cuts(topics.participant, topics.cut, topics.cut_qos);
@@ -182,8 +182,8 @@ int main(int argc, char** argv) {
     std::deque<TickTruth> recent_truth;
     std::vector<msg::ActorObservation> pending_sightings;  // taken, their tick's truth not yet recorded
     // The master's actor forecasts, judged against her true walk (the strongest planner's, as the drones take them).
-    dds::Qos forecast_qos;
-    forecast_qos.reliable().keep_last(8).exclusive_ownership();
+    dds::Qos forecast_qos(topics.actor_qos);
+    forecast_qos.keep_last(8);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     hil::ForecastJudge judge;
     // The settings the planners apply for the operator: a pinned camera for the director (it runs here).

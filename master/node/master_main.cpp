@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     double actor_seen_at = -1e9;
     bool actor_lost = false;
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, name), node.team);
     // On the wall clock the planners tick half a tick ahead of the drones: a plan is in before they look.
     TickSource ticks(topics, node.sim_time, 0.02, 0.01);
     // A short history: in lock-step the plan uses each drone's state of the last tick

@@ -117,16 +117,17 @@ int main(int argc, char** argv) {
       spdlog::warn("{}: the Bebop did not acknowledge VideoEnable: no camera frames", name);
     }
 
-    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)));
+    dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, dds::drone_partition(drone)),
+                       node.team);
     TickSource ticks(topics, node.sim_time);
     // Lock-step picks the exact samples the others wrote before the last tick's answer,
     // so the readers keep a short history (the others may already be writing this tick's).
     // (Durability as each topic's writer has it: a transient-local reader never matches a volatile writer.)
     // Plans and forecasts come from the strongest live planner only (exclusive ownership).
-    dds::Qos history, plan_history_qos, forecast_qos;
+    dds::Qos history, plan_history_qos(topics.plan_qos), forecast_qos(topics.actor_qos);
     history.reliable().transient_local().keep_last(8).partition(dds::kEveryDronePartition);
-    plan_history_qos.reliable().transient_local().keep_last(8).exclusive_ownership();
-    forecast_qos.reliable().keep_last(8).exclusive_ownership();
+    plan_history_qos.keep_last(8);
+    forecast_qos.keep_last(8);
     const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_history_qos);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);

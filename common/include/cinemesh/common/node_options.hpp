@@ -4,6 +4,8 @@
 /// the scenario, the team size, the DDS domain and configuration, and how long
 /// to wait for the others.
 
+#include "cinemesh/common/team.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
@@ -19,6 +21,7 @@ struct NodeOptions {
   std::string dds_config;  ///< Cyclone DDS XML; default: $CYCLONEDDS_URI.
   std::string keys;        ///< DDS Security: the node's bundle (`cinemesh keys export`); empty: not secure.
   bool sim_time = false;   ///< Follow the bench's simulated time (cinemesh/clock), not the wall clock.
+  std::string team = kDefaultTeam;  ///< The team: its topics are in partition "team-NAME".
 
   void add_to(CLI::App& app) {
     app.add_option("--scenario", scenario, "Scenario file")->required()->check(CLI::ExistingFile);
@@ -29,6 +32,11 @@ struct NodeOptions {
     app.add_option("--keys", keys,
                    "Secure mode: DDS Security with this node's bundle of the team's keys (`cinemesh keys export DIR --for IDENTITY OUT`)")
         ->check(CLI::ExistingDirectory);
+    app.add_option("--team", team,
+                   "The team this node is one of: every node of a team takes the same (`cinemesh run` gives each run "
+                   "its own); a planner of another team is reported and never flown")
+        ->check(check_team_name)
+        ->capture_default_str();
   }
   /// --sim-time, for the nodes whose loop runs on ticks (master, onboard).
   void add_clock_to(CLI::App& app) {

@@ -5,6 +5,7 @@
 /// the readers and writers it needs from it.
 
 #include "cinemesh/common/dds.hpp"
+#include "cinemesh/common/team.hpp"
 
 #include <chrono>
 #include <cstdint>
@@ -35,6 +36,14 @@ inline constexpr const char* kMissionCommand = "cinemesh/mission_command";
 /// takes a sample only from the partition of the drone it names.
 std::string drone_partition(int drone);
 inline constexpr const char* kEveryDronePartition = "drone-*";
+
+/// The partition of a team's topics, "team-NAME": the planners' plans, forecasts,
+/// settings and mission, the operator's settings and commands, the director's cut and
+/// the lock-step answers. A node reads and writes them in its team's partition only,
+/// so another team's planner on the same domain never reaches it (nor competes for
+/// ownership); with DDS Security the permissions allow these topics in "team-*" only.
+std::string team_partition(const std::string& team);
+inline constexpr const char* kEveryTeamPartition = "team-*";
 
 /// The drone of a "drone-I" partition, or nullopt.
 std::optional<int> partition_drone(const std::string& partition);
@@ -101,8 +110,10 @@ inline std::optional<Credentials> credentials_in(const std::string& keys_dir, co
 }
 
 struct Topics {
-  /// The topics on a new participant, secure with @p credentials.
-  explicit Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials = std::nullopt);
+  /// The topics on a new participant, secure with @p credentials, for @p team (its
+  /// topics' QoS carry team_partition(team)).
+  explicit Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials = std::nullopt,
+                  const std::string& team = kDefaultTeam);
 
   Participant participant;
   /// Plans and the fused actor forecast use exclusive ownership (strength 0 here): a
@@ -111,6 +122,8 @@ struct Topics {
   /// readers kEveryDronePartition.
   /// observation_qos is like state_qos (a drone's partition).
   /// settings_qos is exclusive like plan_qos; camera_qos is a drone's, like state_qos.
+  /// tick_qos, actor_qos, plan_qos, cut_qos, operator_qos, settings_qos, mission_qos
+  /// and command_qos are in the team's partition.
   Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos,
       operator_qos, settings_qos, camera_qos, mission_qos, command_qos;
   Topic<cinemesh_msg_SimClock> clock;
