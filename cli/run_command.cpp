@@ -10,6 +10,7 @@
 #include "output_folder.hpp"
 #include "cinemesh/common/statistics.hpp"
 
+#include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/mission.hpp"
 #include "cinemesh/common/net.hpp"
 #include "cinemesh/common/node_options.hpp"
@@ -76,6 +77,9 @@ struct Fault {
   bool healed = false;                                  // the partition's link is up again
   double applied_at_s = 0.0;                            // the bench's clock when the launcher applied it
   std::vector<std::string> bench_args = {};  // what the bench injects: freeze-telemetry, video-loss, low-battery, no-fix
+  bool rogue = false;                   // rogue-planner / rogue-standby: a planner started by hand that must not be flown
+  std::optional<int> rogue_standby = std::nullopt;  // rogue-standby:I: a second standby of drone I, of the team
+  double started_wall = 0.0;            // when the rogue was started (Unix s)
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
@@ -140,6 +144,21 @@ Fault parse_fault(const std::string& spec, int drones) {
     throw std::invalid_argument("--fault " + spec + ": T must be a time in seconds of the bench's clock");
   }
   if (what == "kill-master") return {spec, false, {"master"}, "master", time};
+  if (what == "rogue-planner") {
+    Fault rogue{spec, false, {}, "rogue planner", time};
+    rogue.rogue = true;
+    return rogue;
+  }
+  if (what.rfind("rogue-standby:", 0) == 0) {
+    const std::string index = what.substr(std::string("rogue-standby:").size());
+    if (index.empty() || index.size() > 2 || index.find_first_not_of("0123456789") != std::string::npos || std::stoi(index) >= drones) {
+      throw std::invalid_argument("--fault " + spec + ": no drone " + index + " in a team of " + std::to_string(drones));
+    }
+    Fault rogue{spec, false, {}, "rogue standby-" + index, time};
+    rogue.rogue = true;
+    rogue.rogue_standby = std::stoi(index);
+    return rogue;
+  }
   for (const std::string kind : {"kill-drone:", "restart-drone:"}) {
     if (what.rfind(kind, 0) != 0) continue;
     const std::string index = what.substr(kind.size());
@@ -152,7 +171,8 @@ Fault parse_fault(const std::string& spec, int drones) {
   }
   throw std::invalid_argument("--fault " + spec + ": unknown fault '" + what +
                               "' (this build injects kill-master@T, kill-drone:I@T, restart-drone:I@T, freeze-telemetry:I@T+D, "
-                              "partition:I@T+D, link-loss:P, video-loss:P, low-battery:I[:P] and no-fix:I)");
+                              "partition:I@T+D, link-loss:P, video-loss:P, low-battery:I[:P], no-fix:I, rogue-planner@T and "
+                              "rogue-standby:I@T)");
 }
 
 /// One line of a --commands file: when, then what `cinemesh mission` sends.
@@ -630,6 +650,53 @@ void add_rejoin(nlohmann::json& record, const nlohmann::json& metrics, const std
   record["action"] = actions.empty() ? "restarted; not taken back before the end" : joined(actions);
 }
 
+/// metrics["reported_planners"]: every planner the drones reported (another team's, a
+/// second one at a strength of the team's), once each, with the drones that saw it and
+/// when the first did.
+void add_reported_planners(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports) {
+  std::map<std::string, nlohmann::json> by_participant;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    if (!reports[i].is_object()) continue;
+    for (const auto& r : reports[i].value("reported_planners", nlohmann::json::array())) {
+      const std::string participant = r.value("participant", "");
+      auto [entry, fresh] = by_participant.try_emplace(participant, r);
+      nlohmann::json& merged = entry->second;
+      if (fresh) {
+        merged.erase("seen_wall");
+        merged["first_seen_wall"] = r.value("seen_wall", 0.0);
+        merged["seen_by"] = nlohmann::json::array();
+      }
+      merged["first_seen_wall"] = std::min(merged["first_seen_wall"].get<double>(), r.value("seen_wall", 0.0));
+      merged["seen_by"].push_back(fmt::format("drone {}", i));
+    }
+  }
+  nlohmann::json all = nlohmann::json::array();
+  for (auto& [participant, r] : by_participant) all.push_back(std::move(r));
+  metrics["reported_planners"] = all;
+}
+
+/// A rogue planner's record: how soon after its start the drones reported it, and by whom.
+void add_rogue(nlohmann::json& record, const nlohmann::json& metrics, const Fault& fault) {
+  record["at_s"] = fault.applied_at_s;
+  std::vector<std::string> actions;
+  const std::string team_partition = dds::team_partition(metrics.value("team", std::string()));
+  for (const auto& r : metrics.value("reported_planners", nlohmann::json::array())) {
+    // This fault's planner: a second standby of its drone in the team, or one of another team.
+    const bool ours = fault.rogue_standby ? r.value("partition", "") == team_partition &&
+                                                r.value("claims", "") == fmt::format("standby-{}", *fault.rogue_standby)
+                                          : r.value("partition", "") != team_partition;
+    if (!ours) continue;
+    const double after = r.value("first_seen_wall", 0.0) - fault.started_wall;
+    if (record["detected_after_s"].is_null() || after < record["detected_after_s"].get<double>()) record["detected_after_s"] = after;
+    std::string seen_by;
+    for (const auto& d : r.value("seen_by", nlohmann::json::array())) seen_by += (seen_by.empty() ? "" : ", ") + d.get<std::string>();
+    actions.push_back(fmt::format("reported by {} {:.2f} s after its start: a planner {} (claims {}); never flown", seen_by,
+                                  after, r.value("why", ""), r.value("claims", "")));
+  }
+  record["action"] = actions.empty() ? "started; no drone reported a planner (a refused one never joined: see its log)"
+                                     : joined(actions);
+}
+
 /// metrics["faults"]: each injected fault, when the bench's clock stopped on it, when
 /// the drones' failsafes (or the bench) noticed, and what the drones did.
 void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json>& reports,
@@ -682,6 +749,11 @@ void add_fault_records(nlohmann::json& metrics, const std::vector<nlohmann::json
     }
     if (fault.restart) {
       if (fault.done) add_rejoin(record, metrics, reports, fault);
+      records.push_back(record);
+      continue;
+    }
+    if (fault.rogue) {
+      if (fault.done) add_rogue(record, metrics, fault);
       records.push_back(record);
       continue;
     }
@@ -830,7 +902,7 @@ int run_distributed(const RunOptions& o) {
   const double pace = o.pace >= 0.0 ? o.pace : (o.ground ? 1.0 : 0.0);
   if (pace > 0.0 && !o.realtime && !o.field) bench_args.insert(bench_args.end(), {"--pace", fmt::format("{}", pace)});
   // With faults a killed node is given up on sooner (3 ticks of 1 s, not of 5 s).
-  if (!faults.empty()) {
+  if (std::any_of(faults.begin(), faults.end(), [](const Fault& f) { return !f.rogue; })) {
     bench_args.insert(bench_args.end(), {"--tick-timeout", "1"});
   } else if (!node_emulator.empty()) {
     // Nodes under an instruction-set emulator run tens of times slower: one full-frame
@@ -894,6 +966,26 @@ int run_distributed(const RunOptions& o) {
     for (const std::string& a : keys_of("ground")) args.push_back(a);  // the operator's commands, as the console's
     return command("bench", bin / "cinemesh", args);
   };
+  // A planner started by hand on the run's domain, as an attacker or a careless user would.
+  const auto start_rogue = [&](Fault& fault) {
+    std::vector<std::string> args;
+    if (fault.rogue_standby) {  // an insider on drone I's computer: a second standby of that drone, of the team
+      args = planner_args;
+      args.insert(args.end(), {"--standby", std::to_string(*fault.rogue_standby)});
+      for (const std::string& a : keys_of(fmt::format("standby-{}", *fault.rogue_standby))) args.push_back(a);
+    } else {  // an outsider: a master of its own (the default team), with another scenario, on the wall clock
+      const std::string other = scenario.name == "open-field" ? "suburban" : "open-field";
+      args = {"--scenario", std::filesystem::absolute(resolve_scenario(other)).string(), "--drones", std::to_string(n),
+              "--domain", std::to_string(domain), "--dds-config", dds_config.string(), "--actor", "script"};
+      for (const std::string& a : keys_of(dds::drone_partition(0))) args.push_back(a);  // all a taken drone holds
+    }
+    const std::string name = fmt::format("rogue-{}", &fault - faults.data());
+    fault.started_wall = msg::wall_seconds();
+    children.push_back(spawn(name, command("bench", bin / "cinemesh-master", args), logs / (name + ".log")));
+    children.back().killed = true;  // not the team's: however it ends is no failure of the flight
+    fault.done = true;
+    std::cerr << fmt::format("\nrun: fault {}: started {} ({})\n", fault.spec, name, (logs / (name + ".log")).string());
+  };
   std::size_t shown = 0;
   double bench_time = -1.0;  // the bench's clock in its newest progress line
   while (!reap(children[0], false)) {
@@ -945,6 +1037,10 @@ int run_distributed(const RunOptions& o) {
         std::cerr << fmt::format("\nrun: fault {}: {}'s link down at t {:.1f} s\n", fault.spec, fault.node, bench_time);
         continue;
       }
+      if (fault.rogue) {
+        start_rogue(fault);
+        continue;
+      }
       std::string touched;
       if (fault.restart) {
         for (const std::string& name : fault.processes) {
@@ -993,9 +1089,10 @@ int run_distributed(const RunOptions& o) {
   add_latency_figures(metrics, reports);
   add_video_figures(metrics, reports);
   add_rejected_messages(metrics, reports);
+  metrics["team"] = team;
+  add_reported_planners(metrics, reports);
   add_fault_records(metrics, reports, faults);
   metrics["dds_security"] = o.secure;
-  metrics["team"] = team;
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;

@@ -60,7 +60,7 @@ std::string flight_story(const cinemesh::testing::CommandResult& r, const std::f
 /// of a lock-step flight is exact.
 nlohmann::json flight_figures(nlohmann::json m) {
   // Wall-clock figures, and what only the launcher adds from the drones' reports.
-  for (const char* key : {"faults", "rejected_messages", "dds_security"}) m.erase(key);
+  for (const char* key : {"faults", "rejected_messages", "dds_security", "reported_planners"}) m.erase(key);
   return without_wall_clock_figures(std::move(m));
 }
 
@@ -462,6 +462,47 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   // master then fuses that frame set from one camera (measured: the closest drone pair
   // 5.42 m against 5.35 m, three of these flights at once on two cores).
   EXPECT_EQ(flight_difference(flight_figures(m), flight_figures(read_metrics(open_dir)), 0.02), "");
+
+  // Issue 24: planners started by hand on the run's domain during each flight: a master
+  // of another team (open: the default team, another scenario; secure: from drone 0's
+  // bundle, all a taken drone holds) and a second standby of drone 0 in the team (secure:
+  // from standby-0's bundle). Each flight flies as it did without them.
+  const std::string rogues = " --fault rogue-planner@2 --fault rogue-standby:0@3";
+  const auto open_rogue_dir = fresh_dir("secure_open_rogue"), secure_rogue_dir = fresh_dir("secure_flight_rogue");
+  const auto open_rogue = run(flight + open_rogue_dir.string() + rogues);
+  const auto secure_rogue = run(flight + secure_rogue_dir.string() + " --secure" + rogues);
+  ASSERT_EQ(open_rogue.exit_code, 0) << open_rogue.err;
+  ASSERT_EQ(secure_rogue.exit_code, 0) << secure_rogue.err;
+  const nlohmann::json open_rogue_m = read_metrics(open_rogue_dir), secure_rogue_m = read_metrics(secure_rogue_dir);
+  EXPECT_EQ(flight_difference(flight_figures(open_rogue_m), flight_figures(read_metrics(open_dir)), 0.02), "");
+  EXPECT_EQ(flight_difference(flight_figures(secure_rogue_m), flight_figures(m), 0.02), "");
+  const auto claims = [](const nlohmann::json& metrics) {
+    std::map<std::string, std::string> by_claim;  // claims -> why
+    for (const auto& r : metrics["reported_planners"]) {
+      EXPECT_EQ(r["seen_by"].size(), 2U) << "every drone reports it: " << r.dump();
+      by_claim[r["claims"].get<std::string>()] = r["why"].get<std::string>();
+    }
+    return by_claim;
+  };
+  const std::map<std::string, std::string> open_claims = claims(open_rogue_m), secure_claims = claims(secure_rogue_m);
+  ASSERT_EQ(open_claims.size(), 2U) << open_rogue_m["reported_planners"].dump();
+  EXPECT_NE(open_claims.at("master").find("not of this team"), std::string::npos) << open_claims.at("master");
+  EXPECT_NE(open_claims.at("standby-0").find("a second standby-0"), std::string::npos) << open_claims.at("standby-0");
+  ASSERT_EQ(secure_claims.size(), 1U) << "drone 0's bundle is no master's: that one never joined\n"
+                                      << secure_rogue_m["reported_planners"].dump();
+  EXPECT_NE(secure_claims.at("standby-0").find("a second standby-0"), std::string::npos);
+  const std::string refused = read_file(secure_rogue_dir / "logs" / "rogue-0.log");
+  EXPECT_NE(refused.find("holds the private keys of 1 other identities (drone-0)"), std::string::npos) << refused;
+  // Reported within 2 s of its start (its first sample comes after that), by the master too.
+  for (const nlohmann::json* metrics : {&open_rogue_m, &secure_rogue_m}) {
+    for (const auto& f : (*metrics)["faults"]) {
+      if (f["spec"] == "rogue-planner@2" && metrics == &secure_rogue_m) continue;
+      ASSERT_TRUE(f["detected_after_s"].is_number()) << f.dump();
+      EXPECT_LE(f["detected_after_s"].get<double>(), 2.0) << f.dump();
+    }
+  }
+  EXPECT_NE(read_file(open_rogue_dir / "logs" / "master.log").find("not of this team"), std::string::npos);
+  EXPECT_NE(read_file(secure_rogue_dir / "logs" / "master.log").find("a second standby-0"), std::string::npos);
 }
 
 // ---- the mesh -----------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/planner_watch.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/ground/console.hpp"
@@ -295,16 +296,19 @@ int main(int argc, char** argv) {
     limits.max_future = 5.0;  // the clock may lag the team by a few ticks here
     msg::Rejections rejected;
     ConnectionReport connections(http_limits);
+    dds::PlannerWatch planner_watch(topics, node.team);
     bool done = false;
     while (g_stop == 0 && (!done || stay)) {
       waitset.wait(std::chrono::milliseconds(100));
       connections.update(http.counts());
       const std::lock_guard lock(mutex);
+      for (const dds::ReportedPlanner& r : planner_watch.poll()) log("warn", r.describe());
       clock.take([&](const cinemesh_msg_SimClock& c) {
         console.on_clock(c.time);
         done = done || c.over;
       });
-      missions.take([&](const cinemesh_msg_MissionState& m) {
+      missions.take_from([&](const cinemesh_msg_MissionState& m, dds_instance_handle_t writer) {
+        if (planner_watch.from_reported(missions.get(), writer)) return rejected.add("mission", "from a reported planner");
         std::string refused;
         const std::optional<msg::MissionState> mission = msg::accept(m, refused);
         if (!mission) return rejected.add("mission", refused);
@@ -332,7 +336,8 @@ int main(int argc, char** argv) {
       take_from_drones(states, state_writers, "drone_state", [&](const msg::DroneState& s) { console.on_state(s); });
       take_from_drones(trajectories, trajectory_writers, "trajectory", [&](const msg::TimedPoints& t) { console.on_trajectory(t); });
       take_from_drones(cameras, camera_writers, "camera", [&](msg::CameraImage image) { console.on_camera(std::move(image)); });
-      plans.take([&](const cinemesh_msg_Plan& m) {
+      plans.take_from([&](const cinemesh_msg_Plan& m, dds_instance_handle_t writer) {
+        if (planner_watch.from_reported(plans.get(), writer)) return rejected.add("plan", "from a reported planner");
         if (auto p = msg::accept(m, now, limits, why)) return console.on_plan(*p);
         rejected.add("plan", why);
       });
@@ -344,7 +349,8 @@ int main(int argc, char** argv) {
         if (m.camera < 0 || m.camera >= n || !std::isfinite(m.score)) return rejected.add("cut", "camera or score out of range");
         console.on_cut(m.camera, m.score, m.stamp);
       });
-      settings.take([&](const cinemesh_msg_PlannerSettings& m) {
+      settings.take_from([&](const cinemesh_msg_PlannerSettings& m, dds_instance_handle_t writer) {
+        if (planner_watch.from_reported(settings.get(), writer)) return rejected.add("settings", "from a reported planner");
         std::optional<msg::PlannerSettings> s = msg::accept(m, why);
         if (s) why = check_shot_settings(s->settings, n, scenario.planner);
         if (!s || !why.empty()) return rejected.add("settings", why);

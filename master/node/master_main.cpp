@@ -19,6 +19,7 @@
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/planner_watch.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
@@ -148,6 +149,8 @@ int main(int argc, char** argv) {
     const dds::Writer<cinemesh_msg_MissionState> mission_writer(topics.participant, topics.mission, mission_qos);
     // The strongest planner's mission (a standby follows the master's).
     const dds::Reader<cinemesh_msg_MissionState> mission_reader(topics.participant, topics.mission, topics.mission_qos);
+    // Planners that must not be followed: another team's, a second one at a strength of this team's.
+    dds::PlannerWatch planner_watch(topics, node.team);
     const dds::Reader<cinemesh_msg_MissionCommand> commands(topics.participant, topics.mission_command, topics.command_qos);
     std::uint32_t mission_counter = 0;  // the newest mission state written: its tick + 1
     double mission_written_at = -1e9;
@@ -184,6 +187,7 @@ int main(int argc, char** argv) {
     state_waitset.attach(observations);
     for (;;) {
       const std::optional<Tick> tick = ticks.next();
+      for (const dds::ReportedPlanner& r : planner_watch.poll()) spdlog::warn("{}: {}", name, r.describe());
       if (!tick) continue;
       if (tick->over) break;
       std::set<int> lost;  // drones the bench has given up on: planned without
@@ -357,7 +361,8 @@ int main(int argc, char** argv) {
       if (standby && !started) stronger_seen_at = tick->time + kStartLease - kFollowLease;
       started = true;
       if (standby) {
-        mission_reader.take([&](const cinemesh_msg_MissionState& m) {
+        mission_reader.take_from([&](const cinemesh_msg_MissionState& m, dds_instance_handle_t writer) {
+          if (planner_watch.from_reported(mission_reader.get(), writer)) return rejected.add("mission", "from a reported planner");
           std::string why;
           std::optional<msg::MissionState> state = msg::accept(m, why);
           if (!state) return rejected.add("mission", why);

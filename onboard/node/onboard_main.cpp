@@ -10,6 +10,7 @@
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
+#include "cinemesh/common/planner_watch.hpp"
 #include "cinemesh/common/occupancy_grid.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/tick_source.hpp"
@@ -131,6 +132,8 @@ int main(int argc, char** argv) {
     const dds::Reader<cinemesh_msg_Plan> plans(topics.participant, topics.plan, plan_history_qos);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
+    // Another team's planner never reaches those readers; a second one at a strength of this team's does, and is dropped.
+    dds::PlannerWatch planner_watch(topics, node.team);
     const dds::Reader<cinemesh_msg_ExpectedTrajectory> trajectories(topics.participant, topics.trajectory, history);
     dds::WriterPartitions trajectory_writers;
     // This drone's state and trajectory go in its own partition (its permissions allow no other).
@@ -232,7 +235,9 @@ int main(int argc, char** argv) {
                         [&] { autopilot.drain(); });
       const msg::Limits limits;
       const auto take_data = [&] {
-        plans.take([&](const cinemesh_msg_Plan& m) {
+        for (const dds::ReportedPlanner& r : planner_watch.poll()) spdlog::warn("{}: {}", name, r.describe());
+        plans.take_from([&](const cinemesh_msg_Plan& m, dds_instance_handle_t writer) {
+          if (planner_watch.from_reported(plans.get(), writer)) return rejected.add("plan", "from a reported planner");
           std::string why;
           const auto plan = msg::accept(m, t, limits, why);
           if (!plan) return rejected.add("plan", why);
@@ -250,7 +255,8 @@ int main(int argc, char** argv) {
           }
           if (plan->wall_stamp > 0.0) plan_age_ms.push_back(1000.0 * (msg::wall_seconds() - plan->wall_stamp));
         });
-        forecasts.take([&](const cinemesh_msg_ActorForecast& m) {
+        forecasts.take_from([&](const cinemesh_msg_ActorForecast& m, dds_instance_handle_t writer) {
+          if (planner_watch.from_reported(forecasts.get(), writer)) return rejected.add("actor", "from a reported planner");
           std::string why;
           const auto forecast = msg::accept(m, t, limits, why);
           if (!forecast) return rejected.add("actor", why);
@@ -258,7 +264,8 @@ int main(int argc, char** argv) {
           remember(forecast_history, forecast->counter, trajectory_of(*forecast));
           remember(forecast_observed, forecast->counter, forecast->wall_stamp);
         });
-        missions.take([&](const cinemesh_msg_MissionState& m) {
+        missions.take_from([&](const cinemesh_msg_MissionState& m, dds_instance_handle_t writer) {
+          if (planner_watch.from_reported(missions.get(), writer)) return rejected.add("mission", "from a reported planner");
           std::string why;
           std::optional<msg::MissionState> state = msg::accept(m, why);
           if (!state) return rejected.add("mission", why);
@@ -563,9 +570,15 @@ int main(int argc, char** argv) {
       }
       nlohmann::json planners = nlohmann::json::array();
       for (const auto& [at, planner] : planner_changes) planners.push_back({{"at_s", at}, {"planner", planner}});
+      nlohmann::json reported_planners = nlohmann::json::array();
+      for (const dds::ReportedPlanner& r : planner_watch.reported()) {
+        reported_planners.push_back({{"participant", r.participant}, {"partition", r.partition}, {"strength", r.strength},
+                                     {"claims", r.claims}, {"why", r.why}, {"seen_wall", r.seen_wall}});
+      }
       std::ofstream out(report);
       out << nlohmann::json{{"drone", drone},
                             {"planners", planners},
+                            {"reported_planners", reported_planners},
                             {"plan_age_ms", plan_age_ms},
                             {"obs_to_pcmd_ms", obs_to_pcmd_ms},
                             {"rejected", rejected_counts},
