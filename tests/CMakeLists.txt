@@ -133,6 +133,7 @@ target_link_libraries(security_tests PRIVATE cinemesh_dds GTest::gtest_main cine
 target_compile_definitions(security_tests PRIVATE
   CINEMESH_BIN="$<TARGET_FILE:cinemesh>"
   CINEMESH_SECURITY_PEER="$<TARGET_FILE:security_peer>"
+  CINEMESH_SECURITY_KEYS="${CMAKE_BINARY_DIR}/security-keys"
   CINEMESH_DDS_CONFIG="${CINEMESH_DDS_CONFIG}")
 add_dependencies(security_tests cinemesh security_peer)
 # Label `security`: left out of the tsan preset (its threads are the plugins' and OpenSSL's,

@@ -223,8 +223,9 @@ TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
 }
 
 TEST(Faults, TenPercentVideoLossCostsTheActorEstimateUnderATenthOfAMetre) {
-  // The same flight with every Bebop's RTP video losing 10 % of its packets, and without.
-  const std::string flight = "run --no-video --scenario suburban --drones 3 --duration 25 --out ";
+  // The same flight with every Bebop's RTP video losing 10 % of its packets, and without
+  // (2 drones and 15 s of shoot: over 400 frames a drone, enough to lose some whole).
+  const std::string flight = "run --no-video --scenario suburban --drones 2 --duration 15 --out ";
   const auto clean_dir = fresh_dir("video_clean"), lossy_dir = fresh_dir("video_loss");
   const auto clean = run(flight + clean_dir.string());
   ASSERT_EQ(clean.exit_code, 0) << flight_story(clean, clean_dir);

@@ -10,8 +10,13 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -32,25 +37,42 @@ std::filesystem::path bundle_of(const std::filesystem::path& dir, const std::str
 
 class Security : public ::testing::Test {
  protected:
+  // Every case runs as a process of its own (ctest), two at a time: the keys (two
+  // CAs, 14 identities, their bundles) are made once per build of `cinemesh`, under a
+  // lock, and kept while they are valid (made again after 12 hours).
   static void SetUpTestSuite() {
     setenv("CYCLONEDDS_URI", "file://" CINEMESH_DDS_CONFIG, 1);
-    keys_ = new std::filesystem::path(fresh_dir("security_keys"));
-    other_ca_ = new std::filesystem::path(fresh_dir("security_other_ca"));
-    for (const auto* dir : {keys_, other_ca_}) {
-      const auto made = cinemesh::testing::run("keys init " + dir->string() + " --drones 2 --days 1");
-      ASSERT_EQ(made.exit_code, 0) << made.err;
-      for (const char* identity : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
-        const auto exported = cinemesh::testing::run("keys export " + dir->string() + " --for " + identity + " " +
-                                                     bundle_of(*dir, identity).string());
-        ASSERT_EQ(exported.exit_code, 0) << exported.err;
+    const std::filesystem::path root = CINEMESH_SECURITY_KEYS;
+    std::filesystem::create_directories(root);
+    const int lock = ::open((root / "lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0600);
+    ASSERT_GE(lock, 0) << "cannot open " << (root / "lock");
+    ::flock(lock, LOCK_EX);
+    keys_ = new std::filesystem::path(root / "team");
+    other_ca_ = new std::filesystem::path(root / "other-ca");
+    const std::filesystem::path ready = root / "ready";
+    // Made again by a newer `cinemesh` too: its permissions may grant otherwise.
+    const bool fresh = std::filesystem::exists(ready) &&
+                       std::filesystem::last_write_time(ready) > std::filesystem::file_time_type::clock::now() - 12h &&
+                       std::filesystem::last_write_time(ready) > std::filesystem::last_write_time(CINEMESH_BIN);
+    if (!fresh) {
+      std::filesystem::remove(ready);
+      for (const auto* dir : {keys_, other_ca_}) {
+        std::filesystem::remove_all(*dir);
+        std::filesystem::remove_all(bundle_of(*dir, "x").parent_path());
+        const auto made = cinemesh::testing::run("keys init " + dir->string() + " --drones 2 --days 1");
+        ASSERT_EQ(made.exit_code, 0) << made.err;
+        for (const char* identity : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
+          const auto exported = cinemesh::testing::run("keys export " + dir->string() + " --for " + identity + " " +
+                                                       bundle_of(*dir, identity).string());
+          ASSERT_EQ(exported.exit_code, 0) << exported.err;
+        }
       }
+      std::ofstream(ready) << "made by security_tests\n";
     }
+    ::flock(lock, LOCK_UN);
+    ::close(lock);
   }
   static void TearDownTestSuite() {
-    for (const auto* dir : {keys_, other_ca_}) {
-      std::filesystem::remove_all(*dir);
-      std::filesystem::remove_all(bundle_of(*dir, "x").parent_path());
-    }
     delete keys_;
     delete other_ca_;
   }

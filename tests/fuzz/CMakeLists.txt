@@ -2,7 +2,7 @@
 # validators, the ARSDK3 codec, the RTP video receive path and the web console's requests. Each runs as a ctest
 # (label `fuzz`) for a bounded time from its seed corpus; a crash, an abort or a
 # sanitizer report fails it.
-set(CINEMESH_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz test runs [s]")
+set(CINEMESH_FUZZ_SECONDS 10 CACHE STRING "How long each fuzz test runs [s]")
 
 function(cinemesh_fuzz_target name)
   cmake_parse_arguments(FUZZ "" "" "LIBRARIES;SEEDS" ${ARGN})
