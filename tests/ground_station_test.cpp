@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <iostream>
 #include <thread>
 
 namespace cinemesh {
@@ -232,6 +233,7 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
       std::this_thread::sleep_for(200ms);
     }
   });
+  std::chrono::steady_clock::duration slowest{};
   for (int k = 0; k < 3; ++k) {
     httplib::Client operator_client("127.0.0.1", port_);
     operator_client.set_read_timeout(1, 0);
@@ -245,8 +247,11 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
     ASSERT_TRUE(land_all) << "round " << k << ": " << httplib::to_string(land_all.error());
     EXPECT_EQ(land_all->status, 200) << land_all->body;
     EXPECT_LT(took, 1s) << "round " << k;
+    slowest = std::max(slowest, took);
     std::this_thread::sleep_for(500ms);
   }
+  std::cout << "state and land-all under the floods: the slowest round took "
+            << std::chrono::duration_cast<std::chrono::milliseconds>(slowest).count() << " ms" << std::endl;
   flooding = false;
   loris.join();
   int land_alls = 0;

@@ -129,6 +129,7 @@ HeadParse parse_request_head(std::string_view bytes, const HttpLimits& limits) {
     lines.push_back(line);
     start = stop + 1;
   }
+  if (lines.empty() || lines.front().empty()) return HttpError{400, "the request starts with an empty line, not METHOD /path HTTP/1.1"};
   RequestHead head;
   head.head_bytes = body_at;
   const std::string_view request_line = lines.front();
@@ -217,6 +218,7 @@ struct HttpServer::Impl {
   int port = 0;
   std::array<int, 2> wake{-1, -1};  ///< A pipe: a byte on it stops the thread.
   std::map<int, Connection> connections;
+  Clock::time_point accept_paused_until;
   std::atomic<std::uint64_t> accepted{0}, answered{0}, closed_for_room{0}, timed_out{0}, bad_requests{0};
   std::thread thread;
 
@@ -232,7 +234,8 @@ struct HttpServer::Impl {
     for (;;) {
       polled.clear();
       polled.push_back({wake[0], POLLIN, 0});
-      polled.push_back({listen_fd, POLLIN, 0});
+      // Out of descriptors, accepting waits a moment (the backlog keeps the clients).
+      polled.push_back({listen_fd, static_cast<short>(Clock::now() < accept_paused_until ? 0 : POLLIN), 0});
       for (const auto& [fd, connection] : connections) {
         polled.push_back({fd, static_cast<short>(connection.answering() ? POLLOUT : POLLIN), 0});
       }
@@ -253,11 +256,12 @@ struct HttpServer::Impl {
     }
   }
 
-  /// Until the nearest deadline, at most 1 s.
+  /// Until the nearest deadline (or accepting again), at most 1 s.
   [[nodiscard]] long wait_ms() const {
     const Clock::time_point now = Clock::now();
     Clock::time_point nearest = now + std::chrono::seconds(1);
     for (const auto& [fd, connection] : connections) nearest = std::min(nearest, deadline_of(connection));
+    if (accept_paused_until > now) nearest = std::min(nearest, accept_paused_until);
     return std::max<long>(0, std::chrono::duration_cast<std::chrono::milliseconds>(nearest - now).count() + 1);
   }
 
@@ -276,7 +280,10 @@ struct HttpServer::Impl {
       sockaddr_storage peer{};
       socklen_t size = sizeof peer;
       const int fd = ::accept4(listen_fd, reinterpret_cast<sockaddr*>(&peer), &size, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      if (fd < 0) return;  // EAGAIN, or out of descriptors: the backlog waits
+      if (fd < 0) {
+        if (errno == EMFILE || errno == ENFILE) accept_paused_until = Clock::now() + std::chrono::milliseconds(100);
+        return;  // EAGAIN: no more for now
+      }
       ++accepted;
       std::array<char, INET6_ADDRSTRLEN> text{};
       const void* address = peer.ss_family == AF_INET6 ? static_cast<const void*>(&reinterpret_cast<sockaddr_in6*>(&peer)->sin6_addr)

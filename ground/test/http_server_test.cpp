@@ -55,6 +55,9 @@ TEST(RequestHead, WaitsForTheWholeHead) {
 
 TEST(RequestHead, RefusesWhatIsNotAWellFormedRequestAndSaysWhy) {
   EXPECT_EQ(error_of("HELLO\r\n\r\n").status, 400);
+  // Found by requests_fuzz: a head of empty lines only.
+  EXPECT_NE(error_of("\n\n").message.find("empty line"), std::string::npos);
+  EXPECT_EQ(error_of("\r\n\r\n").status, 400);
   EXPECT_NE(error_of("GET  / HTTP/1.1\r\n\r\n").message.find("request line"), std::string::npos);
   EXPECT_NE(error_of("GET http://evil/ HTTP/1.1\r\n\r\n").message.find("starting with '/'"), std::string::npos);
   EXPECT_EQ(error_of("GET / HTTP/2.0\r\n\r\n").status, 505);
