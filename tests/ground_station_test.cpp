@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <optional>
 #include <iostream>
 #include <thread>
 
@@ -220,19 +221,7 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(commands.take([](const cinemesh_msg_MissionCommand&) {}), 0) << "the foreign land-all sent nothing";
 
-  // 8 slow-loris sockets (a header line every 200 ms) and 200 idle connections.
-  std::vector<std::unique_ptr<testing::RawClient>> flood;
-  for (int k = 0; k < 208; ++k) {
-    flood.push_back(std::make_unique<testing::RawClient>(port_, k % 2 == 0 ? "127.0.0.1" : "127.0.0.2"));
-    if (k < 8) flood.back()->send("GET /api/state HTTP/1.1\r\nX-Slow: 0\r\n");
-  }
-  std::atomic<bool> flooding{true};
-  std::thread loris([&] {
-    for (int line = 1; flooding; ++line) {
-      for (int k = 0; k < 8; ++k) flood[static_cast<std::size_t>(k)]->send("X-Slow: " + std::to_string(line) + "\r\n");
-      std::this_thread::sleep_for(200ms);
-    }
-  });
+  std::optional<testing::Flood> flood(std::in_place, port_, "/api/state");
   std::chrono::steady_clock::duration slowest{};
   for (int k = 0; k < 3; ++k) {
     httplib::Client operator_client("127.0.0.1", port_);
@@ -252,8 +241,7 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
   }
   std::cout << "state and land-all under the floods: the slowest round took "
             << std::chrono::duration_cast<std::chrono::milliseconds>(slowest).count() << " ms" << std::endl;
-  flooding = false;
-  loris.join();
+  flood.reset();
   int land_alls = 0;
   const auto command_deadline = std::chrono::steady_clock::now() + 5s;
   while (land_alls < 3 && std::chrono::steady_clock::now() < command_deadline) {
@@ -264,7 +252,6 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
     std::this_thread::sleep_for(20ms);
   }
   EXPECT_EQ(land_alls, 3);
-  flood.clear();
   std::this_thread::sleep_for(5500ms);  // the station reports a flood at most every 5 s
   EXPECT_NE(read_log().find("closed to make room"), std::string::npos) << read_log();
 }

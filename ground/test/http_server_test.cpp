@@ -222,21 +222,7 @@ TEST_F(HttpServerTest, OneAddressHoldsAtMostItsShareAndItsNewestIsHeard) {
 
 TEST_F(HttpServerTest, AnswersWithinASecondUnderSlowLorisAndIdleFloods) {
   start();  // the console's limits
-  // 8 slow-loris sockets (a header line now and then) and 200 idle connections, from
-  // the operator's own address and others.
-  std::vector<std::unique_ptr<RawClient>> flood;
-  for (int k = 0; k < 208; ++k) {
-    const std::string from = "127.0.1." + std::to_string(1 + k % 20);
-    flood.push_back(std::make_unique<RawClient>(server_->port(), k % 2 == 0 ? "127.0.0.1" : from.c_str()));
-    if (k < 8) flood.back()->send("GET / HTTP/1.1\r\nX-Slow: 0\r\n");
-  }
-  std::atomic<bool> flooding{true};
-  std::thread loris([&] {
-    for (int line = 1; flooding; ++line) {
-      for (int k = 0; k < 8; ++k) flood[static_cast<std::size_t>(k)]->send("X-Slow: " + std::to_string(line) + "\r\n");
-      std::this_thread::sleep_for(200ms);
-    }
-  });
+  const cinemesh::testing::Flood flood(server_->port(), "/");
   for (int k = 0; k < 5; ++k) {
     RawClient operator_client(server_->port());
     const auto asked = std::chrono::steady_clock::now();
@@ -247,8 +233,6 @@ TEST_F(HttpServerTest, AnswersWithinASecondUnderSlowLorisAndIdleFloods) {
     EXPECT_LT(took, 1s);
     std::this_thread::sleep_for(300ms);
   }
-  flooding = false;
-  loris.join();
   EXPECT_GT(server_->counts().closed_for_room, 100U);
 }
 

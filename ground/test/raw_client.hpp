@@ -10,10 +10,14 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
+#include <vector>
 
 namespace cinemesh::testing {
 
@@ -85,6 +89,39 @@ class RawClient {
   int fd_;
   bool connected_ = false;
   bool closed_ = false;
+};
+
+/// The floods a console must stand, held while this lives: 8 slow-loris sockets (a
+/// request begun with GET @p path, then a header line every 200 ms, never its end) and
+/// 200 idle connections, half of them from the operator's own 127.0.0.1 and half
+/// from 127.0.1.1 .. 127.0.1.20.
+class Flood {
+ public:
+  Flood(int port, const std::string& path) {
+    for (int k = 0; k < 208; ++k) {
+      const std::string from = k % 2 == 0 ? "127.0.0.1" : "127.0.1." + std::to_string(1 + k % 20);
+      sockets_.push_back(std::make_unique<RawClient>(port, from.c_str()));
+      if (k < kSlowLoris) sockets_.back()->send("GET " + path + " HTTP/1.1\r\nX-Slow: 0\r\n");
+    }
+    dribble_ = std::thread([this] {
+      for (int line = 1; flooding_; ++line) {
+        for (int k = 0; k < kSlowLoris; ++k) sockets_[static_cast<std::size_t>(k)]->send("X-Slow: " + std::to_string(line) + "\r\n");
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
+  }
+  ~Flood() {
+    flooding_ = false;
+    dribble_.join();
+  }
+  Flood(const Flood&) = delete;
+  Flood& operator=(const Flood&) = delete;
+
+ private:
+  static constexpr int kSlowLoris = 8;
+  std::vector<std::unique_ptr<RawClient>> sockets_;
+  std::atomic<bool> flooding_{true};
+  std::thread dribble_;
 };
 
 }  // namespace cinemesh::testing
