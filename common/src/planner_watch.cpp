@@ -68,6 +68,7 @@ std::string ReportedPlanner::describe() const {
 
 PlannerWatch::PlannerWatch(const Topics& topics, const std::string& team)
     : team_partition_(team_partition(team)), events_(std::make_shared<Events>()) {
+  // Its samples are never read: the history keeps the newest one only.
   Qos qos(topics.mission_qos);
   qos.keep_last(1).partition(kEveryTeamPartition);
   // The listener's argument, events_, outlives the reader (members go in reverse order).
@@ -86,15 +87,6 @@ std::vector<ReportedPlanner> PlannerWatch::poll() {
     const std::lock_guard lock(events_->mutex);
     changes.swap(events_->changes);
   }
-  // Samples are not what the watch is for: keep the reader's history empty.
-  dds_return_t taken = 0;
-  do {
-    void* samples[8] = {};
-    dds_sample_info_t infos[8];
-    taken = dds_take(reader_.get(), samples, infos, 8, 8);
-    if (taken > 0) dds_return_loan(reader_.get(), samples, taken);
-  } while (taken == 8);
-
   const std::size_t before = reported_.size();
   for (const auto& [handle, alive] : changes) {
     if (!alive) {
