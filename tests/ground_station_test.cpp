@@ -256,5 +256,27 @@ TEST_F(GroundStation, AnswersLandAllUnderFloodsAndRefusesAForeignHost) {
   EXPECT_NE(read_log().find("closed to make room"), std::string::npos) << read_log();
 }
 
+// Issue 24: a planner of another team on the station's domain is reported in the
+// console's log (and the process's) within 2 s of its writer's discovery.
+TEST_F(GroundStation, ReportsAPlannerOfAnotherTeam) {
+  const dds::Topics outsider(static_cast<dds_domainid_t>(domain_), std::nullopt, "other-crew");
+  dds::Qos qos(outsider.mission_qos);
+  qos.exclusive_ownership(dds::kMasterStrength);
+  const dds::Writer<cinemesh_msg_MissionState> writer(outsider.participant, outsider.mission, qos);
+  httplib::Client probe("127.0.0.1", port_);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  std::string log;
+  while (log.find("not of this team") == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(100ms);
+    const auto state = probe.Get("/api/state");
+    if (state && state->status == 200) log = nlohmann::json::parse(state->body)["log"].dump();
+  }
+  EXPECT_NE(log.find("a planner not of this team: it writes in partition 'team-other-crew', this team in 'team-cinemesh'"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("claims to be master"), std::string::npos) << log;
+  EXPECT_NE(read_log().find("never flown"), std::string::npos) << read_log();
+}
+
 }  // namespace
 }  // namespace cinemesh
