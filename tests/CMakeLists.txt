@@ -95,6 +95,19 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
 endforeach()
 add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
 set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
+# What each flight costs [s of one core, measured 2026-12-23]: ctest -j starts the
+# costliest first, so that on a fresh clone (no timing of an earlier run) two long
+# flights do not end the run alone.
+foreach(flight_cost IN ITEMS suite.soccer.3:57 suite.soccer.cameras:52 suite.forest.3:49 secure.flight:43
+                             suite.open-field.3:39 faults.link-loss:36 suite.suburban.3:34 faults.kill-restart-drone:33
+                             faults.kill-master:28 suite.narrow-gap.3:26 suite.crowd.2:26 mission.no-go:23
+                             faults.video-loss:22 faults.kill-master-no-standby:20 suite.crossing.2:19
+                             faults.freeze-telemetry:15)
+  string(REPLACE ":" ";" flight_cost "${flight_cost}")
+  list(GET flight_cost 0 flight)
+  list(GET flight_cost 1 cost)
+  set_tests_properties(${flight} PROPERTIES COST ${cost})
+endforeach()
 
 # A cross build's nodes (under qemu-user) fly the bench (label `cross`: scripts/test
 # aarch64-nodes runs it after the cross build, naming it in CINEMESH_CROSS_NODES).
