@@ -7,7 +7,8 @@ target_compile_definitions(cli_tests PRIVATE
   CINEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CINEMESH_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_tests cinemesh cinemesh-bench-planner cinemesh-hil cinemesh-master cinemesh-onboard cinemesh-ground)
-gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300)
+# Many of them fly (cinemesh run, fly, bench): none beside a wall-clock flight (below).
+gtest_discover_tests(cli_tests PROPERTIES TIMEOUT 300 RESOURCE_GROUPS "flights:1")
 # The docs against the tree and this build: every relative link resolves, every
 # `cinemesh SUBCOMMAND` a README code block shows exists (scripts/check-docs).
 add_test(NAME docs.check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-docs $<TARGET_FILE:cinemesh>)
@@ -49,7 +50,7 @@ add_dependencies(flight_suite_tests cinemesh cinemesh-hil cinemesh-master cineme
 add_test(NAME mesh.namespaces COMMAND flight_suite_tests --gtest_filter=Mesh.NamespacesOverVethFlyTheLoopbackFlight)
 add_test(NAME faults.partition COMMAND flight_suite_tests --gtest_filter=Mesh.APartitionedDroneIsFlownAroundThenRejoins)
 add_test(NAME mesh.field COMMAND flight_suite_tests --gtest_filter=Mesh.AFieldRehearsalOverTheMesh*)
-set_tests_properties(mesh.namespaces faults.partition mesh.field PROPERTIES LABELS mesh TIMEOUT 300 RUN_SERIAL ON)
+set_tests_properties(mesh.namespaces faults.partition mesh.field PROPERTIES LABELS mesh TIMEOUT 300)
 # A secure flight (DDS Security on every node) against the same flight in the open.
 add_test(NAME secure.flight COMMAND flight_suite_tests --gtest_filter=Secure.*)
 set_tests_properties(secure.flight PROPERTIES LABELS faults TIMEOUT 300)
@@ -70,11 +71,12 @@ add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission
 add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)
 set_tests_properties(mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
 # Field rehearsals (cinemesh run --field): every node on the wall clock, so each takes its
-# flight's real time, and each runs alone (RUN_SERIAL): they time what the drones do, and
-# a flight beside them on 2 cores slowed a landing past its bound (CI, 2026-12-17).
+# flight's real time, and no other flight runs beside one (it holds both slots of the
+# flights' resource, below): they time what the drones do, and a flight beside them on 2
+# cores slowed a landing past its bound (CI, 2026-12-17).
 add_test(NAME field.rehearsal COMMAND flight_suite_tests --gtest_filter=Field.ARehearsal*)
 add_test(NAME field.kill-master COMMAND flight_suite_tests --gtest_filter=Field.AKilledMaster*)
-set_tests_properties(mission.land-all field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300 RUN_SERIAL ON)
+set_tests_properties(mission.land-all field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300)
 # The scenario suite: every scenario with 2, 3 and 5 drones, lock-step, against the
 # targets (docs/targets.md). Label `suite`.
 foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
@@ -95,10 +97,27 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
 endforeach()
 add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
 set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
+# Flights share a resource of two slots (tests/flights.resources.json, named by the dev
+# and suite test presets): a lock-step flight takes one, so two fly at once; a flight on
+# the wall clock (the field rehearsals, the mesh) takes both, so no flight flies beside
+# it while unit tests still do (where RUN_SERIAL left a core idle).
+foreach(flight secure.flight faults.kill-master faults.kill-master-no-standby faults.kill-restart-drone faults.link-loss
+               faults.video-loss faults.freeze-telemetry mission.no-go suite.soccer.cameras)
+  set_tests_properties(${flight} PROPERTIES RESOURCE_GROUPS "flights:1")
+endforeach()
+foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
+  foreach(drones 2 3 5)
+    set_tests_properties(suite.${scenario}.${drones} PROPERTIES RESOURCE_GROUPS "flights:1")
+  endforeach()
+endforeach()
+set_tests_properties(mesh.namespaces faults.partition mesh.field mission.land-all field.rehearsal field.kill-master
+                     PROPERTIES RESOURCE_GROUPS "flights:2")
 # What each flight costs [s of one core, measured 2026-12-23]: ctest -j starts the
 # costliest first, so that on a fresh clone (no timing of an earlier run) two long
-# flights do not end the run alone.
-foreach(flight_cost IN ITEMS suite.soccer.3:57 suite.soccer.cameras:52 suite.forest.3:49 secure.flight:43
+# flights do not end the run alone. The wall-clock flights go first of all (their cost
+# raised by 100), while the unit tests are there to run beside them.
+foreach(flight_cost IN ITEMS field.rehearsal:149 mesh.field:145 field.kill-master:136 mission.land-all:128
+                             faults.partition:114 mesh.namespaces:113 suite.soccer.3:57 suite.soccer.cameras:52 suite.forest.3:49 secure.flight:43
                              suite.open-field.3:39 faults.link-loss:36 suite.suburban.3:34 faults.kill-restart-drone:33
                              faults.kill-master:28 suite.narrow-gap.3:26 suite.crowd.2:26 mission.no-go:23
                              faults.video-loss:22 faults.kill-master-no-standby:20 suite.crossing.2:19
@@ -112,7 +131,8 @@ endforeach()
 # A cross build's nodes (under qemu-user) fly the bench (label `cross`: scripts/test
 # aarch64-nodes runs it after the cross build, naming it in CINEMESH_CROSS_NODES).
 add_test(NAME cross.flight COMMAND flight_suite_tests --gtest_filter=Cross.*)
-set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+set_tests_properties(cross.flight PROPERTIES LABELS cross TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+                                             RESOURCE_GROUPS "flights:1")
 
 # cinemesh-ground as a process, many HTTP clients at once while the team publishes.
 add_executable(ground_station_tests ground_station_test.cpp)
@@ -136,7 +156,7 @@ if(CINEMESH_NODE)
 else()
   add_test(NAME ground.browser COMMAND sh -c "echo 'ground.browser needs Node.js: bash scripts/install-deps' >&2; exit 1")
 endif()
-set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180)
+set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 18)
 
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
