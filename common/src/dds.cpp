@@ -140,18 +140,23 @@ Participant::Participant(dds_domainid_t domain, const std::optional<Credentials>
     : entity_(check(dds_create_participant(domain, credentials ? secure_participant_qos(*credentials).get() : nullptr, nullptr),
                     credentials ? "dds_create_participant (secure)" : "dds_create_participant")) {}
 
-std::optional<std::string> WriterPartitions::of(dds_entity_t reader, dds_instance_handle_t writer) {
-  if (const auto found = known_.find(writer); found != known_.end()) return found->second;
-  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
-  if (endpoint == nullptr) return std::nullopt;
+std::string first_partition(const dds_qos_t* qos) {
   uint32_t count = 0;
   char** names = nullptr;
   std::string first;
-  if (dds_qget_partition(endpoint->qos, &count, &names)) {
+  if (dds_qget_partition(qos, &count, &names)) {
     if (count > 0) first = names[0];
     for (uint32_t i = 0; i < count; ++i) dds_free(names[i]);
     dds_free(names);
   }
+  return first;
+}
+
+std::optional<std::string> WriterPartitions::of(dds_entity_t reader, dds_instance_handle_t writer) {
+  if (const auto found = known_.find(writer); found != known_.end()) return found->second;
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
+  if (endpoint == nullptr) return std::nullopt;
+  const std::string first = first_partition(endpoint->qos);
   dds_builtintopic_free_endpoint(endpoint);
   return known_.emplace(writer, first).first->second;
 }

@@ -25,17 +25,9 @@ std::string hex(const dds_guid_t& guid) {
 std::optional<std::tuple<std::string, std::string, int>> writer_of(dds_entity_t reader, dds_instance_handle_t writer) {
   dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
   if (endpoint == nullptr) return std::nullopt;
-  std::string partition;
-  uint32_t count = 0;
-  char** names = nullptr;
-  if (dds_qget_partition(endpoint->qos, &count, &names)) {
-    if (count > 0) partition = names[0];
-    for (uint32_t i = 0; i < count; ++i) dds_free(names[i]);
-    dds_free(names);
-  }
   int32_t strength = 0;
   dds_qget_ownership_strength(endpoint->qos, &strength);
-  std::tuple<std::string, std::string, int> found{hex(endpoint->participant_key), partition, strength};
+  std::tuple<std::string, std::string, int> found{hex(endpoint->participant_key), first_partition(endpoint->qos), strength};
   dds_builtintopic_free_endpoint(endpoint);
   return found;
 }

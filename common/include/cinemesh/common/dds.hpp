@@ -198,6 +198,9 @@ class Reader {
   Entity entity_;
 };
 
+/// The first partition named by @p qos ("" for the default partition).
+std::string first_partition(const dds_qos_t* qos);
+
 /// The partitions of the writers a reader has matched, by publication handle: who
 /// wrote a sample, as far as DDS (and with security, its access control) vouches.
 class WriterPartitions {
