@@ -101,11 +101,11 @@ struct Publishes {
 
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
-  if (identity == "bench") return {{kClock, kHeartbeat}, {kCut}, {}};
+  if (identity == "bench") return {{kClock, kHeartbeat}, {}, {}};
   // Only the operator changes the settings and commands the mission.
   if (identity == "ground") return {{kHeartbeat}, {kOperator, kMissionCommand}, {}};
   if (identity == "master" || identity.rfind("standby-", 0) == 0) {
-    return {{kHeartbeat}, {kPlan, kActor, kSettings, kMission, kTickDone}, {}};
+    return {{kHeartbeat}, {kPlan, kActor, kSettings, kMission, kCut, kTickDone}, {}};
   }
   return {{kHeartbeat}, {kTickDone}, {kDroneState, kTrajectory, kActorObservation, kCamera}};
 }

@@ -16,7 +16,7 @@ target_link_libraries(cinemesh_hil
 # cinemesh_hil_flight: the whole stack in one process on the bench's clock (deterministic).
 add_library(cinemesh_hil_flight src/actor_perception.cpp src/in_process_flight.cpp)
 target_include_directories(cinemesh_hil_flight PUBLIC include)
-target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight cinemesh_fusion PRIVATE cinemesh_planner cinemesh_mission cinemesh_warnings)
+target_link_libraries(cinemesh_hil_flight PUBLIC cinemesh_hil cinemesh_flight cinemesh_fusion cinemesh_shot_view PRIVATE cinemesh_planner cinemesh_mission cinemesh_warnings)
 
 if(CINEMESH_BUILD_TESTS)
   add_subdirectory(test)

@@ -43,6 +43,16 @@ if(CINEMESH_WITH_NODES)
   target_link_libraries(cinemesh_detection PUBLIC cinemesh_camera opencv_core
                         PRIVATE opencv_imgproc opencv_objdetect opencv_dnn Threads::Threads cinemesh_warnings)
 
+  # cinemesh_shot_view: a drone's camera as a shot for the director, from the drone's own estimates.
+  add_library(cinemesh_shot_view src/shot_view.cpp)
+  target_include_directories(cinemesh_shot_view PUBLIC include)
+  target_link_libraries(cinemesh_shot_view PUBLIC cinemesh_camera cinemesh_director cinemesh_tracker PRIVATE cinemesh_warnings)
+  if(CINEMESH_BUILD_TESTS)
+    add_executable(shot_view_tests test/shot_view_test.cpp)
+    target_link_libraries(shot_view_tests PRIVATE cinemesh_shot_view GTest::gtest_main cinemesh_warnings)
+    gtest_discover_tests(shot_view_tests)
+  endif()
+
   # cinemesh_video: H.264 access units to BGR images (libavcodec, libswscale) and the camera feed perception takes.
   add_library(cinemesh_video src/camera_feed.cpp src/h264_decoder.cpp)
   target_include_directories(cinemesh_video PUBLIC include)
@@ -50,7 +60,7 @@ if(CINEMESH_WITH_NODES)
 
   # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
   add_executable(cinemesh-onboard node/onboard_main.cpp)
-  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection cinemesh_video opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
+  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection cinemesh_shot_view cinemesh_video opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
                                                  nlohmann_json::nlohmann_json cinemesh_version cinemesh_warnings)
   install(TARGETS cinemesh-onboard RUNTIME DESTINATION bin)
 endif()

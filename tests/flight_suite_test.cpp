@@ -100,7 +100,7 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
   EXPECT_LE(m["live_other_drone_pct"].get<double>(), 2.0);
   EXPECT_GE(m["shots"].get<int>(), 1);
-  EXPECT_EQ(m["cuts_published"], m["shots"]) << "every cut went out on cinemesh/cut";
+  EXPECT_EQ(m["cuts_received"], m["shots"].get<int>() + 1) << "the film took every cut of the director, the end too";
   EXPECT_EQ(m["shots_off_length"], 0) << "every shot 3-8 s but the forced ones";
   if (on_cameras) {
     EXPECT_EQ(m["actor_source"], "cameras");

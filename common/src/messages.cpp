@@ -164,7 +164,12 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
     why = "frame_stamp is after the stamp: a frame from the future";
     return std::nullopt;
   }
-  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, m.wall_stamp};
+  if (!gate.finite(m.quality, "quality") || !gate.finite(m.clear_ahead_s, "clear_ahead_s")) return std::nullopt;
+  if (m.quality < 0.0 || m.quality > 1.0) {
+    why = "quality " + std::to_string(m.quality) + " is not in [0, 1]";
+    return std::nullopt;
+  }
+  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, m.wall_stamp, m.quality, m.clear_ahead_s};
   if (!m.seen) return out;
   if (!gate.point(m.origin, "origin") || !gate.point(m.direction, "direction") ||
       !gate.finite(m.angular_height, "angular_height") || !gate.finite(m.confidence, "confidence")) {
@@ -185,6 +190,28 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
   }
   out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height, m.confidence};
   return out;
+}
+
+std::optional<DirectorCut> accept(const cinemesh_msg_DirectorCut& m, const Limits& limits, std::string& why) {
+  Gate gate(0.0, limits, why);
+  // Any age: a console that joins late is given the live shot's cut, however long ago it came.
+  if (!gate.finite(m.stamp, "stamp") || !gate.finite(m.score, "score") || !gate.finite(m.ended_score, "ended_score")) {
+    return std::nullopt;
+  }
+  if (m.director != 0) {
+    why = "director " + std::to_string(m.director) + " is not the film (0)";
+  } else if (m.planner < 0 || m.planner > limits.max_drones) {
+    why = "planner " + std::to_string(m.planner) + " is not in 0.." + std::to_string(limits.max_drones);
+  } else if (m.camera < -1 || m.camera >= limits.max_drones) {
+    why = "camera " + std::to_string(m.camera) + " is not in -1.." + std::to_string(limits.max_drones - 1);
+  } else if (m.score < 0.0 || m.score > 1.0 || m.ended_score < 0.0 || m.ended_score > 1.0) {
+    why = "a score is not in [0, 1]";
+  } else if (m.reason < 0 || m.reason > kLastCutReason) {
+    why = "reason " + std::to_string(m.reason) + " is not in 0.." + std::to_string(kLastCutReason);
+  } else {
+    return DirectorCut{m.planner, m.counter, m.stamp, m.camera, m.score, m.reason, m.ended_score, m.ended_pinned};
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -475,7 +502,11 @@ cinemesh_msg_CameraImage to_message(const CameraImage& v) {
 
 cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {
   return {v.drone, v.stamp, v.frame_stamp, v.seen, vec(v.ray.origin), vec(v.ray.direction), v.ray.angular_height,
-          v.ray.confidence, v.wall_stamp};
+          v.ray.confidence, v.wall_stamp, v.quality, v.clear_ahead_s};
+}
+
+cinemesh_msg_DirectorCut to_message(const DirectorCut& v) {
+  return {0, v.planner, v.counter, v.stamp, v.camera, v.score, v.reason, v.ended_score, v.ended_pinned};
 }
 
 PlanMessage::PlanMessage(const Plan& plan) {

@@ -55,7 +55,8 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
                  trajectory_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       heartbeat(participant, topic::kHeartbeat, heartbeat_qos.best_effort().keep_last(1).liveliness_automatic(milliseconds(1000))),
       cut(participant, topic::kCut,
-          cut_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
+          cut_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+              team_partition(team))),
       operator_settings(participant, topic::kOperator, operator_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))),
       settings(participant, topic::kSettings,
                settings_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(

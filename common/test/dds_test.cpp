@@ -1,6 +1,7 @@
 // The DDS layer on loopback (the project's loopback-only configuration).
 
 #include "cinemesh/common/dds.hpp"
+#include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/topics.hpp"
 
 #include <gtest/gtest.h>
@@ -66,22 +67,40 @@ TEST_F(DdsTest, APlanCrossesBetweenTwoParticipants) {
   EXPECT_EQ(received, 1);
 }
 
-TEST_F(DdsTest, AScreenThatJoinsLateGetsTheLiveCameraAtOnce) {
+TEST_F(DdsTest, AScreenThatJoinsLateGetsTheMastersCutsOnly) {
   // The director's cut is state: a ground station started mid-shoot shows the live camera
-  // without waiting for the next cut (cinemesh/cut is transient local).
+  // without waiting for the next cut (cinemesh/cut is transient local), and of the
+  // planners' directors it hears the strongest's (exclusive ownership, as the plans).
   const dds_domainid_t domain = static_cast<dds_domainid_t>(fresh_domain() + 1);
-  const Topics bench(domain);
-  const Writer<cinemesh_msg_DirectorCut> cuts(bench.participant, bench.cut, bench.cut_qos);
-  cuts.write(cinemesh_msg_DirectorCut{0, 3.0, 1, 0.6});
-  cuts.write(cinemesh_msg_DirectorCut{0, 7.5, 2, 0.8});
+  const Topics master(domain), standby(domain);
+  Qos strong(master.cut_qos), weak(standby.cut_qos);
+  strong.exclusive_ownership(kMasterStrength);
+  weak.exclusive_ownership(kStandbyStrength);
+  const Writer<cinemesh_msg_DirectorCut> master_cuts(master.participant, master.cut, strong);
+  const Writer<cinemesh_msg_DirectorCut> standby_cuts(standby.participant, standby.cut, weak);
+  const auto cut = [](int planner, std::uint32_t counter, double stamp, int camera) {
+    return msg::to_message(msg::DirectorCut{planner, counter, stamp, camera, 0.6, 2, 0.5, false});
+  };
+  master_cuts.write(cut(0, 150, 3.0, 1));
+  standby_cuts.write(cut(1, 151, 3.02, 0));
+  master_cuts.write(cut(0, 375, 7.5, 2));
   const Topics screen(domain);
   const Reader<cinemesh_msg_DirectorCut> live(screen.participant, screen.cut, screen.cut_qos);
   WaitSet waitset(screen.participant);
   waitset.attach(live);
-  ASSERT_TRUE(waitset.wait(3000ms)) << "the current cut, from the writer's history";
-  std::vector<int> cameras;
-  live.take([&](const cinemesh_msg_DirectorCut& c) { cameras.push_back(c.camera); });
-  EXPECT_EQ(cameras, std::vector<int>{2}) << "only the live one (keep last 1)";
+  // (A late joiner may hear the standby's history before it has discovered the master's
+  // writer; once it has, ownership leaves it the master's cuts only.)
+  std::vector<std::pair<int, int>> heard;  // planner, camera
+  for (int k = 0; k < 20 && (heard.empty() || heard.back() != std::pair{0, 2}); ++k) {
+    waitset.wait(200ms);
+    live.take([&](const cinemesh_msg_DirectorCut& c) { heard.emplace_back(c.planner, c.camera); });
+  }
+  ASSERT_FALSE(heard.empty()) << "the current cut, from the writer's history";
+  EXPECT_EQ(heard.back(), (std::pair{0, 2})) << "the master's live one comes last";
+  standby_cuts.write(cut(1, 400, 8.0, 0));
+  std::this_thread::sleep_for(300ms);
+  live.take([&](const cinemesh_msg_DirectorCut& c) { heard.emplace_back(c.planner, c.camera); });
+  EXPECT_EQ(heard.back(), (std::pair{0, 2})) << "a standby's cut while the master's writer is alive";
 }
 
 TEST_F(DdsTest, ErrorsNameTheCallAndTheReason) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace cinemesh::msg {
 namespace {
@@ -192,6 +193,13 @@ TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   EXPECT_TRUE(rejected(bad));
   EXPECT_NE(why.find("angular_height"), std::string::npos);
   bad = seen;
+  bad.quality = 1.2;
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_NE(why.find("quality"), std::string::npos);
+  bad = seen;
+  bad.clear_ahead_s = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(rejected(bad)) << "none foreseen travels as a negative number, never as infinity";
+  bad = seen;
   bad.frame_stamp = kNow + 1.0;
   EXPECT_TRUE(rejected(bad));
   EXPECT_EQ(why, "frame_stamp is after the stamp: a frame from the future");
@@ -213,6 +221,45 @@ TEST(Messages, RejectionsAreCountedByTopicAndReason) {
   EXPECT_EQ(rejections.examples().at("drone_state: stamp N s in the future"), "stamp 9.98 s in the future");
   EXPECT_EQ(rejections.by_topic().at("drone_state"), 3U);
   EXPECT_EQ(rejections.by_topic().at("plan"), 2U);
+}
+
+TEST(Messages, DirectorCutsAreCheckedBeforeTheyAreShown) {
+  const DirectorCut cut{1, 42, kNow - 30.0, 2, 0.7, 3, 0.55, true};
+  std::string why;
+  const auto back = accept(to_message(cut), kLimits, why);
+  ASSERT_TRUE(back) << why << ": a cut of any age (a console that joins late is given it)";
+  EXPECT_EQ(back->planner, 1);
+  EXPECT_EQ(back->counter, 42U);
+  EXPECT_EQ(back->camera, 2);
+  EXPECT_EQ(back->reason, 3);
+  EXPECT_DOUBLE_EQ(back->ended_score, 0.55);
+  EXPECT_TRUE(back->ended_pinned);
+  DirectorCut end = cut;
+  end.camera = -1;
+  EXPECT_TRUE(accept(to_message(end), kLimits, why)) << "the film's end: " << why;
+  const auto refused = [&](const DirectorCut& c, const char* word) {
+    const bool no = !accept(to_message(c), kLimits, why).has_value();
+    return no && why.find(word) != std::string::npos;
+  };
+  DirectorCut bad = cut;
+  bad.camera = 16;
+  EXPECT_TRUE(refused(bad, "camera"));
+  bad = cut;
+  bad.reason = kLastCutReason + 1;
+  EXPECT_TRUE(refused(bad, "reason"));
+  bad = cut;
+  bad.score = std::nan("");
+  EXPECT_TRUE(refused(bad, "score"));
+  bad = cut;
+  bad.ended_score = -0.1;
+  EXPECT_TRUE(refused(bad, "score"));
+  bad = cut;
+  bad.planner = 17;
+  EXPECT_TRUE(refused(bad, "planner"));
+  cinemesh_msg_DirectorCut other_film = to_message(cut);
+  other_film.director = 3;
+  EXPECT_FALSE(accept(other_film, kLimits, why));
+  EXPECT_NE(why.find("director"), std::string::npos);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "cinemesh/ground/http_server.hpp"
 #include "cinemesh/ground/requests.hpp"
 #include "cinemesh/ground/web_assets.hpp"
+#include "cinemesh/master/director.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -345,9 +346,16 @@ int main(int argc, char** argv) {
         if (auto f = msg::accept(m, now, limits, why)) return console.on_forecast(*f);
         rejected.add("actor", why);
       });
-      cuts.take([&](const cinemesh_msg_DirectorCut& m) {
-        if (m.camera < 0 || m.camera >= n || !std::isfinite(m.score)) return rejected.add("cut", "camera or score out of range");
-        console.on_cut(m.camera, m.score, m.stamp);
+      cuts.take_from([&](const cinemesh_msg_DirectorCut& m, dds_instance_handle_t writer) {
+        if (planner_watch.from_reported(cuts.get(), writer)) return rejected.add("cut", "from a reported planner");
+        std::optional<msg::DirectorCut> cut = msg::accept(m, limits, why);
+        if (cut && cut->camera >= n) why = fmt::format("camera {} of {}", cut->camera, n);
+        if (!cut || !why.empty()) return rejected.add("cut", why);
+        if (!console.on_cut(*cut)) return;
+        const std::optional<CutReason> reason = cut_reason(cut->reason);
+        const std::string ended = reason && *reason != CutReason::None ? fmt::format(" ({})", to_string(*reason)) : "";
+        log("info", cut->camera >= 0 ? fmt::format("{} cut to camera {}{}", msg::planner_name(cut->planner), cut->camera, ended)
+                                     : fmt::format("{}: the film is over", msg::planner_name(cut->planner)));
       });
       settings.take_from([&](const cinemesh_msg_PlannerSettings& m, dds_instance_handle_t writer) {
         if (planner_watch.from_reported(settings.get(), writer)) return rejected.add("settings", "from a reported planner");

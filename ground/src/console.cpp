@@ -75,13 +75,15 @@ void Console::on_forecast(const msg::TimedPoints& forecast) { forecast_ = foreca
 
 void Console::on_trajectory(const msg::TimedPoints& trajectory) { trajectories_[trajectory.id] = trajectory; }
 
-void Console::on_cut(int camera, double score, double stamp) {
-  if (live_camera_ != camera) {
-    live_camera_ = camera;
-    live_since_ = stamp;
-    ++cuts_;
-  }
-  live_score_ = score;
+bool Console::on_cut(const msg::DirectorCut& cut) {
+  const std::pair<int, std::uint32_t> id{cut.planner, cut.counter};
+  if (last_cut_ == id) return false;
+  last_cut_ = id;
+  live_camera_ = cut.camera >= 0 ? std::optional<int>(cut.camera) : std::nullopt;
+  live_since_ = cut.stamp;
+  live_score_ = cut.score;
+  if (live_camera_) ++cuts_;
+  return true;
 }
 
 void Console::on_settings(const msg::PlannerSettings& settings) { settings_ = settings; }

@@ -4,8 +4,8 @@
 // only when the master and every drone answered the tick), and watches the mission the
 // stack runs: the actor's walk starts when the shoot does (she hears "action"), and the
 // run ends when the mission is done. It judges the flight (the master's actor forecasts
-// against her true walk too), publishes the director's cuts, and writes metrics.json
-// (with the mission's log), topdown.png, the camera videos and the film.
+// against her true walk too), films the cuts the master's director makes, and writes
+// metrics.json (with the mission's log), topdown.png, the camera videos and the film.
 
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
@@ -156,10 +156,12 @@ int main(int argc, char** argv) {
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"), node.team);
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
-    // The director's cuts (it runs here, where the camera feeds come in), for whoever shows the live image.
-    const dds::Writer<cinemesh_msg_DirectorCut> cuts(topics.participant, topics.cut, topics.cut_qos);
-    std::optional<int> cut_to;
-    std::uint64_t cuts_published = 0;
+    // The cuts of the stack's director (the strongest planner's), which the film follows.
+    const dds::Reader<cinemesh_msg_DirectorCut> cuts(topics.participant, topics.cut, topics.cut_qos);
+    std::map<std::uint32_t, msg::DirectorCut> pending_cuts;  // taken, not yet filmed, by counter
+    std::uint32_t filmed_cut = 0;  // the newest cut filmed
+    std::uint32_t master_cut = 0;  // the newest cut the master answered with
+    std::uint64_t cuts_received = 0;
     const dds::Reader<cinemesh_msg_TickDone> answers(topics.participant, topics.tick_done, topics.tick_qos);
     dds::Qos every_drone(topics.trajectory_qos);
     every_drone.partition(dds::kEveryDronePartition);
@@ -186,9 +188,6 @@ int main(int argc, char** argv) {
     forecast_qos.keep_last(8);
     const dds::Reader<cinemesh_msg_ActorForecast> forecasts(topics.participant, topics.actor, forecast_qos);
     hil::ForecastJudge judge;
-    // The settings the planners apply for the operator: a pinned camera for the director (it runs here).
-    dds::Qos settings_qos(topics.settings_qos);
-    const dds::Reader<cinemesh_msg_PlannerSettings> planner_settings(topics.participant, topics.settings, settings_qos);
     // The mission as the stack runs it (the strongest planner's): watched, never decided here.
     const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
     std::map<std::uint32_t, msg::MissionState> mission_by_counter;
@@ -252,20 +251,6 @@ int main(int argc, char** argv) {
     const auto wall_start = std::chrono::steady_clock::now();
     double next_progress = 1.0;
     for (std::uint64_t tick = 0; !stopped(); ++tick) {
-      planner_settings.take([&](const cinemesh_msg_PlannerSettings& m) {
-        std::string why;
-        const std::optional<msg::PlannerSettings> settings = msg::accept(m, why);
-        if (settings) why = check_shot_settings(settings->settings, n, scenario.planner);
-        if (!settings || !why.empty()) return spdlog::warn("bench: planner settings rejected: {}", why);
-        const int camera = settings->settings.pinned_camera;
-        const std::optional<int> pin = camera >= 0 && camera < n ? std::optional<int>(camera) : std::nullopt;
-        if (pin != bench.pinned_camera()) {
-          bench.pin_camera(pin);
-          spdlog::info("bench: t {:.2f} s: {} ({})", bench.time(),
-                       pin ? "camera " + std::to_string(*pin) + " pinned live" : std::string("no camera pinned"),
-                       settings->changed_by);
-        }
-      });
       for (const DroneWindow& freeze : freezes) {
         const bool frozen = bench.time() >= freeze.from && bench.time() < freeze.from + freeze.duration;
         if (frozen == emulators[static_cast<std::size_t>(freeze.drone)]->telemetry_frozen()) continue;
@@ -328,6 +313,7 @@ int main(int argc, char** argv) {
           if (m.drone == dds::kMasterTickId) {
             master_mission = m.mission;
             master_forecast = m.forecast;
+            master_cut = m.cut;
           }
           if (m.drone >= 0 && m.drone < n) {
             link_sent[static_cast<std::size_t>(m.drone)] = m.link_sent;
@@ -389,9 +375,21 @@ int main(int argc, char** argv) {
       const std::uint32_t master_wrote = master_forecast;
       const bool new_forecast = master_in_barrier && master_wrote > judged_counter;
       const auto have_forecast = [&] { return !new_forecast || forecast_by_counter.count(master_wrote) != 0; };
+      // The director's cuts: lock-step films the one the master wrote before its answer on this very tick.
+      const auto take_cuts = [&] {
+        cuts.take([&](const cinemesh_msg_DirectorCut& m) {
+          std::string why;
+          std::optional<msg::DirectorCut> cut = msg::accept(m, msg::Limits{}, why);
+          if (cut && cut->camera >= n) why = fmt::format("camera {} of {}", cut->camera, n);
+          if (!cut || !why.empty()) return spdlog::warn("bench: director's cut rejected: {}", why);
+          if (cut->counter > filmed_cut) pending_cuts.insert_or_assign(cut->counter, *cut);
+        });
+      };
+      const auto have_cut = [&] { return !master_in_barrier || master_cut <= filmed_cut || pending_cuts.count(master_cut) != 0; };
       take_trajectories();
       take_forecasts();
       take_missions();
+      take_cuts();
       sightings.take_from([&](const cinemesh_msg_ActorObservation& m, dds_instance_handle_t writer) {
         std::string why;
         if (!dds::from_drone_partition(m.drone, sighting_writers, sightings.get(), writer, why)) return;
@@ -403,13 +401,24 @@ int main(int argc, char** argv) {
         pending_sightings.push_back(*o);
       });
       const auto data_deadline = std::chrono::steady_clock::now() + dds::kBarrierTimeout;
-      while (!realtime && (!have_trajectories() || !have_forecast() || !have_mission()) &&
+      while (!realtime && (!have_trajectories() || !have_forecast() || !have_mission() || !have_cut()) &&
              std::chrono::steady_clock::now() < data_deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         take_trajectories();
         take_forecasts();
         take_missions();
+        take_cuts();
       }
+      // The film follows the director: its cuts before the mission's change (the shoot's
+      // first cut opens the film, its last closes it).
+      for (const auto& [counter, c] : pending_cuts) {
+        const std::optional<int> camera = c.camera >= 0 ? std::optional<int>(c.camera) : std::nullopt;
+        bench.direct(CutEvent{c.stamp - stack_offset, camera, c.score, cut_reason(c.reason).value_or(CutReason::None),
+                              c.ended_score, c.ended_pinned});
+        filmed_cut = counter;
+        ++cuts_received;
+      }
+      pending_cuts.clear();
       // What the mission decided: the actor walks from the shoot's start; its log goes into metrics.json.
       if (!mission_by_counter.empty()) {
         const auto chosen = master_in && mission_by_counter.count(master_mission) != 0 ? mission_by_counter.find(master_mission)
@@ -508,11 +517,6 @@ int main(int argc, char** argv) {
                                    : std::nullopt);
       }
       for (int k = 0; k < physics_per_tick; ++k) bench.step();
-      if (const auto live = bench.live_camera(); live && live->first != cut_to) {
-        cut_to = live->first;
-        cuts.write(cinemesh_msg_DirectorCut{0, stack_time(), live->first, live->second});
-        ++cuts_published;
-      }
       // Lock-step's pace [x real time; 0: none]: --pace, and at most real time while a drone is lost.
       const bool drone_lost = lost.upper_bound(dds::kMasterTickId) != lost.end();
       const double speed = drone_lost ? std::min(pace > 0.0 ? pace : 1.0, 1.0) : pace;
@@ -549,7 +553,7 @@ int main(int argc, char** argv) {
     metrics["all_landed"] = all_landed;
     metrics["lost_nodes"] = lost_nodes;
     metrics["actor_source"] = actor_source.value_or("none");
-    metrics["cuts_published"] = cuts_published;
+    metrics["cuts_received"] = cuts_received;
     bool operator_land_all = false;
     for (const auto& c : mission_commands) operator_land_all = operator_land_all || (c["command"] == "land-all" && c["accepted"] == true);
     metrics["operator_land_all"] = operator_land_all;

@@ -13,8 +13,12 @@ void ActorPerception::observe(double t, const std::vector<cv::Mat>& frames, cons
   for (std::size_t i = 0; i < frames.size() && i < poses.size(); ++i) {
     if (frames[i].empty()) continue;
     while (people_.size() <= i) people_.push_back(std::make_unique<PersonTracker>(detector_));
+    seen_.resize(people_.size());
     people_[i]->update(frames[i], expected_person_box(camera_, poses[i], middle, actor_height_));
-    if (const auto sighting = actor_ray(*people_[i], camera_, poses[i])) rays.push_back(*sighting);
+    const auto sighting = actor_ray(*people_[i], camera_, poses[i]);
+    const std::optional<TrackedPerson> she = people_[i]->target();
+    seen_[i] = sighting && she ? std::optional<double>(she->score) : std::nullopt;
+    if (sighting) rays.push_back(*sighting);
   }
   fusion_.add(t, rays);
 }

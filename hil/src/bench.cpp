@@ -22,28 +22,6 @@ bool airborne(const BebopState& s) {
   return arsdk::piloted(s.flying_state);
 }
 
-/// How far ahead the director is told whether a camera's frame stays clear [s], and
-/// the step it is foreseen at.
-constexpr double kForeseenClearS = 4.0;
-constexpr double kForeseenStepS = 0.25;
-
-/// How long camera @p i is foreseen to keep every other airborne drone out of its frame,
-/// everyone flying on at their velocities and the camera turning to keep the actor in
-/// the middle; infinity when no drone enters within kForeseenClearS.
-double foreseen_clear_s(const CameraModel& camera, std::size_t i, const std::vector<BebopState>& states,
-                        const ActorState& actor, double visible_range) {
-  for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
-    const Vec3 from = states[i].position + states[i].velocity * ahead;
-    const CameraPose pose = aimed_at(from, actor.position + actor.velocity * ahead);
-    for (std::size_t j = 0; j < states.size(); ++j) {
-      if (j == i || !airborne(states[j])) continue;
-      const Vec3 other = states[j].position + states[j].velocity * ahead;
-      if ((other - from).norm() <= visible_range && in_view(camera, pose, other)) return ahead;
-    }
-  }
-  return std::numeric_limits<double>::infinity();
-}
-
 }  // namespace
 
 void LocalAirframe::step(double time, double dt) {
@@ -138,13 +116,12 @@ void Bench::start_shoot() {
   if (config_.render) {
     film_ = std::make_unique<Film>(config_.video_dir, drone_count(), scenario_.camera.frame_rate,
                                    cv::Size(config_.camera.width, config_.camera.height), scenario_.director);
-    film_->pin(pinned_camera_);
-    film_people_.clear();
-    // Searching only where she is (the bench knows): the director's score needs no reacquisition.
-    PersonTrackerConfig where_she_is;
-    where_she_is.reacquire = false;
-    for (int i = 0; i < drone_count(); ++i) film_people_.push_back(std::make_unique<PersonTracker>(DetectorSpec{}, where_she_is));
+    if (early_cut_) {
+      early_cut_->t = time_;
+      film_->cut(*early_cut_);
+    }
   }
+  early_cut_.reset();
 }
 
 void Bench::stop_shoot() {
@@ -169,14 +146,12 @@ std::vector<Vec3> Bench::bystanders() const {
 
 void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = std::move(reference); }
 
-std::optional<std::pair<int, double>> Bench::live_camera() const {
-  if (!film_) return std::nullopt;
-  return film_->live();
-}
-
-void Bench::pin_camera(std::optional<int> camera) {
-  pinned_camera_ = camera;
-  if (film_) film_->pin(camera);
+void Bench::direct(const CutEvent& cut) {
+  if (film_) {
+    film_->cut(cut);
+  } else if (!shoot_start_) {
+    early_cut_ = cut;
+  }
 }
 
 CameraPose Bench::camera_pose(int i) const {
@@ -244,7 +219,6 @@ void Bench::shoot_frames() {
   path_times_.push_back(time_);
   actor_path_.push_back(actor.position);
   std::vector<FrameTruth> truth(states.size());
-  std::vector<CameraView> views;
   for (std::size_t i = 0; i < states.size(); ++i) {
     paths_[i].push_back(states[i].position);
     const CameraPose pose{states[i].position, states[i].yaw, states[i].camera_tilt, states[i].camera_pan};
@@ -265,18 +239,6 @@ void Bench::shoot_frames() {
         }
         videos_[i].write(frames_[i]);
       }
-    }
-    if (film_ && shooting()) {
-      const Vec3 to_camera = pose.position - actor.position;
-      const double from_front = std::hypot(to_camera.x(), to_camera.y()) < 1e-6
-                                    ? 1.0
-                                    : (std::cos(actor.heading) * to_camera.x() + std::sin(actor.heading) * to_camera.y()) /
-                                          std::hypot(to_camera.x(), to_camera.y());
-      PersonTracker& people = *film_people_[i];
-      people.update(frames_[i], expected_person_box(config_.camera, pose, actor.position, scenario_.actor.height));
-      views.push_back(view_from_frame(static_cast<int>(i), frames_[i], people.target(), from_front));
-      views.back().clear_ahead_s = std::min(views.back().clear_ahead_s,
-                                            foreseen_clear_s(config_.camera, i, states, actor, config_.visible_drone_range));
     }
     if (!airborne(states[i]) || !shooting()) continue;
     ++airborne_frames_[i];
@@ -307,7 +269,7 @@ void Bench::shoot_frames() {
       ++separation_samples_;
     }
   }
-  if (film_ && shooting() && views.size() == frames_.size()) film_->add(time_, frames_, views, truth);
+  if (film_ && shooting()) film_->add(time_, frames_, truth);
   frame_truth_ = std::move(truth);
 }
 

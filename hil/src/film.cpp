@@ -1,6 +1,5 @@
 #include "cinemesh/hil/film.hpp"
 
-#include "cinemesh/hil/camera_renderer.hpp"
 #include "percent.hpp"
 
 #include <fmt/format.h>
@@ -37,48 +36,38 @@ cv::VideoWriter open_video(const std::filesystem::path& file, double rate, cv::S
 
 }  // namespace
 
-CameraView view_from_frame(int camera, const cv::Mat& frame, const std::optional<TrackedPerson>& actor, double from_front) {
-  CameraView view;
-  view.camera = camera;
-  if (frame.empty()) return view;
-  const bool seen = actor && actor->misses == 0;
-  view.sees_actor = seen;
-  cv::Mat drones;
-  cv::inRange(frame, palette::kDrone - cv::Scalar::all(4), palette::kDrone + cv::Scalar::all(4), drones);
-  const double drone_share = static_cast<double>(cv::countNonZero(drones)) / static_cast<double>(frame.total());
-  const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
-  view.quality = shot_quality(seen ? actor->score : 0.0, drone_share, prior_cost);
-  if (drone_share > 0.0) view.clear_ahead_s = 0.0;  // spoilt already
-  return view;
-}
-
-Film::Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig config)
-    : dir_(std::move(dir)), cameras_(cameras), frame_rate_(frame_rate), frame_size_(frame_size), director_(config) {
+Film::Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig rules)
+    : dir_(std::move(dir)), cameras_(cameras), frame_rate_(frame_rate), frame_size_(frame_size), rules_(rules) {
   if (cameras < 1) throw std::invalid_argument("Film: no camera");
 }
 
-void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraView>& views,
-               const std::vector<FrameTruth>& truth) {
-  if (static_cast<int>(frames.size()) != cameras_ || views.size() != frames.size() || truth.size() != frames.size()) {
-    throw std::invalid_argument("Film::add: one frame, view and truth per camera expected");
+void Film::cut(const CutEvent& cut) {
+  if (cut.camera && (*cut.camera < 0 || *cut.camera >= cameras_)) {
+    throw std::invalid_argument(fmt::format("Film::cut: camera {} of {}", *cut.camera, cameras_));
   }
-  const std::optional<int> live = director_.update(t, views);
-  if (!live) return;
-  const auto k = static_cast<std::size_t>(*live);
+  if (live_) cuts_.push_back({shot_start_, cut.t, *live_, cut.ended_score, cut.ended_by, cut.ended_pinned});
+  live_ = cut.camera;
+  shot_start_ = cut.t;
+  live_score_ = cut.score;
+  thumbnail_due_ = live_.has_value();
+}
+
+void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<FrameTruth>& truth) {
+  if (static_cast<int>(frames.size()) != cameras_ || truth.size() != frames.size()) {
+    throw std::invalid_argument("Film::add: one frame and truth per camera expected");
+  }
+  if (!live_) return;
+  const auto k = static_cast<std::size_t>(*live_);
   ++live_frames_;
   if (truth[k].actor_visible) ++live_actor_;
   if (truth[k].other_drone_visible) ++live_other_drone_;
-  const bool new_shot = live != live_;
-  live_ = live;
-  for (const CameraView& v : views) {
-    if (v.camera == *live) live_quality_ = v.quality;
-  }
   if (dir_.empty() || frames[k].empty()) return;
-  if (new_shot) thumbnails_.push_back(half(frames[k]));
+  if (thumbnail_due_) thumbnails_.push_back(half(frames[k]));
+  thumbnail_due_ = false;
   // The live cut, with the camera and the time on it.
   if (!live_video_.isOpened()) live_video_ = open_video(dir_ / "live_cut.mp4", frame_rate_, frame_size_);
   cv::Mat shown = frames[k].clone();
-  caption(shown, fmt::format("camera {}  {:.1f} s", *live, t), 1.0);
+  caption(shown, fmt::format("camera {}  {:.1f} s", *live_, t), 1.0);
   live_video_.write(shown);
   // Every camera tiled, the live one framed.
   const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(cameras_))));
@@ -89,16 +78,11 @@ void Film::add(double t, const std::vector<cv::Mat>& frames, const std::vector<C
     if (frames[static_cast<std::size_t>(i)].empty()) continue;
     cv::Mat small = half(frames[static_cast<std::size_t>(i)]);
     caption(small, fmt::format("camera {}", i), 0.7);
-    if (i == *live) cv::rectangle(small, cv::Rect(0, 0, small.cols, small.rows), cv::Scalar(0, 0, 255), 4);
+    if (i == *live_) cv::rectangle(small, cv::Rect(0, 0, small.cols, small.rows), cv::Scalar(0, 0, 255), 4);
     small.copyTo(grid(cv::Rect((i % columns) * tile.width, (i / columns) * tile.height, tile.width, tile.height)));
   }
   if (!tiled_video_.isOpened()) tiled_video_ = open_video(dir_ / "cameras.mp4", frame_rate_, grid.size());
   tiled_video_.write(grid);
-}
-
-std::optional<std::pair<int, double>> Film::live() const {
-  if (!live_) return std::nullopt;
-  return std::make_pair(*live_, live_quality_);
 }
 
 void Film::write_sheet() const {
@@ -116,23 +100,24 @@ void Film::write_sheet() const {
 }
 
 FilmFigures Film::finish(double t) {
-  cuts_ = director_.finish(t);
+  if (live_) cut({t, std::nullopt, 0.0, CutReason::End, live_score_, false});
   if (!dir_.empty()) {
     std::ofstream csv(dir_ / "cuts.csv");
-    csv << "start_s,end_s,camera,score\n";
-    for (const Cut& c : cuts_) csv << fmt::format("{:.2f},{:.2f},{},{:.3f}\n", c.start_s, c.end_s, c.camera, c.score);
+    csv << "start_s,end_s,camera,score,ended_by\n";
+    for (const Cut& c : cuts_) {
+      csv << fmt::format("{:.2f},{:.2f},{},{:.3f},{}\n", c.start_s, c.end_s, c.camera, c.score, to_string(c.ended_by));
+    }
     write_sheet();
   }
   live_video_.release();
   tiled_video_.release();
   FilmFigures figures{cuts_, percent(live_actor_, live_frames_), percent(live_other_drone_, live_frames_), 0, 0};
-  const DirectorConfig& rules = director_.config();
   for (std::size_t s = 0; s < cuts_.size(); ++s) {
     const Cut& c = cuts_[s];
-    if (c.forced) ++figures.forced_cuts;
-    if (c.forced || c.pinned || s + 1 == cuts_.size()) continue;
+    if (c.forced()) ++figures.forced_cuts;
+    if (c.forced() || c.pinned || s + 1 == cuts_.size()) continue;
     const double length = c.end_s - c.start_s;
-    if (length < rules.min_shot_s - 1e-6 || length > rules.max_shot_s + 1e-6) ++figures.shots_off_length;
+    if (length < rules_.min_shot_s - 1e-6 || length > rules_.max_shot_s + 1e-6) ++figures.shots_off_length;
   }
   return figures;
 }

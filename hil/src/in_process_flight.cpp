@@ -5,6 +5,7 @@
 #include "cinemesh/common/signed_distance_field.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/onboard/failsafe.hpp"
+#include "cinemesh/onboard/shot_view.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -65,6 +66,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   std::optional<ActorPerception> perception;
   if (options.perception) perception.emplace(options.bench.camera, scenario.actor.height, call_sheet);
   std::uint64_t frames_seen = 0;
+  std::optional<Director> director;  // with perception, during the shoot
   // The actor's forecast for the local planners: from her script, or from perception.
   const auto forecast_trajectory = [&](double script_t) {
     std::vector<Vec3> points;
@@ -132,7 +134,14 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
         for (LocalAirframe* drone : drones) drone->model().take_off();
       }
       if (now == MissionPhase::Shoot) bench.start_shoot();
-      if (now == MissionPhase::Return || now == MissionPhase::Land) bench.stop_shoot();
+      if (now == MissionPhase::Return || now == MissionPhase::Land) {
+        if (director) {
+          director->finish(bench.time());
+          if (const std::optional<CutEvent> cut = director->take_cut()) bench.direct(*cut);
+          director.reset();
+        }
+        bench.stop_shoot();
+      }
       for (auto& controller : controllers) controller->set_filming(now == MissionPhase::Shoot);
       if (now == MissionPhase::Return) return_to_starts();
       if (now == MissionPhase::Land) {
@@ -155,6 +164,20 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       }
       perception->observe(t, frames, poses);
       if (bench.shooting()) perception->judge(t, bench.actor().position, bench.bystanders());
+      // The master's director on every drone's view of its new frame (as the distributed flight's).
+      if (bench.shooting()) {
+        if (!director) director.emplace(scenario.director);
+        std::vector<CameraView> views;
+        const Trajectory her = forecast_trajectory(bench.script_time());
+        for (int i = 0; i < n; ++i) {
+          const auto k = static_cast<std::size_t>(i);
+          ShotViewInputs shot{i, t, options.bench.camera, poses[k], k < perception->seen().size() ? perception->seen()[k] : std::nullopt,
+                              controllers[k]->trajectory(), trajectories_but(i), her};
+          views.push_back(shot_view(shot));
+        }
+        director->update(t, views);
+        if (const std::optional<CutEvent> cut = director->take_cut()) bench.direct(*cut);
+      }
     }
     // The master at 5 Hz, on the actor's script or on what the cameras see.
     if (phase == MissionPhase::Shoot && tick % static_cast<std::uint64_t>(ticks_per_plan) == 0) {

@@ -6,6 +6,10 @@
 // the fused forecast) and publishes the plan and the forecast, then answers the tick.
 // With --actor script it plans on the actor's script instead (the oracle, for comparison).
 //
+// During the shoot its director cuts the film: every drone scores its own camera's newest
+// frame (onboard/shot_view.hpp) and sends the score with its sighting; the director picks
+// the live camera from them (master/director.hpp) and publishes each cut, with its reason.
+//
 // It applies the ground station's operator settings (cost weights, priors, a pinned
 // camera) as they come, and publishes the settings it plans with.
 //
@@ -24,11 +28,13 @@
 #include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
+#include "cinemesh/master/director.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/master/mission_controller.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include <limits>
 #include <map>
 #include <set>
 #include <type_traits>
@@ -144,6 +150,11 @@ int main(int argc, char** argv) {
     dds::Qos settings_qos(topics.settings_qos);
     settings_qos.exclusive_ownership(strength);
     const dds::Writer<cinemesh_msg_PlannerSettings> settings_writer(topics.participant, topics.settings, settings_qos);
+    dds::Qos cut_qos(topics.cut_qos);
+    cut_qos.exclusive_ownership(strength);
+    const dds::Writer<cinemesh_msg_DirectorCut> cut_writer(topics.participant, topics.cut, cut_qos);
+    std::optional<Director> director;  // during the shoot
+    std::uint32_t cut_counter = 0;  // the newest cut written: its tick + 1
     dds::Qos mission_qos(topics.mission_qos);
     mission_qos.exclusive_ownership(strength);
     const dds::Writer<cinemesh_msg_MissionState> mission_writer(topics.participant, topics.mission, mission_qos);
@@ -258,6 +269,7 @@ int main(int argc, char** argv) {
       const double previous_time = last_time;
       last_time = tick->time;
       const bool plan_due_phase = mission.phase() == MissionPhase::Shoot;
+      const bool filming = plan_due_phase || mission.phase() == MissionPhase::Hold;
       const bool plan_due = plan_due_phase && tick->time + 1e-9 >= next_plan;
       // Lock-step barrier: plan on every drone's state of the last tick.
       // Each drone's newest state (or sighting) from before this tick (the last tick's, once it is in).
@@ -287,7 +299,7 @@ int main(int argc, char** argv) {
             const msg::DroneState* s = state_before(i);
             if (s == nullptr || s->stamp + 1e-9 < previous_time) return false;
           }
-          if (from_cameras && steady_in(sightings, i)) {
+          if ((from_cameras || filming) && steady_in(sightings, i)) {
             const msg::ActorObservation* o = sighting_before(i);
             if (o == nullptr || o->stamp + 1e-9 < previous_time) return false;
           }
@@ -300,7 +312,7 @@ int main(int argc, char** argv) {
           std::chrono::steady_clock::now() + (standby ? std::chrono::milliseconds(50) : dds::kBarrierTimeout);
       // Fusion takes every frame set, from take-off on, so with the cameras it waits on every
       // tick (lock-step only: on the wall clock it plans on what has come).
-      const bool barrier_due = tick->simulated && (plan_due || from_cameras);
+      const bool barrier_due = tick->simulated && (plan_due || from_cameras || filming);
       while (barrier_due && !have_last_states() && std::chrono::steady_clock::now() < barrier_deadline) {
         state_waitset.wait(std::chrono::milliseconds(20));
         take_states();
@@ -454,6 +466,35 @@ int main(int argc, char** argv) {
         mission_orders_written = mission.orders();
         armed_written = mission.shoot_armed();
       }
+      // The director, on every camera's newest frame as its drone scored it: from the shoot to its end.
+      const bool directing = mission.phase() == MissionPhase::Shoot || mission.phase() == MissionPhase::Hold;
+      if (directing && !director) director.emplace(scenario.director);
+      if (director) {
+        const int pinned = applied.settings.pinned_camera;
+        director->pin(pinned >= 0 && pinned < n ? std::optional<int>(pinned) : std::nullopt);
+        if (directing) {
+          std::vector<CameraView> views;
+          for (int i = 0; i < n; ++i) {
+            const msg::ActorObservation* o = lost.count(i) != 0 ? nullptr : sighting_before(i);
+            if (o == nullptr || o->frame_stamp < 0.0) continue;
+            views.push_back({i, o->quality, o->seen,
+                             o->clear_ahead_s < 0.0 ? std::numeric_limits<double>::infinity() : o->clear_ahead_s});
+          }
+          director->update(tick->time, views);
+        } else {
+          director->finish(tick->time);
+        }
+        if (const std::optional<CutEvent> cut = director->take_cut()) {
+          cut_counter = static_cast<std::uint32_t>(tick->tick + 1);
+          cut_writer.write(msg::to_message(msg::DirectorCut{planner_id, cut_counter, cut->t, cut->camera.value_or(-1), cut->score,
+                                                            static_cast<int>(cut->ended_by), cut->ended_score,
+                                                            cut->ended_pinned}));
+          spdlog::info("{}: t {:.2f} s: {}{}", name, tick->time,
+                       cut->camera ? fmt::format("cut to camera {}", *cut->camera) : std::string("the film is over"),
+                       cut->ended_by != CutReason::None ? fmt::format(" ({})", to_string(cut->ended_by)) : std::string());
+        }
+        if (!directing) director.reset();
+      }
       // The drones planned for, in planning order: those the bench has not lost whose
       // newest state is at most kStateLease old (a drone that falls silent drops out
       // within it; a restarted one is back with its first state).
@@ -510,7 +551,8 @@ int main(int argc, char** argv) {
                                           .link_sent = 0,
                                           .mission = mission_counter,
                                           .forecast = forecast_counter,
-                                          .state = 0};
+                                          .state = 0,
+                                          .cut = cut_counter};
       if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }

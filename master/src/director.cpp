@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace cinemesh {
 
@@ -14,6 +15,23 @@ double shot_quality(double actor_visible, double other_drones, double prior_cost
   const double share = unit(other_drones);
   const double clear = (share > 0.0 ? 0.3 : 1.0) / (1.0 + 200.0 * share);
   return unit(actor_visible) * clear * (1.0 - 0.5 * unit(prior_cost));
+}
+
+const char* to_string(CutReason reason) {
+  switch (reason) {
+    case CutReason::None: return "first";
+    case CutReason::LostActor: return "lost-actor";
+    case CutReason::Better: return "better";
+    case CutReason::LongestShot: return "longest-shot";
+    case CutReason::Pinned: return "pinned";
+    case CutReason::End: return "end";
+  }
+  return "?";
+}
+
+std::optional<CutReason> cut_reason(int value) {
+  if (value < static_cast<int>(CutReason::None) || value > static_cast<int>(CutReason::End)) return std::nullopt;
+  return static_cast<CutReason>(value);
 }
 
 Director::Director(DirectorConfig config) : config_(config) {
@@ -32,10 +50,14 @@ double Director::weighted(const CameraView& view) const {
   return view.quality * spoilt * (k < multiplier_.size() ? multiplier_[k] : 1.0);
 }
 
-void Director::cut_to(double t, const CameraView& view, bool forced) {
+void Director::cut_to(double t, const CameraView& view, CutReason why) {
+  new_cut_ = CutEvent{t, view.camera, view.quality, CutReason::None, 0.0, false};
   if (live_) {
-    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, forced,
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, why,
                      live_pinned_});
+    new_cut_->ended_by = why;
+    new_cut_->ended_score = cuts_.back().score;
+    new_cut_->ended_pinned = live_pinned_;
   }
   live_ = view.camera;
   live_pinned_ = pinned_ == view.camera;
@@ -70,19 +92,20 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   if (pinned_) {
     const auto pinned = std::find_if(views.begin(), views.end(), [&](const CameraView& v) { return v.camera == *pinned_; });
     if (pinned != views.end()) {
-      if (live_ != *pinned_) cut_to(t, *pinned, live_.has_value());
+      if (live_ != *pinned_) cut_to(t, *pinned, CutReason::Pinned);
       live_pinned_ = true;
       sample_live(views);
       return live_;
     }
   }
   if (!live_) {
-    if (best_other != nullptr) cut_to(t, *best_other, false);
+    if (best_other != nullptr) cut_to(t, *best_other, CutReason::None);
   } else if (live == nullptr || !live->sees_actor) {
-    if (best_other != nullptr) cut_to(t, *best_other, true);  // lost the actor: cut now, however short the shot
-  } else if (best_other != nullptr &&
-             (shot + 1e-9 >= config_.max_shot_s || (shot + 1e-9 >= config_.min_shot_s && weighted(*best_other) > weighted(*live)))) {
-    cut_to(t, *best_other, false);
+    if (best_other != nullptr) cut_to(t, *best_other, CutReason::LostActor);  // cut now, however short the shot
+  } else if (best_other != nullptr && shot + 1e-9 >= config_.max_shot_s) {
+    cut_to(t, *best_other, CutReason::LongestShot);
+  } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s && weighted(*best_other) > weighted(*live)) {
+    cut_to(t, *best_other, CutReason::Better);
   }
   sample_live(views);
   return live_;
@@ -99,11 +122,14 @@ void Director::sample_live(const std::vector<CameraView>& views) {
 
 std::vector<Cut> Director::finish(double t) {
   if (live_) {
-    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, false,
+    cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, CutReason::End,
                      live_pinned_});
+    new_cut_ = CutEvent{t, std::nullopt, 0.0, CutReason::End, cuts_.back().score, live_pinned_};
     live_.reset();
   }
   return cuts_;
 }
+
+std::optional<CutEvent> Director::take_cut() { return std::exchange(new_cut_, std::nullopt); }
 
 }  // namespace cinemesh

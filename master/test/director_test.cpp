@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace cinemesh {
 namespace {
@@ -77,7 +77,8 @@ TEST(Director, APinnedCameraStaysLivePastTheLongestShotUntilReleased) {
   ASSERT_GE(cuts.size(), 3U);
   EXPECT_EQ(cuts[0].camera, 0);
   EXPECT_NEAR(cuts[0].end_s, 1.1, 1e-9) << "the pin cut the first shot short";
-  EXPECT_TRUE(cuts[0].forced);
+  EXPECT_TRUE(cuts[0].forced());
+  EXPECT_EQ(cuts[0].ended_by, CutReason::Pinned);
   EXPECT_FALSE(cuts[0].pinned);
   EXPECT_EQ(cuts[1].camera, 1);
   EXPECT_TRUE(cuts[1].pinned);
@@ -100,9 +101,10 @@ TEST(Director, LosingTheActorForcesACutAtOnce) {
   ASSERT_GE(cuts.size(), 2U);
   EXPECT_EQ(cuts[0].camera, 0);
   EXPECT_NEAR(cuts[0].end_s, 1.5, 1e-9);
-  EXPECT_TRUE(cuts[0].forced);
+  EXPECT_TRUE(cuts[0].forced());
+  EXPECT_EQ(cuts[0].ended_by, CutReason::LostActor);
   EXPECT_EQ(cuts[1].camera, 1);
-  EXPECT_FALSE(cuts[1].forced);
+  EXPECT_FALSE(cuts[1].forced());
 }
 
 TEST(Director, StaysOnTheOnlyCameraThatSeesTheActor) {
@@ -147,6 +149,59 @@ TEST(Director, RefusesImpossibleRules) {
   EXPECT_THROW(Director(DirectorConfig{3.0, 8.0, 0.0, 2.0}), std::invalid_argument);
   Director director;
   EXPECT_THROW(director.update(0.0, {{-1, 0.5, true}}), std::invalid_argument);
+}
+
+TEST(Director, EveryShotSaysWhyItEnded) {
+  Director director;  // shots of 3-8 s
+  // Camera 0 is best until 10 s, then camera 1 is; camera 2 sees her, best, from 15 s to 20 s.
+  const auto cuts = direct(director, 40.0, [](double t) {
+    const bool third = t >= 15.0 && t < 20.0;
+    return std::vector<CameraView>{{0, t < 10.0 ? 0.9 : 0.1, true}, {1, t < 10.0 ? 0.1 : 0.5, true}, {2, third ? 1.0 : 0.0, third}};
+  });
+  ASSERT_GE(cuts.size(), 3U);
+  for (const Cut& c : cuts) {
+    EXPECT_NE(c.ended_by, CutReason::None) << "a shot at " << c.start_s << " s";
+    EXPECT_TRUE(c.forced() || c.end_s - c.start_s <= 8.0 + 1e-9 || &c == &cuts.back());
+  }
+  EXPECT_EQ(cuts.back().ended_by, CutReason::End);
+  const bool lost = std::any_of(cuts.begin(), cuts.end(), [](const Cut& c) { return c.ended_by == CutReason::LostActor; });
+  const bool longest = std::any_of(cuts.begin(), cuts.end(), [](const Cut& c) { return c.ended_by == CutReason::LongestShot; });
+  EXPECT_TRUE(lost) << "camera 2 lost her while live";
+  EXPECT_TRUE(longest) << "camera 0 was best for 10 s";
+  for (int k = 0; k <= static_cast<int>(CutReason::End); ++k) {
+    ASSERT_TRUE(cut_reason(k).has_value());
+    EXPECT_EQ(static_cast<int>(*cut_reason(k)), k);
+  }
+  EXPECT_FALSE(cut_reason(6).has_value());
+  EXPECT_FALSE(cut_reason(-1).has_value());
+  EXPECT_STREQ(to_string(CutReason::LongestShot), "longest-shot");
+}
+
+TEST(Director, TellsEachCutOnceAsItHappens) {
+  Director director;
+  EXPECT_FALSE(director.update(0.0, {{0, 0.9, false}}).has_value());
+  EXPECT_FALSE(director.take_cut().has_value()) << "no camera sees her: no cut";
+  director.update(0.1, {{0, 0.9, true}, {1, 0.5, true}});
+  std::optional<CutEvent> first = director.take_cut();
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->camera, 0);
+  EXPECT_DOUBLE_EQ(first->t, 0.1);
+  EXPECT_DOUBLE_EQ(first->score, 0.9);
+  EXPECT_EQ(first->ended_by, CutReason::None);
+  EXPECT_FALSE(director.take_cut().has_value()) << "told once";
+  director.update(0.2, {{0, 0.9, true}, {1, 0.5, true}});
+  EXPECT_FALSE(director.take_cut().has_value()) << "no cut on this update";
+  director.update(0.3, {{0, 0.8, false}, {1, 0.5, true}});
+  const std::optional<CutEvent> lost = director.take_cut();
+  ASSERT_TRUE(lost.has_value());
+  EXPECT_EQ(lost->camera, 1);
+  EXPECT_EQ(lost->ended_by, CutReason::LostActor);
+  EXPECT_NEAR(lost->ended_score, 0.9, 1e-9) << "the mean quality of camera 0's shot";
+  director.finish(1.0);
+  const std::optional<CutEvent> end = director.take_cut();
+  ASSERT_TRUE(end.has_value());
+  EXPECT_FALSE(end->camera.has_value()) << "the film is over";
+  EXPECT_EQ(end->ended_by, CutReason::End);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "cinemesh/onboard/failsafe.hpp"
 #include "cinemesh/onboard/flight_controller.hpp"
 #include "cinemesh/onboard/person_tracker.hpp"
+#include "cinemesh/onboard/shot_view.hpp"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
     const CameraFeed::SenderClock sender_clock = [&autopilot](std::uint32_t rtp_timestamp) {
       return autopilot.video_sender_wall_seconds(rtp_timestamp);
     };
-    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0};
+    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0, -1.0};
     std::uint64_t frames_seen = 0, frames_with_actor = 0;
     std::uint64_t datagrams_lost = 0;  // the Bebop's datagrams that never came (lock-step waits for the rest)
     // Received samples by counter (a few of each), and what the controller was last given.
@@ -388,7 +389,7 @@ int main(int argc, char** argv) {
           other_list.push_back(std::prev(older)->second);  // the barrier timed out: the newest before it
         }
       }
-      controller.set_others(std::move(other_list));
+      controller.set_others(other_list);
 
       const Telemetry telemetry = autopilot.telemetry();
       const std::optional<DroneEstimate> estimate = estimator.update(telemetry, t);
@@ -413,6 +414,12 @@ int main(int argc, char** argv) {
         sighting.wall_stamp = msg::wall_seconds();
         sighting.seen = found.has_value();
         sighting.ray = found.value_or(ActorRay{});
+        // The frame as a shot for the master's director, from this drone's own estimates.
+        ShotViewInputs shot{drone, t, model, pose, std::nullopt, controller.trajectory(), other_list, actor_forecast};
+        if (const std::optional<TrackedPerson> she = people.target(); found && she) shot.actor_seen = she->score;
+        const CameraView view = shot_view(shot);
+        sighting.quality = view.quality;
+        sighting.clear_ahead_s = std::isfinite(view.clear_ahead_s) ? view.clear_ahead_s : -1.0;
         ++frames_seen;
         frames_with_actor += found ? 1 : 0;
         if (t + 1e-9 >= next_camera_image) {
@@ -543,7 +550,8 @@ int main(int argc, char** argv) {
                                           .link_sent = static_cast<std::uint32_t>(autopilot.datagrams_sent()),
                                           .mission = 0,
                                           .forecast = 0,
-                                          .state = state_written};
+                                          .state = state_written,
+                                          .cut = 0};
       if (tick->simulated) done.write(last_answer);
       if (phase == MissionPhase::Done) break;
     }

@@ -103,7 +103,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const double now = in.ConsumeFloatingPointInRange<double>(0.0, 1.0e4);
   const msg::Limits limits;
   std::string why;
-  switch (in.ConsumeIntegralInRange<int>(0, 8)) {
+  switch (in.ConsumeIntegralInRange<int>(0, 9)) {
     case 0: {
       std::vector<std::vector<cinemesh_msg_Vector3>> storage(in.ConsumeIntegralInRange<std::size_t>(0, 20));
       std::vector<cinemesh_msg_DroneWaypoints> drones(storage.size());
@@ -172,8 +172,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.angular_height = any_double(in);
       m.confidence = any_double(in);
       m.wall_stamp = any_double(in);
+      m.quality = any_double(in);
+      m.clear_ahead_s = any_double(in);
       if (const auto observation = msg::accept(m, now, limits, why)) {
         check(!observation->seen || std::abs(observation->ray.direction.norm() - 1.0) < 1e-9);
+        check(observation->quality >= 0.0 && observation->quality <= 1.0 && std::isfinite(observation->clear_ahead_s));
         check(msg::accept(msg::to_message(*observation), now, limits, why).has_value());
       } else {
         check(!why.empty());
@@ -277,6 +280,27 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         check(fits(command->sender, m.sender));
         const auto back = msg::accept(msg::to_message(*command), why);
         check(back && same(*back, *command));
+      } else {
+        check(!why.empty());
+      }
+      break;
+    }
+    case 8: {
+      // A director's cut: any camera, reason, planner and scores.
+      cinemesh_msg_DirectorCut m{};
+      m.director = any_int(in, -1, 1);
+      m.planner = any_int(in, -1, 17);
+      m.counter = in.ConsumeIntegral<std::uint32_t>();
+      m.stamp = any_double(in);
+      m.camera = any_int(in, -2, 17);
+      m.score = any_double(in);
+      m.reason = any_int(in, -1, 7);
+      m.ended_score = any_double(in);
+      m.ended_pinned = in.ConsumeBool();
+      if (const auto cut = msg::accept(m, limits, why)) {
+        check(cut->camera >= -1 && cut->camera < limits.max_drones && cut->reason >= 0 && cut->reason <= msg::kLastCutReason);
+        const auto back = msg::accept(msg::to_message(*cut), limits, why);
+        check(back && back->camera == cut->camera && back->counter == cut->counter && back->reason == cut->reason);
       } else {
         check(!why.empty());
       }

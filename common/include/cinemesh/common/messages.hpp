@@ -48,6 +48,23 @@ struct ActorObservation {
   bool seen = false;
   ActorRay ray;               ///< Only when seen (its confidence the detection's).
   double wall_stamp = 0.0;
+  double quality = 0.0;        ///< That frame as a shot for the director, 0..1 (0: she is not in it).
+  double clear_ahead_s = -1.0; ///< How long no other drone is foreseen in the frame [s]; negative: none is.
+};
+
+/// The highest cut reason on the wire (master/director.hpp CutReason::End).
+inline constexpr int kLastCutReason = 5;
+
+/// The director's cut (see the IDL's DirectorCut): a new shot, ending the one before.
+struct DirectorCut {
+  int planner = 0;             ///< Who cut: 0 the master, 1 + i the standby planner on drone i.
+  std::uint32_t counter = 0;   ///< The writing tick + 1.
+  double stamp = 0.0;          ///< When the new shot starts.
+  int camera = -1;             ///< Live from the stamp; -1: the film is over.
+  double score = 0.0;          ///< The new shot's quality at the cut.
+  int reason = 0;              ///< Why the shot before ended (master/director.hpp CutReason; 0: none was).
+  double ended_score = 0.0;    ///< The shot before: its mean quality.
+  bool ended_pinned = false;   ///< The shot before: the operator kept it live.
 };
 
 struct Plan {
@@ -152,6 +169,9 @@ double wall_seconds();
 std::optional<DroneState> accept(const cinemesh_msg_DroneState& m, double now, const Limits& limits, std::string& why);
 std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, double now, const Limits& limits,
                                        std::string& why);
+/// A cut of a film with at most limits.max_drones cameras: camera -1..max_drones-1,
+/// scores in [0, 1], a reason 0..kLastCutReason, a planner 0..max_drones; of any age.
+std::optional<DirectorCut> accept(const cinemesh_msg_DirectorCut& m, const Limits& limits, std::string& why);
 std::optional<Plan> accept(const cinemesh_msg_Plan& m, double now, const Limits& limits, std::string& why);
 std::optional<TimedPoints> accept(const cinemesh_msg_ExpectedTrajectory& m, double now, const Limits& limits,
                                   std::string& why);
@@ -191,6 +211,7 @@ class Rejections {
 /// Outgoing samples: each holder owns the buffers its C struct points into.
 cinemesh_msg_DroneState to_message(const DroneState& value);
 cinemesh_msg_ActorObservation to_message(const ActorObservation& value);
+cinemesh_msg_DirectorCut to_message(const DirectorCut& value);
 cinemesh_msg_OperatorSettings to_message(const OperatorSettings& value);
 cinemesh_msg_PlannerSettings to_message(const PlannerSettings& value);
 cinemesh_msg_MissionCommand to_message(const MissionCommand& value);

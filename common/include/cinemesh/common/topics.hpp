@@ -121,7 +121,7 @@ struct Topics {
   /// state_qos and trajectory_qos are the topics'; a drone's writers add its partition,
   /// readers kEveryDronePartition.
   /// observation_qos is like state_qos (a drone's partition).
-  /// settings_qos is exclusive like plan_qos; camera_qos is a drone's, like state_qos.
+  /// settings_qos and cut_qos are exclusive like plan_qos; camera_qos is a drone's, like state_qos.
   /// tick_qos, actor_qos, plan_qos, cut_qos, operator_qos, settings_qos, mission_qos
   /// and command_qos are in the team's partition.
   Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos,

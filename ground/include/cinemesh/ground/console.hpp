@@ -37,7 +37,8 @@ class Console {
   void on_plan(const msg::Plan& plan);
   void on_forecast(const msg::TimedPoints& forecast);
   void on_trajectory(const msg::TimedPoints& trajectory);
-  void on_cut(int camera, double score, double stamp);
+  /// The director's cut; returns false for one already taken (a late joiner's copy).
+  bool on_cut(const msg::DirectorCut& cut);
   void on_settings(const msg::PlannerSettings& settings);
   void on_camera(msg::CameraImage image);
   void log(double wall, std::string level, std::string text);
@@ -75,6 +76,7 @@ class Console {
   std::optional<int> live_camera_;
   double live_score_ = 0.0, live_since_ = 0.0;
   std::uint64_t cuts_ = 0;
+  std::optional<std::pair<int, std::uint32_t>> last_cut_;  // planner, counter
   std::optional<msg::PlannerSettings> settings_;
   std::map<int, Camera> cameras_;
   std::deque<LogEntry> log_;

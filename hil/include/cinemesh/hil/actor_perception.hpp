@@ -25,6 +25,9 @@ class ActorPerception {
   /// Every camera's newest frame and pose at @p t: sightings, a fix, the tracker.
   void observe(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraPose>& poses);
   bool tracking() const { return fusion_.tracking(); }
+  /// Per camera: her visible share (its tracker's score) when its newest frame showed her,
+  /// else nullopt (what onboard/shot_view.hpp takes).
+  const std::vector<std::optional<double>>& seen() const { return seen_; }
   /// See ActorFusion::forecast.
   std::vector<ActorState> forecast(double t, double step, int count, const Vec3& fallback) const {
     return fusion_.forecast(t, step, count, fallback);
@@ -39,6 +42,7 @@ class ActorPerception {
   Vec3 call_sheet_;
   DetectorSpec detector_;
   std::vector<std::unique_ptr<PersonTracker>> people_;  // one per camera, made as cameras come
+  std::vector<std::optional<double>> seen_;
   ActorFusion fusion_;
   ForecastJudge judge_;
 };

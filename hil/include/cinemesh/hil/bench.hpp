@@ -84,7 +84,7 @@ struct BenchMetrics {
   std::vector<double> drone_occluded_pct;    ///< ... behind an obstacle ...
   std::vector<double> drone_sees_drone_pct;  ///< ... another drone in frame ...
   std::vector<double> drone_tracking_rms_m;  ///< ... and the tracking error.
-  /// The film the director cut from the rendered cameras (none without rendering).
+  /// The film as the stack's director cut it, judged on the rendered cameras (none without rendering).
   std::optional<FilmFigures> film;
 };
 
@@ -124,11 +124,9 @@ class Bench {
   /// Drone @p i's latest camera image (empty until its first frame).
   const cv::Mat& frame(int i) const { return frames_[static_cast<std::size_t>(i)]; }
   CameraPose camera_pose(int i) const;
-  /// The director's live camera and its quality, while the film runs (the shoot).
-  std::optional<std::pair<int, double>> live_camera() const;
-  /// The operator's pinned camera: the director keeps it live (nullopt: it chooses).
-  void pin_camera(std::optional<int> camera);
-  std::optional<int> pinned_camera() const { return pinned_camera_; }
+  /// The stack's director cut (on the bench's clock): the film follows it. One that comes
+  /// before the film starts (the shoot, this very tick) opens it; after its end, nothing.
+  void direct(const CutEvent& cut);
   /// Camera frames rendered so far (every camera's): a new frame set when it grows.
   std::uint64_t frames_rendered() const { return metrics_.frames; }
 
@@ -169,10 +167,8 @@ class Bench {
   double separation_sum_ = 0.0;
   std::uint64_t separation_samples_ = 0;
   std::vector<std::vector<std::string>> touching_;  ///< Current contacts per drone (a collision counts once).
-  /// Each camera's people, for the director's score of its frame (made at the shoot's start).
-  std::vector<std::unique_ptr<PersonTracker>> film_people_;
   std::unique_ptr<Film> film_;  ///< From the start of the shoot, when rendering.
-  std::optional<int> pinned_camera_;  ///< The operator's, for the film (set at any time).
+  std::optional<CutEvent> early_cut_;  ///< A cut that came before the film started.
   std::optional<FilmFigures> film_figures_;
   BenchMetrics metrics_;
 };

@@ -1,18 +1,19 @@
 #pragma once
 /// @file
-/// The film: the director (cinemesh_director) cuts the cameras' frames during the
-/// shoot into live_cut.mp4 (the live camera's frames with its id and the time),
-/// cameras.mp4 (every camera tiled, the live one framed in red), shots.png (one
-/// frame per shot) and cuts.csv (start_s,end_s,camera,score), and reports how
-/// often the live frame really showed the actor and another drone (ground truth).
+/// The film: the bench cuts the cameras' frames during the shoot as the stack's director
+/// (the master's, master/director.hpp) says, into live_cut.mp4 (the live camera's frames
+/// with its id and the time), cameras.mp4 (every camera tiled, the live one framed in
+/// red), shots.png (one frame per shot) and cuts.csv (start_s,end_s,camera,score,ended_by),
+/// and reports how often the live frame really showed the actor and another drone (ground
+/// truth). It decides nothing: the cuts are the stack's.
 
 #include "cinemesh/master/director.hpp"
-#include "cinemesh/onboard/person_tracker.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 namespace cinemesh::hil {
@@ -34,29 +35,22 @@ struct FilmFigures {
   int shots_off_length = 0;
 };
 
-/// A camera's view as the director scores it, from its frame alone: the actor as the
-/// camera's person tracker found her in it (@p actor: nullopt, or not found in this very
-/// frame, when not seen), the share of the image other drones cover, and the prior
-/// (0 seen from the front, 1 from behind: @p from_front is the cosine of the angle
-/// between her heading and the direction from her to the camera). A frame with a drone
-/// in it is clear for 0 s.
-CameraView view_from_frame(int camera, const cv::Mat& frame, const std::optional<TrackedPerson>& actor, double from_front);
-
 class Film {
  public:
-  /// A film of @p cameras cameras at @p frame_rate; the videos, sheet and csv go into
-  /// @p dir (empty: only the director's figures, nothing written).
-  Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig config = {});
+  /// A film of @p cameras cameras at @p frame_rate, judged against the shot lengths of
+  /// @p rules; the videos, sheet and csv go into @p dir (empty: only the figures).
+  Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig rules = {});
 
-  /// Every camera's frame at @p t (during the shoot), with its view and ground truth.
-  void add(double t, const std::vector<cv::Mat>& frames, const std::vector<CameraView>& views,
-           const std::vector<FrameTruth>& truth);
-  /// Ends the film at @p t: writes cuts.csv and shots.png, closes the videos.
+  /// The stack director's cut (on the bench's clock): throws std::invalid_argument for a
+  /// camera the film does not have.
+  void cut(const CutEvent& cut);
+  /// Every camera's frame at @p t (during the shoot), with its ground truth.
+  void add(double t, const std::vector<cv::Mat>& frames, const std::vector<FrameTruth>& truth);
+  /// Ends the film at @p t (a live shot the director had not ended, the run cut short,
+  /// ends here): writes cuts.csv and shots.png, closes the videos.
   FilmFigures finish(double t);
-  /// The operator's pinned camera (Director::pin).
-  void pin(std::optional<int> camera) { director_.pin(camera); }
-  /// The director's live camera and its quality now (nothing before the first cut).
-  std::optional<std::pair<int, double>> live() const;
+  /// The live camera (nothing before the first cut and after the last).
+  std::optional<int> live() const { return live_; }
 
  private:
   void write_sheet() const;
@@ -65,11 +59,12 @@ class Film {
   int cameras_;
   double frame_rate_;
   cv::Size frame_size_;
-  Director director_;
+  DirectorConfig rules_;
   cv::VideoWriter live_video_, tiled_video_;
   std::vector<cv::Mat> thumbnails_;  ///< The first frame of each shot.
   std::optional<int> live_;
-  double live_quality_ = 0.0;
+  double shot_start_ = 0.0, live_score_ = 0.0;
+  bool thumbnail_due_ = false;  ///< The live shot has no frame on the sheet yet.
   std::uint64_t live_frames_ = 0, live_actor_ = 0, live_other_drone_ = 0;
   std::vector<Cut> cuts_;
 };

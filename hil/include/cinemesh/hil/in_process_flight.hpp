@@ -23,7 +23,8 @@ struct FlightOptions {
   double control_period = 0.02; ///< The onboard tick [s] (50 Hz).
   bool realtime = false;        ///< Pace simulated time to the wall clock (demos); default lock-step, as fast as it goes.
   /// Plan on the actor as the cameras see her (detection, fusion, forecast: ActorPerception)
-  /// instead of her script; needs rendering.
+  /// instead of her script, and cut the film on what the cameras see (the director); needs
+  /// rendering. Without it there is no film.
   bool perception = false;
   BenchConfig bench;
   FlightControllerConfig onboard;

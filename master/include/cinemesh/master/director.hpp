@@ -31,14 +31,41 @@ struct CameraView {
 /// angle, 1 the worst). Zero when the actor is not seen.
 double shot_quality(double actor_visible, double other_drones, double prior_cost);
 
+/// Why a shot ended (the IDL's DirectorCut.reason carries the number).
+enum class CutReason {
+  None = 0,         ///< The film's first shot: nothing before it.
+  LostActor = 1,    ///< The live camera lost her: cut at once, however short the shot.
+  Better = 2,       ///< Another camera weighed more once the shot had its least length.
+  LongestShot = 3,  ///< The shot had run the director's longest.
+  Pinned = 4,       ///< The operator pinned another camera live.
+  End = 5,          ///< The shoot ended.
+};
+/// "first", "lost-actor", "better", "longest-shot", "pinned", "end".
+const char* to_string(CutReason reason);
+/// The reason numbered @p value on the wire; nullopt for a number that names none.
+std::optional<CutReason> cut_reason(int value);
+
 /// A shot of the film: [start_s, end_s) from camera, with its mean quality.
 struct Cut {
   double start_s = 0.0;
   double end_s = 0.0;
   int camera = 0;
   double score = 0.0;
-  bool forced = false;  ///< Ended early: the camera lost the actor, or the operator pinned another camera.
+  CutReason ended_by = CutReason::End;
   bool pinned = false;  ///< The operator kept this camera live: no shot-length rule held.
+  /// Ended early: the camera lost the actor, or the operator pinned another camera.
+  bool forced() const { return ended_by == CutReason::LostActor || ended_by == CutReason::Pinned; }
+};
+
+/// A cut as it happens: the new live camera from t (none: the film is over), and why the
+/// shot before it ended.
+struct CutEvent {
+  double t = 0.0;
+  std::optional<int> camera;
+  double score = 0.0;                    ///< The new shot's quality at the cut.
+  CutReason ended_by = CutReason::None;  ///< None: there was no shot before.
+  double ended_score = 0.0;              ///< The shot before: its mean quality.
+  bool ended_pinned = false;             ///< The shot before: the operator kept it live.
 };
 
 class Director {
@@ -58,6 +85,8 @@ class Director {
   const DirectorConfig& config() const { return config_; }
   /// Closes the last shot at @p t and returns every shot.
   std::vector<Cut> finish(double t);
+  /// The cut the last update() or finish() made, once (nullopt: it made none).
+  std::optional<CutEvent> take_cut();
   /// The shots so far (the live one not included).
   const std::vector<Cut>& cuts() const { return cuts_; }
 
@@ -65,7 +94,7 @@ class Director {
   /// The camera's score as the director weighs it now: its quality times its multiplier,
   /// and a fraction of that when a drone will spoil it before a shot's least length.
   double weighted(const CameraView& view) const;
-  void cut_to(double t, const CameraView& view, bool forced);
+  void cut_to(double t, const CameraView& view, CutReason why);
   /// Adds the live camera's quality at this update to the shot's mean.
   void sample_live(const std::vector<CameraView>& views);
 
@@ -77,6 +106,7 @@ class Director {
   double shot_start_ = 0.0, last_t_ = 0.0, quality_sum_ = 0.0;
   int quality_samples_ = 0;
   std::vector<Cut> cuts_;
+  std::optional<CutEvent> new_cut_;
 };
 
 }  // namespace cinemesh

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// A drone's own camera as a shot for the director (master/director.hpp), from what the
+/// drone itself knows: whether its person tracker found her in the newest frame, where
+/// its own estimate puts the camera, the other drones' expected trajectories and the
+/// master's forecast of her. Nothing of the bench's truth: a drone on a field can tell it.
+
+#include "cinemesh/common/camera.hpp"
+#include "cinemesh/master/director.hpp"
+#include "cinemesh/onboard/tracker.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace cinemesh {
+
+/// How far ahead a camera is foreseen to stay clear of the other drones [s], and the step.
+inline constexpr double kForeseenClearS = 4.0;
+inline constexpr double kForeseenStepS = 0.25;
+
+/// What one drone knows of its camera's frame at time t.
+struct ShotViewInputs {
+  int camera = 0;              ///< The drone's id.
+  double t = 0.0;              ///< When the frame arrived [s].
+  CameraModel model;           ///< The frame's size and the lens.
+  CameraPose pose;             ///< Where its own estimate has the camera, looking where the gimbal was told to.
+  /// Her visible share (0..1: the tracker's score) when the tracker found her in this very
+  /// frame; nullopt when it did not.
+  std::optional<double> actor_seen;
+  /// This drone's planned trajectory (empty: it stays where it is).
+  Trajectory own;
+  std::vector<Trajectory> others;  ///< The other airborne drones' expected trajectories.
+  std::optional<Trajectory> actor;  ///< The forecast of her middle (none: she is not known yet).
+  double drone_radius = 0.25;      ///< A Bebop 2 fits in this sphere [m].
+  double visible_range = 40.0;     ///< A drone farther than this is a speck, not "in frame" [m].
+};
+
+/// The share of the frame the other drones cover (their spheres' projected discs) at the
+/// frame's time, each within visible_range and in the frame.
+double other_drones_share(const ShotViewInputs& in);
+
+/// How long no other drone is foreseen in the frame [s]: everyone flying on along their
+/// trajectories and this camera turning to keep her in the middle; 0 when one is in it
+/// now, infinity when none enters within kForeseenClearS.
+double foreseen_clear_s(const ShotViewInputs& in);
+
+/// The camera's view as the director weighs it: shot_quality of her visible share, the
+/// other drones' share and the prior (0 seen from her front, 1 from behind; her heading
+/// from the forecast's motion, half when she stands), and foreseen_clear_s.
+CameraView shot_view(const ShotViewInputs& in);
+
+}  // namespace cinemesh

@@ -1,0 +1,68 @@
+#include "cinemesh/onboard/shot_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace cinemesh {
+namespace {
+
+/// Where this drone's camera is at @p t: on its trajectory (or where it is now).
+Vec3 camera_at(const ShotViewInputs& in, double t) { return in.own.empty() ? in.pose.position : in.own.position(t); }
+
+/// Whether drone @p other_at is in a frame from @p pose, near enough to count.
+bool in_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& other_at) {
+  return (other_at - pose.position).norm() <= in.visible_range && in_view(in.model, pose, other_at);
+}
+
+}  // namespace
+
+double other_drones_share(const ShotViewInputs& in) {
+  double share = 0.0;
+  const double frame = static_cast<double>(in.model.width) * static_cast<double>(in.model.height);
+  for (const Trajectory& other : in.others) {
+    if (other.empty()) continue;
+    const Vec3 at = other.position(in.t);
+    if (!in_frame(in, in.pose, at)) continue;
+    const double distance = std::max((at - in.pose.position).norm(), in.model.near);
+    const double radius_px = std::sqrt(in.model.fx() * in.model.fy()) * in.drone_radius / distance;
+    share += std::numbers::pi * radius_px * radius_px / frame;
+  }
+  return std::min(share, 1.0);
+}
+
+double foreseen_clear_s(const ShotViewInputs& in) {
+  if (other_drones_share(in) > 0.0) return 0.0;
+  if (!in.actor) return std::numeric_limits<double>::infinity();  // no aim to foresee: only now counts
+  for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
+    const double when = in.t + ahead;
+    const CameraPose pose = aimed_at(camera_at(in, when), in.actor->position(when));
+    for (const Trajectory& other : in.others) {
+      if (!other.empty() && in_frame(in, pose, other.position(when))) return ahead;
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+CameraView shot_view(const ShotViewInputs& in) {
+  CameraView view;
+  view.camera = in.camera;
+  view.sees_actor = in.actor_seen.has_value();
+  // From her front: the cosine between her heading (where the forecast moves her) and the
+  // direction from her to the camera; a standing actor has no front to prefer.
+  double from_front = 0.0;
+  if (in.actor) {
+    const Vec3 motion = in.actor->velocity(in.t);
+    const Vec3 to_camera = in.pose.position - in.actor->position(in.t);
+    const double speed = motion.head<2>().norm(), distance = to_camera.head<2>().norm();
+    constexpr double kWalking = 0.2;  // [m/s]
+    if (speed >= kWalking && distance > 1e-6) from_front = motion.head<2>().dot(to_camera.head<2>()) / (speed * distance);
+  }
+  const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
+  view.quality = shot_quality(in.actor_seen.value_or(0.0), other_drones_share(in), prior_cost);
+  view.clear_ahead_s = foreseen_clear_s(in);
+  return view;
+}
+
+}  // namespace cinemesh

@@ -1,0 +1,76 @@
+// A drone's view of its own frame, as it sends it to the director: her, the angle, the
+// other drones in the frame now and those foreseen to fly into it.
+
+#include "cinemesh/onboard/shot_view.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace cinemesh {
+namespace {
+
+/// A camera 8 m east of her, looking at her; she walks east (towards it) at 1 m/s.
+ShotViewInputs facing_her() {
+  ShotViewInputs in;
+  in.camera = 2;
+  in.t = 10.0;
+  const Vec3 her(0, 0, 0.9);
+  in.pose = aimed_at(Vec3(8, 0, 2), her);
+  in.own = Trajectory(10.0, 1.0, {Vec3(8, 0, 2)});
+  in.actor = Trajectory(10.0, 1.0, {her, her + Vec3(1, 0, 0), her + Vec3(2, 0, 0), her + Vec3(3, 0, 0), her + Vec3(4, 0, 0)});
+  in.actor_seen = 0.9;
+  return in;
+}
+
+TEST(ShotView, HerFromTheFrontScoresBestAndUnseenScoresNothing) {
+  const ShotViewInputs front = facing_her();
+  const CameraView view = shot_view(front);
+  EXPECT_EQ(view.camera, 2);
+  EXPECT_TRUE(view.sees_actor);
+  EXPECT_NEAR(view.quality, 0.9, 1e-9) << "seen from her front, no drone in the frame";
+  EXPECT_TRUE(std::isinf(view.clear_ahead_s));
+  ShotViewInputs behind = front;
+  behind.actor = Trajectory(10.0, 1.0, {Vec3(0, 0, 0.9), Vec3(-1, 0, 0.9)});  // walking away from the camera
+  EXPECT_NEAR(shot_view(behind).quality, 0.45, 1e-9) << "from behind: the prior halves it";
+  ShotViewInputs standing = front;
+  standing.actor = Trajectory(10.0, 1.0, {Vec3(0, 0, 0.9)});
+  EXPECT_NEAR(shot_view(standing).quality, 0.675, 1e-9) << "no front to prefer";
+  ShotViewInputs unseen = front;
+  unseen.actor_seen.reset();
+  EXPECT_FALSE(shot_view(unseen).sees_actor);
+  EXPECT_DOUBLE_EQ(shot_view(unseen).quality, 0.0);
+}
+
+TEST(ShotView, AnotherDroneInTheFrameSpoilsItNowAndItsNearnessCounts) {
+  ShotViewInputs in = facing_her();
+  in.others = {Trajectory(10.0, 1.0, {Vec3(3, 0.5, 1.5)})};  // between her and the camera
+  EXPECT_GT(other_drones_share(in), 0.0);
+  const CameraView spoilt = shot_view(in);
+  EXPECT_LT(spoilt.quality, 0.3 * 0.9) << "even a speck costs 70 %";
+  EXPECT_DOUBLE_EQ(spoilt.clear_ahead_s, 0.0);
+  ShotViewInputs nearer = in;
+  nearer.others = {Trajectory(10.0, 1.0, {Vec3(6, 0.3, 1.8)})};
+  EXPECT_GT(other_drones_share(nearer), other_drones_share(in)) << "nearer covers more";
+  ShotViewInputs behind_camera = in;
+  behind_camera.others = {Trajectory(10.0, 1.0, {Vec3(12, 0, 2)})};
+  EXPECT_DOUBLE_EQ(other_drones_share(behind_camera), 0.0) << "out of the frame";
+  ShotViewInputs far = in;
+  far.visible_range = 2.0;
+  EXPECT_DOUBLE_EQ(other_drones_share(far), 0.0) << "beyond the visible range: a speck";
+}
+
+TEST(ShotView, ForeseesADroneFlyingIntoTheFrame) {
+  ShotViewInputs in = facing_her();
+  // A drone 10 m to the side of her, flying across the frame's line at 5 m/s: in it after about 2 s.
+  in.others = {Trajectory(10.0, 1.0, {Vec3(3, 10, 1.5), Vec3(3, 5, 1.5), Vec3(3, 0, 1.5), Vec3(3, -5, 1.5)})};
+  EXPECT_DOUBLE_EQ(other_drones_share(in), 0.0) << "not in the frame now";
+  const double clear = foreseen_clear_s(in);
+  EXPECT_GT(clear, 0.5);
+  EXPECT_LE(clear, 2.0 + 1e-9);
+  in.others = {Trajectory(10.0, 1.0, {Vec3(-3, 10, 1.5), Vec3(-3, 20, 1.5)})};  // flying away behind her
+  EXPECT_TRUE(std::isinf(foreseen_clear_s(in)));
+}
+
+}  // namespace
+}  // namespace cinemesh
