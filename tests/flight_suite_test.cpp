@@ -102,6 +102,11 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_GE(m["shots"].get<int>(), 1);
   EXPECT_EQ(m["cuts_received"], m["shots"].get<int>() + 1) << "the film took every cut of the director, the end too";
   EXPECT_EQ(m["shots_off_length"], 0) << "every shot 3-8 s but the forced ones";
+  // A film with a rhythm (issue 25): shots held while they are good, not a metronome.
+  EXPECT_GE(m["shot_length_cv"].get<double>(), 0.25) << "shot lengths " << m["shot_lengths_s"];
+  int reasons = 0;
+  for (const auto& [reason, count] : m["cut_reasons"].items()) reasons += count.get<int>();
+  EXPECT_EQ(reasons, m["shots"].get<int>()) << "every shot ended for a reason";
   if (on_cameras) {
     EXPECT_EQ(m["actor_source"], "cameras");
     EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.3) << "while two or more cameras see her";

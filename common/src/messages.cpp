@@ -169,7 +169,11 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
     why = "quality " + std::to_string(m.quality) + " is not in [0, 1]";
     return std::nullopt;
   }
-  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, m.wall_stamp, m.quality, m.clear_ahead_s};
+  if (m.shot_type < -1 || m.shot_type > kLastShotType) {
+    why = "shot_type " + std::to_string(m.shot_type) + " is not in -1.." + std::to_string(kLastShotType);
+    return std::nullopt;
+  }
+  ActorObservation out{m.drone, m.stamp, m.frame_stamp, m.seen, {}, m.wall_stamp, m.quality, m.clear_ahead_s, m.shot_type};
   if (!m.seen) return out;
   if (!gate.point(m.origin, "origin") || !gate.point(m.direction, "direction") ||
       !gate.finite(m.angular_height, "angular_height") || !gate.finite(m.confidence, "confidence")) {
@@ -206,10 +210,12 @@ std::optional<DirectorCut> accept(const cinemesh_msg_DirectorCut& m, const Limit
     why = "camera " + std::to_string(m.camera) + " is not in -1.." + std::to_string(limits.max_drones - 1);
   } else if (m.score < 0.0 || m.score > 1.0 || m.ended_score < 0.0 || m.ended_score > 1.0) {
     why = "a score is not in [0, 1]";
+  } else if (m.shot_type < -1 || m.shot_type > kLastShotType) {
+    why = "shot_type " + std::to_string(m.shot_type) + " is not in -1.." + std::to_string(kLastShotType);
   } else if (m.reason < 0 || m.reason > kLastCutReason) {
     why = "reason " + std::to_string(m.reason) + " is not in 0.." + std::to_string(kLastCutReason);
   } else {
-    return DirectorCut{m.planner, m.counter, m.stamp, m.camera, m.score, m.reason, m.ended_score, m.ended_pinned};
+    return DirectorCut{m.planner, m.counter, m.stamp, m.camera, m.score, m.shot_type, m.reason, m.ended_score, m.ended_pinned};
   }
   return std::nullopt;
 }
@@ -502,11 +508,11 @@ cinemesh_msg_CameraImage to_message(const CameraImage& v) {
 
 cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {
   return {v.drone, v.stamp, v.frame_stamp, v.seen, vec(v.ray.origin), vec(v.ray.direction), v.ray.angular_height,
-          v.ray.confidence, v.wall_stamp, v.quality, v.clear_ahead_s};
+          v.ray.confidence, v.wall_stamp, v.quality, v.clear_ahead_s, v.shot_type};
 }
 
 cinemesh_msg_DirectorCut to_message(const DirectorCut& v) {
-  return {0, v.planner, v.counter, v.stamp, v.camera, v.score, v.reason, v.ended_score, v.ended_pinned};
+  return {0, v.planner, v.counter, v.stamp, v.camera, v.score, v.shot_type, v.reason, v.ended_score, v.ended_pinned};
 }
 
 PlanMessage::PlanMessage(const Plan& plan) {

@@ -493,6 +493,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     if (director.max_shot_s < director.min_shot_s) d.fail("max_shot_s", "must be at least min_shot_s");
     director.decay_s = d.number("decay_s", director.decay_s, 0.1, 600.0);
     director.recovery_s = d.number("recovery_s", director.recovery_s, 0.1, 600.0);
+    director.clearly_better = d.number("clearly_better", director.clearly_better, 0.0, 10.0);
+    director.degraded = d.number("degraded", director.degraded, 0.0, 1.0);
     d.reject_unknown_keys();
   }
   {

@@ -79,7 +79,7 @@ TEST_F(DdsTest, AScreenThatJoinsLateGetsTheMastersCutsOnly) {
   const Writer<cinemesh_msg_DirectorCut> master_cuts(master.participant, master.cut, strong);
   const Writer<cinemesh_msg_DirectorCut> standby_cuts(standby.participant, standby.cut, weak);
   const auto cut = [](int planner, std::uint32_t counter, double stamp, int camera) {
-    return msg::to_message(msg::DirectorCut{planner, counter, stamp, camera, 0.6, 2, 0.5, false});
+    return msg::to_message(msg::DirectorCut{planner, counter, stamp, camera, 0.6, 4, 3, 0.5, false});
   };
   master_cuts.write(cut(0, 150, 3.0, 1));
   standby_cuts.write(cut(1, 151, 3.02, 0));

@@ -197,6 +197,10 @@ TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   EXPECT_TRUE(rejected(bad));
   EXPECT_NE(why.find("quality"), std::string::npos);
   bad = seen;
+  bad.shot_type = -2;
+  EXPECT_TRUE(rejected(bad));
+  EXPECT_NE(why.find("shot_type"), std::string::npos);
+  bad = seen;
   bad.clear_ahead_s = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(rejected(bad)) << "none foreseen travels as a negative number, never as infinity";
   bad = seen;
@@ -224,7 +228,7 @@ TEST(Messages, RejectionsAreCountedByTopicAndReason) {
 }
 
 TEST(Messages, DirectorCutsAreCheckedBeforeTheyAreShown) {
-  const DirectorCut cut{1, 42, kNow - 30.0, 2, 0.7, 3, 0.55, true};
+  const DirectorCut cut{1, 42, kNow - 30.0, 2, 0.7, 5, 3, 0.55, true};
   std::string why;
   const auto back = accept(to_message(cut), kLimits, why);
   ASSERT_TRUE(back) << why << ": a cut of any age (a console that joins late is given it)";
@@ -253,6 +257,9 @@ TEST(Messages, DirectorCutsAreCheckedBeforeTheyAreShown) {
   bad = cut;
   bad.ended_score = -0.1;
   EXPECT_TRUE(refused(bad, "score"));
+  bad = cut;
+  bad.shot_type = kLastShotType + 1;
+  EXPECT_TRUE(refused(bad, "shot_type"));
   bad = cut;
   bad.planner = 17;
   EXPECT_TRUE(refused(bad, "planner"));

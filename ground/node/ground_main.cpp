@@ -354,7 +354,9 @@ int main(int argc, char** argv) {
         if (!console.on_cut(*cut)) return;
         const std::optional<CutReason> reason = cut_reason(cut->reason);
         const std::string ended = reason && *reason != CutReason::None ? fmt::format(" ({})", to_string(*reason)) : "";
-        log("info", cut->camera >= 0 ? fmt::format("{} cut to camera {}{}", msg::planner_name(cut->planner), cut->camera, ended)
+        const std::optional<ShotType> type = shot_type(cut->shot_type);
+        log("info", cut->camera >= 0 ? fmt::format("{} cut to camera {}, {}{}", msg::planner_name(cut->planner), cut->camera,
+                                                   type ? to_string(*type) : "unknown", ended)
                                      : fmt::format("{}: the film is over", msg::planner_name(cut->planner)));
       });
       settings.take_from([&](const cinemesh_msg_PlannerSettings& m, dds_instance_handle_t writer) {

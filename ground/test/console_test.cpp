@@ -40,8 +40,8 @@ TEST(Console, StateShowsTheNewestSamples) {
   plan.settings_version = 3;
   plan.drones[1] = {Vec3(5, 5, 3), Vec3(6, 5, 3)};
   console.on_plan(plan);
-  EXPECT_TRUE(console.on_cut({0, 550, 11.0, 1, 0.8, 2, 0.6, false}));
-  EXPECT_FALSE(console.on_cut({0, 550, 11.0, 1, 0.8, 2, 0.6, false})) << "the same cut again";
+  EXPECT_TRUE(console.on_cut({0, 550, 11.0, 1, 0.8, 5, 3, 0.6, false}));
+  EXPECT_FALSE(console.on_cut({0, 550, 11.0, 1, 0.8, 5, 3, 0.6, false})) << "the same cut again";
   console.on_camera({1, 12.4, {0xFF, 0xD8, 0xFF, 0xD9}});
   const nlohmann::json state = console.state(0.0);
   EXPECT_EQ(state["phase"], "shoot");

@@ -413,7 +413,7 @@ int main(int argc, char** argv) {
       // first cut opens the film, its last closes it).
       for (const auto& [counter, c] : pending_cuts) {
         const std::optional<int> camera = c.camera >= 0 ? std::optional<int>(c.camera) : std::nullopt;
-        bench.direct(CutEvent{c.stamp - stack_offset, camera, c.score, cut_reason(c.reason).value_or(CutReason::None),
+        bench.direct(CutEvent{c.stamp - stack_offset, camera, c.score, shot_type(c.shot_type), cut_reason(c.reason).value_or(CutReason::None),
                               c.ended_score, c.ended_pinned});
         filmed_cut = counter;
         ++cuts_received;

@@ -77,7 +77,24 @@ nlohmann::json to_json(const BenchMetrics& m) {
           {"live_actor_visible_pct", m.film ? nlohmann::json(m.film->live_actor_visible_pct) : nlohmann::json()},
           {"live_other_drone_pct", m.film ? nlohmann::json(m.film->live_other_drone_pct) : nlohmann::json()},
           {"forced_cuts", m.film ? nlohmann::json(m.film->forced_cuts) : nlohmann::json()},
-          {"shots_off_length", m.film ? nlohmann::json(m.film->shots_off_length) : nlohmann::json()}};
+          {"shots_off_length", m.film ? nlohmann::json(m.film->shots_off_length) : nlohmann::json()},
+          {"shot_lengths_s", m.film ? [&] {
+             nlohmann::json lengths = nlohmann::json::array();
+             for (const Cut& c : m.film->cuts) lengths.push_back(std::round(100.0 * (c.end_s - c.start_s)) / 100.0);
+             return lengths;
+           }() : nlohmann::json()},
+          {"shot_length_cv", m.film ? nlohmann::json(m.film->shot_length_cv) : nlohmann::json()},
+          {"shot_types_per_minute", m.film ? nlohmann::json(m.film->shot_types_per_minute) : nlohmann::json()},
+          {"shot_types", m.film ? [&] {
+             nlohmann::json types = nlohmann::json::array();
+             for (const Cut& c : m.film->cuts) types.push_back(c.type ? to_string(*c.type) : "unknown");
+             return types;
+           }() : nlohmann::json()},
+          {"cut_reasons", m.film ? [&] {
+             nlohmann::json reasons = nlohmann::json::object();
+             for (const Cut& c : m.film->cuts) reasons[to_string(c.ended_by)] = reasons.value(to_string(c.ended_by), 0) + 1;
+             return reasons;
+           }() : nlohmann::json()}};
 }
 
 Bench::Bench(const Scenario& scenario, std::vector<std::unique_ptr<Airframe>> airframes, BenchConfig config)

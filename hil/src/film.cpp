@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 namespace cinemesh::hil {
@@ -34,6 +35,28 @@ cv::VideoWriter open_video(const std::filesystem::path& file, double rate, cv::S
   return video;
 }
 
+/// FilmFigures::shot_types_per_minute of @p shots.
+double types_per_minute(const std::vector<Cut>& shots) {
+  if (shots.empty()) return 0.0;
+  constexpr double kMinute = 60.0;
+  const auto types_in = [&](double from, double to) {
+    std::set<int> types;
+    for (const Cut& c : shots) {
+      if (c.type && c.end_s > from + 1e-9 && c.start_s < to - 1e-9) types.insert(c.type->code());
+    }
+    return static_cast<double>(types.size());
+  };
+  const double end = shots.back().end_s;
+  double sum = 0.0;
+  int minutes = 0;
+  for (const Cut& c : shots) {
+    if (c.start_s + kMinute > end + 1e-9) break;
+    sum += types_in(c.start_s, c.start_s + kMinute);
+    ++minutes;
+  }
+  return minutes > 0 ? sum / minutes : types_in(shots.front().start_s, end);
+}
+
 }  // namespace
 
 Film::Film(std::filesystem::path dir, int cameras, double frame_rate, cv::Size frame_size, DirectorConfig rules)
@@ -45,10 +68,11 @@ void Film::cut(const CutEvent& cut) {
   if (cut.camera && (*cut.camera < 0 || *cut.camera >= cameras_)) {
     throw std::invalid_argument(fmt::format("Film::cut: camera {} of {}", *cut.camera, cameras_));
   }
-  if (live_) cuts_.push_back({shot_start_, cut.t, *live_, cut.ended_score, cut.ended_by, cut.ended_pinned});
+  if (live_) cuts_.push_back({shot_start_, cut.t, *live_, cut.ended_score, cut.ended_by, cut.ended_pinned, live_type_});
   live_ = cut.camera;
   shot_start_ = cut.t;
   live_score_ = cut.score;
+  live_type_ = cut.type;
   thumbnail_due_ = live_.has_value();
 }
 
@@ -100,12 +124,13 @@ void Film::write_sheet() const {
 }
 
 FilmFigures Film::finish(double t) {
-  if (live_) cut({t, std::nullopt, 0.0, CutReason::End, live_score_, false});
+  if (live_) cut({t, std::nullopt, 0.0, std::nullopt, CutReason::End, live_score_, false});
   if (!dir_.empty()) {
     std::ofstream csv(dir_ / "cuts.csv");
-    csv << "start_s,end_s,camera,score,ended_by\n";
+    csv << "start_s,end_s,camera,score,ended_by,shot_type\n";
     for (const Cut& c : cuts_) {
-      csv << fmt::format("{:.2f},{:.2f},{},{:.3f},{}\n", c.start_s, c.end_s, c.camera, c.score, to_string(c.ended_by));
+      csv << fmt::format("{:.2f},{:.2f},{},{:.3f},{},{}\n", c.start_s, c.end_s, c.camera, c.score, to_string(c.ended_by),
+                         c.type ? to_string(*c.type) : "unknown");
     }
     write_sheet();
   }
@@ -119,6 +144,18 @@ FilmFigures Film::finish(double t) {
     const double length = c.end_s - c.start_s;
     if (length < rules_.min_shot_s - 1e-6 || length > rules_.max_shot_s + 1e-6) ++figures.shots_off_length;
   }
+  if (cuts_.size() >= 3) {
+    double sum = 0.0, squares = 0.0;
+    const auto judged = static_cast<double>(cuts_.size() - 1);
+    for (std::size_t s = 0; s + 1 < cuts_.size(); ++s) {
+      const double length = cuts_[s].end_s - cuts_[s].start_s;
+      sum += length;
+      squares += length * length;
+    }
+    const double mean = sum / judged;
+    figures.shot_length_cv = mean > 0.0 ? std::sqrt(std::max(0.0, squares / judged - mean * mean)) / mean : 0.0;
+  }
+  figures.shot_types_per_minute = types_per_minute(cuts_);
   return figures;
 }
 

@@ -172,7 +172,7 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
         for (int i = 0; i < n; ++i) {
           const auto k = static_cast<std::size_t>(i);
           ShotViewInputs shot{i, t, options.bench.camera, poses[k], k < perception->seen().size() ? perception->seen()[k] : std::nullopt,
-                              controllers[k]->trajectory(), trajectories_but(i), her};
+                              controllers[k]->trajectory(), trajectories_but(i), her, std::nullopt, scenario.actor.height};
           views.push_back(shot_view(shot));
         }
         director->update(t, views);

@@ -478,7 +478,8 @@ int main(int argc, char** argv) {
             const msg::ActorObservation* o = lost.count(i) != 0 ? nullptr : sighting_before(i);
             if (o == nullptr || o->frame_stamp < 0.0) continue;
             views.push_back({i, o->quality, o->seen,
-                             o->clear_ahead_s < 0.0 ? std::numeric_limits<double>::infinity() : o->clear_ahead_s});
+                             o->clear_ahead_s < 0.0 ? std::numeric_limits<double>::infinity() : o->clear_ahead_s,
+                             shot_type(o->shot_type)});
           }
           director->update(tick->time, views);
         } else {
@@ -487,10 +488,12 @@ int main(int argc, char** argv) {
         if (const std::optional<CutEvent> cut = director->take_cut()) {
           cut_counter = static_cast<std::uint32_t>(tick->tick + 1);
           cut_writer.write(msg::to_message(msg::DirectorCut{planner_id, cut_counter, cut->t, cut->camera.value_or(-1), cut->score,
+                                                            cut->type ? cut->type->code() : -1,
                                                             static_cast<int>(cut->ended_by), cut->ended_score,
                                                             cut->ended_pinned}));
           spdlog::info("{}: t {:.2f} s: {}{}", name, tick->time,
-                       cut->camera ? fmt::format("cut to camera {}", *cut->camera) : std::string("the film is over"),
+                       cut->camera ? fmt::format("cut to camera {}, {}", *cut->camera, cut->type ? to_string(*cut->type) : "unknown")
+                                   : std::string("the film is over"),
                        cut->ended_by != CutReason::None ? fmt::format(" ({})", to_string(cut->ended_by)) : std::string());
         }
         if (!directing) director.reset();

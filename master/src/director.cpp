@@ -21,12 +21,24 @@ const char* to_string(CutReason reason) {
   switch (reason) {
     case CutReason::None: return "first";
     case CutReason::LostActor: return "lost-actor";
+    case CutReason::Degraded: return "degraded";
     case CutReason::Better: return "better";
     case CutReason::LongestShot: return "longest-shot";
     case CutReason::Pinned: return "pinned";
     case CutReason::End: return "end";
   }
   return "?";
+}
+
+std::optional<ShotType> shot_type(int code) {
+  if (code < 0 || code >= kShotTypeCount) return std::nullopt;
+  return ShotType{static_cast<ShotDistance>(code / 4), static_cast<ShotAngle>(code % 4)};
+}
+
+std::string to_string(ShotType type) {
+  static constexpr const char* kDistances[] = {"close", "medium", "wide"};
+  static constexpr const char* kAngles[] = {"front", "side", "back", "high"};
+  return std::string(kDistances[static_cast<int>(type.distance)]) + "-" + kAngles[static_cast<int>(type.angle)];
 }
 
 std::optional<CutReason> cut_reason(int value) {
@@ -36,8 +48,9 @@ std::optional<CutReason> cut_reason(int value) {
 
 Director::Director(DirectorConfig config) : config_(config) {
   if (!(config_.min_shot_s > 0.0 && config_.min_shot_s <= config_.max_shot_s) || !(config_.decay_s > 0.0) ||
-      !(config_.recovery_s > 0.0)) {
-    throw std::invalid_argument("Director: 0 < min_shot_s <= max_shot_s and positive time constants expected");
+      !(config_.recovery_s > 0.0) || !(config_.clearly_better >= 0.0) || !(config_.degraded >= 0.0 && config_.degraded <= 1.0)) {
+    throw std::invalid_argument(
+        "Director: 0 < min_shot_s <= max_shot_s, positive time constants, clearly_better >= 0 and degraded in [0, 1] expected");
   }
 }
 
@@ -51,10 +64,10 @@ double Director::weighted(const CameraView& view) const {
 }
 
 void Director::cut_to(double t, const CameraView& view, CutReason why) {
-  new_cut_ = CutEvent{t, view.camera, view.quality, CutReason::None, 0.0, false};
+  new_cut_ = CutEvent{t, view.camera, view.quality, view.type, CutReason::None, 0.0, false};
   if (live_) {
     cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, why,
-                     live_pinned_});
+                     live_pinned_, shot_type_});
     new_cut_->ended_by = why;
     new_cut_->ended_score = cuts_.back().score;
     new_cut_->ended_pinned = live_pinned_;
@@ -64,6 +77,8 @@ void Director::cut_to(double t, const CameraView& view, CutReason why) {
   shot_start_ = t;
   quality_sum_ = 0.0;
   quality_samples_ = 0;
+  shot_best_ = 0.0;
+  shot_type_ = view.type;
 }
 
 std::optional<int> Director::update(double t, const std::vector<CameraView>& views) {
@@ -104,8 +119,13 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
     if (best_other != nullptr) cut_to(t, *best_other, CutReason::LostActor);  // cut now, however short the shot
   } else if (best_other != nullptr && shot + 1e-9 >= config_.max_shot_s) {
     cut_to(t, *best_other, CutReason::LongestShot);
-  } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s && weighted(*best_other) > weighted(*live)) {
-    cut_to(t, *best_other, CutReason::Better);
+  } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s) {
+    const double other = weighted(*best_other), now = weighted(*live);
+    if (live->quality < config_.degraded * std::max(shot_best_, live->quality) && other > now) {
+      cut_to(t, *best_other, CutReason::Degraded);
+    } else if (other > (1.0 + config_.clearly_better) * now) {
+      cut_to(t, *best_other, CutReason::Better);
+    }
   }
   sample_live(views);
   return live_;
@@ -116,6 +136,7 @@ void Director::sample_live(const std::vector<CameraView>& views) {
     if (live_ && v.camera == *live_) {
       quality_sum_ += v.quality;
       ++quality_samples_;
+      shot_best_ = std::max(shot_best_, v.quality);
     }
   }
 }
@@ -123,8 +144,8 @@ void Director::sample_live(const std::vector<CameraView>& views) {
 std::vector<Cut> Director::finish(double t) {
   if (live_) {
     cuts_.push_back({shot_start_, t, *live_, quality_samples_ > 0 ? quality_sum_ / quality_samples_ : 0.0, CutReason::End,
-                     live_pinned_});
-    new_cut_ = CutEvent{t, std::nullopt, 0.0, CutReason::End, cuts_.back().score, live_pinned_};
+                     live_pinned_, shot_type_});
+    new_cut_ = CutEvent{t, std::nullopt, 0.0, std::nullopt, CutReason::End, cuts_.back().score, live_pinned_};
     live_.reset();
   }
   return cuts_;

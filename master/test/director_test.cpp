@@ -119,8 +119,8 @@ TEST(Director, StaysOnTheOnlyCameraThatSeesTheActor) {
 }
 
 TEST(Director, TheLiveScoreDecaysExponentiallyUntilAnotherIsBetter) {
-  // Live 1.0 against 0.6: 1.0 * exp(-t / 10) falls below 0.6 at t = 10 ln(1 / 0.6) = 5.11 s.
-  Director director(DirectorConfig{3.0, 8.0, 10.0, 2.0});
+  // Live 1.0 against 0.6, any gain enough: 1.0 * exp(-t / 10) falls below 0.6 at t = 10 ln(1 / 0.6) = 5.11 s.
+  Director director(DirectorConfig{3.0, 8.0, 10.0, 2.0, 0.0, 0.5});
   const auto cuts = direct(director, 12.0, [](double) {
     return std::vector<CameraView>{{0, 1.0, true}, {1, 0.6, true}};
   });
@@ -172,7 +172,7 @@ TEST(Director, EveryShotSaysWhyItEnded) {
     ASSERT_TRUE(cut_reason(k).has_value());
     EXPECT_EQ(static_cast<int>(*cut_reason(k)), k);
   }
-  EXPECT_FALSE(cut_reason(6).has_value());
+  EXPECT_FALSE(cut_reason(7).has_value());
   EXPECT_FALSE(cut_reason(-1).has_value());
   EXPECT_STREQ(to_string(CutReason::LongestShot), "longest-shot");
 }
@@ -202,6 +202,44 @@ TEST(Director, TellsEachCutOnceAsItHappens) {
   ASSERT_TRUE(end.has_value());
   EXPECT_FALSE(end->camera.has_value()) << "the film is over";
   EXPECT_EQ(end->ended_by, CutReason::End);
+}
+
+TEST(Director, AShotThatStaysBestIsHeldPastTheMinimum) {
+  Director director;  // shots of 3-8 s, a live camera's weight decaying over 15 s
+  const auto cuts = direct(director, 30.0, [](double) { return std::vector<CameraView>{{0, 0.9, true}, {1, 0.7, true}}; });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_GT(cuts[0].end_s - cuts[0].start_s, 5.0) << "camera 1 is not clearly better: camera 0 holds";
+  EXPECT_NE(cuts[0].ended_by, CutReason::Degraded);
+  for (const Cut& c : cuts) EXPECT_LE(c.end_s - c.start_s, 8.0 + 1e-9);
+}
+
+TEST(Director, ADegradedShotIsCutAtOnceAfterTheMinimum) {
+  Director director;
+  // Camera 0's shot falls from 0.9 to 0.4 at 1 s; camera 1 holds 0.42: not clearly better
+  // than camera 0 now, but better than a shot that has lost half its worth.
+  const auto cuts = direct(director, 10.0, [](double t) {
+    return std::vector<CameraView>{{0, t < 1.0 ? 0.9 : 0.4, true}, {1, 0.42, true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 3.0, 1e-9) << "at the least length, not later";
+  EXPECT_EQ(cuts[0].ended_by, CutReason::Degraded);
+  EXPECT_FALSE(cuts[0].forced()) << "the rules held: a degraded shot is no forced cut";
+}
+
+TEST(Director, OnlyAClearlyBetterCameraEndsAGoodShotEarly) {
+  DirectorConfig rules;
+  rules.decay_s = 600.0;  // no decay: the scores alone
+  Director director(rules);
+  // Camera 1 is 40 % better than live camera 0 from 0.5 s: not enough; from 5 s 60 %: enough.
+  const auto cuts = direct(director, 12.0, [](double t) {
+    return std::vector<CameraView>{{0, 0.5, true}, {1, t < 0.5 ? 0.1 : (t < 5.0 ? 0.7 : 0.8), true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 5.0, 1e-9);
+  EXPECT_EQ(cuts[0].ended_by, CutReason::Better);
 }
 
 }  // namespace

@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     const CameraFeed::SenderClock sender_clock = [&autopilot](std::uint32_t rtp_timestamp) {
       return autopilot.video_sender_wall_seconds(rtp_timestamp);
     };
-    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0, -1.0};
+    msg::ActorObservation sighting{drone, 0.0, -1.0, false, {}, 0.0, 0.0, -1.0, -1};
     std::uint64_t frames_seen = 0, frames_with_actor = 0;
     std::uint64_t datagrams_lost = 0;  // the Bebop's datagrams that never came (lock-step waits for the rest)
     // Received samples by counter (a few of each), and what the controller was last given.
@@ -181,6 +181,8 @@ int main(int argc, char** argv) {
     // first PCMD flown on a replan that used it.
     std::vector<double> plan_age_ms, obs_to_pcmd_ms;
     std::map<std::uint32_t, double> forecast_observed;  // wall stamp by forecast counter
+    std::map<std::uint32_t, double> forecast_heading;   // her heading by forecast counter (kept while she stands)
+    std::optional<double> actor_heading;                // the applied forecast's
     double observation_in_flight = 0.0;  // wall stamp of the newest applied forecast's observation; 0: none
     const auto remember = [](auto& history_by_counter, std::uint32_t counter, auto value) {
       history_by_counter.insert_or_assign(counter, std::move(value));
@@ -264,6 +266,7 @@ int main(int argc, char** argv) {
           if (forecast->id != -1) return;
           remember(forecast_history, forecast->counter, trajectory_of(*forecast));
           remember(forecast_observed, forecast->counter, forecast->wall_stamp);
+          remember(forecast_heading, forecast->counter, forecast->heading);
         });
         missions.take_from([&](const cinemesh_msg_MissionState& m, dds_instance_handle_t writer) {
           if (planner_watch.from_reported(missions.get(), writer)) return rejected.add("mission", "from a reported planner");
@@ -370,6 +373,9 @@ int main(int argc, char** argv) {
         applied_forecast = forecast->first;
         controller.set_actor_forecast(forecast->second);
         actor_forecast = forecast->second;
+        if (const auto heading = forecast_heading.find(forecast->first); heading != forecast_heading.end()) {
+          actor_heading = heading->second;
+        }
         if (const auto observed = forecast_observed.find(forecast->first);
             observed != forecast_observed.end() && observed->second > 0.0) {
           observation_in_flight = observed->second;
@@ -415,11 +421,13 @@ int main(int argc, char** argv) {
         sighting.seen = found.has_value();
         sighting.ray = found.value_or(ActorRay{});
         // The frame as a shot for the master's director, from this drone's own estimates.
-        ShotViewInputs shot{drone, t, model, pose, std::nullopt, controller.trajectory(), other_list, actor_forecast};
+        ShotViewInputs shot{drone, t, model, pose, std::nullopt, controller.trajectory(), other_list, actor_forecast, actor_heading,
+                            scenario.actor.height};
         if (const std::optional<TrackedPerson> she = people.target(); found && she) shot.actor_seen = she->score;
         const CameraView view = shot_view(shot);
         sighting.quality = view.quality;
         sighting.clear_ahead_s = std::isfinite(view.clear_ahead_s) ? view.clear_ahead_s : -1.0;
+        sighting.shot_type = view.type ? view.type->code() : -1;
         ++frames_seen;
         frames_with_actor += found ? 1 : 0;
         if (t + 1e-9 >= next_camera_image) {

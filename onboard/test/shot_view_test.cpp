@@ -72,5 +72,23 @@ TEST(ShotView, ForeseesADroneFlyingIntoTheFrame) {
   EXPECT_TRUE(std::isinf(foreseen_clear_s(in)));
 }
 
+TEST(ShotView, NamesTheShotTypeByHerShareOfTheFrameAndTheAngle) {
+  const CameraModel model;  // 49 deg tall: she (1.7 m) fills half of it from 3.7 m, a quarter from 7.5 m
+  const Vec3 her(0, 0, 0.9);
+  const auto type = [&](const Vec3& camera, std::optional<double> heading) {
+    return to_string(shot_type_of(model, camera, her, 1.7, heading));
+  };
+  EXPECT_EQ(type(Vec3(1.5, 0, 1.2), 0.0), "close-front") << "she walks east, towards the camera";
+  EXPECT_EQ(type(Vec3(-5, 0, 1.5), 0.0), "medium-back");
+  EXPECT_EQ(type(Vec3(0, 8, 2), 0.0), "wide-side");
+  EXPECT_EQ(type(Vec3(3, 0, 4), 0.0), "medium-high") << "from 45 degrees above her on";
+  EXPECT_EQ(type(Vec3(-8, 0, 2), std::nullopt), "wide-side") << "no heading: no front";
+  ShotViewInputs in = facing_her();
+  ASSERT_TRUE(shot_view(in).type.has_value());
+  EXPECT_EQ(to_string(*shot_view(in).type), "wide-front") << "8 m in front of her as she walks to the camera";
+  in.actor.reset();
+  EXPECT_FALSE(shot_view(in).type.has_value()) << "she is not known";
+}
+
 }  // namespace
 }  // namespace cinemesh

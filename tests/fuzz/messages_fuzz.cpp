@@ -174,6 +174,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.wall_stamp = any_double(in);
       m.quality = any_double(in);
       m.clear_ahead_s = any_double(in);
+      m.shot_type = any_int(in, -2, 12);
       if (const auto observation = msg::accept(m, now, limits, why)) {
         check(!observation->seen || std::abs(observation->ray.direction.norm() - 1.0) < 1e-9);
         check(observation->quality >= 0.0 && observation->quality <= 1.0 && std::isfinite(observation->clear_ahead_s));
@@ -294,7 +295,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.stamp = any_double(in);
       m.camera = any_int(in, -2, 17);
       m.score = any_double(in);
-      m.reason = any_int(in, -1, 7);
+      m.shot_type = any_int(in, -2, 12);
+      m.reason = any_int(in, -1, 8);
       m.ended_score = any_double(in);
       m.ended_pinned = in.ConsumeBool();
       if (const auto cut = msg::accept(m, limits, why)) {

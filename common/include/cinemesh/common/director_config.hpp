@@ -1,16 +1,22 @@
 #pragma once
 /// @file
 /// The director's rules, as a scenario sets them (`director:`) and the director
-/// (master/director.hpp) follows them: how long a shot lasts and how fast the live
-/// camera's score decays and an idle one's recovers.
+/// (master/director.hpp) follows them: how long a shot lasts, how fast the live
+/// camera's score decays and an idle one's recovers, and what makes a cut worth it.
 
 namespace cinemesh {
 
 struct DirectorConfig {
   double min_shot_s = 3.0;  ///< A shot lasts at least this, unless the camera loses the actor [s].
   double max_shot_s = 8.0;  ///< ... and at most this [s].
-  double decay_s = 4.0;     ///< Time constant of the live camera's decay [s].
+  double decay_s = 15.0;    ///< Time constant of the live camera's decay [s].
   double recovery_s = 2.0;  ///< Time constant of an idle camera's recovery to its full score [s].
+  /// Another camera is clearly better when it weighs this much more than the live one
+  /// (0.5: half as much again); only then does it end a shot that is still good.
+  double clearly_better = 0.5;
+  /// The live shot has degraded once its quality falls below this fraction of its best
+  /// in the shot: then any camera that weighs more takes over, once the shot had its least length.
+  double degraded = 0.5;
 };
 
 }  // namespace cinemesh

@@ -50,10 +50,14 @@ struct ActorObservation {
   double wall_stamp = 0.0;
   double quality = 0.0;        ///< That frame as a shot for the director, 0..1 (0: she is not in it).
   double clear_ahead_s = -1.0; ///< How long no other drone is foreseen in the frame [s]; negative: none is.
+  int shot_type = -1;          ///< The frame's shot type (master/director.hpp ShotType::code); -1: unknown.
 };
 
+/// The shot type codes on the wire: -1 (unknown) .. kLastShotType (master/director.hpp ShotType::code).
+inline constexpr int kLastShotType = 11;
+
 /// The highest cut reason on the wire (master/director.hpp CutReason::End).
-inline constexpr int kLastCutReason = 5;
+inline constexpr int kLastCutReason = 6;
 
 /// The director's cut (see the IDL's DirectorCut): a new shot, ending the one before.
 struct DirectorCut {
@@ -62,6 +66,7 @@ struct DirectorCut {
   double stamp = 0.0;          ///< When the new shot starts.
   int camera = -1;             ///< Live from the stamp; -1: the film is over.
   double score = 0.0;          ///< The new shot's quality at the cut.
+  int shot_type = -1;          ///< The new shot's type (-1: unknown).
   int reason = 0;              ///< Why the shot before ended (master/director.hpp CutReason; 0: none was).
   double ended_score = 0.0;    ///< The shot before: its mean quality.
   bool ended_pinned = false;   ///< The shot before: the operator kept it live.

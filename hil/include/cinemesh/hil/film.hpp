@@ -3,7 +3,7 @@
 /// The film: the bench cuts the cameras' frames during the shoot as the stack's director
 /// (the master's, master/director.hpp) says, into live_cut.mp4 (the live camera's frames
 /// with its id and the time), cameras.mp4 (every camera tiled, the live one framed in
-/// red), shots.png (one frame per shot) and cuts.csv (start_s,end_s,camera,score,ended_by),
+/// red), shots.png (one frame per shot) and cuts.csv (start_s,end_s,camera,score,ended_by,shot_type),
 /// and reports how often the live frame really showed the actor and another drone (ground
 /// truth). It decides nothing: the cuts are the stack's.
 
@@ -33,6 +33,13 @@ struct FilmFigures {
   /// Shots outside the director's [min_shot_s, max_shot_s] that were neither forced nor
   /// pinned, the film's last (the shoot's end cuts it) left out: 0 when the rules held.
   int shots_off_length = 0;
+  /// The shots' lengths' coefficient of variation (standard deviation over mean), the
+  /// last shot left out (the shoot's end cuts it); 0 with fewer than two shots.
+  double shot_length_cv = 0.0;
+  /// Distinct shot types the live cut shows per minute: the mean, over every minute of the
+  /// film that starts at a cut, of the types of the shots in it (a film shorter than a
+  /// minute: its own types).
+  double shot_types_per_minute = 0.0;
 };
 
 class Film {
@@ -64,6 +71,7 @@ class Film {
   std::vector<cv::Mat> thumbnails_;  ///< The first frame of each shot.
   std::optional<int> live_;
   double shot_start_ = 0.0, live_score_ = 0.0;
+  std::optional<ShotType> live_type_;
   bool thumbnail_due_ = false;  ///< The live shot has no frame on the sheet yet.
   std::uint64_t live_frames_ = 0, live_actor_ = 0, live_other_drone_ = 0;
   std::vector<Cut> cuts_;

@@ -1,19 +1,40 @@
 #pragma once
 /// @file
 /// The director (paper, Sec. IV-C): picks the live camera from each camera's
-/// quality score. The live camera's score decays exponentially while it is live,
-/// so that the film moves on; a camera that is not live recovers. A shot lasts at
-/// least min_shot_s and at most max_shot_s, except that losing the actor forces a
-/// cut at once. A camera that another drone is foreseen to fly into the frame of
-/// before a shot's least length is passed over while a clear one sees her.
+/// quality score. A shot runs while it stays good and nothing clearly better is on
+/// offer: after its least length (min_shot_s) it is cut when its quality has degraded
+/// (below `degraded` of its best in the shot) and another camera weighs more, when
+/// another camera weighs clearly more (`clearly_better`), or at its longest
+/// (max_shot_s); losing the actor cuts it at once. The live camera's weight decays
+/// slowly while it is live, so that a long shot gives way to a smaller gain; a camera
+/// that is not live recovers. A camera that another drone is foreseen to fly into the
+/// frame of before a shot's least length is passed over while a clear one sees her.
 
 #include "cinemesh/common/director_config.hpp"
 
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace cinemesh {
+
+/// How much of her a shot holds (onboard/shot_view.hpp names a viewpoint's).
+enum class ShotDistance { Close = 0, Medium = 1, Wide = 2 };
+/// Where a shot sees her from: her front, side or back, or from high above.
+enum class ShotAngle { Front = 0, Side = 1, Back = 2, High = 3 };
+/// A shot type: "close-front", "medium-side", "wide-high", ... (12 in all).
+struct ShotType {
+  ShotDistance distance = ShotDistance::Medium;
+  ShotAngle angle = ShotAngle::Side;
+  bool operator==(const ShotType&) const = default;
+  /// 0..11 on the wire (distance * 4 + angle).
+  int code() const { return static_cast<int>(distance) * 4 + static_cast<int>(angle); }
+};
+inline constexpr int kShotTypeCount = 12;
+/// The type numbered @p code (0..11); nullopt for any other number.
+std::optional<ShotType> shot_type(int code);
+std::string to_string(ShotType type);
 
 /// One camera's view at one instant.
 struct CameraView {
@@ -23,6 +44,7 @@ struct CameraView {
   /// How long no other drone is foreseen in the frame [s] (infinity: none is; 0: one is
   /// in it now).
   double clear_ahead_s = std::numeric_limits<double>::infinity();
+  std::optional<ShotType> type{};  ///< Nothing while she is not known.
 };
 
 /// Q_i from what the frame shows: @p actor_visible the fraction of the actor seen
@@ -35,12 +57,13 @@ double shot_quality(double actor_visible, double other_drones, double prior_cost
 enum class CutReason {
   None = 0,         ///< The film's first shot: nothing before it.
   LostActor = 1,    ///< The live camera lost her: cut at once, however short the shot.
-  Better = 2,       ///< Another camera weighed more once the shot had its least length.
-  LongestShot = 3,  ///< The shot had run the director's longest.
-  Pinned = 4,       ///< The operator pinned another camera live.
-  End = 5,          ///< The shoot ended.
+  Degraded = 2,     ///< The shot's quality fell (DirectorConfig::degraded) and another camera weighed more.
+  Better = 3,       ///< Another camera weighed clearly more (DirectorConfig::clearly_better).
+  LongestShot = 4,  ///< The shot had run the director's longest.
+  Pinned = 5,       ///< The operator pinned another camera live.
+  End = 6,          ///< The shoot ended.
 };
-/// "first", "lost-actor", "better", "longest-shot", "pinned", "end".
+/// "first", "lost-actor", "degraded", "better", "longest-shot", "pinned", "end".
 const char* to_string(CutReason reason);
 /// The reason numbered @p value on the wire; nullopt for a number that names none.
 std::optional<CutReason> cut_reason(int value);
@@ -53,6 +76,7 @@ struct Cut {
   double score = 0.0;
   CutReason ended_by = CutReason::End;
   bool pinned = false;  ///< The operator kept this camera live: no shot-length rule held.
+  std::optional<ShotType> type{};  ///< The shot's type at its cut.
   /// Ended early: the camera lost the actor, or the operator pinned another camera.
   bool forced() const { return ended_by == CutReason::LostActor || ended_by == CutReason::Pinned; }
 };
@@ -63,6 +87,7 @@ struct CutEvent {
   double t = 0.0;
   std::optional<int> camera;
   double score = 0.0;                    ///< The new shot's quality at the cut.
+  std::optional<ShotType> type{};        ///< The new shot's type.
   CutReason ended_by = CutReason::None;  ///< None: there was no shot before.
   double ended_score = 0.0;              ///< The shot before: its mean quality.
   bool ended_pinned = false;             ///< The shot before: the operator kept it live.
@@ -104,6 +129,8 @@ class Director {
   std::optional<int> pinned_;
   bool live_pinned_ = false;  // the live shot was (or is) pinned
   double shot_start_ = 0.0, last_t_ = 0.0, quality_sum_ = 0.0;
+  double shot_best_ = 0.0;  // the live camera's best quality in this shot
+  std::optional<ShotType> shot_type_;  // the live shot's type at its cut
   int quality_samples_ = 0;
   std::vector<Cut> cuts_;
   std::optional<CutEvent> new_cut_;
