@@ -266,5 +266,45 @@ TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {
   }
 }
 
+TEST(GreedyPlanner, TheVarietyTermMovesADroneFromWhereItHasBeen) {
+  const Scenario s = small_world();
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  const SphericalLattice lattice(s.planner.lattice);
+  GreedyPlanner paper(s.planner, world);
+  PlannerConfig varied_config = s.planner;
+  varied_config.variety_weight = 5.0;
+  GreedyPlanner varied(varied_config, world);
+  int moved_further = 0, seeds = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    PlanningInput input = random_input(s, seed, 1);
+    const Plan first = paper.plan(input);
+    const int start = first.drones[0].cells.front();
+    // It started its last ten plans from where it is now.
+    input.recent_cells = {std::vector<int>(10, start)};
+    EXPECT_EQ(paths_of(paper.plan(input)), paths_of(first)) << "weight 0: the paper's plan, whatever the history";
+    const Plan moved = varied.plan(input);
+    EXPECT_GE(moved.costs.variety, 0.0);
+    const auto away = [&](const Plan& plan) { return (lattice.offset(plan.drones[0].cells.back()) - lattice.offset(start)).norm(); };
+    ++seeds;
+    if (away(moved) > away(first) + 1e-6) ++moved_further;
+  }
+  EXPECT_GE(moved_further, seeds / 2) << "the variety term takes the drone away from its recent viewpoints";
+  EXPECT_NEAR(variety_cost(lattice, 0, {0, 0}), 1.0, 1e-12) << "the same cell: closeness 1";
+  EXPECT_DOUBLE_EQ(variety_cost(lattice, 0, {}), 0.0);
+}
+
+TEST(ViewpointHistory, KeepsEachDronesCellsOfTheMemory) {
+  ViewpointHistory history(10.0);
+  Plan plan;
+  plan.drones = {{0, {7, 8}, {}}, {1, {3, 4}, {}}};
+  history.add(0.0, {4, 2}, plan);  // planning order: drone 4, then drone 2
+  plan.drones = {{0, {9, 8}, {}}};
+  history.add(6.0, {4}, plan);
+  EXPECT_EQ(history.recent(4, 6.0), (std::vector<int>{7, 9}));
+  EXPECT_EQ(history.recent(2, 6.0), (std::vector<int>{3}));
+  EXPECT_EQ(history.recent(4, 12.0), (std::vector<int>{9})) << "older than 10 s: forgotten";
+  EXPECT_TRUE(history.recent(0, 6.0).empty());
+}
+
 }  // namespace
 }  // namespace cinemesh

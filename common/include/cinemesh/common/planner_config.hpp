@@ -77,6 +77,11 @@ struct PlannerConfig {
   double occlusion_step = 0.0;           ///< Sampling step along camera-actor segments [m]; 0 = voxel size.
   double min_altitude = 1.5;             ///< Cells lower than this are no-fly [m].
   std::vector<PriorSpec> priors;         ///< Cinematography priors, summed.
+  /// Beyond the paper (its diversity is between drones at one instant): the greedy
+  /// planner's cost of a cell for a drone near where that drone has been over the last
+  /// variety_memory_s, so each camera's shot type changes during the shoot; 0: the paper's.
+  double variety_weight = 0.0;
+  double variety_memory_s = 10.0;        ///< How far back a drone's viewpoints count [s].
   bool refine = false;                   ///< Iterated refinement after the greedy pass.
   int refine_max_rounds = 10;            ///< Cap on refinement rounds.
 };
