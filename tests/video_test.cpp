@@ -305,6 +305,31 @@ TEST(BebopVideo, ALossyStreamIsCountedAndLockStepWaitsForNoDroppedPacket) {
   EXPECT_GT(feed.statistics().pictures, 5U) << "frames whose packets all came are decoded";
 }
 
+TEST(VideoReceiverTest, TakesOnlyThePortsTheDroneNamed) {
+  // One address, many drones (loopback, or a shared interface): a datagram from another
+  // port than the drone's arstream2_server ports is another stream's, and is dropped.
+  VideoReceiver receiver("127.0.0.1", 0, 0, "127.0.0.1");
+  const net::UdpSocket drone_stream = net::UdpSocket::bind("127.0.0.1", 0);
+  const net::UdpSocket drone_control = net::UdpSocket::bind("127.0.0.1", 0);
+  const net::UdpSocket other = net::UdpSocket::bind("127.0.0.1", 0);
+  receiver.expect_sender_ports(drone_stream.local_port(), drone_control.local_port());
+  const std::vector<std::uint8_t> junk{0x80, 0x60, 0x00, 0x01};  // an RTP header, cut short
+  other.send_to(junk, {"127.0.0.1", receiver.stream_port()});
+  other.send_to(junk, {"127.0.0.1", receiver.control_port()});
+  drone_stream.send_to(junk, {"127.0.0.1", receiver.stream_port()});
+  drone_control.send_to(junk, {"127.0.0.1", receiver.control_port()});
+  VideoStatistics s;
+  for (int k = 0; k < 100 && receiver.datagrams() + s.foreign_datagrams < 4; ++k) {
+    receiver.drain();
+    s = receiver.statistics();
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(s.foreign_datagrams, 2U) << "the other port's, on both ports";
+  EXPECT_EQ(receiver.datagrams(), 2U) << "the drone's own";
+  EXPECT_EQ(s.stream.malformed, 1U) << "the drone's junk is judged (and refused) as its stream";
+  EXPECT_EQ(s.malformed_reports, 1U);
+}
+
 TEST(Interop, TheOnboardReceiverDecodesAStreamDebiansFfmpegSends) {
   if (testing::run_command("command -v ffmpeg").exit_code != 0) GTEST_SKIP() << "no ffmpeg (scripts/install-deps installs it)";
   VideoReceiver receiver("127.0.0.1", 0, 0);

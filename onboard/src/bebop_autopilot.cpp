@@ -103,6 +103,13 @@ void BebopAutopilot::connect() {
         reply["c2d_port"].get<int>() > 65535) {
       throw AutopilotError(where + ": discovery answer has no valid 'c2d_port'");
     }
+    // The ports the drone streams from, when it names them (a Bebop 2 does).
+    const auto port_in = [&](const char* key) -> std::uint16_t {
+      if (!reply.contains(key) || !reply[key].is_number_integer()) return 0;
+      const int port = reply[key].get<int>();
+      return port >= 1 && port <= 65535 ? static_cast<std::uint16_t>(port) : 0;
+    };
+    if (video) video->expect_sender_ports(port_in("arstream2_server_stream_port"), port_in("arstream2_server_control_port"));
     std::lock_guard lock(mutex_);
     c2d_ = net::Endpoint{config_.drone.address, static_cast<std::uint16_t>(reply["c2d_port"].get<int>())};
     socket_.emplace(std::move(socket));

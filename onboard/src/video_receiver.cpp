@@ -19,10 +19,17 @@ VideoReceiver::VideoReceiver(const std::string& address, std::uint16_t stream_po
   stream_.set_receive_buffer(kReceiveBufferBytes);
 }
 
+void VideoReceiver::expect_sender_ports(std::uint16_t stream, std::uint16_t control) {
+  std::lock_guard lock(mutex_);
+  sender_stream_port_ = stream;
+  sender_control_port_ = control;
+}
+
 void VideoReceiver::drain() {
   std::lock_guard lock(mutex_);
   while (std::optional<net::Datagram> datagram = stream_.try_receive()) {
-    if (!sender_.empty() && datagram->sender.address != sender_) {
+    if ((!sender_.empty() && datagram->sender.address != sender_) ||
+        (sender_stream_port_ != 0 && datagram->sender.port != sender_stream_port_)) {
       ++statistics_.foreign_datagrams;
       continue;
     }
@@ -30,7 +37,8 @@ void VideoReceiver::drain() {
     depacketizer_.add(datagram->bytes);
   }
   while (std::optional<net::Datagram> datagram = control_.try_receive()) {
-    if (!sender_.empty() && datagram->sender.address != sender_) {
+    if ((!sender_.empty() && datagram->sender.address != sender_) ||
+        (sender_control_port_ != 0 && datagram->sender.port != sender_control_port_)) {
       ++statistics_.foreign_datagrams;
       continue;
     }

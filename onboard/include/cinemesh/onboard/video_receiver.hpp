@@ -20,7 +20,8 @@ struct VideoStatistics {
   rtp::DepacketizerStatistics stream;  ///< The RTP port's packets and access units.
   std::uint64_t sender_reports = 0;    ///< RTCP sender reports taken.
   std::uint64_t malformed_reports = 0; ///< RTCP datagrams without a readable sender report.
-  std::uint64_t foreign_datagrams = 0; ///< From another address than the drone's: dropped.
+  /// From another address than the drone's, or another port than those it named: dropped.
+  std::uint64_t foreign_datagrams = 0;
 };
 
 /// The two video ports of one drone. Thread-safe.
@@ -33,6 +34,10 @@ class VideoReceiver {
 
   std::uint16_t stream_port() const { return stream_port_; }
   std::uint16_t control_port() const { return control_port_; }
+  /// Only datagrams from these ports of the sender count from now on: the drone's
+  /// arstream2_server_stream_port and _control_port (0: any port). On a shared interface
+  /// (one address, many drones) a stream that was another controller's is kept out.
+  void expect_sender_ports(std::uint16_t stream, std::uint16_t control);
   /// Takes every datagram queued on both ports.
   void drain();
   /// Drains, then the access units finished since the last call, oldest first.
@@ -48,6 +53,7 @@ class VideoReceiver {
  private:
   net::UdpSocket stream_;
   net::UdpSocket control_;
+  std::uint16_t sender_stream_port_ = 0, sender_control_port_ = 0;  // 0: any
   std::uint16_t stream_port_ = 0;
   std::uint16_t control_port_ = 0;
   std::string sender_;
