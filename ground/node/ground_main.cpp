@@ -348,9 +348,8 @@ int main(int argc, char** argv) {
       });
       cuts.take_from([&](const cinemesh_msg_DirectorCut& m, dds_instance_handle_t writer) {
         if (planner_watch.from_reported(cuts.get(), writer)) return rejected.add("cut", "from a reported planner");
-        std::optional<msg::DirectorCut> cut = msg::accept(m, limits, why);
-        if (cut && cut->camera >= n) why = fmt::format("camera {} of {}", cut->camera, n);
-        if (!cut || !why.empty()) return rejected.add("cut", why);
+        const std::optional<msg::DirectorCut> cut = msg::accept(m, msg::Limits{.max_drones = n}, why);
+        if (!cut) return rejected.add("cut", why);
         if (!console.on_cut(*cut)) return;
         const std::optional<CutReason> reason = cut_reason(cut->reason);
         const std::string ended = reason && *reason != CutReason::None ? fmt::format(" ({})", to_string(*reason)) : "";

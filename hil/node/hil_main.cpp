@@ -379,9 +379,8 @@ int main(int argc, char** argv) {
       const auto take_cuts = [&] {
         cuts.take([&](const cinemesh_msg_DirectorCut& m) {
           std::string why;
-          std::optional<msg::DirectorCut> cut = msg::accept(m, msg::Limits{}, why);
-          if (cut && cut->camera >= n) why = fmt::format("camera {} of {}", cut->camera, n);
-          if (!cut || !why.empty()) return spdlog::warn("bench: director's cut rejected: {}", why);
+          const std::optional<msg::DirectorCut> cut = msg::accept(m, msg::Limits{.max_drones = n}, why);
+          if (!cut) return spdlog::warn("bench: director's cut rejected: {}", why);
           if (cut->counter > filmed_cut) pending_cuts.insert_or_assign(cut->counter, *cut);
         });
       };
