@@ -1,6 +1,8 @@
 #include "cinemesh/common/dds.hpp"
 
 #include <algorithm>
+#include <array>
+#include <mutex>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -49,6 +51,10 @@ Qos& Qos::keep_last(int depth) {
   dds_qset_history(qos_, DDS_HISTORY_KEEP_LAST, depth);
   return *this;
 }
+Qos& Qos::keep_all() {
+  dds_qset_history(qos_, DDS_HISTORY_KEEP_ALL, 0);
+  return *this;
+}
 Qos& Qos::deadline(std::chrono::milliseconds period) {
   dds_qset_deadline(qos_, DDS_MSECS(period.count()));
   return *this;
@@ -66,6 +72,49 @@ Qos& Qos::exclusive_ownership(int strength) {
 Qos& Qos::partition(const std::string& name) {
   dds_qset_partition1(qos_, name.c_str());
   return *this;
+}
+
+Qos& Qos::every_partition() {
+  const char* names[] = {"", "*"};
+  dds_qset_partition(qos_, 2, names);
+  return *this;
+}
+
+namespace {
+
+// Every writer's count of samples written, by topic, for the whole process.
+struct SentCounters {
+  std::mutex mutex;
+  std::map<std::string, std::atomic<std::uint64_t>> by_topic;  // a map: its counters never move
+};
+
+SentCounters& sent_counters() {
+  static SentCounters counters;
+  return counters;
+}
+
+}  // namespace
+
+std::atomic<std::uint64_t>& sent_counter(dds_entity_t topic) {
+  std::array<char, 256> name{};
+  check(dds_get_name(topic, name.data(), name.size()), "dds_get_name");
+  SentCounters& counters = sent_counters();
+  const std::lock_guard lock(counters.mutex);
+  return counters.by_topic[name.data()];
+}
+
+std::map<std::string, std::uint64_t> samples_sent() {
+  SentCounters& counters = sent_counters();
+  const std::lock_guard lock(counters.mutex);
+  std::map<std::string, std::uint64_t> sent;
+  for (const auto& [topic, n] : counters.by_topic) sent[topic] = n.load();
+  return sent;
+}
+
+std::string describe_samples_sent() {
+  std::string text;
+  for (const auto& [topic, n] : samples_sent()) text += (text.empty() ? "" : ", ") + topic + " " + std::to_string(n);
+  return text.empty() ? "none" : text;
 }
 
 namespace {

@@ -10,7 +10,9 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -85,6 +87,7 @@ class Qos {
   Qos& best_effort();
   Qos& transient_local();  ///< Late joiners get the last samples.
   Qos& keep_last(int depth);
+  Qos& keep_all();  ///< Every sample until taken (a recorder's readers).
   Qos& deadline(std::chrono::milliseconds period);
   Qos& liveliness_automatic(std::chrono::milliseconds lease);
   /// Exclusive ownership: a reader takes each instance from its strongest live writer
@@ -93,6 +96,8 @@ class Qos {
   /// The partition a writer writes in or a reader reads from (a reader's may hold
   /// the wildcards * and ?).
   Qos& partition(const std::string& name);
+  /// A reader of every partition, the default one too (a recorder's readers).
+  Qos& every_partition();
   const dds_qos_t* get() const { return qos_; }
   dds_qos_t* get() { return qos_; }
 
@@ -139,12 +144,24 @@ class Topic {
   Entity entity_;
 };
 
+/// The process's count of samples written on @p topic (by every Writer of it).
+std::atomic<std::uint64_t>& sent_counter(dds_entity_t topic);
+/// Every topic's count of samples this process wrote: what a node reports at its end, so
+/// that a recording can be checked against it.
+std::map<std::string, std::uint64_t> samples_sent();
+/// samples_sent() as one log line's words: "cinemesh/plan 120, cinemesh/trajectory 361" ("none").
+std::string describe_samples_sent();
+
 template <typename T>
 class Writer {
  public:
   Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
-      : entity_(check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
-  void write(const T& sample) const { check(dds_write(entity_.get(), &sample), "dds_write"); }
+      : entity_(check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")),
+        sent_(&sent_counter(topic.get())) {}
+  void write(const T& sample) const {
+    check(dds_write(entity_.get(), &sample), "dds_write");
+    ++*sent_;
+  }
   /// Waits up to @p timeout for every matched reliable reader to acknowledge what was written
   /// (a node's last words before it ends); false when one did not.
   bool wait_for_acks(std::chrono::milliseconds timeout) const {
@@ -160,6 +177,7 @@ class Writer {
 
  private:
   Entity entity_;
+  std::atomic<std::uint64_t>* sent_;
 };
 
 template <typename T>
@@ -222,11 +240,12 @@ class WaitSet {
   void attach(const Reader<T>& reader) {
     attach_entity(reader.get());
   }
+  /// Wakes the waitset when the reader entity @p reader (of any type) has data.
+  void attach_entity(dds_entity_t reader);
   /// Blocks up to @p timeout; true when something is ready.
   bool wait(std::chrono::milliseconds timeout) const;
 
  private:
-  void attach_entity(dds_entity_t reader);
   Entity entity_;
   std::vector<Entity> conditions_;
 };

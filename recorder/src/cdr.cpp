@@ -1,0 +1,83 @@
+#include "cinemesh/recorder/cdr.hpp"
+
+#include <dds/ddsi/ddsi_cdrstream.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace cinemesh::recorder {
+namespace {
+
+constexpr std::uint32_t kXcdr1 = 1;
+constexpr std::uint32_t kXcdr2 = 2;
+
+bool host_is_little_endian() {
+  const std::uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+}  // namespace
+
+DecodedSample::DecodedSample(const dds_topic_descriptor_t* descriptor)
+    : descriptor_(descriptor), storage_(static_cast<char*>(std::calloc(1, descriptor->m_size))) {
+  if (storage_ == nullptr) throw std::bad_alloc();
+}
+
+DecodedSample::DecodedSample(DecodedSample&& other) noexcept
+    : descriptor_(other.descriptor_), storage_(other.storage_), holds_(other.holds_) {
+  other.storage_ = nullptr;
+  other.holds_ = false;
+}
+
+DecodedSample::~DecodedSample() {
+  release();
+  std::free(storage_);
+}
+
+void DecodedSample::release() {
+  if (holds_) dds_stream_free_sample(storage_, descriptor_->m_ops);
+  if (storage_ != nullptr) std::memset(storage_, 0, descriptor_->m_size);
+  holds_ = false;
+}
+
+bool DecodedSample::decode(std::string_view cdr, std::string& why) {
+  release();
+  if (cdr.size() < 4) {
+    why = "shorter than the 4-byte CDR header";
+    return false;
+  }
+  const unsigned identifier = (static_cast<unsigned>(static_cast<unsigned char>(cdr[0])) << 8) | static_cast<unsigned char>(cdr[1]);
+  std::uint32_t version = 0;
+  bool little = false;
+  switch (identifier) {
+    case 0x0000: version = kXcdr1; break;                  // CDR_BE
+    case 0x0001: version = kXcdr1; little = true; break;   // CDR_LE
+    case 0x0006: case 0x0008: version = kXcdr2; break;     // CDR2_BE, D_CDR2_BE
+    case 0x0007: case 0x0009: version = kXcdr2; little = true; break;  // CDR2_LE, D_CDR2_LE
+    default:
+      why = "unknown CDR encapsulation 0x" + std::to_string(identifier);
+      return false;
+  }
+  const std::string_view payload = cdr.substr(4);
+  // An aligned copy: the validator swaps bytes in place and reads aligned words.
+  std::vector<std::uint64_t> buffer((payload.size() + 7) / 8 + 1, 0);
+  std::memcpy(buffer.data(), payload.data(), payload.size());
+  auto* bytes = static_cast<char*>(static_cast<void*>(buffer.data()));
+  const auto size = static_cast<std::uint32_t>(payload.size());
+  std::uint32_t end = 0;
+  if (dds_stream_normalize_data(bytes, &end, size, little != host_is_little_endian(), version, descriptor_->m_ops) == nullptr) {
+    why = std::string("not a valid ") + descriptor_->m_typename + " (its CDR does not fit the type)";
+    return false;
+  }
+  dds_istream_t stream;
+  dds_istream_init(&stream, size, bytes, version);
+  dds_stream_read(&stream, storage_, descriptor_->m_ops);
+  dds_istream_fini(&stream);
+  holds_ = true;
+  return true;
+}
+
+}  // namespace cinemesh::recorder
