@@ -8,9 +8,10 @@ add_executable(cinemesh
   keys_command.cpp
   main.cpp
   mission_command.cpp
+  record_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
-  cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_recorder cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog
   cinemesh_warnings)
 # `cinemesh bench planner` runs it from its own folder.
 add_dependencies(cinemesh cinemesh-bench-planner)
@@ -31,7 +32,7 @@ if(CINEMESH_WITH_BENCH)
     run_command.cpp)
   target_link_libraries(cinemesh PRIVATE
     cinemesh_planner cinemesh_detection cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner
-    cinemesh_tracker cinemesh_render opencv_objdetect opencv_videoio spdlog::spdlog)
+    cinemesh_tracker cinemesh_render opencv_objdetect opencv_videoio)
   target_compile_definitions(cinemesh PRIVATE CINEMESH_WITH_BENCH
                              CINEMESH_VTEST_LABELS="${PROJECT_SOURCE_DIR}/tests/data/vtest-people.json")
 

@@ -55,6 +55,9 @@ int run_detection_bench(const DetectionBenchOptions& options);
 /// `cinemesh detect VIDEO|IMAGE...`: every person's box and score per frame, as JSON lines.
 Runner add_detect_command(CLI::App& app);
 
+/// `cinemesh record`: the flight recorder (every topic into one MCAP file), and `--recover`.
+Runner add_record_command(CLI::App& app);
+
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 

@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   std::map<std::string, cli::Runner> commands{{"bench", cli::add_bench_command(app)},
                                               {"bebop", cli::add_bebop_command(app)},
                                               {"keys", cli::add_keys_command(app)},
-                                              {"mission", cli::add_mission_command(app)}};
+                                              {"mission", cli::add_mission_command(app)},
+                                              {"record", cli::add_record_command(app)}};
 #ifdef CINEMESH_WITH_BENCH
   commands.emplace("bebop-emulator", cli::add_bebop_emulator_command(app));
   commands.emplace("detect", cli::add_detect_command(app));

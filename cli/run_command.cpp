@@ -48,6 +48,7 @@ struct RunOptions {
   bool field = false;     // a field rehearsal: every node on the wall clock, the bench only hardware and world
   double duration = 0.0;
   bool no_video = false;
+  bool no_record = false;         // leave the flight recorder out (OUT/flight.mcap)
   int standbys = -1;  // standby planners on drones 0..standbys-1; -1: on every drone
   bool mesh = false;    // every node in a network namespace of its own (root)
   bool secure = false;  // DDS Security on every node
@@ -386,6 +387,32 @@ std::string wait_until_ready(Child& child, const std::filesystem::path& log, con
   return read_file(log);
 }
 
+/// The recorder's figures: the JSON it printed last in its log @p log (`cinemesh record --json`),
+/// with the samples of all topics added up; {"complete": false} when it printed none.
+nlohmann::json recording_figures(const std::filesystem::path& log) {
+  std::istringstream lines(read_file(log));
+  nlohmann::json figures = {{"complete", false}};
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line.front() != '{') continue;
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("topics")) figures = j;
+  }
+  std::uint64_t received = 0, written = 0, dropped = 0, lost = 0, bytes = 0;
+  for (const nlohmann::json& t : figures.value("topics", nlohmann::json::object())) {
+    received += t.value("received", std::uint64_t{0});
+    written += t.value("written", std::uint64_t{0});
+    dropped += t.value("dropped", std::uint64_t{0});
+    lost += t.value("lost", std::uint64_t{0});
+    bytes += t.value("bytes", std::uint64_t{0});
+  }
+  figures["samples_received"] = received;
+  figures["samples_written"] = written;
+  figures["samples_dropped"] = dropped;
+  figures["samples_lost"] = lost;
+  figures["cdr_bytes"] = bytes;
+  return figures;
+}
+
 void write_report(const std::filesystem::path& out, const nlohmann::json& m, const std::vector<Child>& children,
                   double wall_s) {
   std::ofstream r(out / "report.md");
@@ -424,6 +451,14 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
   row("DDS Security", m.value("dds_security", false) ? "on (authenticated, encrypted, access control)" : "off");
+  if (const auto rec = m.value("recording", nlohmann::json::object()); !rec.empty()) {
+    row("flight recording (flight.mcap)",
+        rec.value("complete", false)
+            ? fmt::format("{} samples, {:.1f} MB of CDR in {:.1f} MB; {} dropped, {} lost on the way",
+                          rec.value("samples_written", 0), rec.value("cdr_bytes", 0) / 1e6, rec.value("file_bytes", 0) / 1e6,
+                          rec.value("samples_dropped", 0), rec.value("samples_lost", 0))
+            : "incomplete: " + rec.value("failure", std::string("see logs/record.log")));
+  }
   if (const auto mission = m.value("mission", nlohmann::json::object()); mission.is_object()) {
     r << "\n## The mission\n\n| phase | from (bench's clock) | decided by | why |\n|---|---|---|---|\n";
     for (const auto& p : mission.value("phases", nlohmann::json::array())) {
@@ -892,6 +927,15 @@ int run_distributed(const RunOptions& o) {
                            o.secure ? ", DDS Security" : "",
                            o.field ? "field rehearsal on the wall clock" : o.realtime ? "real time" : "lock-step", out.string());
   const auto start = Clock::now();
+  // The flight recorder first: it is matched with every writer before the flight's first sample.
+  std::optional<Child> recorder;
+  if (!o.no_record) {
+    std::vector<std::string> args{"record", "--out", (out / "flight.mcap").string(), "--json"};
+    args.insert(args.end(), common.begin() + 4, common.begin() + 8);  // --domain, --dds-config
+    for (const std::string& a : keys_of("ground")) args.push_back(a);
+    recorder = spawn("record", command("bench", bin / "cinemesh", args), logs / "record.log");
+    wait_until_ready(*recorder, logs / "record.log", "record: recording", "the flight recorder");
+  }
   std::vector<Child> children;
   std::vector<std::string> bench_args = common;
   for (const std::string& a : keys_of("bench")) bench_args.push_back(a);
@@ -1085,6 +1129,17 @@ int run_distributed(const RunOptions& o) {
       reap(c, true);
     }
   }
+  // The recorder last: it has everything the others wrote once they are gone.
+  if (recorder) {
+    kill(recorder->pid, SIGINT);
+    const auto record_deadline = Clock::now() + 60s;
+    while (!reap(*recorder, false) && Clock::now() < record_deadline) std::this_thread::sleep_for(20ms);
+    if (!reap(*recorder, false)) {
+      kill(recorder->pid, SIGKILL);
+      reap(*recorder, true);
+    }
+    children.push_back(*recorder);
+  }
   const double wall = milliseconds_since(start) / 1000.0;
   nlohmann::json metrics;
   if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
@@ -1097,6 +1152,7 @@ int run_distributed(const RunOptions& o) {
   add_reported_planners(metrics, reports);
   add_fault_records(metrics, reports, faults);
   metrics["dds_security"] = o.secure;
+  if (recorder) metrics["recording"] = recording_figures(logs / "record.log");
   std::ofstream(out / "metrics.json") << metrics.dump(2) << "\n";
   write_report(out, metrics, children, wall);
   bool processes_ok = true;
@@ -1110,7 +1166,7 @@ int run_distributed(const RunOptions& o) {
       metrics["collisions"].size(), metrics.value("actor_in_frame_pct", 0.0), metrics.value("all_landed", false) ? "yes" : "no",
       processes_ok ? "all exited cleanly" : "some failed (see report.md)", out.string(),
       present_in(out, {"metrics.json", "report.md", "topdown.png", "paths.csv", "camera-0.mp4", "live_cut.mp4", "cameras.mp4",
-                       "shots.png", "cuts.csv", "cyclonedds.xml", "logs/"}));
+                       "shots.png", "cuts.csv", "flight.mcap", "cyclonedds.xml", "logs/"}));
   if (!processes_ok) return 1;
   return metrics["collisions"].empty() && metrics.value("all_landed", false) ? 0 : 3;
 }
@@ -1138,6 +1194,8 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
+  cmd->add_flag("--no-record", options->no_record,
+                "Leave out the flight recorder (`cinemesh record`: every sample into OUT/flight.mcap)");
   cmd->add_option("--standbys", options->standbys,
                   "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
       ->check(CLI::Range(0, 16));

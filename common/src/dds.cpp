@@ -75,8 +75,9 @@ Qos& Qos::partition(const std::string& name) {
 }
 
 Qos& Qos::every_partition() {
-  const char* names[] = {"", "*"};
-  dds_qset_partition(qos_, 2, names);
+  // Named as DDS Security's permissions grant reading (topics.hpp): a bare "*" would be refused.
+  const char* names[] = {"", "drone-*", "team-*"};
+  dds_qset_partition(qos_, 3, names);
   return *this;
 }
 

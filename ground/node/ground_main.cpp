@@ -374,6 +374,7 @@ int main(int argc, char** argv) {
       });
     }
     spdlog::info("ground: stopped; {} rejected samples", rejected.total());
+    spdlog::info("ground: samples sent: {}", dds::describe_samples_sent());
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("ground: rejected {} x {} (first: {})", count, kind, rejected.examples().at(kind));
     }

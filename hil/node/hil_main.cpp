@@ -575,6 +575,7 @@ int main(int argc, char** argv) {
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
+    spdlog::info("bench: samples sent: {}", dds::describe_samples_sent());
     if (expected.empty()) return 4;
     return g_interrupts > 0 ? 130 : 0;
   } catch (const std::exception& e) {

@@ -569,6 +569,7 @@ int main(int argc, char** argv) {
       spdlog::warn("{}: the mission's last state was not acknowledged by every reader", name);
     }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
+    spdlog::info("{}: samples sent: {}", name, dds::describe_samples_sent());
     if (from_cameras) {
       spdlog::info("{}: actor fixes: {}", name, describe(fusion.counts()));
     }

@@ -567,6 +567,7 @@ int main(int argc, char** argv) {
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
+    spdlog::info("{}: samples sent: {}", name, dds::describe_samples_sent());
     const VideoStatistics video = autopilot.video_statistics();
     const CameraFeedStatistics& feed = camera_feed.statistics();
     spdlog::info("{}: camera: {} RTP packets ({} lost, {} late), {} pictures decoded ({} damaged), {} looked at, the actor in {}",

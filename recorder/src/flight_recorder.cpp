@@ -15,6 +15,7 @@ namespace cinemesh::recorder {
 
 struct FlightRecorder::Source {
   std::string topic;
+  bool exclusive = false;  // exclusive ownership: DDS counts a weaker writer's samples as lost
   const dds_topic_descriptor_t* descriptor = nullptr;
   dds::Entity reader;
   dds::WriterPartitions writers;
@@ -75,6 +76,8 @@ FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::pat
     }
     auto source = std::make_unique<Source>();
     source->topic = r.name;
+    dds_ownership_kind_t ownership = DDS_OWNERSHIP_SHARED;
+    source->exclusive = dds_qget_ownership(qos.get(), &ownership) && ownership == DDS_OWNERSHIP_EXCLUSIVE;
     source->descriptor = r.descriptor;
     source->reader = dds::Entity(reader);
     waitset_.attach_entity(reader);
@@ -125,7 +128,7 @@ std::size_t FlightRecorder::poll(std::chrono::milliseconds timeout) {
     taken += samples.size();
     const std::lock_guard lock(mutex_);
     TopicTally& tally = tallies_[i];
-    tally.lost += lost.total_count_change + rejected.total_count_change;
+    tally.lost += (source.exclusive ? 0 : lost.total_count_change) + rejected.total_count_change;
     for (Sample& sample : samples) {
       ++tally.received;
       tally.bytes += sample.cdr.size();

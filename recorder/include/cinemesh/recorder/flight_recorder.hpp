@@ -11,6 +11,10 @@
 /// counts it per topic and says so; a write that fails (the disk is full) is reported
 /// once, and the samples after it are counted as dropped: the flight goes on, and the
 /// file holds every chunk written before.
+///
+/// On the topics with exclusive ownership (plans, forecasts, cuts, settings, mission)
+/// it records what every reader of the team takes: the strongest live writer's samples.
+/// A standby planner's shadow samples are not recorded.
 
 #include "cinemesh/common/topics.hpp"
 
@@ -39,7 +43,7 @@ struct TopicTally {
   std::uint64_t received = 0;  ///< samples DDS handed the recorder
   std::uint64_t written = 0;   ///< of them, in the file
   std::uint64_t dropped = 0;   ///< of them, not in the file (queue full or the file failed)
-  std::uint64_t lost = 0;      ///< samples DDS reports lost on the way (best effort) or rejected
+  std::uint64_t lost = 0;      ///< samples DDS reports lost on the way or rejected (not a weaker owner's)
   std::uint64_t bytes = 0;     ///< CDR bytes received
 };
 
