@@ -29,10 +29,12 @@ if(CINEMESH_WITH_BENCH)
     mesh_network.cpp
     output_folder.cpp
     plan_command.cpp
+    report_command.cpp
+    report_sections.cpp
     run_command.cpp)
   target_link_libraries(cinemesh PRIVATE
     cinemesh_planner cinemesh_detection cinemesh_hil cinemesh_hil_flight cinemesh_net cinemesh_local_planner
-    cinemesh_tracker cinemesh_render opencv_objdetect opencv_videoio)
+    cinemesh_tracker cinemesh_render cinemesh_director opencv_objdetect opencv_videoio)
   target_compile_definitions(cinemesh PRIVATE CINEMESH_WITH_BENCH
                              CINEMESH_VTEST_LABELS="${PROJECT_SOURCE_DIR}/tests/data/vtest-people.json")
 

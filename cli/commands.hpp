@@ -58,6 +58,9 @@ Runner add_detect_command(CLI::App& app);
 /// `cinemesh record`: the flight recorder (every topic into one MCAP file), and `--recover`.
 Runner add_record_command(CLI::App& app);
 
+/// `cinemesh report FILE.mcap`: a flight's report from its recording.
+Runner add_report_command(CLI::App& app);
+
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   commands.emplace("plan", cli::add_plan_command(app));
   commands.emplace("fly", cli::add_fly_command(app));
   commands.emplace("run", cli::add_run_command(app));
+  commands.emplace("report", cli::add_report_command(app));
   cinemesh::set_example(&app, "cinemesh run --scenario soccer --drones 3 --out out/soccer");
 #else
   cinemesh::set_example(&app, "cinemesh bebop 192.168.42.1 status");

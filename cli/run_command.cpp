@@ -5,6 +5,7 @@
 // progress; stops them cleanly; writes report.md beside the bench's outputs.
 
 #include "commands.hpp"
+#include "report_sections.hpp"
 #include "dds_config.hpp"
 #include "mesh_network.hpp"
 #include "output_folder.hpp"
@@ -459,22 +460,7 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
                           rec.value("samples_dropped", 0), rec.value("samples_lost", 0))
             : "incomplete: " + rec.value("failure", std::string("see logs/record.log")));
   }
-  if (const auto mission = m.value("mission", nlohmann::json::object()); mission.is_object()) {
-    r << "\n## The mission\n\n| phase | from (bench's clock) | decided by | why |\n|---|---|---|---|\n";
-    for (const auto& p : mission.value("phases", nlohmann::json::array())) {
-      r << fmt::format("| {} | {:.2f} s | {} | {} |\n", p.value("phase", "?"), p.value("at_s", 0.0), p.value("decided_by", "?"),
-                       p.value("reason", ""));
-    }
-    if (const auto commands = mission.value("commands", nlohmann::json::array()); !commands.empty()) {
-      r << "\n| operator command | at | sent by | | outcome |\n|---|---|---|---|---|\n";
-      for (const auto& c : commands) {
-        const int drone = c.value("drone", -1);
-        r << fmt::format("| {}{} | {:.2f} s | {} | {} | {} |\n", c.value("command", "?"), drone >= 0 ? fmt::format(" {}", drone) : "",
-                         c.value("at_s", 0.0), c.value("sender", "?"), c.value("accepted", false) ? "accepted" : "refused",
-                         c.value("outcome", ""));
-      }
-    }
-  }
+  write_mission_section(r, m.value("mission", nlohmann::json::object()));
   if (const auto faults = m.value("faults", nlohmann::json::array()); !faults.empty()) {
     r << "\n## Faults\n\n| fault | at | noticed after | what happened |\n|---|---|---|---|\n";
     for (const auto& f : faults) {

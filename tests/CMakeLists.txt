@@ -158,6 +158,17 @@ else()
 endif()
 set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 18)
 
+# A recorded flight read by npm's @mcap/core and Foxglove's OMG IDL reader (tests/recorder/node_modules,
+# installed by scripts/install-deps with npm ci): schemas, counts against what the nodes sent, CDR.
+if(CINEMESH_NODE)
+  add_test(NAME recorder.mcap_js
+           COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/recorder/recording.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
+                   --out ${CMAKE_BINARY_DIR}/recorder-js)
+else()
+  add_test(NAME recorder.mcap_js COMMAND sh -c "echo 'recorder.mcap_js needs Node.js: bash scripts/install-deps' >&2; exit 1")
+endif()
+set_tests_properties(recorder.mcap_js PROPERTIES LABELS recorder TIMEOUT 240 RESOURCE_GROUPS "flights:1" COST 20)
+
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
 target_link_libraries(security_peer PRIVATE cinemesh_dds CLI11::CLI11 cinemesh_warnings)

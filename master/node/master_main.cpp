@@ -568,6 +568,12 @@ int main(int argc, char** argv) {
     if (!mission_writer.wait_for_acks(std::chrono::milliseconds(1000))) {
       spdlog::warn("{}: the mission's last state was not acknowledged by every reader", name);
     }
+    // Its other last samples too (the recorder's reader among those waited for).
+    constexpr std::chrono::milliseconds kLastWords{500};
+    if (!(plans.wait_for_acks(kLastWords) && forecasts.wait_for_acks(kLastWords) && cut_writer.wait_for_acks(kLastWords) &&
+          done.wait_for_acks(kLastWords))) {
+      spdlog::warn("{}: some of its last samples were not acknowledged by every reader", name);
+    }
     spdlog::info("{}: done after {} plans; {} rejected samples", name, plans_written, rejected.total());
     spdlog::info("{}: samples sent: {}", name, dds::describe_samples_sent());
     if (from_cameras) {

@@ -567,6 +567,12 @@ int main(int argc, char** argv) {
     spdlog::info("{}: done; {} local replans, {} PCMD sent, {} rejected samples, link: {} malformed, {} unknown", name,
                  controller.statistics().replans, link.pcmd_sent, rejected.total(), link.malformed_datagrams,
                  link.unknown_commands);
+    // Its last samples reach every reader (the recorder's too) before the writers go.
+    constexpr std::chrono::milliseconds kLastWords{500};
+    if (!(states.wait_for_acks(kLastWords) && observations.wait_for_acks(kLastWords) && expected.wait_for_acks(kLastWords) &&
+          done.wait_for_acks(kLastWords))) {
+      spdlog::warn("{}: some of its last samples were not acknowledged by every reader", name);
+    }
     spdlog::info("{}: samples sent: {}", name, dds::describe_samples_sent());
     const VideoStatistics video = autopilot.video_statistics();
     const CameraFeedStatistics& feed = camera_feed.statistics();

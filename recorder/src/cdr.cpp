@@ -1,8 +1,11 @@
 #include "cinemesh/recorder/cdr.hpp"
 
+#include "cinemesh/common/topics.hpp"
+
 #include <dds/ddsi/ddsi_cdrstream.h>
 
 #include <cstdlib>
+#include <map>
 #include <cstring>
 #include <vector>
 
@@ -20,6 +23,28 @@ bool host_is_little_endian() {
 }
 
 }  // namespace
+
+const dds_topic_descriptor_t* topic_descriptor(std::string_view topic) {
+  namespace t = dds::topic;
+  static const std::map<std::string_view, const dds_topic_descriptor_t*> types{
+      {t::kClock, &cinemesh_msg_SimClock_desc},
+      {t::kTickDone, &cinemesh_msg_TickDone_desc},
+      {t::kActor, &cinemesh_msg_ActorForecast_desc},
+      {t::kDroneState, &cinemesh_msg_DroneState_desc},
+      {t::kActorObservation, &cinemesh_msg_ActorObservation_desc},
+      {t::kPlan, &cinemesh_msg_Plan_desc},
+      {t::kTrajectory, &cinemesh_msg_ExpectedTrajectory_desc},
+      {t::kHeartbeat, &cinemesh_msg_Heartbeat_desc},
+      {t::kCut, &cinemesh_msg_DirectorCut_desc},
+      {t::kOperator, &cinemesh_msg_OperatorSettings_desc},
+      {t::kSettings, &cinemesh_msg_PlannerSettings_desc},
+      {t::kCamera, &cinemesh_msg_CameraImage_desc},
+      {t::kMission, &cinemesh_msg_MissionState_desc},
+      {t::kMissionCommand, &cinemesh_msg_MissionCommand_desc},
+  };
+  const auto found = types.find(topic);
+  return found == types.end() ? nullptr : found->second;
+}
 
 DecodedSample::DecodedSample(const dds_topic_descriptor_t* descriptor)
     : descriptor_(descriptor), storage_(static_cast<char*>(std::calloc(1, descriptor->m_size))) {

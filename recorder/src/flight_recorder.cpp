@@ -2,6 +2,7 @@
 
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/topics.hpp"
+#include "cinemesh/recorder/cdr.hpp"
 #include "cinemesh/recorder/mcap.hpp"
 #include "cinemesh/common/version.hpp"
 
@@ -28,17 +29,16 @@ std::uint64_t wall_ns() {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
-// A topic of Topics to record: its name, its topic entity, its QoS and its type.
+// A topic of Topics to record: its name, its topic entity and its QoS.
 struct Recorded {
   const char* name;
   dds_entity_t topic;
   const dds::Qos* qos;
-  const dds_topic_descriptor_t* descriptor;
 };
 
 template <typename T>
 Recorded recorded(const char* name, const dds::Topic<T>& topic, const dds::Qos& qos) {
-  return {name, topic.get(), &qos, dds::MessageTraits<T>::descriptor()};
+  return {name, topic.get(), &qos};
 }
 
 }  // namespace
@@ -78,7 +78,7 @@ FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::pat
     source->topic = r.name;
     dds_ownership_kind_t ownership = DDS_OWNERSHIP_SHARED;
     source->exclusive = dds_qget_ownership(qos.get(), &ownership) && ownership == DDS_OWNERSHIP_EXCLUSIVE;
-    source->descriptor = r.descriptor;
+    source->descriptor = topic_descriptor(r.name);
     source->reader = dds::Entity(reader);
     waitset_.attach_entity(reader);
     topic_names_.emplace_back(r.name);

@@ -14,6 +14,9 @@
 
 namespace cinemesh::recorder {
 
+/// The message type of the cinemesh topic named @p topic (dds::topic::k*), or nullptr.
+const dds_topic_descriptor_t* topic_descriptor(std::string_view topic);
+
 /// A decoded sample of the C message type whose descriptor is @p descriptor, owning
 /// what its sequences and strings point to.
 class DecodedSample {
