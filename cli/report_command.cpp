@@ -86,7 +86,7 @@ void write_markdown(const std::filesystem::path& dir, const std::filesystem::pat
                               s.closest->stamp)
                 : std::string("- (never two airborne)"));
   row("plans", std::to_string(s.plans));
-  row("plan age at the recorder", latency(m["plan_age_ms"]));
+  row("plan age on arrival at the recorder", latency(m["plan_delivery_ms"]));
   row("actor forecasts (fused)", std::to_string(s.actor_path.size()));
   row("director's cuts", std::to_string(s.cuts.size()));
   std::uint64_t rejected = 0;

@@ -452,9 +452,10 @@ TEST(CinemeshFly, BadScenarioAndOptionsFailClearly) {
 
 TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
   const auto dir = fresh_dir("run");
-  const CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --out " + dir.string());
+  const CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --no-record --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.err.find("loopback only"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "flight.mcap")) << "--no-record";
   EXPECT_NE(r.out.find("metrics.json, report.md, topdown.png, paths.csv, camera-0.mp4, live_cut.mp4"), std::string::npos)
       << "what it says it wrote\n" << r.out;
   std::ifstream metrics_file(dir / "metrics.json");
@@ -483,6 +484,53 @@ TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
   const std::string xml((std::istreambuf_iterator<char>(config)), std::istreambuf_iterator<char>());
   EXPECT_NE(xml.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+}
+
+TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) {
+  const auto dir = fresh_dir("record");
+  CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --no-video --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto bench = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
+  const nlohmann::json& recording = bench["recording"];
+  ASSERT_TRUE(recording["complete"].get<bool>()) << recording.dump(1);
+  EXPECT_EQ(recording["samples_dropped"], 0);
+  EXPECT_EQ(recording["samples_written"], recording["samples_received"]);
+  EXPECT_GT(recording["samples_written"].get<int>(), 1000);
+
+  r = run("report " + (dir / "flight.mcap").string() + " --out " + (dir / "from-recording").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto m = nlohmann::json::parse(std::ifstream(dir / "from-recording" / "metrics.json"));
+  SCOPED_TRACE(m.dump(1).substr(0, 4000));
+  EXPECT_TRUE(m["recording"]["complete"].get<bool>());
+  EXPECT_EQ(m["drones"], 2);
+  // The closest pair by the drones' own estimates, against the bench's truth: within the estimates' error.
+  EXPECT_NEAR(m["min_drone_drone_m"].get<double>(), bench["min_drone_drone_m"].get<double>(), 0.1);
+  // A plan's age on arrival is the first part of its age at a drone (which waits for its tick).
+  EXPECT_GT(m["plan_delivery_ms"]["samples"].get<int>(), 10);
+  EXPECT_LE(m["plan_delivery_ms"]["p50"].get<double>(), bench["plan_age_ms"]["p50"].get<double>() + 1.0);
+  std::vector<std::string> phases, bench_phases;
+  for (const auto& p : m["mission"]["phases"]) phases.push_back(p["phase"]);
+  for (const auto& p : bench["mission"]["phases"]) bench_phases.push_back(p["phase"]);
+  EXPECT_EQ(phases, bench_phases);
+  EXPECT_EQ(m["cuts"].size(), bench["cuts_received"].get<std::size_t>());
+  EXPECT_EQ(m["rejected_samples"].size(), 0U);
+  for (const char* file : {"report.md", "topdown.png"}) EXPECT_TRUE(std::filesystem::exists(dir / "from-recording" / file)) << file;
+
+  // Power lost mid-flight: the file cut in two is read, and made whole, up to its last whole chunk.
+  const auto size = std::filesystem::file_size(dir / "flight.mcap");
+  std::filesystem::copy_file(dir / "flight.mcap", dir / "cut.mcap");
+  std::filesystem::resize_file(dir / "cut.mcap", size / 2);
+  r = run("record --recover " + (dir / "cut.mcap").string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto recovered = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(recovered["was_complete"].get<bool>());
+  EXPECT_GT(recovered["messages"].get<int>(), 100);
+  EXPECT_TRUE(std::filesystem::exists(dir / "cut-recovered.mcap"));
+  r = run("report " + (dir / "cut-recovered.mcap").string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run("report " + (dir / "metrics.json").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not an MCAP file"), std::string::npos) << r.err;
 }
 
 TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {

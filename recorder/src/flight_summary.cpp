@@ -87,7 +87,7 @@ FlightSummary summarize(const std::filesystem::path& file) {
         const std::optional<msg::Plan> plan = msg::accept(raw, raw.stamp, limits, why);
         if (!plan) return false;
         ++s.plans;
-        if (plan->wall_stamp > 0.0) s.plan_age_ms.push_back(1000.0 * (seconds(m.log_time) - plan->wall_stamp));
+        if (plan->wall_stamp > 0.0) s.plan_delivery_ms.push_back(1000.0 * (seconds(m.log_time) - plan->wall_stamp));
         return true;
       });
     } else if (topic == dds::topic::kActor) {
@@ -109,7 +109,9 @@ FlightSummary summarize(const std::filesystem::path& file) {
       decoder.handle(topic, m, [&](const DecodedSample& d, std::string& why) {
         const std::optional<msg::MissionState> mission = msg::accept(d.as<cinemesh_msg_MissionState>(), why);
         if (!mission) return false;
-        if (s.phases.empty() || s.phases.back().phase != mission->phase) {
+        // Every mission starts in preflight: the phases are the changes from it (as a bench run lists them).
+        const MissionPhase before = s.phases.empty() ? MissionPhase::Preflight : s.phases.back().phase;
+        if (mission->phase != before) {
           s.phases.push_back(PhaseChange{mission->phase, mission->phase_start, mission->planner, mission->phase_reason});
         }
         for (const msg::MissionRecord& r : mission->commands) commands[r.id] = r;
@@ -166,7 +168,7 @@ nlohmann::json summary_metrics(const FlightSummary& s) {
       {"closest_pair", s.closest ? nlohmann::json{{"drones", {s.closest->first, s.closest->second}}, {"at_s", s.closest->stamp}}
                                  : nlohmann::json(nullptr)},
       {"plans", s.plans},
-      {"plan_age_ms", summary(s.plan_age_ms)},
+      {"plan_delivery_ms", summary(s.plan_delivery_ms)},
       {"actor_forecasts", s.actor_path.size()},
       {"cuts", cuts},
       {"mission", {{"phases", phases}, {"commands", commands}}},

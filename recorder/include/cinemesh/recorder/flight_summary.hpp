@@ -60,7 +60,9 @@ struct FlightSummary {
   std::map<int, std::vector<StatePoint>> drones;  ///< each drone's states, in stamp order
   std::vector<Vec3> actor_path;                   ///< the fused actor's first forecast position, per forecast
   std::uint64_t plans = 0;
-  std::vector<double> plan_age_ms;  ///< each plan's receive time minus when it was planned
+  /// Each plan's receive time at the recorder minus when it was planned: the plan's age
+  /// on arrival (a drone's plan age, as a bench run measures it, adds the wait for its next tick).
+  std::vector<double> plan_delivery_ms;
   std::vector<msg::DirectorCut> cuts;
   std::vector<PhaseChange> phases;
   std::vector<msg::MissionRecord> commands;  ///< each operator command once, as decided
@@ -79,7 +81,7 @@ inline constexpr double kAirframeRadius = 0.25;
 FlightSummary summarize(const std::filesystem::path& file);
 
 /// The summary's figures as metrics.json has them where a bench run measures the same
-/// (min_drone_drone_m, plan_age_ms, cuts, the mission), with the link's beside them.
+/// (min_drone_drone_m, the mission), with plan_delivery_ms, the cuts and the link's beside them.
 nlohmann::json summary_metrics(const FlightSummary& summary);
 
 }  // namespace cinemesh::recorder
