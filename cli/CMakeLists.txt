@@ -9,6 +9,7 @@ add_executable(cinemesh
   main.cpp
   mission_command.cpp
   record_command.cpp
+  replay_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
   cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_recorder cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog

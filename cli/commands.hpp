@@ -61,6 +61,9 @@ Runner add_record_command(CLI::App& app);
 /// `cinemesh report FILE.mcap`: a flight's report from its recording.
 Runner add_report_command(CLI::App& app);
 
+/// `cinemesh replay FILE.mcap`: a recording played back onto a DDS domain.
+Runner add_replay_command(CLI::App& app);
+
 /// `cinemesh run`: the distributed flight (one process per role over DDS); exit 3 when something collided.
 Runner add_run_command(CLI::App& app);
 

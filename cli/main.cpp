@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
                                               {"bebop", cli::add_bebop_command(app)},
                                               {"keys", cli::add_keys_command(app)},
                                               {"mission", cli::add_mission_command(app)},
-                                              {"record", cli::add_record_command(app)}};
+                                              {"record", cli::add_record_command(app)},
+                                              {"replay", cli::add_replay_command(app)}};
 #ifdef CINEMESH_WITH_BENCH
   commands.emplace("bebop-emulator", cli::add_bebop_emulator_command(app));
   commands.emplace("detect", cli::add_detect_command(app));

@@ -14,7 +14,7 @@ file(READ ${idl_file} CINEMESH_IDL)
 configure_file(src/message_idl.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/message_idl.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl_file})
 
-add_library(cinemesh_recorder src/cdr.cpp src/flight_recorder.cpp src/flight_summary.cpp ${CMAKE_CURRENT_BINARY_DIR}/message_idl.cpp)
+add_library(cinemesh_recorder src/cdr.cpp src/flight_recorder.cpp src/flight_summary.cpp src/replay.cpp ${CMAKE_CURRENT_BINARY_DIR}/message_idl.cpp)
 target_include_directories(cinemesh_recorder PUBLIC include)
 target_link_libraries(cinemesh_recorder
   PUBLIC cinemesh_dds cinemesh_mcap nlohmann_json::nlohmann_json

@@ -149,14 +149,20 @@ gtest_discover_tests(ground_station_tests PROPERTIES TIMEOUT 120)
 # The ground station in headless Chromium (playwright-core from tests/ground/node_modules,
 # which scripts/install-deps installs with npm ci) against a paced lock-step flight.
 find_program(CINEMESH_NODE node)
+# And a recorded flight replayed into it (`cinemesh replay`): the page shows it, pauses and steps it.
 if(CINEMESH_NODE)
   add_test(NAME ground.browser
            COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/ground/console.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
                    --out ${CMAKE_BINARY_DIR}/ground-browser)
+  add_test(NAME ground.replay
+           COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/ground/replay.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
+                   --out ${CMAKE_BINARY_DIR}/ground-replay)
 else()
   add_test(NAME ground.browser COMMAND sh -c "echo 'ground.browser needs Node.js: bash scripts/install-deps' >&2; exit 1")
+  add_test(NAME ground.replay COMMAND sh -c "echo 'ground.replay needs Node.js: bash scripts/install-deps' >&2; exit 1")
 endif()
 set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 18)
+set_tests_properties(ground.replay PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 12)
 
 # A recorded flight read by npm's @mcap/core and Foxglove's OMG IDL reader (tests/recorder/node_modules,
 # installed by scripts/install-deps with npm ci): schemas, counts against what the nodes sent, CDR.

@@ -66,6 +66,9 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
               mission_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
                   team_partition(team))),
       mission_command(participant, topic::kMissionCommand,
-                      command_qos.reliable().transient_local().keep_last(8).partition(team_partition(team))) {}
+                      command_qos.reliable().transient_local().keep_last(8).partition(team_partition(team))),
+      replay(participant, topic::kReplay, replay_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))),
+      replay_control(participant, topic::kReplayControl,
+                     replay_control_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))) {}
 
 }  // namespace cinemesh::dds

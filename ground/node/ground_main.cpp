@@ -22,7 +22,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <csignal>
+#include <cstring>
 #include <random>
 #include <iostream>
 #include <memory>
@@ -163,6 +165,15 @@ int main(int argc, char** argv) {
                                                                      topics.operator_qos);
     const dds::Reader<cinemesh_msg_MissionState> missions(topics.participant, topics.mission, topics.mission_qos);
     const dds::Writer<cinemesh_msg_MissionCommand> command_writer(topics.participant, topics.mission_command, topics.command_qos);
+    // A replay (`cinemesh replay`) runs only on a domain of its own, never a secure team's.
+    std::optional<dds::Reader<cinemesh_msg_ReplayStatus>> replays;
+    std::optional<dds::Writer<cinemesh_msg_ReplayControl>> replay_writer;
+    if (node.keys.empty()) {
+      replays.emplace(topics.participant, topics.replay, topics.replay_qos);
+      replay_writer.emplace(topics.participant, topics.replay_control, topics.replay_control_qos);
+    }
+    ground::ReplaySteering steering;  // what the operator last asked the replay for
+    std::uint32_t replay_counter = 0;
     std::mt19937 command_ids{std::random_device{}()};
     std::map<std::uint32_t, std::string> commands_sent;  // id -> what, until the mission answers it
     dds::WriterPartitions state_writers, trajectory_writers, camera_writers;
@@ -223,6 +234,28 @@ int main(int argc, char** argv) {
       log("info", fmt::format("sent mission command {} (#{}) by {}", named, id, operator_name));
       return json_response(200, {{"sent", named}, {"id", id}});
     };
+    // The operator's steering of a replay: checked, then the whole of it goes out.
+    const auto replay_request = [&](const HttpRequest& req) {
+      const std::lock_guard lock(mutex);
+      if (!replay_writer || replay_writer->matched() == 0) {
+        return json_response(503, {{"error", "no replay is running on this domain (`cinemesh replay FILE.mcap`)"}});
+      }
+      const ground::ReplayRequestResult result = ground::replay_request(req.body, steering);
+      if (const auto* error = std::get_if<ground::RequestError>(&result)) {
+        log("warn", fmt::format("refused replay from {}: {} ({})", req.client, error->message, error->status));
+        return json_response(error->status, {{"error", error->message}});
+      }
+      steering = std::get<ground::ReplaySteering>(result);
+      cinemesh_msg_ReplayControl c{};
+      c.counter = ++replay_counter;
+      c.paused = steering.paused;
+      c.step_s = steering.step_s;
+      c.rate = steering.rate;
+      replay_writer->write(c);
+      log("info", fmt::format("replay: {} x{:.2f}{} by {}", steering.paused ? "pause" : "play", steering.rate,
+                              steering.step_s > 0.0 ? fmt::format(", step {:.1f} s", steering.step_s) : "", operator_name));
+      return json_response(200, {{"paused", steering.paused}, {"rate", steering.rate}, {"step_s", steering.step_s}});
+    };
     const auto route = [&](const HttpRequest& req) -> HttpResponse {
       if (req.method == "GET") {
         if (const std::optional<ground::WebAsset> asset = ground::web_asset(req.path == "/" ? "/index.html" : req.path)) {
@@ -257,6 +290,7 @@ int main(int argc, char** argv) {
           });
         }
         if (req.path == "/api/land-all") return mission_request(req, "land-all", ground::land_all_request(req.body));
+        if (req.path == "/api/replay") return replay_request(req);
         if (req.path == "/api/mission") return mission_request(req, "mission", ground::mission_request(req.body, context));
       }
       const std::string page = req.method == "GET" ? req.path : req.method + " " + req.path;
@@ -292,6 +326,7 @@ int main(int argc, char** argv) {
     waitset.attach(settings);
     waitset.attach(cameras);
     waitset.attach(missions);
+    if (replays) waitset.attach(*replays);
     msg::Limits limits;
     limits.max_age = 10.0;  // the console shows what is late too
     limits.max_future = 5.0;  // the clock may lag the team by a few ticks here
@@ -324,6 +359,17 @@ int main(int argc, char** argv) {
         console.on_mission(*mission);
         done = done || mission->phase == MissionPhase::Done;
       });
+      if (replays) {
+        replays->take([&](const cinemesh_msg_ReplayStatus& r) {
+          const bool sane = std::isfinite(r.length_s) && r.length_s >= 0.0 && std::isfinite(r.position_s) && r.position_s >= 0.0 &&
+                            r.position_s <= r.length_s + 1e-6 && r.rate >= 0.1 && r.rate <= 20.0;
+          if (!sane) return rejected.add("replay", "position, length or rate out of bounds");
+          const std::size_t length = ::strnlen(r.file, sizeof r.file);
+          steering.paused = r.paused && !r.ended;
+          steering.rate = r.rate;
+          console.on_replay({r.position_s, r.length_s, r.paused, r.ended, r.rate, printable(std::string(r.file, length))});
+        });
+      }
       const double now = console.time();
       std::string why;
       // A drone topic's samples: from the drone's own partition and through the receive gate.

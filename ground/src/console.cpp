@@ -189,11 +189,17 @@ nlohmann::json Console::state(double wall_now) const {
                     {"actor_seen_by", forecast_ ? Json(forecast_->seen_by) : Json()},
                     {"plan_cost", plan_ ? Json(plan_->total_cost) : Json()},
                     {"live_score", live_camera_ ? Json(live_score_) : Json()}};
+  if (replay_) {
+    out["replay"] = {{"position_s", replay_->position_s}, {"length_s", replay_->length_s}, {"paused", replay_->paused},
+                     {"ended", replay_->ended}, {"rate", replay_->rate}, {"file", replay_->file}};
+  }
   Json log = Json::array();
   for (const LogEntry& e : log_) log.push_back({{"wall", e.wall}, {"level", e.level}, {"text", e.text}});
   out["log"] = log;
   return out;
 }
+
+void Console::on_replay(ReplayPosition replay) { replay_ = std::move(replay); }
 
 std::shared_ptr<const std::vector<std::uint8_t>> Console::camera(int drone) const {
   const auto found = cameras_.find(drone);

@@ -160,6 +160,25 @@ MissionRequestResult mission_request(const std::string& body, const RequestConte
   }
 }
 
+ReplayRequestResult replay_request(const std::string& body, const ReplaySteering& current) {
+  try {
+    const Json json = parse_object(body.empty() ? std::string("{}") : body);
+    ReplaySteering next = current;
+    next.step_s = 0.0;
+    read_numbers(json, "the replay request", {{"step_s", &next.step_s}, {"rate", &next.rate}},
+                 {{"paused", [&](const Json& value) {
+                     if (!value.is_boolean()) refuse(400, "paused must be true or false");
+                     next.paused = value.get<bool>();
+                   }}});
+    if (!(next.rate >= 0.1 && next.rate <= 20.0)) refuse(422, fmt::format("rate {} is out of 0.1 .. 20", next.rate));
+    if (!(next.step_s >= 0.0 && next.step_s <= 600.0)) refuse(422, fmt::format("step_s {} is out of 0 .. 600", next.step_s));
+    if (next.step_s > 0.0 && !next.paused) refuse(422, "a step is taken while paused");
+    return next;
+  } catch (const Refusal& r) {
+    return r.error;
+  }
+}
+
 MissionRequestResult land_all_request(const std::string& body) {
   try {
     const Json json = parse_object(body.empty() ? std::string("{}") : body);

@@ -224,7 +224,13 @@ async function post(path, body) {
     const answer = await response.json();
     if (!response.ok) throw new Error(answer.error || `${response.status}`);
     status.className = 'ok';
-    status.textContent = answer.changed === 'nothing' ? 'nothing changed' : `sent change #${answer.change}: ${answer.changed}`;
+    if (answer.changed !== undefined) {
+      status.textContent = answer.changed === 'nothing' ? 'nothing changed' : `sent change #${answer.change}: ${answer.changed}`;
+    } else if (answer.sent !== undefined) {
+      status.textContent = `sent ${answer.sent}`;
+    } else {
+      status.textContent = `replay: ${answer.paused ? 'paused' : 'playing'} x${answer.rate}`;
+    }
     return answer;
   } catch (error) {
     status.className = 'error';
@@ -259,6 +265,13 @@ function wireControls() {
     const value = $('pin').value;
     post('/api/pin', { camera: value === '' ? null : Number(value) });
   });
+  // A replay's bar (`cinemesh replay`): play or pause, one step while paused, the rate.
+  const rate = () => Number($('replay-rate').value);
+  $('replay-play').addEventListener('click', () => {
+    post('/api/replay', { paused: !(state.replay && state.replay.paused), rate: rate() });
+  });
+  $('replay-step').addEventListener('click', () => post('/api/replay', { paused: true, step_s: 1, rate: rate() }));
+  $('replay-rate').addEventListener('change', () => post('/api/replay', { rate: rate() }));
   $('land-all').addEventListener('click', () => {
     if (window.confirm('Land every drone where it is, now?')) post('/api/land-all', {});
   });
@@ -271,6 +284,16 @@ function wireControls() {
       post('/api/mission', body);
     });
   }
+}
+
+function updateReplay() {
+  const r = state.replay;
+  $('replay-bar').hidden = !r;
+  if (!r) return;
+  $('replay-file').textContent = r.file;
+  $('replay-position').textContent = `${fixed(r.position_s)} / ${fixed(r.length_s)}${r.ended ? ' (end)' : ''}`;
+  $('replay-play').textContent = r.paused ? 'Play' : 'Pause';
+  $('replay-step').disabled = !r.paused || r.ended;
 }
 
 function updateMission() {
@@ -302,6 +325,7 @@ async function poll() {
     updateCameras();
     updateDrones();
     updateMission();
+    updateReplay();
     updateFigures();
   } catch (error) {
     $('connection').className = 'bad';

@@ -41,9 +41,34 @@ const dds_topic_descriptor_t* topic_descriptor(std::string_view topic) {
       {t::kCamera, &cinemesh_msg_CameraImage_desc},
       {t::kMission, &cinemesh_msg_MissionState_desc},
       {t::kMissionCommand, &cinemesh_msg_MissionCommand_desc},
+      {t::kReplay, &cinemesh_msg_ReplayStatus_desc},
+      {t::kReplayControl, &cinemesh_msg_ReplayControl_desc},
   };
   const auto found = types.find(topic);
   return found == types.end() ? nullptr : found->second;
+}
+
+std::vector<TopicEntry> topic_table(const dds::Topics& t) {
+  namespace n = dds::topic;
+  const auto entry = [](const char* name, dds_entity_t topic, const dds::Qos& qos) {
+    return TopicEntry{name, topic, &qos, topic_descriptor(name)};
+  };
+  return {entry(n::kClock, t.clock.get(), t.clock_qos),
+          entry(n::kTickDone, t.tick_done.get(), t.tick_qos),
+          entry(n::kActor, t.actor.get(), t.actor_qos),
+          entry(n::kDroneState, t.drone_state.get(), t.state_qos),
+          entry(n::kActorObservation, t.observation.get(), t.observation_qos),
+          entry(n::kPlan, t.plan.get(), t.plan_qos),
+          entry(n::kTrajectory, t.trajectory.get(), t.trajectory_qos),
+          entry(n::kHeartbeat, t.heartbeat.get(), t.heartbeat_qos),
+          entry(n::kCut, t.cut.get(), t.cut_qos),
+          entry(n::kOperator, t.operator_settings.get(), t.operator_qos),
+          entry(n::kSettings, t.settings.get(), t.settings_qos),
+          entry(n::kCamera, t.camera.get(), t.camera_qos),
+          entry(n::kMission, t.mission.get(), t.mission_qos),
+          entry(n::kMissionCommand, t.mission_command.get(), t.command_qos),
+          entry(n::kReplay, t.replay.get(), t.replay_qos),
+          entry(n::kReplayControl, t.replay_control.get(), t.replay_control_qos)};
 }
 
 DecodedSample::DecodedSample(const dds_topic_descriptor_t* descriptor)

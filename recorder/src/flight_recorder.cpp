@@ -29,47 +29,17 @@ std::uint64_t wall_ns() {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
 }
 
-// A topic of Topics to record: its name, its topic entity and its QoS.
-struct Recorded {
-  const char* name;
-  dds_entity_t topic;
-  const dds::Qos* qos;
-};
-
-template <typename T>
-Recorded recorded(const char* name, const dds::Topic<T>& topic, const dds::Qos& qos) {
-  return {name, topic.get(), &qos};
-}
-
 }  // namespace
 
 FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::path& file,
                                const std::optional<dds::Credentials>& credentials, RecorderOptions options)
     : options_(options), topics_(std::make_unique<dds::Topics>(domain, credentials)), waitset_(topics_->participant), file_(file) {
-  namespace topic = dds::topic;
-  const dds::Topics& t = *topics_;
-  const std::vector<Recorded> all{
-      recorded(topic::kClock, t.clock, t.clock_qos),
-      recorded(topic::kTickDone, t.tick_done, t.tick_qos),
-      recorded(topic::kActor, t.actor, t.actor_qos),
-      recorded(topic::kDroneState, t.drone_state, t.state_qos),
-      recorded(topic::kActorObservation, t.observation, t.observation_qos),
-      recorded(topic::kPlan, t.plan, t.plan_qos),
-      recorded(topic::kTrajectory, t.trajectory, t.trajectory_qos),
-      recorded(topic::kHeartbeat, t.heartbeat, t.heartbeat_qos),
-      recorded(topic::kCut, t.cut, t.cut_qos),
-      recorded(topic::kOperator, t.operator_settings, t.operator_qos),
-      recorded(topic::kSettings, t.settings, t.settings_qos),
-      recorded(topic::kCamera, t.camera, t.camera_qos),
-      recorded(topic::kMission, t.mission, t.mission_qos),
-      recorded(topic::kMissionCommand, t.mission_command, t.command_qos),
-  };
-  for (const Recorded& r : all) {
+  for (const TopicEntry& r : topic_table(*topics_)) {
     // The topic's own QoS (reliability, durability, ownership: what matches its writers),
     // every sample kept until taken, from every partition.
     dds::Qos qos(*r.qos);
     qos.keep_all().every_partition();
-    const dds_entity_t reader = dds_create_reader(t.participant.get(), r.topic, qos.get(), nullptr);
+    const dds_entity_t reader = dds_create_reader(topics_->participant.get(), r.topic, qos.get(), nullptr);
     if (reader < 0) {
       spdlog::warn("record: {} is not recorded: {}", r.name, dds::DdsError("dds_create_reader", reader).what());
       continue;
@@ -78,7 +48,7 @@ FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::pat
     source->topic = r.name;
     dds_ownership_kind_t ownership = DDS_OWNERSHIP_SHARED;
     source->exclusive = dds_qget_ownership(qos.get(), &ownership) && ownership == DDS_OWNERSHIP_EXCLUSIVE;
-    source->descriptor = topic_descriptor(r.name);
+    source->descriptor = r.descriptor;
     source->reader = dds::Entity(reader);
     waitset_.attach_entity(reader);
     topic_names_.emplace_back(r.name);

@@ -58,6 +58,8 @@ CINEMESH_MESSAGE(PlannerSettings);
 CINEMESH_MESSAGE(CameraImage);
 CINEMESH_MESSAGE(MissionState);
 CINEMESH_MESSAGE(MissionCommand);
+CINEMESH_MESSAGE(ReplayStatus);
+CINEMESH_MESSAGE(ReplayControl);
 #undef CINEMESH_MESSAGE
 
 /// An owned DDS entity, deleted on destruction.

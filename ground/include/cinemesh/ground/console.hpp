@@ -18,6 +18,16 @@
 
 namespace cinemesh::ground {
 
+/// Where a replay (`cinemesh replay`) is, as it says.
+struct ReplayPosition {
+  double position_s = 0.0;
+  double length_s = 0.0;
+  bool paused = false;
+  bool ended = false;
+  double rate = 1.0;
+  std::string file;
+};
+
 /// An entry of the console's log: operator changes, refusals, what the planners applied.
 struct LogEntry {
   double wall = 0.0;  ///< Unix s.
@@ -41,6 +51,8 @@ class Console {
   bool on_cut(const msg::DirectorCut& cut);
   void on_settings(const msg::PlannerSettings& settings);
   void on_camera(msg::CameraImage image);
+  /// A replay's position: the page then shows its replay bar.
+  void on_replay(ReplayPosition replay);
   void log(double wall, std::string level, std::string text);
 
   /// The clock's time: receivers gate stamps against it.
@@ -79,6 +91,7 @@ class Console {
   std::optional<std::pair<int, std::uint32_t>> last_cut_;  // planner, counter
   std::optional<msg::PlannerSettings> settings_;
   std::map<int, Camera> cameras_;
+  std::optional<ReplayPosition> replay_;
   std::deque<LogEntry> log_;
 };
 

@@ -58,6 +58,18 @@ MissionRequestResult mission_request(const std::string& body, const RequestConte
 /// POST /api/land-all: {} (an empty object): every drone lands where it is.
 MissionRequestResult land_all_request(const std::string& body);
 
+/// How the operator steers a replay (`cinemesh replay`): the whole of it in every request.
+struct ReplaySteering {
+  bool paused = false;
+  double step_s = 0.0;  ///< With paused: replay this much more, then pause again.
+  double rate = 1.0;    ///< Recording seconds per wall second, 0.1 .. 20.
+};
+using ReplayRequestResult = std::variant<ReplaySteering, RequestError>;
+
+/// POST /api/replay: {"paused": bool, "step_s": S, "rate": R}, every field optional
+/// (the ones given replace @p current's; a step is for this request only, 0 .. 600 s).
+ReplayRequestResult replay_request(const std::string& body, const ReplaySteering& current);
+
 /// The Host header values that name this console, as "name:port" (and "name" alone on
 /// port 80): @p listen_host; for a wildcard address (0.0.0.0, ::) every address of
 /// this machine's interfaces; for a loopback address "localhost" too; and each of

@@ -6,16 +6,30 @@
 /// subscriber runs on what arrives from the network) and then read into the C type
 /// idlc generated. Damaged bytes are refused with a reason, never read.
 
+#include "cinemesh/common/topics.hpp"
+
 #include <dds/dds.h>
 
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cinemesh::recorder {
 
 /// The message type of the cinemesh topic named @p topic (dds::topic::k*), or nullptr.
 const dds_topic_descriptor_t* topic_descriptor(std::string_view topic);
+
+/// One topic of a dds::Topics: its name, entity, QoS (the topic's own: what matches its
+/// writers and readers) and type.
+struct TopicEntry {
+  const char* name;
+  dds_entity_t topic;
+  const dds::Qos* qos;
+  const dds_topic_descriptor_t* descriptor;
+};
+/// Every cinemesh topic of @p topics: what a recorder reads and a replay writes.
+std::vector<TopicEntry> topic_table(const dds::Topics& topics);
 
 /// A decoded sample of the C message type whose descriptor is @p descriptor, owning
 /// what its sequences and strings point to.
