@@ -27,6 +27,7 @@ struct RecordOptions {
   std::string keys;
   double duration = 0.0;
   bool no_compress = false;
+  std::vector<std::string> exclude;
   bool json = false;
 };
 
@@ -61,7 +62,7 @@ int record(const RecordOptions& o) {
   // The ground station's identity: it may read every topic of a secure team.
   recorder::FlightRecorder recorder(static_cast<dds_domainid_t>(o.domain), o.out, dds::credentials_in(o.keys, "ground"),
                                     recorder::RecorderOptions{.max_queue_bytes = 256U << 20, .flush_every_s = 2.0,
-                                                              .compress = !o.no_compress});
+                                                              .compress = !o.no_compress, .exclude = o.exclude});
   spdlog::info("record: recording domain {} into {} ({} topics, every partition); stop with Ctrl-C", o.domain, o.out.string(),
                recorder.topics().size());
   const auto start = std::chrono::steady_clock::now();
@@ -124,6 +125,7 @@ Runner add_record_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--duration", options->duration, "Stop after this long [s] (default: when interrupted)")->check(CLI::Range(0.0, 1e6));
   cmd->add_flag("--no-compress", options->no_compress, "Write uncompressed chunks (zstd by default)");
+  cmd->add_option("--exclude", options->exclude, "Leave this topic out (repeatable), e.g. cinemesh/camera (the JPEG previews)");
   cmd->add_flag("--json", options->json, "At the end, print the per-topic figures as JSON");
   set_example(cmd, "cinemesh record --out flight.mcap --domain 7 --dds-config config/cyclonedds-mesh.xml",
               "Stops on Ctrl-C (or SIGTERM), then writes the file's summary. Every topic's samples received, written and\n"

@@ -455,6 +455,13 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   const nlohmann::json m = read_metrics(secure_dir);
   EXPECT_EQ(m["dds_security"], true);
   EXPECT_TRUE(m["rejected_messages"].empty()) << m["rejected_messages"].dump();
+  // The recorder reads every topic of the secure team with the ground station's identity.
+  const nlohmann::json& recording = m["recording"];
+  EXPECT_TRUE(recording["complete"].get<bool>()) << recording.dump();
+  EXPECT_NEAR(recording["samples_written"].get<double>(), read_metrics(open_dir)["recording"]["samples_written"].get<double>(),
+              0.01 * recording["samples_written"].get<double>())
+      << "as much as in the open";
+  EXPECT_EQ(recording["samples_dropped"], 0);
   EXPECT_TRUE(std::filesystem::exists(secure_dir / "keys" / "permissions.p7s"));
   // Each node flew from its own bundle: its identity's key and no other.
   for (const char* identity : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {

@@ -74,12 +74,6 @@ Qos& Qos::partition(const std::string& name) {
   return *this;
 }
 
-Qos& Qos::every_partition() {
-  // Named as DDS Security's permissions grant reading (topics.hpp): a bare "*" would be refused.
-  const char* names[] = {"", "drone-*", "team-*"};
-  dds_qset_partition(qos_, 3, names);
-  return *this;
-}
 
 namespace {
 

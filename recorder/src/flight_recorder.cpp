@@ -9,6 +9,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 
@@ -34,25 +35,35 @@ std::uint64_t wall_ns() {
 FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::path& file,
                                const std::optional<dds::Credentials>& credentials, RecorderOptions options)
     : options_(options), topics_(std::make_unique<dds::Topics>(domain, credentials)), waitset_(topics_->participant), file_(file) {
+  for (const std::string& name : options_.exclude) {
+    if (topic_descriptor(name) == nullptr) throw std::invalid_argument("record: --exclude " + name + ": no such cinemesh topic");
+  }
   for (const TopicEntry& r : topic_table(*topics_)) {
+    if (std::find(options_.exclude.begin(), options_.exclude.end(), r.name) != options_.exclude.end()) continue;
     // The topic's own QoS (reliability, durability, ownership: what matches its writers),
-    // every sample kept until taken, from every partition.
-    dds::Qos qos(*r.qos);
-    qos.keep_all().every_partition();
-    const dds_entity_t reader = dds_create_reader(topics_->participant.get(), r.topic, qos.get(), nullptr);
-    if (reader < 0) {
-      spdlog::warn("record: {} is not recorded: {}", r.name, dds::DdsError("dds_create_reader", reader).what());
-      continue;
+    // every sample kept until taken; a reader per kind of partition, as DDS Security's
+    // permissions grant reading them (one reader of all three would be refused).
+    bool recorded = false;
+    for (const char* partition : {"", dds::kEveryDronePartition, dds::kEveryTeamPartition}) {
+      dds::Qos qos(*r.qos);
+      qos.keep_all().partition(partition);
+      const dds_entity_t reader = dds_create_reader(topics_->participant.get(), r.topic, qos.get(), nullptr);
+      if (reader < 0) {
+        spdlog::warn("record: {} in partition '{}' is not recorded: {}", r.name, partition,
+                     dds::DdsError("dds_create_reader", reader).what());
+        continue;
+      }
+      auto source = std::make_unique<Source>();
+      source->topic = r.name;
+      dds_ownership_kind_t ownership = DDS_OWNERSHIP_SHARED;
+      source->exclusive = dds_qget_ownership(qos.get(), &ownership) && ownership == DDS_OWNERSHIP_EXCLUSIVE;
+      source->descriptor = r.descriptor;
+      source->reader = dds::Entity(reader);
+      waitset_.attach_entity(reader);
+      sources_.push_back(std::move(source));
+      recorded = true;
     }
-    auto source = std::make_unique<Source>();
-    source->topic = r.name;
-    dds_ownership_kind_t ownership = DDS_OWNERSHIP_SHARED;
-    source->exclusive = dds_qget_ownership(qos.get(), &ownership) && ownership == DDS_OWNERSHIP_EXCLUSIVE;
-    source->descriptor = r.descriptor;
-    source->reader = dds::Entity(reader);
-    waitset_.attach_entity(reader);
-    topic_names_.emplace_back(r.name);
-    sources_.push_back(std::move(source));
+    if (recorded) topic_names_.emplace_back(r.name);
   }
   tallies_.resize(sources_.size());
   auto writer = std::make_unique<mcap::Writer>(
@@ -120,7 +131,7 @@ std::size_t FlightRecorder::poll(std::chrono::milliseconds timeout) {
 }
 
 void FlightRecorder::write_loop(mcap::Writer& writer) {
-  std::vector<std::uint16_t> schemas(sources_.size(), 0);
+  std::map<std::string, std::uint16_t> schemas;  // type name -> schema
   std::map<std::pair<std::size_t, std::string>, std::uint16_t> channels;  // (topic, partition) -> channel
   std::map<std::uint16_t, std::uint32_t> sequences;
   auto last_flush = std::chrono::steady_clock::now();
@@ -155,8 +166,9 @@ void FlightRecorder::write_loop(mcap::Writer& writer) {
         const Source& source = *sources_[sample.topic];
         auto channel = channels.find({sample.topic, sample.partition});
         if (channel == channels.end()) {
-          if (schemas[sample.topic] == 0) schemas[sample.topic] = writer.add_schema(source.descriptor->m_typename, "omgidl", message_idl());
-          const std::uint16_t id = writer.add_channel(schemas[sample.topic], source.topic, "cdr",
+          std::uint16_t& schema = schemas[source.descriptor->m_typename];
+          if (schema == 0) schema = writer.add_schema(source.descriptor->m_typename, "omgidl", message_idl());
+          const std::uint16_t id = writer.add_channel(schema, source.topic, "cdr",
                                                       {{"partition", sample.partition}, {"dds_type", source.descriptor->m_typename}});
           channel = channels.emplace(std::make_pair(sample.topic, sample.partition), id).first;
         }
@@ -201,7 +213,14 @@ bool FlightRecorder::finish() {
 std::map<std::string, TopicTally> FlightRecorder::tallies() const {
   const std::lock_guard lock(mutex_);
   std::map<std::string, TopicTally> by_topic;
-  for (std::size_t i = 0; i < sources_.size(); ++i) by_topic[sources_[i]->topic] = tallies_[i];
+  for (std::size_t i = 0; i < sources_.size(); ++i) {
+    TopicTally& t = by_topic[sources_[i]->topic];
+    t.received += tallies_[i].received;
+    t.written += tallies_[i].written;
+    t.dropped += tallies_[i].dropped;
+    t.lost += tallies_[i].lost;
+    t.bytes += tallies_[i].bytes;
+  }
   return by_topic;
 }
 

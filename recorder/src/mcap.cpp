@@ -179,8 +179,6 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, const std::string& to
   return id;
 }
 
-void Writer::append_record_to_chunk(std::uint8_t opcode, const std::string& body) { chunk_records_ += record(opcode, body); }
-
 void Writer::write(const Message& message) {
   if (failed_) throw WriteError("writing " + path_.string() + " failed before");
   if (message.channel_id >= channels_.size()) {
@@ -188,19 +186,19 @@ void Writer::write(const Message& message) {
   }
   const Channel& channel = channels_[message.channel_id];
   if (channel.schema_id != 0 && !schema_written_[channel.schema_id - 1]) {
-    append_record_to_chunk(kSchema, schema_body(schemas_[channel.schema_id - 1]));
+    chunk_definitions_ += record(kSchema, schema_body(schemas_[channel.schema_id - 1]));
     schema_written_[channel.schema_id - 1] = true;
   }
   if (!channel_written_[channel.id]) {
-    append_record_to_chunk(kChannel, channel_body(channel));
+    chunk_definitions_ += record(kChannel, channel_body(channel));
     channel_written_[channel.id] = true;
   }
-  Out index;
-  index.u64(message.log_time).u64(chunk_records_.size());
-  chunk_index_entries_[message.channel_id] += index.bytes();
+  ChannelRun& run = chunk_runs_[message.channel_id];
+  run.index += Out().u64(message.log_time).u64(run.records.size()).bytes();
   Out body;
   body.u16(message.channel_id).u32(message.sequence).u64(message.log_time).u64(message.publish_time).raw(message.data);
-  append_record_to_chunk(kMessage, body.bytes());
+  run.records += record(kMessage, body.bytes());
+  chunk_bytes_ += 9 + body.bytes().size();
   if (!chunk_has_message_ || message.log_time < chunk_start_) chunk_start_ = message.log_time;
   if (!chunk_has_message_ || message.log_time > chunk_end_) chunk_end_ = message.log_time;
   if (stats_.messages == 0 || message.log_time < message_start_) message_start_ = message.log_time;
@@ -208,33 +206,48 @@ void Writer::write(const Message& message) {
   chunk_has_message_ = true;
   ++stats_.messages;
   ++channel_counts_[message.channel_id];
-  if (chunk_records_.size() >= options_.chunk_size) write_chunk();
+  if (chunk_bytes_ >= options_.chunk_size) write_chunk();
 }
 
 void Writer::flush() {
-  if (!chunk_records_.empty()) write_chunk();
+  if (!chunk_definitions_.empty() || !chunk_runs_.empty()) write_chunk();
 }
 
 void Writer::write_chunk() {
-  const std::uint32_t records_crc = crc32(chunk_records_);
+  // The records: definitions first (a message's channel comes before it), then each channel's run.
+  std::string chunk_records = std::move(chunk_definitions_);
+  std::map<std::uint16_t, std::string> index_entries;  // channel -> (log_time, offset in the chunk's records)
+  for (const auto& [channel, run] : chunk_runs_) {
+    const std::uint64_t base = chunk_records.size();
+    In entries(run.index);
+    Out shifted;
+    while (!entries.done()) {
+      const std::uint64_t log_time = entries.u64();
+      const std::uint64_t offset = entries.u64();
+      shifted.u64(log_time).u64(base + offset);
+    }
+    index_entries[channel] = shifted.bytes();
+    chunk_records += run.records;
+  }
+  const std::uint32_t records_crc = crc32(chunk_records);
   std::string compressed;
   std::string compression;
   if (options_.compress) {
-    compressed.resize(ZSTD_compressBound(chunk_records_.size()));
-    const std::size_t n = ZSTD_compress(compressed.data(), compressed.size(), chunk_records_.data(), chunk_records_.size(), 3);
+    compressed.resize(ZSTD_compressBound(chunk_records.size()));
+    const std::size_t n = ZSTD_compress(compressed.data(), compressed.size(), chunk_records.data(), chunk_records.size(), 3);
     if (ZSTD_isError(n) != 0U) throw WriteError(std::string("zstd: ") + ZSTD_getErrorName(n));
     compressed.resize(n);
     compression = "zstd";
   } else {
-    compressed = chunk_records_;
+    compressed = chunk_records;
   }
   Out chunk;
-  chunk.u64(chunk_start_).u64(chunk_end_).u64(chunk_records_.size()).u32(records_crc).str(compression).u64(compressed.size()).raw(compressed);
+  chunk.u64(chunk_start_).u64(chunk_end_).u64(chunk_records.size()).u32(records_crc).str(compression).u64(compressed.size()).raw(compressed);
   const std::uint64_t chunk_offset = offset_;
   std::string bytes = record(kChunk, chunk.bytes());
   const std::uint64_t chunk_length = bytes.size();
   std::map<std::uint16_t, std::uint64_t> index_offsets;
-  for (const auto& [channel, entries] : chunk_index_entries_) {
+  for (const auto& [channel, entries] : index_entries) {
     index_offsets[channel] = chunk_offset + bytes.size();
     bytes += record(kMessageIndex, Out().u16(channel).str(entries).bytes());
   }
@@ -242,13 +255,14 @@ void Writer::write_chunk() {
   for (const auto& [channel, at] : index_offsets) offsets.u16(channel).u64(at);
   Out chunk_index;
   chunk_index.u64(chunk_start_).u64(chunk_end_).u64(chunk_offset).u64(chunk_length).str(offsets.bytes())
-      .u64(bytes.size() - chunk_length).str(compression).u64(compressed.size()).u64(chunk_records_.size());
+      .u64(bytes.size() - chunk_length).str(compression).u64(compressed.size()).u64(chunk_records.size());
   write_out(bytes);
   chunk_indexes_ += record(kChunkIndex, chunk_index.bytes());
-  stats_.uncompressed_bytes += chunk_records_.size();
+  stats_.uncompressed_bytes += chunk_records.size();
   ++stats_.chunks;
-  chunk_records_.clear();
-  chunk_index_entries_.clear();
+  chunk_definitions_.clear();
+  chunk_runs_.clear();
+  chunk_bytes_ = 0;
   chunk_has_message_ = false;
 }
 
@@ -362,6 +376,8 @@ bool parse_records(std::string_view bytes, Parsed& parsed, std::string& why) {
   return true;
 }
 
+bool has_magic(std::string_view bytes) { return bytes.size() >= kMagic.size() && bytes.substr(0, kMagic.size()) == kMagic; }
+
 bool unpack_chunk(In& body, std::string& records, std::string& why) {
   body.u64();  // message start and end times: the messages carry their own
   body.u64();
@@ -409,9 +425,12 @@ ReadResult read(const std::filesystem::path& path, const MessageHandler& on_mess
   std::ostringstream content;
   content << file.rdbuf();
   const std::string bytes = content.str();
-  if (bytes.size() < kMagic.size() || std::string_view(bytes).substr(0, kMagic.size()) != kMagic) {
-    throw std::runtime_error(path.string() + " is not an MCAP file (no MCAP magic at its start)");
-  }
+  if (!has_magic(bytes)) throw std::runtime_error(path.string() + " is not an MCAP file (no MCAP magic at its start)");
+  return parse(bytes, on_message);
+}
+
+ReadResult parse(std::string_view bytes, const MessageHandler& on_message) {
+  if (!has_magic(bytes)) throw std::runtime_error("not an MCAP file (no MCAP magic at its start)");
   ReadResult result;
   In in(std::string_view(bytes).substr(kMagic.size()));
   const auto stop = [&](const std::string& why) {
@@ -421,6 +440,9 @@ ReadResult read(const std::filesystem::path& path, const MessageHandler& on_mess
   const auto deliver = [&](Parsed& parsed) {
     for (Schema& s : parsed.schemas) result.schemas[s.id] = std::move(s);
     for (Channel& c : parsed.channels) result.channels[c.id] = std::move(c);
+    // A chunk may hold its messages in any order (ours: channel by channel): hand them on by time.
+    std::stable_sort(parsed.messages.begin(), parsed.messages.end(),
+                     [](const Message& a, const Message& b) { return a.log_time < b.log_time; });
     for (const Message& m : parsed.messages) {
       const auto channel = result.channels.find(m.channel_id);
       if (channel == result.channels.end()) return false;

@@ -1,5 +1,6 @@
 # libFuzzer targets (Clang; the `asan` preset builds them): the scenario loader, the DDS message
-# validators, the ARSDK3 codec, the RTP video receive path and the web console's requests. Each runs as a ctest
+# validators, the ARSDK3 codec, the RTP video receive path, the web console's requests and
+# a recording's MCAP and CDR. Each runs as a ctest
 # (label `fuzz`) for a bounded time from its seed corpus; a crash, an abort or a
 # sanitizer report fails it.
 set(CINEMESH_FUZZ_SECONDS 10 CACHE STRING "How long each fuzz test runs [s]")
@@ -22,3 +23,4 @@ cinemesh_fuzz_target(messages_fuzz LIBRARIES cinemesh_dds)
 cinemesh_fuzz_target(arsdk_fuzz LIBRARIES cinemesh_arsdk)
 cinemesh_fuzz_target(requests_fuzz LIBRARIES cinemesh_ground SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/request-seeds)
 cinemesh_fuzz_target(rtp_fuzz LIBRARIES cinemesh_rtp cinemesh_video SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/rtp-seeds)
+cinemesh_fuzz_target(recording_fuzz LIBRARIES cinemesh_recorder SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/recording-seeds)

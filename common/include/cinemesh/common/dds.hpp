@@ -98,8 +98,6 @@ class Qos {
   /// The partition a writer writes in or a reader reads from (a reader's may hold
   /// the wildcards * and ?).
   Qos& partition(const std::string& name);
-  /// A reader of every cinemesh partition: the default one, every drone's and every team's (a recorder's readers).
-  Qos& every_partition();
   const dds_qos_t* get() const { return qos_; }
   dds_qos_t* get() { return qos_; }
 

@@ -51,6 +51,7 @@ struct RecorderOptions {
   std::size_t max_queue_bytes = 256U << 20;  ///< samples waiting for the disk; past it, new ones are dropped
   double flush_every_s = 2.0;                ///< a chunk at least this often: a cut loses at most this much
   bool compress = true;                      ///< zstd chunks
+  std::vector<std::string> exclude{};        ///< topics not recorded (e.g. cinemesh/camera on a slow disk)
 };
 
 class FlightRecorder {

@@ -2,7 +2,8 @@
 /// @file
 /// MCAP files (https://mcap.dev/spec), written and read by the project's own code:
 /// Debian packages no MCAP library (docs/recorder.md says why no other route). The
-/// writer puts every record in zstd-compressed chunks, each followed by its message
+/// writer puts every record in zstd-compressed chunks (a chunk's messages channel by
+/// channel: alike records side by side compress better), each followed by its message
 /// indexes, and ends the file with a summary (schemas, channels, statistics, chunk
 /// indexes) and summary offsets, so indexed readers (Foxglove, `mcap`, @mcap/core)
 /// find everything from the footer. A schema or channel is written in the first
@@ -101,7 +102,6 @@ class Writer {
   const WriterStats& stats() const { return stats_; }
 
  private:
-  void append_record_to_chunk(std::uint8_t opcode, const std::string& body);
   void write_chunk();
   void write_out(std::string_view bytes);
 
@@ -116,10 +116,17 @@ class Writer {
   std::vector<bool> schema_written_, channel_written_;
   std::map<std::uint16_t, std::uint64_t> channel_counts_;
   std::uint64_t message_start_ = 0, message_end_ = 0;
-  std::string chunk_records_;
+  // The open chunk: its schema and channel records, then each channel's messages side by
+  // side (alike records next to each other compress far better than interleaved ones).
+  struct ChannelRun {
+    std::string records;
+    std::string index;  // (log_time, offset in records) pairs
+  };
+  std::string chunk_definitions_;
+  std::map<std::uint16_t, ChannelRun> chunk_runs_;
+  std::size_t chunk_bytes_ = 0;
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_message_ = false;
-  std::map<std::uint16_t, std::string> chunk_index_entries_;  // channel -> (log_time, offset) pairs
   std::string chunk_indexes_;                                  // the summary's chunk index records
   std::uint32_t data_crc_ = 0;
   std::uint64_t offset_ = 0;
@@ -136,12 +143,14 @@ struct ReadResult {
   std::string stopped;              ///< why reading stopped early ("" when complete)
 };
 
-/// Reads @p path from its start, handing every message to @p on_message in file order,
-/// with its channel and the channel's schema (id 0: none). Throws std::runtime_error when the file is not
+/// Reads @p path from its start, handing every message to @p on_message in file order
+/// (each chunk's by log time), with its channel and the channel's schema (id 0: none). Throws std::runtime_error when the file is not
 /// MCAP at all (no magic) or cannot be opened; a file cut short or damaged is read up to
 /// its last whole chunk and says why it stopped.
 using MessageHandler = std::function<void(const Schema& schema, const Channel& channel, const Message& message)>;
 ReadResult read(const std::filesystem::path& path, const MessageHandler& on_message);
+/// read() of a file's bytes; throws std::runtime_error when they do not start with the MCAP magic.
+ReadResult parse(std::string_view bytes, const MessageHandler& on_message);
 
 /// Copies every whole chunk of @p damaged (a recording cut short) into a complete file
 /// @p repaired, with a summary; returns what was read.
