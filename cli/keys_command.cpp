@@ -101,7 +101,7 @@ struct Publishes {
 
 Publishes publishes(const std::string& identity) {
   using namespace dds::topic;
-  if (identity == "bench") return {{kClock, kHeartbeat}, {}, {}};
+  if (identity == "bench") return {{kClock, kHeartbeat, kTruth}, {}, {}};
   // Only the operator changes the settings and commands the mission.
   if (identity == "ground") return {{kHeartbeat}, {kOperator, kMissionCommand}, {}};
   if (identity == "master" || identity.rfind("standby-", 0) == 0) {

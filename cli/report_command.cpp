@@ -85,6 +85,17 @@ void write_markdown(const std::filesystem::path& dir, const std::filesystem::pat
       s.closest ? fmt::format("{:.2f} m (drones {} and {}, t {:.2f} s)", s.closest->surface_m, s.closest->first, s.closest->second,
                               s.closest->stamp)
                 : std::string("- (never two airborne)"));
+  if (s.truth) {
+    const nlohmann::json& t = m["truth"];
+    const auto metres = [&](const char* key) {
+      return t[key].is_number() ? fmt::format("{:.3f} m", t[key].get<double>()) : std::string("-");
+    };
+    row("closest drone pair (surfaces, the bench's truth)", metres("min_drone_drone_m"));
+    row("drone state estimates against the truth", fmt::format("RMS {}, at most {} ({} states)", metres("state_error_rms_m"),
+                                                                metres("state_error_max_m"), t.value("states_judged", 0)));
+    row("the fused actor against her truth (2+ cameras, horizontal)",
+        fmt::format("RMS {} ({} fixes)", metres("actor_error_rms_m"), t.value("actor_fixes_judged", 0)));
+  }
   row("plans", std::to_string(s.plans));
   row("plan age on arrival at the recorder", latency(m["plan_delivery_ms"]));
   row("actor forecasts (fused)", std::to_string(s.actor_path.size()));

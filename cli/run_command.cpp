@@ -894,13 +894,16 @@ int run_distributed(const RunOptions& o) {
     if (!std::filesystem::exists(keys / "ca.pem")) make_keys(keys, n, 1);
     std::ifstream permissions(keys / "permissions.xml");
     const std::string granted{std::istreambuf_iterator<char>(permissions), std::istreambuf_iterator<char>()};
-    const std::size_t master_grant = granted.find("<grant name=\"master\">");
-    const std::string master_grants = master_grant == std::string::npos ? "" : granted.substr(master_grant, granted.find("</grant>", master_grant) - master_grant);
+    const auto grants_of = [&](const std::string& identity) {
+      const std::size_t at = granted.find("<grant name=\"" + identity + "\">");
+      return at == std::string::npos ? std::string() : granted.substr(at, granted.find("</grant>", at) - at);
+    };
     if (!std::filesystem::exists(keys / "ground" / "identity.pem") || granted.find(dds::kEveryTeamPartition) == std::string::npos ||
-        master_grants.find(dds::topic::kCut) == std::string::npos) {
+        grants_of("master").find(dds::topic::kCut) == std::string::npos ||
+        grants_of("bench").find(dds::topic::kTruth) == std::string::npos) {
       throw std::runtime_error("--keys " + keys.string() + " was made before teams had partitions of their own (or the "
-                               "ground station an identity, or the planners the director): make new ones with "
-                               "`cinemesh keys init DIR --force`");
+                               "ground station an identity, the planners the director, or the bench its ground truth): "
+                               "make new ones with `cinemesh keys init DIR --force`");
     }
     std::vector<std::string> identities{"bench", "master", "ground"};
     for (int i = 0; i < standbys; ++i) identities.push_back(fmt::format("standby-{}", i));

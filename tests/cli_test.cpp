@@ -505,6 +505,11 @@ TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) 
   EXPECT_EQ(m["drones"], 2);
   // The closest pair by the drones' own estimates, against the bench's truth: within the estimates' error.
   EXPECT_NEAR(m["min_drone_drone_m"].get<double>(), bench["min_drone_drone_m"].get<double>(), 0.1);
+  // A bench recording carries its ground truth: the bench's own closest pair, and the estimates' misses.
+  ASSERT_TRUE(m["truth"].is_object());
+  EXPECT_NEAR(m["truth"]["min_drone_drone_m"].get<double>(), bench["min_drone_drone_m"].get<double>(), 1e-9);
+  EXPECT_LT(m["truth"]["state_error_rms_m"].get<double>(), 0.1);
+  EXPECT_GT(m["truth"]["states_judged"].get<int>(), 500);
   // A plan's age on arrival is the first part of its age at a drone (which waits for its tick).
   EXPECT_GT(m["plan_delivery_ms"]["samples"].get<int>(), 10);
   EXPECT_LE(m["plan_delivery_ms"]["p50"].get<double>(), bench["plan_age_ms"]["p50"].get<double>() + 1.0);

@@ -156,6 +156,9 @@ int main(int argc, char** argv) {
 
     dds::Topics topics(static_cast<dds_domainid_t>(node.domain), dds::credentials_in(node.keys, "bench"), node.team);
     const dds::Writer<cinemesh_msg_SimClock> clock(topics.participant, topics.clock, topics.clock_qos);
+    // The ground truth, for a recording of the flight (no node reads it).
+    const dds::Writer<cinemesh_msg_BenchTruth> truth(topics.participant, topics.truth, topics.truth_qos);
+    std::vector<cinemesh_msg_Vector3> true_positions(static_cast<std::size_t>(n));
     // The cuts of the stack's director (the strongest planner's), which the film follows.
     const dds::Reader<cinemesh_msg_DirectorCut> cuts(topics.participant, topics.cut, topics.cut_qos);
     std::map<std::uint32_t, msg::DirectorCut> pending_cuts;  // taken, not yet filmed, by counter
@@ -269,6 +272,17 @@ int main(int argc, char** argv) {
       now.sent._buffer = sent.data();
       now.sent._length = now.sent._maximum = static_cast<std::uint32_t>(sent.size());
       if (!field) clock.write(now);
+      cinemesh_msg_BenchTruth seen{};
+      seen.stamp = bench.time();
+      const Vec3 her = bench.actor().position;
+      seen.actor = {her.x(), her.y(), her.z()};
+      for (int i = 0; i < n; ++i) {
+        const Vec3 p = bench.airframe(i).state().position;
+        true_positions[static_cast<std::size_t>(i)] = {p.x(), p.y(), p.z()};
+      }
+      seen.drones._buffer = true_positions.data();
+      seen.drones._length = seen.drones._maximum = static_cast<std::uint32_t>(true_positions.size());
+      truth.write(seen);
       // Lock-step: wait for every answer to this tick (the first tick also waits for the nodes to start).
       std::set<int> answered;
       const auto deadline = std::chrono::steady_clock::now() +

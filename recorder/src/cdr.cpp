@@ -41,6 +41,7 @@ const dds_topic_descriptor_t* topic_descriptor(std::string_view topic) {
       {t::kCamera, &cinemesh_msg_CameraImage_desc},
       {t::kMission, &cinemesh_msg_MissionState_desc},
       {t::kMissionCommand, &cinemesh_msg_MissionCommand_desc},
+      {t::kTruth, &cinemesh_msg_BenchTruth_desc},
       {t::kReplay, &cinemesh_msg_ReplayStatus_desc},
       {t::kReplayControl, &cinemesh_msg_ReplayControl_desc},
   };
@@ -67,6 +68,7 @@ std::vector<TopicEntry> topic_table(const dds::Topics& t) {
           entry(n::kCamera, t.camera.get(), t.camera_qos),
           entry(n::kMission, t.mission.get(), t.mission_qos),
           entry(n::kMissionCommand, t.mission_command.get(), t.command_qos),
+          entry(n::kTruth, t.truth.get(), t.truth_qos),
           entry(n::kReplay, t.replay.get(), t.replay_qos),
           entry(n::kReplayControl, t.replay_control.get(), t.replay_control_qos)};
 }

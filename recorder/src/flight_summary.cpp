@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace cinemesh::recorder {
 namespace {
@@ -48,6 +49,44 @@ void add_closest(FlightSummary& s, int drone, const StatePoint& p, std::map<int,
   }
 }
 
+// The bench's truth at each tick, by its stamp in ms (a lock-step flight's samples share the tick's).
+struct TruthAt {
+  Vec3 actor = Vec3::Zero();
+  std::vector<Vec3> drones;
+};
+std::int64_t stamp_key(double stamp) { return std::llround(stamp * 1000.0); }
+
+// The truth's figures: the closest pair as the bench judges it, and the estimates' misses.
+TruthFigures judge(const std::map<std::int64_t, TruthAt>& truth, const std::map<int, std::vector<StatePoint>>& drones,
+                   const std::vector<std::pair<double, Vec3>>& fused_fixes) {
+  TruthFigures f;
+  f.samples = truth.size();
+  for (const auto& [key, at] : truth) {
+    for (std::size_t i = 0; i < at.drones.size(); ++i) {
+      for (std::size_t j = i + 1; j < at.drones.size(); ++j) {
+        if (at.drones[i].z() <= 0.05 || at.drones[j].z() <= 0.05) continue;
+        const double d = (at.drones[i] - at.drones[j]).norm() - 2.0 * kAirframeRadius;
+        if (!f.closest || d < f.closest->surface_m) {
+          f.closest = ClosestPair{d, static_cast<double>(key) / 1000.0, static_cast<int>(i), static_cast<int>(j)};
+        }
+      }
+    }
+  }
+  for (const auto& [drone, path] : drones) {
+    for (const StatePoint& p : path) {
+      const auto at = truth.find(stamp_key(p.stamp));
+      if (at == truth.end() || drone < 0 || static_cast<std::size_t>(drone) >= at->second.drones.size()) continue;
+      f.state_error_m.push_back((p.position - at->second.drones[static_cast<std::size_t>(drone)]).norm());
+    }
+  }
+  for (const auto& [stamp, position] : fused_fixes) {
+    const auto at = truth.find(stamp_key(stamp));
+    if (at == truth.end()) continue;
+    f.actor_error_m.push_back((position - at->second.actor).head<2>().norm());
+  }
+  return f;
+}
+
 }  // namespace
 
 FlightSummary summarize(const std::filesystem::path& file) {
@@ -56,6 +95,8 @@ FlightSummary summarize(const std::filesystem::path& file) {
   const msg::Limits limits;
   std::map<int, StatePoint> newest;
   std::map<std::uint32_t, msg::MissionRecord> commands;
+  std::map<std::int64_t, TruthAt> truth;
+  std::vector<std::pair<double, Vec3>> fused_fixes;  // forecasts of 2+ cameras: stamp, her position
   s.file = mcap::read(file, [&](const mcap::Schema&, const mcap::Channel& channel, const mcap::Message& m) {
     ChannelFigures& c = s.channels[channel.id];
     if (c.samples == 0) {
@@ -96,6 +137,22 @@ FlightSummary summarize(const std::filesystem::path& file) {
         const std::optional<msg::TimedPoints> forecast = msg::accept(raw, raw.stamp, limits, why);
         if (!forecast) return false;
         if (!forecast->points.empty()) s.actor_path.push_back(forecast->points.front());
+        if (!forecast->points.empty() && forecast->seen_by >= 2) fused_fixes.emplace_back(forecast->stamp, forecast->points.front());
+        return true;
+      });
+    } else if (topic == dds::topic::kTruth) {
+      decoder.handle(topic, m, [&](const DecodedSample& d, std::string& why) {
+        const auto& raw = d.as<cinemesh_msg_BenchTruth>();
+        const auto vec = [](const cinemesh_msg_Vector3& v) { return Vec3(v.x, v.y, v.z); };
+        TruthAt at{vec(raw.actor), {}};
+        for (std::uint32_t i = 0; i < raw.drones._length; ++i) at.drones.push_back(vec(raw.drones._buffer[i]));
+        const bool finite = std::isfinite(raw.stamp) && at.actor.allFinite() &&
+                            std::all_of(at.drones.begin(), at.drones.end(), [](const Vec3& p) { return p.allFinite(); });
+        if (!finite) {
+          why = "a number that is not finite";
+          return false;
+        }
+        truth[stamp_key(raw.stamp)] = std::move(at);
         return true;
       });
     } else if (topic == dds::topic::kCut) {
@@ -124,6 +181,7 @@ FlightSummary summarize(const std::filesystem::path& file) {
   for (auto& [drone, path] : s.drones) {
     std::stable_sort(path.begin(), path.end(), [](const StatePoint& a, const StatePoint& b) { return a.stamp < b.stamp; });
   }
+  if (!truth.empty()) s.truth = judge(truth, s.drones, fused_fixes);
   return s;
 }
 
@@ -175,6 +233,25 @@ nlohmann::json summary_metrics(const FlightSummary& s) {
       {"link", link},
       {"rejected_samples", s.rejected},
   };
+  if (s.truth) {
+    const auto rms = [](const std::vector<double>& v) {
+      if (v.empty()) return nlohmann::json(nullptr);
+      double sum = 0.0;
+      for (const double x : v) sum += x * x;
+      return nlohmann::json(std::sqrt(sum / static_cast<double>(v.size())));
+    };
+    const auto largest = [](const std::vector<double>& v) {
+      return v.empty() ? nlohmann::json(nullptr) : nlohmann::json(*std::max_element(v.begin(), v.end()));
+    };
+    const TruthFigures& t = *s.truth;
+    m["truth"] = {{"samples", t.samples},
+                  {"min_drone_drone_m", t.closest ? nlohmann::json(t.closest->surface_m) : nlohmann::json(nullptr)},
+                  {"state_error_rms_m", rms(t.state_error_m)},
+                  {"state_error_max_m", largest(t.state_error_m)},
+                  {"states_judged", t.state_error_m.size()},
+                  {"actor_error_rms_m", rms(t.actor_error_m)},
+                  {"actor_fixes_judged", t.actor_error_m.size()}};
+  }
   return m;
 }
 

@@ -53,7 +53,7 @@ TEST_F(FlightRecorderTest, RecordsEverySampleByTopicAndPartitionAsItTravelled) {
   const dds_domainid_t domain = fresh_domain(0);
   const auto file = temp_file("flight.mcap");
   FlightRecorder recorder(domain, file, std::nullopt);
-  EXPECT_EQ(recorder.topics().size(), 16U);
+  EXPECT_EQ(recorder.topics().size(), 17U);
   const dds::Topics team(domain);
   dds::Qos drone1(team.state_qos);
   drone1.partition(dds::drone_partition(1));

@@ -29,6 +29,7 @@ inline constexpr const char* kSettings = "cinemesh/settings";
 inline constexpr const char* kCamera = "cinemesh/camera";
 inline constexpr const char* kMission = "cinemesh/mission";
 inline constexpr const char* kMissionCommand = "cinemesh/mission_command";
+inline constexpr const char* kTruth = "cinemesh/truth";
 inline constexpr const char* kReplay = "cinemesh/replay";
 inline constexpr const char* kReplayControl = "cinemesh/replay_control";
 }  // namespace topic
@@ -127,7 +128,7 @@ struct Topics {
   /// tick_qos, actor_qos, plan_qos, cut_qos, operator_qos, settings_qos, mission_qos
   /// and command_qos are in the team's partition.
   Qos clock_qos, tick_qos, actor_qos, state_qos, observation_qos, plan_qos, trajectory_qos, heartbeat_qos, cut_qos,
-      operator_qos, settings_qos, camera_qos, mission_qos, command_qos, replay_qos, replay_control_qos;
+      operator_qos, settings_qos, camera_qos, mission_qos, command_qos, truth_qos, replay_qos, replay_control_qos;
   Topic<cinemesh_msg_SimClock> clock;
   Topic<cinemesh_msg_TickDone> tick_done;
   Topic<cinemesh_msg_ActorForecast> actor;
@@ -151,6 +152,8 @@ struct Topics {
   /// after the command was written still gets it; planners take only commands younger than
   /// kMissionCommandLifetime (a command is for the mission now, not for a planner that restarts later).
   Topic<cinemesh_msg_MissionCommand> mission_command;
+  /// The bench's ground truth, for recordings (no node reads it): reliable, volatile.
+  Topic<cinemesh_msg_BenchTruth> truth;
   /// A replay's position (`cinemesh replay`), in the replayed team's partition: state, transient local.
   Topic<cinemesh_msg_ReplayStatus> replay;
   /// The ground station's steering of a replay: state (the whole of it per sample), transient local.

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,14 @@ struct ClosestPair {
   int second = -1;
 };
 
+/// A bench recording's ground truth (cinemesh/truth) against what the team estimated.
+struct TruthFigures {
+  std::uint64_t samples = 0;
+  std::optional<ClosestPair> closest;  ///< by the airframes' true positions, as the bench judges it
+  std::vector<double> state_error_m;   ///< each drone state estimate's distance from its airframe
+  std::vector<double> actor_error_m;   ///< each fused fix seen by 2+ cameras: horizontal miss of her true point
+};
+
 /// A mission phase as the mission state announced it.
 struct PhaseChange {
   MissionPhase phase = MissionPhase::Preflight;
@@ -59,6 +68,7 @@ struct FlightSummary {
   std::map<std::uint16_t, ChannelFigures> channels;
   std::map<int, std::vector<StatePoint>> drones;  ///< each drone's states, in stamp order
   std::vector<Vec3> actor_path;                   ///< the fused actor's first forecast position, per forecast
+  std::optional<TruthFigures> truth;              ///< a bench recording's only
   std::uint64_t plans = 0;
   /// Each plan's receive time at the recorder minus when it was planned: the plan's age
   /// on arrival (a drone's plan age, as a bench run measures it, adds the wait for its next tick).
