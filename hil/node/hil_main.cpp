@@ -589,6 +589,10 @@ int main(int argc, char** argv) {
     }
     std::ofstream(std::filesystem::path(out) / "metrics.json") << metrics.dump(2) << "\n";
     spdlog::info("bench: done at t {:.2f} s; {} late ticks; wrote {}", bench.time(), late_ticks, out);
+    // Its last clock and truth reach every reader (the recorder's too) before the writers go.
+    if (!(clock.wait_for_acks(std::chrono::milliseconds(500)) && truth.wait_for_acks(std::chrono::milliseconds(500)))) {
+      spdlog::warn("bench: some of its last samples were not acknowledged by every reader");
+    }
     spdlog::info("bench: samples sent: {}", dds::describe_samples_sent());
     if (expected.empty()) return 4;
     return g_interrupts > 0 ? 130 : 0;

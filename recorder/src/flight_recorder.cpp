@@ -156,7 +156,9 @@ void FlightRecorder::write_loop(mcap::Writer& writer) {
       done = done_;
       if (batch.empty()) warned_full_ = false;
     }
-    if (!failure().empty()) {
+    if (!failure().empty()) {  // the file failed before: what still came is dropped
+      const std::lock_guard lock(mutex_);
+      for (const Sample& s : batch) ++tallies_[s.topic].dropped;
       if (done) return;
       continue;
     }
@@ -176,7 +178,10 @@ void FlightRecorder::write_loop(mcap::Writer& writer) {
                                    std::move(sample.cdr)});
         ++written[sample.topic];
       }
-      if (done || std::chrono::steady_clock::now() - last_flush >= flush_every) {
+      // The batch counts as written once it is in the file (or in the open chunk, which close() writes).
+      if (done) {
+        writer.close();
+      } else if (std::chrono::steady_clock::now() - last_flush >= flush_every) {
         writer.flush();
         last_flush = std::chrono::steady_clock::now();
       }
@@ -185,11 +190,7 @@ void FlightRecorder::write_loop(mcap::Writer& writer) {
         for (std::size_t i = 0; i < written.size(); ++i) tallies_[i].written += written[i];
       }
       file_bytes_ = writer.stats().file_bytes;
-      if (done) {
-        writer.close();
-        file_bytes_ = writer.stats().file_bytes;
-        return;
-      }
+      if (done) return;
     } catch (const mcap::WriteError& e) {
       // The batch is counted as lost with the chunk that failed (part of it may be in an earlier chunk).
       fail(e);

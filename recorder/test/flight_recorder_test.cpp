@@ -150,13 +150,37 @@ TEST_F(FlightRecorderTest, DamagedCdrIsRefusedWithAReason) {
   EXPECT_NE(why.find("encapsulation"), std::string::npos) << why;
 }
 
+TEST_F(FlightRecorderTest, ARecorderThatFallsBehindCountsWhatItDrops) {
+  // Room for one sample between DDS and the disk: a burst taken at once overflows it.
+  const dds_domainid_t domain = fresh_domain(3);
+  const auto file = temp_file("behind.mcap");
+  FlightRecorder recorder(domain, file, std::nullopt, RecorderOptions{.max_queue_bytes = 100, .flush_every_s = 2.0, .compress = true});
+  const dds::Topics team(domain);
+  dds::Qos drone2(team.state_qos);
+  drone2.partition(dds::drone_partition(2));
+  const dds::Writer<cinemesh_msg_DroneState> states(team.participant, team.drone_state, drone2);
+  wait_matched(states);
+  constexpr int kBurst = 300;
+  for (int i = 0; i < kBurst; ++i) states.write(state_of(2, i));
+  std::this_thread::sleep_for(500ms);  // all of it in the reader's cache, taken in one poll
+  poll_until(recorder, dds::topic::kDroneState, kBurst);
+  ASSERT_TRUE(recorder.finish()) << "falling behind is not a failure of the file";
+  const TopicTally tally = recorder.tallies().at(dds::topic::kDroneState);
+  EXPECT_EQ(tally.received, static_cast<std::uint64_t>(kBurst));
+  EXPECT_GT(tally.dropped, kBurst / 2U);
+  EXPECT_EQ(tally.written + tally.dropped, tally.received);
+  int read_back = 0;
+  mcap::read(file, [&](const mcap::Schema&, const mcap::Channel&, const mcap::Message&) { ++read_back; });
+  EXPECT_EQ(static_cast<std::uint64_t>(read_back), tally.written);
+}
+
 TEST_F(FlightRecorderTest, ADiskThatFillsStopsTheFileNotTheRecorder) {
-  // The file may grow to 40 kB: past it, a write fails as on a full disk (EFBIG, not a signal).
+  // The file may grow to 80 kB: past it, a write fails as on a full disk (EFBIG, not a signal).
   rlimit old{};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
   const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
   rlimit small = old;
-  small.rlim_cur = 40'000;
+  small.rlim_cur = 80'000;
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   const dds_domainid_t domain = fresh_domain(2);
   const auto file = temp_file("full.mcap");
@@ -168,7 +192,7 @@ TEST_F(FlightRecorderTest, ADiskThatFillsStopsTheFileNotTheRecorder) {
     const dds::Writer<cinemesh_msg_DroneState> states(team.participant, team.drone_state, drone0);
     wait_matched(states);
     // A first stretch reaches the disk; then the file outgrows its room.
-    constexpr int kFirst = 200, kStates = 3000;  // about 300 kB of CDR in all
+    constexpr int kFirst = 200, kStates = 3000;  // the first about 40 kB with the schema, all about 400 kB
     for (int i = 0; i < kFirst; ++i) states.write(state_of(0, i));
     poll_until(recorder, dds::topic::kDroneState, kFirst);
     const auto deadline = std::chrono::steady_clock::now() + 10s;

@@ -122,11 +122,15 @@ await check("per topic, the file holds what the nodes logged they sent", async (
   // Every reader of an exclusive-ownership topic takes the strongest live writer's samples:
   // the master's, and after it leaves, a standby's.
   const exclusive = new Set(["cinemesh/plan", "cinemesh/actor", "cinemesh/cut", "cinemesh/settings", "cinemesh/mission"]);
+  // Best effort (the camera previews): a loaded machine may drop one on the way, never add one.
+  const bestEffort = new Set(["cinemesh/camera", "cinemesh/heartbeat"]);
   for (const [topic, byNode] of Object.entries(sent)) {
     const total = Object.values(byNode).reduce((a, b) => a + b, 0);
     const got = recorded[topic] ?? 0;
     if (exclusive.has(topic)) {
       assert.ok(got >= byNode.master && got <= total, `${topic}: recorded ${got}, the master sent ${byNode.master} (all ${total})`);
+    } else if (bestEffort.has(topic)) {
+      assert.ok(got <= total && got >= 0.95 * total, `${topic}: recorded ${got}, sent ${total}`);
     } else {
       assert.equal(got, total, `${topic}: recorded ${got}, sent ${JSON.stringify(byNode)}`);
     }
