@@ -67,7 +67,7 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
                   team_partition(team))),
       mission_command(participant, topic::kMissionCommand,
                       command_qos.reliable().transient_local().keep_last(8).partition(team_partition(team))),
-      truth(participant, topic::kTruth, truth_qos.reliable().keep_last(kBarrierHistory)),
+      truth(participant, topic::kTruth, truth_qos.reliable().transient_local().keep_last(kBarrierHistory)),
       replay(participant, topic::kReplay, replay_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))),
       replay_control(participant, topic::kReplayControl,
                      replay_control_qos.reliable().transient_local().keep_last(1).partition(team_partition(team))) {}

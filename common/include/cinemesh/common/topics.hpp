@@ -152,7 +152,8 @@ struct Topics {
   /// after the command was written still gets it; planners take only commands younger than
   /// kMissionCommandLifetime (a command is for the mission now, not for a planner that restarts later).
   Topic<cinemesh_msg_MissionCommand> mission_command;
-  /// The bench's ground truth, for recordings (no node reads it): reliable, volatile.
+  /// The bench's ground truth, for recordings (no node reads it): reliable, transient local (a recorder matched a
+  /// moment after the first tick still gets it).
   Topic<cinemesh_msg_BenchTruth> truth;
   /// A replay's position (`cinemesh replay`), in the replayed team's partition: state, transient local.
   Topic<cinemesh_msg_ReplayStatus> replay;
