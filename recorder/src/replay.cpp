@@ -66,7 +66,9 @@ Replay::Replay(dds_domainid_t domain, const std::filesystem::path& file, ReplayO
   if (team_.empty()) team_ = kDefaultTeam;
   topics_ = std::make_unique<dds::Topics>(domain, std::nullopt, team_);
   const std::vector<TopicEntry> table = topic_table(*topics_);
-  for (const auto& [topic, partition] : wanted) {
+  for (const auto& recorded : wanted) {
+    const std::string& topic = recorded.first;
+    const std::string& partition = recorded.second;
     auto channel = std::make_unique<Channel>();
     channel->topic = topic;
     channel->partition = partition.rfind(kTeamPrefix, 0) == 0 ? dds::team_partition(team_) : partition;

@@ -7,24 +7,13 @@
 //
 //   node console.test.mjs --cinemesh build/dev/bin/cinemesh --out build/dev/ground-browser
 import { spawn } from 'node:child_process';
-import { existsSync, readFileSync, rmSync } from 'node:fs';
+import { readFileSync, rmSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import assert from 'node:assert/strict';
-import { chromium } from 'playwright-core';
+import { argument, launchChromium, step, waitFor } from './browser.mjs';
 
-const CHROMIUM = '/usr/bin/chromium';
-const argument = (name, fallback) => {
-  const at = process.argv.indexOf(name);
-  return at >= 0 ? process.argv[at + 1] : fallback;
-};
 const cinemesh = resolve(argument('--cinemesh', 'build/dev/bin/cinemesh'));
 const out = resolve(argument('--out', 'build/dev/ground-browser'));
-const step = (text) => console.log(`[${new Date().toISOString().slice(11, 23)}] ${text}`);
-
-if (!existsSync(CHROMIUM)) {
-  console.error(`${CHROMIUM} is missing: bash scripts/install-deps installs Debian's chromium`);
-  process.exit(1);
-}
 
 // The flight: open-field, 3 drones, 14 s of the actor's script, the console on a free port.
 rmSync(out, { recursive: true, force: true });
@@ -35,27 +24,11 @@ run.stdout.on('data', (d) => { runOutput += d; });
 run.stderr.on('data', (d) => { runOutput += d; });
 const finished = new Promise((done) => run.on('exit', (code, signal) => done({ code, signal })));
 
-async function waitFor(what, check, seconds = 30) {
-  const deadline = Date.now() + seconds * 1000;
-  for (;;) {
-    const value = await check();
-    if (value) return value;
-    if (Date.now() > deadline) throw new Error(`timed out after ${seconds} s waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 100));
-  }
-}
-
 let browser;
 try {
   const url = await waitFor('the ground station URL', () => (runOutput.match(/ground station at (http:\S+)/) || [])[1], 60);
   step(`console at ${url}`);
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    // Root in CI, and no network beyond loopback: nothing in the background.
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'],
-  });
+  browser = await launchChromium();
   const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));

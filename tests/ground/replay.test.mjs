@@ -6,37 +6,15 @@
 //
 //   node replay.test.mjs --cinemesh build/dev/bin/cinemesh --out build/dev/ground-replay
 import { spawn, execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, rmSync } from 'node:fs';
+import { readFileSync, rmSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
-import { chromium } from 'playwright-core';
+import { argument, launchChromium, step, waitFor } from './browser.mjs';
 
-const CHROMIUM = '/usr/bin/chromium';
-const argument = (name, fallback) => {
-  const at = process.argv.indexOf(name);
-  return at >= 0 ? process.argv[at + 1] : fallback;
-};
 const cinemesh = resolve(argument('--cinemesh', 'build/dev/bin/cinemesh'));
 const out = resolve(argument('--out', 'build/dev/ground-replay'));
 const repository = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
-const step = (text) => console.log(`[${new Date().toISOString().slice(11, 23)}] ${text}`);
-
-if (!existsSync(CHROMIUM)) {
-  console.error(`${CHROMIUM} is missing: bash scripts/install-deps installs Debian's chromium`);
-  process.exit(1);
-}
-
-async function waitFor(what, check, seconds = 30) {
-  const deadline = Date.now() + seconds * 1000;
-  for (;;) {
-    const value = await check();
-    if (value) return value;
-    if (Date.now() > deadline) throw new Error(`timed out after ${seconds} s waiting for ${what}`);
-    await new Promise((r) => setTimeout(r, 100));
-  }
-}
-
 function started(command, args) {
   const child = spawn(command, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   child.output = '';
@@ -68,12 +46,7 @@ let browser;
 try {
   const url = await waitFor('the ground station URL', () => (ground.output.match(/console at (http:\S+)/) || [])[1]);
   step(`console at ${url}, replaying team ${team} on domain ${domain}`);
-  browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--disable-dev-shm-usage'],
-  });
+  browser = await launchChromium();
   const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
