@@ -7,6 +7,9 @@ using std::chrono::milliseconds;
 
 // Writers of the samples the lock-step barrier names keep a few: a lost packet is
 // resent from the writer's history, which a newer sample must not have overwritten.
+// The streams a drone or the master writes every tick (states, sightings, forecasts) are
+// transient local too: a reader matched a moment after a writer's first sample (the
+// flight recorder, at a drone's first tick) still gets it.
 constexpr int kBarrierHistory = 4;
 
 }  // namespace
@@ -43,11 +46,11 @@ Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credenti
       tick_done(participant, topic::kTickDone,
                 tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
       actor(participant, topic::kActor,
-            actor_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
+            actor_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
                 team_partition(team))),
-      drone_state(participant, topic::kDroneState, state_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
+      drone_state(participant, topic::kDroneState, state_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       observation(participant, topic::kActorObservation,
-                  observation_qos.reliable().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
+                  observation_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       plan(participant, topic::kPlan,
            plan_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
                team_partition(team))),
