@@ -35,7 +35,7 @@ std::uint64_t wall_ns() {
 
 FlightRecorder::FlightRecorder(dds_domainid_t domain, const std::filesystem::path& file,
                                const std::optional<dds::Credentials>& credentials, RecorderOptions options)
-    : options_(std::move(options)), topics_(std::make_unique<dds::Topics>(domain, credentials)), waitset_(topics_->participant), file_(file) {
+    : options_(std::move(options)), topics_(std::make_unique<dds::Topics>(domain, credentials)), waitset_(topics_->participant) {
   for (const std::string& name : options_.exclude) {
     if (topic_descriptor(name) == nullptr) throw std::invalid_argument("record: --exclude " + name + ": no such cinemesh topic");
   }

@@ -105,7 +105,6 @@ class FlightRecorder {
   bool done_ = false;
   bool warned_full_ = false;
   std::atomic<std::uint64_t> file_bytes_{0};
-  std::filesystem::path file_;
   std::thread writer_;
 };
 

@@ -128,7 +128,6 @@ class Writer {
   std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_message_ = false;
   std::string chunk_indexes_;                                  // the summary's chunk index records
-  std::uint32_t data_crc_ = 0;
   std::uint64_t offset_ = 0;
 };
 
