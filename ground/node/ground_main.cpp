@@ -6,7 +6,9 @@
 // out as OperatorSettings to the planners, which apply them and publish what they plan
 // with; the operator's mission commands (take-off, shoot, land-all, ...) go out as
 // MissionCommands, which the mission controller carries out or refuses. Every change,
-// every command's outcome and every refused request is logged.
+// every command's outcome and every refused request is logged. A recording replayed onto
+// its domain (`cinemesh replay`) shows as a flight, with a replay bar that pauses it,
+// steps it and changes its rate (ReplayControl).
 
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"

@@ -98,6 +98,31 @@ TEST(LandAllRequest, TakesNoFields) {
   EXPECT_EQ(std::get<RequestError>(refused).status, 400);
 }
 
+TEST(ReplayRequest, KeepsWhatItDoesNotNameAndStepsOnlyWhilePaused) {
+  const ReplaySteering playing{false, 0.0, 2.0};
+  const auto steering_of = [&](const std::string& body) {
+    const auto result = replay_request(body, playing);
+    EXPECT_TRUE(std::holds_alternative<ReplaySteering>(result)) << body;
+    return std::holds_alternative<ReplaySteering>(result) ? std::get<ReplaySteering>(result) : ReplaySteering{};
+  };
+  const ReplaySteering paused = steering_of(R"({"paused": true})");
+  EXPECT_TRUE(paused.paused);
+  EXPECT_DOUBLE_EQ(paused.rate, 2.0) << "the rate it did not name stays";
+  const ReplaySteering step = steering_of(R"({"paused": true, "step_s": 1})");
+  EXPECT_DOUBLE_EQ(step.step_s, 1.0);
+  EXPECT_DOUBLE_EQ(steering_of(R"({"rate": 0.5})").step_s, 0.0) << "a step is for its own request only";
+  const auto error_of = [&](const std::string& body) {
+    const auto result = replay_request(body, playing);
+    return std::holds_alternative<RequestError>(result) ? std::get<RequestError>(result) : RequestError{0, ""};
+  };
+  EXPECT_EQ(error_of(R"({"step_s": 1})").status, 422) << "a step while playing";
+  EXPECT_EQ(error_of(R"({"rate": 50})").status, 422);
+  EXPECT_EQ(error_of(R"({"rate": 0})").status, 422);
+  EXPECT_EQ(error_of(R"({"paused": "yes"})").status, 400);
+  EXPECT_EQ(error_of(R"({"seek": 3})").status, 400);
+  EXPECT_EQ(error_of("[1]").status, 400);
+}
+
 TEST(MissionRequest, NamesACommandAndForOneDroneItsNumber) {
   const auto command_of = [](const std::string& body) {
     const auto result = mission_request(body, team_of_three());

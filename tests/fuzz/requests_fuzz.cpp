@@ -50,5 +50,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       check(check_shot_settings(std::get<ShotSettings>(result), context.cameras, context.planner).empty());
     }
   }
+  // A replay request is refused with a 4xx, or is a steering within its bounds.
+  const ground::ReplayRequestResult replay = ground::replay_request(body, ground::ReplaySteering{});
+  if (const auto* error = std::get_if<ground::RequestError>(&replay)) {
+    check(error->status >= 400 && error->status < 500 && !error->message.empty());
+  } else {
+    const ground::ReplaySteering& s = std::get<ground::ReplaySteering>(replay);
+    check(s.rate >= 0.1 && s.rate <= 20.0 && s.step_s >= 0.0 && s.step_s <= 600.0 && (s.step_s == 0.0 || s.paused));
+  }
   return 0;
 }
