@@ -75,6 +75,9 @@ if(CINEMESH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # The tests' scratch files and folders, gone once a test passes (tests/scratch.hpp).
+  add_library(cinemesh_test_scratch INTERFACE)
+  target_include_directories(cinemesh_test_scratch INTERFACE ${PROJECT_SOURCE_DIR}/tests)
   if(CINEMESH_WITH_BENCH)
     find_package(PkgConfig REQUIRED)
     # An HTTP client that is not ours, for the ground station's tests of its server.

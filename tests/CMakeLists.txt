@@ -29,7 +29,7 @@ target_link_libraries(detection_tests PRIVATE cinemesh_video cinemesh_detection 
 gtest_discover_tests(detection_tests)
 
 add_executable(person_detector_tests person_detector_test.cpp)
-target_link_libraries(person_detector_tests PRIVATE cinemesh_detection opencv_imgproc GTest::gtest_main cinemesh_warnings)
+target_link_libraries(person_detector_tests PRIVATE cinemesh_detection opencv_imgproc cinemesh_test_scratch GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(person_detector_tests)
 
 # The Bebop 2's video path: H.264 over RTP from the emulator's encoder to the onboard decoder.

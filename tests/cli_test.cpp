@@ -27,7 +27,7 @@ namespace {
 
 using cinemesh::testing::flight_difference;
 using cinemesh::testing::CommandResult;
-using cinemesh::testing::fresh_dir;
+using cinemesh::testing::scratch_path;
 using cinemesh::testing::run;
 
 TEST(CinemeshPlan, JsonHasEveryDronesCellsPositionsAndCosts) {
@@ -78,7 +78,7 @@ TEST(CinemeshPlan, HumanOutputNamesTheTermsAndTheTime) {
 }
 
 TEST(CinemeshPlan, PrevizWritesPlanJsonAndPicture) {
-  const auto dir = fresh_dir("previz");
+  const auto dir = scratch_path("previz");
   const CommandResult r = run("plan --scenario narrow-gap --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("previz: t ="), std::string::npos) << "progress is shown";
@@ -99,7 +99,7 @@ TEST(CinemeshPlan, PrevizWritesPlanJsonAndPicture) {
 }
 
 TEST(CinemeshPlan, InvalidScenarioNamesFileKeyAndReason) {
-  const auto dir = fresh_dir("bad");
+  const auto dir = scratch_path("bad");
   std::filesystem::create_directories(dir);
   std::ifstream good(std::string(CINEMESH_SCENARIO_DIR) + "/open-field.yaml");
   std::string text((std::istreambuf_iterator<char>(good)), std::istreambuf_iterator<char>());
@@ -227,8 +227,7 @@ TEST(CinemeshBench, QuickDetectionBenchMeetsTheTargetsOnTheLabelledClip) {
 }
 
 TEST(CinemeshDetect, WritesEveryPersonsBoxPerFrameAndTheFramesDrawn) {
-  const auto out = std::filesystem::path(testing::TempDir()) / "cinemesh_detect";
-  std::filesystem::remove_all(out);
+  const auto out = scratch_path("detect");
   const std::string data = "/usr/share/doc/opencv-doc/examples/data/";
   const CommandResult r = run("detect " + data + "basketball1.png --json --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -354,7 +353,7 @@ TEST(Interop, FfprobeAndFfmpegPlayTheEmulatorsStreamWithParrotsSdp) {
   Background emulator("bebop-emulator --port 0 --for 60 --status-every 0 --scenario suburban");
   const std::string address = emulator_address(emulator);
   ASSERT_FALSE(address.empty());
-  const auto dir = fresh_dir("sdp");
+  const auto dir = scratch_path("sdp");
   std::filesystem::create_directories(dir);
   const std::string sdp = (dir / "bebop.sdp").string();
   // A port of this test process's own range, apart from other tests' (RTCP on the next).
@@ -400,7 +399,7 @@ TEST(CinemeshBebop, BadArgumentsAndUnreachableDronesFailClearly) {
 }
 
 TEST(CinemeshFly, AShortFlightWritesMetricsPictureAndVideos) {
-  const auto dir = fresh_dir("fly");
+  const auto dir = scratch_path("fly");
   const CommandResult r = run("fly --scenario open-field --drones 2 --duration 3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("all landed: yes"), std::string::npos) << r.out;
@@ -426,7 +425,7 @@ TEST(CinemeshFly, AShortFlightWritesMetricsPictureAndVideos) {
 TEST(CinemeshFly, PlansOnWhatTheCamerasSee) {
   // Suburban's walk: the planner flies on the actor as detection, triangulation and the
   // filter have her, never on her script; the bench judges against ground truth.
-  const auto dir = fresh_dir("fly_perception");
+  const auto dir = scratch_path("fly_perception");
   const CommandResult r = run("fly --scenario suburban --perception --no-video --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("perception: actor position RMS"), std::string::npos) << r.out;
@@ -451,7 +450,7 @@ TEST(CinemeshFly, BadScenarioAndOptionsFailClearly) {
 }
 
 TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
-  const auto dir = fresh_dir("run");
+  const auto dir = scratch_path("run");
   const CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --no-record --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.err.find("loopback only"), std::string::npos) << r.err;
@@ -487,7 +486,7 @@ TEST(CinemeshRun, ADistributedFlightOverDdsLandsCleanly) {
 }
 
 TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) {
-  const auto dir = fresh_dir("record");
+  const auto dir = scratch_path("record");
   CommandResult r = run("run --scenario open-field --drones 2 --duration 3 --no-video --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const auto bench = nlohmann::json::parse(std::ifstream(dir / "metrics.json"));
@@ -539,7 +538,7 @@ TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) 
 }
 
 TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
-  const auto dir = fresh_dir("bad_fault");
+  const auto dir = scratch_path("bad_fault");
   CommandResult r = run("run --fault explode@3 --out " + dir.string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("unknown fault 'explode'"), std::string::npos) << r.err;
@@ -571,7 +570,7 @@ TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
 }
 
 TEST(CinemeshKeys, InitMakesEveryIdentityAndRefusesToOverwrite) {
-  const auto dir = fresh_dir("keys");
+  const auto dir = scratch_path("keys");
   CommandResult r = run("keys init " + dir.string() + " --drones 2 --days 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"bench", "master", "ground", "standby-0", "standby-1", "drone-0", "drone-1"}) {
@@ -631,7 +630,7 @@ TEST(CinemeshRun, NodesRejectBadArgumentsClearly) {
 TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
   nlohmann::json runs[2];
   for (int k = 0; k < 2; ++k) {
-    const auto dir = fresh_dir("run_repeat_" + std::to_string(k));
+    const auto dir = scratch_path("run_repeat_" + std::to_string(k));
     const CommandResult r = run("run --scenario narrow-gap --drones 2 --duration 3 --no-video --out " + dir.string());
     ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
     EXPECT_NE(r.out.find("wrote into " + dir.string() + "/: metrics.json, report.md"), std::string::npos) << r.out;
@@ -644,7 +643,7 @@ TEST(CinemeshRun, DistributedLockStepRunsAreIdentical) {
 }
 
 TEST(CinemeshRun, TheOutFolderIsCheckedBeforeAnythingFlies) {
-  const auto dir = fresh_dir("out_checks");
+  const auto dir = scratch_path("out_checks");
   std::filesystem::create_directories(dir);
   const auto file = dir / "a-file";
   std::ofstream(file) << "not a folder\n";

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <string>
 
+#include "scratch.hpp"
+
 namespace cinemesh::testing {
 
 struct CommandResult {
@@ -40,12 +42,5 @@ inline CommandResult run_command(const std::string& command_line) {
 
 /// Runs the `cinemesh` executable with @p arguments.
 inline CommandResult run(const std::string& arguments) { return run_command(std::string(CINEMESH_BIN) + " " + arguments); }
-
-/// An empty scratch folder of this test process.
-inline std::filesystem::path fresh_dir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("cinemesh_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  return dir;
-}
 
 }  // namespace cinemesh::testing

@@ -21,7 +21,7 @@
 namespace {
 
 using cinemesh::testing::flight_difference;
-using cinemesh::testing::fresh_dir;
+using cinemesh::testing::scratch_path;
 using cinemesh::testing::run;
 using cinemesh::testing::run_command;
 using cinemesh::testing::without_wall_clock_figures;
@@ -72,7 +72,7 @@ class FlightSuite : public ::testing::TestWithParam<SuiteCase> {};
 
 TEST_P(FlightSuite, MeetsTheTargets) {
   const auto& [scenario, drones] = GetParam();
-  const auto dir = fresh_dir("suite_" + scenario + "_" + std::to_string(drones));
+  const auto dir = scratch_path("suite_" + scenario + "_" + std::to_string(drones));
   // The planners fly on the cameras, but for the erratic footballer: a constant-velocity
   // forecast of her sends the drones into each other's frames (TEST(Perception, ...) below),
   // so the planner's targets are held on her script there.
@@ -135,7 +135,7 @@ TEST(Perception, TheFootballerOnTheCamerasIsFlownSafely) {
   // detector loses a runner where the painted capsule was not: once every camera has
   // lost her, nothing searches for her yet (docs/targets.md). The flight stays safe and
   // the film shows her until then; the framing targets are not held.
-  const auto dir = fresh_dir("perception_soccer");
+  const auto dir = scratch_path("perception_soccer");
   const auto r = run("run --no-video --scenario soccer --drones 3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
@@ -163,7 +163,7 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, FlightSuite,
 // ---- faults -------------------------------------------------------------------
 
 TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
-  const auto dir = fresh_dir("fault_failover");
+  const auto dir = scratch_path("fault_failover");
   const auto r = run("run --no-video --scenario open-field --drones 3 --duration 22 --fault kill-master@15 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
@@ -191,7 +191,7 @@ TEST(Faults, AStandbyPlannerTakesOverFromAKilledMaster) {
 }
 
 TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
-  const auto dir = fresh_dir("fault_restart");
+  const auto dir = scratch_path("fault_restart");
   const auto r = run("run --no-video --scenario open-field --drones 3 --duration 30 --fault kill-drone:1@12 --fault restart-drone:1@20 --out " +
                      dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -212,7 +212,7 @@ TEST(Faults, AKilledDroneIsFlownAroundThenRejoinsWhenRestarted) {
 }
 
 TEST(Faults, TwentyPercentPacketLossForTheWholeFlight) {
-  const auto dir = fresh_dir("fault_loss");
+  const auto dir = scratch_path("fault_loss");
   const auto r =
       run("run --no-video --scenario open-field --drones 3 --duration 10 --fault link-loss:0.2 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -231,7 +231,7 @@ TEST(Faults, TenPercentVideoLossCostsTheActorEstimateUnderATenthOfAMetre) {
   // The same flight with every Bebop's RTP video losing 10 % of its packets, and without
   // (2 drones and 15 s of shoot: over 400 frames a drone, enough to lose some whole).
   const std::string flight = "run --no-video --scenario suburban --drones 2 --duration 15 --out ";
-  const auto clean_dir = fresh_dir("video_clean"), lossy_dir = fresh_dir("video_loss");
+  const auto clean_dir = scratch_path("video_clean"), lossy_dir = scratch_path("video_loss");
   const auto clean = run(flight + clean_dir.string());
   ASSERT_EQ(clean.exit_code, 0) << flight_story(clean, clean_dir);
   const auto lossy = run(flight + lossy_dir.string() + " --fault video-loss:0.1");
@@ -256,7 +256,7 @@ TEST(Faults, TenPercentVideoLossCostsTheActorEstimateUnderATenthOfAMetre) {
 }
 
 TEST(Faults, FrozenTelemetryIsALostLinkUntilItFlowsAgain) {
-  const auto dir = fresh_dir("fault_freeze");
+  const auto dir = scratch_path("fault_freeze");
   const auto r = run("run --no-video --scenario open-field --drones 2 --duration 20 --fault freeze-telemetry:1@10+3 --out " +
                      dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -273,7 +273,7 @@ TEST(Faults, FrozenTelemetryIsALostLinkUntilItFlowsAgain) {
 }
 
 TEST(Faults, WithoutStandbysAKilledMasterLeavesTheDronesToTheirFailsafes) {
-  const auto dir = fresh_dir("fault_master");
+  const auto dir = scratch_path("fault_master");
   const auto r =
       run("run --no-video --scenario open-field --drones 2 --standbys 0 --fault kill-master@15 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -318,7 +318,7 @@ double highest_drone_at(const std::filesystem::path& paths_csv, double time) {
 }
 
 TEST(Mission, AnOperatorCommandsTheShootAndLandAllLandsEveryDroneWhereItIs) {
-  const auto dir = fresh_dir("mission_land_all");
+  const auto dir = scratch_path("mission_land_all");
   const std::filesystem::path commands = dir.parent_path() / "mission_land_all.commands";
   std::ofstream(commands) << "# take off at go, shoot once the team is up, land all mid-shoot\n"
                              "go takeoff\ngo shoot\n14 land-all\n";
@@ -355,7 +355,7 @@ TEST(Mission, AnOperatorCommandsTheShootAndLandAllLandsEveryDroneWhereItIs) {
 TEST(Mission, ALowBatteryOrNoFixKeepsEveryDroneOnTheGroundNamingTheCheck) {
   for (const auto& [fault, named] : std::vector<std::pair<std::string, std::string>>{
            {"low-battery:1:12", "battery: drone 1 at 12 % (needs 30 %)"}, {"no-fix:0", "position fix: drone 0"}}) {
-    const auto dir = fresh_dir("mission_no_go");
+    const auto dir = scratch_path("mission_no_go");
     const std::filesystem::path commands = dir.parent_path() / "mission_no_go.commands";
     std::ofstream(commands) << "1 takeoff\n";
     const auto r = run("run --no-video --scenario open-field --drones 2 --fault " + fault + " --commands " + commands.string() +
@@ -391,7 +391,7 @@ std::vector<std::string> phase_names(const nlohmann::json& mission) {
 }
 
 TEST(Field, ARehearsalFliesTheWholeShootOnTheWallClock) {
-  const auto dir = fresh_dir("field_suburban");
+  const auto dir = scratch_path("field_suburban");
   const auto r = run("run --no-video --field --scenario suburban --drones 3 --duration 12 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
   const nlohmann::json m = read_metrics(dir);
@@ -410,7 +410,7 @@ TEST(Field, ARehearsalFliesTheWholeShootOnTheWallClock) {
 }
 
 TEST(Field, AKilledMastersMissionGoesOnFromAStandby) {
-  const auto dir = fresh_dir("field_failover");
+  const auto dir = scratch_path("field_failover");
   const auto r = run("run --no-video --field --scenario open-field --drones 2 --duration 14 --fault kill-master@10 --out " +
                      dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -445,7 +445,7 @@ TEST(Field, AKilledMastersMissionGoesOnFromAStandby) {
 // ---- security -----------------------------------------------------------------
 
 TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
-  const auto open_dir = fresh_dir("secure_open"), secure_dir = fresh_dir("secure_flight");
+  const auto open_dir = scratch_path("secure_open"), secure_dir = scratch_path("secure_flight");
   const std::string flight = "run --no-video --scenario open-field --drones 2 --duration 8 --out ";
   const auto open = run(flight + open_dir.string());
   const auto secure = run(flight + secure_dir.string() + " --secure");
@@ -481,7 +481,7 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   // bundle, all a taken drone holds) and a second standby of drone 0 in the team (secure:
   // from standby-0's bundle). Each flight flies as it did without them.
   const std::string rogues = " --fault rogue-planner@2 --fault rogue-standby:0@3";
-  const auto open_rogue_dir = fresh_dir("secure_open_rogue"), secure_rogue_dir = fresh_dir("secure_flight_rogue");
+  const auto open_rogue_dir = scratch_path("secure_open_rogue"), secure_rogue_dir = scratch_path("secure_flight_rogue");
   const auto open_rogue = run(flight + open_rogue_dir.string() + rogues);
   const auto secure_rogue = run(flight + secure_rogue_dir.string() + " --secure" + rogues);
   ASSERT_EQ(open_rogue.exit_code, 0) << open_rogue.err;
@@ -533,7 +533,7 @@ std::string why_no_namespaces() {
 TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
   if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
   const std::string flight = "run --no-video --scenario narrow-gap --drones 2 --duration 3 --out ";
-  const auto loopback_dir = fresh_dir("mesh_loopback"), mesh_dir = fresh_dir("mesh");
+  const auto loopback_dir = scratch_path("mesh_loopback"), mesh_dir = scratch_path("mesh");
   const auto loopback = run(flight + loopback_dir.string());
   ASSERT_EQ(loopback.exit_code, 0) << loopback.err;
   const auto mesh = run(flight + mesh_dir.string() + " --mesh");
@@ -549,14 +549,14 @@ TEST(Mesh, NamespacesOverVethFlyTheLoopbackFlight) {
   EXPECT_EQ(run_command("ip netns list | grep -c '^cm[0-9]*-' || true").out, "0\n") << "namespaces left behind";
 
   const auto refused = run("run --no-video --scenario narrow-gap --drones 2 --fault partition:1@5+2 --out " +
-                           fresh_dir("mesh_refused").string());
+                           scratch_path("mesh_refused").string());
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_NE(refused.err.find("it needs --mesh"), std::string::npos) << refused.err;
 }
 
 TEST(Mesh, AFieldRehearsalOverTheMeshFliesOnTheWallClock) {
   if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
-  const auto dir = fresh_dir("mesh_field");
+  const auto dir = scratch_path("mesh_field");
   const auto r = run("run --no-video --mesh --field --scenario forest --drones 2 --duration 8 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("field rehearsal on the wall clock"), std::string::npos) << r.err;
@@ -577,7 +577,7 @@ TEST(Mesh, APartitionedDroneIsFlownAroundThenRejoins) {
   if (const std::string why = why_no_namespaces(); !why.empty()) GTEST_SKIP() << why;
   // Drone 1's link to the router down for 2 s of the bench's clock mid-shoot: the bench
   // gives up on it, the drone's failsafe takes over, and both take it back once the link is up.
-  const auto dir = fresh_dir("mesh_partition");
+  const auto dir = scratch_path("mesh_partition");
   const auto r = run("run --no-video --mesh --scenario narrow-gap --drones 2 --duration 6 --fault partition:1@5+2 --out " +
                      dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -610,7 +610,7 @@ TEST(Cross, TheCompanionComputersBuildFliesTheNativeFlight) {
                     "\"qemu-aarch64 -L build/sysroot/arm64\") name the nodes to fly; scripts/test aarch64-nodes sets them";
   }
   ASSERT_TRUE(std::filesystem::exists(std::filesystem::path(nodes) / "cinemesh-onboard")) << nodes;
-  const auto native_dir = fresh_dir("cross_native"), cross_dir = fresh_dir("cross_flight");
+  const auto native_dir = scratch_path("cross_native"), cross_dir = scratch_path("cross_flight");
   const std::string flight = "run --no-video --scenario narrow-gap --drones 2 --duration 3 --out ";
   const auto native = run(flight + native_dir.string());
   ASSERT_EQ(native.exit_code, 0) << flight_story(native, native_dir);

@@ -24,14 +24,14 @@ namespace cinemesh {
 namespace {
 
 using namespace std::chrono_literals;
-using cinemesh::testing::fresh_dir;
+using cinemesh::testing::scratch_path;
 using cinemesh::testing::run_command;
 
 class GroundStation : public ::testing::Test {
  protected:
   void SetUp() override {
     setenv("CYCLONEDDS_URI", "file://" CINEMESH_DDS_CONFIG, 1);
-    dir_ = fresh_dir("ground_station");
+    dir_ = scratch_path("ground_station");
     std::filesystem::create_directories(dir_);
     domain_ = 20 + (::getpid() * 11) % 200;
     const std::string line = std::string(CINEMESH_GROUND) + " --scenario " + CINEMESH_SCENARIO_DIR +

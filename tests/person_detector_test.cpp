@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "scratch.hpp"
+
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -75,7 +77,7 @@ std::filesystem::path write_network(const std::string& name, int size, const std
   graph.message(11, value_info("images", {1, 3, size, size}));
   graph.message(12, value_info("output", reshape.empty() ? std::vector<std::int64_t>{1, 3, size, size} : reshape));
   const Proto model = Proto().varint(1, 7).bytes(2, "cinemesh-test").message(7, graph).message(8, Proto().bytes(1, "").varint(2, 13));
-  std::filesystem::path file = std::filesystem::path(testing::TempDir()) / name;
+  std::filesystem::path file = testing::scratch_path(name);
   std::ofstream(file, std::ios::binary) << model.str();
   return file;
 }
@@ -106,7 +108,7 @@ TEST(DetectorSpec, ParsesEachKindAndNamesWhatIsWrong) {
 }
 
 TEST(PersonDetector, AFileThatIsNotANetworkStopsStartUpNamingIt) {
-  const std::filesystem::path text = std::filesystem::path(testing::TempDir()) / "not-a-network.onnx";
+  const std::filesystem::path text = testing::scratch_path("not-a-network.onnx");
   std::ofstream(text) << "this is a shopping list, not a network\n";
   const std::string error = start_up_error("onnx:" + text.string());
   EXPECT_NE(error.find(text.string()), std::string::npos) << error;

@@ -24,7 +24,7 @@ namespace cinemesh::dds {
 namespace {
 
 using namespace std::chrono_literals;
-using cinemesh::testing::fresh_dir;
+using cinemesh::testing::scratch_path;
 
 /// Long enough for discovery and the handshakes of a secure pair on loopback
 /// (it takes well under a second); the refusal checks wait this long for nothing.
@@ -262,7 +262,7 @@ TEST_F(Security, OnlyTheGroundStationCommandsTheMissionAndOnlyPlannersPublishIts
 
 TEST_F(Security, MissingCredentialsAreNamed) {
   // A bundle of the team's shared files only.
-  const std::filesystem::path shared = fresh_dir("security_shared");
+  const std::filesystem::path shared = scratch_path("security_shared");
   std::filesystem::copy(bundle_of(*keys_, "drone-0"), shared, std::filesystem::copy_options::recursive);
   std::filesystem::remove_all(shared / "drone-0");
   try {
@@ -291,7 +291,7 @@ TEST_F(Security, AnExportedBundleHoldsOnlyWhatItsNodeNeeds) {
   const auto key_perms = std::filesystem::status(bundle / "drone-0" / "identity.key").permissions();
   EXPECT_EQ(key_perms & std::filesystem::perms::all, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
 
-  const std::filesystem::path out = fresh_dir("security_export");
+  const std::filesystem::path out = scratch_path("security_export");
   const auto unknown = cinemesh::testing::run("keys export " + keys_->string() + " --for drone-9 " + out.string());
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.err.find("has no identity 'drone-9' (it has: bench, drone-0, drone-1, ground, master, standby-0, standby-1)"),
@@ -318,7 +318,7 @@ TEST_F(Security, ANodeRefusesAFolderWithOtherIdentitiesPrivateKeys) {
     EXPECT_NE(std::string(e.what()).find("cinemesh keys export"), std::string::npos) << e.what();
   }
   // The whole folder without ca.key, as the README used to say to copy it.
-  const std::filesystem::path copied = fresh_dir("security_copied");
+  const std::filesystem::path copied = scratch_path("security_copied");
   std::filesystem::copy(*keys_, copied, std::filesystem::copy_options::recursive);
   std::filesystem::remove(copied / "ca.key");
   try {

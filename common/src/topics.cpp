@@ -5,8 +5,11 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// Writers of the samples the lock-step barrier names keep a few: a lost packet is
-// resent from the writer's history, which a newer sample must not have overwritten.
+// Writers of the samples the lock-step barrier names keep a few, and so do the clock and
+// the nodes' answers to it: a lost packet is resent from the writer's history, which a
+// newer sample must not have overwritten, and a reader a few ticks behind (the flight
+// recorder on a loaded machine) still gets every tick. Their readers take them all and
+// use the newest.
 // The streams a drone or the master writes every tick (states, sightings, forecasts) are
 // transient local too: a reader matched a moment after a writer's first sample (the
 // flight recorder, at a drone's first tick) still gets it.
@@ -42,9 +45,9 @@ bool from_drone_partition(int drone, WriterPartitions& writers, dds_entity_t rea
 
 Topics::Topics(dds_domainid_t domain, const std::optional<Credentials>& credentials, const std::string& team)
     : participant(domain, credentials),
-      clock(participant, topic::kClock, clock_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000))),
+      clock(participant, topic::kClock, clock_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000))),
       tick_done(participant, topic::kTickDone,
-                tick_qos.reliable().transient_local().keep_last(1).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
+                tick_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).partition(team_partition(team))),
       actor(participant, topic::kActor,
             actor_qos.reliable().transient_local().keep_last(kBarrierHistory).liveliness_automatic(milliseconds(1000)).exclusive_ownership().partition(
                 team_partition(team))),

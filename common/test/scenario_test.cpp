@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -65,21 +67,18 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
 }
 
 TEST(Scenario, DroneDynamicsDefaultToTheBebopAndCanBeSet) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto defaults_file = dir / "cinemesh_dynamics_default.yaml";
+  const auto defaults_file = testing::scratch_path("dynamics_default.yaml");
   std::ofstream(defaults_file) << kValid;
   const Scenario defaults = load_scenario(defaults_file);
   EXPECT_NEAR(rad_to_deg(defaults.drones.dynamics.max_tilt), 20.0, 1e-9);
   EXPECT_DOUBLE_EQ(defaults.drones.dynamics.max_vertical_speed, 1.5);
-  const auto set_file = dir / "cinemesh_dynamics_set.yaml";
+  const auto set_file = testing::scratch_path("dynamics_set.yaml");
   std::ofstream(set_file) << replaced("count: 2", "count: 2\n  dynamics: {max_tilt_deg: 12, max_vertical_speed: 1, drag: 0.5}");
   const Scenario set = load_scenario(set_file);
   EXPECT_NEAR(rad_to_deg(set.drones.dynamics.max_tilt), 12.0, 1e-9);
   EXPECT_DOUBLE_EQ(set.drones.dynamics.max_vertical_speed, 1.0);
   EXPECT_DOUBLE_EQ(set.drones.dynamics.drag, 0.5);
   EXPECT_NEAR(rad_to_deg(set.drones.dynamics.max_rotation_speed), 100.0, 1e-9) << "unset keys keep the default";
-  std::filesystem::remove(defaults_file);
-  std::filesystem::remove(set_file);
 }
 
 TEST(Scenario, ExtraDronesStartOnARingAroundTheActor) {
@@ -218,7 +217,7 @@ std::string load_error(const std::filesystem::path& path) {
 
 TEST(Scenario, OnlyARegularFileOfBoundedSizeIsRead) {
   EXPECT_NE(load_error("/nonexistent/scenario.yaml").find("/nonexistent/scenario.yaml: (file): no such file"), std::string::npos);
-  const auto dir = std::filesystem::temp_directory_path() / "cinemesh_scenario_files";
+  const auto dir = testing::scratch_path("scenario_files");
   std::filesystem::create_directories(dir);
   EXPECT_NE(load_error(dir).find("(file): a folder, not a scenario file"), std::string::npos) << load_error(dir);
   // A device would be read for ever (/dev/zero), or until memory runs out.
@@ -231,7 +230,6 @@ TEST(Scenario, OnlyARegularFileOfBoundedSizeIsRead) {
   std::filesystem::resize_file(huge, 0);
   std::ofstream(huge) << kValid;
   EXPECT_EQ(load_error(huge), "") << "the same file, whole";
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Scenario, AMessageShowsTheStartOfALongValue) {

@@ -1,5 +1,5 @@
 add_executable(hil_tests bebop_emulator_test.cpp bench_test.cpp camera_renderer_test.cpp film_test.cpp ground_truth_test.cpp)
-target_link_libraries(hil_tests PRIVATE cinemesh_hil cinemesh_hil_flight cinemesh_autopilot nlohmann_json::nlohmann_json opencv_imgcodecs GTest::gtest_main cinemesh_warnings)
+target_link_libraries(hil_tests PRIVATE cinemesh_hil cinemesh_hil_flight cinemesh_autopilot nlohmann_json::nlohmann_json opencv_imgcodecs cinemesh_test_scratch GTest::gtest_main cinemesh_warnings)
 gtest_discover_tests(hil_tests PROPERTIES TIMEOUT 60)
 target_compile_definitions(hil_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 

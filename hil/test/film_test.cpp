@@ -6,7 +6,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
-#include <unistd.h>
+
+#include "scratch.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -23,8 +24,7 @@ std::vector<cv::Mat> two_frames() {
 }
 
 TEST(Film, FollowsTheDirectorsCutsIntoVideosASheetAndACsv) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cinemesh_film_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const auto dir = testing::scratch_path("film");
   std::filesystem::create_directories(dir);
   Film film(dir, 2, 10.0, kFrame);
   const std::vector<cv::Mat> frames = two_frames();
@@ -77,7 +77,6 @@ TEST(Film, FollowsTheDirectorsCutsIntoVideosASheetAndACsv) {
   const cv::Mat sheet = cv::imread((dir / "shots.png").string());
   EXPECT_EQ(sheet.cols, 4 * kFrame.width / 2) << "four shots a row at half size";
   EXPECT_EQ(sheet.rows, kFrame.height / 2) << "three shots: one row";
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Film, CountsShotsOffTheRulesButNotForcedOrPinnedOnes) {

@@ -9,20 +9,21 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "scratch.hpp"
+
 #include <csignal>
 #include <thread>
 
 namespace cinemesh::recorder {
 namespace {
 
+using cinemesh::testing::scratch_path;
+
 using namespace std::chrono_literals;
 
-class FlightRecorderTest : public testing::Test {
+class FlightRecorderTest : public ::testing::Test {
  protected:
   static dds_domainid_t fresh_domain(int offset) { return static_cast<dds_domainid_t>(150 + (::getpid() + offset) % 50); }
-  static std::filesystem::path temp_file(const std::string& name) {
-    return std::filesystem::path(testing::TempDir()) / (std::to_string(::getpid()) + "-" + name);
-  }
 };
 
 // Waits until @p writer has matched a reader (the recorder's).
@@ -51,7 +52,7 @@ cinemesh_msg_DroneState state_of(int drone, int i) {
 
 TEST_F(FlightRecorderTest, RecordsEverySampleByTopicAndPartitionAsItTravelled) {
   const dds_domainid_t domain = fresh_domain(0);
-  const auto file = temp_file("flight.mcap");
+  const auto file = scratch_path("flight.mcap");
   FlightRecorder recorder(domain, file, std::nullopt);
   EXPECT_EQ(recorder.topics().size(), 17U);
   const dds::Topics team(domain);
@@ -113,7 +114,7 @@ TEST_F(FlightRecorderTest, RecordsEverySampleByTopicAndPartitionAsItTravelled) {
 TEST_F(FlightRecorderTest, DamagedCdrIsRefusedWithAReason) {
   // A plan's CDR from the recorder's own encoding, then cut and corrupted.
   const dds_domainid_t domain = fresh_domain(1);
-  const auto file = temp_file("plan.mcap");
+  const auto file = scratch_path("plan.mcap");
   {
     FlightRecorder recorder(domain, file, std::nullopt);
     const dds::Topics team(domain);
@@ -153,7 +154,7 @@ TEST_F(FlightRecorderTest, DamagedCdrIsRefusedWithAReason) {
 TEST_F(FlightRecorderTest, ARecorderThatFallsBehindCountsWhatItDrops) {
   // Room for one sample between DDS and the disk: a burst taken at once overflows it.
   const dds_domainid_t domain = fresh_domain(3);
-  const auto file = temp_file("behind.mcap");
+  const auto file = scratch_path("behind.mcap");
   FlightRecorder recorder(domain, file, std::nullopt, RecorderOptions{.max_queue_bytes = 100, .flush_every_s = 2.0, .compress = true});
   const dds::Topics team(domain);
   dds::Qos drone2(team.state_qos);
@@ -183,7 +184,7 @@ TEST_F(FlightRecorderTest, ADiskThatFillsStopsTheFileNotTheRecorder) {
   small.rlim_cur = 80'000;
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   const dds_domainid_t domain = fresh_domain(2);
-  const auto file = temp_file("full.mcap");
+  const auto file = scratch_path("full.mcap");
   {
     FlightRecorder recorder(domain, file, std::nullopt, RecorderOptions{.max_queue_bytes = 1U << 20, .flush_every_s = 0.0, .compress = false});
     const dds::Topics team(domain);

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
+#include "scratch.hpp"
 
 #include <cstring>
 #include <fstream>
@@ -15,9 +15,7 @@
 namespace cinemesh::mcap {
 namespace {
 
-std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::path(testing::TempDir()) / (std::to_string(::getpid()) + "-" + name);
-}
+using cinemesh::testing::scratch_path;
 
 std::string file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -67,7 +65,7 @@ TEST(Mcap, CrcIsTheStandardOne) {
 
 TEST(Mcap, WhatIsWrittenIsReadBackWithItsChannelsAndSchema) {
   for (const bool compress : {true, false}) {
-    const auto path = temp_file(compress ? "round-zstd.mcap" : "round-plain.mcap");
+    const auto path = scratch_path(compress ? "round-zstd.mcap" : "round-plain.mcap");
     const std::vector<Message> written = write_flight(path, 500, compress);
     std::map<std::uint16_t, std::string> partitions;
     std::string schema_name;
@@ -88,7 +86,7 @@ TEST(Mcap, WhatIsWrittenIsReadBackWithItsChannelsAndSchema) {
 }
 
 TEST(Mcap, CompressionPaysOnRepetitiveSamples) {
-  const auto path = temp_file("small.mcap");
+  const auto path = scratch_path("small.mcap");
   Writer writer(path);
   const std::uint16_t channel = writer.add_channel(writer.add_schema("T", "omgidl", "struct T { long x; };"), "t", "cdr");
   for (int i = 0; i < 5000; ++i) writer.write(Message{channel, static_cast<std::uint32_t>(i), 10ULL * i, 10ULL * i, std::string(100, 'a')});
@@ -98,7 +96,7 @@ TEST(Mcap, CompressionPaysOnRepetitiveSamples) {
 }
 
 TEST(Mcap, AFileCutAnywhereGivesEveryWholeChunkBeforeTheCut) {
-  const auto path = temp_file("whole.mcap");
+  const auto path = scratch_path("whole.mcap");
   const std::vector<Message> written = write_flight(path, 400);
   const std::string bytes = file_bytes(path);
   // The end of each chunk, from the file's top-level records (opcode, length, body).
@@ -113,7 +111,7 @@ TEST(Mcap, AFileCutAnywhereGivesEveryWholeChunkBeforeTheCut) {
   ASSERT_GT(chunk_ends.size(), 10U);
   // Messages in the chunks up to each end.
   std::vector<std::size_t> through;
-  const auto cut_path = temp_file("cut.mcap");
+  const auto cut_path = scratch_path("cut.mcap");
   for (const std::size_t end : chunk_ends) {
     write_bytes(cut_path, std::string_view(bytes).substr(0, end));
     ReadResult r;
@@ -139,11 +137,11 @@ TEST(Mcap, AFileCutAnywhereGivesEveryWholeChunkBeforeTheCut) {
 }
 
 TEST(Mcap, RecoveryMakesACompleteFileOfTheWholeChunks) {
-  const auto path = temp_file("power-cut.mcap");
+  const auto path = scratch_path("power-cut.mcap");
   const std::vector<Message> written = write_flight(path, 300);
   const std::string bytes = file_bytes(path);
   write_bytes(path, std::string_view(bytes).substr(0, bytes.size() * 2 / 3));
-  const auto repaired = temp_file("repaired.mcap");
+  const auto repaired = scratch_path("repaired.mcap");
   const ReadResult cut = recover(path, repaired);
   EXPECT_FALSE(cut.complete);
   ASSERT_GT(cut.messages, 100U);
@@ -160,7 +158,7 @@ TEST(Mcap, RecoveryMakesACompleteFileOfTheWholeChunks) {
 }
 
 TEST(Mcap, ADamagedChunkStopsTheReadThere) {
-  const auto path = temp_file("damaged.mcap");
+  const auto path = scratch_path("damaged.mcap");
   write_flight(path, 300);
   std::string bytes = file_bytes(path);
   bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5A);
@@ -174,7 +172,7 @@ TEST(Mcap, ADamagedChunkStopsTheReadThere) {
 }
 
 TEST(Mcap, NotAnMcapFileIsAClearError) {
-  const auto path = temp_file("not.mcap");
+  const auto path = scratch_path("not.mcap");
   write_bytes(path, "PK\x03\x04 a zip file");
   try {
     ReadResult r;
