@@ -449,6 +449,12 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
     return fmt::format("p50 {:.2f} ms, p99 {:.2f} ms", m[key].value("p50", 0.0), m[key].value("p99", 0.0));
   };
   row("plan age at the drones", latency("plan_age_ms"));
+  if (const auto planning = m.value("planning", nlohmann::json()); planning.is_object()) {
+    row("the master's plans", fmt::format("{} ({}), p50 {:.3f} ms, p99 {:.3f} ms to plan; mean cost {:.3f}",
+                                          planning.value("plans", 0), planning.value("refine", false) ? "refined" : "greedy",
+                                          planning["ms"].value("p50", 0.0), planning["ms"].value("p99", 0.0),
+                                          planning.value("cost_mean", 0.0)));
+  }
   row("actor observation to PCMD", latency("obs_to_pcmd_ms"));
   row("all landed", m.value("all_landed", false) ? "yes" : "no");
   row("DDS Security", m.value("dds_security", false) ? "on (authenticated, encrypted, access control)" : "off");
@@ -537,6 +543,27 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
   };
   metrics["plan_age_ms"] = summary(plan_age);
   metrics["obs_to_pcmd_ms"] = summary(obs_to_pcmd);
+}
+
+/// metrics["planning"]: the master's plans (its --report): how many, the time each took
+/// (wall clock, on this machine), their mean cost and refinement rounds; null without one.
+void add_planning_figures(nlohmann::json& metrics, const std::filesystem::path& master_report) {
+  std::ifstream in(master_report);
+  const nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+  const auto samples = [&](const char* key) {
+    return report.is_object() && report.contains(key) && report[key].is_array() ? report[key].get<std::vector<double>>()
+                                                                                 : std::vector<double>{};
+  };
+  const std::vector<double> ms = samples("planning_ms"), costs = samples("plan_cost"), rounds = samples("refine_rounds");
+  if (ms.empty()) {
+    metrics["planning"] = nullptr;
+    return;
+  }
+  metrics["planning"] = {{"plans", ms.size()},
+                         {"refine", report.value("refine", false)},
+                         {"ms", {{"p50", percentile(ms, 0.5)}, {"p99", percentile(ms, 0.99)}, {"samples", ms.size()}}},
+                         {"cost_mean", mean(costs)},
+                         {"refine_rounds_mean", mean(rounds)}};
 }
 
 /// metrics["video"]: each drone's camera stream as its onboard process took it (H.264
@@ -974,6 +1001,7 @@ int run_distributed(const RunOptions& o) {
   if (!o.field) planner_args.emplace_back("--sim-time");
   if (o.duration > 0.0) planner_args.insert(planner_args.end(), {"--duration", fmt::format("{}", o.duration)});
   std::vector<std::string> master_args = planner_args;
+  master_args.insert(master_args.end(), {"--report", (logs / "master.json").string()});
   for (const std::string& a : keys_of("master")) master_args.push_back(a);
   start_node("master", node_command("master", "cinemesh-master", master_args));
   // Each drone's companion computer also runs a standby planner.
@@ -1135,6 +1163,7 @@ int run_distributed(const RunOptions& o) {
   if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
   const std::vector<nlohmann::json> reports = read_drone_reports(logs, n, metrics.value("stack_clock_offset_s", 0.0));
   add_latency_figures(metrics, reports);
+  add_planning_figures(metrics, logs / "master.json");
   add_video_figures(metrics, reports);
   add_rejected_messages(metrics, reports);
   metrics["team"] = team;

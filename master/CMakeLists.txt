@@ -51,6 +51,6 @@ endif()
 # cinemesh-master: the planner as a DDS node.
 if(CINEMESH_WITH_NODES)
   add_executable(cinemesh-master node/master_main.cpp)
-  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_director cinemesh_mission cinemesh_dds cinemesh_version CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
+  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_director cinemesh_mission cinemesh_dds cinemesh_version CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
   install(TARGETS cinemesh-master RUNTIME DESTINATION bin)
 endif()

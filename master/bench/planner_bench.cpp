@@ -332,11 +332,6 @@ int run_bench(const BenchOptions& options) {
     ratios.push_back(greedy_total / optimal);
     refined_ratios.push_back(refined_total / optimal);
   }
-  auto mean = [](const std::vector<double>& v) {
-    double sum = 0.0;
-    for (double x : v) sum += x;
-    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-  };
   auto worst = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
   print(fmt::format("\ngreedy gap (greedy cost / optimal cost), 2 drones, {} seeds: mean {:.4f}, worst {:.4f}; "
                     "with refinement: mean {:.4f}, worst {:.4f}\n",

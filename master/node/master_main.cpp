@@ -25,6 +25,7 @@
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/planner_watch.hpp"
 #include "cinemesh/common/scenario.hpp"
+#include "cinemesh/common/statistics.hpp"
 #include "cinemesh/common/tick_source.hpp"
 #include "cinemesh/common/topics.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
@@ -32,7 +33,10 @@
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/master/mission_controller.hpp"
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+
+#include <fstream>
 
 #include <limits>
 #include <map>
@@ -93,6 +97,8 @@ int main(int argc, char** argv) {
                  "No take-off for this long ends the mission on the ground [s]; 0: wait for ever (default: 30 s "
                  "automatic, 0 operator)")
       ->check(CLI::Range(0.0, 86400.0));
+  std::string report_file;
+  app.add_option("--report", report_file, "Write its plans' planning times, costs and refinement rounds here (JSON) when it ends");
   double duration = 0.0;
   app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
       ->check(CLI::PositiveNumber);
@@ -192,6 +198,8 @@ int main(int argc, char** argv) {
     double last_time = -1e9;  // the previous tick's time (none before the first: no state is from before it)
     std::uint32_t counter = 0;  // the newest plan's: its tick's number + 1, the same in every planner
     std::uint32_t plans_written = 0;
+    std::vector<double> planning_ms, plan_costs;  // each plan's, for --report
+    std::vector<int> refine_rounds;
     std::uint32_t forecast_counter = 0;  // the newest forecast's: its tick's number + 1
     double next_plan = 0.0;
     dds::WaitSet state_waitset(topics.participant);
@@ -522,7 +530,11 @@ int main(int argc, char** argv) {
           input.drones.push_back(state_before(i)->position);
           input.recent_cells.push_back(viewpoints.recent(i, tick->time));
         }
+        const auto planning_started = Clock::now();
         const Plan plan = planner->plan(input);
+        planning_ms.push_back(milliseconds_since(planning_started));
+        plan_costs.push_back(plan.costs.total());
+        refine_rounds.push_back(plan.refine_rounds);
         viewpoints.add(tick->time, team, plan);
         counter = static_cast<std::uint32_t>(tick->tick + 1);
         ++plans_written;
@@ -581,6 +593,15 @@ int main(int argc, char** argv) {
     }
     for (const auto& [kind, count] : rejected.counts()) {
       spdlog::warn("{}: rejected {} x {} (first: {})", name, count, kind, rejected.examples().at(kind));
+    }
+    if (!report_file.empty()) {
+      std::ofstream out(report_file);
+      out << nlohmann::json{{"planner", name},
+                            {"refine", scenario.planner.refine},
+                            {"planning_ms", planning_ms},
+                            {"plan_cost", plan_costs},
+                            {"refine_rounds", refine_rounds}};
+      if (!out) spdlog::warn("{}: could not write its report to {}", name, report_file);
     }
     return 0;
   } catch (const std::exception& e) {

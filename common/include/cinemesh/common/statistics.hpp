@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <vector>
 
 namespace cinemesh {
@@ -12,6 +13,11 @@ using Clock = std::chrono::steady_clock;
 /// Milliseconds elapsed since @p start.
 inline double milliseconds_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+/// The mean of @p values; 0 for no values.
+inline double mean(const std::vector<double>& values) {
+  return values.empty() ? 0.0 : std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
 }
 
 /// The @p q quantile (0..1) of @p values, interpolated between neighbours; 0 for no values.
