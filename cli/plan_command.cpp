@@ -26,7 +26,7 @@ struct PlanOptions {
   int drones = 0;  // 0: the scenario's count
   double time = 0.0;
   bool exact = false;
-  bool refine = false;
+  bool greedy = false;  // the paper's greedy pass alone
   bool json = false;
   std::string out;
   double replan_period = 0.2;
@@ -52,7 +52,7 @@ class AnyPlanner {
 nlohmann::json costs_json(const CostBreakdown& c) {
   return {{"diversity", c.diversity}, {"collision", c.collision}, {"visibility", c.visibility},
           {"obstacle", c.obstacle},   {"occlusion", c.occlusion}, {"prior", c.prior},
-          {"no_fly", c.no_fly}};
+          {"no_fly", c.no_fly},       {"orbit", c.orbit}};
 }
 
 nlohmann::json drones_json(const SphericalLattice& lattice, const Plan& plan) {
@@ -70,7 +70,9 @@ nlohmann::json drones_json(const SphericalLattice& lattice, const Plan& plan) {
   return drones;
 }
 
-std::string planner_name(const PlanOptions& o) { return o.exact ? "exact" : (o.refine ? "greedy+refine" : "greedy"); }
+std::string planner_name(const PlanOptions& o, const PlannerConfig& config) {
+  return o.exact ? "exact" : (config.refine ? "greedy+refine" : "greedy");
+}
 
 int plan_once(const PlanOptions& options, const Scenario& scenario, const PlannerConfig& config,
               const PlanningWorld& world, int drones) {
@@ -87,7 +89,7 @@ int plan_once(const PlanOptions& options, const Scenario& scenario, const Planne
   if (options.json) {
     nlohmann::json out = {{"scenario", scenario.name},
                           {"time", options.time},
-                          {"planner", planner_name(options)},
+                          {"planner", planner_name(options, config)},
                           {"lattice", {lattice.n_theta(), lattice.n_phi(), lattice.n_rho()}},
                           {"steps", lattice.steps()},
                           {"step_dt", config.lattice.step_dt},
@@ -100,7 +102,7 @@ int plan_once(const PlanOptions& options, const Scenario& scenario, const Planne
     return 0;
   }
   std::cout << fmt::format("{}: {} drones, t = {:.1f} s, {} planner, lattice {}x{}x{} ({} cells), {} steps of {:.1f} s\n",
-                           scenario.name, drones, options.time, planner_name(options), lattice.n_theta(),
+                           scenario.name, drones, options.time, planner_name(options, config), lattice.n_theta(),
                            lattice.n_phi(), lattice.n_rho(), lattice.size(), lattice.steps(), config.lattice.step_dt);
   const ActorState& actor = input.actor.front();
   std::cout << fmt::format("actor at ({:.2f}, {:.2f}, {:.2f}), heading {:.0f} deg\n", actor.position.x(),
@@ -142,7 +144,7 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
 
   const int plans = static_cast<int>(std::floor(scenario.duration / options.replan_period + 1e-9)) + 1;
   std::cerr << fmt::format("previz: {} ({} drones, {} planner), {:.1f} s of script, a plan every {:.1f} s: {} plans\n",
-                           scenario.name, drones, planner_name(options), scenario.duration, options.replan_period,
+                           scenario.name, drones, planner_name(options, config), scenario.duration, options.replan_period,
                            plans);
   int reported_decile = 0;
   for (int index = 0; index < plans; ++index) {
@@ -199,7 +201,7 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
                                   {"closest_planned_pair_m", drones > 1 ? closest_planned : 0.0}};
   const nlohmann::json document = {{"scenario", scenario.name},
                                    {"source", scenario.source},
-                                   {"planner", planner_name(options)},
+                                   {"planner", planner_name(options, config)},
                                    {"drones", drones},
                                    {"lattice", {lattice.n_theta(), lattice.n_phi(), lattice.n_rho()}},
                                    {"steps_per_plan", lattice.steps()},
@@ -215,7 +217,7 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
   TopDownCanvas canvas(scenario.world.bounds);
   canvas.draw_occupancy(world.occupancy());
   canvas.set_title(fmt::format("{}: {} drones, {} planner, {:.0f} s previz", scenario.name, drones,
-                               planner_name(options), scenario.duration));
+                               planner_name(options, config), scenario.duration));
   const cv::Scalar actor_colour(30, 30, 30);
   canvas.draw_path(actor_path, actor_colour, 3);
   canvas.add_legend("actor path", actor_colour);
@@ -248,7 +250,8 @@ Runner add_plan_command(CLI::App& app) {
   cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
   cmd->add_option("--time", options->time, "Instant of the actor's script to plan at [s]")->check(CLI::NonNegativeNumber);
   auto* exact = cmd->add_flag("--exact", options->exact, "Jointly optimal plan (small teams only)");
-  cmd->add_flag("--refine", options->refine, "Refine the greedy plan until no drone improves")->excludes(exact);
+  cmd->add_flag("--greedy", options->greedy, "The paper's greedy plan alone, not refined (default: the scenario's planner.refine, on)")
+      ->excludes(exact);
   cmd->add_flag("--json", options->json, "Print the plan as JSON");
   cmd->add_option("--out", options->out,
                   "Re-plan every 0.2 s along the whole script and write plan.json and plan.png into this folder");
@@ -256,8 +259,7 @@ Runner add_plan_command(CLI::App& app) {
   return [options]() {
     const Scenario scenario = load_scenario(resolve_scenario(options->scenario));
     PlannerConfig config = scenario.planner;
-    if (options->refine) config.refine = true;
-    if (options->exact) config.refine = false;
+    if (options->greedy || options->exact) config.refine = false;
     const int drones = options->drones > 0 ? options->drones : scenario.drones.count;
     if (options->time > scenario.duration) {
       throw std::runtime_error(fmt::format("--time {:.1f} is past the end of the scenario ({:.1f} s)", options->time,

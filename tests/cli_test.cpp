@@ -46,18 +46,18 @@ TEST(CinemeshPlan, JsonHasEveryDronesCellsPositionsAndCosts) {
     }
   }
   double sum = 0.0;
-  for (const char* term : {"diversity", "collision", "visibility", "obstacle", "occlusion", "prior", "no_fly"}) {
+  for (const char* term : {"diversity", "collision", "visibility", "obstacle", "occlusion", "prior", "no_fly", "orbit"}) {
     ASSERT_TRUE(j["costs"].contains(term)) << term;
     sum += j["costs"][term].get<double>();
   }
   EXPECT_NEAR(j["total"].get<double>(), sum, 1e-6 * std::max(1.0, sum));
   EXPECT_GT(j["planning_ms"].get<double>(), 0.0);
-  EXPECT_EQ(j["planner"], "greedy");
+  EXPECT_EQ(j["planner"], "greedy+refine") << "refined by default";
 }
 
 TEST(CinemeshPlan, ExactIsNoWorseThanGreedyAndRefined) {
-  const CommandResult greedy = run("plan --scenario open-field --drones 2 --time 20 --json");
-  const CommandResult refined = run("plan --scenario open-field --drones 2 --time 20 --refine --json");
+  const CommandResult greedy = run("plan --scenario open-field --drones 2 --time 20 --greedy --json");
+  const CommandResult refined = run("plan --scenario open-field --drones 2 --time 20 --json");
   const CommandResult exact = run("plan --scenario open-field --drones 2 --time 20 --exact --json");
   ASSERT_EQ(greedy.exit_code, 0) << greedy.err;
   ASSERT_EQ(refined.exit_code, 0) << refined.err;
@@ -122,7 +122,7 @@ TEST(CinemeshPlan, UnknownScenarioAndBadOptionsFailClearly) {
   const CommandResult too_many = run("plan --scenario suburban --exact");  // 3 drones: 576^3 joint states
   EXPECT_EQ(too_many.exit_code, 1);
   EXPECT_NE(too_many.err.find("joint states"), std::string::npos) << too_many.err;
-  EXPECT_NE(run("plan --scenario suburban --exact --refine").exit_code, 0);
+  EXPECT_NE(run("plan --scenario suburban --exact --greedy").exit_code, 0);
   EXPECT_EQ(run("plan").exit_code, 1);
   const CommandResult unknown = run("plan --scenario suburban --no-such-option");
   EXPECT_EQ(unknown.exit_code, 1) << "CLI11's own codes are 100 and up";
@@ -167,6 +167,11 @@ TEST(CinemeshBench, QuickPlannerBenchReportsEverySection) {
   EXPECT_GE(j["greedy_gap"]["mean_ratio"].get<double>(), 1.0);
   EXPECT_GE(j["greedy_gap"]["worst_ratio"].get<double>(), j["greedy_gap"]["mean_ratio"].get<double>());
   EXPECT_GE(j["greedy_gap"]["refined_mean_ratio"].get<double>(), 1.0);
+  // Refinement starts from the greedy plan and keeps only what lowers the cost.
+  EXPECT_GT(j["refinement"]["greedy"]["median_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["refinement"]["refined"]["median_ms"].get<double>(), 0.0);
+  EXPECT_GT(j["refinement"]["rounds_mean"].get<double>(), 0.0) << "random starts leave refinement something to do";
+  EXPECT_LE(j["refinement"]["cost_ratio_mean"].get<double>(), 1.0 + 1e-9);
 }
 
 }  // namespace

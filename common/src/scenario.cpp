@@ -409,8 +409,8 @@ PlannerConfig read_planner(YamlFields planner) {
     planner.fail("occlusion_step", "must be 0 (the voxel size) or at least 0.01 m");
   }
   config.min_altitude = planner.number("min_altitude", config.min_altitude, 0.0, 500.0);
-  config.variety_weight = planner.number("variety_weight", config.variety_weight, 0.0, 1000.0);
-  config.variety_memory_s = planner.number("variety_memory_s", config.variety_memory_s, 0.5, 600.0);
+  config.orbit_weight = planner.number("orbit_weight", config.orbit_weight, 0.0, 1000.0);
+  config.orbit_rate = deg_to_rad(planner.number("orbit_rate_deg_s", rad_to_deg(config.orbit_rate), -30.0, 30.0));
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
   for (YamlFields& prior : planner.list_of_mappings("priors")) config.priors.push_back(read_prior(prior));

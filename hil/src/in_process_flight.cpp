@@ -34,7 +34,6 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
   // The master's world and planner; each drone's own distance field (the same map).
   const PlanningWorld world = PlanningWorld::from_scenario(scenario);
   GreedyPlanner planner(planner_config, world);
-  ViewpointHistory viewpoints(planner_config.variety_memory_s);  // the variety term's
   const SignedDistanceField field(world.occupancy());
 
   const std::vector<Vec3> starts = drone_start_positions(scenario, n);
@@ -186,15 +185,9 @@ FlightReport fly_in_process(const Scenario& scenario, const FlightOptions& optio
       input.actor = perception ? perception->forecast(t, planner_config.lattice.step_dt, planner_config.lattice.steps + 1, call_sheet)
                                : actor_forecast(bench.script(), bench.script_time(), planner_config.lattice.steps,
                                                 planner_config.lattice.step_dt);
-      std::vector<int> ids;
-      for (int i = 0; i < n; ++i) {
-        input.drones.push_back(drones[static_cast<std::size_t>(i)]->state().position);
-        input.recent_cells.push_back(viewpoints.recent(i, t));
-        ids.push_back(i);
-      }
+      for (int i = 0; i < n; ++i) input.drones.push_back(drones[static_cast<std::size_t>(i)]->state().position);
       const auto started = std::chrono::steady_clock::now();
       const Plan plan = planner.plan(input);
-      viewpoints.add(t, ids, plan);
       plan_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
       const Trajectory forecast = forecast_trajectory(bench.script_time());
       for (const DronePlan& drone_plan : plan.drones) {

@@ -134,6 +134,27 @@ std::vector<PlanningInput> bench_inputs(const Scenario& scenario, const LatticeC
   return inputs;
 }
 
+/// @p count planning instants at random times of the script, each with @p drones drones
+/// at random places on the lattice's shell round her (seeded: the same in every run).
+std::vector<PlanningInput> random_inputs(const Scenario& scenario, const LatticeConfig& lattice, int drones, int count) {
+  const ActorScript script(scenario.actor, scenario.duration);
+  std::vector<PlanningInput> inputs;
+  for (int seed = 1; seed <= count; ++seed) {
+    SeededRandom random(static_cast<std::uint64_t>(seed));
+    PlanningInput input;
+    input.actor = actor_forecast(script, random.uniform(0.0, scenario.duration), lattice.steps, lattice.step_dt);
+    for (int i = 0; i < drones; ++i) {
+      const double rho = random.uniform(lattice.rho_min, lattice.rho_max);
+      const double theta = random.uniform(0.0, 2.0 * std::numbers::pi);
+      const double phi = random.uniform(0.2, 1.3);
+      input.drones.emplace_back(input.actor.front().position +
+                                rho * Vec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi)));
+    }
+    inputs.push_back(std::move(input));
+  }
+  return inputs;
+}
+
 /// Times repeated plans: at least `min_runs` and `min_seconds`, at most 500 runs.
 template <typename Planner>
 Timing time_plans(Planner& planner, const std::vector<PlanningInput>& inputs, double min_seconds, int min_runs) {
@@ -284,6 +305,27 @@ int run_bench(const BenchOptions& options) {
   const nlohmann::json drones_scaling = scaling("drones", options.quick ? 4 : 10, 0, kHorizon);
   const nlohmann::json horizon_scaling = scaling("horizon", options.quick ? 5 : 20, kDrones, 0);
 
+  // What refinement costs the 5 Hz loop: greedy and greedy+refine on the same instants,
+  // the team's drones at random places around her (where refinement has most to do).
+  const PlannerConfig paper = with_lattice(base, 16, 6, 6, kHorizon);
+  PlannerConfig refining = paper;
+  refining.refine = true;
+  GreedyPlanner plain_planner(paper, world), refining_planner(refining, world);
+  const std::vector<PlanningInput> scattered = random_inputs(scenario, paper.lattice, kDrones, 40);
+  const Timing plain_timing = time_plans(plain_planner, scattered, min_seconds, 40);
+  const Timing refined_timing = time_plans(refining_planner, scattered, min_seconds, 40);
+  std::vector<double> rounds, cost_ratio;
+  for (const PlanningInput& input : scattered) {
+    const Plan plain = plain_planner.plan(input), refined = refining_planner.plan(input);
+    rounds.push_back(refined.refine_rounds);
+    if (plain.costs.total() > 1e-9) cost_ratio.push_back(refined.costs.total() / plain.costs.total());
+  }
+  print(fmt::format("\nrefinement, {} drones, lattice (16,6,6), {} steps, {} random instants: greedy median {:.4f} ms "
+                    "(p90 {:.4f}), greedy+refine median {:.4f} ms (p90 {:.4f}); {:.2f} improving rounds a plan, "
+                    "refined cost {:.3f} of greedy's (mean)\n",
+                    kDrones, kHorizon, scattered.size(), plain_timing.median_ms, plain_timing.p90_ms,
+                    refined_timing.median_ms, refined_timing.p90_ms, mean(rounds), mean(cost_ratio)));
+
   // Exact joint planner: 2 drones on the paper's lattice (quick mode: a coarser one).
   const Discretization exact_lattice = options.quick ? Discretization{8, 4, 4} : Discretization{16, 6, 6};
   const PlannerConfig exact_config =
@@ -302,23 +344,11 @@ int run_bench(const BenchOptions& options) {
   PlannerConfig refined_config = exact_config;
   refined_config.refine = true;
   GreedyPlanner refined(refined_config, world);
-  const ActorScript script(scenario.actor, scenario.duration);
   std::vector<double> ratios;
   std::vector<double> refined_ratios;
   int both_zero = 0;
   int greedy_only_positive = 0;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    SeededRandom random(static_cast<std::uint64_t>(seed));
-    PlanningInput input;
-    input.actor = actor_forecast(script, random.uniform(0.0, scenario.duration), kHorizon,
-                                 exact_config.lattice.step_dt);
-    for (int i = 0; i < 2; ++i) {
-      const double rho = random.uniform(2.0, 7.0);
-      const double theta = random.uniform(0.0, 2.0 * std::numbers::pi);
-      const double phi = random.uniform(0.2, 1.3);
-      input.drones.emplace_back(input.actor.front().position +
-                                rho * Vec3(std::cos(theta) * std::sin(phi), std::sin(theta) * std::sin(phi), std::cos(phi)));
-    }
+  for (const PlanningInput& input : random_inputs(scenario, exact_config.lattice, 2, seeds)) {
     const double optimal = exact.plan(input).costs.total();
     const double greedy_total = greedy.plan(input).costs.total();
     const double refined_total = refined.plan(input).costs.total();
@@ -348,6 +378,12 @@ int run_bench(const BenchOptions& options) {
         {"table", table_rows},
         {"drones_scaling", drones_scaling},
         {"horizon_scaling", horizon_scaling},
+        {"refinement",
+         {{"drones", kDrones},
+          {"greedy", timing_json(plain_timing)},
+          {"refined", timing_json(refined_timing)},
+          {"rounds_mean", mean(rounds)},
+          {"cost_ratio_mean", mean(cost_ratio)}}},
         {"exact",
          {{"drones", 2},
           {"horizon", kHorizon},

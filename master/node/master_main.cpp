@@ -119,7 +119,6 @@ int main(int argc, char** argv) {
     // Rebuilt when the operator changes the weights or priors (the cost maps hold them).
     std::optional<GreedyPlanner> planner;
     planner.emplace(scenario.planner, world);
-    ViewpointHistory viewpoints(scenario.planner.variety_memory_s);  // the variety term's
     const ActorScript script(scenario.actor, scenario.duration);
     ActorFusion fusion(scenario.actor.height);
     // Before the first sighting she stands where the call sheet puts her.
@@ -526,16 +525,12 @@ int main(int argc, char** argv) {
                                                      scenario.planner.lattice.steps + 1, call_sheet)
                                    : actor_forecast(script, mission.shoot_time(tick->time), scenario.planner.lattice.steps,
                                                     scenario.planner.lattice.step_dt);
-        for (int i : team) {
-          input.drones.push_back(state_before(i)->position);
-          input.recent_cells.push_back(viewpoints.recent(i, tick->time));
-        }
+        for (int i : team) input.drones.push_back(state_before(i)->position);
         const auto planning_started = Clock::now();
         const Plan plan = planner->plan(input);
         planning_ms.push_back(milliseconds_since(planning_started));
         plan_costs.push_back(plan.costs.total());
         refine_rounds.push_back(plan.refine_rounds);
-        viewpoints.add(tick->time, team, plan);
         counter = static_cast<std::uint32_t>(tick->tick + 1);
         ++plans_written;
         msg::Plan out{0, planner_id, counter, tick->time, scenario.planner.lattice.step_dt, plan.costs.total(), {}, 0.0};

@@ -33,32 +33,30 @@ GreedyPlanner::GreedyPlanner(const PlannerConfig& config, const PlanningWorld& w
       dp_(lattice_.shape(), config.lattice.neighbour_radius, config.lattice.steps),
       step_costs_(static_cast<std::size_t>(config.lattice.steps) * lattice_.size()) {}
 
-double variety_cost(const SphericalLattice& lattice, int cell, const std::vector<int>& recent) {
-  if (recent.empty()) return 0.0;
-  constexpr double kAngle = 0.5, kDistance = 1.5;  // [rad], [m]
-  const Vec3 here = lattice.offset(cell);
-  const double here_rho = here.norm();
-  double sum = 0.0;
-  for (const int was : recent) {
-    const Vec3 there = lattice.offset(was);
-    const double there_rho = there.norm();
-    const double cosine = here_rho > 1e-9 && there_rho > 1e-9 ? here.dot(there) / (here_rho * there_rho) : 1.0;
-    const double angle = std::acos(std::clamp(cosine, -1.0, 1.0));
-    sum += std::exp(-0.5 * (angle * angle / (kAngle * kAngle) +
-                            (here_rho - there_rho) * (here_rho - there_rho) / (kDistance * kDistance)));
-  }
-  return sum / static_cast<double>(recent.size());
+double orbit_cost(const SphericalLattice& lattice, int start_theta, int i_theta, int step, double rate) {
+  const double target = lattice.theta(start_theta) + rate * step * lattice.config().step_dt;
+  return 0.5 * (1.0 - std::cos(lattice.theta(i_theta) - target));
 }
 
-void GreedyPlanner::fill_variety(std::size_t self, const std::vector<int>& recent) {
-  if (variety_.size() <= self) variety_.resize(self + 1);
-  std::vector<float>& cost = variety_[self];
+void GreedyPlanner::fill_orbit(std::size_t self, int start) {
+  if (orbit_.size() <= self) orbit_.resize(self + 1);
+  std::vector<float>& cost = orbit_[self];
   cost.clear();
-  if (config_.variety_weight <= 0.0 || recent.empty()) return;
-  cost.resize(static_cast<std::size_t>(lattice_.size()));
-  for (int s = 0; s < lattice_.size(); ++s) {
-    cost[static_cast<std::size_t>(s)] = static_cast<float>(config_.variety_weight * variety_cost(lattice_, s, recent));
+  if (config_.orbit_weight <= 0.0) return;
+  const int n_theta = lattice_.n_theta(), start_theta = lattice_.cell(start).theta;
+  cost.resize(static_cast<std::size_t>(lattice_.steps() * n_theta));
+  for (int step = 1; step <= lattice_.steps(); ++step) {
+    for (int t = 0; t < n_theta; ++t) {
+      cost[static_cast<std::size_t>((step - 1) * n_theta + t)] =
+          static_cast<float>(config_.orbit_weight * orbit_cost(lattice_, start_theta, t, step, config_.orbit_rate));
+    }
   }
+}
+
+double GreedyPlanner::orbit_at(std::size_t self, int step, int cell) const {
+  if (orbit_[self].empty()) return 0.0;
+  const int n_theta = lattice_.n_theta();
+  return orbit_[self][static_cast<std::size_t>((step - 1) * n_theta + cell % n_theta)];
 }
 
 std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self) {
@@ -68,11 +66,14 @@ std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vecto
   dp_.solve(static_cast<std::size_t>(start), [&](int step) {
     float* cost = &step_costs_[(step - 1) * n];
     const float* unary = costs_.unary(step);
-    const std::vector<float>& variety = variety_[self];
+    const std::vector<float>& orbit = orbit_[self];
+    const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
     for_each_run(shape, dp_.region(step), [&](std::size_t begin, std::size_t end) {
       std::copy(unary + begin, unary + end, cost + begin);
-      if (!variety.empty()) {
-        for (std::size_t s = begin; s < end; ++s) cost[s] += variety[s];
+      if (!orbit.empty()) {
+        // Cells are numbered yaw fastest: the yaw index walks round with the cell index.
+        const float* by_yaw = &orbit[static_cast<std::size_t>(step - 1) * n_theta];
+        for (std::size_t s = begin, t = begin % n_theta; s < end; ++s, t = t + 1 == n_theta ? 0 : t + 1) cost[s] += by_yaw[t];
       }
       for (std::size_t j = 0; j < paths.size(); ++j) {
         if (j != self) costs_.add_pair_costs(paths[j][step], cost, begin, end);
@@ -89,7 +90,7 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
   for (int step = 1; step <= lattice_.steps(); ++step) {
     const int s = paths[self][step];
     cost += costs_.unary(step)[s];
-    if (!variety_[self].empty()) cost += variety_[self][static_cast<std::size_t>(s)];
+    cost += orbit_at(self, step, s);
     for (std::size_t j = 0; j < paths.size(); ++j) {
       if (j != self) cost += costs_.pair(s, paths[j][step]);
     }
@@ -103,9 +104,7 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
   std::vector<int> starts;
   for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
   costs_.update(world_, input.actor, starts);
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    fill_variety(i, i < input.recent_cells.size() ? input.recent_cells[i] : std::vector<int>{});
-  }
+  for (std::size_t i = 0; i < starts.size(); ++i) fill_orbit(i, starts[i]);
 
   // Algorithm 1: each drone sees only those planned before it.
   std::vector<std::vector<int>> paths;
@@ -135,9 +134,7 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
 
   CostBreakdown costs = costs_.evaluate(paths);
   for (std::size_t i = 0; i < paths.size(); ++i) {
-    for (int step = 1; step <= lattice_.steps() && !variety_[i].empty(); ++step) {
-      costs.variety += variety_[i][static_cast<std::size_t>(paths[i][static_cast<std::size_t>(step)])];
-    }
+    for (int step = 1; step <= lattice_.steps(); ++step) costs.orbit += orbit_at(i, step, paths[i][static_cast<std::size_t>(step)]);
   }
   Plan plan = make_plan(lattice_, input, paths, costs);
   plan.refine_rounds = improving_rounds;

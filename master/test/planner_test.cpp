@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <numbers>
 #include <limits>
 
 namespace cinemesh {
@@ -147,7 +149,8 @@ TEST(GreedyPlanner, IsDeterministic) {
 
 TEST(ReferencePlanner, AgreesWithTheFastPlanner) {
   for (const char* lattice : {"{}", "{n_theta: 8, n_phi: 3, n_rho: 5, steps: 3}"}) {
-    const Scenario s = small_world(lattice);
+    Scenario s = small_world(lattice);
+    s.planner.refine = false;  // the reference is the paper's greedy pass
     const PlanningWorld world = PlanningWorld::from_scenario(s);
     GreedyPlanner fast(s.planner, world);
     ReferencePlanner reference(s.planner, world);
@@ -193,6 +196,9 @@ void expect_invariant_under_a_quarter_turn(bool follow_heading) {
   Scenario original = transformed_world(false);
   Scenario moved = transformed_world(true);
   original.planner.lattice.follow_heading = moved.planner.lattice.follow_heading = follow_heading;
+  // The greedy pass: refinement keeps a change only for a relative gain, which the float
+  // rounding of the moved world's cost maps can tip either way on a near tie.
+  original.planner.refine = moved.planner.refine = false;
   const PlanningWorld world_a = PlanningWorld::from_scenario(original);
   const PlanningWorld world_b = PlanningWorld::from_scenario(moved);
   GreedyPlanner a(original.planner, world_a);
@@ -266,44 +272,51 @@ TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {
   }
 }
 
-TEST(GreedyPlanner, TheVarietyTermMovesADroneFromWhereItHasBeen) {
+TEST(GreedyPlanner, TheOrbitTermCirclesEveryDroneRoundHerTheSameWay) {
   const Scenario s = small_world();
   const PlanningWorld world = PlanningWorld::from_scenario(s);
   const SphericalLattice lattice(s.planner.lattice);
   GreedyPlanner paper(s.planner, world);
-  PlannerConfig varied_config = s.planner;
-  varied_config.variety_weight = 5.0;
-  GreedyPlanner varied(varied_config, world);
-  int moved_further = 0, seeds = 0;
+  PlannerConfig orbiting = s.planner;
+  orbiting.orbit_weight = 5.0;
+  GreedyPlanner counter_clockwise(orbiting, world);
+  orbiting.orbit_rate = -orbiting.orbit_rate;
+  GreedyPlanner clockwise(orbiting, world);
+  PlannerConfig still = s.planner;
+  still.orbit_weight = 5.0;
+  still.orbit_rate = 0.0;
+  GreedyPlanner held(still, world);
+  // The yaw a drone's plan turns round her from its first cell to its last, in (-pi, pi].
+  const auto turned = [&](const DronePlan& d) {
+    const double yaw = lattice.theta(lattice.cell(d.cells.back()).theta) - lattice.theta(lattice.cell(d.cells.front()).theta);
+    return std::remainder(yaw, 2.0 * std::numbers::pi);
+  };
+  int ahead = 0, behind = 0, drones = 0;
+  double held_turn = 0.0, orbit_turn = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    PlanningInput input = random_input(s, seed, 1);
-    const Plan first = paper.plan(input);
-    const int start = first.drones[0].cells.front();
-    // It started its last ten plans from where it is now.
-    input.recent_cells = {std::vector<int>(10, start)};
-    EXPECT_EQ(paths_of(paper.plan(input)), paths_of(first)) << "weight 0: the paper's plan, whatever the history";
-    const Plan moved = varied.plan(input);
-    EXPECT_GE(moved.costs.variety, 0.0);
-    const auto away = [&](const Plan& plan) { return (lattice.offset(plan.drones[0].cells.back()) - lattice.offset(start)).norm(); };
-    ++seeds;
-    if (away(moved) > away(first) + 1e-6) ++moved_further;
+    const PlanningInput input = random_input(s, seed, 3);
+    const Plan orbit_zero = GreedyPlanner(s.planner, world).plan(input);
+    EXPECT_EQ(paths_of(paper.plan(input)), paths_of(orbit_zero));
+    const Plan ccw = counter_clockwise.plan(input), cw = clockwise.plan(input), hold = held.plan(input);
+    EXPECT_GE(ccw.costs.orbit, 0.0);
+    EXPECT_EQ(paper.plan(input).costs.orbit, 0.0) << "weight 0: the paper's cost";
+    for (std::size_t i = 0; i < input.drones.size(); ++i) {
+      ++drones;
+      if (turned(ccw.drones[i]) > 1e-9) ++ahead;
+      if (turned(cw.drones[i]) < -1e-9) ++behind;
+      held_turn += std::abs(turned(hold.drones[i]));
+      orbit_turn += std::abs(turned(ccw.drones[i]));
+    }
   }
-  EXPECT_GE(moved_further, seeds / 2) << "the variety term takes the drone away from its recent viewpoints";
-  EXPECT_NEAR(variety_cost(lattice, 0, {0, 0}), 1.0, 1e-12) << "the same cell: closeness 1";
-  EXPECT_DOUBLE_EQ(variety_cost(lattice, 0, {}), 0.0);
-}
-
-TEST(ViewpointHistory, KeepsEachDronesCellsOfTheMemory) {
-  ViewpointHistory history(10.0);
-  Plan plan;
-  plan.drones = {{0, {7, 8}, {}}, {1, {3, 4}, {}}};
-  history.add(0.0, {4, 2}, plan);  // planning order: drone 4, then drone 2
-  plan.drones = {{0, {9, 8}, {}}};
-  history.add(6.0, {4}, plan);
-  EXPECT_EQ(history.recent(4, 6.0), (std::vector<int>{7, 9}));
-  EXPECT_EQ(history.recent(2, 6.0), (std::vector<int>{3}));
-  EXPECT_EQ(history.recent(4, 12.0), (std::vector<int>{9})) << "older than 10 s: forgotten";
-  EXPECT_TRUE(history.recent(0, 6.0).empty());
+  EXPECT_GE(ahead, drones * 3 / 4) << "most drones circle her counter-clockwise, " << ahead << " of " << drones;
+  EXPECT_GE(behind, drones * 3 / 4) << "and clockwise with a negative rate, " << behind << " of " << drones;
+  EXPECT_LT(held_turn, 0.5 * orbit_turn) << "at rate 0 the term holds each drone's yaw";
+  // The cost: 0 on the circle, 1 opposite it; the target turns rate x step x step_dt.
+  EXPECT_NEAR(orbit_cost(lattice, 3, 3, 1, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(orbit_cost(lattice, 0, lattice.n_theta() / 2, 2, 0.0), 1.0, 1e-12);
+  const double one_yaw_in_two_steps = 2.0 * std::numbers::pi / lattice.n_theta() / (2.0 * s.planner.lattice.step_dt);
+  EXPECT_NEAR(orbit_cost(lattice, 0, 1, 2, one_yaw_in_two_steps), 0.0, 1e-12);
+  EXPECT_GT(orbit_cost(lattice, 0, 0, 2, one_yaw_in_two_steps), 0.0) << "left behind by the circle";
 }
 
 }  // namespace

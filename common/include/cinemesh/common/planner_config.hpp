@@ -77,12 +77,16 @@ struct PlannerConfig {
   double occlusion_step = 0.0;           ///< Sampling step along camera-actor segments [m]; 0 = voxel size.
   double min_altitude = 1.5;             ///< Cells lower than this are no-fly [m].
   std::vector<PriorSpec> priors;         ///< Cinematography priors, summed.
-  /// Beyond the paper (its diversity is between drones at one instant): the greedy
-  /// planner's cost of a cell for a drone near where that drone has been over the last
-  /// variety_memory_s, so each camera's shot type changes during the shoot; 0: the paper's.
-  double variety_weight = 0.0;
-  double variety_memory_s = 10.0;        ///< How far back a drone's viewpoints count [s].
-  bool refine = false;                   ///< Iterated refinement after the greedy pass.
+  /// Beyond the paper (its diversity is between drones at one instant): the orbit term.
+  /// The greedy planner's cost of a cell for a drone grows with the yaw between the cell
+  /// and where the drone would be, round her, had it kept circling her at orbit_rate
+  /// from its cell now. The whole team circles her the same way at the same rate, so its
+  /// spacing holds while each camera's shot type changes; 0: the paper's.
+  double orbit_weight = 0.0;
+  double orbit_rate = deg_to_rad(6.0);   ///< [rad/s], counter-clockwise seen from above; negative: clockwise.
+  /// Iterated refinement after the greedy pass (beyond the paper): on by default, as it
+  /// lowers every suite flight's plan cost within the 5 Hz budget (docs/performance.md).
+  bool refine = true;
   int refine_max_rounds = 10;            ///< Cap on refinement rounds.
 };
 

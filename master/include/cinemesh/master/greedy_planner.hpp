@@ -7,9 +7,9 @@
 /// backward induction gives the cost-to-go and the optimal path from the drone's
 /// current cell. Optionally (not in the paper) the plan is then refined: each drone
 /// is re-planned against all the others until no drone's path improves. Also beyond
-/// the paper, with PlannerConfig::variety_weight each drone's cells cost more the nearer
-/// they are (in direction and distance from her) to the cells it started its recent plans
-/// from (PlanningInput::recent_cells), so that every camera's shot changes over time.
+/// the paper, with PlannerConfig::orbit_weight each drone's cells cost more the farther
+/// their yaw from a circle round her at PlannerConfig::orbit_rate from where the drone is
+/// now (the orbit term), so that every camera's shot changes over time.
 
 #include "cinemesh/master/cost_model.hpp"
 #include "cinemesh/master/lattice_dp.hpp"
@@ -37,8 +37,10 @@ class GreedyPlanner {
   std::vector<int> plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self);
   /// Cost drone @p self adds to the plan: its unary terms plus its pairs with the others.
   double marginal_cost(const std::vector<std::vector<int>>& paths, std::size_t self) const;
-  /// Fills variety_[self] from @p recent (empty: no variety cost).
-  void fill_variety(std::size_t self, const std::vector<int>& recent);
+  /// Fills orbit_[self] for a drone starting at lattice cell @p start (empty: no orbit cost).
+  void fill_orbit(std::size_t self, int start);
+  /// Drone @p self's weighted orbit cost of lattice @p cell at @p step (0 without the term).
+  double orbit_at(std::size_t self, int step, int cell) const;
 
   PlannerConfig config_;
   const PlanningWorld& world_;
@@ -46,13 +48,13 @@ class GreedyPlanner {
   CostModel costs_;
   LatticeDP dp_;
   std::vector<float> step_costs_;  // steps x cells, this drone's cost maps
-  std::vector<std::vector<float>> variety_;  // per drone: per cell, weighted (empty: none)
+  std::vector<std::vector<float>> orbit_;  // per drone: steps x yaw indices, weighted (empty: none)
 };
 
-/// The variety term's unweighted cost of lattice @p cell for a drone that started recent
-/// plans from @p recent: the mean closeness, 1 at the same direction and distance from
-/// her, falling with the angle between the directions (0.5 rad) and the distances' difference (1.5 m).
-double variety_cost(const SphericalLattice& lattice, int cell, const std::vector<int>& recent);
+/// The orbit term's unweighted cost, in [0, 1], of yaw index @p i_theta at @p step for a
+/// drone now at yaw index @p start_theta: (1 - cos(yaw - target)) / 2, the target yaw
+/// having turned @p rate x step x the step's seconds from the start's.
+double orbit_cost(const SphericalLattice& lattice, int start_theta, int i_theta, int step, double rate);
 
 /// Turns per-drone cell paths into a Plan with world positions and @p costs.
 Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,

@@ -4,9 +4,6 @@
 
 #include "cinemesh/common/actor_script.hpp"
 
-#include <deque>
-#include <map>
-#include <utility>
 #include <vector>
 
 namespace cinemesh {
@@ -15,9 +12,6 @@ namespace cinemesh {
 struct PlanningInput {
   std::vector<ActorState> actor;  ///< steps + 1 states: now, then one per step (the forecast).
   std::vector<Vec3> drones;       ///< Current drone positions, in planning order.
-  /// Per drone (planning order, or none): the lattice cells it started recent plans from,
-  /// for the variety term (PlannerConfig::variety_weight).
-  std::vector<std::vector<int>> recent_cells;
 };
 
 /// @p input as the lattice sees it: with every heading 0 when the lattice is
@@ -33,8 +27,8 @@ struct CostBreakdown {
   double occlusion = 0.0;
   double prior = 0.0;
   double no_fly = 0.0;  ///< Penalty for cells below the floor, outside the world or inside obstacles.
-  double variety = 0.0;  ///< Beyond the paper: each drone near its own recent viewpoints (greedy planner).
-  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + variety; }
+  double orbit = 0.0;   ///< Beyond the paper: each drone off its circle round her (greedy planner).
+  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + orbit; }
 };
 
 /// One drone's planned viewpoints.
@@ -49,22 +43,6 @@ struct Plan {
   std::vector<DronePlan> drones;
   CostBreakdown costs;
   int refine_rounds = 0;  ///< Refinement rounds that improved the plan (0 without refinement).
-};
-
-/// Where each drone started its recent plans (lattice cells, by drone id), for the
-/// variety term (PlanningInput::recent_cells).
-class ViewpointHistory {
- public:
-  /// Keeps @p memory_s seconds of plans.
-  explicit ViewpointHistory(double memory_s) : memory_s_(memory_s) {}
-  /// Records @p plan, made at @p now for the drones @p ids (in planning order).
-  void add(double now, const std::vector<int>& ids, const Plan& plan);
-  /// The cells drone @p id started the plans of the last memory_s before @p now from.
-  std::vector<int> recent(int id, double now) const;
-
- private:
-  double memory_s_;
-  std::map<int, std::deque<std::pair<double, int>>> cells_;  // by drone id: (time, cell)
 };
 
 /// The actor at @p t and at each of the next @p steps steps of @p dt seconds, from its script
