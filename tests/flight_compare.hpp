@@ -10,11 +10,13 @@
 namespace cinemesh::testing {
 
 /// @p metrics without what depends on the wall clock: the flight's speed, the latency
-/// figures, and each drone's video decode time and latency (its counts stay); and
+/// figures, the master's planning time (its plans' count and costs stay), and each
+/// drone's video decode time and latency (its counts stay); and
 /// without the team's name, fresh each run, and the recording's figures (its file and its
 /// compressed size).
 inline nlohmann::json without_wall_clock_figures(nlohmann::json metrics) {
   for (const char* key : {"sim_speed", "plan_age_ms", "obs_to_pcmd_ms", "team", "recording"}) metrics.erase(key);
+  if (metrics.contains("planning") && metrics["planning"].is_object()) metrics["planning"].erase("ms");
   if (metrics.contains("video") && metrics["video"].is_array()) {
     for (auto& drone : metrics["video"]) {
       if (drone.is_object()) {

@@ -403,6 +403,7 @@ PlannerConfig read_planner(YamlFields planner) {
   config.fov_horizontal = planner.degrees("fov_horizontal_deg", config.fov_horizontal, 1.0, 170.0);
   config.fov_vertical = planner.degrees("fov_vertical_deg", config.fov_vertical, 1.0, 170.0);
   config.visibility_margin = planner.degrees("visibility_margin_deg", config.visibility_margin, 0.0, 30.0);
+  config.spread_margin_max = planner.degrees("spread_margin_max_deg", config.spread_margin_max, 0.0, 30.0);
   config.obstacle_radius = planner.number("obstacle_radius", config.obstacle_radius, 0.0, 20.0);
   config.occlusion_step = planner.number("occlusion_step", config.occlusion_step, 0.0, 5.0);
   if (config.occlusion_step > 0.0 && config.occlusion_step < 0.01) {
@@ -410,7 +411,7 @@ PlannerConfig read_planner(YamlFields planner) {
   }
   config.min_altitude = planner.number("min_altitude", config.min_altitude, 0.0, 500.0);
   config.orbit_weight = planner.number("orbit_weight", config.orbit_weight, 0.0, 1000.0);
-  config.orbit_rate = deg_to_rad(planner.number("orbit_rate_deg_s", rad_to_deg(config.orbit_rate), -30.0, 30.0));
+  config.orbit_rate = planner.degrees("orbit_rate_deg_s", config.orbit_rate, -30.0, 30.0);
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
   for (YamlFields& prior : planner.list_of_mappings("priors")) config.priors.push_back(read_prior(prior));

@@ -264,6 +264,18 @@ std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) c
   return points;
 }
 
+std::vector<double> ActorTracker::forecast_sigma(double stamp, double step, int count) const {
+  if (!(step > 0.0) || count < 0) throw std::invalid_argument("ActorTracker::forecast_sigma: step > 0 and count >= 0 expected");
+  std::vector<double> sigmas;
+  sigmas.reserve(static_cast<std::size_t>(count));
+  const double from = std::max(stamp, stamp_);
+  for (int k = 0; k < count; ++k) {
+    const Mode ahead = blend(carried(from + step * k, from), weight_);
+    sigmas.push_back(std::sqrt(std::max(0.0, 0.5 * (ahead.p(0, 0) + ahead.p(1, 1)))));
+  }
+  return sigmas;
+}
+
 namespace {
 
 /// A detection's ray is off by kRayAngleSigma (about two pixels of its centre) and
@@ -334,8 +346,10 @@ std::vector<ActorState> ActorFusion::forecast(double stamp, double step, int cou
     return states;
   }
   const ActorEstimate now = tracker_.estimate(stamp);
-  for (const Vec3& p : tracker_.forecast(stamp, step, count)) {
-    states.push_back(ActorState{p + Vec3(0.0, 0.0, actor_height_ / 2.0), now.velocity, now.heading});
+  const std::vector<Vec3> points = tracker_.forecast(stamp, step, count);
+  const std::vector<double> sigmas = tracker_.forecast_sigma(stamp, step, count);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    states.push_back(ActorState{points[k] + Vec3(0.0, 0.0, actor_height_ / 2.0), now.velocity, now.heading, sigmas[k]});
   }
   return states;
 }

@@ -12,7 +12,9 @@ CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& confi
     : lattice_(lattice),
       config_(config),
       tan_half_h_(static_cast<float>(visibility_tangents(config).horizontal)),
-      tan_half_v_(static_cast<float>(visibility_tangents(config).vertical)) {
+      tan_half_v_(static_cast<float>(visibility_tangents(config).vertical)),
+      step_tan_h_(static_cast<std::size_t>(lattice.steps()) + 1, tan_half_h_),
+      step_tan_v_(static_cast<std::size_t>(lattice.steps()) + 1, tan_half_v_) {
   prior_.resize(lattice.size());
   for (int s = 0; s < lattice.size(); ++s) {
     prior_[s] = static_cast<float>(config.weights.prior * prior_cost(lattice, s, config.priors));
@@ -50,6 +52,16 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
   if (static_cast<int>(actor.size()) != steps + 1) {
     throw std::invalid_argument("cost model needs " + std::to_string(steps + 1) + " actor states, got " +
                                 std::to_string(actor.size()));
+  }
+  // Her spread at each step, as an angle at the lattice's middle distance, widens that
+  // step's visibility image.
+  const ViewTangents configured = visibility_tangents(config_);
+  const double middle = 0.5 * (config_.lattice.rho_min + config_.lattice.rho_max);
+  for (int step = 1; step <= steps; ++step) {
+    const double sigma = std::max(0.0, actor[static_cast<std::size_t>(step)].position_sigma);
+    const double widen = std::min(config_.spread_margin_max, std::atan2(sigma, middle));
+    step_tan_h_[static_cast<std::size_t>(step)] = static_cast<float>(std::tan(std::atan(configured.horizontal) + widen));
+    step_tan_v_[static_cast<std::size_t>(step)] = static_cast<float>(std::tan(std::atan(configured.vertical) + widen));
   }
   const OccupancyGrid& occupancy = world.occupancy();
   const VoxelGrid<float>& obstacle_field = world.obstacle_field();
@@ -167,7 +179,7 @@ void CostModel::update(const PlanningWorld& world, const std::vector<ActorState>
   }
 }
 
-CostModel::PairTerms CostModel::pair_terms(int a, int b) const {
+CostModel::PairTerms CostModel::pair_terms(int a, int b, int step) const {
   const Eigen::Vector3f pa(lattice_.offsets_x()[a], lattice_.offsets_y()[a], lattice_.offsets_z()[a]);
   const Eigen::Vector3f pb(lattice_.offsets_x()[b], lattice_.offsets_y()[b], lattice_.offsets_z()[b]);
   const float d = (pa - pb).norm();
@@ -175,17 +187,18 @@ CostModel::PairTerms CostModel::pair_terms(int a, int b) const {
   PairTerms terms{};
   terms.diversity = pair_weights_.diversity * distance_falloff(d, pair_weights_.diversity_min, pair_weights_.diversity_max);
   terms.collision = pair_weights_.collision * distance_falloff(d, pair_weights_.collision_min, pair_weights_.collision_max);
-  terms.visibility = pair_weights_.visibility * (sees(pa, pb, actor, tan_half_h_, tan_half_v_) + sees(pb, pa, actor, tan_half_h_, tan_half_v_));
+  const float th = step_tan_h_[static_cast<std::size_t>(step)], tv = step_tan_v_[static_cast<std::size_t>(step)];
+  terms.visibility = pair_weights_.visibility * (sees(pa, pb, actor, th, tv) + sees(pb, pa, actor, th, tv));
   return terms;
 }
 
-float CostModel::pair(int a, int b) const {
-  const PairTerms t = pair_terms(a, b);
+float CostModel::pair(int a, int b, int step) const {
+  const PairTerms t = pair_terms(a, b, step);
   return t.diversity + t.collision + t.visibility;
 }
 
 CINEMESH_VECTOR_CLONES
-void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::size_t end) const {
+void CostModel::add_pair_costs(int other, int step, float* costs, std::size_t begin, std::size_t end) const {
   // pair_terms() for every cell at once: branch-free, so that it vectorizes.
   const float* x = lattice_.offsets_x().data();
   const float* y = lattice_.offsets_y().data();
@@ -198,8 +211,8 @@ void CostModel::add_pair_costs(int other, float* costs, std::size_t begin, std::
   const float orx = right_x_[other], ory = right_y_[other];
   const float oux = up_x_[other], ouy = up_y_[other], ouz = up_z_[other];
   const bool o_level = level_[other] > 0.5F;
-  const float th = tan_half_h_;
-  const float tv = tan_half_v_;
+  const float th = step_tan_h_[static_cast<std::size_t>(step)];
+  const float tv = step_tan_v_[static_cast<std::size_t>(step)];
   const float tw2 = std::max(th, tv) * std::max(th, tv);  // cameras straight above: a cone
   const PairWeights w = pair_weights_;
   const float* fx = forward_x_.data();
@@ -261,7 +274,7 @@ CostBreakdown CostModel::evaluate(const std::vector<std::vector<int>>& paths) co
       total.prior += prior_[s];
       total.no_fly += no_fly_[base + s] ? kNoFlyCost : 0.0F;
       for (std::size_t j = i + 1; j < paths.size(); ++j) {
-        const PairTerms t = pair_terms(s, paths[j][step]);
+        const PairTerms t = pair_terms(s, paths[j][step], step);
         total.diversity += t.diversity;
         total.collision += t.collision;
         total.visibility += t.visibility;

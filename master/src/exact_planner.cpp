@@ -46,9 +46,10 @@ ExactPlanner::ExactPlanner(const PlannerConfig& config, const PlanningWorld& wor
       joint_costs_(joint_states(lattice_.size(), drones)) {
   const int n = lattice_.size();
   if (drones > 1) {
+    // The base image, not widened by a forecast's spread: exact plans are for her script.
     pair_table_.resize(static_cast<std::size_t>(n) * n);
     for (int a = 0; a < n; ++a) {
-      for (int b = 0; b < n; ++b) pair_table_[static_cast<std::size_t>(a) * n + b] = costs_.pair(a, b);
+      for (int b = 0; b < n; ++b) pair_table_[static_cast<std::size_t>(a) * n + b] = costs_.pair(a, b, 0);
     }
   }
 }

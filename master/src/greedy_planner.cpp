@@ -76,7 +76,7 @@ std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vecto
         for (std::size_t s = begin, t = begin % n_theta; s < end; ++s, t = t + 1 == n_theta ? 0 : t + 1) cost[s] += by_yaw[t];
       }
       for (std::size_t j = 0; j < paths.size(); ++j) {
-        if (j != self) costs_.add_pair_costs(paths[j][step], cost, begin, end);
+        if (j != self) costs_.add_pair_costs(paths[j][step], step, cost, begin, end);
       }
     });
     return cost;
@@ -92,7 +92,7 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
     cost += costs_.unary(step)[s];
     cost += orbit_at(self, step, s);
     for (std::size_t j = 0; j < paths.size(); ++j) {
-      if (j != self) cost += costs_.pair(s, paths[j][step]);
+      if (j != self) cost += costs_.pair(s, paths[j][step], step);
     }
   }
   return cost;

@@ -170,19 +170,56 @@ TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
   // Opposite sides at 2 m: 4 m apart; each sees the other behind the actor.
   const int front = lattice.index({0, 0, 0});
   const int back = lattice.index({2, 0, 0});
-  EXPECT_NEAR(model.pair(front, back), 1.0 * 0.5 + 10.0 * 0.0 + 3.0 * 2.0, 1e-5);
+  EXPECT_NEAR(model.pair(front, back, 0), 1.0 * 0.5 + 10.0 * 0.0 + 3.0 * 2.0, 1e-5);
   // At right angles: 2.83 m apart, each 45 degrees off the other's axis, outside its
   // 40-degree half image.
   const int side = lattice.index({1, 0, 0});
   const double d = 2.0 * std::sqrt(2.0);
-  EXPECT_NEAR(model.pair(front, side), (6.0 - d) / 4.0 + 10.0 * (3.0 - d) / 2.0, 1e-5);
+  EXPECT_NEAR(model.pair(front, side, 0), (6.0 - d) / 4.0 + 10.0 * (3.0 - d) / 2.0, 1e-5);
   // Same ray, 2 m and 4 m: the near one is in the far one's shot, not the other way round.
   const int behind = lattice.index({0, 0, 1});
-  EXPECT_NEAR(model.pair(front, behind), 1.0 + 10.0 * 0.5 + 3.0 * 1.0, 1e-5);
+  EXPECT_NEAR(model.pair(front, behind, 0), 1.0 + 10.0 * 0.5 + 3.0 * 1.0, 1e-5);
   // The vectorized row is the same function.
   std::vector<float> row(lattice.size(), 0.0F);
-  model.add_pair_costs(front, row.data(), 0, row.size());
-  for (int s = 0; s < lattice.size(); ++s) EXPECT_NEAR(row[s], model.pair(s, front), 1e-5);
+  model.add_pair_costs(front, 0, row.data(), 0, row.size());
+  for (int s = 0; s < lattice.size(); ++s) EXPECT_NEAR(row[s], model.pair(s, front, 0), 1e-5);
+}
+
+TEST(PairCosts, HerForecastsSpreadWidensThatStepsImage) {
+  PlannerConfig config;
+  config.lattice.n_theta = 4;
+  config.lattice.n_phi = 1;
+  config.lattice.phi_min = config.lattice.phi_max = std::numbers::pi / 2;
+  config.lattice.n_rho = 2;
+  config.lattice.rho_min = 2.0;
+  config.lattice.rho_max = 4.0;
+  config.lattice.steps = 2;
+  config.weights = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0};  // visibility alone
+  config.visibility_margin = 0.0;
+  config.spread_margin_max = deg_to_rad(10.0);
+  const SphericalLattice lattice(config.lattice);
+  const PlanningWorld world(rasterize({}, {Vec3(-8, -8, 0), Vec3(8, 8, 8)}, 0.25), 1.0);
+  // At right angles each camera is 45 degrees off the other's axis: outside the
+  // 40-degree half image, inside it widened by atan(0.5 m / 3 m) = 9.5 degrees.
+  const int front = lattice.index({0, 0, 0});
+  const int side = lattice.index({1, 0, 0});
+  ActorState known, unsure;
+  known.position = unsure.position = Vec3(0.0, 0.0, 1.0);
+  unsure.position_sigma = 0.5;
+  CostModel model(lattice, config);
+  model.update(world, {known, known, unsure}, {front, side});
+  EXPECT_FLOAT_EQ(model.pair(front, side, 1), 0.0F) << "step 1: she is known";
+  EXPECT_FLOAT_EQ(model.pair(front, side, 2), 2.0F) << "step 2: each may have the other in its shot";
+  EXPECT_FLOAT_EQ(model.pair(front, side, 0), 0.0F) << "step 0: the image as configured";
+  std::vector<float> row(lattice.size(), 0.0F);
+  model.add_pair_costs(front, 2, row.data(), 0, row.size());
+  for (int s = 0; s < lattice.size(); ++s) EXPECT_NEAR(row[s], model.pair(s, front, 2), 1e-5);
+  // Capped: no spread widens the image past spread_margin_max.
+  config.spread_margin_max = deg_to_rad(4.0);
+  CostModel capped(lattice, config);
+  unsure.position_sigma = 50.0;
+  capped.update(world, {known, known, unsure}, {front, side});
+  EXPECT_FLOAT_EQ(capped.pair(front, side, 2), 0.0F);
 }
 
 }  // namespace

@@ -13,6 +13,9 @@ struct ActorState {
   Vec3 position = Vec3::Zero();  ///< Centre of the body (half its height above the ground) [m].
   Vec3 velocity = Vec3::Zero();  ///< [m/s]
   double heading = 0.0;          ///< ENU yaw [rad]; follows the motion, kept while standing.
+  /// How far she may be from position: its standard deviation on the ground [m]; 0 where
+  /// she is known (her script), a forecast's spread from the cameras.
+  double position_sigma = 0.0;
 };
 
 /// Piecewise-linear motion of the actor: scripted legs or seeded erratic running.

@@ -73,6 +73,12 @@ struct PlannerConfig {
   /// Widens the field of view on every side for the inter-drone visibility term, so that
   /// tracking error and the drone's own size do not bring a neighbour into the shot [rad].
   double visibility_margin = deg_to_rad(6.0);
+  /// Beyond the paper: at each step the visibility term's image is widened further by the
+  /// angle her forecast's spread (ActorState::position_sigma) makes at the lattice's
+  /// middle distance, up to this [rad]: a camera aims where she turns out to be, not at
+  /// the forecast, so a drone beside the forecast's frame may be in the shot. 0 (the
+  /// default): the paper's; it costs the team separation (docs/performance.md).
+  double spread_margin_max = 0.0;
   double obstacle_radius = 1.0;          ///< r_max: occupancy is summed within this radius of a cell [m].
   double occlusion_step = 0.0;           ///< Sampling step along camera-actor segments [m]; 0 = voxel size.
   double min_altitude = 1.5;             ///< Cells lower than this are no-fly [m].

@@ -89,6 +89,9 @@ class ActorTracker {
   /// Positions from @p stamp every @p step seconds, @p count of them (the planner's
   /// horizon: 2 s steps; the local planners': 0.5 s); a lost actor's all hold.
   std::vector<Vec3> forecast(double stamp, double step, int count) const;
+  /// The spread of each of forecast()'s positions: the standard deviation on the ground
+  /// of the models' blend [m], growing with the horizon.
+  std::vector<double> forecast_sigma(double stamp, double step, int count) const;
   /// Fixes so far that were outliers (believed only as far as the gate).
   std::uint64_t outliers() const { return outliers_; }
 
@@ -145,8 +148,8 @@ class ActorFusion {
   int seen_by() const { return seen_by_; }
   const ActorTracker& tracker() const { return tracker_; }
   FusionCounts counts() const;
-  /// @p count states from @p stamp every @p step s (body centre, heading); before the
-  /// first fix, standing at @p fallback (where the call sheet puts her).
+  /// @p count states from @p stamp every @p step s (body centre, heading, spread); before
+  /// the first fix, standing at @p fallback (where the call sheet puts her).
   std::vector<ActorState> forecast(double stamp, double step, int count, const Vec3& fallback) const;
 
  private:

@@ -26,7 +26,8 @@ class CostModel {
 
   /// Rebuilds the unary maps for steps 1..T around @p actor (steps + 1 states), for
   /// the cells that drones starting in @p starts can reach (see LatticeDP::solve);
-  /// other cells keep stale values that no path reads.
+  /// other cells keep stale values that no path reads. Each state's position_sigma
+  /// widens that step's visibility image (PlannerConfig::spread_margin_max).
   void update(const PlanningWorld& world, const std::vector<ActorState>& actor, const std::vector<int>& starts);
 
   const SphericalLattice& lattice() const { return lattice_; }
@@ -35,10 +36,11 @@ class CostModel {
   /// Weighted unary cost of @p cell at @p step (1..T) as a contiguous map over cells.
   const float* unary(int step) const { return &unary_[(step - 1) * static_cast<std::size_t>(lattice_.size())]; }
 
-  /// Weighted pair cost of two drones in cells @p a and @p b at the same step.
-  float pair(int a, int b) const;
-  /// costs[s] += pair(s, @p other) for every cell s in [@p begin, @p end).
-  void add_pair_costs(int other, float* costs, std::size_t begin, std::size_t end) const;
+  /// Weighted pair cost of two drones in cells @p a and @p b at @p step (1..T: its
+  /// visibility image widened by her spread there, as update() was given it; 0: not).
+  float pair(int a, int b, int step) const;
+  /// costs[s] += pair(s, @p other, @p step) for every cell s in [@p begin, @p end).
+  void add_pair_costs(int other, int step, float* costs, std::size_t begin, std::size_t end) const;
 
   /// Every term of the plan given by @p paths (one cell per step 0..T for each drone).
   CostBreakdown evaluate(const std::vector<std::vector<int>>& paths) const;
@@ -50,7 +52,7 @@ class CostModel {
   struct PairTerms {
     float diversity, collision, visibility;
   };
-  PairTerms pair_terms(int a, int b) const;
+  PairTerms pair_terms(int a, int b, int step) const;
 
   struct PairWeights {
     float diversity, diversity_min, diversity_max;
@@ -61,6 +63,8 @@ class CostModel {
   const SphericalLattice& lattice_;
   PlannerConfig config_;
   float tan_half_h_, tan_half_v_;  // visibility frustum
+  // Per step 0..T, the frustum's tangents widened by her spread (0: never widened).
+  std::vector<float> step_tan_h_, step_tan_v_;
   PairWeights pair_weights_{};
   // Per cell, the axes of a camera there looking at the actor (forward, right, up;
   // right is horizontal), for the vectorized visibility test.
