@@ -252,25 +252,24 @@ ActorEstimate ActorTracker::estimate(double stamp) const {
   return e;
 }
 
-std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) const {
+std::vector<ActorTracker::Mode> ActorTracker::blended_ahead(double stamp, double step, int count) const {
   if (!(step > 0.0) || count < 0) throw std::invalid_argument("ActorTracker::forecast: step > 0 and count >= 0 expected");
-  std::vector<Vec3> points;
-  points.reserve(static_cast<std::size_t>(count));
+  std::vector<Mode> ahead;
+  ahead.reserve(static_cast<std::size_t>(count));
   const double from = std::max(stamp, stamp_);
-  for (int k = 0; k < count; ++k) {
-    const Mode ahead = blend(carried(from + step * k, from), weight_);
-    points.emplace_back(ahead.x(0), ahead.x(1), 0.0);
-  }
+  for (int k = 0; k < count; ++k) ahead.push_back(blend(carried(from + step * k, from), weight_));
+  return ahead;
+}
+
+std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) const {
+  std::vector<Vec3> points;
+  for (const Mode& ahead : blended_ahead(stamp, step, count)) points.emplace_back(ahead.x(0), ahead.x(1), 0.0);
   return points;
 }
 
 std::vector<double> ActorTracker::forecast_sigma(double stamp, double step, int count) const {
-  if (!(step > 0.0) || count < 0) throw std::invalid_argument("ActorTracker::forecast_sigma: step > 0 and count >= 0 expected");
   std::vector<double> sigmas;
-  sigmas.reserve(static_cast<std::size_t>(count));
-  const double from = std::max(stamp, stamp_);
-  for (int k = 0; k < count; ++k) {
-    const Mode ahead = blend(carried(from + step * k, from), weight_);
+  for (const Mode& ahead : blended_ahead(stamp, step, count)) {
     sigmas.push_back(std::sqrt(std::max(0.0, 0.5 * (ahead.p(0, 0) + ahead.p(1, 1)))));
   }
   return sigmas;

@@ -151,7 +151,8 @@ TEST_F(WallFixture, NoFlyBelowTheFloorAndOutsideTheWorld) {
   EXPECT_GT(evaluate_cell(lattice, {2, 0, 5}).no_fly, 0.0);
 }
 
-TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
+// Four yaws round her at her height, at 2 and 4 m; the image as the camera's alone.
+PlannerConfig four_cells_round_her() {
   PlannerConfig config;
   config.lattice.n_theta = 4;
   config.lattice.n_phi = 1;
@@ -159,12 +160,17 @@ TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
   config.lattice.n_rho = 2;
   config.lattice.rho_min = 2.0;
   config.lattice.rho_max = 4.0;
+  config.visibility_margin = 0.0;
+  return config;
+}
+
+TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
+  PlannerConfig config = four_cells_round_her();
   config.weights = {1.0, 10.0, 3.0, 0.0, 0.0, 0.0};
   config.diversity_d_min = 2.0;
   config.diversity_d_max = 6.0;
   config.collision_d_min = 1.0;
   config.collision_d_max = 3.0;
-  config.visibility_margin = 0.0;
   const SphericalLattice lattice(config.lattice);
   CostModel model(lattice, config);
   // Opposite sides at 2 m: 4 m apart; each sees the other behind the actor.
@@ -186,16 +192,9 @@ TEST(PairCosts, DiversityCollisionAndVisibilityOfTwoCells) {
 }
 
 TEST(PairCosts, HerForecastsSpreadWidensThatStepsImage) {
-  PlannerConfig config;
-  config.lattice.n_theta = 4;
-  config.lattice.n_phi = 1;
-  config.lattice.phi_min = config.lattice.phi_max = std::numbers::pi / 2;
-  config.lattice.n_rho = 2;
-  config.lattice.rho_min = 2.0;
-  config.lattice.rho_max = 4.0;
+  PlannerConfig config = four_cells_round_her();
   config.lattice.steps = 2;
   config.weights = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0};  // visibility alone
-  config.visibility_margin = 0.0;
   config.spread_margin_max = deg_to_rad(10.0);
   const SphericalLattice lattice(config.lattice);
   const PlanningWorld world(rasterize({}, {Vec3(-8, -8, 0), Vec3(8, 8, 8)}, 0.25), 1.0);

@@ -111,6 +111,8 @@ class ActorTracker {
   /// Every mode carried on to @p stamp by its own model, as known at @p now (when she
   /// is lost then, only up to kLostAfter past the newest fix).
   std::array<Mode, kModels> carried(double stamp, double now) const;
+  /// The models' blends at @p count instants from @p stamp every @p step s (forecast()'s).
+  std::vector<Mode> blended_ahead(double stamp, double step, int count) const;
 
   bool started_ = false;
   double stamp_ = 0.0;
