@@ -43,20 +43,21 @@ void GreedyPlanner::fill_orbit(std::size_t self, int start) {
   std::vector<float>& cost = orbit_[self];
   cost.clear();
   if (config_.orbit_weight <= 0.0) return;
-  const int n_theta = lattice_.n_theta(), start_theta = lattice_.cell(start).theta;
-  cost.resize(static_cast<std::size_t>(lattice_.steps() * n_theta));
+  const int start_theta = lattice_.cell(start).theta;
+  const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
+  cost.resize(static_cast<std::size_t>(lattice_.steps()) * n_theta);
   for (int step = 1; step <= lattice_.steps(); ++step) {
-    for (int t = 0; t < n_theta; ++t) {
-      cost[static_cast<std::size_t>((step - 1) * n_theta + t)] =
-          static_cast<float>(config_.orbit_weight * orbit_cost(lattice_, start_theta, t, step, config_.orbit_rate));
+    for (std::size_t t = 0; t < n_theta; ++t) {
+      cost[static_cast<std::size_t>(step - 1) * n_theta + t] = static_cast<float>(
+          config_.orbit_weight * orbit_cost(lattice_, start_theta, static_cast<int>(t), step, config_.orbit_rate));
     }
   }
 }
 
 double GreedyPlanner::orbit_at(std::size_t self, int step, int cell) const {
   if (orbit_[self].empty()) return 0.0;
-  const int n_theta = lattice_.n_theta();
-  return orbit_[self][static_cast<std::size_t>((step - 1) * n_theta + cell % n_theta)];
+  const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
+  return orbit_[self][static_cast<std::size_t>(step - 1) * n_theta + static_cast<std::size_t>(cell) % n_theta];
 }
 
 std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self) {
