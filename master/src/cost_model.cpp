@@ -11,10 +11,8 @@ namespace cinemesh {
 CostModel::CostModel(const SphericalLattice& lattice, const PlannerConfig& config)
     : lattice_(lattice),
       config_(config),
-      tan_half_h_(static_cast<float>(visibility_tangents(config).horizontal)),
-      tan_half_v_(static_cast<float>(visibility_tangents(config).vertical)),
-      step_tan_h_(static_cast<std::size_t>(lattice.steps()) + 1, tan_half_h_),
-      step_tan_v_(static_cast<std::size_t>(lattice.steps()) + 1, tan_half_v_) {
+      step_tan_h_(static_cast<std::size_t>(lattice.steps()) + 1, static_cast<float>(visibility_tangents(config).horizontal)),
+      step_tan_v_(static_cast<std::size_t>(lattice.steps()) + 1, static_cast<float>(visibility_tangents(config).vertical)) {
   prior_.resize(lattice.size());
   for (int s = 0; s < lattice.size(); ++s) {
     prior_[s] = static_cast<float>(config.weights.prior * prior_cost(lattice, s, config.priors));

@@ -62,8 +62,7 @@ class CostModel {
 
   const SphericalLattice& lattice_;
   PlannerConfig config_;
-  float tan_half_h_, tan_half_v_;  // visibility frustum
-  // Per step 0..T, the frustum's tangents widened by her spread (0: never widened).
+  // The visibility frustum's tangents per step 0..T, widened by her spread (step 0: never).
   std::vector<float> step_tan_h_, step_tan_v_;
   PairWeights pair_weights_{};
   // Per cell, the axes of a camera there looking at the actor (forward, right, up;
