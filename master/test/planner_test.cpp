@@ -279,6 +279,8 @@ TEST(GreedyPlanner, TheOrbitTermCirclesEveryDroneRoundHerTheSameWay) {
   GreedyPlanner paper(s.planner, world);
   PlannerConfig orbiting = s.planner;
   orbiting.orbit_weight = 5.0;
+  // One yaw index (of 8) a step: a circle that a drone holding its yaw falls off at once.
+  orbiting.orbit_rate = deg_to_rad(22.5);
   GreedyPlanner counter_clockwise(orbiting, world);
   orbiting.orbit_rate = -orbiting.orbit_rate;
   GreedyPlanner clockwise(orbiting, world);
