@@ -546,24 +546,26 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
 }
 
 /// metrics["planning"]: the master's plans (its --report): how many, the time each took
-/// (wall clock, on this machine), their mean cost and refinement rounds; null without one.
+/// (wall clock, on this machine), their mean cost and refinement rounds; null without a
+/// report, or with one that is not the master's (said on stderr: the flight's figures stay).
 void add_planning_figures(nlohmann::json& metrics, const std::filesystem::path& master_report) {
+  metrics["planning"] = nullptr;
   std::ifstream in(master_report);
-  const nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
-  const auto samples = [&](const char* key) {
-    return report.is_object() && report.contains(key) && report[key].is_array() ? report[key].get<std::vector<double>>()
-                                                                                 : std::vector<double>{};
-  };
-  const std::vector<double> ms = samples("planning_ms"), costs = samples("plan_cost"), rounds = samples("refine_rounds");
-  if (ms.empty()) {
-    metrics["planning"] = nullptr;
-    return;
+  if (!in) return;
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  try {
+    const std::vector<double> ms = report.at("planning_ms").get<std::vector<double>>();
+    const std::vector<double> costs = report.at("plan_cost").get<std::vector<double>>();
+    const std::vector<double> rounds = report.at("refine_rounds").get<std::vector<double>>();
+    if (ms.empty()) return;
+    metrics["planning"] = {{"plans", ms.size()},
+                           {"refine", report.at("refine").get<bool>()},
+                           {"ms", {{"p50", percentile(ms, 0.5)}, {"p99", percentile(ms, 0.99)}, {"samples", ms.size()}}},
+                           {"cost_mean", mean(costs)},
+                           {"refine_rounds_mean", mean(rounds)}};
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "run: " << master_report.string() << ": not the master's report (" << e.what() << "); no planning figures\n";
   }
-  metrics["planning"] = {{"plans", ms.size()},
-                         {"refine", report.value("refine", false)},
-                         {"ms", {{"p50", percentile(ms, 0.5)}, {"p99", percentile(ms, 0.99)}, {"samples", ms.size()}}},
-                         {"cost_mean", mean(costs)},
-                         {"refine_rounds_mean", mean(rounds)}};
 }
 
 /// metrics["video"]: each drone's camera stream as its onboard process took it (H.264

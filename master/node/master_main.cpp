@@ -37,7 +37,6 @@
 #include <spdlog/spdlog.h>
 
 #include <fstream>
-
 #include <limits>
 #include <map>
 #include <set>
