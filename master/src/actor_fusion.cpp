@@ -252,27 +252,22 @@ ActorEstimate ActorTracker::estimate(double stamp) const {
   return e;
 }
 
-std::vector<ActorTracker::Mode> ActorTracker::blended_ahead(double stamp, double step, int count) const {
+std::vector<ActorTracker::Foreseen> ActorTracker::forecast_with_spread(double stamp, double step, int count) const {
   if (!(step > 0.0) || count < 0) throw std::invalid_argument("ActorTracker::forecast: step > 0 and count >= 0 expected");
-  std::vector<Mode> ahead;
-  ahead.reserve(static_cast<std::size_t>(count));
+  std::vector<Foreseen> points;
+  points.reserve(static_cast<std::size_t>(count));
   const double from = std::max(stamp, stamp_);
-  for (int k = 0; k < count; ++k) ahead.push_back(blend(carried(from + step * k, from), weight_));
-  return ahead;
+  for (int k = 0; k < count; ++k) {
+    const Mode ahead = blend(carried(from + step * k, from), weight_);
+    points.push_back({Vec3(ahead.x(0), ahead.x(1), 0.0), std::sqrt(std::max(0.0, 0.5 * (ahead.p(0, 0) + ahead.p(1, 1))))});
+  }
+  return points;
 }
 
 std::vector<Vec3> ActorTracker::forecast(double stamp, double step, int count) const {
   std::vector<Vec3> points;
-  for (const Mode& ahead : blended_ahead(stamp, step, count)) points.emplace_back(ahead.x(0), ahead.x(1), 0.0);
+  for (const Foreseen& ahead : forecast_with_spread(stamp, step, count)) points.push_back(ahead.position);
   return points;
-}
-
-std::vector<double> ActorTracker::forecast_sigma(double stamp, double step, int count) const {
-  std::vector<double> sigmas;
-  for (const Mode& ahead : blended_ahead(stamp, step, count)) {
-    sigmas.push_back(std::sqrt(std::max(0.0, 0.5 * (ahead.p(0, 0) + ahead.p(1, 1)))));
-  }
-  return sigmas;
 }
 
 namespace {
@@ -345,10 +340,8 @@ std::vector<ActorState> ActorFusion::forecast(double stamp, double step, int cou
     return states;
   }
   const ActorEstimate now = tracker_.estimate(stamp);
-  const std::vector<Vec3> points = tracker_.forecast(stamp, step, count);
-  const std::vector<double> sigmas = tracker_.forecast_sigma(stamp, step, count);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    states.push_back(ActorState{points[k] + Vec3(0.0, 0.0, actor_height_ / 2.0), now.velocity, now.heading, sigmas[k]});
+  for (const ActorTracker::Foreseen& ahead : tracker_.forecast_with_spread(stamp, step, count)) {
+    states.push_back(ActorState{ahead.position + Vec3(0.0, 0.0, actor_height_ / 2.0), now.velocity, now.heading, ahead.sigma});
   }
   return states;
 }

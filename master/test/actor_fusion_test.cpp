@@ -97,6 +97,17 @@ TEST(ActorTracker, FollowsAStraightWalkAndForecastsIt) {
   const std::vector<Vec3> ahead = tracker.forecast(5.0, 0.5, 21);
   ASSERT_EQ(ahead.size(), 21U);
   EXPECT_LT((ahead.back() - walk(15.0)).norm(), 0.3) << "10 s ahead at the local planners' 0.5 s steps";
+  // The same positions with their spreads, which grow with the horizon.
+  const std::vector<ActorTracker::Foreseen> spread = tracker.forecast_with_spread(5.0, 0.5, 21);
+  ASSERT_EQ(spread.size(), ahead.size());
+  for (std::size_t k = 0; k < spread.size(); ++k) {
+    EXPECT_EQ(spread[k].position, ahead[k]);
+    if (k > 0) {
+      EXPECT_GE(spread[k].sigma, spread[k - 1].sigma) << k;
+    }
+  }
+  EXPECT_LT(spread.front().sigma, 0.05) << "now: the estimate's own";
+  EXPECT_GT(spread.back().sigma, spread.front().sigma);
 }
 
 TEST(ActorTracker, KeepsUpWithATurningWalk) {

@@ -89,9 +89,14 @@ class ActorTracker {
   /// Positions from @p stamp every @p step seconds, @p count of them (the planner's
   /// horizon: 2 s steps; the local planners': 0.5 s); a lost actor's all hold.
   std::vector<Vec3> forecast(double stamp, double step, int count) const;
-  /// The spread of each of forecast()'s positions: the standard deviation on the ground
-  /// of the models' blend [m], growing with the horizon.
-  std::vector<double> forecast_sigma(double stamp, double step, int count) const;
+  /// A forecast position and its spread: the standard deviation on the ground of the
+  /// models' blend there [m], growing with the horizon.
+  struct Foreseen {
+    Vec3 position;
+    double sigma;
+  };
+  /// forecast()'s positions with their spreads.
+  std::vector<Foreseen> forecast_with_spread(double stamp, double step, int count) const;
   /// Fixes so far that were outliers (believed only as far as the gate).
   std::uint64_t outliers() const { return outliers_; }
 
@@ -111,8 +116,6 @@ class ActorTracker {
   /// Every mode carried on to @p stamp by its own model, as known at @p now (when she
   /// is lost then, only up to kLostAfter past the newest fix).
   std::array<Mode, kModels> carried(double stamp, double now) const;
-  /// The models' blends at @p count instants from @p stamp every @p step s (forecast()'s).
-  std::vector<Mode> blended_ahead(double stamp, double step, int count) const;
 
   bool started_ = false;
   double stamp_ = 0.0;
