@@ -52,7 +52,7 @@ class AnyPlanner {
 nlohmann::json costs_json(const CostBreakdown& c) {
   return {{"diversity", c.diversity}, {"collision", c.collision}, {"visibility", c.visibility},
           {"obstacle", c.obstacle},   {"occlusion", c.occlusion}, {"prior", c.prior},
-          {"no_fly", c.no_fly},       {"orbit", c.orbit}};
+          {"no_fly", c.no_fly},       {"orbit", c.orbit},         {"dolly", c.dolly}};
 }
 
 nlohmann::json drones_json(const SphericalLattice& lattice, const Plan& plan) {
@@ -81,6 +81,7 @@ int plan_once(const PlanOptions& options, const Scenario& scenario, const Planne
   PlanningInput input;
   input.actor = actor_forecast(script, options.time, config.lattice.steps, config.lattice.step_dt);
   input.drones = drone_start_positions(scenario, drones);
+  input.t = options.time;
   const auto start = Clock::now();
   const Plan plan = planner.plan(input);
   const double planning_ms = milliseconds_since(start);
@@ -152,6 +153,7 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
     PlanningInput input;
     input.actor = actor_forecast(script, t, config.lattice.steps, config.lattice.step_dt);
     input.drones = positions;
+    input.t = t;
     const auto start = Clock::now();
     const Plan plan = planner.plan(input);
     planning_ms.push_back(milliseconds_since(start));

@@ -412,6 +412,9 @@ PlannerConfig read_planner(YamlFields planner) {
   config.min_altitude = planner.number("min_altitude", config.min_altitude, 0.0, 500.0);
   config.orbit_weight = planner.number("orbit_weight", config.orbit_weight, 0.0, 1000.0);
   config.orbit_rate = planner.degrees("orbit_rate_deg_s", config.orbit_rate, -30.0, 30.0);
+  config.dolly_weight = planner.number("dolly_weight", config.dolly_weight, 0.0, 1000.0);
+  config.dolly_period = planner.number("dolly_period_s", config.dolly_period, 4.0, 3600.0);
+  config.check_moves = planner.boolean("check_moves", config.check_moves);
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
   for (YamlFields& prior : planner.list_of_mappings("priors")) config.priors.push_back(read_prior(prior));
@@ -498,6 +501,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     director.recovery_s = d.number("recovery_s", director.recovery_s, 0.1, 600.0);
     director.clearly_better = d.number("clearly_better", director.clearly_better, 0.0, 10.0);
     director.degraded = d.number("degraded", director.degraded, 0.0, 1.0);
+    director.new_type = d.number("new_type", director.new_type, 0.0, 10.0);
+    director.new_type_window_s = d.number("new_type_window_s", director.new_type_window_s, 0.0, 3600.0);
     d.reject_unknown_keys();
   }
   {

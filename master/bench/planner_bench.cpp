@@ -328,8 +328,8 @@ int run_bench(const BenchOptions& options) {
 
   // Exact joint planner: 2 drones on the paper's lattice (quick mode: a coarser one).
   const Discretization exact_lattice = options.quick ? Discretization{8, 4, 4} : Discretization{16, 6, 6};
-  const PlannerConfig exact_config =
-      with_lattice(base, exact_lattice.n_theta, exact_lattice.n_phi, exact_lattice.n_rho, kHorizon);
+  PlannerConfig exact_config = with_lattice(base, exact_lattice.n_theta, exact_lattice.n_phi, exact_lattice.n_rho, kHorizon);
+  exact_config.check_moves = false;  // the gap is on the paper's cost, which sees cells only
   ExactPlanner exact(exact_config, world, 2);
   const Timing exact_timing = time_plans(exact, bench_inputs(scenario, exact_config.lattice, 2), min_seconds, 3);
   print(fmt::format("\nexact joint planner, 2 drones, 5 steps, lattice ({},{},{}): median {:.3f} s over {} plans "

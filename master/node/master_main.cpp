@@ -525,6 +525,7 @@ int main(int argc, char** argv) {
                                    : actor_forecast(script, mission.shoot_time(tick->time), scenario.planner.lattice.steps,
                                                     scenario.planner.lattice.step_dt);
         for (int i : team) input.drones.push_back(state_before(i)->position);
+        input.t = tick->time;
         const auto planning_started = Clock::now();
         const Plan plan = planner->plan(input);
         planning_ms.push_back(milliseconds_since(planning_started));

@@ -48,9 +48,11 @@ std::optional<CutReason> cut_reason(int value) {
 
 Director::Director(DirectorConfig config) : config_(config) {
   if (!(config_.min_shot_s > 0.0 && config_.min_shot_s <= config_.max_shot_s) || !(config_.decay_s > 0.0) ||
-      !(config_.recovery_s > 0.0) || !(config_.clearly_better >= 0.0) || !(config_.degraded >= 0.0 && config_.degraded <= 1.0)) {
+      !(config_.recovery_s > 0.0) || !(config_.clearly_better >= 0.0) || !(config_.degraded >= 0.0 && config_.degraded <= 1.0) ||
+      !(config_.new_type >= 0.0) || !(config_.new_type_window_s >= 0.0)) {
     throw std::invalid_argument(
-        "Director: 0 < min_shot_s <= max_shot_s, positive time constants, clearly_better >= 0 and degraded in [0, 1] expected");
+        "Director: 0 < min_shot_s <= max_shot_s, positive time constants, clearly_better >= 0, degraded in [0, 1] and "
+        "new_type, new_type_window_s >= 0 expected");
   }
 }
 
@@ -61,6 +63,18 @@ double Director::weighted(const CameraView& view) const {
   const auto k = static_cast<std::size_t>(view.camera);
   const double spoilt = view.clear_ahead_s + 1e-9 >= config_.min_shot_s ? 1.0 : kSoonSpoilt;
   return view.quality * spoilt * (k < multiplier_.size() ? multiplier_[k] : 1.0);
+}
+
+double Director::preference(const CameraView& view) const {
+  return weighted(view) * (brings_new_type(view) ? 1.0 + config_.new_type : 1.0);
+}
+
+bool Director::brings_new_type(const CameraView& view) const {
+  if (!view.type || !live_ || view.camera == *live_ || view.type == shot_type_) return false;
+  for (auto shot = cuts_.rbegin(); shot != cuts_.rend() && shot->end_s > last_t_ - config_.new_type_window_s; ++shot) {
+    if (shot->type == view.type) return false;
+  }
+  return true;
 }
 
 void Director::cut_to(double t, const CameraView& view, CutReason why) {
@@ -94,13 +108,16 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
     m = live_ && static_cast<std::size_t>(*live_) == k ? m * std::exp(-dt / config_.decay_s)
                                                          : 1.0 - (1.0 - m) * std::exp(-dt / config_.recovery_s);
   }
+  // Whether to cut goes by the weights; whom to cut to prefers a new shot type too.
   const CameraView* live = nullptr;
   const CameraView* best_other = nullptr;
+  double strongest_other = 0.0;
   for (const CameraView& v : views) {
     if (live_ && v.camera == *live_) {
       live = &v;
-    } else if (v.sees_actor && (best_other == nullptr || weighted(v) > weighted(*best_other))) {
-      best_other = &v;
+    } else if (v.sees_actor) {
+      strongest_other = std::max(strongest_other, weighted(v));
+      if (best_other == nullptr || preference(v) > preference(*best_other)) best_other = &v;
     }
   }
   const double shot = t - shot_start_;
@@ -120,7 +137,7 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   } else if (best_other != nullptr && shot + 1e-9 >= config_.max_shot_s) {
     cut_to(t, *best_other, CutReason::LongestShot);
   } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s) {
-    const double other = weighted(*best_other), now = weighted(*live);
+    const double other = strongest_other, now = weighted(*live);
     if (live->quality < config_.degraded * std::max(shot_best_, live->quality) && other > now) {
       cut_to(t, *best_other, CutReason::Degraded);
     } else if (other > (1.0 + config_.clearly_better) * now) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace cinemesh {
@@ -38,52 +39,92 @@ double orbit_cost(const SphericalLattice& lattice, int start_theta, int i_theta,
   return 0.5 * (1.0 - std::cos(lattice.theta(i_theta) - target));
 }
 
-void GreedyPlanner::fill_orbit(std::size_t self, int start) {
-  if (orbit_.size() <= self) orbit_.resize(self + 1);
-  std::vector<float>& cost = orbit_[self];
-  cost.clear();
-  if (config_.orbit_weight <= 0.0) return;
-  const int start_theta = lattice_.cell(start).theta;
-  const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
-  cost.resize(static_cast<std::size_t>(lattice_.steps()) * n_theta);
-  for (int step = 1; step <= lattice_.steps(); ++step) {
-    for (std::size_t t = 0; t < n_theta; ++t) {
-      cost[static_cast<std::size_t>(step - 1) * n_theta + t] = static_cast<float>(
-          config_.orbit_weight * orbit_cost(lattice_, start_theta, static_cast<int>(t), step, config_.orbit_rate));
+double dolly_cost(const SphericalLattice& lattice, int i_rho, double t, double period, double phase) {
+  const LatticeConfig& c = lattice.config();
+  const double range = c.rho_max - c.rho_min;
+  if (!(range > 0.0)) return 0.0;
+  const double target = c.rho_min + 0.5 * range * (1.0 + std::sin(2.0 * std::numbers::pi * (t / period + phase)));
+  return std::abs(lattice.rho(i_rho) - target) / range;
+}
+
+GreedyPlanner::MotionCost GreedyPlanner::motion_cost(std::size_t self, int start_theta, int step, int cell, double t) const {
+  const LatticeCell c = lattice_.cell(cell);
+  MotionCost cost;
+  if (config_.orbit_weight > 0.0) cost.orbit = config_.orbit_weight * orbit_cost(lattice_, start_theta, c.theta, step, config_.orbit_rate);
+  if (config_.dolly_weight > 0.0) {
+    cost.dolly = config_.dolly_weight * dolly_cost(lattice_, c.rho, t + step * lattice_.config().step_dt, config_.dolly_period,
+                                                    static_cast<double>(self) / static_cast<double>(own_.size()));
+  }
+  return cost;
+}
+
+void GreedyPlanner::fill_own_costs(const std::vector<int>& starts, double t) {
+  own_.resize(starts.size());
+  const bool moving = config_.orbit_weight > 0.0 || config_.dolly_weight > 0.0;
+  const auto n = static_cast<std::size_t>(lattice_.size());
+  for (std::size_t self = 0; self < starts.size(); ++self) {
+    std::vector<float>& cost = own_[self];
+    cost.clear();
+    if (!moving) continue;
+    const int start_theta = lattice_.cell(starts[self]).theta;
+    cost.resize(static_cast<std::size_t>(lattice_.steps()) * n);
+    for (int step = 1; step <= lattice_.steps(); ++step) {
+      for (std::size_t s = 0; s < n; ++s) {
+        cost[static_cast<std::size_t>(step - 1) * n + s] =
+            static_cast<float>(motion_cost(self, start_theta, step, static_cast<int>(s), t).sum());
+      }
     }
   }
 }
 
-double GreedyPlanner::orbit_at(std::size_t self, int step, int cell) const {
-  if (orbit_[self].empty()) return 0.0;
-  const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
-  return orbit_[self][static_cast<std::size_t>(step - 1) * n_theta + static_cast<std::size_t>(cell) % n_theta];
+double GreedyPlanner::own_cost_at(std::size_t self, int step, int cell) const {
+  if (own_[self].empty()) return 0.0;
+  return own_[self][static_cast<std::size_t>(step - 1) * static_cast<std::size_t>(lattice_.size()) + static_cast<std::size_t>(cell)];
 }
 
 std::vector<int> GreedyPlanner::plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self) {
   const std::size_t n = static_cast<std::size_t>(lattice_.size());
   const GridShape shape = lattice_.shape();
-  // Cost maps only where this drone can be at each step: that is all the DP reads.
-  dp_.solve(static_cast<std::size_t>(start), [&](int step) {
-    float* cost = &step_costs_[(step - 1) * n];
-    const float* unary = costs_.unary(step);
-    const std::vector<float>& orbit = orbit_[self];
-    const auto n_theta = static_cast<std::size_t>(lattice_.n_theta());
-    for_each_run(shape, dp_.region(step), [&](std::size_t begin, std::size_t end) {
-      std::copy(unary + begin, unary + end, cost + begin);
-      if (!orbit.empty()) {
-        // Cells are numbered yaw fastest: the yaw index walks round with the cell index.
-        const float* by_yaw = &orbit[static_cast<std::size_t>(step - 1) * n_theta];
-        for (std::size_t s = begin, t = begin % n_theta; s < end; ++s, t = t + 1 == n_theta ? 0 : t + 1) cost[s] += by_yaw[t];
-      }
-      for (std::size_t j = 0; j < paths.size(); ++j) {
-        if (j != self) costs_.add_pair_costs(paths[j][step], step, cost, begin, end);
-      }
+  for (int detour = 0;; ++detour) {
+    // Cost maps only where this drone can be at each step: that is all the DP reads.
+    dp_.solve(static_cast<std::size_t>(start), [&](int step) {
+      float* cost = &step_costs_[(step - 1) * n];
+      const float* unary = costs_.unary(step);
+      const std::vector<float>& own = own_[self];
+      for_each_run(shape, dp_.region(step), [&](std::size_t begin, std::size_t end) {
+        std::copy(unary + begin, unary + end, cost + begin);
+        if (!own.empty()) {
+          const float* by_cell = &own[static_cast<std::size_t>(step - 1) * n];
+          for (std::size_t s = begin; s < end; ++s) cost[s] += by_cell[s];
+        }
+        for (std::size_t j = 0; j < paths.size(); ++j) {
+          if (j != self) costs_.add_pair_costs(paths[j][step], step, cost, begin, end);
+        }
+      });
+      return cost;
     });
-    return cost;
-  });
-  const std::vector<std::size_t> path = dp_.path();
-  return {path.begin(), path.end()};
+    const std::vector<std::size_t> found = dp_.path();
+    std::vector<int> path(found.begin(), found.end());
+    const int blocked = config_.check_moves ? first_blocked_move(path, self) : 0;
+    if (blocked == 0 || detour == kMaxDetours) return path;
+    // Each cell lies outside the walls, but the straight move into this one crosses a
+    // wall (a drone beside her as she walks through a gap): the DP sees cells, not
+    // moves, so the move's cell costs this drone kBlockedMoveCost and the path is found
+    // again. Less than a no-fly cell: a drone that cannot go round keeps to free cells.
+    std::vector<float>& own = own_[self];
+    if (own.empty()) own.assign(static_cast<std::size_t>(lattice_.steps()) * n, 0.0F);
+    own[static_cast<std::size_t>(blocked - 1) * n + static_cast<std::size_t>(path[static_cast<std::size_t>(blocked)])] += kBlockedMoveCost;
+  }
+}
+
+int GreedyPlanner::first_blocked_move(const std::vector<int>& path, std::size_t self) const {
+  Vec3 from = input_.drones[self];
+  for (int step = 1; step <= lattice_.steps(); ++step) {
+    const Vec3 to = lattice_.world_position(path[static_cast<std::size_t>(step)], input_.actor[static_cast<std::size_t>(step)]);
+    if (world_.crosses_no_fly(from, to)) return step;
+    from = to;
+  }
+  return 0;
 }
 
 double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, std::size_t self) const {
@@ -91,7 +132,7 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
   for (int step = 1; step <= lattice_.steps(); ++step) {
     const int s = paths[self][step];
     cost += costs_.unary(step)[s];
-    cost += orbit_at(self, step, s);
+    cost += own_cost_at(self, step, s);
     for (std::size_t j = 0; j < paths.size(); ++j) {
       if (j != self) cost += costs_.pair(s, paths[j][step], step);
     }
@@ -100,12 +141,13 @@ double GreedyPlanner::marginal_cost(const std::vector<std::vector<int>>& paths, 
 }
 
 Plan GreedyPlanner::plan(const PlanningInput& asked) {
-  const PlanningInput input = in_lattice_frame(asked, config_.lattice.follow_heading);
+  input_ = in_lattice_frame(asked, config_.lattice.follow_heading);
+  const PlanningInput& input = input_;
   if (input.drones.empty()) throw std::invalid_argument("nothing to plan: no drones");
   std::vector<int> starts;
   for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
   costs_.update(world_, input.actor, starts);
-  for (std::size_t i = 0; i < starts.size(); ++i) fill_orbit(i, starts[i]);
+  fill_own_costs(starts, input.t);
 
   // Algorithm 1: each drone sees only those planned before it.
   std::vector<std::vector<int>> paths;
@@ -135,7 +177,12 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
 
   CostBreakdown costs = costs_.evaluate(paths);
   for (std::size_t i = 0; i < paths.size(); ++i) {
-    for (int step = 1; step <= lattice_.steps(); ++step) costs.orbit += orbit_at(i, step, paths[i][static_cast<std::size_t>(step)]);
+    for (int step = 1; step <= lattice_.steps(); ++step) {
+      const MotionCost motion =
+          motion_cost(i, lattice_.cell(starts[i]).theta, step, paths[i][static_cast<std::size_t>(step)], input.t);
+      costs.orbit += motion.orbit;
+      costs.dolly += motion.dolly;
+    }
   }
   Plan plan = make_plan(lattice_, input, paths, costs);
   plan.refine_rounds = improving_rounds;
@@ -143,7 +190,9 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
 }
 
 std::size_t GreedyPlanner::memory_bytes() const {
-  return costs_.memory_bytes() + dp_.memory_bytes() + step_costs_.capacity() * sizeof(float) +
+  std::size_t motion = 0;
+  for (const std::vector<float>& m : own_) motion += m.capacity() * sizeof(float);
+  return costs_.memory_bytes() + dp_.memory_bytes() + step_costs_.capacity() * sizeof(float) + motion +
          3 * static_cast<std::size_t>(lattice_.size()) * sizeof(float);
 }
 

@@ -1,6 +1,9 @@
 #include "cinemesh/master/planning_world.hpp"
 
+#include "cinemesh/master/cost_terms.hpp"
+
 #include <algorithm>
+#include <cmath>
 
 namespace cinemesh {
 
@@ -44,6 +47,19 @@ PlanningWorld PlanningWorld::from_scenario(const Scenario& scenario) {
 AlignedBox PlanningWorld::bounds() const {
   const auto& d = occupancy_.dims();
   return {occupancy_.origin(), occupancy_.origin() + occupancy_.resolution() * Vec3(d[0], d[1], d[2])};
+}
+
+bool PlanningWorld::crosses_no_fly(const Vec3& from, const Vec3& to) const {
+  const double length = (to - from).norm();
+  const int samples = 1 + static_cast<int>(std::ceil(2.0 * length / occupancy_.resolution()));
+  bool out = false;  // left the no-fly voxels a drone may start in (a grazed wall's rasterized edge)
+  for (int k = 0; k <= samples; ++k) {
+    const auto v = occupancy_.voxel_of(from + (to - from) * (static_cast<double>(k) / samples));
+    const bool no_fly = v && is_no_fly_sight(sight_field_.at((*v)[0], (*v)[1], (*v)[2]));
+    if (no_fly && out) return true;
+    out = out || !no_fly;
+  }
+  return false;
 }
 
 std::size_t PlanningWorld::memory_bytes() const {

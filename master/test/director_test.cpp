@@ -13,6 +13,8 @@
 namespace cinemesh {
 namespace {
 
+constexpr double kClear = std::numeric_limits<double>::infinity();  // no drone foreseen in the frame
+
 /// Runs @p director at 10 Hz from 0 to @p end over views(t); returns the shots.
 std::vector<Cut> direct(Director& director, double end, const std::function<std::vector<CameraView>(double)>& views) {
   for (int k = 0; k * 0.1 <= end + 1e-9; ++k) director.update(k * 0.1, views(k * 0.1));
@@ -53,7 +55,7 @@ TEST(Director, PassesOverACameraADroneWillFlyIntoBeforeTheShortestShot) {
   // at the next cut.
   Director director;
   const auto cuts = direct(director, 7.0, [](double t) {
-    const double drone_in_one = t < 3.0 ? 1.0 : std::numeric_limits<double>::infinity();
+    const double drone_in_one = t < 3.0 ? 1.0 : kClear;
     return std::vector<CameraView>{{0, 0.3, true}, {1, 1.0, true, drone_in_one}, {2, 0.8, true}};
   });
   ASSERT_GE(cuts.size(), 2U);
@@ -143,10 +145,54 @@ TEST(Director, ShotQualityWeighsTheActorOtherDronesAndThePrior) {
   EXPECT_DOUBLE_EQ(shot_quality(2.0, -1.0, -3.0), 1.0) << "clamped to [0, 1]";
 }
 
+TEST(Director, ACutGoesToACameraBringingANewShotType) {
+  // Live camera 0 and camera 1 show her front, camera 2 her back, worse. The live shot
+  // decays until camera 1 weighs clearly more; the cut then goes to camera 2, its new type
+  // doubling its 0.6 past camera 1's 0.9. Not weighing the type, it goes to camera 1.
+  const ShotType front{ShotDistance::Medium, ShotAngle::Front}, back{ShotDistance::Medium, ShotAngle::Back};
+  const auto views = [&](double) {
+    return std::vector<CameraView>{{0, 1.0, true, kClear, front}, {1, 0.9, true, kClear, front}, {2, 0.6, true, kClear, back}};
+  };
+  const double decayed = 15.0 * std::log(1.5 / 0.9);  // 1.0 exp(-t / 15) = 0.9 / 1.5
+  Director weighing;
+  const auto cuts = direct(weighing, 12.0, views);
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_EQ(cuts[1].camera, 2);
+  EXPECT_EQ(cuts[0].ended_by, CutReason::Better);
+  EXPECT_NEAR(cuts[0].end_s, decayed, 0.1 + 1e-9) << "a new type brings no cut sooner";
+  DirectorConfig rules;
+  rules.new_type = 0.0;
+  Director paper(rules);
+  const auto plain = direct(paper, 12.0, views);
+  ASSERT_GE(plain.size(), 2U);
+  EXPECT_EQ(plain[1].camera, 1);
+  EXPECT_NEAR(plain[0].end_s, decayed, 0.1 + 1e-9);
+}
+
+TEST(Director, AShotTypeIsNewAgainOnlyAfterTheWindow) {
+  // As above: camera 2's back view wins once by being new. Within a 60 s window it is
+  // not new again, so the front cameras take turns; with a 5 s window it comes back.
+  const ShotType front{ShotDistance::Medium, ShotAngle::Front}, back{ShotDistance::Medium, ShotAngle::Back};
+  const auto views = [&](double) {
+    return std::vector<CameraView>{{0, 1.0, true, kClear, front}, {1, 0.9, true, kClear, front}, {2, 0.6, true, kClear, back}};
+  };
+  const auto shots_of_two = [&](double window) {
+    DirectorConfig rules;
+    rules.new_type_window_s = window;
+    Director director(rules);
+    const auto cuts = direct(director, 40.0, views);
+    return std::count_if(cuts.begin(), cuts.end(), [](const Cut& c) { return c.camera == 2; });
+  };
+  EXPECT_EQ(shots_of_two(60.0), 1);
+  EXPECT_GE(shots_of_two(5.0), 2);
+}
+
 TEST(Director, RefusesImpossibleRules) {
   EXPECT_THROW(Director(DirectorConfig{5.0, 3.0, 4.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(Director(DirectorConfig{0.0, 3.0, 4.0, 2.0}), std::invalid_argument);
   EXPECT_THROW(Director(DirectorConfig{3.0, 8.0, 0.0, 2.0}), std::invalid_argument);
+  EXPECT_THROW(Director(DirectorConfig{3.0, 8.0, 15.0, 2.0, 0.5, 0.5, -1.0}), std::invalid_argument);
   Director director;
   EXPECT_THROW(director.update(0.0, {{-1, 0.5, true}}), std::invalid_argument);
 }

@@ -272,6 +272,46 @@ TEST(GreedyPlanner, SuburbanDronesStayOffTheTreeLine) {
   }
 }
 
+TEST(PlanningWorld, AMoveCrossesAWallOnlyWhenItEntersIt) {
+  const Scenario s = load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/narrow-gap.yaml");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  // The wall stands at x = 5 (0.4 m thick, 5 m high), its gap at |y| < 1.
+  EXPECT_TRUE(world.crosses_no_fly(Vec3(4.0, 3.0, 3.0), Vec3(6.0, 3.0, 3.0))) << "through it";
+  EXPECT_FALSE(world.crosses_no_fly(Vec3(4.0, 0.0, 3.0), Vec3(6.0, 0.0, 3.0))) << "through the gap";
+  EXPECT_FALSE(world.crosses_no_fly(Vec3(4.0, 3.0, 6.0), Vec3(6.0, 3.0, 6.0))) << "over it";
+  EXPECT_FALSE(world.crosses_no_fly(Vec3(4.0, 3.0, 3.0), Vec3(4.0, 8.0, 3.0))) << "along it";
+  EXPECT_FALSE(world.crosses_no_fly(Vec3(5.0, 3.0, 3.0), Vec3(3.0, 3.0, 3.0))) << "out of it";
+}
+
+TEST(GreedyPlanner, NoPlanFliesADroneThroughTheWallBesideTheGap) {
+  // She walks up to the 2 m gap and through it, drones beside her. Each of their cells
+  // is outside the wall, but the paper's DP (cells only) moves some of them straight
+  // through it (21 moves in these 11 plans); with the moves checked, none.
+  Scenario s = load_scenario(std::string(CINEMESH_SCENARIO_DIR) + "/narrow-gap.yaml");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  const ActorScript script(s.actor, s.duration);
+  const auto crossings = [&](bool check_moves) {
+    PlannerConfig config = s.planner;
+    config.check_moves = check_moves;
+    GreedyPlanner planner(config, world);
+    int crossed = 0;
+    for (double t = 4.0; t <= 9.0; t += 0.5) {  // she nears the gap (x = -7.4 to -1.4 m): plans of 10 s
+      PlanningInput input;
+      input.actor = actor_forecast(script, t, config.lattice.steps, config.lattice.step_dt);
+      const Vec3 her = input.actor.front().position;
+      input.drones = {her + Vec3(0.5, 2.5, 2.0), her + Vec3(0.5, -2.5, 2.0), her + Vec3(-2.0, 0.0, 3.0)};
+      for (const DronePlan& d : planner.plan(input).drones) {
+        for (std::size_t step = 1; step < d.positions.size(); ++step) {
+          if (world.crosses_no_fly(d.positions[step - 1], d.positions[step])) ++crossed;
+        }
+      }
+    }
+    return crossed;
+  };
+  EXPECT_GT(crossings(false), 0) << "the case the check is for";
+  EXPECT_EQ(crossings(true), 0);
+}
+
 TEST(GreedyPlanner, TheOrbitTermCirclesEveryDroneRoundHerTheSameWay) {
   const Scenario s = small_world();
   const PlanningWorld world = PlanningWorld::from_scenario(s);

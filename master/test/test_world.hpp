@@ -36,6 +36,7 @@ drones:
   count: 3
 planner:
   lattice: )" + lattice + R"(
+  check_moves: false  # cells only, as the exact and reference planners see them
   priors:
     - {type: no_overhead}
 )",

@@ -2,7 +2,8 @@
 /// @file
 /// The director's rules, as a scenario sets them (`director:`) and the director
 /// (master/director.hpp) follows them: how long a shot lasts, how fast the live
-/// camera's score decays and an idle one's recovers, and what makes a cut worth it.
+/// camera's score decays and an idle one's recovers, and what makes a cut worth it,
+/// a shot of a type not seen for a while too.
 
 namespace cinemesh {
 
@@ -17,6 +18,12 @@ struct DirectorConfig {
   /// The live shot has degraded once its quality falls below this fraction of its best
   /// in the shot: then any camera that weighs more takes over, once the shot had its least length.
   double degraded = 0.5;
+  /// Beyond the paper: when a cut comes, a camera showing a shot type (close-front,
+  /// wide-high, ...) that the cut has not shown for new_type_window_s is preferred as if it
+  /// weighed this much more (1: twice as much), so that the film changes its shots as a
+  /// viewer expects; it brings no cut sooner. 0: the type is not weighed.
+  double new_type = 1.0;
+  double new_type_window_s = 60.0;  ///< [s]
 };
 
 }  // namespace cinemesh

@@ -90,6 +90,16 @@ struct PlannerConfig {
   /// spacing holds while each camera's shot type changes; 0: the paper's.
   double orbit_weight = 0.0;
   double orbit_rate = deg_to_rad(6.0);   ///< [rad/s], counter-clockwise seen from above; negative: clockwise.
+  /// Beyond the paper: the dolly term. Each drone's cells cost more the farther their
+  /// distance from her from a distance that sweeps the lattice's range and back once a
+  /// dolly_period, the drones' sweeps spread evenly over it, so that each camera pushes
+  /// in to a close shot and pulls out while the team's distances differ; 0: the paper's.
+  double dolly_weight = 0.0;
+  double dolly_period = 30.0;            ///< [s]
+  /// Beyond the paper, whose DP sees cells only: the greedy planner finds a drone's path
+  /// again round any straight move between its cells that crosses a wall (each cell
+  /// outside it, as beside her walking through a gap). false: the paper's.
+  bool check_moves = true;
   /// Iterated refinement after the greedy pass (beyond the paper): on by default, as it
   /// lowers every suite flight's plan cost within the 5 Hz budget (docs/performance.md).
   bool refine = true;

@@ -9,6 +9,9 @@
 /// slowly while it is live, so that a long shot gives way to a smaller gain; a camera
 /// that is not live recovers. A camera that another drone is foreseen to fly into the
 /// frame of before a shot's least length is passed over while a clear one sees her.
+/// Beyond the paper, when a cut comes, a camera showing a shot type the cut has not shown
+/// lately is preferred (DirectorConfig::new_type), so that the film's shots change as
+/// well as its cameras; it does not bring a cut sooner.
 
 #include "cinemesh/common/director_config.hpp"
 
@@ -116,9 +119,16 @@ class Director {
   const std::vector<Cut>& cuts() const { return cuts_; }
 
  private:
-  /// The camera's score as the director weighs it now: its quality times its multiplier,
-  /// and a fraction of that when a drone will spoil it before a shot's least length.
+  /// The camera's score as the director weighs it now, to decide whether to cut: its
+  /// quality times its multiplier, and a fraction of that when a drone will spoil it
+  /// before a shot's least length.
   double weighted(const CameraView& view) const;
+  /// The camera's score to decide whom to cut to: weighted(), and more when it brings a
+  /// shot type the cut has not shown lately.
+  double preference(const CameraView& view) const;
+  /// Whether @p view's shot type is one the cut has not shown within the window before
+  /// the last update (the live shot's counts as shown).
+  bool brings_new_type(const CameraView& view) const;
   void cut_to(double t, const CameraView& view, CutReason why);
   /// Adds the live camera's quality at this update to the shot's mean.
   void sample_live(const std::vector<CameraView>& views);

@@ -9,7 +9,11 @@
 /// is re-planned against all the others until no drone's path improves. Also beyond
 /// the paper, with PlannerConfig::orbit_weight each drone's cells cost more the farther
 /// their yaw from a circle round her at PlannerConfig::orbit_rate from where the drone is
-/// now (the orbit term), so that every camera's shot changes over time.
+/// now (the orbit term), and with PlannerConfig::dolly_weight more the farther their
+/// distance from one that sweeps in and out over time (the dolly term), so that every
+/// camera's shot changes over time. The DP sees cells, not the moves between them: a
+/// path whose straight move into a cell crosses a wall (each cell outside it) is found
+/// again with that cell costly for the drone, so that no plan flies a drone through a wall.
 
 #include "cinemesh/master/cost_model.hpp"
 #include "cinemesh/master/lattice_dp.hpp"
@@ -37,10 +41,29 @@ class GreedyPlanner {
   std::vector<int> plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self);
   /// Cost drone @p self adds to the plan: its unary terms plus its pairs with the others.
   double marginal_cost(const std::vector<std::vector<int>>& paths, std::size_t self) const;
-  /// Fills orbit_[self] for a drone starting at lattice cell @p start (empty: no orbit cost).
-  void fill_orbit(std::size_t self, int start);
-  /// Drone @p self's weighted orbit cost of lattice @p cell at @p step (0 without the term).
-  double orbit_at(std::size_t self, int step, int cell) const;
+  /// The weighted orbit and dolly terms of one cell for one drone.
+  struct MotionCost {
+    double orbit = 0.0, dolly = 0.0;
+    double sum() const { return orbit + dolly; }
+  };
+  /// Drone @p self's motion terms of lattice @p cell at @p step, the drone having started
+  /// at yaw index @p start_theta at time @p t (own_ has one entry per drone of the team).
+  MotionCost motion_cost(std::size_t self, int start_theta, int step, int cell, double t) const;
+  /// Fills own_ with the motion terms for drones starting at lattice cells @p starts at
+  /// time @p t (each empty when neither term is on).
+  void fill_own_costs(const std::vector<int>& starts, double t);
+  /// Drone @p self's own cost of lattice @p cell at @p step: its motion terms and
+  /// blocked moves (0 without them).
+  double own_cost_at(std::size_t self, int step, int cell) const;
+  /// The first step of @p path (1..steps) whose straight move from the step before
+  /// crosses a no-fly voxel, drone @p self starting where it is; 0: none does.
+  int first_blocked_move(const std::vector<int>& path, std::size_t self) const;
+
+  /// Paths found again, each time with one more blocked move costed, before a drone's
+  /// path is kept as it is.
+  static constexpr int kMaxDetours = 8;
+  /// What a blocked move's cell costs the drone: a tenth of a no-fly cell.
+  static constexpr float kBlockedMoveCost = 0.1F * kNoFlyCost;
 
   PlannerConfig config_;
   const PlanningWorld& world_;
@@ -48,13 +71,21 @@ class GreedyPlanner {
   CostModel costs_;
   LatticeDP dp_;
   std::vector<float> step_costs_;  // steps x cells, this drone's cost maps
-  std::vector<std::vector<float>> orbit_;  // per drone: steps x yaw indices, weighted (empty: none)
+  PlanningInput input_;  // the plan's input in the lattice's frame
+  /// Per drone, steps x cells: the orbit and dolly terms, weighted, and kBlockedMoveCost on
+  /// each blocked move's cell (empty: none of them).
+  std::vector<std::vector<float>> own_;
 };
 
 /// The orbit term's unweighted cost, in [0, 1], of yaw index @p i_theta at @p step for a
 /// drone now at yaw index @p start_theta: (1 - cos(yaw - target)) / 2, the target yaw
 /// having turned @p rate x step x the step's seconds from the start's.
 double orbit_cost(const SphericalLattice& lattice, int start_theta, int i_theta, int step, double rate);
+
+/// The dolly term's unweighted cost, in [0, 1], of distance index @p i_rho at time @p t:
+/// its distance from rho_min + (rho_max - rho_min) (1 + sin(2 pi (t / period + phase))) / 2
+/// over the lattice's distance range (@p phase in turns: drone i of n has i / n).
+double dolly_cost(const SphericalLattice& lattice, int i_rho, double t, double period, double phase);
 
 /// Turns per-drone cell paths into a Plan with world positions and @p costs.
 Plan make_plan(const SphericalLattice& lattice, const PlanningInput& input,

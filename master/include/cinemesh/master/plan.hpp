@@ -12,6 +12,7 @@ namespace cinemesh {
 struct PlanningInput {
   std::vector<ActorState> actor;  ///< steps + 1 states: now, then one per step (the forecast).
   std::vector<Vec3> drones;       ///< Current drone positions, in planning order.
+  double t = 0.0;                 ///< The time of actor.front() [s]: the dolly term's clock.
 };
 
 /// @p input as the lattice sees it: with every heading 0 when the lattice is
@@ -28,7 +29,8 @@ struct CostBreakdown {
   double prior = 0.0;
   double no_fly = 0.0;  ///< Penalty for cells below the floor, outside the world or inside obstacles.
   double orbit = 0.0;   ///< Beyond the paper: each drone off its circle round her (greedy planner).
-  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + orbit; }
+  double dolly = 0.0;   ///< Beyond the paper: each drone off its sweeping distance (greedy planner).
+  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + orbit + dolly; }
 };
 
 /// One drone's planned viewpoints.

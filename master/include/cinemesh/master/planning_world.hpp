@@ -54,6 +54,10 @@ class PlanningWorld {
   /// Occupancy and free distance in one byte per voxel, for the occlusion rays.
   const SightField& sight_field() const { return sight_field_; }
   double obstacle_radius() const { return obstacle_radius_; }
+  /// Whether the straight move from @p from to @p to enters a no-fly voxel (at least
+  /// half likely occupied), sampled every half voxel; outside the grid is free. Leaving
+  /// the no-fly voxels @p from is in does not count.
+  bool crosses_no_fly(const Vec3& from, const Vec3& to) const;
   /// The region the grid covers.
   AlignedBox bounds() const;
   std::size_t memory_bytes() const;
