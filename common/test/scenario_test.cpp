@@ -62,6 +62,12 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(cut.director.max_shot_s, 5.0);
   EXPECT_DOUBLE_EQ(cut.director.decay_s, 3.0);
   EXPECT_DOUBLE_EQ(cut.director.recovery_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.director.new_type, 0.0) << "beyond the paper: off";
+  const Scenario typed = parse_scenario(kValid + "director: {new_type: 1, new_type_window_s: 30}\n", "test.yaml");
+  EXPECT_DOUBLE_EQ(typed.director.new_type, 1.0);
+  EXPECT_DOUBLE_EQ(typed.director.new_type_window_s, 30.0);
+  EXPECT_TRUE(s.planner.check_moves);
+  EXPECT_DOUBLE_EQ(s.planner.dolly_weight, 0.0) << "beyond the paper: off";
   EXPECT_DOUBLE_EQ(s.camera.frame_rate, 15.0);  // the bench's
   EXPECT_DOUBLE_EQ(parse_scenario(kValid + "camera: {frame_rate: 30}\n", "test.yaml").camera.frame_rate, 30.0);
 }
@@ -158,6 +164,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line, side: up}]\n",
                 "planner.priors[0].side: expected one of left, right, got 'up'"},
         BadCase{"  weights: {collision: 4}\n", "  refine: maybe\n", "planner.refine: expected true or false"},
+        BadCase{"  weights: {collision: 4}\n", "  check_moves: 1.5\n", "planner.check_moves: expected true or false"},
+        BadCase{"  weights: {collision: 4}\n", "  dolly_period_s: 1\n", "planner.dolly_period_s: expected a number in [4, 3600]"},
+        BadCase{"  weights: {collision: 4}\n", "  weights: {collision: 4}\ndirector: {new_type: -1}\n",
+                "director.new_type: expected a number in [0, 10]"},
         BadCase{"  lattice: {n_theta: 8}\n", "  lattice: {frame: actor}\n",
                 "planner.lattice.frame: expected one of world, heading"},
         BadCase{"  weights: {collision: 4}\n", "  priors: [{type: action_line}]\n",

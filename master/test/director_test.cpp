@@ -154,16 +154,16 @@ TEST(Director, ACutGoesToACameraBringingANewShotType) {
     return std::vector<CameraView>{{0, 1.0, true, kClear, front}, {1, 0.9, true, kClear, front}, {2, 0.6, true, kClear, back}};
   };
   const double decayed = 15.0 * std::log(1.5 / 0.9);  // 1.0 exp(-t / 15) = 0.9 / 1.5
-  Director weighing;
+  DirectorConfig new_types;
+  new_types.new_type = 1.0;
+  Director weighing(new_types);
   const auto cuts = direct(weighing, 12.0, views);
   ASSERT_GE(cuts.size(), 2U);
   EXPECT_EQ(cuts[0].camera, 0);
   EXPECT_EQ(cuts[1].camera, 2);
   EXPECT_EQ(cuts[0].ended_by, CutReason::Better);
   EXPECT_NEAR(cuts[0].end_s, decayed, 0.1 + 1e-9) << "a new type brings no cut sooner";
-  DirectorConfig rules;
-  rules.new_type = 0.0;
-  Director paper(rules);
+  Director paper;  // the type not weighed: the default
   const auto plain = direct(paper, 12.0, views);
   ASSERT_GE(plain.size(), 2U);
   EXPECT_EQ(plain[1].camera, 1);
@@ -179,6 +179,7 @@ TEST(Director, AShotTypeIsNewAgainOnlyAfterTheWindow) {
   };
   const auto shots_of_two = [&](double window) {
     DirectorConfig rules;
+    rules.new_type = 1.0;
     rules.new_type_window_s = window;
     Director director(rules);
     const auto cuts = direct(director, 40.0, views);

@@ -312,6 +312,35 @@ TEST(GreedyPlanner, NoPlanFliesADroneThroughTheWallBesideTheGap) {
   EXPECT_EQ(crossings(true), 0);
 }
 
+TEST(GreedyPlanner, TheDollyTermSweepsEachDronesDistance) {
+  Scenario s = small_world("{n_theta: 8, n_phi: 3, n_rho: 5, steps: 5}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  const SphericalLattice lattice(s.planner.lattice);
+  PlannerConfig dolly = s.planner;
+  dolly.dolly_weight = 5.0;
+  dolly.dolly_period = 40.0;
+  GreedyPlanner planner(dolly, world);
+  GreedyPlanner paper(s.planner, world);
+  // One drone: its sweep's phase is 0. Planned from t = 0 its last step (t = 10 s) is
+  // wanted at rho_max; planned from t = 20 (its last step at 30 s), at rho_min.
+  double far_end = 0.0, near_end = 0.0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    PlanningInput input = random_input(s, seed, 1);
+    EXPECT_EQ(paper.plan(input).costs.dolly, 0.0) << "weight 0: the paper's cost";
+    input.t = 0.0;
+    far_end += lattice.rho(lattice.cell(planner.plan(input).drones[0].cells.back()).rho);
+    input.t = 20.0;
+    const Plan near = planner.plan(input);
+    EXPECT_GE(near.costs.dolly, 0.0);
+    near_end += lattice.rho(lattice.cell(near.drones[0].cells.back()).rho);
+  }
+  EXPECT_GT(far_end / 10.0, near_end / 10.0 + 1.5) << "the last steps' mean distance [m]";
+  // The cost: 0 on the sweep, 1 a whole range off it; the drones' sweeps spread by phase.
+  EXPECT_NEAR(dolly_cost(lattice, 0, 30.0, 40.0, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.0), 1.0, 1e-12);
+  EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.5), 0.0, 1e-12) << "half a turn on: at rho_max";
+}
+
 TEST(GreedyPlanner, TheOrbitTermCirclesEveryDroneRoundHerTheSameWay) {
   const Scenario s = small_world();
   const PlanningWorld world = PlanningWorld::from_scenario(s);

@@ -21,8 +21,9 @@ struct DirectorConfig {
   /// Beyond the paper: when a cut comes, a camera showing a shot type (close-front,
   /// wide-high, ...) that the cut has not shown for new_type_window_s is preferred as if it
   /// weighed this much more (1: twice as much), so that the film changes its shots as a
-  /// viewer expects; it brings no cut sooner. 0: the type is not weighed.
-  double new_type = 1.0;
+  /// viewer expects; it brings no cut sooner. 0 (the default): the type is not weighed;
+  /// at 0.5 and 1 it made narrow-gap's shot lengths too even (docs/performance.md).
+  double new_type = 0.0;
   double new_type_window_s = 60.0;  ///< [s]
 };
 
