@@ -355,21 +355,6 @@ int free_port_base(int count) {
   throw std::runtime_error("no free block of loopback ports for the emulators");
 }
 
-/// A DDS domain no other run on this machine uses: two runs on one domain would take
-/// each other's plans. A domain is in use when the unicast discovery port of its first
-/// participant (index 0: 7400 + 250 * domain + 10, the DDSI default mapping) is bound.
-int free_domain() {
-  for (int attempt = 0; attempt < 200; ++attempt) {
-    const int domain = 1 + static_cast<int>((static_cast<unsigned>(getpid()) + 37U * static_cast<unsigned>(attempt)) % 200U);
-    try {
-      net::UdpSocket::bind("127.0.0.1", static_cast<std::uint16_t>(7400 + 250 * domain + 10));
-      return domain;
-    } catch (const net::NetError&) {
-    }
-  }
-  throw std::runtime_error("no free DDS domain among 1..200 on this machine");
-}
-
 std::string read_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -904,7 +889,8 @@ int run_distributed(const RunOptions& o) {
     return command(node, node_bin / program, args, node_emulator);
   };
   const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
-  const int domain = free_domain();
+  // Domains 1..200: two runs on one domain would take each other's plans.
+  const int domain = dds::unused_domain(1, 200, static_cast<unsigned>(getpid()));
   const int port_base = free_port_base(n);
   // A team of its own: another run's planners, or one started by hand, on this domain never reach it.
   const std::string team = o.team.empty() ? fmt::format("run-{:08x}", std::random_device{}()) : o.team;

@@ -95,7 +95,7 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
     set_tests_properties(suite.${scenario}.${drones} PROPERTIES LABELS "${labels}" TIMEOUT 600)
   endforeach()
 endforeach()
-add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFlownSafely)
+add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFilmedWithoutTheOtherDrones)
 set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 # Flights share a resource of two slots (tests/flights.resources.json, named by the dev
 # and suite test presets): a lock-step flight takes one, so two fly at once; a flight on

@@ -129,12 +129,11 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_EQ(r.exit_code, 0) << flight_story(r, dir);
 }
 
-TEST(Perception, TheFootballerOnTheCamerasIsFlownSafely) {
+TEST(Perception, TheFootballerOnTheCamerasIsFilmedWithoutTheOtherDrones) {
   // Soccer on the cameras: fused from three drones' frames she is found within a few
-  // decimetres, but her next dash cannot be foreseen (2 s ahead: metres), and a person
-  // detector loses a runner where the painted capsule was not: once every camera has
-  // lost her, nothing searches for her yet (docs/targets.md). The flight stays safe and
-  // the film shows her until then; the framing targets are not held.
+  // decimetres, but her next dash cannot be foreseen (2 s ahead: metres). Her forecast's
+  // spread widens the planner's visibility image (soccer.yaml), so that the drones keep
+  // out of each other's frames wherever she turns out to be (issue 25's targets).
   const auto dir = scratch_path("perception_soccer");
   const auto r = run("run --no-video --scenario soccer --drones 3 --out " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << flight_story(r, dir);
@@ -143,8 +142,11 @@ TEST(Perception, TheFootballerOnTheCamerasIsFlownSafely) {
   EXPECT_EQ(m["actor_source"], "cameras");
   EXPECT_TRUE(m["collisions"].empty());
   EXPECT_GE(m["min_drone_drone_m"].get<double>(), 1.0);
-  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 60.0) << "she was lost for good 43 s into the shoot, no sooner";
-  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 60.0);
+  EXPECT_LE(m["inter_drone_visibility_pct"].get<double>(), 5.0);
+  EXPECT_GE(m["mean_camera_separation_deg"].get<double>(), 60.0);
+  EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
+  EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
+  EXPECT_LE(m["live_other_drone_pct"].get<double>(), 2.0);
   EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.75);
   EXPECT_EQ(m["actor_identity_switches"], 0);
   EXPECT_GT(m["forecast_2s_error_m"].get<double>(), 1.0) << "if this passes, her dashes became foreseeable: tighten it";

@@ -1,8 +1,14 @@
 #include "cinemesh/common/dds.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -11,6 +17,22 @@ namespace cinemesh::dds {
 
 DdsError::DdsError(const std::string& call, dds_return_t code)
     : std::runtime_error(call + " failed: " + dds_strretcode(code) + " (" + std::to_string(code) + ")"), code_(code) {}
+
+dds_domainid_t unused_domain(int first, int count, unsigned seed) {
+  for (int attempt = 0; attempt < 2 * count; ++attempt) {
+    const int domain = first + static_cast<int>((seed + 37U * static_cast<unsigned>(attempt)) % static_cast<unsigned>(count));
+    const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * domain + 10));
+    const bool free = probe >= 0 && ::bind(probe, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
+    if (probe >= 0) ::close(probe);
+    if (free) return static_cast<dds_domainid_t>(domain);
+  }
+  throw std::runtime_error("no free DDS domain among " + std::to_string(first) + ".." + std::to_string(first + count - 1) +
+                           " on this machine");
+}
 
 dds_entity_t check(dds_entity_t result, const char* call) {
   if (result < 0) throw DdsError(call, result);

@@ -6,10 +6,7 @@
 #include "cinemesh/recorder/mcap.hpp"
 
 #include <gtest/gtest.h>
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <sys/resource.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include "scratch.hpp"
@@ -29,21 +26,9 @@ using namespace std::chrono_literals;
 class FlightRecorderTest : public ::testing::Test {
  protected:
   // A domain no other process on this machine is on: the recorder takes every sample of
-  // its domain, a concurrent test's or flight's too (CI, 2026-12-24: 3001 of 3000). In use
-  // means its first participant's unicast discovery port (7400 + 250 d + 10) is bound.
+  // its domain, a concurrent test's or flight's too (CI, 2026-12-24: 3001 of 3000).
   static dds_domainid_t fresh_domain(int offset) {
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      const int domain = 150 + (::getpid() + offset + 7 * attempt) % 50;
-      const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
-      sockaddr_in address{};
-      address.sin_family = AF_INET;
-      address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      address.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * domain + 10));
-      const bool free = probe >= 0 && ::bind(probe, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-      if (probe >= 0) ::close(probe);
-      if (free) return static_cast<dds_domainid_t>(domain);
-    }
-    throw std::runtime_error("no free DDS domain among 150..199");
+    return dds::unused_domain(150, 50, static_cast<unsigned>(::getpid() + offset));
   }
 };
 

@@ -36,6 +36,13 @@ class DdsError : public std::runtime_error {
 /// Throws DdsError if @p result (an entity or return code) is negative; returns it otherwise.
 dds_entity_t check(dds_entity_t result, const char* call);
 
+/// A DDS domain among first .. first + count - 1 that no process on this machine is on:
+/// the unicast discovery port of its first participant (index 0: 7400 + 250 domain + 10,
+/// the DDSI default mapping) is free on the loopback. Two runs or tests on one domain
+/// would take each other's samples. @p seed (e.g. the process id) spreads the callers'
+/// first tries. Throws std::runtime_error when every one is in use.
+dds_domainid_t unused_domain(int first, int count, unsigned seed);
+
 /// The idlc descriptor of each message type.
 template <typename T>
 struct MessageTraits;
