@@ -74,6 +74,7 @@ TEST(CinemeshPlan, HumanOutputNamesTheTermsAndTheTime) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("drone 3"), std::string::npos);
   EXPECT_NE(r.out.find("occlusion"), std::string::npos);
+  EXPECT_NE(r.out.find("dolly"), std::string::npos) << "every term of the total";
   EXPECT_NE(r.out.find("planning time"), std::string::npos);
 }
 
