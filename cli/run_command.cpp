@@ -890,7 +890,7 @@ int run_distributed(const RunOptions& o) {
   };
   const std::string bench_address = mesh ? mesh->address("bench") : "127.0.0.1";
   // Domains 1..200: two runs on one domain would take each other's plans.
-  const int domain = dds::unused_domain(1, 200, static_cast<unsigned>(getpid()));
+  const int domain = static_cast<int>(dds::unused_domain(1, 200, static_cast<unsigned>(getpid())));
   const int port_base = free_port_base(n);
   // A team of its own: another run's planners, or one started by hand, on this domain never reach it.
   const std::string team = o.team.empty() ? fmt::format("run-{:08x}", std::random_device{}()) : o.team;
