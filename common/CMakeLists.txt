@@ -30,7 +30,7 @@ if(CINEMESH_WITH_NODES)
   idlc_generate(TARGET cinemesh_idl FILES idl/cinemesh_messages.idl)
   add_library(cinemesh_dds src/dds.cpp src/messages.cpp src/planner_watch.cpp src/tick_source.cpp src/topics.cpp)
   target_include_directories(cinemesh_dds PUBLIC include ${CMAKE_CURRENT_BINARY_DIR})
-  target_link_libraries(cinemesh_dds PUBLIC CycloneDDS::ddsc Eigen3::Eigen cinemesh_common PRIVATE cinemesh_idl cinemesh_warnings)
+  target_link_libraries(cinemesh_dds PUBLIC CycloneDDS::ddsc Eigen3::Eigen cinemesh_common PRIVATE cinemesh_idl cinemesh_net cinemesh_warnings)
   set(CINEMESH_DDS_CONFIG "${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml" CACHE INTERNAL "")
   # DDS Security's plugins, which Debian ships beside libddsc (secure participants dlopen
   # them); a cross build names where the target's Debian keeps them.

@@ -1,9 +1,6 @@
 #include "cinemesh/common/dds.hpp"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
+#include "cinemesh/common/net.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,14 +18,11 @@ DdsError::DdsError(const std::string& call, dds_return_t code)
 dds_domainid_t unused_domain(int first, int count, unsigned seed) {
   for (int attempt = 0; attempt < 2 * count; ++attempt) {
     const int domain = first + static_cast<int>((seed + 37U * static_cast<unsigned>(attempt)) % static_cast<unsigned>(count));
-    const int probe = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * domain + 10));
-    const bool free = probe >= 0 && ::bind(probe, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0;
-    if (probe >= 0) ::close(probe);
-    if (free) return static_cast<dds_domainid_t>(domain);
+    try {
+      net::UdpSocket::bind("127.0.0.1", static_cast<std::uint16_t>(7400 + 250 * domain + 10));
+      return static_cast<dds_domainid_t>(domain);
+    } catch (const net::NetError&) {
+    }
   }
   throw std::runtime_error("no free DDS domain among " + std::to_string(first) + ".." + std::to_string(first + count - 1) +
                            " on this machine");

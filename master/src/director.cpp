@@ -111,13 +111,17 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   // Whether to cut goes by the weights; whom to cut to prefers a new shot type too.
   const CameraView* live = nullptr;
   const CameraView* best_other = nullptr;
-  double strongest_other = 0.0;
+  double strongest_other = 0.0, best_preference = 0.0;
   for (const CameraView& v : views) {
     if (live_ && v.camera == *live_) {
       live = &v;
     } else if (v.sees_actor) {
       strongest_other = std::max(strongest_other, weighted(v));
-      if (best_other == nullptr || preference(v) > preference(*best_other)) best_other = &v;
+      const double preferred = preference(v);
+      if (best_other == nullptr || preferred > best_preference) {
+        best_other = &v;
+        best_preference = preferred;
+      }
     }
   }
   const double shot = t - shot_start_;
