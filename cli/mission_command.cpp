@@ -14,6 +14,7 @@
 #include <iostream>
 #include <random>
 #include <thread>
+#include <vector>
 
 namespace cinemesh::cli {
 namespace {
@@ -31,6 +32,7 @@ struct MissionOptions {
   double timeout = 5.0;
   bool when_go = false;
   bool json = false;
+  std::vector<double> at;  // select: the click X, Y in the drone's camera image [px]
 };
 
 nlohmann::json state_json(const msg::MissionState& s) {
@@ -76,6 +78,11 @@ int run_mission(const MissionOptions& o) {
   }
   if (kind && !names_a_drone(*kind) && o.drone >= 0) {
     throw std::invalid_argument(fmt::format("mission {} takes no drone", o.action));
+  }
+  const bool select = kind == MissionCommandKind::Select;
+  if (select != !o.at.empty()) {
+    throw std::invalid_argument(select ? "mission select needs the click: cinemesh mission select I --at X,Y"
+                                       : fmt::format("mission {} takes no --at (select does)", o.action));
   }
   if (!o.dds_config.empty()) setenv("CYCLONEDDS_URI", ("file://" + o.dds_config).c_str(), 1);
   // Only the ground station's identity may command a secure team (its permissions).
@@ -131,7 +138,8 @@ int run_mission(const MissionOptions& o) {
   }
   std::random_device entropy;
   const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(entropy);
-  writer.write(msg::to_message(msg::MissionCommand{id, *kind, o.drone, o.sender, msg::wall_seconds()}));
+  writer.write(msg::to_message(msg::MissionCommand{id, *kind, o.drone, o.sender, msg::wall_seconds(), -1,
+                                                   select ? o.at[0] : 0.0, select ? o.at[1] : 0.0}));
   const auto answer_deadline = Clock::now() + std::chrono::duration<double>(o.timeout);  // its own wait: after discovery
   for (;;) {
     take();
@@ -164,10 +172,14 @@ Runner add_mission_command(CLI::App& app) {
   auto options = std::make_shared<MissionOptions>();
   CLI::App* cmd = app.add_subcommand(
       "mission", "Send the operator's mission commands, or read the mission's status, over DDS from any machine of the mesh");
-  cmd->add_option("action", options->action, "status, takeoff, shoot, stop, hold, land-all, land, emergency")
+  cmd->add_option("action", options->action, "status, takeoff, shoot, stop, hold, land-all, land, emergency, select")
       ->required()
-      ->check(CLI::IsMember({"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency"}));
-  cmd->add_option("drone", options->drone, "The drone, for land and emergency")->check(CLI::Range(0, 15));
+      ->check(CLI::IsMember({"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency", "select"}));
+  cmd->add_option("drone", options->drone, "The drone, for land, emergency and select")->check(CLI::Range(0, 15));
+  cmd->add_option("--at", options->at, "select: the person at X,Y in the drone's camera image [px]")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(0.0, 8192.0));
   cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
@@ -185,6 +197,7 @@ Runner add_mission_command(CLI::App& app) {
               "  status                    the phase, preflight go/no-go, orders and the newest commands\n"
               "  takeoff | shoot | stop | hold | land-all\n"
               "  land I | emergency I      one drone lands where it is / stops its motors\n"
+              "  select I --at X,Y         the person at pixel X,Y of drone I's camera image is the actor\n"
               "Exit 0: done (accepted); 3: refused (the reason is printed); 1: no planner answered.");
   return [options] { return run_mission(*options); };
 }

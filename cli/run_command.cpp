@@ -213,6 +213,7 @@ std::vector<ScriptedCommand> read_commands(const std::filesystem::path& file, in
     }
     const std::optional<MissionCommandKind> kind = mission_command_named(action);
     if (!kind) fail("unknown command '" + action + "'");
+    if (*kind == MissionCommandKind::Select) fail("select is a click on a person in a camera tile: the ground station sends it");
     if (names_a_drone(*kind)) {
       if (drone.empty() || drone.find_first_not_of("0123456789") != std::string::npos || drone.size() > 2 ||
           std::stoi(drone) >= drones) {

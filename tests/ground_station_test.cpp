@@ -88,7 +88,7 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
   // The team: a clock, drone states and camera images, 50 times a second.
   std::atomic<bool> flying{true};
   std::thread publisher([&] {
-    const msg::CameraImage image{0, 0.0, {0xFF, 0xD8, 0xFF, 0xD9}};
+    const msg::CameraImage image{0, 0.0, {0xFF, 0xD8, 0xFF, 0xD9}, {{7, 100, 50, 40, 120, true}}};
     for (std::uint64_t tick = 0; flying; ++tick) {
       const double t = 0.02 * static_cast<double>(tick);
       clock.write(cinemesh_msg_SimClock{tick, t, 0.02, false, 0, 0, {}, {}, {}});
@@ -97,7 +97,7 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
         msg::CameraImage mine = image;
         mine.drone = i;
         mine.stamp = t;
-        cameras[static_cast<std::size_t>(i)]->write(msg::to_message(mine));
+        cameras[static_cast<std::size_t>(i)]->write(msg::CameraImageMessage(mine).get());
       }
       std::this_thread::sleep_for(20ms);
     }
@@ -181,17 +181,32 @@ TEST_F(GroundStation, ServesManyClientsAtOnceWhileTheTeamPublishes) {
   const auto bad_command = probe.Post("/api/mission", R"({"command": "land", "drone": 9})", "application/json");
   ASSERT_TRUE(bad_command);
   EXPECT_EQ(bad_command->status, 422) << bad_command->body;
-  int land_alls = 0;
+  // A click on a person in drone 2's tile: a select naming the track under it.
+  const auto select = probe.Post("/api/mission", R"({"command": "select", "drone": 2, "x": 120, "y": 100.5})", "application/json");
+  ASSERT_TRUE(select);
+  EXPECT_EQ(select->status, 200) << select->body;
+  const auto select_outside = probe.Post("/api/mission", R"({"command": "select", "drone": 2, "x": -4, "y": 10})", "application/json");
+  ASSERT_TRUE(select_outside);
+  EXPECT_EQ(select_outside->status, 422) << select_outside->body;
+  int land_alls = 0, selects = 0;
   const auto command_deadline = std::chrono::steady_clock::now() + 5s;
-  while (land_alls == 0 && std::chrono::steady_clock::now() < command_deadline) {
+  while ((land_alls == 0 || selects == 0) && std::chrono::steady_clock::now() < command_deadline) {
     commands.take([&](const cinemesh_msg_MissionCommand& m) {
-      EXPECT_EQ(m.command, static_cast<int>(MissionCommandKind::LandAll));
       EXPECT_STREQ(m.sender, "tester");
-      ++land_alls;
+      if (m.command == static_cast<int>(MissionCommandKind::Select)) {
+        EXPECT_EQ(m.drone, 2);
+        EXPECT_EQ(m.person, 7) << "the box under the click in drone 2's newest image";
+        EXPECT_FLOAT_EQ(m.y, 100.5F);
+        ++selects;
+      } else {
+        EXPECT_EQ(m.command, static_cast<int>(MissionCommandKind::LandAll));
+        ++land_alls;
+      }
     });
     std::this_thread::sleep_for(20ms);
   }
   EXPECT_EQ(land_alls, 1);
+  EXPECT_EQ(selects, 1);
 }
 
 // Issue 24: the console stays up under floods, and a page of another site (DNS

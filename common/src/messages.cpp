@@ -192,7 +192,7 @@ std::optional<ActorObservation> accept(const cinemesh_msg_ActorObservation& m, d
     why = "confidence " + std::to_string(m.confidence) + " is not in [0, 1]";
     return std::nullopt;
   }
-  out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height, m.confidence};
+  out.ray = ActorRay{vec(m.origin), direction.normalized(), m.angular_height, m.confidence, m.drone};
   return out;
 }
 
@@ -380,6 +380,17 @@ std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::stri
     }
     out.commands.push_back(std::move(record));
   }
+  const cinemesh_msg_ActorSelection& picked = m.selection;
+  if (picked.number > 0 && (picked.drone < 0 || picked.drone >= static_cast<long>(kMaxPlanDrones))) {
+    why = "selection.drone " + std::to_string(picked.drone) + " is not a drone id";
+    return std::nullopt;
+  }
+  if (!std::isfinite(picked.x) || !std::isfinite(picked.y) || !std::isfinite(picked.stamp)) {
+    why = "selection: the click or its stamp is not finite";
+    return std::nullopt;
+  }
+  out.selection = {picked.number, static_cast<int>(picked.drone), static_cast<int>(picked.person), picked.x, picked.y,
+                   picked.stamp};
   out.planner = m.planner;
   out.counter = m.counter;
   out.stamp = m.stamp;
@@ -394,11 +405,15 @@ std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::stri
 }
 
 std::optional<MissionCommand> accept(const cinemesh_msg_MissionCommand& m, std::string& why) {
-  MissionCommand out{m.id, {}, static_cast<int>(m.drone), {}, m.wall_stamp};
+  MissionCommand out{m.id, {}, static_cast<int>(m.drone), {}, m.wall_stamp, static_cast<int>(m.person), m.x, m.y};
   if (!command_fields(m.command, m.drone, why, out.command)) return std::nullopt;
   if (!printable(m.sender, sizeof m.sender, "sender", why, out.sender)) return std::nullopt;
   if (!std::isfinite(m.wall_stamp)) {
     why = "wall_stamp is not finite";
+    return std::nullopt;
+  }
+  if (!std::isfinite(m.x) || !std::isfinite(m.y)) {
+    why = "the click (x, y) is not finite";
     return std::nullopt;
   }
   return out;
@@ -421,6 +436,9 @@ cinemesh_msg_MissionCommand to_message(const MissionCommand& v) {
   cinemesh_msg_MissionCommand m{};
   put_command(v, m);
   m.wall_stamp = v.wall_stamp;
+  m.person = v.person;
+  m.x = static_cast<float>(v.x);
+  m.y = static_cast<float>(v.y);
   return m;
 }
 
@@ -452,6 +470,8 @@ MissionStateMessage::MissionStateMessage(const MissionState& v) {
   }
   message_.commands._buffer = records_.data();
   message_.commands._length = message_.commands._maximum = static_cast<std::uint32_t>(records_.size());
+  message_.selection = {v.selection.number, v.selection.drone, v.selection.person, static_cast<float>(v.selection.x),
+                        static_cast<float>(v.selection.y), v.selection.stamp};
   message_.wall_stamp = v.wall_stamp;
 }
 
@@ -462,7 +482,21 @@ std::optional<CameraImage> accept(const cinemesh_msg_CameraImage& m, double now,
     why = "jpeg does not start with a JPEG start-of-image marker";
     return std::nullopt;
   }
-  return CameraImage{m.drone, m.stamp, std::vector<std::uint8_t>(m.jpeg._buffer, m.jpeg._buffer + m.jpeg._length)};
+  if (m.people._length > kMaxCameraPeople) {
+    why = "more people than the IDL's bound";
+    return std::nullopt;
+  }
+  CameraImage out{m.drone, m.stamp, std::vector<std::uint8_t>(m.jpeg._buffer, m.jpeg._buffer + m.jpeg._length), {}};
+  for (std::uint32_t i = 0; i < m.people._length; ++i) {
+    const cinemesh_msg_PersonBox& b = m.people._buffer[i];
+    if (!std::isfinite(b.x) || !std::isfinite(b.y) || !(b.width > 0.0F) || !(b.height > 0.0F) || !std::isfinite(b.width) ||
+        !std::isfinite(b.height)) {
+      why = "people[" + std::to_string(i) + "]: a box is finite, its width and height positive";
+      return std::nullopt;
+    }
+    out.people.push_back({b.id, b.x, b.y, b.width, b.height, b.actor});
+  }
+  return out;
 }
 
 double wall_seconds() {
@@ -496,14 +530,20 @@ cinemesh_msg_PlannerSettings to_message(const PlannerSettings& v) {
   return m;
 }
 
-cinemesh_msg_CameraImage to_message(const CameraImage& v) {
-  cinemesh_msg_CameraImage m{};
-  m.drone = v.drone;
-  m.stamp = v.stamp;
+CameraImageMessage::CameraImageMessage(const CameraImage& v) {
+  message_.drone = v.drone;
+  message_.stamp = v.stamp;
+  const std::size_t count = std::min(v.people.size(), kMaxCameraPeople);
+  for (std::size_t i = 0; i < count; ++i) {
+    const PersonBox& b = v.people[i];
+    people_.push_back({b.id, static_cast<float>(b.x), static_cast<float>(b.y), static_cast<float>(b.width),
+                       static_cast<float>(b.height), b.actor});
+  }
+  message_.people._buffer = people_.data();
+  message_.people._length = message_.people._maximum = static_cast<std::uint32_t>(people_.size());
   // Cyclone only reads a sequence it is given to write.
-  m.jpeg._buffer = const_cast<std::uint8_t*>(v.jpeg.data());  // NOLINT(cppcoreguidelines-pro-type-const-cast)
-  m.jpeg._length = m.jpeg._maximum = static_cast<std::uint32_t>(v.jpeg.size());
-  return m;
+  message_.jpeg._buffer = const_cast<std::uint8_t*>(v.jpeg.data());  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+  message_.jpeg._length = message_.jpeg._maximum = static_cast<std::uint32_t>(v.jpeg.size());
 }
 
 cinemesh_msg_ActorObservation to_message(const ActorObservation& v) {

@@ -8,7 +8,7 @@ namespace {
 constexpr std::array<const char*, kMissionPhaseCount> kPhaseNames{"preflight", "takeoff", "climb", "shoot",
                                                                    "hold",      "return",  "land",  "done"};
 constexpr std::array<const char*, kMissionCommandCount> kCommandNames{"takeoff",  "shoot", "stop",     "hold",
-                                                                      "land-all", "land",  "emergency"};
+                                                                      "land-all", "land",  "emergency", "select"};
 constexpr std::array<const char*, 3> kOrderNames{"fly", "land", "emergency"};
 
 }  // namespace
@@ -40,7 +40,7 @@ std::optional<MissionCommandKind> mission_command_of(int number) {
 }
 
 bool names_a_drone(MissionCommandKind kind) {
-  return kind == MissionCommandKind::Land || kind == MissionCommandKind::Emergency;
+  return kind == MissionCommandKind::Land || kind == MissionCommandKind::Emergency || kind == MissionCommandKind::Select;
 }
 
 const char* to_string(DroneOrder order) { return kOrderNames[static_cast<std::size_t>(order)]; }

@@ -159,14 +159,54 @@ TEST(Messages, OperatorAndPlannerSettingsRoundTripAndBadNamesAreRejected) {
 }
 
 TEST(Messages, ACameraImageMustBeAJpeg) {
-  CameraImage image{1, kNow, {0xFF, 0xD8, 0xFF, 0xE0, 0x00}};
+  CameraImage image{1, kNow, {0xFF, 0xD8, 0xFF, 0xE0, 0x00}, {}};
   std::string why;
-  const auto back = accept(to_message(image), kNow, kLimits, why);
+  const auto back = accept(CameraImageMessage(image).get(), kNow, kLimits, why);
   ASSERT_TRUE(back) << why;
   EXPECT_EQ(back->jpeg, image.jpeg);
   image.jpeg = {'G', 'I', 'F', '8'};
-  EXPECT_FALSE(accept(to_message(image), kNow, kLimits, why));
+  EXPECT_FALSE(accept(CameraImageMessage(image).get(), kNow, kLimits, why));
   EXPECT_EQ(why, "jpeg does not start with a JPEG start-of-image marker");
+}
+
+TEST(Messages, ACameraImageCarriesThePeopleInItsFrame) {
+  CameraImage image{1, kNow, {0xFF, 0xD8, 0xFF, 0xE0, 0x00}, {{3, 10, 20, 30, 90, false}, {7, 200.5, 40, 35, 100, true}}};
+  std::string why;
+  const auto back = accept(CameraImageMessage(image).get(), kNow, kLimits, why);
+  ASSERT_TRUE(back) << why;
+  ASSERT_EQ(back->people.size(), 2U);
+  EXPECT_EQ(back->people[1].id, 7);
+  EXPECT_DOUBLE_EQ(back->people[1].x, 200.5);
+  EXPECT_TRUE(back->people[1].actor);
+  EXPECT_FALSE(back->people[0].actor);
+  image.people[0].height = 0.0;
+  EXPECT_FALSE(accept(CameraImageMessage(image).get(), kNow, kLimits, why));
+  EXPECT_NE(why.find("people[0]"), std::string::npos) << why;
+  image.people.assign(kMaxCameraPeople + 4, {1, 0, 0, 10, 20, false});
+  const auto capped = accept(CameraImageMessage(image).get(), kNow, kLimits, why);
+  ASSERT_TRUE(capped) << why;
+  EXPECT_EQ(capped->people.size(), kMaxCameraPeople) << "cut to the IDL's bound";
+}
+
+TEST(Messages, AnOperatorsPickTravelsInTheMissionState) {
+  MissionCommand select{9, MissionCommandKind::Select, 2, "ana", kNow, 5, 412.0, 230.5};
+  std::string why;
+  const auto command = accept(to_message(select), why);
+  ASSERT_TRUE(command) << why;
+  EXPECT_EQ(command->command, MissionCommandKind::Select);
+  EXPECT_EQ(command->person, 5);
+  EXPECT_DOUBLE_EQ(command->y, 230.5);
+  MissionState state;
+  state.selection = {3, 2, 5, 412.0, 230.5, 17.25};
+  const auto back = accept(MissionStateMessage(state).get(), why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->selection, state.selection);
+  state.selection.drone = -1;
+  EXPECT_FALSE(accept(MissionStateMessage(state).get(), why));
+  EXPECT_NE(why.find("selection.drone"), std::string::npos) << why;
+  select.x = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(accept(to_message(select), why));
+  EXPECT_NE(why.find("click"), std::string::npos) << why;
 }
 
 TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {

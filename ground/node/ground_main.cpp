@@ -229,9 +229,17 @@ int main(int argc, char** argv) {
       }
       const ground::MissionRequest& request = std::get<ground::MissionRequest>(result);
       const std::uint32_t id = std::uniform_int_distribution<std::uint32_t>(1, 0xFFFFFFFEU)(command_ids);
-      command_writer.write(msg::to_message(msg::MissionCommand{id, request.command, request.drone, operator_name, msg::wall_seconds()}));
-      const std::string named = names_a_drone(request.command) ? fmt::format("{} {}", to_string(request.command), request.drone)
-                                                              : std::string(to_string(request.command));
+      // A click names the person under it in the image the console showed (the drone's track id), when one is.
+      const int person =
+          request.command == MissionCommandKind::Select ? console.person_at(request.drone, request.x, request.y).value_or(-1) : -1;
+      command_writer.write(msg::to_message(
+          msg::MissionCommand{id, request.command, request.drone, operator_name, msg::wall_seconds(), person, request.x, request.y}));
+      std::string named = names_a_drone(request.command) ? fmt::format("{} {}", to_string(request.command), request.drone)
+                                                        : std::string(to_string(request.command));
+      if (request.command == MissionCommandKind::Select) {
+        named += fmt::format(" at ({:.0f}, {:.0f}){}", request.x, request.y,
+                             person >= 0 ? fmt::format(", person {}", person) : std::string(", nobody's box"));
+      }
       commands_sent[id] = named;
       log("info", fmt::format("sent mission command {} (#{}) by {}", named, id, operator_name));
       return json_response(200, {{"sent", named}, {"id", id}});

@@ -92,7 +92,24 @@ void Console::on_camera(msg::CameraImage image) {
   Camera& camera = cameras_[image.drone];
   camera.stamp = image.stamp;
   camera.jpeg = std::make_shared<const std::vector<std::uint8_t>>(std::move(image.jpeg));
+  camera.people = std::move(image.people);
   ++camera.count;
+}
+
+std::optional<int> Console::person_at(int drone, double x, double y) const {
+  const auto found = cameras_.find(drone);
+  if (found == cameras_.end()) return std::nullopt;
+  std::optional<int> best;
+  double best_distance = 0.0;
+  for (const msg::PersonBox& b : found->second.people) {
+    if (x < b.x || y < b.y || x > b.x + b.width || y > b.y + b.height) continue;
+    const double distance = std::hypot(x - (b.x + b.width / 2.0), y - (b.y + b.height / 2.0));
+    if (!best || distance < best_distance) {
+      best = b.id;
+      best_distance = distance;
+    }
+  }
+  return best;
 }
 
 void Console::log(double wall, std::string level, std::string text) {
@@ -141,7 +158,11 @@ nlohmann::json Console::state(double wall_now) const {
     }
     if (const auto t = trajectories_.find(i); t != trajectories_.end()) d["trajectory"] = points(t->second.points);
     if (const auto c = cameras_.find(i); c != cameras_.end()) {
-      d["camera"] = {{"stamp", c->second.stamp}, {"frames", c->second.count}};
+      Json people = Json::array();
+      for (const msg::PersonBox& b : c->second.people) {
+        people.push_back({{"id", b.id}, {"box", {b.x, b.y, b.width, b.height}}, {"actor", b.actor}});
+      }
+      d["camera"] = {{"stamp", c->second.stamp}, {"frames", c->second.count}, {"people", people}};
     }
     drones.push_back(d);
   }
@@ -160,6 +181,10 @@ nlohmann::json Console::state(double wall_now) const {
     out["mission"] = {{"phase", to_string(mission_->phase)}, {"since", mission_->phase_start}, {"reason", mission_->phase_reason},
                       {"decided_by", msg::planner_name(mission_->planner)}, {"go", mission_->go},
                       {"no_go", mission_->no_go}, {"orders", orders}, {"commands", commands}};
+    if (const ActorSelection& picked = mission_->selection; picked.number > 0) {
+      out["mission"]["selection"] = {{"number", picked.number}, {"drone", picked.drone}, {"person", picked.person},
+                                     {"x", picked.x}, {"y", picked.y}, {"at", picked.stamp}};
+    }
   }
   if (plan_) {
     out["plan"] = {{"planner", msg::planner_name(plan_->planner)},

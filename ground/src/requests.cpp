@@ -136,14 +136,27 @@ MissionRequestResult mission_request(const std::string& body, const RequestConte
   try {
     const Json json = parse_object(body.empty() ? std::string("{}") : body);
     for (const auto& [key, value] : json.items()) {
-      if (key != "command" && key != "drone") refuse(400, fmt::format("unknown field '{}' (known: command, drone)", key));
+      if (key != "command" && key != "drone" && key != "x" && key != "y") {
+        refuse(400, fmt::format("unknown field '{}' (known: command, drone, x, y)", key));
+      }
     }
     if (!json.contains("command") || !json["command"].is_string()) {
-      refuse(400, "command must be one of takeoff, shoot, stop, hold, land-all, land, emergency");
+      refuse(400, "command must be one of takeoff, shoot, stop, hold, land-all, land, emergency, select");
     }
     const std::optional<MissionCommandKind> kind = mission_command_named(json["command"].get<std::string>());
-    if (!kind) refuse(422, "unknown command (known: takeoff, shoot, stop, hold, land-all, land, emergency)");
+    if (!kind) refuse(422, "unknown command (known: takeoff, shoot, stop, hold, land-all, land, emergency, select)");
     MissionRequest request{*kind, -1};
+    if (*kind == MissionCommandKind::Select) {
+      for (const auto& [key, target] : {std::pair{"x", &request.x}, std::pair{"y", &request.y}}) {
+        if (!json.contains(key) || !json[key].is_number()) refuse(400, fmt::format("select: {} must be a number (the click's pixel)", key));
+        *target = json[key].get<double>();
+        if (!(*target >= 0.0 && *target <= kMaxImageSide)) {
+          refuse(422, fmt::format("select: {} {} is outside the image (0 .. {})", key, *target, kMaxImageSide));
+        }
+      }
+    } else if (json.contains("x") || json.contains("y")) {
+      refuse(400, fmt::format("{} takes no x, y (select does)", to_string(*kind)));
+    }
     if (names_a_drone(*kind)) {
       if (!json.contains("drone") || !json["drone"].is_number_integer()) refuse(400, "drone must be a drone number");
       const auto drone = json["drone"].get<std::int64_t>();

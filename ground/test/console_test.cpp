@@ -42,7 +42,7 @@ TEST(Console, StateShowsTheNewestSamples) {
   console.on_plan(plan);
   EXPECT_TRUE(console.on_cut({0, 550, 11.0, 1, 0.8, 5, 3, 0.6, false}));
   EXPECT_FALSE(console.on_cut({0, 550, 11.0, 1, 0.8, 5, 3, 0.6, false})) << "the same cut again";
-  console.on_camera({1, 12.4, {0xFF, 0xD8, 0xFF, 0xD9}});
+  console.on_camera({1, 12.4, {0xFF, 0xD8, 0xFF, 0xD9}, {{4, 100, 50, 40, 120, true}, {9, 130, 60, 40, 120, false}}});
   const nlohmann::json state = console.state(0.0);
   EXPECT_EQ(state["phase"], "shoot");
   EXPECT_DOUBLE_EQ(state["script_time"].get<double>(), 4.0);
@@ -54,6 +54,12 @@ TEST(Console, StateShowsTheNewestSamples) {
   EXPECT_EQ(state["drones"][1]["viewpoints"].size(), 2U);
   EXPECT_FALSE(state["drones"][0].contains("viewpoints"));
   EXPECT_EQ(state["drones"][1]["camera"]["frames"], 1);
+  EXPECT_EQ(state["drones"][1]["camera"]["people"][1]["id"], 9);
+  EXPECT_EQ(state["drones"][1]["camera"]["people"][0]["actor"], true);
+  EXPECT_EQ(console.person_at(1, 125.0, 100.0), 4) << "in both boxes: the nearer centre";
+  EXPECT_EQ(console.person_at(1, 165.0, 100.0), 9);
+  EXPECT_EQ(console.person_at(1, 10.0, 10.0), std::nullopt) << "nobody there";
+  EXPECT_EQ(console.person_at(0, 125.0, 100.0), std::nullopt) << "drone 0 sent no image";
   EXPECT_EQ(state["plan"]["settings_version"], 3);
   EXPECT_EQ(state["live"]["camera"], 1);
   EXPECT_DOUBLE_EQ(state["figures"]["closest_drones_m"].get<double>(), 5.0);

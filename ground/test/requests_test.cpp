@@ -144,6 +144,17 @@ TEST(MissionRequest, NamesACommandAndForOneDroneItsNumber) {
   EXPECT_EQ(status_of(R"({"command": "shoot", "drone": 1})"), 400);
   EXPECT_EQ(status_of(R"({"command": "stop", "now": true})"), 400);
   EXPECT_EQ(status_of(R"({"command": 4})"), 400);
+  // A click on a person in a camera tile.
+  const MissionRequest select = command_of(R"({"command": "select", "drone": 1, "x": 412.5, "y": 230})");
+  EXPECT_EQ(select.command, MissionCommandKind::Select);
+  EXPECT_EQ(select.drone, 1);
+  EXPECT_DOUBLE_EQ(select.x, 412.5);
+  EXPECT_DOUBLE_EQ(select.y, 230.0);
+  EXPECT_EQ(status_of(R"({"command": "select", "drone": 1, "x": 412.5})"), 400) << "no y";
+  EXPECT_EQ(status_of(R"({"command": "select", "drone": 1, "x": -1, "y": 5})"), 422);
+  EXPECT_EQ(status_of(R"({"command": "select", "drone": 1, "x": 5, "y": 1e9})"), 422);
+  EXPECT_EQ(status_of(R"({"command": "select", "x": 5, "y": 5})"), 400) << "no drone";
+  EXPECT_EQ(status_of(R"({"command": "land", "drone": 1, "x": 5, "y": 5})"), 400) << "only select takes a click";
 }
 
 TEST(SettingsJson, RoundTripsThroughASettingsRequest) {

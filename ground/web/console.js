@@ -135,13 +135,59 @@ function buildTiles() {
     const tile = document.createElement('div');
     tile.className = 'tile';
     tile.id = `tile-${i}`;
-    tile.innerHTML = `<img alt="camera ${i}"><span>camera ${i}</span>`;
+    tile.innerHTML = `<img alt="camera ${i}"><div class="people"></div><span>camera ${i}</span>`;
+    tile.title = 'click a person to film them: the drones take whom you click for the actor';
+    tile.addEventListener('click', (event) => pickPerson(i, tile, event));
     tiles.appendChild(tile);
     const option = document.createElement('option');
     option.value = String(i);
     option.textContent = `camera ${i}`;
     pin.appendChild(option);
   }
+}
+
+// Where a tile's image is drawn in it (object-fit: contain): its scale and offset [CSS px].
+function imagePlacement(tile) {
+  const img = tile.querySelector('img');
+  if (!img.naturalWidth || !img.naturalHeight) return null;
+  const scale = Math.min(tile.clientWidth / img.naturalWidth, tile.clientHeight / img.naturalHeight);
+  return {
+    scale,
+    left: (tile.clientWidth - img.naturalWidth * scale) / 2,
+    top: (tile.clientHeight - img.naturalHeight * scale) / 2,
+    width: img.naturalWidth,
+    height: img.naturalHeight,
+  };
+}
+
+// The people the drone's tracker follows in its image, the actor marked, over the tile.
+function drawPeople(tile, people) {
+  const layer = tile.querySelector('.people');
+  const place = imagePlacement(tile);
+  layer.replaceChildren();
+  if (!place) return;
+  for (const person of people) {
+    const [x, y, w, h] = person.box;
+    const box = document.createElement('div');
+    box.className = person.actor ? 'person actor' : 'person';
+    box.dataset.id = String(person.id);
+    box.style.left = `${place.left + x * place.scale}px`;
+    box.style.top = `${place.top + y * place.scale}px`;
+    box.style.width = `${w * place.scale}px`;
+    box.style.height = `${h * place.scale}px`;
+    layer.appendChild(box);
+  }
+}
+
+// A click on a tile: the person under it in that drone's image is the actor from now on.
+function pickPerson(drone, tile, event) {
+  const place = imagePlacement(tile);
+  if (!place) return;
+  const bounds = tile.getBoundingClientRect();
+  const x = (event.clientX - bounds.left - tile.clientLeft - place.left) / place.scale;
+  const y = (event.clientY - bounds.top - tile.clientTop - place.top) / place.scale;
+  if (x < 0 || y < 0 || x >= place.width || y >= place.height) return;
+  post('/api/mission', { command: 'select', drone, x: Math.round(x * 10) / 10, y: Math.round(y * 10) / 10 });
 }
 
 function updateCameras() {
@@ -157,6 +203,7 @@ function updateCameras() {
       progress.cameraUpdates += 1;
       if (d.id === live) $('live-image').src = `/api/camera/${d.id}.jpg?t=${d.camera.stamp}`;
     }
+    drawPeople(tile, d.camera ? d.camera.people || [] : []);
   }
   const pinned = state.settings ? state.settings.pinned_camera : null;
   $('live-caption').textContent = live === null ? 'no cut yet'

@@ -40,6 +40,9 @@ volatile std::sig_atomic_t g_interrupts = 0;
 /// The bench ends a run whose mission fell silent (no planner left) once every drone is
 /// down for this long [s].
 constexpr double kSilentMissionEnd = 10.0;
+/// After an operator's pick, the fused track is not judged until it is on whom was picked,
+/// or this long [s]: until then it follows whom the cameras took for her before.
+constexpr double kPickSettle = 5.0;
 
 }  // namespace
 
@@ -209,6 +212,12 @@ int main(int argc, char** argv) {
     std::uint32_t judged_counter = 0;
     Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
     std::vector<Vec3> bystanders_at_last_tick = bench.bystanders();
+    // Whom the stack should follow: 0 the actor, 1 + k bystander k (the operator's last pick).
+    std::size_t wanted_person = 0;
+    double wanted_since = -1e9;
+    bool wanted_followed = true;
+    std::uint32_t selection_seen = 0;
+    nlohmann::json selections = nlohmann::json::array();  // each pick: whom, and how soon the fused track was on them
     bool shooting_at_last_tick = false;
     std::map<std::uint32_t, msg::TimedPoints> forecast_by_counter;
     dds::WaitSet waitset(topics.participant);
@@ -464,6 +473,30 @@ int main(int argc, char** argv) {
                                       {"accepted", r.accepted},
                                       {"outcome", r.outcome}});
         }
+        // The operator picked someone in a drone's image: whom the click is on, from the truth; the
+        // stack's actor is that person from now on.
+        if (const ActorSelection& picked = state.selection; picked.number > selection_seen) {
+          selection_seen = picked.number;
+          std::vector<hil::PersonInScene> people{{bench.actor().position, scenario.actor.height}};
+          const std::vector<Vec3> others = bench.bystanders();
+          for (std::size_t b = 0; b < others.size(); ++b) people.push_back({others[b], scenario.bystanders[b].height});
+          // Nobody under the click: people.size().
+          const std::size_t whom =
+              picked.drone < n
+                  ? hil::person_clicked(config.camera, bench.camera_pose(picked.drone), people, cv::Point2d(picked.x, picked.y))
+                        .value_or(people.size())
+                  : people.size();
+          const std::string name = whom == people.size() ? "nobody" : whom == 0 ? "actor" : fmt::format("bystander {}", whom - 1);
+          spdlog::info("bench: t {:.2f} s: the operator picked {} in drone {}'s camera at ({:.0f}, {:.0f})", bench.time(), name,
+                       picked.drone, picked.x, picked.y);
+          selections.push_back({{"at_s", bench.time()}, {"drone", picked.drone}, {"x", picked.x}, {"y", picked.y},
+                                {"picked", name}, {"followed_after_s", nullptr}});
+          if (whom < people.size()) {
+            wanted_person = whom;
+            wanted_since = bench.time();
+            wanted_followed = false;
+          }
+        }
         if (mission_phase == MissionPhase::Shoot) bench.start_shoot();
         if (mission_phase != MissionPhase::Shoot && mission_phase != MissionPhase::Hold) bench.stop_shoot();
       }
@@ -492,9 +525,19 @@ int main(int argc, char** argv) {
         judged_counter = judged->first;
         if (!actor_source) actor_source = f.seen_by < 0 ? "script" : "cameras";
         const std::size_t ahead = static_cast<std::size_t>(std::lround(hil::kJudgedForecastAhead / f.dt));
-        if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size()) {
-          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], actor_at_last_tick,
-                    bystanders_at_last_tick);
+        // The person the stack should follow (whom the operator picked last), and everyone else.
+        std::vector<Vec3> everyone{actor_at_last_tick};
+        everyone.insert(everyone.end(), bystanders_at_last_tick.begin(), bystanders_at_last_tick.end());
+        const Vec3 wanted = everyone[wanted_person];
+        everyone.erase(everyone.begin() + static_cast<std::ptrdiff_t>(wanted_person));
+        if (!wanted_followed && (f.points.front() - wanted).head<2>().norm() < hil::kFollowedSomeoneElse) {
+          wanted_followed = true;
+          if (!selections.empty()) selections.back()["followed_after_s"] = bench.time() - wanted_since;
+        }
+        // Just after a pick the track is still on whom the cameras took for her before: not judged.
+        const bool settling = !wanted_followed && bench.time() - wanted_since < kPickSettle;
+        if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size() && !settling) {
+          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], wanted, everyone);
         }
       }
       actor_at_last_tick = bench.actor().position;
@@ -578,6 +621,7 @@ int main(int argc, char** argv) {
       metrics["forecast_2s_rms_m"] = figures.forecast_2s_rms_m;
       metrics["forecasts_judged"] = figures.judged;
       metrics["actor_identity_switches"] = figures.identity_switches;
+      metrics["selections"] = selections;
       // Each camera's sightings against the truth: how often the ray was on her, and she missed.
       const auto& per_camera = sighting_judge.per_camera();
       for (std::size_t i = 0; i < per_camera.size() && i < metrics["per_camera"].size(); ++i) {

@@ -15,7 +15,8 @@ void ActorPerception::observe(double t, const std::vector<cv::Mat>& frames, cons
     while (people_.size() <= i) people_.push_back(std::make_unique<PersonTracker>(detector_));
     seen_.resize(people_.size());
     people_[i]->update(frames[i], expected_person_box(camera_, poses[i], middle, actor_height_));
-    const auto sighting = actor_ray(*people_[i], camera_, poses[i]);
+    std::optional<ActorRay> sighting = actor_ray(*people_[i], camera_, poses[i]);
+    if (sighting) sighting->camera = static_cast<int>(i);
     const std::optional<TrackedPerson> she = people_[i]->target();
     seen_[i] = sighting && she ? std::optional<double>(she->score) : std::nullopt;
     if (sighting) rays.push_back(*sighting);

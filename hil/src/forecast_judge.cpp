@@ -1,5 +1,7 @@
 #include "cinemesh/hil/forecast_judge.hpp"
 
+#include "cinemesh/onboard/person_tracker.hpp"
+
 #include <cmath>
 
 namespace cinemesh::hil {
@@ -31,6 +33,22 @@ void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3&
     pending_.pop_front();
   }
   pending_.emplace_back(t + kJudgedForecastAhead, ground(ahead));
+}
+
+std::optional<std::size_t> person_clicked(const CameraModel& model, const CameraPose& pose, const std::vector<PersonInScene>& people,
+                                          const cv::Point2d& click) {
+  std::optional<std::size_t> best;
+  double best_distance = 0.0;
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    const std::optional<cv::Rect2d> box = expected_person_box(model, pose, people[i].middle, people[i].height);
+    if (!box || !box->contains(click)) continue;
+    const double distance = cv::norm((box->tl() + box->br()) * 0.5 - click);
+    if (!best || distance < best_distance) {
+      best = i;
+      best_distance = distance;
+    }
+  }
+  return best;
 }
 
 PerceptionFigures ForecastJudge::figures() const {

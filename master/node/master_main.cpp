@@ -173,6 +173,8 @@ int main(int argc, char** argv) {
     std::size_t mission_commands_written = 0;
     std::vector<DroneOrder> mission_orders_written;
     bool armed_written = false;
+    ActorSelection selection_written;     // the selection in the last mission state written
+    std::uint32_t selection_applied = 0;  // the newest selection fusion has started again from
     std::vector<msg::MissionRecord> mission_records;
     std::set<std::uint32_t> decided_commands;  // the commands' ids decided (or taken over from the master)
     std::map<std::uint32_t, msg::MissionCommand> undecided;  // taken, not yet decided (a standby's: by the master)
@@ -399,7 +401,7 @@ int main(int argc, char** argv) {
       const std::size_t phases_before = mission.phases().size();
       if (stronger) {
         mission.adopt({stronger->phase, stronger->phase_start, stronger->shoot_start, stronger->orders,
-                       msg::planner_name(stronger->planner), stronger->shoot_armed},
+                       msg::planner_name(stronger->planner), stronger->shoot_armed, stronger->selection},
                       tick->time);
         mission_records = stronger->commands;
         mission_commands_written = mission_records.size();
@@ -431,7 +433,8 @@ int main(int argc, char** argv) {
           rejected.add("mission_command", fmt::format("sent {:.1f} s ago", age));
           continue;
         }
-        const CommandRecord r = mission.command({wanted->id, wanted->command, wanted->drone, wanted->sender}, mission_in);
+        const CommandRecord r = mission.command(
+            {wanted->id, wanted->command, wanted->drone, wanted->sender, wanted->person, wanted->x, wanted->y}, mission_in);
         mission_records.push_back(record_of(r));
         const auto level = r.accepted ? spdlog::level::info : spdlog::level::warn;
         spdlog::log(level, "{}: t {:.2f} s: mission command '{}'{} #{} from '{}': {}: {}", name, tick->time,
@@ -439,13 +442,20 @@ int main(int argc, char** argv) {
                     r.command.id, r.command.sender, r.accepted ? "accepted" : "refused", r.outcome);
       }
       if (!follows) mission.update(mission_in);
+      // The operator picked the actor in one drone's image: her track starts again from its sightings.
+      if (const ActorSelection& picked = mission.selection(); picked.number != selection_applied) {
+        selection_applied = picked.number;
+        fusion.select(picked.drone, picked.stamp);
+        spdlog::info("{}: t {:.2f} s: the actor picked in drone {}'s camera at ({:.0f}, {:.0f}): her track starts again from it",
+                     name, tick->time, picked.drone, picked.x, picked.y);
+      }
       for (std::size_t k = phases_before; k < mission.phases().size(); ++k) {
         const PhaseChange& change = mission.phases()[k];
         spdlog::info("{}: t {:.2f} s: mission: {} ({}, decided by {})", name, change.time, to_string(change.phase),
                      change.reason, change.decided_by);
       }
       if (mission.phases().size() != phases_before || mission_records.size() != mission_commands_written ||
-          mission.shoot_armed() != armed_written ||
+          mission.shoot_armed() != armed_written || mission.selection() != selection_written ||
           mission.orders() != mission_orders_written || tick->time - mission_written_at >= kMissionPeriod - 1e-9) {
         const std::vector<PreflightCheck> checks = mission.preflight(mission_in);
         std::string no_go;
@@ -466,12 +476,14 @@ int main(int argc, char** argv) {
                                       MissionController::go(checks),
                                       no_go.substr(0, 255),
                                       mission_records,
+                                      mission.selection(),
                                       msg::wall_seconds()};
         mission_writer.write(msg::MissionStateMessage(state).get());
         mission_written_at = tick->time;
         mission_commands_written = mission_records.size();
         mission_orders_written = mission.orders();
         armed_written = mission.shoot_armed();
+        selection_written = mission.selection();
       }
       // The director, on every camera's newest frame as its drone scored it: from the shoot to its end.
       const bool directing = mission.phase() == MissionPhase::Shoot || mission.phase() == MissionPhase::Hold;

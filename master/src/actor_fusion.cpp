@@ -297,14 +297,57 @@ FixCovariance along_line_of_sight(const Vec3& direction, double along, double ac
 
 ActorFusion::ActorFusion(double actor_height) : actor_height_(actor_height) {}
 
-void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
-  seen_by_ = static_cast<int>(rays.size());
-  if (const std::optional<Vec3> fix = triangulate(rays)) {
-    const Eigen::Matrix3d spread = triangulation_covariance(rays, *fix, kRayAngleSigma, kTriangulatedSigma);
+void ActorFusion::select(int camera, double stamp) { pending_pick_ = Pick{camera, stamp}; }
+
+std::vector<ActorRay> ActorFusion::gated(double stamp, const std::vector<ActorRay>& rays) {
+  if (!picked_ || !tracker_.started() || tracker_.lost(stamp)) return rays;
+  const Vec3 middle = tracker_.estimate(stamp).position + Vec3(0.0, 0.0, actor_height_ / 2.0);
+  std::vector<ActorRay> kept;
+  for (const ActorRay& ray : rays) {
+    const double length = ray.direction.norm();
+    const Vec3 to_her = middle - ray.origin;
+    // A ray's distance from her middle, ahead of the camera (behind it, from the camera).
+    const double along = length > 0.0 ? to_her.dot(ray.direction) / length : 0.0;
+    const double off = along > 0.0 ? (to_her - along * ray.direction / length).norm() : to_her.norm();
+    if (off <= kSelectionGate) {
+      kept.push_back(ray);
+    } else {
+      ++counts_.gated;
+    }
+  }
+  return kept;
+}
+
+void ActorFusion::add(double stamp, const std::vector<ActorRay>& all_rays) {
+  std::vector<ActorRay> fused;
+  if (pending_pick_) {
+    const Pick pick = *pending_pick_;
+    const auto picked = std::find_if(all_rays.begin(), all_rays.end(), [&](const ActorRay& r) { return r.camera == pick.camera; });
+    if (stamp > pick.stamp + 1e-9 && picked != all_rays.end()) {
+      // Whom the operator picked, from the picking camera alone: the others still see whom they took for her.
+      counts_.outliers += tracker_.outliers();
+      tracker_ = ActorTracker();
+      fused = {*picked};
+      pending_pick_.reset();
+      picked_ = true;
+      ++counts_.selections;
+    } else if (stamp > pick.stamp + kSelectionWait) {
+      pending_pick_.reset();  // the picking camera saw nobody there: the pick changes nothing
+      fused = gated(stamp, all_rays);
+    } else {
+      seen_by_ = 0;
+      return;  // her track coasts until the picking camera's sighting comes
+    }
+  } else {
+    fused = gated(stamp, all_rays);
+  }
+  seen_by_ = static_cast<int>(fused.size());
+  if (const std::optional<Vec3> fix = triangulate(fused)) {
+    const Eigen::Matrix3d spread = triangulation_covariance(fused, *fix, kRayAngleSigma, kTriangulatedSigma);
     tracker_.update(*fix, spread.topLeftCorner<2, 2>(), stamp);
     ++counts_.triangulated;
-  } else if (rays.size() == 1) {
-    const ActorRay& ray = rays.front();
+  } else if (fused.size() == 1) {
+    const ActorRay& ray = fused.front();
     std::optional<Vec3> one = range_from_ground(ray, actor_height_);
     const bool grounded = one.has_value();
     if (!grounded) one = range_from_size(ray, actor_height_);
@@ -316,7 +359,7 @@ void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
       tracker_.update(*one, along_line_of_sight(ray.direction, along / sureness(ray), across / sureness(ray)), stamp);
       ++(grounded ? counts_.from_ground : counts_.from_size);
     }
-  } else if (rays.empty()) {
+  } else if (fused.empty()) {
     ++counts_.unseen;
   }
 }
@@ -324,12 +367,15 @@ void ActorFusion::add(double stamp, const std::vector<ActorRay>& rays) {
 std::string describe(const FusionCounts& counts) {
   return std::to_string(counts.triangulated) + " triangulated, " + std::to_string(counts.from_ground) + " from the ground, " +
          std::to_string(counts.from_size) + " from size (" + std::to_string(counts.outliers) + " outliers), " +
-         std::to_string(counts.unseen) + " frame sets without her";
+         std::to_string(counts.unseen) + " frame sets without her" +
+         (counts.selections > 0 ? ", " + std::to_string(counts.selections) + " picked by the operator (" +
+                                      std::to_string(counts.gated) + " rays of others dropped)"
+                                : std::string());
 }
 
 FusionCounts ActorFusion::counts() const {
   FusionCounts c = counts_;
-  c.outliers = tracker_.outliers();
+  c.outliers += tracker_.outliers();
   return c;
 }
 

@@ -178,6 +178,10 @@ std::string MissionController::refusal(const MissionCommand& c, const MissionInp
   const std::string now = fmt::format("the mission is in {}", to_string(phase_));
   if (names_a_drone(c.kind)) {
     if (c.drone < 0 || c.drone >= n) return fmt::format("drone {} is not in the team (drones 0..{})", c.drone, n - 1);
+    if (c.kind == MissionCommandKind::Select) {
+      if (c.x < 0.0 || c.y < 0.0) return fmt::format("select: the click ({:.0f}, {:.0f}) is outside the image", c.x, c.y);
+      return phase_ == MissionPhase::Done ? "select: " + now + " (the flight is over)" : std::string();
+    }
     const DroneOrder order = orders_[static_cast<std::size_t>(c.drone)];
     if (order == DroneOrder::Emergency) return fmt::format("drone {}'s motors are already stopped", c.drone);
     if (!airborne(phase_)) return fmt::format("drone {} is not flying: {}", c.drone, now);
@@ -233,8 +237,14 @@ CommandRecord MissionController::command(const MissionCommand& c, const MissionI
       case MissionCommandKind::LandAll: enter(MissionPhase::Land, in.time, by); break;
       case MissionCommandKind::Land: orders_[static_cast<std::size_t>(c.drone)] = DroneOrder::Land; break;
       case MissionCommandKind::Emergency: orders_[static_cast<std::size_t>(c.drone)] = DroneOrder::Emergency; break;
+      case MissionCommandKind::Select:
+        selection_ = {selection_.number + 1, c.drone, c.person, c.x, c.y, in.time};
+        break;
     }
-    record.outcome = names_a_drone(c.kind)
+    record.outcome = c.kind == MissionCommandKind::Select
+                         ? fmt::format("the actor is the person at ({:.0f}, {:.0f}) in drone {}'s camera{}", c.x, c.y, c.drone,
+                                       c.person >= 0 ? fmt::format(" (its person {})", c.person) : std::string())
+                     : names_a_drone(c.kind)
                          ? fmt::format("drone {} ordered to {}", c.drone, to_string(orders_[static_cast<std::size_t>(c.drone)]))
                      : c.kind == MissionCommandKind::Shoot && shoot_armed_
                          ? std::string("shoot armed: it starts once every drone is at its start")
@@ -248,6 +258,7 @@ void MissionController::adopt(const MissionSnapshot& s, double time) {
   if (s.orders.size() == orders_.size()) orders_ = s.orders;
   if (s.shoot_start) shoot_start_ = s.shoot_start;
   shoot_armed_ = s.shoot_armed;
+  selection_ = s.selection;
   if (s.phase == phase_ && std::abs(s.phase_start - phase_start_) < 1e-9) return;
   const bool changed = s.phase != phase_;
   phase_ = s.phase;

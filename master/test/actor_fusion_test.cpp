@@ -260,5 +260,41 @@ TEST(ActorFusion, FixesFromTwoCamerasOrOneAndStandsAtTheCallSheetBefore) {
   EXPECT_LT((fusion.forecast(0.2, 0.5, 1, call_sheet)[0].position - middle).norm(), 0.05) << "she stood still at every fix";
 }
 
+TEST(ActorFusion, AnOperatorsPickRestartsHerTrackFromThePickingCamera) {
+  ActorFusion fusion(1.8);
+  const Vec3 her(0.0, 0.0, 0.9), him(4.0, 0.0, 0.9);
+  const Vec3 camera0(-6.0, -6.0, 4.0), camera1(6.0, -6.0, 4.0);
+  const auto seen = [](const Vec3& camera, const Vec3& person, int id) {
+    ActorRay ray = ray_to(camera, person);
+    ray.camera = id;
+    return ray;
+  };
+  double t = 0.0;
+  for (; t < 2.0; t += 0.1) fusion.add(t, {seen(camera0, her, 0), seen(camera1, her, 1)});
+  const auto where = [&](double at) { return fusion.tracker().estimate(at).position; };
+  EXPECT_LT((where(t) - Vec3(0, 0, 0)).norm(), 0.1);
+  // The operator clicks him in camera 1. Its sightings of the frames before the pick change nothing;
+  // from the next frame on it sees him, camera 0 still her.
+  fusion.select(1, t);
+  fusion.add(t, {seen(camera0, her, 0), seen(camera1, her, 1)});
+  EXPECT_EQ(fusion.counts().selections, 0U) << "a frame of the pick's time is from before it";
+  for (t += 0.1; t < 4.0; t += 0.1) fusion.add(t, {seen(camera0, her, 0), seen(camera1, him, 1)});
+  EXPECT_EQ(fusion.counts().selections, 1U);
+  EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.3) << "the track follows whom was picked";
+  EXPECT_GT(fusion.counts().gated, 10U) << "camera 0's rays to her are another person's now";
+  // Once camera 0 sees him too, both fix him again.
+  const std::uint64_t triangulated = fusion.counts().triangulated;
+  for (; t < 5.0; t += 0.1) fusion.add(t, {seen(camera0, him, 0), seen(camera1, him, 1)});
+  EXPECT_GT(fusion.counts().triangulated, triangulated + 5);
+  EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.1);
+  // A pick in a camera that then sees nobody: after kSelectionWait the others go on as before.
+  fusion.select(0, t);
+  const double picked_at = t;
+  for (t += 0.1; t < picked_at + kSelectionWait + 0.5; t += 0.1) fusion.add(t, {seen(camera1, him, 1)});
+  EXPECT_EQ(fusion.counts().selections, 1U);
+  EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.3);
+  EXPECT_FALSE(fusion.tracker().lost(t)) << "camera 1's sightings fix him again once the pick is given up";
+}
+
 }  // namespace
 }  // namespace cinemesh

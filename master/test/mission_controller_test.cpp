@@ -198,9 +198,11 @@ TEST(MissionController, LandAllAndOneDronesOrders) {
 
 TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
   MissionController standby(two_drones(true), "standby-0");
-  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master", false}, 4.02);
+  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master", false, {2, 1, 4, 300.0, 200.0, 3.5}},
+                4.02);
   EXPECT_EQ(standby.phase(), MissionPhase::Shoot);
   EXPECT_EQ(standby.orders()[1], DroneOrder::Land);
+  EXPECT_EQ(standby.selection().number, 2U) << "a standby taking over knows whom the operator picked";
   EXPECT_EQ(standby.phases().back().decided_by, "master");
   EXPECT_FALSE(standby.update(at_starts(10.0)));  // the master is gone: the standby goes on
   EXPECT_TRUE(standby.update(at_starts(14.0)));
@@ -210,11 +212,31 @@ TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
 
 TEST(MissionController, AStandbyKeepsAShootTheOperatorArmed) {
   MissionController standby(two_drones(false), "standby-1");
-  standby.adopt({MissionPhase::Climb, 2.0, std::nullopt, {DroneOrder::Fly, DroneOrder::Fly}, "master", true}, 3.0);
+  standby.adopt({MissionPhase::Climb, 2.0, std::nullopt, {DroneOrder::Fly, DroneOrder::Fly}, "master", true, {}}, 3.0);
   EXPECT_TRUE(standby.shoot_armed());
   EXPECT_TRUE(standby.update(at_starts(6.0))) << "the master died armed: the standby starts the shoot";
   EXPECT_EQ(standby.phase(), MissionPhase::Shoot);
 }
 
 }  // namespace
+TEST(MissionController, TheOperatorPicksTheActorInADronesCameraInAnyPhaseButDone) {
+  MissionController mission(two_drones(false), "master");
+  const MissionCommand pick{1, MissionCommandKind::Select, 1, "op", 4, 420.0, 210.0};
+  const CommandRecord first = mission.command(pick, on_the_ground(1.0));
+  EXPECT_TRUE(first.accepted) << first.outcome;
+  EXPECT_NE(first.outcome.find("drone 1's camera"), std::string::npos) << first.outcome;
+  EXPECT_EQ(mission.selection(), (ActorSelection{1, 1, 4, 420.0, 210.0, 1.0}));
+  EXPECT_EQ(mission.phase(), MissionPhase::Preflight) << "a pick changes no phase";
+  EXPECT_EQ(mission.command({2, MissionCommandKind::Select, 1, "op", -1, 10.0, 20.0}, on_the_ground(2.0)).accepted, true);
+  EXPECT_EQ(mission.selection().number, 2U);
+  EXPECT_EQ(mission.selection().person, -1);
+  const CommandRecord outside = mission.command({3, MissionCommandKind::Select, 1, "op", -1, -5.0, 20.0}, on_the_ground(3.0));
+  EXPECT_FALSE(outside.accepted);
+  EXPECT_NE(outside.outcome.find("outside the image"), std::string::npos) << outside.outcome;
+  const CommandRecord nobody = mission.command({4, MissionCommandKind::Select, 5, "op", -1, 5.0, 20.0}, on_the_ground(3.0));
+  EXPECT_FALSE(nobody.accepted);
+  EXPECT_NE(nobody.outcome.find("not in the team"), std::string::npos) << nobody.outcome;
+  EXPECT_EQ(mission.selection().number, 2U) << "a refused pick changes nothing";
+}
+
 }  // namespace cinemesh

@@ -172,6 +172,8 @@ int main(int argc, char** argv) {
     std::map<std::uint32_t, Trajectory> plan_history, forecast_history;
     std::map<std::uint32_t, int> plan_planner;  // who planned each plan received, by counter
     std::map<std::uint32_t, msg::MissionState> mission_history;  // the strongest planner's, by counter
+    std::uint32_t selection_taken = 0;   // the newest operator's pick of the actor seen in the mission
+    std::optional<ActorSelection> operator_pick;  // one in this drone's camera, for the tracker's next frame
     // When the plans flown started coming from another planner (a failover): {t, planner}.
     std::vector<std::pair<double, int>> planner_changes;
     std::optional<int> flown_planner;
@@ -344,6 +346,10 @@ int main(int argc, char** argv) {
           const std::size_t me = static_cast<std::size_t>(drone);
           mission_phase = state.phase;
           order = me < state.orders.size() ? state.orders[me] : DroneOrder::Fly;
+          if (state.selection.number > selection_taken) {
+            selection_taken = state.selection.number;
+            if (state.selection.drone == drone) operator_pick = state.selection;  // taken at the next frame
+          }
           if (mission_planner != state.planner) {
             if (mission_planner) spdlog::warn("{}: t {:.2f} s: the mission now from {}", name, t, msg::planner_name(state.planner));
             mission_planner = state.planner;
@@ -414,6 +420,15 @@ int main(int argc, char** argv) {
         const CameraPose pose{estimate->position, estimate->yaw, deg_to_rad(gimbal.tilt), deg_to_rad(gimbal.pan)};
         const std::optional<cv::Rect2d> where_she_should_be =
             actor_forecast ? expected_person_box(model, pose, actor_forecast->position(t), scenario.actor.height) : std::nullopt;
+        if (operator_pick) {
+          // The operator clicked on someone in this camera's image: the tracker's people as of the last frame.
+          const ActorSelection& click = *operator_pick;
+          const bool found =
+              people.select(cv::Point2d(click.x, click.y), click.person >= 0 ? std::optional<int>(click.person) : std::nullopt);
+          spdlog::log(found ? spdlog::level::info : spdlog::level::warn, "{}: t {:.2f} s: the operator's pick at ({:.0f}, {:.0f}): {}",
+                      name, t, click.x, click.y, found ? fmt::format("person {}", people.target()->id) : std::string("nobody there"));
+          operator_pick.reset();
+        }
         people.update(image, where_she_should_be);
         const std::optional<ActorRay> found = actor_ray(people, model, pose);
         sighting.frame_stamp = t;
@@ -439,9 +454,14 @@ int main(int argc, char** argv) {
             rejected.add("camera", fmt::format("a preview of {} bytes, over the {} the camera topic takes", jpeg.size(),
                                                msg::kMaxCameraImageBytes));
           } else {
-            const msg::CameraImage frame{drone, t, std::move(jpeg)};
+            msg::CameraImage frame{drone, t, std::move(jpeg), {}};
+            const std::optional<TrackedPerson> her = people.target();
+            for (const TrackedPerson& p : people.people()) {
+              if (frame.people.size() == msg::kMaxCameraPeople) break;
+              frame.people.push_back({p.id, p.box.x, p.box.y, p.box.width, p.box.height, her && her->id == p.id});
+            }
             try {
-              camera_images.write(msg::to_message(frame));
+              camera_images.write(msg::CameraImageMessage(frame).get());
             } catch (const dds::DdsError& e) {  // a preview for the ground station: never worth the flight
               rejected.add("camera", e.what());
             }

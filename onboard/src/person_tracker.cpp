@@ -323,7 +323,7 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
     const Track* forecast_says = agreeing(*expected);
     if (!target_) {
       if (forecast_says) target_ = forecast_says->person.id;
-    } else if (forecast_says && forecast_says->person.id != *target_) {
+    } else if (forecast_says && forecast_says->person.id != *target_ && frame_ >= operator_hold_until_) {
       // The forecast fuses every camera: when it keeps pointing at someone else, it is right.
       if (++expected_disagreements_ >= kForecastPatience) {
         target_ = forecast_says->person.id;
@@ -398,16 +398,23 @@ std::optional<TrackedPerson> PersonTracker::target() const {
   return her->person;
 }
 
-bool PersonTracker::select(const cv::Point2d& pixel) {
+bool PersonTracker::select(const cv::Point2d& pixel, std::optional<int> person) {
   const Track* best = nullptr;
-  for (const Track& t : tracks_) {
-    if (!reported(t) || !t.person.box.contains(pixel)) continue;
-    if (!best || cv::norm(centre(t.person.box) - pixel) < cv::norm(centre(best->person.box) - pixel)) best = &t;
+  if (person) {
+    const Track* clicked = find(*person);
+    if (clicked && reported(*clicked)) best = clicked;
+  }
+  if (!best) {  // the clicked person is gone (or not known): whoever is under the click now
+    for (const Track& t : tracks_) {
+      if (!reported(t) || !t.person.box.contains(pixel)) continue;
+      if (!best || cv::norm(centre(t.person.box) - pixel) < cv::norm(centre(best->person.box) - pixel)) best = &t;
+    }
   }
   if (!best) return false;
   target_ = best->person.id;
   lost_target_.reset();
   expected_disagreements_ = 0;
+  operator_hold_until_ = frame_ + kOperatorHoldFrames;
   return true;
 }
 

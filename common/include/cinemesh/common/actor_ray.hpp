@@ -14,6 +14,7 @@ struct ActorRay {
   Vec3 direction = Vec3::UnitX(); ///< Towards the actor's middle (need not be unit length).
   double angular_height = 0.0;    ///< The actor's apparent height seen from the camera [rad].
   double confidence = 1.0;        ///< The detection's, 0..1: a partly hidden or distant actor's is lower.
+  int camera = -1;                ///< The drone whose camera saw her; -1: not said.
 };
 
 }  // namespace cinemesh

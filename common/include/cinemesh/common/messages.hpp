@@ -128,6 +128,7 @@ struct MissionState {
   bool go = false;
   std::string no_go;
   std::vector<MissionRecord> commands;  ///< The newest (at most kMaxMissionRecords).
+  ActorSelection selection;
   double wall_stamp = 0.0;
 };
 inline constexpr std::size_t kMaxMissionRecords = 8;
@@ -139,6 +140,8 @@ struct MissionCommand {
   int drone = -1;
   std::string sender;
   double wall_stamp = 0.0;
+  int person = -1;          ///< Select: the drone's track id under the click (-1: none known).
+  double x = 0.0, y = 0.0;  ///< Select: the click in the drone's camera image [px].
 };
 
 /// The planner's name as logs and the mission log print it: "master", "standby-I".
@@ -147,11 +150,22 @@ std::string planner_name(int planner);
 /// The largest CameraImage (the IDL's bound) [bytes].
 inline constexpr std::size_t kMaxCameraImageBytes = 131072;
 
-/// A drone's camera frame (JPEG) for the ground station.
+/// The most people a CameraImage carries (the IDL's bound).
+inline constexpr std::size_t kMaxCameraPeople = 16;
+
+/// A person in a camera frame, as the drone's tracker follows her (see the IDL's PersonBox).
+struct PersonBox {
+  int id = 0;  ///< The drone's track id.
+  double x = 0.0, y = 0.0, width = 0.0, height = 0.0;  ///< [px of the frame]
+  bool actor = false;  ///< The one the drone takes for the actor.
+};
+
+/// A drone's camera frame (JPEG) for the ground station, with the people in it.
 struct CameraImage {
   int drone = 0;
   double stamp = 0.0;
   std::vector<std::uint8_t> jpeg;
+  std::vector<PersonBox> people;  ///< At most kMaxCameraPeople.
 };
 
 /// A trajectory or a forecast: points every dt from the stamp.
@@ -221,7 +235,6 @@ cinemesh_msg_OperatorSettings to_message(const OperatorSettings& value);
 cinemesh_msg_PlannerSettings to_message(const PlannerSettings& value);
 cinemesh_msg_MissionCommand to_message(const MissionCommand& value);
 /// The C struct points into @p value's bytes: keep @p value alive while it is written.
-cinemesh_msg_CameraImage to_message(const CameraImage& value);
 
 class PlanMessage {
  public:
@@ -234,6 +247,18 @@ class PlanMessage {
   std::vector<std::vector<cinemesh_msg_Vector3>> points_;
   std::vector<cinemesh_msg_DroneWaypoints> drones_;
   cinemesh_msg_Plan message_{};
+};
+
+class CameraImageMessage {
+ public:
+  explicit CameraImageMessage(const CameraImage& v);
+  CameraImageMessage(const CameraImageMessage&) = delete;
+  CameraImageMessage& operator=(const CameraImageMessage&) = delete;
+  const cinemesh_msg_CameraImage& get() const { return message_; }
+
+ private:
+  std::vector<cinemesh_msg_PersonBox> people_;
+  cinemesh_msg_CameraImage message_{};
 };
 
 class MissionStateMessage {

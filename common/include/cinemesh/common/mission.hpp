@@ -5,6 +5,7 @@
 /// (master/mission_controller.hpp) decides; the onboard nodes carry it out; the
 /// bench only watches (it starts the actor's walk when the shoot starts).
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,8 +42,9 @@ enum class MissionCommandKind {
   LandAll = 4,    ///< Any phase in the air: every drone lands where it is, now.
   Land = 5,       ///< One drone (MissionCommand::drone) lands where it is; the others go on.
   Emergency = 6,  ///< One drone's motors stop at once (it falls): the last resort.
+  Select = 7,     ///< Any phase but done: the person under a click in one drone's camera image is the actor.
 };
-inline constexpr int kMissionCommandCount = 7;
+inline constexpr int kMissionCommandCount = 8;
 
 /// A command's name as `cinemesh mission` takes it ("land-all").
 const char* to_string(MissionCommandKind kind);
@@ -50,7 +52,7 @@ const char* to_string(MissionCommandKind kind);
 std::optional<MissionCommandKind> mission_command_named(std::string_view name);
 /// The command with this number, or nullopt.
 std::optional<MissionCommandKind> mission_command_of(int number);
-/// Whether the command names one drone.
+/// Whether the command names one drone (land, emergency, select).
 bool names_a_drone(MissionCommandKind kind);
 
 /// What the mission orders one drone beyond its phase (MissionState::orders).
@@ -61,6 +63,18 @@ enum class DroneOrder {
 };
 
 const char* to_string(DroneOrder order);
+
+/// The person the operator picked as the actor, by clicking on her in a drone's camera
+/// image (MissionState::selection): that drone's tracker takes her, and the master's
+/// fusion starts again from its sightings.
+struct ActorSelection {
+  std::uint32_t number = 0;  ///< Selections accepted so far; 0: none yet.
+  int drone = -1;            ///< Whose camera image was clicked.
+  int person = -1;           ///< That drone's track id under the click; -1: none known.
+  double x = 0.0, y = 0.0;   ///< The click, in that image's pixels.
+  double stamp = 0.0;        ///< The mission clock when it was accepted.
+  bool operator==(const ActorSelection&) const = default;
+};
 std::optional<DroneOrder> drone_order_of(int number);
 
 }  // namespace cinemesh

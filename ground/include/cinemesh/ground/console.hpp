@@ -64,16 +64,21 @@ class Console {
   /// The map's fixed part: bounds, obstacles (boxes and circles seen from above), launch spots.
   nlohmann::json world() const;
   /// Everything that moves, at @p wall_now (Unix s): clock, drones, plan, actor, cut,
-  /// settings, key figures, the log and each camera image's stamp.
+  /// settings, key figures, the log, and each camera image's stamp and people (their
+  /// boxes, the actor marked), and whom the operator picked last.
   nlohmann::json state(double wall_now) const;
   /// Drone @p drone's newest camera image (shared: the caller may send it after the lock).
   std::shared_ptr<const std::vector<std::uint8_t>> camera(int drone) const;
+  /// The track id of the person whose box holds (@p x, @p y) in drone @p drone's newest
+  /// camera image (the nearest centre if several do), or nullopt.
+  std::optional<int> person_at(int drone, double x, double y) const;
 
  private:
   struct Camera {
     std::shared_ptr<const std::vector<std::uint8_t>> jpeg;
     double stamp = 0.0;
     std::uint64_t count = 0;
+    std::vector<msg::PersonBox> people;  // in that image
   };
   Scenario scenario_;
   int drones_;

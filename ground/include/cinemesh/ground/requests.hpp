@@ -47,12 +47,17 @@ RequestResult pin_request(const std::string& body, const ShotSettings& current, 
 /// A mission command the operator asked for (the ground station sends it as a MissionCommand).
 struct MissionRequest {
   MissionCommandKind command = MissionCommandKind::LandAll;
-  int drone = -1;  ///< For land and emergency.
+  int drone = -1;           ///< For land, emergency and select.
+  double x = 0.0, y = 0.0;  ///< Select: the click in the drone's camera image [px].
 };
+
+/// The largest coordinate a click in a camera image may have [px].
+inline constexpr double kMaxImageSide = 8192.0;
 using MissionRequestResult = std::variant<MissionRequest, RequestError>;
 
 /// POST /api/mission: {"command": "takeoff" | "shoot" | "stop" | "hold" | "land-all" |
-/// "land" | "emergency", "drone": I (land and emergency only)}.
+/// "land" | "emergency" | "select", "drone": I (land, emergency and select only),
+/// "x": X, "y": Y (select only: the click in drone I's camera image, in its pixels)}.
 MissionRequestResult mission_request(const std::string& body, const RequestContext& context);
 
 /// POST /api/land-all: {} (an empty object): every drone lands where it is.

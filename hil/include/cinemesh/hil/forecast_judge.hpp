@@ -7,12 +7,16 @@
 /// the few forecasts made just before a turn or a stop dominate.
 
 #include "cinemesh/common/actor_ray.hpp"
+#include "cinemesh/common/camera.hpp"
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/master/actor_fusion.hpp"
 #include "cinemesh/onboard/detection_score.hpp"
 
+#include <opencv2/core/types.hpp>
+
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -51,6 +55,18 @@ class ForecastJudge {
   double position_sq_ = 0.0, forecast_sum_ = 0.0, forecast_sq_ = 0.0;
   std::uint64_t position_n_ = 0, forecast_n_ = 0, judged_ = 0, identity_switches_ = 0;
 };
+
+/// A person as the bench draws them: her body's middle and height [m].
+struct PersonInScene {
+  Vec3 middle = Vec3::Zero();
+  double height = 1.7;
+};
+
+/// Whom an operator's click at @p click [px] in the image of a camera at @p pose is on: the
+/// index into @p people of the one whose box there holds it (the nearest centre if several
+/// do), or nullopt.
+std::optional<std::size_t> person_clicked(const CameraModel& model, const CameraPose& pose, const std::vector<PersonInScene>& people,
+                                          const cv::Point2d& click);
 
 /// A sighting's ray this close to her middle [m] was on her.
 inline constexpr double kSightingOnHer = 0.6;

@@ -132,7 +132,16 @@ struct FusionCounts {
   std::uint64_t from_size = 0;     ///< Fixes from one camera's range by size (looking level).
   std::uint64_t unseen = 0;        ///< Frame sets in which no camera saw her.
   std::uint64_t outliers = 0;      ///< Fixes the tracker found to be outliers.
+  std::uint64_t gated = 0;         ///< Rays dropped for passing far from her, once the operator picked her.
+  std::uint64_t selections = 0;    ///< Tracks started again from the camera the operator picked her in.
 };
+
+/// How long fusion waits for the picking camera's sighting of whom the operator picked
+/// before it gives up on the pick and fuses every camera again [s].
+inline constexpr double kSelectionWait = 2.0;
+/// Once the operator has picked her, a ray passing farther than this from where she should
+/// be (her middle) is someone else's and is dropped, unless she is lost [m].
+inline constexpr double kSelectionGate = 1.5;
 
 /// "N triangulated, N from the ground, N from size (N outliers), N frame sets without her".
 std::string describe(const FusionCounts& counts);
@@ -148,6 +157,12 @@ class ActorFusion {
 
   /// The rays of one frame set, taken at @p stamp (none: nobody saw her).
   void add(double stamp, const std::vector<ActorRay>& rays);
+  /// The operator picked the actor in camera @p camera's image at @p stamp: her track
+  /// starts again from that camera's first sighting of a frame after @p stamp (the other
+  /// cameras still see whom they took for her), and from then on a ray that passes
+  /// farther than kSelectionGate from her is dropped (another person), unless she is lost.
+  /// With no such sighting within kSelectionWait, fusion goes on as before the pick.
+  void select(int camera, double stamp);
   bool tracking() const { return tracker_.started(); }
   /// Cameras that saw her in the newest frame set.
   int seen_by() const { return seen_by_; }
@@ -158,10 +173,19 @@ class ActorFusion {
   std::vector<ActorState> forecast(double stamp, double step, int count, const Vec3& fallback) const;
 
  private:
+  /// The rays of @p rays that pass within kSelectionGate of her middle at @p stamp.
+  std::vector<ActorRay> gated(double stamp, const std::vector<ActorRay>& rays);
+
   double actor_height_;
   ActorTracker tracker_;
   int seen_by_ = 0;
   FusionCounts counts_;
+  struct Pick {
+    int camera = -1;
+    double stamp = 0.0;
+  };
+  std::optional<Pick> pending_pick_;  // a pick whose camera's sighting has not come yet
+  bool picked_ = false;               // the operator has picked her: rays are gated
 };
 
 }  // namespace cinemesh

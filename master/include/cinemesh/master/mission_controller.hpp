@@ -8,7 +8,8 @@
 ///
 /// preflight --takeoff (go)--> takeoff --(all up)--> climb --(shoot, then all at the starts)--> shoot
 ///   <--shoot-- hold <--hold--   shoot --(script over, stop)--> return --(above home)--> land --> done
-/// land-all goes to land from any phase in the air; land I / emergency I order one drone.
+/// land-all goes to land from any phase in the air; land I / emergency I order one drone;
+/// select I picks the actor in drone I's camera image (any phase but done).
 
 #include "cinemesh/common/geometry.hpp"
 #include "cinemesh/common/mission.hpp"
@@ -60,8 +61,10 @@ struct PreflightCheck {
 struct MissionCommand {
   std::uint32_t id = 0;  ///< The sender's number for it, echoed in the command log.
   MissionCommandKind kind = MissionCommandKind::LandAll;
-  int drone = -1;        ///< For land and emergency.
+  int drone = -1;        ///< For land, emergency and select.
   std::string sender;    ///< Who sent it (the operator's name, or the identity).
+  int person = -1;          ///< Select: the drone's track id under the click (-1: none known).
+  double x = 0.0, y = 0.0;  ///< Select: the click in the drone's camera image [px].
 };
 
 /// A command and what the mission did with it.
@@ -88,6 +91,7 @@ struct MissionSnapshot {
   std::vector<DroneOrder> orders;
   std::string decided_by;
   bool shoot_armed = false;
+  ActorSelection selection;
 };
 
 class MissionController {
@@ -116,6 +120,8 @@ class MissionController {
   const std::vector<DroneOrder>& orders() const { return orders_; }
   /// The operator said shoot during the take-off or climb: it starts once every drone is at its start.
   bool shoot_armed() const { return shoot_armed_; }
+  /// Whom the operator picked last (number 0: nobody yet; the scenario names her).
+  const ActorSelection& selection() const { return selection_; }
   /// Drone @p i's take-off spot, once recorded (its first landed, fixed report).
   const std::optional<Vec3>& home(int i) const { return homes_[static_cast<std::size_t>(i)]; }
   const std::vector<PhaseChange>& phases() const { return phases_; }
@@ -146,6 +152,7 @@ class MissionController {
   bool started_ = false;      ///< update() has run once.
   std::optional<double> go_since_;  ///< Automatic: when the preflight's go began (and has held since).
   bool shoot_armed_ = false;  ///< The operator said shoot during the climb: it starts once every drone is at its start.
+  ActorSelection selection_;
 };
 
 }  // namespace cinemesh

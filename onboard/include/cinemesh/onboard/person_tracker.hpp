@@ -93,9 +93,11 @@ class PersonTracker {
   std::vector<TrackedPerson> people() const;
   /// The actor in the newest frame, when she is one of people().
   std::optional<TrackedPerson> target() const;
-  /// The operator picks the actor: the person whose box holds @p pixel (the nearest centre
-  /// if several do). False when nobody is there.
-  bool select(const cv::Point2d& pixel);
+  /// The operator picks the actor: person @p person while the tracker still follows them,
+  /// else the person whose box in the newest frame holds @p pixel (the nearest centre if
+  /// several do). For kOperatorHoldFrames after it, the forecast does not re-choose her
+  /// (it still shows whom the cameras took for her before). False when nobody is there.
+  bool select(const cv::Point2d& pixel, std::optional<int> person = std::nullopt);
   /// The actor is the person in @p box of the newest frame @p bgr: the track overlapping it, or
   /// a new one started there (a scenario or a label naming her).
   void select(const cv::Mat& bgr, const cv::Rect2d& box);
@@ -141,6 +143,7 @@ class PersonTracker {
   std::optional<Track> lost_target_;
   std::uint64_t target_seen_frame_ = 0;  // the frame she was last found in
   int expected_disagreements_ = 0;  // frames running the forecast has pointed elsewhere than the actor
+  std::uint64_t operator_hold_until_ = 0;  // the forecast re-chooses her only from this frame on (an operator's pick)
   std::optional<FullSearch> full_search_;
   std::uint64_t frame_ = 0;
   std::uint64_t last_full_start_ = 0;
@@ -151,6 +154,10 @@ class PersonTracker {
 /// Where a person of @p height whose middle is at @p middle appears in the camera (a box
 /// 0.4 of her height wide), or nullopt when she is behind it or her box is out of the image.
 std::optional<cv::Rect2d> expected_person_box(const CameraModel& model, const CameraPose& pose, const Vec3& middle, double height);
+
+/// Frames after an operator's pick during which the forecast does not re-choose the
+/// actor: the fused track needs a few frames to follow the pick.
+inline constexpr int kOperatorHoldFrames = 40;
 
 /// Sightings below this confidence are not sent.
 inline constexpr double kMinSightingConfidence = 0.2;
