@@ -157,12 +157,17 @@ if(CINEMESH_NODE)
   add_test(NAME ground.replay
            COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/ground/replay.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
                    --out ${CMAKE_BINARY_DIR}/ground-replay)
+  add_test(NAME ground.selection
+           COMMAND ${CINEMESH_NODE} ${PROJECT_SOURCE_DIR}/tests/ground/selection.test.mjs --cinemesh $<TARGET_FILE:cinemesh>
+                   --out ${CMAKE_BINARY_DIR}/ground-selection)
 else()
   add_test(NAME ground.browser COMMAND sh -c "echo 'ground.browser needs Node.js: bash scripts/install-deps' >&2; exit 1")
   add_test(NAME ground.replay COMMAND sh -c "echo 'ground.replay needs Node.js: bash scripts/install-deps' >&2; exit 1")
+  add_test(NAME ground.selection COMMAND sh -c "echo 'ground.selection needs Node.js: bash scripts/install-deps' >&2; exit 1")
 endif()
 set_tests_properties(ground.browser PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 18)
 set_tests_properties(ground.replay PROPERTIES LABELS browser TIMEOUT 180 RESOURCE_GROUPS "flights:1" COST 12)
+set_tests_properties(ground.selection PROPERTIES LABELS browser TIMEOUT 240 RESOURCE_GROUPS "flights:1" COST 20)
 
 # A recorded flight read by npm's @mcap/core and Foxglove's OMG IDL reader (tests/recorder/node_modules,
 # installed by scripts/install-deps with npm ci): schemas, counts against what the nodes sent, CDR.

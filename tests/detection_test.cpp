@@ -142,6 +142,36 @@ TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
   EXPECT_LT(iou(her->box, *his_box), 0.2);
 }
 
+TEST(PersonTracker, TheOperatorsClickPicksWhomToFilmAndTheForecastWaitsForIt) {
+  const CameraRenderer renderer(CameraModel{}, {});
+  DynamicScene scene;
+  hil::PersonPose bystander = scene.actor;
+  bystander.feet = Vec3(0, 1.5, 0);
+  bystander.look = 1;
+  scene.bystanders = {bystander};
+  const CameraPose pose = looking_at(middle_of(scene.actor), 9.0, 0.0, 3.0);
+  const Shot shot = render(renderer, pose, scene);
+  const auto her_box = expected_person_box(CameraModel{}, pose, middle_of(scene.actor), scene.actor.height);
+  PersonTracker people(DetectorSpec{});
+  for (int k = 0; k < 10; ++k) people.update(shot.image, her_box);  // the first full-frame search merged: both followed
+  const auto his_box = hil::person_box(renderer.model(), CameraFrame(pose), bystander);
+  ASSERT_TRUE(his_box && people.target());
+  const int her_id = people.target()->id;
+  const cv::Point2d on_him = (his_box->tl() + his_box->br()) * 0.5;
+  EXPECT_FALSE(people.select(cv::Point2d(2, 2))) << "nobody in the corner";
+  EXPECT_EQ(people.target()->id, her_id) << "a click on nobody changes nothing";
+  ASSERT_TRUE(people.select(on_him));
+  EXPECT_GT(iou(people.target()->box, *his_box), 0.5) << "the click's person";
+  const int his_id = people.target()->id;
+  // The forecast still points at her (the fused track has yet to follow the pick): it waits.
+  for (int k = 0; k < kOperatorHoldFrames - 1; ++k) people.update(shot.image, her_box);
+  EXPECT_EQ(people.target()->id, his_id) << "the forecast does not undo a pick at once";
+  // A click whose person the tracker still follows names that person, wherever the click is now.
+  ASSERT_TRUE(people.select(cv::Point2d(2, 2), her_id));
+  EXPECT_EQ(people.target()->id, her_id);
+  EXPECT_FALSE(people.select(cv::Point2d(2, 2), 9999)) << "a person no longer followed, and nobody under the click";
+}
+
 /// Frames in which @p people's actor is reported on her (its centre inside her true box),
 /// the camera rising from a side view to straight above her, then holding there.
 struct RisingView {

@@ -300,6 +300,18 @@ ActorFusion::ActorFusion(double actor_height) : actor_height_(actor_height) {}
 void ActorFusion::select(int camera, double stamp) { pending_pick_ = Pick{camera, stamp}; }
 
 std::vector<ActorRay> ActorFusion::gated(double stamp, const std::vector<ActorRay>& rays) {
+  if (settling_ && stamp > settling_->stamp) settling_.reset();
+  if (settling_) {
+    std::vector<ActorRay> picking;
+    for (const ActorRay& ray : rays) {
+      if (ray.camera == settling_->camera) {
+        picking.push_back(ray);
+      } else {
+        ++counts_.gated;
+      }
+    }
+    return picking;
+  }
   if (!picked_ || !tracker_.started() || tracker_.lost(stamp)) return rays;
   const Vec3 middle = tracker_.estimate(stamp).position + Vec3(0.0, 0.0, actor_height_ / 2.0);
   std::vector<ActorRay> kept;
@@ -329,6 +341,7 @@ void ActorFusion::add(double stamp, const std::vector<ActorRay>& all_rays) {
       tracker_ = ActorTracker();
       fused = {*picked};
       pending_pick_.reset();
+      settling_ = Pick{pick.camera, stamp + kSelectionSettle};
       picked_ = true;
       ++counts_.selections;
     } else if (stamp > pick.stamp + kSelectionWait) {

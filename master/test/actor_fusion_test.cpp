@@ -276,16 +276,24 @@ TEST(ActorFusion, AnOperatorsPickRestartsHerTrackFromThePickingCamera) {
   // The operator clicks him in camera 1. Its sightings of the frames before the pick change nothing;
   // from the next frame on it sees him, camera 0 still her.
   fusion.select(1, t);
+  const double first_pick = t;
   fusion.add(t, {seen(camera0, her, 0), seen(camera1, her, 1)});
   EXPECT_EQ(fusion.counts().selections, 0U) << "a frame of the pick's time is from before it";
   for (t += 0.1; t < 4.0; t += 0.1) fusion.add(t, {seen(camera0, her, 0), seen(camera1, him, 1)});
   EXPECT_EQ(fusion.counts().selections, 1U);
   EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.3) << "the track follows whom was picked";
   EXPECT_GT(fusion.counts().gated, 10U) << "camera 0's rays to her are another person's now";
-  // Once camera 0 sees him too, both fix him again.
+  // Camera 0 comes to see him too: for kSelectionSettle the picking camera alone fixes him, then both.
   const std::uint64_t triangulated = fusion.counts().triangulated;
-  for (; t < 5.0; t += 0.1) fusion.add(t, {seen(camera0, him, 0), seen(camera1, him, 1)});
+  for (; t < first_pick + kSelectionSettle - 0.2; t += 0.1) fusion.add(t, {seen(camera0, him, 0), seen(camera1, him, 1)});
+  EXPECT_EQ(fusion.counts().triangulated, triangulated) << "the picking camera alone while the pick settles";
+  for (; t < first_pick + kSelectionSettle + 1.0; t += 0.1) fusion.add(t, {seen(camera0, him, 0), seen(camera1, him, 1)});
   EXPECT_GT(fusion.counts().triangulated, triangulated + 5);
+  // Camera 0 back on her: its rays pass far from him and are dropped.
+  const std::uint64_t gated = fusion.counts().gated;
+  for (const double until = t + 1.0; t < until; t += 0.1) fusion.add(t, {seen(camera0, her, 0), seen(camera1, him, 1)});
+  EXPECT_GE(fusion.counts().gated, gated + 9);
+  EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.3);
   EXPECT_LT((where(t) - Vec3(4, 0, 0)).norm(), 0.1);
   // A pick in a camera that then sees nobody: after kSelectionWait the others go on as before.
   fusion.select(0, t);

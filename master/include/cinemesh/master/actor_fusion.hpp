@@ -139,9 +139,12 @@ struct FusionCounts {
 /// How long fusion waits for the picking camera's sighting of whom the operator picked
 /// before it gives up on the pick and fuses every camera again [s].
 inline constexpr double kSelectionWait = 2.0;
+/// After a pick, her track is fixed from the picking camera alone this long [s]: the other
+/// cameras need a moment to take whom the forecast now points at for her.
+inline constexpr double kSelectionSettle = 3.0;
 /// Once the operator has picked her, a ray passing farther than this from where she should
 /// be (her middle) is someone else's and is dropped, unless she is lost [m].
-inline constexpr double kSelectionGate = 1.5;
+inline constexpr double kSelectionGate = 1.0;
 
 /// "N triangulated, N from the ground, N from size (N outliers), N frame sets without her".
 std::string describe(const FusionCounts& counts);
@@ -158,10 +161,11 @@ class ActorFusion {
   /// The rays of one frame set, taken at @p stamp (none: nobody saw her).
   void add(double stamp, const std::vector<ActorRay>& rays);
   /// The operator picked the actor in camera @p camera's image at @p stamp: her track
-  /// starts again from that camera's first sighting of a frame after @p stamp (the other
-  /// cameras still see whom they took for her), and from then on a ray that passes
-  /// farther than kSelectionGate from her is dropped (another person), unless she is lost.
-  /// With no such sighting within kSelectionWait, fusion goes on as before the pick.
+  /// starts again from that camera's first sighting of a frame after @p stamp and is fixed
+  /// from that camera alone for kSelectionSettle (the other cameras still see whom they
+  /// took for her); from then on a ray that passes farther than kSelectionGate from her is
+  /// dropped (another person), unless she is lost. With no such sighting within
+  /// kSelectionWait, fusion goes on as before the pick.
   void select(int camera, double stamp);
   bool tracking() const { return tracker_.started(); }
   /// Cameras that saw her in the newest frame set.
@@ -173,7 +177,8 @@ class ActorFusion {
   std::vector<ActorState> forecast(double stamp, double step, int count, const Vec3& fallback) const;
 
  private:
-  /// The rays of @p rays that pass within kSelectionGate of her middle at @p stamp.
+  /// The rays of @p rays fusion takes at @p stamp: while a pick settles, the picking
+  /// camera's only; after a pick, those passing within kSelectionGate of her middle.
   std::vector<ActorRay> gated(double stamp, const std::vector<ActorRay>& rays);
 
   double actor_height_;
@@ -185,6 +190,7 @@ class ActorFusion {
     double stamp = 0.0;
   };
   std::optional<Pick> pending_pick_;  // a pick whose camera's sighting has not come yet
+  std::optional<Pick> settling_;      // the pick her track started again from: its camera alone until stamp
   bool picked_ = false;               // the operator has picked her: rays are gated
 };
 
