@@ -313,7 +313,10 @@ std::vector<ActorRay> ActorFusion::gated(double stamp, const std::vector<ActorRa
     return picking;
   }
   if (!picked_ || !tracker_.started() || tracker_.lost(stamp)) return rays;
-  const Vec3 middle = tracker_.estimate(stamp).position + Vec3(0.0, 0.0, actor_height_ / 2.0);
+  const ActorEstimate her = tracker_.estimate(stamp);
+  const Vec3 middle = her.position + Vec3(0.0, 0.0, actor_height_ / 2.0);
+  // Wider the less sure the estimate: a turn or a sprint the filter has yet to follow is not someone else.
+  const double gate = kSelectionGate + 3.0 * her.position_sigma;
   std::vector<ActorRay> kept;
   for (const ActorRay& ray : rays) {
     const double length = ray.direction.norm();
@@ -321,7 +324,7 @@ std::vector<ActorRay> ActorFusion::gated(double stamp, const std::vector<ActorRa
     // A ray's distance from her middle, ahead of the camera (behind it, from the camera).
     const double along = length > 0.0 ? to_her.dot(ray.direction) / length : 0.0;
     const double off = along > 0.0 ? (to_her - along * ray.direction / length).norm() : to_her.norm();
-    if (off <= kSelectionGate) {
+    if (off <= gate) {
       kept.push_back(ray);
     } else {
       ++counts_.gated;
@@ -381,9 +384,8 @@ std::string describe(const FusionCounts& counts) {
   return std::to_string(counts.triangulated) + " triangulated, " + std::to_string(counts.from_ground) + " from the ground, " +
          std::to_string(counts.from_size) + " from size (" + std::to_string(counts.outliers) + " outliers), " +
          std::to_string(counts.unseen) + " frame sets without her" +
-         (counts.selections > 0 ? ", " + std::to_string(counts.selections) + " picked by the operator (" +
-                                      std::to_string(counts.gated) + " rays of others dropped)"
-                                : std::string());
+         (counts.selections > 0 ? ", " + std::to_string(counts.selections) + " picked by the operator" : std::string()) +
+         (counts.gated > 0 ? ", " + std::to_string(counts.gated) + " rays far from her dropped" : std::string());
 }
 
 FusionCounts ActorFusion::counts() const {

@@ -18,9 +18,14 @@ constexpr double kAppearanceWeight = 1.0;  // of appearance against overlap when
 constexpr double kSameBody = 0.5;        // a detection looking less like a track than this is someone else
 constexpr double kDuplicateIou = 0.6;    // two tracks this much on top of each other are one person
 constexpr double kSameLook = 0.7;        // appearance similarity for a new track to be the lost actor
-constexpr int kReidentifyFrames = 50;    // frames after her loss a track like her, where she would be, is she
+constexpr int kReidentifyFrames = 100;   // frames after her loss a track like her, where she would be, is she
 constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
 constexpr double kColourHold = 0.35;     // mean weight of her colours in the window for her to be there
+constexpr double kCoastWidening = 0.1;   // per frame missed: of the local search's reach, its tallest height and the match's reach
+
+/// How much further than a frame's motion, and at how much more of a scale change, @p p may
+/// be found: each frame she is missed (hidden, or her box shrunk by an occluder) adds to it.
+double uncertainty(const TrackedPerson& p) { return 1.0 + kCoastWidening * p.misses; }
 
 cv::Point2d centre(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
 
@@ -86,8 +91,9 @@ PersonTracker::~PersonTracker() {
   if (full_search_ && full_search_->result.valid()) full_search_->result.wait();
 }
 
-std::vector<PersonBox> PersonTracker::search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin) {
-  const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range, 1.1};
+std::vector<PersonBox> PersonTracker::search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen) {
+  // Widened upwards only: an occluder shrinks her box, and a shorter find then is a part of her.
+  const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range * widen, 1.1};
   std::vector<PersonBox> kept = detector_->detect(bgr, grown(box, margin), heights);
   std::erase_if(kept, [&](const PersonBox& b) { return b.score < config_.keep_score; });
   ++statistics_.local_searches;
@@ -163,17 +169,17 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   std::vector<cv::Rect2d> predicted;
   predicted.reserve(tracks_.size());
   std::vector<PersonBox> found;
-  const auto search = [&](const cv::Rect2d& box) {
-    const std::vector<PersonBox> near = search_around(bgr, box, config_.search_margin * box.height);
+  const auto search = [&](const cv::Rect2d& box, double widen) {
+    const std::vector<PersonBox> near = search_around(bgr, box, config_.search_margin * box.height * widen, widen);
     found.insert(found.end(), near.begin(), near.end());
   };
   for (const Track& track : tracks_) {
     predicted.push_back(moved(track.person.box, track.person.velocity));
-    search(predicted.back());
+    search(predicted.back(), uncertainty(track.person));
   }
   const bool expected_searched =
       expected && std::any_of(predicted.begin(), predicted.end(), [&](const cv::Rect2d& p) { return iou(p, *expected) > 0.3; });
-  if (expected && !expected_searched) search(*expected);
+  if (expected && !expected_searched) search(*expected, 1.0);
   found = suppress_overlaps(std::move(found), 0.3);
 
   // Greedy assignment, best pair first: overlap with where she should be, and her look.
@@ -185,8 +191,11 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
     for (std::size_t d = 0; d < found.size(); ++d) {
       const double overlap = iou(predicted[t], found[d].box);
       const double look = similarity(tracks_[t].appearance, looks[d]);
+      // Unseen for a while, she may have gone further than her prediction: near enough for the frames missed.
+      const bool near = overlap >= kMatchIou || cv::norm(centre(found[d].box) - centre(predicted[t])) <=
+                                                   (uncertainty(tracks_[t].person) - 1.0) * predicted[t].height;
       // Walking past someone: the one standing there overlaps where she should be, but does not look like her.
-      if (overlap < kMatchIou || look < kSameBody) continue;
+      if (!near || look < kSameBody) continue;
       pairs.emplace_back(overlap + kAppearanceWeight * look, t, d);
     }
   }
@@ -197,9 +206,12 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
     track_taken[t] = found_taken[d] = true;
     TrackedPerson& p = tracks_[t].person;
     const cv::Rect2d& seen = found[d].box;
-    // Smoothed a little: a detector's box jitters by a stride of its window.
-    const cv::Rect2d box(0.7 * seen.x + 0.3 * predicted[t].x, 0.7 * seen.y + 0.3 * predicted[t].y,
-                         0.7 * seen.width + 0.3 * predicted[t].width, 0.7 * seen.height + 0.3 * predicted[t].height);
+    // Smoothed a little: a detector's box jitters by a stride of its window. Not after
+    // misses: the prediction has drifted from her since.
+    const double trust = p.misses == 0 ? 0.7 : 1.0;
+    const cv::Rect2d box(trust * seen.x + (1.0 - trust) * predicted[t].x, trust * seen.y + (1.0 - trust) * predicted[t].y,
+                         trust * seen.width + (1.0 - trust) * predicted[t].width,
+                         trust * seen.height + (1.0 - trust) * predicted[t].height);
     const cv::Point2d step = centre(box) - centre(p.box);
     p.velocity = p.misses == 0 ? 0.7 * p.velocity + 0.3 * step : step * (1.0 / (p.misses + 1));
     p.box = box;
@@ -260,13 +272,14 @@ void PersonTracker::merge_full_search(const cv::Mat& bgr) {
     const double reach = config_.search_margin * b.box.height * (1.0 + config_.reacquire_delay / 2.0);
     const cv::Mat look = appearance_of(full_search_->image, b.box);
     std::optional<PersonBox> now;
-    for (const PersonBox& candidate : search_around(bgr, b.box, reach)) {
+    for (const PersonBox& candidate : search_around(bgr, b.box, reach, 1.0)) {
       if (similarity(look, appearance_of(bgr, candidate.box)) < kSameBody) continue;
       if (!now || cv::norm(centre(candidate.box) - centre(b.box)) < cv::norm(centre(now->box) - centre(b.box))) now = candidate;
     }
     if (now && !std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) { return iou(t.person.box, now->box) > 0.3; })) {
       Track& track = start_track(bgr, PersonBox{now->box, b.score});
       track.person.velocity = (centre(now->box) - centre(b.box)) * (1.0 / config_.reacquire_delay);
+      track.person.hits = 2;  // seen twice: in the frame searched and again in this one
     }
   }
   full_search_.reset();
@@ -296,7 +309,7 @@ void PersonTracker::start_full_search(const cv::Mat& bgr, const std::optional<cv
   any_full_search_ = true;
 }
 
-void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
+void PersonTracker::choose_target(const cv::Size& image, const std::optional<cv::Rect2d>& expected) {
   // Her track gone: remember how she looked and where she went.
   if (target_ && !find(*target_)) target_.reset();
   if (target_) {
@@ -337,8 +350,11 @@ void PersonTracker::choose_target(const std::optional<cv::Rect2d>& expected) {
     // Someone new who looks like her, near where she would be by now: her again.
     const double since = static_cast<double>(frame_ - target_seen_frame_);
     const TrackedPerson& last = lost_target_->person;
-    const cv::Rect2d reach = since > kReidentifyFrames ? cv::Rect2d()
-                                                       : cv::Rect2d(grown(moved(last.box, last.velocity * since), 1.0 * last.box.height));
+    // Walked out of the image, she comes back in where she left it: her walk stops at its edge.
+    const cv::Rect2d frame(0, 0, image.width, image.height);
+    cv::Rect2d there = last.box;
+    for (int step = 0; step < since && frame.contains(centre(there)); ++step) there = moved(there, last.velocity);
+    const cv::Rect2d reach = since > kReidentifyFrames ? cv::Rect2d() : cv::Rect2d(grown(there, 1.0 * last.box.height));
     const Track* best = nullptr;
     double best_look = kSameLook;
     for (const Track& t : tracks_) {
@@ -379,7 +395,7 @@ void PersonTracker::update(const cv::Mat& bgr, const std::optional<cv::Rect2d>& 
     const bool off_image = (t.person.box & cv::Rect2d(0, 0, bgr.cols, bgr.rows)).area() < 0.3 * t.person.box.area();
     return gone || off_image;
   });
-  choose_target(expected);
+  choose_target(bgr.size(), expected);
   start_full_search(bgr, expected);
 }
 

@@ -142,8 +142,10 @@ inline constexpr double kSelectionWait = 2.0;
 /// After a pick, her track is fixed from the picking camera alone this long [s]: the other
 /// cameras need a moment to take whom the forecast now points at for her.
 inline constexpr double kSelectionSettle = 3.0;
-/// Once the operator has picked her, a ray passing farther than this from where she should
-/// be (her middle) is someone else's and is dropped, unless she is lost [m].
+/// Once the operator has picked her, a ray passing farther than this plus three times her
+/// estimate's standard deviation from where she should be (her middle) is someone else's
+/// and is dropped, unless she is lost [m]. (Not before a pick: in soccer on the cameras,
+/// gating every flight lost her.)
 inline constexpr double kSelectionGate = 1.0;
 
 /// "N triangulated, N from the ground, N from size (N outliers), N frame sets without her".

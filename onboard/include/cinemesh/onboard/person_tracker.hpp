@@ -118,16 +118,17 @@ class PersonTracker {
   cv::Mat appearance_of(const cv::Mat& bgr, const cv::Rect2d& box) const;
   double similarity(const cv::Mat& a, const cv::Mat& b) const;
   Track& start_track(const cv::Mat& bgr, const PersonBox& found);
-  /// The people detected in @p box grown by @p margin [px], at heights within
-  /// scale_range of its own, strong enough to keep a track (one local search).
-  std::vector<PersonBox> search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin);
+  /// The people detected in @p box grown by @p margin [px], at heights from its own over
+  /// scale_range up to its own times scale_range and @p widen, strong enough to keep a track
+  /// (one local search).
+  std::vector<PersonBox> search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen);
   void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   /// Where @p track's colours, against those around it, now are near @p predicted (mean
   /// shift on their back-projection); nullopt when nothing there looks like her.
   std::optional<cv::Rect2d> follow_by_colour(const cv::Mat& bgr, const Track& track, const cv::Rect2d& predicted) const;
   void merge_full_search(const cv::Mat& bgr);
   void start_full_search(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
-  void choose_target(const std::optional<cv::Rect2d>& expected);
+  void choose_target(const cv::Size& image, const std::optional<cv::Rect2d>& expected);
   Track* find(int id);
   const Track* find(int id) const;
   bool reported(const Track& track) const;
