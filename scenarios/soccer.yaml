@@ -28,8 +28,8 @@ drones:
   start: [[-6, -4, 3], [-6, 4, 3], [0, -7, 4]]
 planner:
   # Her dashes cannot be foreseen: each step's visibility image is widened by the angle
-  # her forecast's spread makes, up to 5 degrees (docs/performance.md, "Her forecast's
+  # her forecast's spread makes, up to 4 degrees (docs/performance.md, "Her forecast's
   # spread in the visibility term"). On her script the spread is 0 and this changes nothing.
-  spread_margin_max_deg: 5
+  spread_margin_max_deg: 4
   priors:
     - {type: no_overhead, max_phi_deg: 30}
