@@ -125,14 +125,21 @@ TEST(PersonTracker, IsSilentWhenSheIsOutOfView) {
   EXPECT_FALSE(expected_person_box(CameraModel{}, away, middle_of(scene.actor), scene.actor.height).has_value());
 }
 
-TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
-  // A bystander 1.5 m beside her, the same size: the forecast says which one is she.
-  const CameraRenderer renderer(CameraModel{}, {});
+/// Her and a bystander 1.5 m beside her, the same size, in another look.
+DynamicScene her_and_a_bystander_beside_her() {
   DynamicScene scene;
   hil::PersonPose bystander = scene.actor;
   bystander.feet = Vec3(0, 1.5, 0);
   bystander.look = 1;
   scene.bystanders = {bystander};
+  return scene;
+}
+
+TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
+  // The forecast says which one is she.
+  const CameraRenderer renderer(CameraModel{}, {});
+  const DynamicScene scene = her_and_a_bystander_beside_her();
+  const hil::PersonPose& bystander = scene.bystanders.front();
   const CameraPose pose = looking_at(middle_of(scene.actor), 9.0, 0.0, 3.0);
   const Shot shot = render(renderer, pose, scene);
   const auto her = track(shot.image, pose, scene);
@@ -144,11 +151,8 @@ TEST(PersonTracker, TakesHerNotTheBystanderBesideHer) {
 
 TEST(PersonTracker, TheOperatorsClickPicksWhomToFilmAndTheForecastWaitsForIt) {
   const CameraRenderer renderer(CameraModel{}, {});
-  DynamicScene scene;
-  hil::PersonPose bystander = scene.actor;
-  bystander.feet = Vec3(0, 1.5, 0);
-  bystander.look = 1;
-  scene.bystanders = {bystander};
+  const DynamicScene scene = her_and_a_bystander_beside_her();
+  const hil::PersonPose& bystander = scene.bystanders.front();
   const CameraPose pose = looking_at(middle_of(scene.actor), 9.0, 0.0, 3.0);
   const Shot shot = render(renderer, pose, scene);
   const auto her_box = expected_person_box(CameraModel{}, pose, middle_of(scene.actor), scene.actor.height);

@@ -6,35 +6,23 @@
 // lands every drone. Screenshots go into the run's output folder.
 //
 //   node console.test.mjs --cinemesh build/dev/bin/cinemesh --out build/dev/ground-browser
-import { spawn } from 'node:child_process';
-import { readFileSync, rmSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import assert from 'node:assert/strict';
-import { argument, launchChromium, step, waitFor } from './browser.mjs';
+import { argument, finish, flightEnd, launchChromium, openConsole, startFlight, step, waitFor } from './browser.mjs';
 
 const cinemesh = resolve(argument('--cinemesh', 'build/dev/bin/cinemesh'));
 const out = resolve(argument('--out', 'build/dev/ground-browser'));
 
 // The flight: open-field, 3 drones, 14 s of the actor's script, the console on a free port.
-rmSync(out, { recursive: true, force: true });
-const run = spawn(cinemesh, ['run', '--scenario', 'open-field', '--duration', '14', '--no-video', '--ground',
-  '--ground-listen', '127.0.0.1:0', '--out', out], { stdio: ['ignore', 'pipe', 'pipe'] });
-let runOutput = '';
-run.stdout.on('data', (d) => { runOutput += d; });
-run.stderr.on('data', (d) => { runOutput += d; });
-const finished = new Promise((done) => run.on('exit', (code, signal) => done({ code, signal })));
+const flight = startFlight(cinemesh, ['--scenario', 'open-field', '--duration', '14', '--no-video'], out);
 
 let browser;
+let failure = null;
 try {
-  const url = await waitFor('the ground station URL', () => (runOutput.match(/ground station at (http:\S+)/) || [])[1], 60);
-  step(`console at ${url}`);
   browser = await launchChromium();
-  const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
-  const pageErrors = [];
-  page.on('pageerror', (e) => pageErrors.push(e.message));
+  const { url, page, pageErrors, api } = await openConsole(browser, flight);
   page.on('dialog', (dialog) => dialog.accept());
-  await page.goto(url);
-  const api = async (path) => (await page.request.get(url + path.replace(/^\//, ''))).json();
 
   // The page loads; the map and every camera tile update.
   await waitFor('the first state', () => page.evaluate(() => window.cinemesh && window.cinemesh.states > 0));
@@ -115,8 +103,8 @@ try {
   await page.click('#land-all');
   await waitFor('the landing', async () => (await api('/api/state')).phase === 'land');
   await page.screenshot({ path: join(out, 'console-landing.png') });
-  const ended = await waitFor('the flight to end', () => Promise.race([finished, new Promise((r) => setTimeout(() => r(null), 200))]), 60);
-  assert.equal(ended.code, 0, `cinemesh run exited with ${JSON.stringify(ended)}:\n${runOutput}`);
+  const ended = await flightEnd(flight, 60);
+  assert.equal(ended.code, 0, `cinemesh run exited with ${JSON.stringify(ended)}:\n${flight.output()}`);
   const metrics = JSON.parse(readFileSync(join(out, 'metrics.json'), 'utf8'));
   assert.equal(metrics.operator_land_all, true, 'the mission landed on the operator\'s land-all');
   assert.equal(metrics.all_landed, true);
@@ -126,13 +114,7 @@ try {
   assert.match(masterLog, /operator 'operator' \(change #1\): rules.preferred_distance 0 -> 20, rules.distance 4 -> 2/);
   assert.deepEqual(pageErrors, [], 'no script errors on the page');
   step(`land-all: every drone landed after ${metrics.filmed_s.toFixed(1)} s of shoot; screenshots in ${out}`);
-  console.log('ground.browser: passed');
 } catch (error) {
-  console.error(`ground.browser: FAILED: ${error.stack || error}`);
-  console.error(`--- cinemesh run said:\n${runOutput.slice(-3000)}`);
-  process.exitCode = 1;
-} finally {
-  if (browser) await browser.close();
-  if (run.exitCode === null) run.kill('SIGINT');
-  await finished;
+  failure = error;
 }
+await finish('ground.browser', flight, browser, failure);

@@ -7,35 +7,23 @@
 // selections) and never someone else once it had.
 //
 //   node selection.test.mjs --cinemesh build/dev/bin/cinemesh --out build/dev/ground-selection
-import { spawn } from 'node:child_process';
-import { readFileSync, rmSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
-import { argument, launchChromium, step, waitFor } from './browser.mjs';
+import { argument, finish, flightEnd, launchChromium, openConsole, startFlight, step, waitFor } from './browser.mjs';
 
 const cinemesh = resolve(argument('--cinemesh', 'build/dev/bin/cinemesh'));
 const out = resolve(argument('--out', 'build/dev/ground-selection'));
 const scenario = join(dirname(fileURLToPath(import.meta.url)), 'two-walkers.yaml');
 
-rmSync(out, { recursive: true, force: true });
-const run = spawn(cinemesh, ['run', '--scenario', scenario, '--duration', '30', '--no-video', '--ground',
-  '--ground-listen', '127.0.0.1:0', '--out', out], { stdio: ['ignore', 'pipe', 'pipe'] });
-let runOutput = '';
-run.stdout.on('data', (d) => { runOutput += d; });
-run.stderr.on('data', (d) => { runOutput += d; });
-const finished = new Promise((done) => run.on('exit', (code, signal) => done({ code, signal })));
+const flight = startFlight(cinemesh, ['--scenario', scenario, '--duration', '30', '--no-video'], out);
 
 let browser;
+let failure = null;
 try {
-  const url = await waitFor('the ground station URL', () => (runOutput.match(/ground station at (http:\S+)/) || [])[1], 60);
-  step(`console at ${url}`);
   browser = await launchChromium();
-  const page = await browser.newPage({ viewport: { width: 1500, height: 1000 } });
-  const pageErrors = [];
-  page.on('pageerror', (e) => pageErrors.push(e.message));
-  await page.goto(url);
-  const api = async (path) => (await page.request.get(url + path.replace(/^\//, ''))).json();
+  const { page, pageErrors, api } = await openConsole(browser, flight);
   const tall = (p) => p.box[3] >= 40;  // big enough to click without doubt
 
   // A camera that shows both: her box (the actor's) and his, apart.
@@ -82,8 +70,8 @@ try {
   await page.screenshot({ path: join(out, 'picked-actor.png') });
   step(`picked the actor (person ${seen.her}) again`);
 
-  const ended = await waitFor('the flight to end', () => Promise.race([finished, new Promise((r) => setTimeout(() => r(null), 200))]), 120);
-  assert.equal(ended.code, 0, `cinemesh run exited with ${JSON.stringify(ended)}:\n${runOutput}`);
+  const ended = await flightEnd(flight, 120);
+  assert.equal(ended.code, 0, `cinemesh run exited with ${JSON.stringify(ended)}:\n${flight.output()}`);
   const metrics = JSON.parse(readFileSync(join(out, 'metrics.json'), 'utf8'));
   const picks = metrics.selections;
   assert.equal(picks.length, 2, `two picks judged: ${JSON.stringify(picks)}`);
@@ -97,13 +85,7 @@ try {
   assert.deepEqual(pageErrors, [], 'no script errors on the page');
   step(`the fused track followed the bystander after ${picks[0].followed_after_s.toFixed(2)} s, ` +
     `the actor after ${picks[1].followed_after_s.toFixed(2)} s; screenshots in ${out}`);
-  console.log('ground.selection: passed');
 } catch (error) {
-  console.error(`ground.selection: FAILED: ${error.stack || error}`);
-  console.error(`--- cinemesh run said:\n${runOutput.slice(-3000)}`);
-  process.exitCode = 1;
-} finally {
-  if (browser) await browser.close();
-  if (run.exitCode === null) run.kill('SIGINT');
-  await finished;
+  failure = error;
 }
+await finish('ground.selection', flight, browser, failure);
