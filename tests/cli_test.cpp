@@ -721,7 +721,7 @@ TEST(CinemeshMission, AnUnknownActionIsRefused) {
   EXPECT_NE((r.err + r.out).find("dance"), std::string::npos) << "the refusal names the action\n" << r.err << r.out;
 }
 
-TEST(CinemeshMission, LandAndEmergencyNeedTheDroneAndTheOthersTakeNone) {
+TEST(CinemeshMission, LandEmergencyAndSelectNeedTheDroneAndTheOthersTakeNone) {
   CommandResult r = run("mission land");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("needs the drone"), std::string::npos) << r.err;
@@ -733,6 +733,14 @@ TEST(CinemeshMission, LandAndEmergencyNeedTheDroneAndTheOthersTakeNone) {
   EXPECT_NE(r.err.find("takes no drone"), std::string::npos) << r.err;
   r = run("mission land 16");
   EXPECT_NE(r.exit_code, 0) << "drone ids are 0..15";
+  r = run("mission select 1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("needs the click"), std::string::npos) << r.err;
+  r = run("mission land 1 --at 10,20");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("takes no --at"), std::string::npos) << r.err;
+  r = run("mission select 1 --at 10");
+  EXPECT_NE(r.exit_code, 0) << "a click is X,Y";
 }
 
 TEST(CinemeshMission, StatusWithNoPlannerSaysSoWithinTheTimeout) {
