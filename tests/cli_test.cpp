@@ -545,6 +545,18 @@ TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) 
   EXPECT_NE(r.err.find("not an MCAP file"), std::string::npos) << r.err;
 }
 
+TEST(CinemeshRun, AScriptedSelectIsRefusedBeforeAnythingStarts) {
+  // Whom a click is on is known only in a camera image: a script cannot pick her.
+  const auto dir = scratch_path("scripted_select");
+  std::filesystem::create_directories(dir);
+  const auto commands = dir / "commands.txt";
+  std::ofstream(commands) << "go takeoff\n12 select 1\n";
+  const CommandResult r = run("run --no-video --scenario open-field --commands " + commands.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.err.find(":2: select is a click on a person in a camera tile"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "metrics.json")) << "no flight";
+}
+
 TEST(CinemeshRun, BadFaultsAreRefusedBeforeAnythingStarts) {
   const auto dir = scratch_path("bad_fault");
   CommandResult r = run("run --fault explode@3 --out " + dir.string());
