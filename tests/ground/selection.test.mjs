@@ -17,7 +17,7 @@ const cinemesh = resolve(argument('--cinemesh', 'build/dev/bin/cinemesh'));
 const out = resolve(argument('--out', 'build/dev/ground-selection'));
 const scenario = join(dirname(fileURLToPath(import.meta.url)), 'two-walkers.yaml');
 
-const flight = startFlight(cinemesh, ['--scenario', scenario, '--duration', '30', '--no-video'], out);
+const flight = startFlight(cinemesh, ['--scenario', scenario, '--duration', '20', '--no-video'], out);
 
 let browser;
 let failure = null;
