@@ -273,6 +273,16 @@ TEST(ActorPerception, TwoCamerasFixTheActorWhereSheIs) {
   EXPECT_GE(perception.figures().fusion.triangulated, 1U);
 }
 
+TEST(ForecastJudge, AnEstimateNearerABystanderThanHerIsAnIdentitySwitch) {
+  hil::ForecastJudge judge;
+  const Vec3 her(0.0, 0.0, 0.9), him(3.0, 0.0, 0.9);
+  EXPECT_FALSE(judge.add(0.0, Vec3(0.2, 0, 0), 2, Vec3::Zero(), her, {him}));
+  EXPECT_FALSE(judge.add(0.1, Vec3(1.4, 0, 0), 2, Vec3::Zero(), her, {him})) << "off her, but nearer her than him";
+  EXPECT_TRUE(judge.add(0.2, Vec3(2.5, 0, 0), 2, Vec3::Zero(), her, {him}));
+  EXPECT_FALSE(judge.add(0.3, Vec3(0.8, 0, 0), 2, Vec3::Zero(), her, {Vec3(0.6, 0, 0.9)})) << "within 1 m of her: hers";
+  EXPECT_EQ(judge.figures().identity_switches, 1U);
+}
+
 TEST(ForecastJudge, ScoresPositionsSeenByTwoAndForecastsWhenTheirTimeComes) {
   hil::ForecastJudge judge;
   // Truth walks 1 m/s along x; the estimate is 0.3 m off in y; the 2 s forecast 0.5 m

@@ -538,15 +538,14 @@ int main(int argc, char** argv) {
         // Just after a pick the track is still on whom the cameras took for her before: not judged.
         const bool settling = !wanted_followed && bench.time() - wanted_since < kPickSettle;
         if (f.seen_by >= 0 && shooting_at_last_tick && ahead < f.points.size() && !settling) {
-          judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], wanted, everyone);
+          const bool on_another = judge.add(f.stamp - stack_offset, f.points.front(), f.seen_by, f.points[ahead], wanted, everyone);
           // The crew hears when the fused track goes to someone else, and when it comes back.
-          const double off = (f.points.front() - wanted).head<2>().norm();
-          const bool on_another = off > hil::kFollowedSomeoneElse &&
-                                  std::any_of(everyone.begin(), everyone.end(), [&](const Vec3& p) { return (f.points.front() - p).head<2>().norm() < off; });
           if (on_another != fused_on_another) {
             fused_on_another = on_another;
             spdlog::log(on_another ? spdlog::level::warn : spdlog::level::info, "bench: t {:.2f} s: the fused track {}", bench.time(),
-                        on_another ? fmt::format("follows someone else ({:.1f} m from whom it should)", off) : std::string("is back on whom it should follow"));
+                        on_another ? fmt::format("follows someone else ({:.1f} m from whom it should)",
+                                                 (f.points.front() - wanted).head<2>().norm())
+                                   : std::string("is back on whom it should follow"));
           }
         }
       }

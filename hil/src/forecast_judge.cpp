@@ -2,6 +2,7 @@
 
 #include "cinemesh/onboard/person_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cinemesh::hil {
@@ -11,16 +12,14 @@ Vec3 ground(const Vec3& p) { return Vec3(p.x(), p.y(), 0.0); }
 
 }  // namespace
 
-void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
+bool ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
                         const std::vector<Vec3>& bystanders) {
   ++judged_;
   const double from_her = (ground(estimate) - ground(truth)).norm();
-  for (const Vec3& other : bystanders) {
-    if (from_her > kFollowedSomeoneElse && (ground(estimate) - ground(other)).norm() < from_her) {
-      ++identity_switches_;
-      break;
-    }
-  }
+  const bool someone_else = from_her > kFollowedSomeoneElse && std::any_of(bystanders.begin(), bystanders.end(), [&](const Vec3& other) {
+                              return (ground(estimate) - ground(other)).norm() < from_her;
+                            });
+  if (someone_else) ++identity_switches_;
   if (seen_by >= 2) {
     position_sq_ += (ground(estimate) - ground(truth)).squaredNorm();
     ++position_n_;
@@ -33,6 +32,7 @@ void ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3&
     pending_.pop_front();
   }
   pending_.emplace_back(t + kJudgedForecastAhead, ground(ahead));
+  return someone_else;
 }
 
 std::optional<std::size_t> person_clicked(const CameraModel& model, const CameraPose& pose, const std::vector<PersonInScene>& people,

@@ -46,7 +46,8 @@ class ForecastJudge {
   /// At @p t the estimate of her ground point was @p estimate, made while @p seen_by cameras
   /// saw her, with @p ahead the forecast of her ground point at t + kJudgedForecastAhead;
   /// @p truth is where she is at @p t (its height is ignored), @p bystanders where the others are.
-  void add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
+  /// Returns whether the estimate followed someone else (an identity switch's frame).
+  bool add(double t, const Vec3& estimate, int seen_by, const Vec3& ahead, const Vec3& truth,
            const std::vector<Vec3>& bystanders = {});
   PerceptionFigures figures() const;
 
