@@ -1,6 +1,7 @@
-# cinemesh_common: geometry, scenarios, actor scripts, occupancy and distance fields.
+# cinemesh_common: geometry, image boxes, scenarios, actor scripts, occupancy and distance fields.
 add_library(cinemesh_common
   src/actor_script.cpp
+  src/image_box.cpp
   src/mission.cpp
   src/obstacles.cpp
   src/occupancy_grid.cpp

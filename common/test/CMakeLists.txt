@@ -1,5 +1,6 @@
 add_executable(common_tests
   actor_script_test.cpp
+  image_box_test.cpp
   occupancy_grid_test.cpp
   scenario_test.cpp
   signed_distance_field_test.cpp

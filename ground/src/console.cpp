@@ -1,5 +1,6 @@
 #include "cinemesh/ground/console.hpp"
 
+#include "cinemesh/common/image_box.hpp"
 #include "cinemesh/ground/requests.hpp"
 
 #include <cmath>
@@ -99,17 +100,13 @@ void Console::on_camera(msg::CameraImage image) {
 std::optional<int> Console::person_at(int drone, double x, double y) const {
   const auto found = cameras_.find(drone);
   if (found == cameras_.end()) return std::nullopt;
-  std::optional<int> best;
-  double best_distance = 0.0;
-  for (const msg::PersonBox& b : found->second.people) {
-    if (x < b.x || y < b.y || x > b.x + b.width || y > b.y + b.height) continue;
-    const double distance = std::hypot(x - (b.x + b.width / 2.0), y - (b.y + b.height / 2.0));
-    if (!best || distance < best_distance) {
-      best = b.id;
-      best_distance = distance;
-    }
-  }
-  return best;
+  const std::vector<msg::PersonBox>& people = found->second.people;
+  std::vector<ImageBox> boxes;
+  boxes.reserve(people.size());
+  for (const msg::PersonBox& b : people) boxes.push_back({b.x, b.y, b.width, b.height});
+  const std::optional<std::size_t> clicked = box_under_click(boxes, x, y);
+  if (!clicked) return std::nullopt;
+  return people[*clicked].id;
 }
 
 void Console::log(double wall, std::string level, std::string text) {

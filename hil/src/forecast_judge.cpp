@@ -1,5 +1,6 @@
 #include "cinemesh/hil/forecast_judge.hpp"
 
+#include "cinemesh/common/image_box.hpp"
 #include "cinemesh/onboard/person_tracker.hpp"
 
 #include <algorithm>
@@ -37,18 +38,17 @@ bool ForecastJudge::add(double t, const Vec3& estimate, int seen_by, const Vec3&
 
 std::optional<std::size_t> person_clicked(const CameraModel& model, const CameraPose& pose, const std::vector<PersonInScene>& people,
                                           const cv::Point2d& click) {
-  std::optional<std::size_t> best;
-  double best_distance = 0.0;
+  std::vector<std::size_t> seen;  // whom the camera sees, by index into people
+  std::vector<ImageBox> boxes;
   for (std::size_t i = 0; i < people.size(); ++i) {
-    const std::optional<cv::Rect2d> box = expected_person_box(model, pose, people[i].middle, people[i].height);
-    if (!box || !box->contains(click)) continue;
-    const double distance = cv::norm((box->tl() + box->br()) * 0.5 - click);
-    if (!best || distance < best_distance) {
-      best = i;
-      best_distance = distance;
+    if (const std::optional<cv::Rect2d> box = expected_person_box(model, pose, people[i].middle, people[i].height)) {
+      seen.push_back(i);
+      boxes.push_back({box->x, box->y, box->width, box->height});
     }
   }
-  return best;
+  const std::optional<std::size_t> clicked = box_under_click(boxes, click.x, click.y);
+  if (!clicked) return std::nullopt;
+  return seen[*clicked];
 }
 
 PerceptionFigures ForecastJudge::figures() const {

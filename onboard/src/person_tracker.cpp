@@ -1,5 +1,7 @@
 #include "cinemesh/onboard/person_tracker.hpp"
 
+#include "cinemesh/common/image_box.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -421,10 +423,14 @@ bool PersonTracker::select(const cv::Point2d& pixel, std::optional<int> person) 
     if (clicked && reported(*clicked)) best = clicked;
   }
   if (!best) {  // the clicked person is gone (or not known): whoever is under the click now
+    std::vector<const Track*> shown;
+    std::vector<ImageBox> boxes;
     for (const Track& t : tracks_) {
-      if (!reported(t) || !t.person.box.contains(pixel)) continue;
-      if (!best || cv::norm(centre(t.person.box) - pixel) < cv::norm(centre(best->person.box) - pixel)) best = &t;
+      if (!reported(t)) continue;
+      shown.push_back(&t);
+      boxes.push_back({t.person.box.x, t.person.box.y, t.person.box.width, t.person.box.height});
     }
+    if (const std::optional<std::size_t> clicked = box_under_click(boxes, pixel.x, pixel.y)) best = shown[*clicked];
   }
   if (!best) return false;
   target_ = best->person.id;
