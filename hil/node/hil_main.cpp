@@ -180,12 +180,13 @@ int main(int argc, char** argv) {
     dds::WriterPartitions sighting_writers;
     hil::SightingJudge sighting_judge;
     std::map<int, double> sighting_frames;  // the frame stamp each drone's last judged sighting was of
-    // The truth at each recent tick (bench time, each camera's newest frame, her middle): a
-    // sighting is judged against its own tick's, whenever it arrives (lock-step stays exact).
+    // The truth at each recent tick (bench time, each camera's newest frame, the middle of
+    // whom the cameras are judged on: her, or whom the operator picked): a sighting is
+    // judged against its own tick's, whenever it arrives (lock-step stays exact).
     struct TickTruth {
       double t;
       std::vector<hil::FrameTruth> frames;
-      Vec3 actor;
+      Vec3 judged;
     };
     std::deque<TickTruth> recent_truth;
     std::vector<msg::ActorObservation> pending_sightings;  // taken, their tick's truth not yet recorded
@@ -493,6 +494,7 @@ int main(int argc, char** argv) {
           selections.push_back({{"at_s", bench.time()}, {"drone", picked.drone}, {"x", picked.x}, {"y", picked.y},
                                 {"picked", name}, {"followed_after_s", nullptr}});
           if (whom < people.size()) {
+            bench.judge_person(whom);
             wanted_person = whom;
             wanted_since = bench.time();
             wanted_followed = false;
@@ -550,15 +552,17 @@ int main(int argc, char** argv) {
         }
       }
       actor_at_last_tick = bench.actor().position;
-      if (bench.shooting()) recent_truth.push_back({bench.time(), bench.frame_truth(), bench.actor().position});
+      if (bench.shooting()) recent_truth.push_back({bench.time(), bench.frame_truth(), bench.judged_position()});
       while (recent_truth.size() > 250) recent_truth.pop_front();  // 5 s of ticks
       // Each sighting against its own tick's truth, once that is recorded (this very tick's comes last).
       std::erase_if(pending_sightings, [&](const msg::ActorObservation& o) {
         const double at = o.frame_stamp - stack_offset;
         if (!recent_truth.empty() && at > recent_truth.back().t + 1e-6) return false;  // its tick is yet to come
         const auto then = std::find_if(recent_truth.begin(), recent_truth.end(), [&](const TickTruth& r) { return std::abs(r.t - at) < 1e-6; });
-        if (then != recent_truth.end() && static_cast<std::size_t>(o.drone) < then->frames.size()) {
-          sighting_judge.add(o.drone, o.seen, o.ray, then->actor, then->frames[static_cast<std::size_t>(o.drone)].actor_visible);
+        // Just after a pick a camera may still be on whom it took for her before: not judged.
+        const bool settling = at >= wanted_since && at < wanted_since + kPickSettle;
+        if (then != recent_truth.end() && static_cast<std::size_t>(o.drone) < then->frames.size() && !settling) {
+          sighting_judge.add(o.drone, o.seen, o.ray, then->judged, then->frames[static_cast<std::size_t>(o.drone)].actor_visible);
         }
         return true;
       });

@@ -13,6 +13,8 @@
 #include <iomanip>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace cinemesh::hil {
@@ -161,6 +163,18 @@ std::vector<Vec3> Bench::bystanders() const {
   return where;
 }
 
+void Bench::judge_person(std::size_t person) {
+  if (person > bystander_scripts_.size()) {
+    throw std::out_of_range("Bench::judge_person: person " + std::to_string(person) + " of " +
+                            std::to_string(bystander_scripts_.size() + 1));
+  }
+  judged_person_ = person;
+}
+
+Vec3 Bench::judged_position() const {
+  return judged_person_ == 0 ? actor().position : bystander_scripts_[judged_person_ - 1].state_at(script_time()).position;
+}
+
 void Bench::set_reference(int i, std::optional<Vec3> reference) { references_[static_cast<std::size_t>(i)] = std::move(reference); }
 
 void Bench::direct(const CutEvent& cut) {
@@ -236,6 +250,7 @@ void Bench::shoot_frames() {
   path_times_.push_back(time_);
   actor_path_.push_back(actor.position);
   std::vector<FrameTruth> truth(states.size());
+  const Vec3 judged = judged_position();
   for (std::size_t i = 0; i < states.size(); ++i) {
     paths_[i].push_back(states[i].position);
     const CameraPose pose{states[i].position, states[i].yaw, states[i].camera_tilt, states[i].camera_pan};
@@ -259,9 +274,9 @@ void Bench::shoot_frames() {
     }
     if (!airborne(states[i]) || !shooting()) continue;
     ++airborne_frames_[i];
-    if (in_view(config_.camera, pose, actor.position)) {
+    if (in_view(config_.camera, pose, judged)) {
       ++in_frame_[i];
-      if (truth_.occluded(pose.position, actor.position)) {
+      if (truth_.occluded(pose.position, judged)) {
         ++occluded_[i];
       } else {
         truth[i].actor_visible = true;
@@ -279,8 +294,8 @@ void Bench::shoot_frames() {
     }
     for (std::size_t j = i + 1; j < states.size(); ++j) {
       if (!airborne(states[j])) continue;
-      const Vec3 a = states[i].position - actor.position;
-      const Vec3 b = states[j].position - actor.position;
+      const Vec3 a = states[i].position - judged;
+      const Vec3 b = states[j].position - judged;
       if (a.norm() < 1e-6 || b.norm() < 1e-6) continue;
       separation_sum_ += rad_to_deg(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)));
       ++separation_samples_;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <stdexcept>
 #include <utility>
 
 namespace cinemesh::hil {
@@ -89,6 +90,31 @@ TEST(Bench, AnotherDroneInFrameAndLookingAwayFromTheActor) {
   EXPECT_DOUBLE_EQ(m.drone_in_frame_pct[0], 100.0);
   EXPECT_DOUBLE_EQ(m.drone_in_frame_pct[1], 0.0);
   EXPECT_DOUBLE_EQ(m.inter_drone_visibility_pct, 50.0) << "camera 0 sees drone 1 in every frame, camera 1 nothing";
+}
+
+TEST(Bench, AfterAPickTheCamerasAreJudgedOnWhomTheOperatorPicked) {
+  Scenario scenario = scenario_with({});
+  ActorSpec bystander;
+  bystander.start = Vec2(0, 20);
+  scenario.bystanders.push_back(bystander);
+  // One camera 6 m east of the actor looking west at her: the bystander, 20 m north of
+  // her, is out of its frame.
+  std::vector<std::unique_ptr<Airframe>> airframes;
+  int crashes = 0;
+  airframes.push_back(std::make_unique<HeldAirframe>(hovering_at(Vec3(6, 0, 0.9), deg_to_rad(180)), &crashes));
+  BenchConfig config;
+  config.render = false;
+  Bench bench(scenario, std::move(airframes), config);
+  bench.start_shoot();
+  while (bench.time() < 1.0) bench.step();
+  EXPECT_TRUE(bench.frame_truth()[0].actor_visible) << "the actor, judged at the start";
+  EXPECT_THROW(bench.judge_person(2), std::out_of_range) << "there is one bystander";
+  bench.judge_person(1);
+  EXPECT_TRUE(bench.judged_position().isApprox(bench.bystanders()[0]));
+  while (bench.time() < 2.0) bench.step();
+  EXPECT_FALSE(bench.frame_truth()[0].actor_visible) << "the picked bystander is out of the frame";
+  // About half the frames: the first second's, not the next (a frame falls either side).
+  EXPECT_NEAR(bench.metrics().actor_in_frame_pct, 50.0, 3.5);
 }
 
 TEST(Bench, CollisionsAreRecordedOnceAndCrashTheDrone) {

@@ -4,7 +4,8 @@
 // that shows both, the test clicks the bystander, then the actor again; after each click
 // the drone's tracker marks whom was clicked, and the bench (which knows who was under the
 // click) finds that the master's fused track followed that person (metrics.json's
-// selections) and never someone else once it had.
+// selections) and never someone else once it had; every camera's sightings and the live
+// frame were on whom was picked.
 //
 //   node selection.test.mjs --cinemesh build/dev/bin/cinemesh --out build/dev/ground-selection
 import { readFileSync } from 'node:fs';
@@ -81,6 +82,10 @@ try {
     assert.ok(p.followed_after_s !== null && p.followed_after_s < 5, `the fused track followed the ${p.picked}: ${JSON.stringify(p)}`);
   }
   assert.equal(metrics.actor_identity_switches, 0, 'once on whom was picked, the fused track never followed another');
+  for (const camera of metrics.per_camera) {
+    assert.ok(camera.detection_precision >= 0.95, `camera ${camera.drone}'s sightings were on whom was picked: ${JSON.stringify(camera)}`);
+  }
+  assert.ok(metrics.live_actor_visible_pct >= 98, `the live frame on whom was picked: ${metrics.live_actor_visible_pct} %`);
   assert.deepEqual(metrics.collisions, []);
   assert.deepEqual(pageErrors, [], 'no script errors on the page');
   step(`the fused track followed the bystander after ${picks[0].followed_after_s.toFixed(2)} s, ` +

@@ -113,6 +113,12 @@ class Bench {
   const std::vector<FrameTruth>& frame_truth() const { return frame_truth_; }
   /// Where the scenario's bystanders are (their body centres), in its order.
   std::vector<Vec3> bystanders() const;
+  /// Whom the cameras and the film are judged on from now (in frame, hidden, the live
+  /// frame on her): 0 the actor, as at the start; b + 1 the scenario's bystander b, when
+  /// the operator picked them. Throws std::out_of_range past the last bystander.
+  void judge_person(std::size_t person);
+  /// Where that person is (body centre).
+  Vec3 judged_position() const;
   const ActorScript& script() const { return script_; }
 
   /// Where drone @p i's controller wants it now (for the tracking error); nothing: not counted.
@@ -155,6 +161,7 @@ class Bench {
   std::vector<std::vector<Vec3>> paths_;  ///< For topdown.png and paths.csv, sampled every frame.
   std::vector<double> path_times_;        ///< The time of each of those samples.
   std::vector<Vec3> actor_path_;
+  std::size_t judged_person_ = 0;  ///< See judge_person.
   double time_ = 0.0;
   double next_frame_ = 0.0;
   std::optional<double> shoot_start_;
