@@ -52,7 +52,8 @@ class AnyPlanner {
 nlohmann::json costs_json(const CostBreakdown& c) {
   return {{"diversity", c.diversity}, {"collision", c.collision}, {"visibility", c.visibility},
           {"obstacle", c.obstacle},   {"occlusion", c.occlusion}, {"prior", c.prior},
-          {"no_fly", c.no_fly},       {"orbit", c.orbit},         {"dolly", c.dolly}};
+          {"no_fly", c.no_fly},       {"orbit", c.orbit},         {"dolly", c.dolly},
+          {"shot_change", c.shot_change}};
 }
 
 nlohmann::json drones_json(const SphericalLattice& lattice, const Plan& plan) {
@@ -120,9 +121,9 @@ int plan_once(const PlanOptions& options, const Scenario& scenario, const Planne
   const CostBreakdown& c = plan.costs;
   std::cout << fmt::format(
       "\ncosts: diversity {:.3f}  collision {:.3f}  visibility {:.3f}  obstacle {:.3f}  occlusion {:.3f}  "
-      "prior {:.3f}  no-fly {:.0f}  orbit {:.3f}  dolly {:.3f}\ntotal {:.3f}\nplanning time {:.3f} ms\n",
-      c.diversity, c.collision, c.visibility, c.obstacle, c.occlusion, c.prior, c.no_fly, c.orbit, c.dolly, c.total(),
-      planning_ms);
+      "prior {:.3f}  no-fly {:.0f}  orbit {:.3f}  dolly {:.3f}  shot change {:.3f}\ntotal {:.3f}\nplanning time {:.3f} ms\n",
+      c.diversity, c.collision, c.visibility, c.obstacle, c.occlusion, c.prior, c.no_fly, c.orbit, c.dolly, c.shot_change,
+      c.total(), planning_ms);
   return 0;
 }
 

@@ -10,7 +10,8 @@ add_library(cinemesh_planner
   src/reference_planner.cpp
   src/spherical_lattice.cpp)
 target_include_directories(cinemesh_planner PUBLIC include)
-target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_warnings)
+# The director's shot types name the cells of the shot-change term.
+target_link_libraries(cinemesh_planner PUBLIC cinemesh_common PRIVATE cinemesh_director cinemesh_warnings)
 # The all-cells cost loops vectorize only when sqrt need not set errno and float
 # operations may be executed unconditionally; nothing here reads errno or FP traps.
 target_compile_options(cinemesh_planner PRIVATE -fno-math-errno -fno-trapping-math)
@@ -24,7 +25,7 @@ target_link_libraries(cinemesh_fusion PUBLIC cinemesh_common PRIVATE cinemesh_wa
 add_library(cinemesh_director src/director.cpp)
 # The rules it follows are a scenario's (common/director_config.hpp, a plain struct).
 target_include_directories(cinemesh_director PUBLIC include ${PROJECT_SOURCE_DIR}/common/include)
-target_link_libraries(cinemesh_director PRIVATE cinemesh_warnings)
+target_link_libraries(cinemesh_director PUBLIC Eigen3::Eigen PRIVATE cinemesh_warnings)
 
 # cinemesh_mission: the mission controller (phases, preflight, the operator's commands).
 add_library(cinemesh_mission src/mission_controller.cpp)

@@ -414,6 +414,8 @@ PlannerConfig read_planner(YamlFields planner) {
   config.orbit_rate = planner.degrees("orbit_rate_deg_s", config.orbit_rate, -30.0, 30.0);
   config.dolly_weight = planner.number("dolly_weight", config.dolly_weight, 0.0, 1000.0);
   config.dolly_period = planner.number("dolly_period_s", config.dolly_period, 4.0, 3600.0);
+  config.shot_change_weight = planner.number("shot_change_weight", config.shot_change_weight, 0.0, 1000.0);
+  config.shot_change_time = planner.number("shot_change_time_s", config.shot_change_time, 1.0, 3600.0);
   config.check_moves = planner.boolean("check_moves", config.check_moves);
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);
@@ -479,6 +481,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     d.reject_unknown_keys();
   }
   scenario.planner = read_planner(top.mapping("planner"));
+  scenario.planner.actor_height = scenario.actor.height;
   if (scenario.planner.min_altitude >= scenario.world.ceiling) {
     top.mapping("planner").fail("min_altitude", metres(scenario.planner.min_altitude) + " is at or above the world's ceiling (" +
                                                     metres(scenario.world.ceiling) + "): no drone could fly");

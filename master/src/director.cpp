@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -28,6 +29,26 @@ const char* to_string(CutReason reason) {
     case CutReason::End: return "end";
   }
   return "?";
+}
+
+ShotType shot_type_of(double vertical_fov, const Vec3& camera, const Vec3& actor_middle, double actor_height,
+                      std::optional<double> heading) {
+  const Vec3 to_camera = camera - actor_middle;
+  const double distance = std::max(to_camera.norm(), 1e-6), across = to_camera.head<2>().norm();
+  const double frame_share = actor_height / (2.0 * distance * std::tan(vertical_fov / 2.0));
+  ShotType type;
+  type.distance = frame_share >= 0.5 ? ShotDistance::Close : frame_share >= 0.25 ? ShotDistance::Medium : ShotDistance::Wide;
+  constexpr double kHigh = std::numbers::pi / 4.0;
+  if (std::atan2(to_camera.z(), across) >= kHigh) {
+    type.angle = ShotAngle::High;
+  } else if (heading && across > 1e-6) {
+    const double cosine = (std::cos(*heading) * to_camera.x() + std::sin(*heading) * to_camera.y()) / across;
+    constexpr double kFront = 0.70710678118654752;  // cos 45 deg
+    type.angle = cosine >= kFront ? ShotAngle::Front : cosine <= -kFront ? ShotAngle::Back : ShotAngle::Side;
+  } else {
+    type.angle = ShotAngle::Side;
+  }
+  return type;
 }
 
 std::optional<ShotType> shot_type(int code) {

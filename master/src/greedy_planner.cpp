@@ -1,5 +1,7 @@
 #include "cinemesh/master/greedy_planner.hpp"
 
+#include "cinemesh/master/director.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -47,6 +49,27 @@ double dolly_cost(const SphericalLattice& lattice, int i_rho, double t, double p
   return std::abs(lattice.rho(i_rho) - target) / range;
 }
 
+void GreedyPlanner::update_shot_types(const PlanningInput& asked) {
+  if (!(config_.shot_change_weight > 0.0)) return;
+  const auto type_at = [&](const Vec3& camera, const ActorState& her) {
+    return shot_type_of(config_.fov_vertical, camera, her.position, config_.actor_height, her.heading).code();
+  };
+  exposure_.resize(kShotTypeCount, 0.0);
+  // A plan comes every 0.2 s; a longer gap (a planner that took over) adds at most a second.
+  const double elapsed = exposure_at_ ? std::clamp(asked.t - *exposure_at_, 0.0, 1.0) : 0.0;
+  exposure_at_ = asked.t;
+  for (double& e : exposure_) e *= std::exp(-elapsed / config_.shot_change_time);
+  for (const Vec3& drone : asked.drones) exposure_[static_cast<std::size_t>(type_at(drone, asked.actor.front()))] += elapsed;
+  const auto n = static_cast<std::size_t>(lattice_.size());
+  cell_types_.resize(static_cast<std::size_t>(lattice_.steps()) * n);
+  for (int step = 1; step <= lattice_.steps(); ++step) {
+    const auto at = static_cast<std::size_t>(step);
+    for (std::size_t c = 0; c < n; ++c) {
+      cell_types_[(at - 1) * n + c] = type_at(lattice_.world_position(static_cast<int>(c), input_.actor[at]), asked.actor[at]);
+    }
+  }
+}
+
 GreedyPlanner::MotionCost GreedyPlanner::motion_cost(std::size_t self, int start_theta, int step, int cell, double t) const {
   const LatticeCell c = lattice_.cell(cell);
   MotionCost cost;
@@ -55,12 +78,17 @@ GreedyPlanner::MotionCost GreedyPlanner::motion_cost(std::size_t self, int start
     cost.dolly = config_.dolly_weight * dolly_cost(lattice_, c.rho, t + step * lattice_.config().step_dt, config_.dolly_period,
                                                     static_cast<double>(self) / static_cast<double>(own_.size()));
   }
+  if (config_.shot_change_weight > 0.0) {
+    const auto n = static_cast<std::size_t>(lattice_.size());
+    const auto type = static_cast<std::size_t>(cell_types_[static_cast<std::size_t>(step - 1) * n + static_cast<std::size_t>(cell)]);
+    cost.shot_change = config_.shot_change_weight * std::min(1.0, exposure_[type] / config_.shot_change_time);
+  }
   return cost;
 }
 
 void GreedyPlanner::fill_own_costs(const std::vector<int>& starts, double t) {
   own_.resize(starts.size());
-  const bool moving = config_.orbit_weight > 0.0 || config_.dolly_weight > 0.0;
+  const bool moving = config_.orbit_weight > 0.0 || config_.dolly_weight > 0.0 || config_.shot_change_weight > 0.0;
   const auto n = static_cast<std::size_t>(lattice_.size());
   for (std::size_t self = 0; self < starts.size(); ++self) {
     std::vector<float>& cost = own_[self];
@@ -147,6 +175,7 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
   std::vector<int> starts;
   for (const Vec3& p : input.drones) starts.push_back(lattice_.nearest_cell(p, input.actor.front()));
   costs_.update(world_, input.actor, starts);
+  update_shot_types(asked);
   fill_own_costs(starts, input.t);
 
   // Algorithm 1: each drone sees only those planned before it.
@@ -182,6 +211,7 @@ Plan GreedyPlanner::plan(const PlanningInput& asked) {
           motion_cost(i, lattice_.cell(starts[i]).theta, step, paths[i][static_cast<std::size_t>(step)], input.t);
       costs.orbit += motion.orbit;
       costs.dolly += motion.dolly;
+      costs.shot_change += motion.shot_change;
     }
   }
   Plan plan = make_plan(lattice_, input, paths, costs);

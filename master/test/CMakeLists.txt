@@ -3,7 +3,7 @@ add_executable(planner_tests
   lattice_dp_test.cpp
   planner_test.cpp
   spherical_lattice_test.cpp)
-target_link_libraries(planner_tests PRIVATE cinemesh_planner GTest::gtest_main cinemesh_warnings)
+target_link_libraries(planner_tests PRIVATE cinemesh_planner cinemesh_director GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(planner_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(planner_tests)
 

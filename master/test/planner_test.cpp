@@ -1,4 +1,5 @@
 #include "cinemesh/master/exact_planner.hpp"
+#include "cinemesh/master/director.hpp"
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/master/reference_planner.hpp"
 
@@ -339,6 +340,39 @@ TEST(GreedyPlanner, TheDollyTermSweepsEachDronesDistance) {
   EXPECT_NEAR(dolly_cost(lattice, 0, 30.0, 40.0, 0.0), 0.0, 1e-12);
   EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.0), 1.0, 1e-12);
   EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.5), 0.0, 1e-12) << "half a turn on: at rho_max";
+}
+
+TEST(GreedyPlanner, TheShotChangeTermMovesADroneOnFromAShotHeldLong) {
+  const Scenario s = small_world("{n_theta: 16, n_phi: 4, n_rho: 4, steps: 5}");
+  const PlanningWorld world = PlanningWorld::from_scenario(s);
+  PlannerConfig paper_config = s.planner;
+  paper_config.shot_change_weight = 0.0;
+  PlannerConfig changing = s.planner;
+  changing.shot_change_weight = 5.0;
+  changing.shot_change_time = 4.0;
+  int moved_on = 0, paper_moved_on = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    GreedyPlanner paper(paper_config, world);
+    GreedyPlanner planner(changing, world);
+    PlanningInput input = random_input(s, seed, 1);
+    const auto type_at = [&](const Vec3& camera, const ActorState& her) {
+      return shot_type_of(s.planner.fov_vertical, camera, her.position, s.planner.actor_height, her.heading);
+    };
+    const ShotType held = type_at(input.drones[0], input.actor.front());
+    EXPECT_EQ(planner.plan(input).costs.shot_change, 0.0) << "nothing shown yet";
+    // The drone holds its shot for 12 s of plans, 5 a second (the master's rate).
+    Plan last;
+    for (int k = 1; k <= 60; ++k) {
+      input.t = 0.2 * k;
+      last = planner.plan(input);
+      EXPECT_EQ(paper.plan(input).costs.shot_change, 0.0) << "weight 0: the paper's cost";
+    }
+    const Plan paper_last = paper.plan(input);
+    moved_on += type_at(last.drones[0].positions.back(), input.actor.back()) == held ? 0 : 1;
+    paper_moved_on += type_at(paper_last.drones[0].positions.back(), input.actor.back()) == held ? 0 : 1;
+  }
+  EXPECT_EQ(moved_on, 10) << "every drone planned into another shot type";
+  EXPECT_LT(paper_moved_on, 10) << "the case the term is for: the paper's plan keeps some in theirs";
 }
 
 TEST(GreedyPlanner, TheOrbitTermCirclesEveryDroneRoundHerTheSameWay) {

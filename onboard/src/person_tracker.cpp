@@ -24,12 +24,22 @@ constexpr int kReidentifyFrames = 100;   // frames after her loss a track like h
 constexpr int kForecastPatience = 10;    // frames the forecast must point elsewhere before she is re-chosen
 constexpr double kColourHold = 0.35;     // mean weight of her colours in the window for her to be there
 constexpr double kCoastWidening = 0.1;   // per frame missed: of the local search's reach, its tallest height and the match's reach
+constexpr int kEstablishedHits = 10;     // hits after which a track is a person of her own, not a duplicate of another
+constexpr double kPassingSpeed = 0.05;   // of her height per frame: two people moving this differently are passing each other
+constexpr double kMissedKeepScore = 0.1;  // a track missed last frame goes on with a weaker detection (half hidden), if it looks like her
 
 /// How much further than a frame's motion, and at how much more of a scale change, @p p may
 /// be found: each frame she is missed (hidden, or her box shrunk by an occluder) adds to it.
 double uncertainty(const TrackedPerson& p) { return 1.0 + kCoastWidening * p.misses; }
 
 cv::Point2d centre(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
+
+/// Two people seen long enough whose boxes overlap while they move differently: they walk
+/// past each other, and who is who is told by how each moved.
+bool passing(const TrackedPerson& a, const TrackedPerson& b) {
+  return a.hits >= kEstablishedHits && b.hits >= kEstablishedHits && iou(a.box, b.box) > 0.0 &&
+         cv::norm(a.velocity - b.velocity) > kPassingSpeed * std::min(a.box.height, b.box.height);
+}
 
 cv::Rect2d moved(const cv::Rect2d& box, const cv::Point2d& by) { return {box.x + by.x, box.y + by.y, box.width, box.height}; }
 
@@ -93,11 +103,11 @@ PersonTracker::~PersonTracker() {
   if (full_search_ && full_search_->result.valid()) full_search_->result.wait();
 }
 
-std::vector<PersonBox> PersonTracker::search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen) {
+std::vector<PersonBox> PersonTracker::search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen, double min_score) {
   // Widened upwards only: an occluder shrinks her box, and a shorter find then is a part of her.
   const HeightRange heights{box.height / config_.scale_range, box.height * config_.scale_range * widen, 1.1};
   std::vector<PersonBox> kept = detector_->detect(bgr, grown(box, margin), heights);
-  std::erase_if(kept, [&](const PersonBox& b) { return b.score < config_.keep_score; });
+  std::erase_if(kept, [&](const PersonBox& b) { return b.score < min_score; });
   ++statistics_.local_searches;
   return kept;
 }
@@ -171,17 +181,18 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
   std::vector<cv::Rect2d> predicted;
   predicted.reserve(tracks_.size());
   std::vector<PersonBox> found;
-  const auto search = [&](const cv::Rect2d& box, double widen) {
-    const std::vector<PersonBox> near = search_around(bgr, box, config_.search_margin * box.height * widen, widen);
+  const auto search = [&](const cv::Rect2d& box, double widen, double min_score) {
+    const std::vector<PersonBox> near = search_around(bgr, box, config_.search_margin * box.height * widen, widen, min_score);
     found.insert(found.end(), near.begin(), near.end());
   };
   for (const Track& track : tracks_) {
     predicted.push_back(moved(track.person.box, track.person.velocity));
-    search(predicted.back(), uncertainty(track.person));
+    const double min_score = track.person.misses > 0 ? std::min(config_.keep_score, kMissedKeepScore) : config_.keep_score;
+    search(predicted.back(), uncertainty(track.person), min_score);
   }
   const bool expected_searched =
       expected && std::any_of(predicted.begin(), predicted.end(), [&](const cv::Rect2d& p) { return iou(p, *expected) > 0.3; });
-  if (expected && !expected_searched) search(*expected, 1.0);
+  if (expected && !expected_searched) search(*expected, 1.0, config_.keep_score);
   found = suppress_overlaps(std::move(found), 0.3);
 
   // Greedy assignment, best pair first: overlap with where she should be, and her look.
@@ -274,7 +285,7 @@ void PersonTracker::merge_full_search(const cv::Mat& bgr) {
     const double reach = config_.search_margin * b.box.height * (1.0 + config_.reacquire_delay / 2.0);
     const cv::Mat look = appearance_of(full_search_->image, b.box);
     std::optional<PersonBox> now;
-    for (const PersonBox& candidate : search_around(bgr, b.box, reach, 1.0)) {
+    for (const PersonBox& candidate : search_around(bgr, b.box, reach, 1.0, config_.keep_score)) {
       if (similarity(look, appearance_of(bgr, candidate.box)) < kSameBody) continue;
       if (!now || cv::norm(centre(candidate.box) - centre(b.box)) < cv::norm(centre(now->box) - centre(b.box))) now = candidate;
     }
@@ -384,10 +395,12 @@ void PersonTracker::update(const cv::Mat& bgr, const std::optional<cv::Rect2d>& 
   ++statistics_.frames;
   search_locally(bgr, expected);
   merge_full_search(bgr);
-  // One person, one track: the younger of two on top of each other goes.
+  // One person, one track: the younger of two on top of each other goes (not two people passing each other).
   for (std::size_t a = 0; a < tracks_.size(); ++a) {
     for (std::size_t b = a + 1; b < tracks_.size(); ++b) {
-      if (iou(tracks_[a].person.box, tracks_[b].person.box) <= kDuplicateIou) continue;
+      const TrackedPerson& pa = tracks_[a].person;
+      const TrackedPerson& pb = tracks_[b].person;
+      if (iou(pa.box, pb.box) <= kDuplicateIou || passing(pa, pb)) continue;
       const bool keep_a = tracks_[a].person.id == target_ || (tracks_[b].person.id != target_ && tracks_[a].person.hits >= tracks_[b].person.hits);
       tracks_[keep_a ? b : a].person.misses = config_.max_misses + 1;
     }

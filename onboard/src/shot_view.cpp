@@ -45,26 +45,6 @@ double foreseen_clear_s(const ShotViewInputs& in) {
   return std::numeric_limits<double>::infinity();
 }
 
-ShotType shot_type_of(const CameraModel& model, const Vec3& camera, const Vec3& actor_middle, double actor_height,
-                      std::optional<double> heading) {
-  const Vec3 to_camera = camera - actor_middle;
-  const double distance = std::max(to_camera.norm(), 1e-6), across = to_camera.head<2>().norm();
-  const double frame_share = actor_height / (2.0 * distance * std::tan(model.vertical_fov / 2.0));
-  ShotType type;
-  type.distance = frame_share >= 0.5 ? ShotDistance::Close : frame_share >= 0.25 ? ShotDistance::Medium : ShotDistance::Wide;
-  constexpr double kHigh = std::numbers::pi / 4.0;
-  if (std::atan2(to_camera.z(), across) >= kHigh) {
-    type.angle = ShotAngle::High;
-  } else if (heading && across > 1e-6) {
-    const double cosine = (std::cos(*heading) * to_camera.x() + std::sin(*heading) * to_camera.y()) / across;
-    constexpr double kFront = 0.70710678118654752;  // cos 45 deg
-    type.angle = cosine >= kFront ? ShotAngle::Front : cosine <= -kFront ? ShotAngle::Back : ShotAngle::Side;
-  } else {
-    type.angle = ShotAngle::Side;
-  }
-  return type;
-}
-
 CameraView shot_view(const ShotViewInputs& in) {
   CameraView view;
   view.camera = in.camera;
@@ -80,7 +60,7 @@ CameraView shot_view(const ShotViewInputs& in) {
     const bool walking = speed >= kWalking;
     if (walking && distance > 1e-6) from_front = motion.head<2>().dot(to_camera.head<2>()) / (speed * distance);
     const std::optional<double> heading = walking ? std::optional<double>(std::atan2(motion.y(), motion.x())) : in.actor_heading;
-    view.type = shot_type_of(in.model, in.pose.position, in.actor->position(in.t), in.actor_height, heading);
+    view.type = shot_type_of(in.model.vertical_fov, in.pose.position, in.actor->position(in.t), in.actor_height, heading);
   }
   const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
   view.quality = shot_quality(in.actor_seen.value_or(0.0), other_drones_share(in), prior_cost);

@@ -76,7 +76,7 @@ TEST(ShotView, NamesTheShotTypeByHerShareOfTheFrameAndTheAngle) {
   const CameraModel model;  // 49 deg tall: she (1.7 m) fills half of it from 3.7 m, a quarter from 7.5 m
   const Vec3 her(0, 0, 0.9);
   const auto type = [&](const Vec3& camera, std::optional<double> heading) {
-    return to_string(shot_type_of(model, camera, her, 1.7, heading));
+    return to_string(shot_type_of(model.vertical_fov, camera, her, 1.7, heading));
   };
   EXPECT_EQ(type(Vec3(1.5, 0, 1.2), 0.0), "close-front") << "she walks east, towards the camera";
   EXPECT_EQ(type(Vec3(-5, 0, 1.5), 0.0), "medium-back");

@@ -96,6 +96,17 @@ struct PlannerConfig {
   /// in to a close shot and pulls out while the team's distances differ; 0: the paper's.
   double dolly_weight = 0.0;
   double dolly_period = 30.0;            ///< [s]
+  /// Beyond the paper (its diversity is between drones at one instant): the shot-change
+  /// term. The planner keeps how long the team's cameras have shown each shot type lately
+  /// (the director's types: close, medium or wide from her front, side, back or high),
+  /// fading with time constant shot_change_time; a cell costs this weight times that
+  /// exposure of its type over shot_change_time (at most 1). A shot held long costs more
+  /// and more, and types no camera has shown cost nothing, so each drone moves on to
+  /// another type while the team's terms keep it apart. 0 (the default): the paper's;
+  /// docs/performance.md says why it is off.
+  double shot_change_weight = 0.0;
+  double shot_change_time = 10.0;        ///< [s]
+  double actor_height = 1.8;             ///< Hers [m] (the scenario's): a cell's shot type depends on it.
   /// Beyond the paper, whose DP sees cells only: the greedy planner finds a drone's path
   /// again round any straight move between its cells that crosses a wall (each cell
   /// outside it, as beside her walking through a gap). false: the paper's.

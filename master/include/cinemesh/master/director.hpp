@@ -14,6 +14,7 @@
 /// well as its cameras; it does not bring a cut sooner.
 
 #include "cinemesh/common/director_config.hpp"
+#include "cinemesh/common/geometry.hpp"
 
 #include <limits>
 #include <optional>
@@ -38,6 +39,14 @@ inline constexpr int kShotTypeCount = 12;
 /// The type numbered @p code (0..11); nullopt for any other number.
 std::optional<ShotType> shot_type(int code);
 std::string to_string(ShotType type);
+/// The shot type of a camera at @p camera seeing her middle at @p actor_middle, with a
+/// vertical field of view of @p vertical_fov [rad]: close while she fills at least half
+/// the frame's height, medium a quarter, else wide; high from 45 degrees above her on;
+/// else front, side or back by the angle between her @p heading and the direction from
+/// her to the camera (45 and 135 degrees apart; side when her heading is not known).
+/// The drones name their frames' types with it, and the planner its cells'.
+ShotType shot_type_of(double vertical_fov, const Vec3& camera, const Vec3& actor_middle, double actor_height,
+                      std::optional<double> heading);
 
 /// One camera's view at one instant.
 struct CameraView {

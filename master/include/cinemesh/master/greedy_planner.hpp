@@ -9,15 +9,20 @@
 /// is re-planned against all the others until no drone's path improves. Also beyond
 /// the paper, with PlannerConfig::orbit_weight each drone's cells cost more the farther
 /// their yaw from a circle round her at PlannerConfig::orbit_rate from where the drone is
-/// now (the orbit term), and with PlannerConfig::dolly_weight more the farther their
-/// distance from one that sweeps in and out over time (the dolly term), so that every
-/// camera's shot changes over time. The DP sees cells, not the moves between them: a
+/// now (the orbit term), with PlannerConfig::dolly_weight more the farther their
+/// distance from one that sweeps in and out over time (the dolly term), and with
+/// PlannerConfig::shot_change_weight more the longer the team's cameras
+/// have lately shown their shot type (the shot-change term), so that every camera's shot
+/// changes over time. The DP sees cells, not the moves between them: a
 /// path whose straight move into a cell crosses a wall (each cell outside it) is found
 /// again with that cell costly for the drone, so that no plan flies a drone through a wall.
 
 #include "cinemesh/master/cost_model.hpp"
 #include "cinemesh/master/lattice_dp.hpp"
 #include "cinemesh/master/plan.hpp"
+
+#include <optional>
+#include <vector>
 
 namespace cinemesh {
 
@@ -41,10 +46,10 @@ class GreedyPlanner {
   std::vector<int> plan_one(int start, const std::vector<std::vector<int>>& paths, std::size_t self);
   /// Cost drone @p self adds to the plan: its unary terms plus its pairs with the others.
   double marginal_cost(const std::vector<std::vector<int>>& paths, std::size_t self) const;
-  /// The weighted orbit and dolly terms of one cell for one drone.
+  /// The weighted orbit, dolly and shot-change terms of one cell for one drone.
   struct MotionCost {
-    double orbit = 0.0, dolly = 0.0;
-    double sum() const { return orbit + dolly; }
+    double orbit = 0.0, dolly = 0.0, shot_change = 0.0;
+    double sum() const { return orbit + dolly + shot_change; }
   };
   /// Drone @p self's motion terms of lattice @p cell at @p step, the drone having started
   /// at yaw index @p start_theta at time @p t (own_ has one entry per drone of the team).
@@ -75,6 +80,15 @@ class GreedyPlanner {
   /// Per drone, steps x cells: the orbit and dolly terms, weighted, and kBlockedMoveCost on
   /// each blocked move's cell (empty: none of them).
   std::vector<std::vector<float>> own_;
+  /// The shot-change term: how long the team's cameras have shown each shot type lately
+  /// (by ShotType::code) [camera s], fading with time constant shot_change_time.
+  std::vector<double> exposure_;
+  std::optional<double> exposure_at_;  ///< The plan time exposure_ was brought up to.
+  /// Per step, each cell's shot type code (filled only with the shot-change term on).
+  std::vector<int> cell_types_;
+  /// Adds the shot types @p asked puts the drones' cameras at now to exposure_, and fills
+  /// cell_types_ for its forecast.
+  void update_shot_types(const PlanningInput& asked);
 };
 
 /// The orbit term's unweighted cost, in [0, 1], of yaw index @p i_theta at @p step for a

@@ -30,7 +30,8 @@ struct CostBreakdown {
   double no_fly = 0.0;  ///< Penalty for cells below the floor, outside the world or inside obstacles.
   double orbit = 0.0;   ///< Beyond the paper: each drone off its circle round her (greedy planner).
   double dolly = 0.0;   ///< Beyond the paper: each drone off its sweeping distance (greedy planner).
-  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + orbit + dolly; }
+  double shot_change = 0.0;  ///< Beyond the paper: shot types the team has shown lately (greedy planner).
+  double total() const { return diversity + collision + visibility + obstacle + occlusion + prior + no_fly + orbit + dolly + shot_change; }
 };
 
 /// One drone's planned viewpoints.

@@ -40,7 +40,7 @@ struct PersonTrackerConfig {
   double search_margin = 0.5;  ///< The local search: the predicted box grown by this share of its height on each side.
   double scale_range = 1.25;   ///< The local search looks for heights within this factor of the box's.
   double start_score = 0.4;    ///< A weaker detection starts no track.
-  double keep_score = 0.25;    ///< A weaker one does not keep a track going (she was a person a frame ago).
+  double keep_score = 0.25;    ///< A weaker one does not keep a track going (she was a person a frame ago); one missed takes weaker ones.
   int confirm_hits = 2;        ///< Hits before a track counts as a person.
   int max_misses = 8;          ///< A track not found this many frames running is dropped.
   int coast_frames = 4;        ///< A person is still reported this many frames after her last hit (at her predicted box).
@@ -119,9 +119,9 @@ class PersonTracker {
   double similarity(const cv::Mat& a, const cv::Mat& b) const;
   Track& start_track(const cv::Mat& bgr, const PersonBox& found);
   /// The people detected in @p box grown by @p margin [px], at heights from its own over
-  /// scale_range up to its own times scale_range and @p widen, strong enough to keep a track
+  /// scale_range up to its own times scale_range and @p widen, scoring at least @p min_score
   /// (one local search).
-  std::vector<PersonBox> search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen);
+  std::vector<PersonBox> search_around(const cv::Mat& bgr, const cv::Rect2d& box, double margin, double widen, double min_score);
   void search_locally(const cv::Mat& bgr, const std::optional<cv::Rect2d>& expected);
   /// Where @p track's colours, against those around it, now are near @p predicted (mean
   /// shift on their back-projection); nullopt when nothing there looks like her.

@@ -48,14 +48,6 @@ double other_drones_share(const ShotViewInputs& in);
 /// now, infinity when none enters within kForeseenClearS.
 double foreseen_clear_s(const ShotViewInputs& in);
 
-/// The shot type of a camera at @p camera seeing her middle at @p actor_middle: close
-/// while she fills at least half the frame's height, medium a quarter, else wide; high
-/// from 45 degrees above her on; else front, side or back by the angle between her
-/// @p heading and the direction from her to the camera (45 and 135 degrees apart; side
-/// when her heading is not known).
-ShotType shot_type_of(const CameraModel& model, const Vec3& camera, const Vec3& actor_middle, double actor_height,
-                      std::optional<double> heading);
-
 /// The camera's view as the director weighs it: shot_quality of her visible share, the
 /// other drones' share and the prior (0 seen from her front, 1 from behind; her heading
 /// from the forecast's motion, half when she stands), foreseen_clear_s and the shot type.
