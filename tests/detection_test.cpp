@@ -176,6 +176,37 @@ TEST(PersonTracker, TheOperatorsClickPicksWhomToFilmAndTheForecastWaitsForIt) {
   EXPECT_FALSE(people.select(cv::Point2d(2, 2), 9999)) << "a person no longer followed, and nobody under the click";
 }
 
+TEST(PersonTracker, KeepsHerWhileABystanderWalksPastInFrontOfHer) {
+  // She strolls right across the image; a bystander 0.5 m nearer the camera walks left,
+  // faster, and hides her as he passes; he is dressed as she is. Two people crossing are
+  // not one person tracked twice: his track takes him on, hers comes out on her.
+  const CameraRenderer renderer(CameraModel{}, {});
+  const CameraPose pose = looking_at(Vec3(0, 0, 0.9), 9.0, 0.0, 3.0);
+  PersonTracker people(DetectorSpec{});
+  constexpr int kFrames = 45;
+  int on_her = 0, on_him = 0;
+  for (int k = 0; k < kFrames; ++k) {
+    DynamicScene scene;
+    scene.actor.feet = Vec3(0, -0.3 + 0.02 * k, 0);  // 0.3 m/s at 15 frames a second
+    scene.actor.heading = std::numbers::pi / 2.0;
+    scene.actor.stride_phase = 0.2 * k;
+    hil::PersonPose him = scene.actor;
+    him.feet = Vec3(0.5, 2.7 - 0.12 * k, 0);  // 1.8 m/s
+    him.heading = -std::numbers::pi / 2.0;
+    him.stride_phase = 0.8 * k;  // dressed as she is: only how each moves tells them apart
+    scene.bystanders = {him};
+    const Shot shot = render(renderer, pose, scene);
+    // The forecast names her for the first frames (whom to film), then says nothing.
+    people.update(shot.image, k < 10 ? shot.truth : std::nullopt);
+    if (k < kFrames - 10 || !people.target()) continue;
+    const std::optional<cv::Rect2d> his_box = hil::person_box(renderer.model(), CameraFrame(pose), him);
+    on_her += shot.truth && iou(people.target()->box, *shot.truth) > 0.5 ? 1 : 0;
+    on_him += his_box && iou(people.target()->box, *his_box) > 0.5 ? 1 : 0;
+  }
+  EXPECT_GE(on_her, 8) << "of the last 10 frames, after the crossing";
+  EXPECT_EQ(on_him, 0);
+}
+
 /// Frames in which @p people's actor is reported on her (its centre inside her true box),
 /// the camera rising from a side view to straight above her, then holding there.
 struct RisingView {

@@ -223,6 +223,7 @@ std::size_t GreedyPlanner::memory_bytes() const {
   std::size_t motion = 0;
   for (const std::vector<float>& m : own_) motion += m.capacity() * sizeof(float);
   return costs_.memory_bytes() + dp_.memory_bytes() + step_costs_.capacity() * sizeof(float) + motion +
+         cell_types_.capacity() * sizeof(int) + exposure_.capacity() * sizeof(double) +
          3 * static_cast<std::size_t>(lattice_.size()) * sizeof(float);
 }
 

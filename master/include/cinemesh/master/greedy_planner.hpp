@@ -11,9 +11,8 @@
 /// their yaw from a circle round her at PlannerConfig::orbit_rate from where the drone is
 /// now (the orbit term), with PlannerConfig::dolly_weight more the farther their
 /// distance from one that sweeps in and out over time (the dolly term), and with
-/// PlannerConfig::shot_change_weight more the longer the team's cameras
-/// have lately shown their shot type (the shot-change term), so that every camera's shot
-/// changes over time. The DP sees cells, not the moves between them: a
+/// PlannerConfig::shot_change_weight more the longer the team's cameras have lately shown
+/// their shot type (the shot-change term), so that every camera's shot changes over time. The DP sees cells, not the moves between them: a
 /// path whose straight move into a cell crosses a wall (each cell outside it) is found
 /// again with that cell costly for the drone, so that no plan flies a drone through a wall.
 
@@ -77,8 +76,8 @@ class GreedyPlanner {
   LatticeDP dp_;
   std::vector<float> step_costs_;  // steps x cells, this drone's cost maps
   PlanningInput input_;  // the plan's input in the lattice's frame
-  /// Per drone, steps x cells: the orbit and dolly terms, weighted, and kBlockedMoveCost on
-  /// each blocked move's cell (empty: none of them).
+  /// Per drone, steps x cells: the orbit, dolly and shot-change terms, weighted, and
+  /// kBlockedMoveCost on each blocked move's cell (empty: none of them).
   std::vector<std::vector<float>> own_;
   /// The shot-change term: how long the team's cameras have shown each shot type lately
   /// (by ShotType::code) [camera s], fading with time constant shot_change_time.
