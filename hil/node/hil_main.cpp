@@ -213,8 +213,8 @@ int main(int argc, char** argv) {
     std::uint32_t judged_counter = 0;
     Vec3 actor_at_last_tick = bench.actor().position;  // where she was at the previous tick's clock
     std::vector<Vec3> bystanders_at_last_tick = bench.bystanders();
-    // Whom the stack should follow: 0 the actor, 1 + k bystander k (the operator's last pick).
-    std::size_t wanted_person = 0;
+    // Whom the stack should follow is the bench's judged person (the operator's last pick):
+    // since when, and whether the fused track has reached them.
     double wanted_since = -1e9;
     bool wanted_followed = true;
     std::uint32_t selection_seen = 0;
@@ -495,7 +495,6 @@ int main(int argc, char** argv) {
                                 {"picked", name}, {"followed_after_s", nullptr}});
           if (whom < people.size()) {
             bench.judge_person(whom);
-            wanted_person = whom;
             wanted_since = bench.time();
             wanted_followed = false;
           }
@@ -531,8 +530,8 @@ int main(int argc, char** argv) {
         // The person the stack should follow (whom the operator picked last), and everyone else.
         std::vector<Vec3> everyone{actor_at_last_tick};
         everyone.insert(everyone.end(), bystanders_at_last_tick.begin(), bystanders_at_last_tick.end());
-        const Vec3 wanted = everyone[wanted_person];
-        everyone.erase(everyone.begin() + static_cast<std::ptrdiff_t>(wanted_person));
+        const Vec3 wanted = everyone[bench.judged_person()];
+        everyone.erase(everyone.begin() + static_cast<std::ptrdiff_t>(bench.judged_person()));
         if (!wanted_followed && (f.points.front() - wanted).head<2>().norm() < hil::kFollowedSomeoneElse) {
           wanted_followed = true;
           if (!selections.empty()) selections.back()["followed_after_s"] = bench.time() - wanted_since;

@@ -117,6 +117,7 @@ class Bench {
   /// frame on her): 0 the actor, as at the start; b + 1 the scenario's bystander b, when
   /// the operator picked them. Throws std::out_of_range past the last bystander.
   void judge_person(std::size_t person);
+  std::size_t judged_person() const { return judged_person_; }  ///< See judge_person.
   /// Where that person is (body centre).
   Vec3 judged_position() const;
   const ActorScript& script() const { return script_; }
