@@ -48,7 +48,8 @@ nlohmann::json state_json(const msg::MissionState& s) {
           {"time_s", s.stamp},
           {"shoot_start_s", s.shoot_start ? nlohmann::json(*s.shoot_start) : nlohmann::json()},
           {"shoot_duration_s", s.shoot_duration},
-          {"decided_by", msg::planner_name(s.planner)},
+          {"decided_by", msg::planner_name(s.phase_decided_by)},
+          {"written_by", msg::planner_name(s.planner)},
           {"go", s.go},
           {"no_go", s.no_go},
           {"orders", orders},
@@ -56,8 +57,9 @@ nlohmann::json state_json(const msg::MissionState& s) {
 }
 
 void print_state(const msg::MissionState& s) {
-  std::cout << fmt::format("mission: {} since t {:.1f} s (now t {:.1f} s), decided by {}: {}\n", to_string(s.phase),
-                           s.phase_start, s.stamp, msg::planner_name(s.planner), s.phase_reason);
+  std::cout << fmt::format("mission: {} since t {:.1f} s (now t {:.1f} s), decided by {}: {}{}\n", to_string(s.phase),
+                           s.phase_start, s.stamp, msg::planner_name(s.phase_decided_by), s.phase_reason,
+                           s.planner == s.phase_decided_by ? "" : " (as " + msg::planner_name(s.planner) + " has it)");
   std::cout << (s.go ? std::string("preflight: go\n") : "preflight: no-go: " + s.no_go + "\n");
   for (std::size_t i = 0; i < s.orders.size(); ++i) {
     if (s.orders[i] != DroneOrder::Fly) std::cout << fmt::format("drone {}: ordered to {}\n", i, to_string(s.orders[i]));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 
@@ -317,6 +318,20 @@ std::optional<PlannerSettings> accept(const cinemesh_msg_PlannerSettings& m, std
 
 std::string planner_name(int planner) { return planner == 0 ? std::string("master") : "standby-" + std::to_string(planner - 1); }
 
+std::optional<int> planner_named(std::string_view name) {
+  if (name == "master") return 0;
+  constexpr std::string_view kStandby = "standby-";
+  if (!name.starts_with(kStandby)) return std::nullopt;
+  const std::string_view digits = name.substr(kStandby.size());
+  int drone = -1;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), drone);
+  if (error != std::errc() || end != digits.data() + digits.size() || digits.empty() || drone < 0 ||
+      drone >= static_cast<int>(kMaxPlanDrones)) {
+    return std::nullopt;
+  }
+  return 1 + drone;
+}
+
 namespace {
 
 // A command's number and the drone it names (-1: none; else a drone id).
@@ -338,7 +353,7 @@ bool command_fields(long command, long drone, std::string& why, MissionCommandKi
 
 std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::string& why) {
   MissionState out;
-  if (!planner_id(m.planner, why)) return std::nullopt;
+  if (!planner_id(m.planner, why) || !planner_id(m.phase_decided_by, why)) return std::nullopt;
   const std::optional<MissionPhase> phase = mission_phase_of(m.phase);
   if (!phase) {
     why = "phase " + std::to_string(m.phase) + " is not a mission phase (0.." + std::to_string(kMissionPhaseCount - 1) + ")";
@@ -396,6 +411,7 @@ std::optional<MissionState> accept(const cinemesh_msg_MissionState& m, std::stri
   out.stamp = m.stamp;
   out.phase = *phase;
   out.phase_start = m.phase_start;
+  out.phase_decided_by = static_cast<int>(m.phase_decided_by);
   if (m.shoot_start >= 0.0) out.shoot_start = m.shoot_start;
   out.shoot_duration = m.shoot_duration;
   out.shoot_armed = m.shoot_armed;
@@ -450,6 +466,7 @@ MissionStateMessage::MissionStateMessage(const MissionState& v) {
   message_.phase = static_cast<int>(v.phase);
   message_.phase_start = v.phase_start;
   copy_string(v.phase_reason, message_.phase_reason, sizeof message_.phase_reason);
+  message_.phase_decided_by = v.phase_decided_by;
   message_.shoot_start = v.shoot_start.value_or(-1.0);
   message_.shoot_duration = v.shoot_duration;
   message_.shoot_armed = v.shoot_armed;

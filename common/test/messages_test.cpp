@@ -209,6 +209,25 @@ TEST(Messages, AnOperatorsPickTravelsInTheMissionState) {
   EXPECT_NE(why.find("click"), std::string::npos) << why;
 }
 
+TEST(Messages, AStandbysMissionStateSaysTheMasterDecidedThePhaseItFollows) {
+  MissionState state;
+  state.planner = 1;           // drone 0's standby wrote it
+  state.phase_decided_by = 0;  // the master put the mission in its phase
+  state.phase_reason = "land-all from operator";
+  std::string why;
+  const auto back = accept(MissionStateMessage(state).get(), why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(back->planner, 1);
+  EXPECT_EQ(back->phase_decided_by, 0);
+  state.phase_decided_by = 40;
+  EXPECT_FALSE(accept(MissionStateMessage(state).get(), why));
+  EXPECT_NE(why.find("planner 40"), std::string::npos) << why;
+  for (const int planner : {0, 1, 16}) EXPECT_EQ(planner_named(planner_name(planner)), planner) << planner_name(planner);
+  for (const char* name : {"", "standby-", "standby-x", "standby-16", "standby--1", "masters", "standby-1 "}) {
+    EXPECT_FALSE(planner_named(name)) << name;
+  }
+}
+
 TEST(Messages, ActorObservationsAreCheckedBeforeFusion) {
   ActorObservation seen{2, kNow, kNow - 0.02, true, ActorRay{Vec3(1, 2, 3), Vec3(0, 2, 0), 0.2, 0.8}, 0.0};
   std::string why;

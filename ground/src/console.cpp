@@ -176,7 +176,8 @@ nlohmann::json Console::state(double wall_now) const {
                           {"accepted", r.accepted}, {"outcome", r.outcome}, {"at", r.stamp}});
     }
     out["mission"] = {{"phase", to_string(mission_->phase)}, {"since", mission_->phase_start}, {"reason", mission_->phase_reason},
-                      {"decided_by", msg::planner_name(mission_->planner)}, {"go", mission_->go},
+                      {"decided_by", msg::planner_name(mission_->phase_decided_by)},
+                      {"written_by", msg::planner_name(mission_->planner)}, {"go", mission_->go},
                       {"no_go", mission_->no_go}, {"orders", orders}, {"commands", commands}};
     if (const ActorSelection& picked = mission_->selection; picked.number > 0) {
       out["mission"]["selection"] = {{"number", picked.number}, {"drone", picked.drone}, {"person", picked.person},

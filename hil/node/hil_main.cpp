@@ -454,10 +454,10 @@ int main(int argc, char** argv) {
         if (state.phase != mission_phase || mission_planner != state.planner) {
           if (state.phase != mission_phase) {
             spdlog::info("bench: t {:.2f} s: mission {} (decided by {}: {})", bench.time(), to_string(state.phase),
-                         msg::planner_name(state.planner), state.phase_reason);
+                         msg::planner_name(state.phase_decided_by), state.phase_reason);
             mission_phases.push_back({{"phase", to_string(state.phase)},
                                       {"at_s", state.phase_start - stack_offset},
-                                      {"decided_by", msg::planner_name(state.planner)},
+                                      {"decided_by", msg::planner_name(state.phase_decided_by)},
                                       {"reason", state.phase_reason}});
           }
           if (mission_planner != state.planner) {

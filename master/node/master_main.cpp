@@ -401,7 +401,8 @@ int main(int argc, char** argv) {
       const std::size_t phases_before = mission.phases().size();
       if (stronger) {
         mission.adopt({stronger->phase, stronger->phase_start, stronger->shoot_start, stronger->orders,
-                       msg::planner_name(stronger->planner), stronger->shoot_armed, stronger->selection},
+                       msg::planner_name(stronger->phase_decided_by), stronger->phase_reason, stronger->shoot_armed,
+                       stronger->selection},
                       tick->time);
         mission_records = stronger->commands;
         mission_commands_written = mission_records.size();
@@ -469,6 +470,7 @@ int main(int argc, char** argv) {
                                       mission.phase(),
                                       mission.phase_start(),
                                       mission.phases().back().reason,
+                                      msg::planner_named(mission.phases().back().decided_by).value_or(planner_id),
                                       mission.shoot_start(),
                                       mission_config.shoot_duration,
                                       mission.shoot_armed(),

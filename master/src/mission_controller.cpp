@@ -263,7 +263,7 @@ void MissionController::adopt(const MissionSnapshot& s, double time) {
   const bool changed = s.phase != phase_;
   phase_ = s.phase;
   phase_start_ = s.phase_start;
-  if (changed) phases_.push_back({s.phase, time, s.decided_by, "followed " + s.decided_by});
+  if (changed) phases_.push_back({s.phase, time, s.decided_by, s.reason});
 }
 
 }  // namespace cinemesh

@@ -198,12 +198,14 @@ TEST(MissionController, LandAllAndOneDronesOrders) {
 
 TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
   MissionController standby(two_drones(true), "standby-0");
-  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master", false, {2, 1, 4, 300.0, 200.0, 3.5}},
+  standby.adopt({MissionPhase::Shoot, 4.0, 4.0, {DroneOrder::Fly, DroneOrder::Land}, "master", "shoot from operator", false,
+                 {2, 1, 4, 300.0, 200.0, 3.5}},
                 4.02);
   EXPECT_EQ(standby.phase(), MissionPhase::Shoot);
   EXPECT_EQ(standby.orders()[1], DroneOrder::Land);
   EXPECT_EQ(standby.selection().number, 2U) << "a standby taking over knows whom the operator picked";
-  EXPECT_EQ(standby.phases().back().decided_by, "master");
+  EXPECT_EQ(standby.phases().back().decided_by, "master") << "the master decided it, not the standby that follows";
+  EXPECT_EQ(standby.phases().back().reason, "shoot from operator");
   EXPECT_FALSE(standby.update(at_starts(10.0)));  // the master is gone: the standby goes on
   EXPECT_TRUE(standby.update(at_starts(14.0)));
   EXPECT_EQ(standby.phase(), MissionPhase::Return);
@@ -212,7 +214,7 @@ TEST(MissionController, AStandbyFollowsTheMasterThenGoesOnFromItsPhase) {
 
 TEST(MissionController, AStandbyKeepsAShootTheOperatorArmed) {
   MissionController standby(two_drones(false), "standby-1");
-  standby.adopt({MissionPhase::Climb, 2.0, std::nullopt, {DroneOrder::Fly, DroneOrder::Fly}, "master", true, {}}, 3.0);
+  standby.adopt({MissionPhase::Climb, 2.0, std::nullopt, {DroneOrder::Fly, DroneOrder::Fly}, "master", "every drone in the air", true, {}}, 3.0);
   EXPECT_TRUE(standby.shoot_armed());
   EXPECT_TRUE(standby.update(at_starts(6.0))) << "the master died armed: the standby starts the shoot";
   EXPECT_EQ(standby.phase(), MissionPhase::Shoot);

@@ -169,7 +169,7 @@ FlightSummary summarize(const std::filesystem::path& file) {
         // Every mission starts in preflight: the phases are the changes from it (as a bench run lists them).
         const MissionPhase before = s.phases.empty() ? MissionPhase::Preflight : s.phases.back().phase;
         if (mission->phase != before) {
-          s.phases.push_back(PhaseChange{mission->phase, mission->phase_start, mission->planner, mission->phase_reason});
+          s.phases.push_back(PhaseChange{mission->phase, mission->phase_start, mission->phase_decided_by, mission->phase_reason});
         }
         for (const msg::MissionRecord& r : mission->commands) commands[r.id] = r;
         return true;

@@ -72,7 +72,8 @@ bool same(const msg::MissionRecord& a, const msg::MissionRecord& b) {
 
 bool same(const msg::MissionState& a, const msg::MissionState& b) {
   return a.planner == b.planner && a.counter == b.counter && a.stamp == b.stamp && a.phase == b.phase &&
-         a.phase_start == b.phase_start && a.phase_reason == b.phase_reason && a.shoot_start == b.shoot_start &&
+         a.phase_start == b.phase_start && a.phase_reason == b.phase_reason && a.phase_decided_by == b.phase_decided_by &&
+         a.shoot_start == b.shoot_start &&
          a.shoot_duration == b.shoot_duration && a.orders == b.orders && a.go == b.go && a.no_go == b.no_go &&
          a.wall_stamp == b.wall_stamp && a.commands.size() == b.commands.size() &&
          std::equal(a.commands.begin(), a.commands.end(), b.commands.begin(),
@@ -243,6 +244,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.phase = any_int(in, 0, kMissionPhaseCount - 1);
       m.phase_start = any_double(in);
       any_string(in, m.phase_reason);
+      m.phase_decided_by = any_int(in, -1, 17);
       m.shoot_start = any_double(in);
       m.shoot_duration = any_double(in);
       m.orders._buffer = orders.data();
@@ -255,7 +257,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (const auto state = msg::accept(m, why)) {
         check(state->orders.size() == orders.size() && state->orders.size() <= 16);
         check(state->commands.size() == records.size() && state->commands.size() <= msg::kMaxMissionRecords);
-        check(static_cast<int>(state->phase) == m.phase && state->planner == m.planner);
+        check(static_cast<int>(state->phase) == m.phase && state->planner == m.planner &&
+              state->phase_decided_by == m.phase_decided_by);
         check(fits(state->phase_reason, m.phase_reason) && fits(state->no_go, m.no_go));
         for (std::size_t i = 0; i < records.size(); ++i) {
           check(fits(state->commands[i].sender, records[i].sender) && fits(state->commands[i].outcome, records[i].outcome));

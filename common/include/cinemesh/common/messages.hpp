@@ -16,6 +16,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cinemesh::msg {
@@ -121,6 +122,7 @@ struct MissionState {
   MissionPhase phase = MissionPhase::Preflight;
   double phase_start = 0.0;
   std::string phase_reason;  ///< Why the mission entered the phase.
+  int phase_decided_by = 0;  ///< Who put it in the phase (as #planner); a standby following passes the master's on.
   std::optional<double> shoot_start;
   double shoot_duration = 0.0;
   bool shoot_armed = false;  ///< The shoot starts once every drone is at its start.
@@ -146,6 +148,9 @@ struct MissionCommand {
 
 /// The planner's name as logs and the mission log print it: "master", "standby-I".
 std::string planner_name(int planner);
+
+/// The planner a name of planner_name() names (nullopt: no planner's name).
+std::optional<int> planner_named(std::string_view name);
 
 /// The largest CameraImage (the IDL's bound) [bytes].
 inline constexpr std::size_t kMaxCameraImageBytes = 131072;

@@ -89,7 +89,8 @@ struct MissionSnapshot {
   double phase_start = 0.0;
   std::optional<double> shoot_start;
   std::vector<DroneOrder> orders;
-  std::string decided_by;
+  std::string decided_by;  ///< Who put the mission in the phase.
+  std::string reason;      ///< Why, as the one who decided said.
   bool shoot_armed = false;
   ActorSelection selection;
 };
