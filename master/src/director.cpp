@@ -27,6 +27,7 @@ const char* to_string(CutReason reason) {
     case CutReason::LongestShot: return "longest-shot";
     case CutReason::Pinned: return "pinned";
     case CutReason::End: return "end";
+    case CutReason::DroneInShot: return "drone-in-shot";
   }
   return "?";
 }
@@ -63,7 +64,7 @@ std::string to_string(ShotType type) {
 }
 
 std::optional<CutReason> cut_reason(int value) {
-  if (value < static_cast<int>(CutReason::None) || value > static_cast<int>(CutReason::End)) return std::nullopt;
+  if (value < static_cast<int>(CutReason::None) || value > static_cast<int>(CutReason::DroneInShot)) return std::nullopt;
   return static_cast<CutReason>(value);
 }
 
@@ -132,6 +133,7 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   // Whether to cut goes by the weights; whom to cut to prefers a new shot type too.
   const CameraView* live = nullptr;
   const CameraView* best_other = nullptr;
+  const CameraView* best_clear = nullptr;  // the best other camera with no drone in its frame now
   double strongest_other = 0.0, best_preference = 0.0;
   for (const CameraView& v : views) {
     if (live_ && v.camera == *live_) {
@@ -143,6 +145,7 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
         best_other = &v;
         best_preference = preferred;
       }
+      if (v.clear_ahead_s > 0.0 && (best_clear == nullptr || preferred > preference(*best_clear))) best_clear = &v;
     }
   }
   const double shot = t - shot_start_;
@@ -159,6 +162,8 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
     if (best_other != nullptr) cut_to(t, *best_other, CutReason::None);
   } else if (live == nullptr || !live->sees_actor) {
     if (best_other != nullptr) cut_to(t, *best_other, CutReason::LostActor);  // cut now, however short the shot
+  } else if (live->clear_ahead_s <= 0.0 && best_clear != nullptr) {
+    cut_to(t, *best_clear, CutReason::DroneInShot);  // likewise
   } else if (best_other != nullptr && shot + 1e-9 >= config_.max_shot_s) {
     cut_to(t, *best_other, CutReason::LongestShot);
   } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s) {

@@ -109,6 +109,33 @@ TEST(Director, LosingTheActorForcesACutAtOnce) {
   EXPECT_FALSE(cuts[1].forced());
 }
 
+TEST(Director, ADroneComingIntoTheLiveShotForcesACutToAClearCamera) {
+  Director director;
+  // Camera 0 is best until a drone flies into its frame at 1.2 s; camera 1 has a drone in
+  // it from the start, camera 2 is clear and weaker.
+  const auto cuts = direct(director, 6.0, [](double t) {
+    const bool spoilt = t >= 1.2 - 1e-9;
+    return std::vector<CameraView>{{0, spoilt ? 0.25 : 1.0, true, spoilt ? 0.0 : kClear}, {1, 0.3, true, 0.0}, {2, 0.2, true}};
+  });
+  ASSERT_GE(cuts.size(), 2U);
+  EXPECT_EQ(cuts[0].camera, 0);
+  EXPECT_NEAR(cuts[0].end_s, 1.2, 1e-9) << "cut at once, long before the 3 s minimum";
+  EXPECT_EQ(cuts[0].ended_by, CutReason::DroneInShot);
+  EXPECT_TRUE(cuts[0].forced());
+  EXPECT_EQ(cuts[1].camera, 2) << "to the clear camera, not the one with a drone in it";
+  EXPECT_STREQ(to_string(CutReason::DroneInShot), "drone-in-shot");
+}
+
+TEST(Director, ADroneInTheLiveShotIsKeptWhenNoOtherCameraIsClear) {
+  Director director;
+  const auto cuts = direct(director, 2.5, [](double t) {
+    const double in_shot = t >= 1.0 ? 0.0 : kClear;
+    return std::vector<CameraView>{{0, 1.0, true, in_shot}, {1, 0.3, true, 0.0}};
+  });
+  ASSERT_EQ(cuts.size(), 1U) << "no clear camera to cut to: the live one stays, as before the minimum";
+  EXPECT_EQ(cuts[0].camera, 0);
+}
+
 TEST(Director, StaysOnTheOnlyCameraThatSeesTheActor) {
   Director director;
   const auto cuts = direct(director, 20.0, [](double) {
@@ -215,11 +242,11 @@ TEST(Director, EveryShotSaysWhyItEnded) {
   const bool longest = std::any_of(cuts.begin(), cuts.end(), [](const Cut& c) { return c.ended_by == CutReason::LongestShot; });
   EXPECT_TRUE(lost) << "camera 2 lost her while live";
   EXPECT_TRUE(longest) << "camera 0 was best for 10 s";
-  for (int k = 0; k <= static_cast<int>(CutReason::End); ++k) {
+  for (int k = 0; k <= static_cast<int>(CutReason::DroneInShot); ++k) {
     ASSERT_TRUE(cut_reason(k).has_value());
     EXPECT_EQ(static_cast<int>(*cut_reason(k)), k);
   }
-  EXPECT_FALSE(cut_reason(7).has_value());
+  EXPECT_FALSE(cut_reason(8).has_value());
   EXPECT_FALSE(cut_reason(-1).has_value());
   EXPECT_STREQ(to_string(CutReason::LongestShot), "longest-shot");
 }

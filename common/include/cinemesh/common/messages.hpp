@@ -57,8 +57,8 @@ struct ActorObservation {
 /// The shot type codes on the wire: -1 (unknown) .. kLastShotType (master/director.hpp ShotType::code).
 inline constexpr int kLastShotType = 11;
 
-/// The highest cut reason on the wire (master/director.hpp CutReason::End).
-inline constexpr int kLastCutReason = 6;
+/// The highest cut reason on the wire (master/director.hpp CutReason::DroneInShot).
+inline constexpr int kLastCutReason = 7;
 
 /// The director's cut (see the IDL's DirectorCut): a new shot, ending the one before.
 struct DirectorCut {

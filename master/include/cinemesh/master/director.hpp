@@ -74,8 +74,11 @@ enum class CutReason {
   LongestShot = 4,  ///< The shot had run the director's longest.
   Pinned = 5,       ///< The operator pinned another camera live.
   End = 6,          ///< The shoot ended.
+  /// Another drone came into the live frame: cut at once to a camera clear of them,
+  /// however short the shot (a drone in the film spoils it).
+  DroneInShot = 7,
 };
-/// "first", "lost-actor", "degraded", "better", "longest-shot", "pinned", "end".
+/// "first", "lost-actor", "degraded", "better", "longest-shot", "pinned", "end", "drone-in-shot".
 const char* to_string(CutReason reason);
 /// The reason numbered @p value on the wire; nullopt for a number that names none.
 std::optional<CutReason> cut_reason(int value);
@@ -89,8 +92,11 @@ struct Cut {
   CutReason ended_by = CutReason::End;
   bool pinned = false;  ///< The operator kept this camera live: no shot-length rule held.
   std::optional<ShotType> type{};  ///< The shot's type at its cut.
-  /// Ended early: the camera lost the actor, or the operator pinned another camera.
-  bool forced() const { return ended_by == CutReason::LostActor || ended_by == CutReason::Pinned; }
+  /// Ended early: the camera lost the actor, another drone came into it, or the operator
+  /// pinned another camera.
+  bool forced() const {
+    return ended_by == CutReason::LostActor || ended_by == CutReason::DroneInShot || ended_by == CutReason::Pinned;
+  }
 };
 
 /// A cut as it happens: the new live camera from t (none: the film is over), and why the
