@@ -221,8 +221,9 @@ TEST(CinemeshBench, QuickDetectionBenchMeetsTheTargetsOnTheLabelledClip) {
   const auto& ours = j["cinemesh"];
   EXPECT_GE(ours["recall"].get<double>(), 0.80) << j.dump(1);
   EXPECT_GE(ours["precision"].get<double>(), 0.90) << j.dump(1);
-  // 95 % is the target; she is lost behind the lamp post once in this stretch (docs/detection.md).
-  EXPECT_GE(ours["track_kept_pct"].get<double>(), 85.0) << j.dump(1);
+  // The target. Behind the lamp post in this stretch her colours stall while she walks on:
+  // without keeping her velocity through the stall she is lost there (docs/detection.md).
+  EXPECT_GE(ours["track_kept_pct"].get<double>(), 95.0) << j.dump(1);
   EXPECT_EQ(ours["identity_switches"], 0) << j.dump(1);
   EXPECT_GT(ours["mean_iou"].get<double>(), 0.6);
   // The baseline in the same run: plain full-frame HOG finds fewer people, more slowly.

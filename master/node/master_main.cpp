@@ -498,7 +498,8 @@ int main(int argc, char** argv) {
           for (int i = 0; i < n; ++i) {
             const msg::ActorObservation* o = lost.count(i) != 0 ? nullptr : sighting_before(i);
             if (o == nullptr || o->frame_stamp < 0.0) continue;
-            views.push_back({i, o->quality, o->seen,
+            // Quality 0: the shot does not show her (unseen, or hidden behind a mapped obstacle).
+            views.push_back({i, o->quality, o->seen && o->quality > 0.0,
                              o->clear_ahead_s < 0.0 ? std::numeric_limits<double>::infinity() : o->clear_ahead_s,
                              shot_type(o->shot_type)});
           }

@@ -438,6 +438,7 @@ int main(int argc, char** argv) {
         // The frame as a shot for the master's director, from this drone's own estimates.
         ShotViewInputs shot{drone, t, model, pose, std::nullopt, controller.trajectory(), other_list, actor_forecast, actor_heading,
                             scenario.actor.height};
+        shot.world = &field;
         if (const std::optional<TrackedPerson> she = people.target(); found && she) shot.actor_seen = she->score;
         const CameraView view = shot_view(shot);
         sighting.quality = view.quality;

@@ -27,6 +27,7 @@ constexpr double kCoastWidening = 0.1;   // per frame missed: of the local searc
 constexpr int kEstablishedHits = 10;     // hits after which a track is a person of her own, not a duplicate of another
 constexpr double kPassingSpeed = 0.05;   // of her height per frame: two people moving this differently are passing each other
 constexpr double kMissedKeepScore = 0.1;  // a track missed last frame goes on with a weaker detection (half hidden), if it looks like her
+constexpr double kStalledColourStep = 0.5;  // of her speed: a colour-followed step shorter than this is a stall, not her motion
 
 /// How much further than a frame's motion, and at how much more of a scale change, @p p may
 /// be found: each frame she is missed (hidden, or her box shrunk by an occluder) adds to it.
@@ -250,7 +251,11 @@ void PersonTracker::search_locally(const cv::Mat& bgr, const std::optional<cv::R
     const bool followable = reported(tracks_[t]) && p.misses == 0 && p.followed < config_.follow_frames && !crossing;
     const std::optional<cv::Rect2d> by_colour = followable ? follow_by_colour(bgr, tracks_[t], predicted[t]) : std::nullopt;
     if (by_colour) {
-      p.velocity = 0.7 * p.velocity + 0.3 * (centre(*by_colour) - centre(p.box));
+      // Her colours moved under half her speed: an occluder stalls the window on what is
+      // left of her, she has not stopped. Her velocity goes on, so the search ahead meets
+      // her where she comes out.
+      const cv::Point2d colour_step = centre(*by_colour) - centre(p.box);
+      if (cv::norm(colour_step) >= kStalledColourStep * cv::norm(p.velocity)) p.velocity = 0.7 * p.velocity + 0.3 * colour_step;
       p.box = *by_colour;
       ++p.followed;
       ++statistics_.colour_follows;

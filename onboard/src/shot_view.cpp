@@ -45,10 +45,24 @@ double foreseen_clear_s(const ShotViewInputs& in) {
   return std::numeric_limits<double>::infinity();
 }
 
+bool hidden_by_world(const ShotViewInputs& in) {
+  if (in.world == nullptr || !in.actor) return false;
+  // Sampled finer than any obstacle is thin, and not where the drone or she stands (a
+  // grid cell rasterized around them reads as inside).
+  constexpr double kStep = 0.1, kClearOfEnds = 0.3;  // [m]
+  const Vec3 from = in.pose.position, to = in.actor->position(in.t);
+  const double length = (to - from).norm();
+  for (double s = kClearOfEnds; s < length - kClearOfEnds; s += kStep) {
+    if (in.world->value(from + (to - from) * (s / length)) < 0.0) return true;
+  }
+  return false;
+}
+
 CameraView shot_view(const ShotViewInputs& in) {
   CameraView view;
   view.camera = in.camera;
-  view.sees_actor = in.actor_seen.has_value();
+  const std::optional<double> seen = hidden_by_world(in) ? std::nullopt : in.actor_seen;
+  view.sees_actor = seen.has_value();
   // From her front: the cosine between her heading (where the forecast moves her) and the
   // direction from her to the camera; a standing actor has no front to prefer.
   double from_front = 0.0;
@@ -63,7 +77,7 @@ CameraView shot_view(const ShotViewInputs& in) {
     view.type = shot_type_of(in.model.vertical_fov, in.pose.position, in.actor->position(in.t), in.actor_height, heading);
   }
   const double prior_cost = 0.5 * (1.0 - std::clamp(from_front, -1.0, 1.0));
-  view.quality = shot_quality(in.actor_seen.value_or(0.0), other_drones_share(in), prior_cost);
+  view.quality = shot_quality(seen.value_or(0.0), other_drones_share(in), prior_cost);
   view.clear_ahead_s = foreseen_clear_s(in);
   return view;
 }

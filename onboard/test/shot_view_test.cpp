@@ -3,6 +3,8 @@
 
 #include "cinemesh/onboard/shot_view.hpp"
 
+#include "test_obstacles.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,6 +42,25 @@ TEST(ShotView, HerFromTheFrontScoresBestAndUnseenScoresNothing) {
   unseen.actor_seen.reset();
   EXPECT_FALSE(shot_view(unseen).sees_actor);
   EXPECT_DOUBLE_EQ(shot_view(unseen).quality, 0.0);
+}
+
+TEST(ShotView, APillarBetweenTheCameraAndHerMiddleHidesHerWhateverTheDetectorSays) {
+  // The detector may find her legs and head beside a pillar; the shot still does not show her.
+  const SignedDistanceField pillar(rasterize({testing::box(Vec3(4, 0, 1.5), Vec3(0.4, 0.4, 3.0))}, {Vec3(-2, -4, 0), Vec3(10, 4, 4)}, 0.2));
+  ShotViewInputs in = facing_her();
+  in.world = &pillar;
+  EXPECT_TRUE(hidden_by_world(in));
+  const CameraView hidden = shot_view(in);
+  EXPECT_FALSE(hidden.sees_actor);
+  EXPECT_DOUBLE_EQ(hidden.quality, 0.0);
+  const SignedDistanceField beside(rasterize({testing::box(Vec3(4, 2, 1.5), Vec3(0.4, 0.4, 3.0))}, {Vec3(-2, -4, 0), Vec3(10, 4, 4)}, 0.2));
+  in.world = &beside;
+  EXPECT_FALSE(hidden_by_world(in));
+  EXPECT_TRUE(shot_view(in).sees_actor);
+  EXPECT_NEAR(shot_view(in).quality, 0.9, 1e-9);
+  in.world = &pillar;
+  in.actor.reset();
+  EXPECT_FALSE(hidden_by_world(in)) << "no forecast: nothing to judge by";
 }
 
 TEST(ShotView, AnotherDroneInTheFrameSpoilsItNowAndItsNearnessCounts) {

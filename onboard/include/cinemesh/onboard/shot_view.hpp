@@ -6,6 +6,7 @@
 /// master's forecast of her. Nothing of the bench's truth: a drone on a field can tell it.
 
 #include "cinemesh/common/camera.hpp"
+#include "cinemesh/common/signed_distance_field.hpp"
 #include "cinemesh/master/director.hpp"
 #include "cinemesh/onboard/tracker.hpp"
 
@@ -37,6 +38,9 @@ struct ShotViewInputs {
   double actor_height = 1.7;       ///< [m]
   double drone_radius = 0.25;      ///< A Bebop 2 fits in this sphere [m].
   double visible_range = 40.0;     ///< A drone farther than this is a speck, not "in frame" [m].
+  /// The mapped obstacles (nullptr: none known): a detector finds a person whose middle a
+  /// pillar hides from her legs and head, but the shot does not show her.
+  const SignedDistanceField* world = nullptr;
 };
 
 /// The share of the frame the other drones cover (their spheres' projected discs) at the
@@ -48,7 +52,12 @@ double other_drones_share(const ShotViewInputs& in);
 /// now, infinity when none enters within kForeseenClearS.
 double foreseen_clear_s(const ShotViewInputs& in);
 
-/// The camera's view as the director weighs it: shot_quality of her visible share, the
+/// Whether a mapped obstacle stands between the camera and her middle as the forecast has
+/// it at the frame's time (false with no map or no forecast).
+bool hidden_by_world(const ShotViewInputs& in);
+
+/// The camera's view as the director weighs it: shot_quality of her visible share (none
+/// while hidden_by_world), the
 /// other drones' share and the prior (0 seen from her front, 1 from behind; her heading
 /// from the forecast's motion, half when she stands), foreseen_clear_s and the shot type.
 CameraView shot_view(const ShotViewInputs& in);
