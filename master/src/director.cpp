@@ -159,7 +159,12 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
     }
   }
   if (!live_) {
-    if (best_other != nullptr) cut_to(t, *best_other, CutReason::None);
+    // The film opens on a shot with no drone in it, if one comes soon.
+    if (best_other != nullptr && !first_seen_) first_seen_ = t;
+    const CameraView* opening = best_clear != nullptr                                      ? best_clear
+                                : first_seen_ && t - *first_seen_ + 1e-9 >= kOpeningWaitS ? best_other
+                                                                                          : nullptr;
+    if (opening != nullptr) cut_to(t, *opening, CutReason::None);
   } else if (live == nullptr || !live->sees_actor) {
     if (best_other != nullptr) cut_to(t, *best_other, CutReason::LostActor);  // cut now, however short the shot
   } else if (live->clear_ahead_s <= 0.0 && best_clear != nullptr) {

@@ -136,6 +136,23 @@ TEST(Director, ADroneInTheLiveShotIsKeptWhenNoOtherCameraIsClear) {
   EXPECT_EQ(cuts[0].camera, 0);
 }
 
+TEST(Director, TheFilmOpensOnACameraClearOfOtherDronesIfOneComesSoon) {
+  // The team at its start: every camera sees another drone until camera 1's clears at 0.8 s.
+  Director director;
+  const auto cuts = direct(director, 5.0, [](double t) {
+    return std::vector<CameraView>{{0, 0.3, true, 0.0}, {1, 0.2, true, t >= 0.8 - 1e-9 ? kClear : 0.0}};
+  });
+  ASSERT_FALSE(cuts.empty());
+  EXPECT_NEAR(cuts[0].start_s, 0.8, 1e-9) << "waited for the clear camera";
+  EXPECT_EQ(cuts[0].camera, 1);
+  // None clears: the best camera opens the film after the wait.
+  Director waiting;
+  const auto late = direct(waiting, 5.0, [](double) { return std::vector<CameraView>{{0, 0.3, true, 0.0}, {1, 0.2, true, 0.0}}; });
+  ASSERT_FALSE(late.empty());
+  EXPECT_NEAR(late[0].start_s, kOpeningWaitS, 1e-9);
+  EXPECT_EQ(late[0].camera, 0);
+}
+
 TEST(Director, StaysOnTheOnlyCameraThatSeesTheActor) {
   Director director;
   const auto cuts = direct(director, 20.0, [](double) {

@@ -65,6 +65,10 @@ struct CameraView {
 /// angle, 1 the worst). Zero when the actor is not seen.
 double shot_quality(double actor_visible, double other_drones, double prior_cost);
 
+/// How long the film's first shot waits for a camera clear of other drones [s] (the team
+/// at its start positions may all see each other for a moment): after it, the best camera.
+inline constexpr double kOpeningWaitS = 2.0;
+
 /// Why a shot ended (the IDL's DirectorCut.reason carries the number).
 enum class CutReason {
   None = 0,         ///< The film's first shot: nothing before it.
@@ -155,6 +159,7 @@ class Director {
   bool live_pinned_ = false;  // the live shot was (or is) pinned
   double shot_start_ = 0.0, last_t_ = 0.0, quality_sum_ = 0.0;
   double shot_best_ = 0.0;  // the live camera's best quality in this shot
+  std::optional<double> first_seen_;  // when a camera first saw her: the film's opening waits from then
   std::optional<ShotType> shot_type_;  // the live shot's type at its cut
   int quality_samples_ = 0;
   std::vector<Cut> cuts_;
