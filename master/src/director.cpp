@@ -168,7 +168,7 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   } else if (live == nullptr || !live->sees_actor) {
     if (best_other != nullptr) cut_to(t, *best_other, CutReason::LostActor);  // cut now, however short the shot
   } else if (live->clear_ahead_s <= 0.0 && best_clear != nullptr) {
-    cut_to(t, *best_clear, CutReason::DroneInShot);  // likewise
+    cut_to(t, *best_clear, CutReason::DroneInShot);  // at once too: a drone in the film spoils it
   } else if (best_other != nullptr && shot + 1e-9 >= config_.max_shot_s) {
     cut_to(t, *best_other, CutReason::LongestShot);
   } else if (best_other != nullptr && shot + 1e-9 >= config_.min_shot_s) {
