@@ -134,7 +134,7 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
   const CameraView* live = nullptr;
   const CameraView* best_other = nullptr;
   const CameraView* best_clear = nullptr;  // the best other camera with no drone in its frame now
-  double strongest_other = 0.0, best_preference = 0.0;
+  double strongest_other = 0.0, best_preference = 0.0, best_clear_preference = 0.0;
   for (const CameraView& v : views) {
     if (live_ && v.camera == *live_) {
       live = &v;
@@ -145,7 +145,10 @@ std::optional<int> Director::update(double t, const std::vector<CameraView>& vie
         best_other = &v;
         best_preference = preferred;
       }
-      if (v.clear_ahead_s > 0.0 && (best_clear == nullptr || preferred > preference(*best_clear))) best_clear = &v;
+      if (v.clear_ahead_s > 0.0 && (best_clear == nullptr || preferred > best_clear_preference)) {
+        best_clear = &v;
+        best_clear_preference = preferred;
+      }
     }
   }
   const double shot = t - shot_start_;
