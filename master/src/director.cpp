@@ -32,6 +32,11 @@ const char* to_string(CutReason reason) {
   return "?";
 }
 
+ShotAngle shot_angle_from(double cosine) {
+  constexpr double kFront = 0.70710678118654752;  // cos 45 deg
+  return cosine >= kFront ? ShotAngle::Front : cosine <= -kFront ? ShotAngle::Back : ShotAngle::Side;
+}
+
 ShotType shot_type_of(double vertical_fov, const Vec3& camera, const Vec3& actor_middle, double actor_height,
                       std::optional<double> heading) {
   const Vec3 to_camera = camera - actor_middle;
@@ -43,9 +48,7 @@ ShotType shot_type_of(double vertical_fov, const Vec3& camera, const Vec3& actor
   if (std::atan2(to_camera.z(), across) >= kHigh) {
     type.angle = ShotAngle::High;
   } else if (heading && across > 1e-6) {
-    const double cosine = (std::cos(*heading) * to_camera.x() + std::sin(*heading) * to_camera.y()) / across;
-    constexpr double kFront = 0.70710678118654752;  // cos 45 deg
-    type.angle = cosine >= kFront ? ShotAngle::Front : cosine <= -kFront ? ShotAngle::Back : ShotAngle::Side;
+    type.angle = shot_angle_from((std::cos(*heading) * to_camera.x() + std::sin(*heading) * to_camera.y()) / across);
   } else {
     type.angle = ShotAngle::Side;
   }

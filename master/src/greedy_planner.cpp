@@ -34,7 +34,8 @@ GreedyPlanner::GreedyPlanner(const PlannerConfig& config, const PlanningWorld& w
       lattice_(config.lattice),
       costs_(lattice_, config_),
       dp_(lattice_.shape(), config.lattice.neighbour_radius, config.lattice.steps),
-      step_costs_(static_cast<std::size_t>(config.lattice.steps) * lattice_.size()) {}
+      step_costs_(static_cast<std::size_t>(config.lattice.steps) * lattice_.size()),
+      cell_shot_types_(lattice_, config.fov_vertical, config.actor_height) {}
 
 double orbit_cost(const SphericalLattice& lattice, int start_theta, int i_theta, int step, double rate) {
   const double target = lattice.theta(start_theta) + rate * step * lattice.config().step_dt;
@@ -47,6 +48,24 @@ double dolly_cost(const SphericalLattice& lattice, int i_rho, double t, double p
   if (!(range > 0.0)) return 0.0;
   const double target = c.rho_min + 0.5 * range * (1.0 + std::sin(2.0 * std::numbers::pi * (t / period + phase)));
   return std::abs(lattice.rho(i_rho) - target) / range;
+}
+
+CellShotTypes::CellShotTypes(const SphericalLattice& lattice, double vertical_fov, double actor_height)
+    : sides_(static_cast<std::size_t>(lattice.config().n_theta)) {
+  for (int c = 0; c < lattice.size(); ++c) {
+    shapes_.push_back(shot_type_of(vertical_fov, lattice.offset(c), Vec3::Zero(), actor_height, std::nullopt));
+    thetas_.push_back(lattice.cell(c).theta);
+  }
+  for (int i = 0; i < lattice.config().n_theta; ++i) yaws_.push_back(lattice.theta(i));
+}
+
+void CellShotTypes::fill(double lattice_heading, double her_heading, int* codes) {
+  for (std::size_t i = 0; i < sides_.size(); ++i) sides_[i] = shot_angle_from(std::cos(yaws_[i] + lattice_heading - her_heading));
+  for (std::size_t c = 0; c < shapes_.size(); ++c) {
+    ShotType type = shapes_[c];
+    if (type.angle != ShotAngle::High) type.angle = sides_[static_cast<std::size_t>(thetas_[c])];
+    codes[c] = type.code();
+  }
 }
 
 void GreedyPlanner::update_shot_types(const PlanningInput& asked) {
@@ -64,9 +83,7 @@ void GreedyPlanner::update_shot_types(const PlanningInput& asked) {
   cell_types_.resize(static_cast<std::size_t>(lattice_.steps()) * n);
   for (int step = 1; step <= lattice_.steps(); ++step) {
     const auto at = static_cast<std::size_t>(step);
-    for (std::size_t c = 0; c < n; ++c) {
-      cell_types_[(at - 1) * n + c] = type_at(lattice_.world_position(static_cast<int>(c), input_.actor[at]), asked.actor[at]);
-    }
+    cell_shot_types_.fill(input_.actor[at].heading, asked.actor[at].heading, &cell_types_[(at - 1) * n]);
   }
 }
 

@@ -11,6 +11,8 @@
 #include <functional>
 #include <numbers>
 #include <limits>
+#include <random>
+#include <set>
 
 namespace cinemesh {
 namespace {
@@ -340,6 +342,28 @@ TEST(GreedyPlanner, TheDollyTermSweepsEachDronesDistance) {
   EXPECT_NEAR(dolly_cost(lattice, 0, 30.0, 40.0, 0.0), 0.0, 1e-12);
   EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.0), 1.0, 1e-12);
   EXPECT_NEAR(dolly_cost(lattice, lattice.n_rho() - 1, 30.0, 40.0, 0.5), 0.0, 1e-12) << "half a turn on: at rho_max";
+}
+
+TEST(CellShotTypes, TypeEveryCellAsTheDronesNameTheirFrames) {
+  const Scenario s = small_world("{n_theta: 16, n_phi: 6, n_rho: 6, steps: 5}");
+  const SphericalLattice lattice(s.planner.lattice);
+  CellShotTypes cells(lattice, s.planner.fov_vertical, s.planner.actor_height);
+  std::vector<int> codes(static_cast<std::size_t>(lattice.size()));
+  std::set<int> seen;
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double lattice_heading = trial % 2 == 0 ? 0.0 : angle(random), her_heading = angle(random);
+    cells.fill(lattice_heading, her_heading, codes.data());
+    const ActorState in_lattice{Vec3(3, -2, 0.9), Vec3::Zero(), lattice_heading};
+    for (int c = 0; c < lattice.size(); ++c) {
+      const ShotType named = shot_type_of(s.planner.fov_vertical, lattice.world_position(c, in_lattice), in_lattice.position,
+                                          s.planner.actor_height, her_heading);
+      ASSERT_EQ(codes[static_cast<std::size_t>(c)], named.code()) << "cell " << c << ", trial " << trial;
+      seen.insert(named.code());
+    }
+  }
+  EXPECT_GE(seen.size(), 8U) << "two distances or more, each from her front, side, back and above";
 }
 
 TEST(GreedyPlanner, TheShotChangeTermMovesADroneOnFromAShotHeldLong) {

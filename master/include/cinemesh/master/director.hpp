@@ -39,6 +39,9 @@ inline constexpr int kShotTypeCount = 12;
 /// The type numbered @p code (0..11); nullopt for any other number.
 std::optional<ShotType> shot_type(int code);
 std::string to_string(ShotType type);
+/// Front, side or back by @p cosine, that of the angle between her heading and the
+/// horizontal direction from her to the camera (45 and 135 degrees apart).
+ShotAngle shot_angle_from(double cosine);
 /// The shot type of a camera at @p camera seeing her middle at @p actor_middle, with a
 /// vertical field of view of @p vertical_fov [rad]: close while she fills at least half
 /// the frame's height, medium a quarter, else wide; high from 45 degrees above her on;

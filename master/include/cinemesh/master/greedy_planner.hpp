@@ -17,6 +17,7 @@
 /// again with that cell costly for the drone, so that no plan flies a drone through a wall.
 
 #include "cinemesh/master/cost_model.hpp"
+#include "cinemesh/master/director.hpp"
 #include "cinemesh/master/lattice_dp.hpp"
 #include "cinemesh/master/plan.hpp"
 
@@ -24,6 +25,23 @@
 #include <vector>
 
 namespace cinemesh {
+
+/// The shot types (master/director.hpp shot_type_of) of a lattice's cells, for every step
+/// of every plan: a cell's distance from her and height above her stay as the lattice
+/// moves with her, so they are typed once; only which side of her it lies on turns.
+class CellShotTypes {
+ public:
+  CellShotTypes(const SphericalLattice& lattice, double vertical_fov, double actor_height);
+  /// Each cell's type code (ShotType::code) into @p codes (one per cell), the lattice
+  /// turned to @p lattice_heading and her heading @p her_heading [rad].
+  void fill(double lattice_heading, double her_heading, int* codes);
+
+ private:
+  std::vector<ShotType> shapes_;  // per cell: the distance, and high or side
+  std::vector<int> thetas_;       // per cell: its yaw index
+  std::vector<double> yaws_;      // per yaw index [rad]
+  std::vector<ShotAngle> sides_;  // per yaw index, in fill
+};
 
 /// Greedy sequential planner; one instance is reused for every plan (no allocation per plan).
 class GreedyPlanner {
@@ -85,6 +103,7 @@ class GreedyPlanner {
   std::optional<double> exposure_at_;  ///< The plan time exposure_ was brought up to.
   /// Per step, each cell's shot type code (filled only with the shot-change term on).
   std::vector<int> cell_types_;
+  CellShotTypes cell_shot_types_;
   /// Adds the shot types @p asked puts the drones' cameras at now to exposure_, and fills
   /// cell_types_ for its forecast.
   void update_shot_types(const PlanningInput& asked);
