@@ -16,6 +16,18 @@ bool in_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& othe
   return (other_at - pose.position).norm() <= in.visible_range && in_view(in.model, pose, other_at);
 }
 
+/// Whether drone @p other_at, counted with its body and kOtherDroneSlackM round it, reaches
+/// into a frame from @p pose: the bench's image (or a field's) comes from the gimbal's real
+/// pose and the other's real position, neither of which a drone knows to the pixel.
+bool reaches_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& other_at) {
+  const double distance = (other_at - pose.position).norm();
+  if (distance > in.visible_range) return false;
+  const std::optional<cv::Point2d> pixel = project(in.model, pose, other_at);
+  if (!pixel) return false;
+  const double margin = std::sqrt(in.model.fx() * in.model.fy()) * (in.drone_radius + kOtherDroneSlackM) / std::max(distance, in.model.near);
+  return pixel->x >= -margin && pixel->x < in.model.width + margin && pixel->y >= -margin && pixel->y < in.model.height + margin;
+}
+
 }  // namespace
 
 double other_drones_share(const ShotViewInputs& in) {
@@ -33,13 +45,15 @@ double other_drones_share(const ShotViewInputs& in) {
 }
 
 double foreseen_clear_s(const ShotViewInputs& in) {
-  if (other_drones_share(in) > 0.0) return 0.0;
+  for (const Trajectory& other : in.others) {
+    if (!other.empty() && reaches_frame(in, in.pose, other.position(in.t))) return 0.0;
+  }
   if (!in.actor) return std::numeric_limits<double>::infinity();  // no aim to foresee: only now counts
   for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
     const double when = in.t + ahead;
     const CameraPose pose = aimed_at(camera_at(in, when), in.actor->position(when));
     for (const Trajectory& other : in.others) {
-      if (!other.empty() && in_frame(in, pose, other.position(when))) return ahead;
+      if (!other.empty() && reaches_frame(in, pose, other.position(when))) return ahead;
     }
   }
   return std::numeric_limits<double>::infinity();

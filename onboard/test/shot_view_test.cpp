@@ -93,6 +93,22 @@ TEST(ShotView, ForeseesADroneFlyingIntoTheFrame) {
   EXPECT_TRUE(std::isinf(foreseen_clear_s(in)));
 }
 
+TEST(ShotView, ADroneJustOutsideTheFramesEdgeIsNotClear) {
+  // Its middle a little beyond the right edge, 5 m ahead: its body, or its real position
+  // beside where the trajectory has it, may be in the image.
+  ShotViewInputs in = facing_her();
+  const CameraFrame frame(in.pose);
+  const auto beside_edge = [&](double beyond) {
+    const double edge = in.model.width / 2.0 / in.model.fx();
+    return frame.origin + 5.0 * (frame.forward + edge * frame.right) + beyond * frame.right;
+  };
+  in.others = {Trajectory(10.0, 1.0, {beside_edge(0.2)})};
+  EXPECT_DOUBLE_EQ(other_drones_share(in), 0.0) << "its middle is not in the frame";
+  EXPECT_DOUBLE_EQ(foreseen_clear_s(in), 0.0);
+  in.others = {Trajectory(10.0, 1.0, {beside_edge(1.5)})};
+  EXPECT_TRUE(std::isinf(foreseen_clear_s(in))) << "well clear of the edge";
+}
+
 TEST(ShotView, NamesTheShotTypeByHerShareOfTheFrameAndTheAngle) {
   const CameraModel model;  // 49 deg tall: she (1.7 m) fills half of it from 3.7 m, a quarter from 7.5 m
   const Vec3 her(0, 0, 0.9);

@@ -18,6 +18,9 @@ namespace cinemesh {
 /// How far ahead a camera is foreseen to stay clear of the other drones [s], and the step.
 inline constexpr double kForeseenClearS = 4.0;
 inline constexpr double kForeseenStepS = 0.25;
+/// How far from where a drone's trajectory puts another drone it may really be, beside its
+/// body, when judging whether it reaches into the frame [m].
+inline constexpr double kOtherDroneSlackM = 0.25;
 
 /// What one drone knows of its camera's frame at time t.
 struct ShotViewInputs {
@@ -48,8 +51,10 @@ struct ShotViewInputs {
 double other_drones_share(const ShotViewInputs& in);
 
 /// How long no other drone is foreseen in the frame [s]: everyone flying on along their
-/// trajectories and this camera turning to keep her in the middle; 0 when one is in it
-/// now, infinity when none enters within kForeseenClearS.
+/// trajectories and this camera turning to keep her in the middle; 0 when one reaches into
+/// it now, infinity when none does within kForeseenClearS. A drone reaches into the frame
+/// when its body, and kOtherDroneSlackM round it, does: one whose middle is just outside
+/// the edge counts.
 double foreseen_clear_s(const ShotViewInputs& in);
 
 /// Whether a mapped obstacle stands between the camera and her middle as the forecast has
