@@ -160,5 +160,12 @@ drones:
   # the fourth and fifth high over the trail, out of the others' first shots.
   start: [[-7, -1.2, 2.5], [3, 0, 5.5], [-9, 0, 3.5], [-5, 0, 5], [1, 0, 6.5]]
 planner:
+  # Beyond the paper: the drones move on to shot types the team has not shown lately
+  # (docs/performance.md, "The shot-change term").
+  shot_change_weight: 0.2
+  shot_change_time_s: 20
   priors:
     - {type: no_overhead, max_phi_deg: 35}
+
+director:
+  new_type: 1   # a cut prefers a camera bringing a shot type the film has not shown lately

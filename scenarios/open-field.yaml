@@ -16,5 +16,12 @@ drones:
   count: 3
   start: [[-14, -8, 3], [-14, -2, 3], [-7, -9, 3]]
 planner:
+  # Beyond the paper: the drones move on to shot types the team has not shown lately
+  # (docs/performance.md, "The shot-change term").
+  shot_change_weight: 0.2
+  shot_change_time_s: 20
   priors:
     - {type: no_overhead, max_phi_deg: 30}
+
+director:
+  new_type: 1   # a cut prefers a camera bringing a shot type the film has not shown lately

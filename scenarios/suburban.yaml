@@ -67,5 +67,12 @@ drones:
   count: 3
   start: [[-5, -3, 3], [-6, 0, 4], [-3, -6, 3], [-8, -4, 3.5], [-1, -9, 4]]
 planner:
+  # Beyond the paper: the drones move on to shot types the team has not shown lately
+  # (docs/performance.md, "The shot-change term").
+  shot_change_weight: 0.2
+  shot_change_time_s: 20
   priors:
     - {type: no_overhead, max_phi_deg: 30}
+
+director:
+  new_type: 1   # a cut prefers a camera bringing a shot type the film has not shown lately

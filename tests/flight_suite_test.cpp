@@ -104,6 +104,11 @@ TEST_P(FlightSuite, MeetsTheTargets) {
   EXPECT_EQ(m["shots_off_length"], 0) << "every shot 3-8 s but the forced ones";
   // A film with a rhythm (issue 25): shots held while they are good, not a metronome.
   EXPECT_GE(m["shot_length_cv"].get<double>(), 0.25) << "shot lengths " << m["shot_lengths_s"];
+  if (drones == 3) {
+    // The drones move on to shot types the team has not shown lately (the scenarios'
+    // shot-change term; soccer's from her dashes).
+    EXPECT_GE(m["shot_types_per_minute"].get<double>(), 4.0) << "shot types " << m["shot_types"];
+  }
   int reasons = 0;
   for (const auto& [reason, count] : m["cut_reasons"].items()) reasons += count.get<int>();
   EXPECT_EQ(reasons, m["shots"].get<int>()) << "every shot ended for a reason";
@@ -147,6 +152,7 @@ TEST(Perception, TheFootballerOnTheCamerasIsFilmedWithoutTheOtherDrones) {
   EXPECT_GE(m["actor_in_frame_pct"].get<double>(), 95.0);
   EXPECT_GE(m["live_actor_visible_pct"].get<double>(), 98.0);
   EXPECT_LE(m["live_other_drone_pct"].get<double>(), 2.0);
+  EXPECT_GE(m["shot_types_per_minute"].get<double>(), 4.0) << "shot types " << m["shot_types"];
   EXPECT_LE(m["actor_position_rms_m"].get<double>(), 0.75);
   EXPECT_EQ(m["actor_identity_switches"], 0);
   EXPECT_GT(m["forecast_2s_error_m"].get<double>(), 1.0) << "if this passes, her dashes became foreseeable: tighten it";

@@ -416,6 +416,7 @@ PlannerConfig read_planner(YamlFields planner) {
   config.dolly_period = planner.number("dolly_period_s", config.dolly_period, 4.0, 3600.0);
   config.shot_change_weight = planner.number("shot_change_weight", config.shot_change_weight, 0.0, 1000.0);
   config.shot_change_time = planner.number("shot_change_time_s", config.shot_change_time, 1.0, 3600.0);
+  config.shot_change_min_drones = planner.integer("shot_change_min_drones", config.shot_change_min_drones, 1, 1000);
   config.check_moves = planner.boolean("check_moves", config.check_moves);
   config.refine = planner.boolean("refine", config.refine);
   config.refine_max_rounds = planner.integer("refine_max_rounds", config.refine_max_rounds, 1, 1000);

@@ -71,9 +71,11 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(s.planner.shot_change_weight, 0.0) << "beyond the paper: off";
   EXPECT_DOUBLE_EQ(s.planner.actor_height, s.actor.height) << "the shot types of the planner's cells are hers";
   const Scenario changing = parse_scenario(
-      replaced("  weights: {collision: 4}\n", "  weights: {collision: 4}\n  shot_change_weight: 0.6\n  shot_change_time_s: 20\n"), "test.yaml");
+      replaced("  weights: {collision: 4}\n", "  weights: {collision: 4}\n  shot_change_weight: 0.6\n  shot_change_time_s: 20\n  shot_change_min_drones: 2\n"), "test.yaml");
   EXPECT_DOUBLE_EQ(changing.planner.shot_change_weight, 0.6);
   EXPECT_DOUBLE_EQ(changing.planner.shot_change_time, 20.0);
+  EXPECT_EQ(changing.planner.shot_change_min_drones, 2);
+  EXPECT_EQ(s.planner.shot_change_min_drones, 3);
   EXPECT_DOUBLE_EQ(s.camera.frame_rate, 15.0);  // the bench's
   EXPECT_DOUBLE_EQ(parse_scenario(kValid + "camera: {frame_rate: 30}\n", "test.yaml").camera.frame_rate, 30.0);
 }
@@ -173,6 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"  weights: {collision: 4}\n", "  check_moves: 1.5\n", "planner.check_moves: expected true or false"},
         BadCase{"  weights: {collision: 4}\n", "  dolly_period_s: 1\n", "planner.dolly_period_s: expected a number in [4, 3600]"},
         BadCase{"  weights: {collision: 4}\n", "  shot_change_time_s: 0\n", "planner.shot_change_time_s: expected a number in [1, 3600]"},
+        BadCase{"  weights: {collision: 4}\n", "  shot_change_min_drones: 0\n", "planner.shot_change_min_drones: expected an integer in [1, 1000]"},
         BadCase{"  weights: {collision: 4}\n", "  weights: {collision: 4}\ndirector: {new_type: -1}\n",
                 "director.new_type: expected a number in [0, 10]"},
         BadCase{"  lattice: {n_theta: 8}\n", "  lattice: {frame: actor}\n",

@@ -180,6 +180,7 @@ Timing time_plans(Planner& planner, const std::vector<PlanningInput>& inputs, do
 PlannerConfig with_lattice(const PlannerConfig& base, int n_theta, int n_phi, int n_rho, int steps) {
   PlannerConfig config = base;
   config.refine = false;
+  config.shot_change_weight = 0.0;  // the paper's cost, whatever the scenario adds to it
   config.lattice.n_theta = n_theta;
   config.lattice.n_phi = n_phi;
   config.lattice.n_rho = n_rho;
@@ -325,6 +326,15 @@ int run_bench(const BenchOptions& options) {
                     "refined cost {:.3f} of greedy's (mean)\n",
                     kDrones, kHorizon, scattered.size(), plain_timing.median_ms, plain_timing.p90_ms,
                     refined_timing.median_ms, refined_timing.p90_ms, mean(rounds), mean(cost_ratio)));
+  // The shot-change term as the shipped scenarios set it, on top: every cell typed at
+  // every step of every plan, and a drone's own cost map each.
+  PlannerConfig changing = refining;
+  changing.shot_change_weight = 0.2;  // set after with_lattice, which leaves the paper's cost
+  changing.shot_change_time = 30.0;
+  GreedyPlanner changing_planner(changing, world);
+  const Timing changing_timing = time_plans(changing_planner, scattered, min_seconds, 40);
+  print(fmt::format("  with the shot-change term (weight 0.2, 30 s): greedy+refine median {:.4f} ms (p90 {:.4f})\n",
+                    changing_timing.median_ms, changing_timing.p90_ms));
 
   // Exact joint planner: 2 drones on the paper's lattice (quick mode: a coarser one).
   const Discretization exact_lattice = options.quick ? Discretization{8, 4, 4} : Discretization{16, 6, 6};
@@ -382,6 +392,7 @@ int run_bench(const BenchOptions& options) {
          {{"drones", kDrones},
           {"greedy", timing_json(plain_timing)},
           {"refined", timing_json(refined_timing)},
+          {"refined_with_shot_change", timing_json(changing_timing)},
           {"rounds_mean", mean(rounds)},
           {"cost_ratio_mean", mean(cost_ratio)}}},
         {"exact",

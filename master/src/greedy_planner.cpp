@@ -69,7 +69,8 @@ void CellShotTypes::fill(double lattice_heading, double her_heading, int* codes)
 }
 
 void GreedyPlanner::update_shot_types(const PlanningInput& asked) {
-  if (!(config_.shot_change_weight > 0.0)) return;
+  shot_change_on_ = config_.shot_change_weight > 0.0 && static_cast<int>(asked.drones.size()) >= config_.shot_change_min_drones;
+  if (!shot_change_on_) return;
   const auto type_at = [&](const Vec3& camera, const ActorState& her) {
     return shot_type_of(config_.fov_vertical, camera, her.position, config_.actor_height, her.heading).code();
   };
@@ -95,7 +96,7 @@ GreedyPlanner::MotionCost GreedyPlanner::motion_cost(std::size_t self, int start
     cost.dolly = config_.dolly_weight * dolly_cost(lattice_, c.rho, t + step * lattice_.config().step_dt, config_.dolly_period,
                                                     static_cast<double>(self) / static_cast<double>(own_.size()));
   }
-  if (config_.shot_change_weight > 0.0) {
+  if (shot_change_on_) {
     const auto n = static_cast<std::size_t>(lattice_.size());
     const auto type = static_cast<std::size_t>(cell_types_[static_cast<std::size_t>(step - 1) * n + static_cast<std::size_t>(cell)]);
     cost.shot_change = config_.shot_change_weight * std::min(1.0, exposure_[type] / config_.shot_change_time);
@@ -105,7 +106,7 @@ GreedyPlanner::MotionCost GreedyPlanner::motion_cost(std::size_t self, int start
 
 void GreedyPlanner::fill_own_costs(const std::vector<int>& starts, double t) {
   own_.resize(starts.size());
-  const bool moving = config_.orbit_weight > 0.0 || config_.dolly_weight > 0.0 || config_.shot_change_weight > 0.0;
+  const bool moving = config_.orbit_weight > 0.0 || config_.dolly_weight > 0.0 || shot_change_on_;
   const auto n = static_cast<std::size_t>(lattice_.size());
   for (std::size_t self = 0; self < starts.size(); ++self) {
     std::vector<float>& cost = own_[self];

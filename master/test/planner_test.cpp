@@ -374,10 +374,14 @@ TEST(GreedyPlanner, TheShotChangeTermMovesADroneOnFromAShotHeldLong) {
   PlannerConfig changing = s.planner;
   changing.shot_change_weight = 5.0;
   changing.shot_change_time = 4.0;
+  changing.shot_change_min_drones = 1;
+  PlannerConfig too_few = changing;
+  too_few.shot_change_min_drones = 2;
   int moved_on = 0, paper_moved_on = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     GreedyPlanner paper(paper_config, world);
     GreedyPlanner planner(changing, world);
+    GreedyPlanner alone(too_few, world);
     PlanningInput input = random_input(s, seed, 1);
     const auto type_at = [&](const Vec3& camera, const ActorState& her) {
       return shot_type_of(s.planner.fov_vertical, camera, her.position, s.planner.actor_height, her.heading);
@@ -390,6 +394,7 @@ TEST(GreedyPlanner, TheShotChangeTermMovesADroneOnFromAShotHeldLong) {
       input.t = 0.2 * k;
       last = planner.plan(input);
       EXPECT_EQ(paper.plan(input).costs.shot_change, 0.0) << "weight 0: the paper's cost";
+      EXPECT_EQ(alone.plan(input).costs.shot_change, 0.0) << "a team smaller than shot_change_min_drones";
     }
     const Plan paper_last = paper.plan(input);
     moved_on += type_at(last.drones[0].positions.back(), input.actor.back()) == held ? 0 : 1;

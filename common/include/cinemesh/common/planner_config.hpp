@@ -102,10 +102,14 @@ struct PlannerConfig {
   /// fading with time constant shot_change_time; a cell costs this weight times that
   /// exposure of its type over shot_change_time (at most 1). A shot held long costs more
   /// and more, and types no camera has shown cost nothing, so each drone moves on to
-  /// another type while the team's terms keep it apart. 0 (the default): the paper's;
-  /// docs/performance.md says why it is off.
+  /// another type while the team's terms keep it apart. 0 (the default): the paper's; the
+  /// shipped scenarios but soccer set 0.2 (docs/performance.md).
   double shot_change_weight = 0.0;
   double shot_change_time = 10.0;        ///< [s]
+  /// The shot-change term plans teams of at least this many drones. Two cameras both carry
+  /// her every fix: moved on to other shot types they fix her less well, and her forecast
+  /// misses more (open-field: 0.571 to 0.604 m, docs/performance.md); a third holds it.
+  int shot_change_min_drones = 3;
   double actor_height = 1.8;             ///< Hers [m] (the scenario's): a cell's shot type depends on it.
   /// Beyond the paper, whose DP sees cells only: the greedy planner finds a drone's path
   /// again round any straight move between its cells that crosses a wall (each cell

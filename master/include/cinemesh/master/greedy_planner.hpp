@@ -101,6 +101,8 @@ class GreedyPlanner {
   /// (by ShotType::code) [camera s], fading with time constant shot_change_time.
   std::vector<double> exposure_;
   std::optional<double> exposure_at_;  ///< The plan time exposure_ was brought up to.
+  /// Whether this plan has the shot-change term (its weight, and a team large enough).
+  bool shot_change_on_ = false;
   /// Per step, each cell's shot type code (filled only with the shot-change term on).
   std::vector<int> cell_types_;
   CellShotTypes cell_shot_types_;
