@@ -330,10 +330,10 @@ int run_bench(const BenchOptions& options) {
   // every step of every plan, and a drone's own cost map each.
   PlannerConfig changing = refining;
   changing.shot_change_weight = 0.2;  // set after with_lattice, which leaves the paper's cost
-  changing.shot_change_time = 30.0;
+  changing.shot_change_time = 20.0;
   GreedyPlanner changing_planner(changing, world);
   const Timing changing_timing = time_plans(changing_planner, scattered, min_seconds, 40);
-  print(fmt::format("  with the shot-change term (weight 0.2, 30 s): greedy+refine median {:.4f} ms (p90 {:.4f})\n",
+  print(fmt::format("  with the shot-change term (weight 0.2, 20 s): greedy+refine median {:.4f} ms (p90 {:.4f})\n",
                     changing_timing.median_ms, changing_timing.p90_ms));
 
   // Exact joint planner: 2 drones on the paper's lattice (quick mode: a coarser one).
