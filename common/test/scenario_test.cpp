@@ -71,7 +71,9 @@ TEST(Scenario, ParsesValuesAndAppliesDefaults) {
   EXPECT_DOUBLE_EQ(s.planner.shot_change_weight, 0.0) << "beyond the paper: off";
   EXPECT_DOUBLE_EQ(s.planner.actor_height, s.actor.height) << "the shot types of the planner's cells are hers";
   const Scenario changing = parse_scenario(
-      replaced("  weights: {collision: 4}\n", "  weights: {collision: 4}\n  shot_change_weight: 0.6\n  shot_change_time_s: 20\n  shot_change_min_drones: 2\n"), "test.yaml");
+      replaced("  weights: {collision: 4}\n",
+               "  weights: {collision: 4}\n  shot_change_weight: 0.6\n  shot_change_time_s: 20\n  shot_change_min_drones: 2\n"),
+      "test.yaml");
   EXPECT_DOUBLE_EQ(changing.planner.shot_change_weight, 0.6);
   EXPECT_DOUBLE_EQ(changing.planner.shot_change_time, 20.0);
   EXPECT_EQ(changing.planner.shot_change_min_drones, 2);

@@ -24,7 +24,8 @@ bool reaches_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3&
   if (distance > in.visible_range) return false;
   const std::optional<cv::Point2d> pixel = project(in.model, pose, other_at);
   if (!pixel) return false;
-  const double margin = std::sqrt(in.model.fx() * in.model.fy()) * (in.drone_radius + kOtherDroneSlackM) / std::max(distance, in.model.near);
+  const double reach = in.drone_radius + kOtherDroneSlackM;  // [m]
+  const double margin = std::sqrt(in.model.fx() * in.model.fy()) * reach / std::max(distance, in.model.near);  // [px]
   return pixel->x >= -margin && pixel->x < in.model.width + margin && pixel->y >= -margin && pixel->y < in.model.height + margin;
 }
 
