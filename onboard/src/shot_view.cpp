@@ -11,23 +11,21 @@ namespace {
 /// Where this drone's camera is at @p t: on its trajectory (or where it is now).
 Vec3 camera_at(const ShotViewInputs& in, double t) { return in.own.empty() ? in.pose.position : in.own.position(t); }
 
-/// Whether drone @p other_at is in a frame from @p pose, near enough to count.
-bool in_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& other_at) {
-  return (other_at - pose.position).norm() <= in.visible_range && in_view(in.model, pose, other_at);
-}
-
-/// Whether drone @p other_at, counted with its body and kOtherDroneSlackM round it, reaches
-/// into a frame from @p pose: the bench's image (or a field's) comes from the gimbal's real
-/// pose and the other's real position, neither of which a drone knows to the pixel.
-bool reaches_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& other_at) {
+/// Whether drone @p other_at, counted with @p reach [m] round its middle, reaches into a
+/// frame from @p pose, near enough to count (reach 0: its middle is in the frame).
+bool reaches_frame(const ShotViewInputs& in, const CameraPose& pose, const Vec3& other_at, double reach) {
   const double distance = (other_at - pose.position).norm();
   if (distance > in.visible_range) return false;
   const std::optional<cv::Point2d> pixel = project(in.model, pose, other_at);
   if (!pixel) return false;
-  const double reach = in.drone_radius + kOtherDroneSlackM;  // [m]
   const double margin = std::sqrt(in.model.fx() * in.model.fy()) * reach / std::max(distance, in.model.near);  // [px]
   return pixel->x >= -margin && pixel->x < in.model.width + margin && pixel->y >= -margin && pixel->y < in.model.height + margin;
 }
+
+/// What a drone's foresight counts as in its frame: another's body and kOtherDroneSlackM
+/// round it, as the bench's image (or a field's) comes from the gimbal's real pose and the
+/// other's real position, neither of which a drone knows to the pixel.
+double foreseen_reach(const ShotViewInputs& in) { return in.drone_radius + kOtherDroneSlackM; }
 
 }  // namespace
 
@@ -37,7 +35,7 @@ double other_drones_share(const ShotViewInputs& in) {
   for (const Trajectory& other : in.others) {
     if (other.empty()) continue;
     const Vec3 at = other.position(in.t);
-    if (!in_frame(in, in.pose, at)) continue;
+    if (!reaches_frame(in, in.pose, at, 0.0)) continue;
     const double distance = std::max((at - in.pose.position).norm(), in.model.near);
     const double radius_px = std::sqrt(in.model.fx() * in.model.fy()) * in.drone_radius / distance;
     share += std::numbers::pi * radius_px * radius_px / frame;
@@ -47,14 +45,14 @@ double other_drones_share(const ShotViewInputs& in) {
 
 double foreseen_clear_s(const ShotViewInputs& in) {
   for (const Trajectory& other : in.others) {
-    if (!other.empty() && reaches_frame(in, in.pose, other.position(in.t))) return 0.0;
+    if (!other.empty() && reaches_frame(in, in.pose, other.position(in.t), foreseen_reach(in))) return 0.0;
   }
   if (!in.actor) return std::numeric_limits<double>::infinity();  // no aim to foresee: only now counts
   for (double ahead = kForeseenStepS; ahead <= kForeseenClearS + 1e-9; ahead += kForeseenStepS) {
     const double when = in.t + ahead;
     const CameraPose pose = aimed_at(camera_at(in, when), in.actor->position(when));
     for (const Trajectory& other : in.others) {
-      if (!other.empty() && reaches_frame(in, pose, other.position(when))) return ahead;
+      if (!other.empty() && reaches_frame(in, pose, other.position(when), foreseen_reach(in))) return ahead;
     }
   }
   return std::numeric_limits<double>::infinity();
