@@ -82,6 +82,7 @@ struct Fault {
   bool rogue = false;                   // rogue-planner / rogue-standby: a planner started by hand that must not be flown
   std::optional<int> rogue_standby = std::nullopt;  // rogue-standby:I: a second standby of drone I, of the team
   double started_wall = 0.0;            // when the rogue was started (Unix s)
+  std::filesystem::path rogue_report = {};  // the rogue's --report: when it wrote its first mission sample
 };
 
 /// Parses --fault SPEC; throws std::invalid_argument naming what is wrong.
@@ -711,23 +712,41 @@ void add_reported_planners(nlohmann::json& metrics, const std::vector<nlohmann::
   metrics["reported_planners"] = all;
 }
 
-/// A rogue planner's record: how soon after its start the drones reported it, and by whom.
+/// A rogue planner's record: how soon after its first sample (else its start) the drones reported it, and by whom.
 void add_rogue(nlohmann::json& record, const nlohmann::json& metrics, const Fault& fault) {
   record["at_s"] = fault.applied_at_s;
   std::vector<std::string> actions;
   const std::string team_partition = dds::team_partition(metrics.value("team", std::string()));
+  std::optional<double> first_sample;  // from its report, written when it ended
+  if (std::ifstream in(fault.rogue_report); in.good()) {
+    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+    if (report.is_object() && report.value("first_mission_wall", nlohmann::json()).is_number()) {
+      first_sample = report["first_mission_wall"].get<double>();
+    }
+  }
   for (const auto& r : metrics.value("reported_planners", nlohmann::json::array())) {
     // This fault's planner: a second standby of its drone in the team, or one of another team.
     const bool ours = fault.rogue_standby ? r.value("partition", "") == team_partition &&
                                                 r.value("claims", "") == fmt::format("standby-{}", *fault.rogue_standby)
                                           : r.value("partition", "") != team_partition;
     if (!ours) continue;
-    const double after = r.value("first_seen_wall", 0.0) - fault.started_wall;
+    // The target counts from its first sample (a drone cannot know of it before); its start
+    // as well, for the whole time a planner started by hand goes unreported.
+    const double seen = r.value("first_seen_wall", 0.0);
+    const double after = first_sample ? std::max(0.0, seen - *first_sample) : seen - fault.started_wall;
     if (record["detected_after_s"].is_null() || after < record["detected_after_s"].get<double>()) record["detected_after_s"] = after;
     std::string seen_by;
     for (const auto& d : r.value("seen_by", nlohmann::json::array())) seen_by += (seen_by.empty() ? "" : ", ") + d.get<std::string>();
-    actions.push_back(fmt::format("reported by {} {:.2f} s after its start: a planner {} (claims {}); never flown", seen_by,
-                                  after, r.value("why", ""), r.value("claims", "")));
+    std::string when = fmt::format("{:.2f} s after its start", seen - fault.started_wall);
+    if (!first_sample) {
+      when += " (it wrote no sample)";
+    } else if (seen < *first_sample) {  // its writer's liveliness came before its first sample did
+      when = "before its first sample, " + when;
+    } else {
+      when = fmt::format("{:.2f} s after its first sample, {}", after, when);
+    }
+    actions.push_back(fmt::format("reported by {} {}: a planner {} (claims {}); never flown", seen_by, when,
+                                  r.value("why", ""), r.value("claims", "")));
   }
   record["action"] = actions.empty() ? "started; no drone reported a planner (a refused one never joined: see its log)"
                                      : joined(actions);
@@ -1034,6 +1053,8 @@ int run_distributed(const RunOptions& o) {
       for (const std::string& a : keys_of(dds::drone_partition(0))) args.push_back(a);  // all a taken drone holds
     }
     const std::string name = fmt::format("rogue-{}", &fault - faults.data());
+    fault.rogue_report = logs / (name + ".json");
+    args.insert(args.end(), {"--report", fault.rogue_report.string()});
     fault.started_wall = msg::wall_seconds();
     children.push_back(spawn(name, command("bench", bin / "cinemesh-master", args), logs / (name + ".log")));
     children.back().killed = true;  // not the team's: however it ends is no failure of the flight

@@ -19,6 +19,9 @@
 // (DDS exclusive ownership: no election of ours). Its mission controller follows the
 // master's published mission, so a standby that takes over goes on in the master's
 // phase. A standby does not answer ticks.
+//
+// SIGINT or SIGTERM (systemd's stop) ends it as its mission's end would: its last samples
+// acknowledged, its report written. The drones then fly on a standby's plans, or their failsafe.
 
 #include "cinemesh/common/cli_help.hpp"
 #include "cinemesh/common/messages.hpp"
@@ -36,6 +39,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -45,6 +49,8 @@
 using namespace cinemesh;
 
 namespace {
+volatile std::sig_atomic_t g_stop = 0;  // SIGINT / SIGTERM: end the loop
+
 /// How stale a drone's newest state may be before the planner leaves the drone out [s].
 constexpr double kStateLease = 1.0;
 /// The mission state is written on every change and at least this often [s].
@@ -97,13 +103,17 @@ int main(int argc, char** argv) {
                  "automatic, 0 operator)")
       ->check(CLI::Range(0.0, 86400.0));
   std::string report_file;
-  app.add_option("--report", report_file, "Write its plans' planning times, costs and refinement rounds here (JSON) when it ends");
+  app.add_option("--report", report_file,
+                 "Write its plans' planning times, costs and refinement rounds, and when it wrote its first mission "
+                 "sample, here (JSON) when it ends");
   double duration = 0.0;
   app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
       ->check(CLI::PositiveNumber);
   add_version_flag(app, "cinemesh-master");
   set_example(&app, "cinemesh-master --scenario scenarios/soccer.yaml --drones 3 --domain 7 --min-battery 40");
   if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+  std::signal(SIGINT, [](int) { g_stop = 1; });
+  std::signal(SIGTERM, [](int) { g_stop = 1; });
   const bool from_cameras = actor_source == "cameras";
   const bool standby = standby_of >= 0;
   const int planner_id = standby ? 1 + standby_of : 0;
@@ -170,6 +180,7 @@ int main(int argc, char** argv) {
     const dds::Reader<cinemesh_msg_MissionCommand> commands(topics.participant, topics.mission_command, topics.command_qos);
     std::uint32_t mission_counter = 0;  // the newest mission state written: its tick + 1
     double mission_written_at = -1e9;
+    std::optional<double> first_mission_wall;  // when it wrote its first mission sample [Unix s], for --report
     std::size_t mission_commands_written = 0;
     std::vector<DroneOrder> mission_orders_written;
     bool armed_written = false;
@@ -205,7 +216,7 @@ int main(int argc, char** argv) {
     dds::WaitSet state_waitset(topics.participant);
     state_waitset.attach(states);
     state_waitset.attach(observations);
-    for (;;) {
+    while (g_stop == 0) {
       const std::optional<Tick> tick = ticks.next();
       for (const dds::ReportedPlanner& r : planner_watch.poll()) spdlog::warn("{}: {}", name, r.describe());
       if (!tick) continue;
@@ -481,6 +492,7 @@ int main(int argc, char** argv) {
                                       mission.selection(),
                                       msg::wall_seconds()};
         mission_writer.write(msg::MissionStateMessage(state).get());
+        if (!first_mission_wall) first_mission_wall = state.wall_stamp;
         mission_written_at = tick->time;
         mission_commands_written = mission_records.size();
         mission_orders_written = mission.orders();
@@ -586,6 +598,7 @@ int main(int argc, char** argv) {
       if (!standby && tick->simulated) done.write(last_answer);
       if (mission.phase() == MissionPhase::Done) break;
     }
+    if (g_stop != 0) spdlog::info("{}: stopped by a signal", name);
     // The mission's end reaches everyone before this writer goes (else a follower's copy would be the last word).
     if (!mission_writer.wait_for_acks(std::chrono::milliseconds(1000))) {
       spdlog::warn("{}: the mission's last state was not acknowledged by every reader", name);
@@ -607,6 +620,7 @@ int main(int argc, char** argv) {
     if (!report_file.empty()) {
       std::ofstream out(report_file);
       out << nlohmann::json{{"planner", name},
+                            {"first_mission_wall", first_mission_wall ? nlohmann::json(*first_mission_wall) : nlohmann::json()},
                             {"refine", scenario.planner.refine},
                             {"planning_ms", planning_ms},
                             {"plan_cost", plan_costs},
