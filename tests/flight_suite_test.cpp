@@ -514,8 +514,8 @@ TEST(Secure, ASecureFlightFliesExactlyAsTheOpenOne) {
   EXPECT_NE(secure_claims.at("standby-0").find("a second standby-0"), std::string::npos);
   const std::string refused = read_file(secure_rogue_dir / "logs" / "rogue-0.log");
   EXPECT_NE(refused.find("holds the private keys of 1 other identities (drone-0)"), std::string::npos) << refused;
-  // Reported within 2 s of its first sample (the target; from its start counts a process
-  // launch, which took 2.2 s on CI's loaded machine), by the master too.
+  // Reported within 2 s of its first sample (the target). From its start would also count
+  // its launch, handshake and wait for the bench's clock: 2.18 s on CI's loaded machine.
   for (const nlohmann::json* metrics : {&open_rogue_m, &secure_rogue_m}) {
     for (const auto& f : (*metrics)["faults"]) {
       if (f["spec"] == "rogue-planner@2" && metrics == &secure_rogue_m) continue;
