@@ -526,6 +526,8 @@ TEST(CinemeshRecord, AFlightsRecordingTellsWhatTheBenchMeasuredAndSurvivesACut) 
   for (const auto& p : bench["mission"]["phases"]) bench_phases.push_back(p["phase"]);
   EXPECT_EQ(phases, bench_phases);
   EXPECT_EQ(m["cuts"].size(), bench["cuts_received"].get<std::size_t>());
+  // The master lived: no standby's director cut (its first cut would beat the master's to a reader at times).
+  for (const auto& cut : m["cuts"]) EXPECT_EQ(cut["planner"], "master") << cut.dump();
   EXPECT_EQ(m["rejected_samples"].size(), 0U);
   for (const char* file : {"report.md", "topdown.png"}) EXPECT_TRUE(std::filesystem::exists(dir / "from-recording" / file)) << file;
 

@@ -18,7 +18,9 @@
 // drones take its plans only once the master's writers have lost their liveliness
 // (DDS exclusive ownership: no election of ours). Its mission controller follows the
 // master's published mission, so a standby that takes over goes on in the master's
-// phase. A standby does not answer ticks.
+// phase. A standby does not answer ticks, and writes no cut while it follows: a cut is
+// an event, both directors cut on the same tick, and DDS ownership lets a weaker
+// writer's first sample of an instance through before the stronger writer's first.
 //
 // SIGINT or SIGTERM (systemd's stop) ends it as its mission's end would: its last samples
 // acknowledged, its report written. The drones then fly on a standby's plans, or their failsafe.
@@ -519,7 +521,8 @@ int main(int argc, char** argv) {
         } else {
           director->finish(tick->time);
         }
-        if (const std::optional<CutEvent> cut = director->take_cut()) {
+        // A following standby's director runs on, so that one taking over goes on with the film.
+        if (const std::optional<CutEvent> cut = director->take_cut(); cut && !follows) {
           cut_counter = static_cast<std::uint32_t>(tick->tick + 1);
           cut_writer.write(msg::to_message(msg::DirectorCut{planner_id, cut_counter, cut->t, cut->camera.value_or(-1), cut->score,
                                                             cut->type ? cut->type->code() : -1,
