@@ -12,7 +12,7 @@ add_executable(cinemesh
   replay_command.cpp
   subprocess.cpp)
 target_link_libraries(cinemesh PRIVATE
-  cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_recorder cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog
+  cinemesh_autopilot cinemesh_video cinemesh_dds cinemesh_recorder cinemesh_version cinemesh_command_line fmt::fmt nlohmann_json::nlohmann_json spdlog::spdlog
   cinemesh_warnings)
 # `cinemesh bench planner` runs it from its own folder.
 add_dependencies(cinemesh cinemesh-bench-planner)

@@ -235,28 +235,28 @@ int run_bebop(const BebopOptions& o) {
 
 }  // namespace
 
-Runner add_bebop_command(CLI::App& app) {
+Runner add_bebop_command(CommandLine& app) {
   auto options = std::make_shared<BebopOptions>();
-  CLI::App* cmd = app.add_subcommand("bebop", "Fly a Parrot Bebop 2 (or its emulator) by hand over ARSDK3, or check its video");
+  CommandLine* cmd = app.add_subcommand("bebop", "Fly a Parrot Bebop 2 (or its emulator) by hand over ARSDK3, or check its video");
   cmd->add_option("address", options->address, "The drone: IPv4[:PORT] (a Bebop's own network: 192.168.42.1, port 44444)")
       ->required();
   cmd->add_option("action", options->action, "takeoff | land | emergency | status | pcmd | video")
       ->required()
-      ->check(CLI::IsMember({"takeoff", "land", "emergency", "status", "pcmd", "video"}));
+      ->check(Check::one_of({"takeoff", "land", "emergency", "status", "pcmd", "video"}));
   cmd->add_option("values", options->values, "For pcmd: ROLL PITCH YAW GAZ in percent (-100..100)");
   cmd->add_option("--for", options->seconds,
                   "For pcmd: how long to send it before hovering; for video: how long to take the stream (default 5) [s]")
-      ->check(CLI::Range(0.0, 3600.0))
+      ->check(Check::range(0.0, 3600.0))
       ->each([options](const std::string&) { options->seconds_given = true; });
   cmd->add_option("--stream-port", options->stream_port,
                   "For video: our RTP port, RTCP on the next (default: any free one; with --sdp, 55004 as ARSDK's apps)")
-      ->check(CLI::Range(1, 65535));
+      ->check(Check::range(1, 65535));
   cmd->add_option("--sdp", options->sdp,
                   "For video: write Parrot's SDP here and leave the stream to a player (ffplay, ffprobe, VLC) on its ports");
   cmd->add_option("--timeout", options->timeout, "How long takeoff and land wait for the flying state [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(Check::positive_number());
   cmd->add_flag("--json", options->json, "Print the final telemetry and link counters as JSON");
-  set_example(cmd, "cinemesh bebop 192.168.42.1:44444 status --json");
+  cmd->set_example("cinemesh bebop 192.168.42.1:44444 status --json");
 
   return [options]() { return run_bebop(*options); };
 }

@@ -83,19 +83,19 @@ int run_emulator(const EmulatorOptions& o) {
 
 }  // namespace
 
-Runner add_bebop_emulator_command(CLI::App& app) {
+Runner add_bebop_emulator_command(CommandLine& app) {
   auto emulator = std::make_shared<EmulatorOptions>();
-  CLI::App* emu = app.add_subcommand("bebop-emulator", "Run one emulated Bebop 2 in real time (HIL bench flight model)");
+  CommandLine* emu = app.add_subcommand("bebop-emulator", "Run one emulated Bebop 2 in real time (HIL bench flight model)");
   emu->add_option("--address", emulator->address, "Address to listen on")->capture_default_str();
   emu->add_option("--port", emulator->port, "Discovery TCP port (0: any free port)")->capture_default_str();
   emu->add_option("--for", emulator->seconds, "Stop after this many seconds (default: until Ctrl-C)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(Check::non_negative_number());
   emu->add_option("--status-every", emulator->status_every, "Print the state this often [s] (0: never)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(Check::non_negative_number());
   emu->add_option("--scenario", emulator->scenario,
                   "The world its camera sees (a shipped scenario's name or a file); it stands at the first drone's start")
       ->capture_default_str();
-  set_example(emu, "cinemesh bebop-emulator --port 44444 --scenario forest --for 60 --status-every 1");
+  emu->set_example("cinemesh bebop-emulator --port 44444 --scenario forest --for 60 --status-every 1");
 
   return [emulator]() { return run_emulator(*emulator); };
 }

@@ -37,39 +37,39 @@ int exec_planner_bench(const std::vector<std::string>& arguments) {
 
 }  // namespace
 
-Runner add_bench_command(CLI::App& app) {
+Runner add_bench_command(CommandLine& app) {
   // The one bench every build has (set after the subcommands, which would inherit it).
   constexpr const char* kBenchExample = "cinemesh bench planner --quick --json";
-  CLI::App* bench = app.add_subcommand("bench", "Measure the planner's, the onboard code's and the bench's speed and quality");
+  CommandLine* bench = app.add_subcommand("bench", "Measure the planner's, the onboard code's and the bench's speed and quality");
   bench->require_subcommand(1);
-  CLI::App* planner = bench->add_subcommand(
+  CommandLine* planner = bench->add_subcommand(
       "planner",
       "Planner benchmark: the paper's Table I side by side with the reference, scaling, exact planner, greedy gap "
       "(runs cinemesh-bench-planner; `cinemesh bench planner --help` for its options)");
   planner->prefix_command();  // every argument goes to cinemesh-bench-planner, --help (and its example) too
-  planner->set_help_flag();
+  planner->remove_help_flag();
 #ifdef CINEMESH_WITH_BENCH
   auto local = std::make_shared<BenchFlags>();
-  CLI::App* local_planner = bench->add_subcommand(
+  CommandLine* local_planner = bench->add_subcommand(
       "local-planner", "Onboard optimizer on forest and narrow-gap (covariant vs plain descent) and the tracker step");
   local_planner->add_flag("--json", local->json, "Print the results as JSON on stdout");
   local_planner->add_flag("--quick", local->quick, "Fewer replans (a smoke run, not for figures)");
-  set_example(local_planner, "cinemesh bench local-planner --quick");
+  local_planner->set_example("cinemesh bench local-planner --quick");
   auto hil = std::make_shared<BenchFlags>();
-  CLI::App* hil_bench = bench->add_subcommand(
+  CommandLine* hil_bench = bench->add_subcommand(
       "hil", "HIL bench speed: the whole stack flown in lock-step, with and without cameras and videos");
   hil_bench->add_flag("--json", hil->json, "Print the results as JSON on stdout");
   hil_bench->add_flag("--quick", hil->quick, "A 4 s shoot and fewer frames (a smoke run, not for figures)");
-  set_example(hil_bench, "cinemesh bench hil --quick --json");
+  hil_bench->set_example("cinemesh bench hil --quick --json");
   auto video = std::make_shared<BenchFlags>();
-  CLI::App* video_bench = bench->add_subcommand(
+  CommandLine* video_bench = bench->add_subcommand(
       "video", "The Bebop 2's video path at 856 x 480: H.264 encode/decode per frame (JPEG beside it) and its latency "
                "over loopback");
   video_bench->add_flag("--json", video->json, "Print the results as JSON on stdout");
   video_bench->add_flag("--quick", video->quick, "3 s of stream instead of 30 (a smoke run, not for figures)");
-  set_example(video_bench, "cinemesh bench video --quick");
+  video_bench->set_example("cinemesh bench video --quick");
   auto detection = std::make_shared<DetectionBenchOptions>();
-  CLI::App* detection_bench = bench->add_subcommand(
+  CommandLine* detection_bench = bench->add_subcommand(
       "detection", "The person detector on labelled real footage (OpenCV's vtest.avi) against plain full-frame HOG, "
                    "and the actor tracked on the bench's 856 x 480 camera");
   detection_bench->add_flag("--json", detection->json, "Print the results as JSON on stdout");
@@ -78,8 +78,8 @@ Runner add_bench_command(CLI::App& app) {
       ->capture_default_str();
   detection_bench->add_option("--labels", detection->labels, "The labels (default: the shipped vtest-people.json)");
   detection_bench->add_option("--video", detection->video, "The clip (default: the labels' source)");
-  set_example(detection_bench, "cinemesh bench detection --quick --detector hog --json");
-  set_example(bench, kBenchExample);
+  detection_bench->set_example("cinemesh bench detection --quick --detector hog --json");
+  bench->set_example(kBenchExample);
   return [local, hil, video, detection, planner, hil_bench, video_bench, detection_bench]() {
     if (detection_bench->parsed()) return run_detection_bench(*detection);
     if (planner->parsed()) return exec_planner_bench(planner->remaining());
@@ -88,7 +88,7 @@ Runner add_bench_command(CLI::App& app) {
     return run_local_planner_bench(local->json, local->quick);
   };
 #else
-  set_example(bench, kBenchExample);
+  bench->set_example(kBenchExample);
   return [planner]() { return exec_planner_bench(planner->remaining()); };
 #endif
 }

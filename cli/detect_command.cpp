@@ -113,22 +113,22 @@ int run_detect(const DetectOptions& options) {
 
 }  // namespace
 
-Runner add_detect_command(CLI::App& app) {
+Runner add_detect_command(CommandLine& app) {
   auto options = std::make_shared<DetectOptions>();
-  CLI::App* detect = app.add_subcommand(
+  CommandLine* detect = app.add_subcommand(
       "detect", "The person detector on your own footage: every person's box and score per frame (try it before a shoot)");
   detect->add_option("inputs", options->inputs, "Videos or images")->required();
   detect->add_flag("--json", options->json, R"(One JSON line per frame: {"file", "frame", "boxes": [[x, y, w, h, score], ...]})");
   detect->add_option("--every", options->every,
                      "A full-frame search on every Nth frame instead of tracking through every frame")
-      ->check(CLI::Range(1, 100000))
+      ->check(Check::range(1, 100000))
       ->capture_default_str();
   detect->add_option("--out", options->out, "Write every frame looked at, its boxes drawn, into this folder");
   detect->add_option("--detector", options->detector, "hog, haar[:CASCADE.xml] or onnx:NETWORK.onnx[@SIZE]")->capture_default_str();
   detect->add_option("--min-height", options->min_height, "The smallest person looked for [px]")
-      ->check(CLI::Range(24.0, 10000.0))
+      ->check(Check::range(24.0, 10000.0))
       ->capture_default_str();
-  set_example(detect, "cinemesh detect /usr/share/doc/opencv-doc/examples/data/vtest.avi --every 10 --out out/detect");
+  detect->set_example("cinemesh detect /usr/share/doc/opencv-doc/examples/data/vtest.avi --every 10 --out out/detect");
   return [options]() { return run_detect(*options); };
 }
 

@@ -117,13 +117,13 @@ int run_fly(const FlyOptions& o) {
 
 }  // namespace
 
-Runner add_fly_command(CLI::App& app) {
+Runner add_fly_command(CommandLine& app) {
   auto options = std::make_shared<FlyOptions>();
-  CLI::App* cmd = app.add_subcommand("fly", "Fly a shoot with the whole stack in one process on the HIL bench (lock-step)");
+  CommandLine* cmd = app.add_subcommand("fly", "Fly a shoot with the whole stack in one process on the HIL bench (lock-step)");
   cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one")->capture_default_str();
-  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
+  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(Check::range(1, 16));
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
-      ->check(CLI::PositiveNumber);
+      ->check(Check::positive_number());
   cmd->add_option("--out", options->out,
                   "Output folder: metrics.json, topdown.png, camera-N.mp4 (refused when it holds files already, but with --force)")
       ->capture_default_str();
@@ -135,7 +135,7 @@ Runner add_fly_command(CLI::App& app) {
   cmd->add_flag("--perception", options->perception,
                 "Plan on the actor as the cameras see her (detection, triangulation, Kalman forecast) instead of her script")
       ->excludes("--no-render");
-  set_example(cmd, "cinemesh fly --scenario forest --drones 3 --duration 10 --out out/fly");
+  cmd->set_example("cinemesh fly --scenario forest --drones 3 --duration 10 --out out/fly");
   return [options]() { return run_fly(*options); };
 }
 

@@ -245,29 +245,29 @@ int init_keys(const KeysOptions& o) {
 
 }  // namespace
 
-Runner add_keys_command(CLI::App& app) {
+Runner add_keys_command(CommandLine& app) {
   auto options = std::make_shared<KeysOptions>();
-  CLI::App* keys = app.add_subcommand("keys", "DDS Security credentials for secure mode (--keys on every node, --secure on run)");
+  CommandLine* keys = app.add_subcommand("keys", "DDS Security credentials for secure mode (--keys on every node, --secure on run)");
   keys->require_subcommand(1);
-  CLI::App* init = keys->add_subcommand(
+  CommandLine* init = keys->add_subcommand(
       "init", "Make a CA, one identity per node and the signed governance and permissions: only the master and the "
               "standby planners may publish plans and forecasts, the ground station the operator's settings, drone I only its own "
               "state and trajectory");
   init->add_option("dir", options->dir, "Folder to write the keys into")->required();
-  init->add_option("--drones", options->drones, "Largest team the keys serve")->check(CLI::Range(1, 16))->capture_default_str();
-  init->add_option("--days", options->days, "Validity of certificates and permissions")->check(CLI::Range(1, 3650))
+  init->add_option("--drones", options->drones, "Largest team the keys serve")->check(Check::range(1, 16))->capture_default_str();
+  init->add_option("--days", options->days, "Validity of certificates and permissions")->check(Check::range(1, 3650))
       ->capture_default_str();
   init->add_flag("--force", options->force, "Overwrite the keys already in DIR");
-  set_example(init, "cinemesh keys init out/keys --drones 3 --days 30");
-  CLI::App* exported = keys->add_subcommand(
+  init->set_example("cinemesh keys init out/keys --drones 3 --days 30");
+  CommandLine* exported = keys->add_subcommand(
       "export", "Write the bundle one node needs (the CA certificate, governance, permissions and that identity's "
                 "certificate and private key, nothing else): what goes to its machine");
   exported->add_option("dir", options->dir, "The folder `cinemesh keys init` made")->required();
   exported->add_option("--for", options->identity, "The node's identity: bench, master, ground, standby-I or drone-I")->required();
   exported->add_option("out", options->out, "Folder to write the bundle into (missing or empty)")->required();
   exported->add_flag("--force", options->force, "Write over a folder that is not empty");
-  set_example(exported, "cinemesh keys export out/keys --for drone-0 out/bundles/drone-0");
-  set_example(keys, "cinemesh keys init out/keys --drones 3");
+  exported->set_example("cinemesh keys export out/keys --for drone-0 out/bundles/drone-0");
+  keys->set_example("cinemesh keys init out/keys --drones 3");
   return [options, init]() { return init->parsed() ? init_keys(*options) : export_bundle(*options); };
 }
 

@@ -2,20 +2,20 @@
 
 #include "commands.hpp"
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/scenario.hpp"
 
 #include <iostream>
 #include <map>
 #include <string>
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"cinemesh: a team of camera drones filming one actor (Bucker, Bonatti, Scherer, IROS 2021)"};
+  cinemesh::CommandLine app{"cinemesh: a team of camera drones filming one actor (Bucker, Bonatti, Scherer, IROS 2021)"};
   app.require_subcommand(1);
-  cinemesh::add_version_flag(app, "cinemesh");
+  app.add_version_flag("cinemesh");
   namespace cli = cinemesh::cli;
   // Each subcommand's name and what runs it; the desktop build adds the bench's.
   std::map<std::string, cli::Runner> commands{{"bench", cli::add_bench_command(app)},
@@ -31,11 +31,11 @@ int main(int argc, char** argv) {
   commands.emplace("fly", cli::add_fly_command(app));
   commands.emplace("run", cli::add_run_command(app));
   commands.emplace("report", cli::add_report_command(app));
-  cinemesh::set_example(&app, "cinemesh run --scenario soccer --drones 3 --out out/soccer");
+  app.set_example("cinemesh run --scenario soccer --drones 3 --out out/soccer");
 #else
-  cinemesh::set_example(&app, "cinemesh bebop 192.168.42.1 status");
+  app.set_example("cinemesh bebop 192.168.42.1 status");
 #endif
-  if (const std::optional<int> stop = cinemesh::parse_command_line(app, argc, argv)) return *stop;
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   try {
     for (const auto& [name, runner] : commands) {
       if (app.got_subcommand(name)) return runner();

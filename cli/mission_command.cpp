@@ -170,31 +170,31 @@ int run_mission(const MissionOptions& o) {
 
 }  // namespace
 
-Runner add_mission_command(CLI::App& app) {
+Runner add_mission_command(CommandLine& app) {
   auto options = std::make_shared<MissionOptions>();
-  CLI::App* cmd = app.add_subcommand(
+  CommandLine* cmd = app.add_subcommand(
       "mission", "Send the operator's mission commands, or read the mission's status, over DDS from any machine of the mesh");
   cmd->add_option("action", options->action, "status, takeoff, shoot, stop, hold, land-all, land, emergency, select")
       ->required()
-      ->check(CLI::IsMember({"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency", "select"}));
-  cmd->add_option("drone", options->drone, "The drone, for land, emergency and select")->check(CLI::Range(0, 15));
+      ->check(Check::one_of({"status", "takeoff", "shoot", "stop", "hold", "land-all", "land", "emergency", "select"}));
+  cmd->add_option("drone", options->drone, "The drone, for land, emergency and select")->check(Check::range(0, 15));
   cmd->add_option("--at", options->at, "select: the person at X,Y in the drone's camera image [px]")
       ->delimiter(',')
       ->expected(2)
-      ->check(CLI::Range(0.0, 8192.0));
-  cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
+      ->check(Check::range(0.0, 8192.0));
+  cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(Check::range(0, 230))->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
-      ->check(CLI::ExistingFile);
+      ->check(Check::existing_file());
   cmd->add_option("--team", options->team, "The team to command (its nodes' --team)")->check(check_team_name)->capture_default_str();
   cmd->add_option("--keys", options->keys, "Secure team: the ground identity's bundle (`cinemesh keys export DIR --for ground OUT`)")
-      ->check(CLI::ExistingDirectory);
+      ->check(Check::existing_directory());
   cmd->add_option("--sender", options->sender, "Who sends it, in the mission's log")->capture_default_str();
   cmd->add_option("--timeout", options->timeout, "Wait this long for the planners [s]")
-      ->check(CLI::Range(0.1, 600.0))
+      ->check(Check::range(0.1, 600.0))
       ->capture_default_str();
   cmd->add_flag("--when-go", options->when_go, "Send the command once the preflight says go (within --timeout)");
   cmd->add_flag("--json", options->json, "Print JSON");
-  set_example(cmd, "cinemesh mission land-all --domain 7 --dds-config out/run/cyclonedds.xml",
+  cmd->set_example("cinemesh mission land-all --domain 7 --dds-config out/run/cyclonedds.xml",
               "Actions:\n"
               "  status                    the phase, preflight go/no-go, orders and the newest commands\n"
               "  takeoff | shoot | stop | hold | land-all\n"

@@ -246,20 +246,20 @@ int previsualize(const PlanOptions& options, const Scenario& scenario, const Pla
 
 }  // namespace
 
-Runner add_plan_command(CLI::App& app) {
+Runner add_plan_command(CommandLine& app) {
   auto options = std::make_shared<PlanOptions>();
-  CLI::App* cmd = app.add_subcommand("plan", "Plan every camera's viewpoints at one instant, or previsualize a shoot");
+  CommandLine* cmd = app.add_subcommand("plan", "Plan every camera's viewpoints at one instant, or previsualize a shoot");
   cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one (suburban, ...)")
       ->required();
-  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
-  cmd->add_option("--time", options->time, "Instant of the actor's script to plan at [s]")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(Check::range(1, 16));
+  cmd->add_option("--time", options->time, "Instant of the actor's script to plan at [s]")->check(Check::non_negative_number());
   auto* exact = cmd->add_flag("--exact", options->exact, "Jointly optimal plan (small teams only)");
   cmd->add_flag("--greedy", options->greedy, "The paper's greedy plan alone, not refined (default: the scenario's planner.refine, on)")
       ->excludes(exact);
   cmd->add_flag("--json", options->json, "Print the plan as JSON");
   cmd->add_option("--out", options->out,
                   "Re-plan every 0.2 s along the whole script and write plan.json and plan.png into this folder");
-  set_example(cmd, "cinemesh plan --scenario suburban --time 8 --json");
+  cmd->set_example("cinemesh plan --scenario suburban --time 8 --json");
   return [options]() {
     const Scenario scenario = load_scenario(resolve_scenario(options->scenario));
     PlannerConfig config = scenario.planner;

@@ -111,23 +111,23 @@ int record(const RecordOptions& o) {
 
 }  // namespace
 
-Runner add_record_command(CLI::App& app) {
+Runner add_record_command(CommandLine& app) {
   auto options = std::make_shared<RecordOptions>();
-  CLI::App* cmd = app.add_subcommand(
+  CommandLine* cmd = app.add_subcommand(
       "record", "The flight recorder: every sample of every cinemesh topic on a DDS domain into one MCAP file, until stopped");
   cmd->add_option("--out", options->out, "The MCAP file to write (with --recover: the repaired file; default FILE-recovered.mcap)");
   cmd->add_option("--recover", options->recover, "Repair a recording cut short: copy its whole chunks into a complete file")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
+      ->check(Check::existing_file());
+  cmd->add_option("--domain", options->domain, "The team's DDS domain id")->check(Check::range(0, 230))->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
-      ->check(CLI::ExistingFile);
+      ->check(Check::existing_file());
   cmd->add_option("--keys", options->keys, "Secure team: the ground identity's bundle (`cinemesh keys export DIR --for ground OUT`)")
-      ->check(CLI::ExistingDirectory);
-  cmd->add_option("--duration", options->duration, "Stop after this long [s] (default: when interrupted)")->check(CLI::Range(0.0, 1e6));
+      ->check(Check::existing_directory());
+  cmd->add_option("--duration", options->duration, "Stop after this long [s] (default: when interrupted)")->check(Check::range(0.0, 1e6));
   cmd->add_flag("--no-compress", options->no_compress, "Write uncompressed chunks (zstd by default)");
   cmd->add_option("--exclude", options->exclude, "Leave this topic out (repeatable), e.g. cinemesh/camera (the JPEG previews)");
   cmd->add_flag("--json", options->json, "At the end, print the per-topic figures as JSON");
-  set_example(cmd, "cinemesh record --out flight.mcap --domain 7 --dds-config config/cyclonedds-mesh.xml",
+  cmd->set_example("cinemesh record --out flight.mcap --domain 7 --dds-config config/cyclonedds-mesh.xml",
               "Stops on Ctrl-C (or SIGTERM), then writes the file's summary. Every topic's samples received, written and\n"
               "dropped are logged at the end. A file cut short (power lost): cinemesh record --recover flight.mcap\n"
               "Exit 0: a complete file; 1: the file failed (disk full: the log names why; it holds every chunk before).");

@@ -41,22 +41,22 @@ int replay(const ReplayCommandOptions& o) {
 
 }  // namespace
 
-Runner add_replay_command(CLI::App& app) {
+Runner add_replay_command(CommandLine& app) {
   auto options = std::make_shared<ReplayCommandOptions>();
-  CLI::App* cmd = app.add_subcommand("replay", "Play a recorded flight back onto a DDS domain, for the ground station to show again");
-  cmd->add_option("file", options->file, "The recording (`cinemesh record`'s MCAP file)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--rate", options->replay.rate, "Recording seconds per wall second")->check(CLI::Range(0.1, 20.0))->capture_default_str();
-  cmd->add_option("--from", options->replay.from_s, "Start this far into the recording [s]")->check(CLI::Range(0.0, 1e6));
+  CommandLine* cmd = app.add_subcommand("replay", "Play a recorded flight back onto a DDS domain, for the ground station to show again");
+  cmd->add_option("file", options->file, "The recording (`cinemesh record`'s MCAP file)")->required()->check(Check::existing_file());
+  cmd->add_option("--rate", options->replay.rate, "Recording seconds per wall second")->check(Check::range(0.1, 20.0))->capture_default_str();
+  cmd->add_option("--from", options->replay.from_s, "Start this far into the recording [s]")->check(Check::range(0.0, 1e6));
   cmd->add_option("--domain", options->domain, "The DDS domain to replay onto (one no team flies on)")
-      ->check(CLI::Range(0, 230))
+      ->check(Check::range(0, 230))
       ->capture_default_str();
   cmd->add_option("--dds-config", options->dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
-      ->check(CLI::ExistingFile);
+      ->check(Check::existing_file());
   cmd->add_option("--team", options->replay.team, "Replay the team's topics as this team's (default: the recorded team)")
       ->check(check_team_name);
   cmd->add_flag("--paused", options->replay.paused, "Start paused (play from the ground station's page)");
   cmd->add_flag("--stay", options->stay, "At the recording's end, keep its last state published until interrupted (the page shows the end)");
-  set_example(cmd, "cinemesh replay out/demo/flight.mcap --domain 9 --rate 2 --stay",
+  cmd->set_example("cinemesh replay out/demo/flight.mcap --domain 9 --rate 2 --stay",
               "Then: cinemesh-ground --scenario SCENARIO --domain 9 --team TEAM --stay (the team the replay names), and\n"
               "open the console: its replay bar pauses, steps and changes the rate. Not for a domain a team flies on.");
   return [options] { return replay(*options); };

@@ -141,14 +141,14 @@ int report(const ReportOptions& o) {
 
 }  // namespace
 
-Runner add_report_command(CLI::App& app) {
+Runner add_report_command(CommandLine& app) {
   auto options = std::make_shared<ReportOptions>();
-  CLI::App* cmd = app.add_subcommand("report", "A flight's report from its recording alone (`cinemesh record`'s MCAP file)");
+  CommandLine* cmd = app.add_subcommand("report", "A flight's report from its recording alone (`cinemesh record`'s MCAP file)");
   cmd->add_option("file", options->file, "The recording (FILE.mcap; a file cut short is read up to its last whole chunk)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(Check::existing_file());
   cmd->add_option("--out", options->out, "Where to write report.md, metrics.json and topdown.png (default: FILE-report/ beside it)");
-  set_example(cmd, "cinemesh report out/demo/flight.mcap --out out/demo/from-recording",
+  cmd->set_example("cinemesh report out/demo/flight.mcap --out out/demo/from-recording",
               "The figures a recording can tell: the drones' paths and closest approach by their own estimates, the plans\n"
               "and their age, the actor as fused, the mission, the director's cuts and each topic's link figures.");
   return [options] { return report(*options); };

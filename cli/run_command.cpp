@@ -1201,12 +1201,12 @@ int run_distributed(const RunOptions& o) {
 
 }  // namespace
 
-Runner add_run_command(CLI::App& app) {
+Runner add_run_command(CommandLine& app) {
   auto options = std::make_shared<RunOptions>();
-  CLI::App* cmd = app.add_subcommand(
+  CommandLine* cmd = app.add_subcommand(
       "run", "The distributed flight: bench, master and one onboard process per drone over DDS (loopback only)");
   cmd->add_option("--scenario", options->scenario, "Scenario file, or the name of a shipped one")->capture_default_str();
-  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(CLI::Range(1, 16));
+  cmd->add_option("--drones", options->drones, "Number of drones (default: the scenario's)")->check(Check::range(1, 16));
   cmd->add_option("--out", options->out, "Output folder (refused when it holds files already, but with --force)")
       ->capture_default_str();
   cmd->add_flag("--force", options->force, "Write into an --out folder that holds files already (same names are replaced)");
@@ -1220,13 +1220,13 @@ Runner add_run_command(CLI::App& app) {
       ->excludes(realtime)
       ->excludes(lockstep);
   cmd->add_option("--duration", options->duration, "Seconds of the script to film (default: all of it)")
-      ->check(CLI::PositiveNumber);
+      ->check(Check::positive_number());
   cmd->add_flag("--no-video", options->no_video, "Do not write the camera videos");
   cmd->add_flag("--no-record", options->no_record,
                 "Leave out the flight recorder (`cinemesh record`: every sample into OUT/flight.mcap)");
   cmd->add_option("--standbys", options->standbys,
                   "Standby planners, on drones 0..N-1, that take over when the master dies (default: one on every drone)")
-      ->check(CLI::Range(0, 16));
+      ->check(Check::range(0, 16));
   cmd->add_flag("--mesh", options->mesh,
                 "Every node in a network namespace of its own, joined by veth links to a router namespace, DDS on those "
                 "links only (needs root and iproute2; the namespaces are removed at the end)");
@@ -1234,14 +1234,14 @@ Runner add_run_command(CLI::App& app) {
                                "DDS Security on every node: authenticated, encrypted, each node publishing only what its "
                                "permissions grant");
   cmd->add_option("--keys", options->keys, "Credentials for --secure (`cinemesh keys init DIR`; default: new ones in OUT/keys)")
-      ->check(CLI::ExistingDirectory)
+      ->check(Check::existing_directory())
       ->needs(secure);
   cmd->add_option("--team", options->team, "Every node's team (default: a fresh one for this run, run-XXXXXXXX)")
       ->check(check_team_name);
   cmd->add_option("--actor", options->actor,
                   "Where the planners' actor comes from: the drones' cameras (detection, fused on the master) or her "
                   "script (the oracle, for comparison)")
-      ->check(CLI::IsMember({"cameras", "script"}))
+      ->check(Check::one_of({"cameras", "script"}))
       ->capture_default_str();
   cmd->add_option("--fault", options->faults,
                   "Inject a fault (repeatable): kill-master@T, kill-drone:I@T, restart-drone:I@T (after a kill), "
@@ -1249,7 +1249,7 @@ Runner add_run_command(CLI::App& app) {
                   "low-battery:I[:P], no-fix:I; T and D on the bench's clock [s]");
   auto* nodes_from = cmd->add_option("--nodes-from", options->nodes_from,
                   "Run cinemesh-master and cinemesh-onboard from this folder (a cross build's bin/, with --nodes-emulator)")
-      ->check(CLI::ExistingDirectory);
+      ->check(Check::existing_directory());
   cmd->add_option("--nodes-emulator", options->nodes_emulator,
                   "What runs those programs, e.g. \"qemu-aarch64 -L build/sysroot/arm64\" for an aarch64 build")
       ->needs(nodes_from);
@@ -1259,14 +1259,14 @@ Runner add_run_command(CLI::App& app) {
   cmd->add_option("--commands", options->commands,
                   "Fly the mission as an operator commands it: a file of `WHEN ACTION [DRONE]` lines (WHEN seconds on the "
                   "flight's clock, or go), each sent with `cinemesh mission` (default: an automatic mission)")
-      ->check(CLI::ExistingFile);
+      ->check(Check::existing_file());
   cmd->add_option("--ground-listen", options->ground_listen, "Where the ground station serves its console (HOST:PORT; port 0: any free one)")
       ->needs(ground)
       ->capture_default_str();
   cmd->add_option("--pace", options->pace, "Lock-step no faster than this many times real time (0: as fast as it goes)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(Check::range(0.0, 100.0))
       ->excludes(realtime);
-  set_example(cmd, "cinemesh run --scenario soccer --drones 3 --out out/soccer");
+  cmd->set_example("cinemesh run --scenario soccer --drones 3 --out out/soccer");
   return [options]() { return run_distributed(*options); };
 }
 

@@ -19,6 +19,12 @@ target_compile_definitions(cinemesh_common PRIVATE CINEMESH_SCENARIO_DIR="${PROJ
 # cinemesh_version: the version and git commit of every program's --version (cmake/version.cmake).
 include(${PROJECT_SOURCE_DIR}/cmake/version.cmake)
 
+# cinemesh_command_line: every program's options, subcommands, --help and --version, over
+# CLI11, which is header-only and costs 5-10 s in each file that includes it: compiled here once.
+add_library(cinemesh_command_line src/command_line.cpp)
+target_include_directories(cinemesh_command_line PUBLIC include)
+target_link_libraries(cinemesh_command_line PRIVATE CLI11::CLI11 cinemesh_version cinemesh_warnings)
+
 # cinemesh_net: IPv4 UDP/TCP sockets for the Bebop link (onboard) and its emulator (hil).
 add_library(cinemesh_net src/net.cpp)
 target_include_directories(cinemesh_net PUBLIC include)

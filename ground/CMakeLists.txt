@@ -18,7 +18,7 @@ target_link_libraries(cinemesh_ground
 
 add_executable(cinemesh-ground node/ground_main.cpp)
 target_link_libraries(cinemesh-ground
-  PRIVATE cinemesh_ground cinemesh_dds cinemesh_director cinemesh_version CLI11::CLI11 spdlog::spdlog cinemesh_warnings)
+  PRIVATE cinemesh_ground cinemesh_dds cinemesh_director cinemesh_version cinemesh_command_line spdlog::spdlog cinemesh_warnings)
 install(TARGETS cinemesh-ground RUNTIME DESTINATION bin)
 
 if(CINEMESH_BUILD_TESTS)

@@ -24,4 +24,4 @@ endif()
 
 # cinemesh-hil: the bench as a DDS node (emulators on loopback, clock, judge, outputs).
 add_executable(cinemesh-hil node/hil_main.cpp)
-target_link_libraries(cinemesh-hil PRIVATE cinemesh_hil cinemesh_tracker cinemesh_dds cinemesh_version CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json cinemesh_warnings)
+target_link_libraries(cinemesh-hil PRIVATE cinemesh_hil cinemesh_tracker cinemesh_dds cinemesh_version cinemesh_command_line spdlog::spdlog nlohmann_json::nlohmann_json cinemesh_warnings)

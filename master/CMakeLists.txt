@@ -39,7 +39,7 @@ endif()
 # cinemesh-bench-planner: the planner benchmark (`cinemesh bench planner` runs it); it
 # needs no DDS, so the cross builds run it under qemu too.
 add_executable(cinemesh-bench-planner bench/planner_bench.cpp)
-target_link_libraries(cinemesh-bench-planner PRIVATE cinemesh_planner cinemesh_version CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json cinemesh_warnings)
+target_link_libraries(cinemesh-bench-planner PRIVATE cinemesh_planner cinemesh_version cinemesh_command_line fmt::fmt nlohmann_json::nlohmann_json cinemesh_warnings)
 target_compile_definitions(cinemesh-bench-planner PRIVATE CINEMESH_TARGET_PROCESSOR="${CMAKE_SYSTEM_PROCESSOR}"
                                                           $<$<BOOL:${CMAKE_CROSSCOMPILING}>:CINEMESH_CROSSCOMPILED>)
 install(TARGETS cinemesh-bench-planner RUNTIME DESTINATION bin)
@@ -52,6 +52,6 @@ endif()
 # cinemesh-master: the planner as a DDS node.
 if(CINEMESH_WITH_NODES)
   add_executable(cinemesh-master node/master_main.cpp)
-  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_director cinemesh_mission cinemesh_dds cinemesh_version CLI11::CLI11 nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
+  target_link_libraries(cinemesh-master PRIVATE cinemesh_planner cinemesh_fusion cinemesh_director cinemesh_mission cinemesh_dds cinemesh_version cinemesh_command_line nlohmann_json::nlohmann_json spdlog::spdlog cinemesh_warnings)
   install(TARGETS cinemesh-master RUNTIME DESTINATION bin)
 endif()

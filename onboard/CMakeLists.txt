@@ -60,7 +60,7 @@ if(CINEMESH_WITH_NODES)
 
   # cinemesh-onboard: one drone's process (local planner, tracker, Bebop link) as a DDS node.
   add_executable(cinemesh-onboard node/onboard_main.cpp)
-  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection cinemesh_shot_view cinemesh_video opencv_imgcodecs cinemesh_dds CLI11::CLI11 spdlog::spdlog
+  target_link_libraries(cinemesh-onboard PRIVATE cinemesh_flight cinemesh_autopilot cinemesh_detection cinemesh_shot_view cinemesh_video opencv_imgcodecs cinemesh_dds cinemesh_command_line spdlog::spdlog
                                                  nlohmann_json::nlohmann_json cinemesh_version cinemesh_warnings)
   install(TARGETS cinemesh-onboard RUNTIME DESTINATION bin)
 endif()

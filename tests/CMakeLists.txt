@@ -182,7 +182,7 @@ set_tests_properties(recorder.mcap_js PROPERTIES LABELS recorder TIMEOUT 240 RES
 
 # DDS Security: secure nodes talk; intruders and overreaching drones are refused (loopback only).
 add_executable(security_peer security_peer.cpp)
-target_link_libraries(security_peer PRIVATE cinemesh_dds CLI11::CLI11 cinemesh_warnings)
+target_link_libraries(security_peer PRIVATE cinemesh_dds cinemesh_command_line cinemesh_warnings)
 add_executable(security_tests security_test.cpp)
 target_link_libraries(security_tests PRIVATE cinemesh_dds GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(security_tests PRIVATE

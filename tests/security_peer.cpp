@@ -5,10 +5,9 @@
 // as an identity of a `cinemesh keys init` folder or with no credentials, and
 // prints what it managed: "ROLE: wrote N, matched M" or "ROLE: received N, accepted A".
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/topics.hpp"
 
-#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <thread>
@@ -16,24 +15,24 @@
 using namespace cinemesh;
 using namespace std::chrono_literals;
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"security_peer: a participant of the DDS Security tests"};
+  CommandLine app{"security_peer: a participant of the DDS Security tests"};
   std::string role, keys, identity, partition;
   int domain = 0, drone = 0;
   double seconds = 3.0;
   app.add_option("role", role, "write-plans, read-plans, write-states or read-states")
       ->required()
-      ->check(CLI::IsMember({"write-plans", "read-plans", "write-states", "read-states"}));
+      ->check(Check::one_of({"write-plans", "read-plans", "write-states", "read-states"}));
   app.add_option("--domain", domain)->required();
   app.add_option("--seconds", seconds);
   app.add_option("--keys", keys, "credentials folder; none: an unauthenticated participant");
   app.add_option("--as", identity, "identity in --keys");
   app.add_option("--partition", partition, "the state writer's partition");
   app.add_option("--drone", drone, "the drone id the states claim");
-  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   try {
     const dds::Participant participant(static_cast<dds_domainid_t>(domain), dds::credentials_in(keys, identity));
     dds::Qos qos;

@@ -10,7 +10,7 @@
 // its domain (`cinemesh replay`) shows as a flight, with a replay bar that pauses it,
 // steps it and changes its rate (ReplayControl).
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/planner_watch.hpp"
@@ -111,11 +111,11 @@ std::string check_host_name(const std::string& name) {
 
 }  // namespace
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"cinemesh-ground: the ground station's web console, over DDS"};
+  CommandLine app{"cinemesh-ground: the ground station's web console, over DDS"};
   NodeOptions node;
   node.add_to(app);
   std::string listen = "127.0.0.1:8080";
@@ -134,9 +134,9 @@ int main(int argc, char** argv) {
                  "always, every address of this machine when it listens on 0.0.0.0, localhost on a loopback address)")
       ->check(check_host_name);
   app.add_flag("--stay", stay, "Keep serving after the flight has ended (until interrupted)");
-  add_version_flag(app, "cinemesh-ground");
-  set_example(&app, "cinemesh-ground --scenario scenarios/soccer.yaml --domain 7 --listen 0.0.0.0:8080 --operator ana");
-  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+  app.add_version_flag("cinemesh-ground");
+  app.set_example("cinemesh-ground --scenario scenarios/soccer.yaml --domain 7 --listen 0.0.0.0:8080 --operator ana");
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   try {

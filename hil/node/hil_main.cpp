@@ -7,7 +7,7 @@
 // against her true walk too), films the cuts the master's director makes, and writes
 // metrics.json (with the mission's log), topdown.png, the camera videos and the film.
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/scenario.hpp"
@@ -46,11 +46,11 @@ constexpr double kPickSettle = 5.0;
 
 }  // namespace
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"cinemesh-hil: the HIL bench (Bebop 2 emulators, world, actor, cameras, judge) over DDS"};
+  CommandLine app{"cinemesh-hil: the HIL bench (Bebop 2 emulators, world, actor, cameras, judge) over DDS"};
   NodeOptions node;
   node.add_to(app);
   std::string out = "out/run";
@@ -61,10 +61,10 @@ int main(int argc, char** argv) {
   double tick_timeout = 5.0;
   app.add_option("--out", out, "Output folder")->capture_default_str();
   app.add_option("--port-base", port_base, "Drone i's emulator listens on LISTEN:(port-base + i)")
-      ->check(CLI::Range(1024, 65000))
+      ->check(Check::range(1024, 65000))
       ->capture_default_str();
   app.add_option("--listen", listen, "IPv4 address the emulators listen on (a mesh test's bench address)")
-      ->check(CLI::ValidIPV4)
+      ->check(Check::ipv4())
       ->capture_default_str();
   auto* realtime_flag = app.add_flag("--realtime", realtime, "Free-running real time (default: lock-step)");
   bool field = false;
@@ -74,24 +74,24 @@ int main(int argc, char** argv) {
   double pace = 0.0;
   app.add_option("--pace", pace,
                  "Lock-step no faster than this many times real time (1: a watchable flight; 0, the default: as fast as it goes)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(Check::range(0.0, 100.0))
       ->excludes(realtime_flag);
   app.add_flag("!--no-video", video, "Do not write the camera videos");
   app.add_option("--tick-timeout", tick_timeout, "Lock-step: wait this long for late answers, then go on [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(Check::positive_number());
   std::vector<std::string> battery_specs;
   app.add_option("--battery", battery_specs, "Fault (repeatable): drone I's battery starts at P %, as I:P");
   std::vector<int> no_fix;
-  app.add_option("--no-fix", no_fix, "Fault (repeatable): drone I's Bebop has no GPS fix")->check(CLI::Range(0, 15));
+  app.add_option("--no-fix", no_fix, "Fault (repeatable): drone I's Bebop has no GPS fix")->check(Check::range(0, 15));
   double video_loss = 0.0;
   app.add_option("--video-loss", video_loss, "Fault: every Bebop drops this fraction of its RTP video packets (seeded)")
-      ->check(CLI::Range(0.0, 0.99));
+      ->check(Check::range(0.0, 0.99));
   std::vector<std::string> freeze_specs;
   app.add_option("--freeze-telemetry", freeze_specs,
                  "Fault (repeatable): drone I's Bebop sends no telemetry from T s for D s, as I@T+D");
-  add_version_flag(app, "cinemesh-hil");
-  set_example(&app, "cinemesh-hil --scenario scenarios/soccer.yaml --drones 3 --domain 7 --field --out out/bench");
-  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+  app.add_version_flag("cinemesh-hil");
+  app.set_example("cinemesh-hil --scenario scenarios/soccer.yaml --drones 3 --domain 7 --field --out out/bench");
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   std::signal(SIGINT, [](int) { g_interrupts = 1; });
   std::signal(SIGTERM, [](int) { g_interrupts = 1; });
   const auto stopped = [] { return g_interrupts >= 1; };

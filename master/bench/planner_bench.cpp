@@ -5,7 +5,7 @@
 // Every Table I measurement runs in a child process of its own, so that its peak
 // resident memory (VmHWM) belongs to that planner alone.
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/scenario.hpp"
 #include "cinemesh/common/statistics.hpp"
 
@@ -14,7 +14,6 @@
 #include "cinemesh/master/greedy_planner.hpp"
 #include "cinemesh/master/reference_planner.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -418,7 +417,7 @@ int run_bench(const BenchOptions& options) {
 
 }  // namespace cinemesh
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
@@ -426,7 +425,7 @@ int main(int argc, char** argv) {
   // `cinemesh bench planner` runs this program under that name (its argv[0]): the help says so.
   const std::string via_cinemesh = "cinemesh bench planner";
   const std::string program = argc > 0 && argv[0] == via_cinemesh ? via_cinemesh : "cinemesh-bench-planner";
-  CLI::App app{"cinemesh-bench-planner: the planner benchmark (the paper's Table I side by side with the reference, "
+  cinemesh::CommandLine app{"cinemesh-bench-planner: the planner benchmark (the paper's Table I side by side with the reference, "
                "scaling, exact planner, greedy gap)",
                program};
   app.add_flag("--json", options.json, "Print the results as JSON on stdout (progress stays on stderr)");
@@ -434,11 +433,11 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", options.scenario, "World to plan in (default: suburban)");
   app.add_option("--reference-max-mb", options.reference_max_mb,
                  "Skip the reference where its pair tables would exceed this many MB")
-      ->check(CLI::PositiveNumber);
-  app.add_option("--seeds", options.seeds, "Random instants for the greedy gap (default 200)")->check(CLI::Range(1, 100000));
-  cinemesh::add_version_flag(app, "cinemesh-bench-planner");
-  cinemesh::set_example(&app, program + " --quick --scenario forest --json");
-  if (const std::optional<int> stop = cinemesh::parse_command_line(app, argc, argv)) return *stop;
+      ->check(cinemesh::Check::positive_number());
+  app.add_option("--seeds", options.seeds, "Random instants for the greedy gap (default 200)")->check(cinemesh::Check::range(1, 100000));
+  app.add_version_flag("cinemesh-bench-planner");
+  app.set_example(program + " --quick --scenario forest --json");
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   try {
     return cinemesh::run_bench(options);
   } catch (const cinemesh::ScenarioError& e) {

@@ -25,7 +25,7 @@
 // SIGINT or SIGTERM (systemd's stop) ends it as its mission's end would: its last samples
 // acknowledged, its report written. The drones then fly on a standby's plans, or their failsafe.
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/planner_watch.hpp"
@@ -71,49 +71,49 @@ msg::MissionRecord record_of(const CommandRecord& r) {
 
 }  // namespace
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"cinemesh-master: the team's viewpoint planner, over DDS"};
+  CommandLine app{"cinemesh-master: the team's viewpoint planner, over DDS"};
   NodeOptions node;
   node.add_to(app);
   node.add_clock_to(app);
   double plan_period = 0.2;
-  app.add_option("--plan-period", plan_period, "Re-planning period [s]")->check(CLI::Range(0.02, 5.0));
+  app.add_option("--plan-period", plan_period, "Re-planning period [s]")->check(Check::range(0.02, 5.0));
   int standby_of = -1;
   app.add_option("--standby", standby_of, "Be drone I's standby planner (ownership strength below the master's)")
-      ->check(CLI::Range(0, 15));
+      ->check(Check::range(0, 15));
   std::string actor_source = "cameras";
   app.add_option("--actor", actor_source,
                  "Where the actor's forecast comes from: the drones' cameras (fused sightings) or her script (the oracle)")
-      ->check(CLI::IsMember({"cameras", "script"}))
+      ->check(Check::one_of({"cameras", "script"}))
       ->capture_default_str();
   std::string mission_mode = "operator";
   app.add_option("--mission", mission_mode,
                  "operator: take-off and the shoot wait for the operator's commands; automatic: take off at go, shoot "
                  "at the starts (a rehearsal, the bench's flights)")
-      ->check(CLI::IsMember({"operator", "automatic"}))
+      ->check(Check::one_of({"operator", "automatic"}))
       ->capture_default_str();
   int min_battery = 30;
   app.add_option("--min-battery", min_battery, "Preflight: every battery at least this full [%]")
-      ->check(CLI::Range(0, 100))
+      ->check(Check::range(0, 100))
       ->capture_default_str();
   double preflight_timeout = -1.0;
   app.add_option("--preflight-timeout", preflight_timeout,
                  "No take-off for this long ends the mission on the ground [s]; 0: wait for ever (default: 30 s "
                  "automatic, 0 operator)")
-      ->check(CLI::Range(0.0, 86400.0));
+      ->check(Check::range(0.0, 86400.0));
   std::string report_file;
   app.add_option("--report", report_file,
                  "Write its plans' planning times, costs and refinement rounds, and when it wrote its first mission "
                  "sample, here (JSON) when it ends");
   double duration = 0.0;
   app.add_option("--duration", duration, "Seconds of shoot before the return (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
-  add_version_flag(app, "cinemesh-master");
-  set_example(&app, "cinemesh-master --scenario scenarios/soccer.yaml --drones 3 --domain 7 --min-battery 40");
-  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+      ->check(Check::positive_number());
+  app.add_version_flag("cinemesh-master");
+  app.set_example("cinemesh-master --scenario scenarios/soccer.yaml --drones 3 --domain 7 --min-battery 40");
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   std::signal(SIGINT, [](int) { g_stop = 1; });
   std::signal(SIGTERM, [](int) { g_stop = 1; });
   const bool from_cameras = actor_source == "cameras";

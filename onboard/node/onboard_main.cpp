@@ -7,7 +7,7 @@
 // phase's manoeuvre, sends the piloting command, publishes its actor observation,
 // state and trajectory, and answers the tick.
 
-#include "cinemesh/common/cli_help.hpp"
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/messages.hpp"
 #include "cinemesh/common/node_options.hpp"
 #include "cinemesh/common/planner_watch.hpp"
@@ -39,11 +39,11 @@ Trajectory trajectory_of(const msg::TimedPoints& t) { return Trajectory(t.stamp,
 
 }  // namespace
 
-// Outside the try/catch(std::exception) below only the CLI11 set-up can throw: on a
+// Outside the try/catch(std::exception) below only the command line's set-up can throw: on a
 // programming error or out of memory, where std::terminate is right.
 // NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
-  CLI::App app{"cinemesh-onboard: one drone's local planner, tracker and Bebop link, over DDS"};
+  CommandLine app{"cinemesh-onboard: one drone's local planner, tracker and Bebop link, over DDS"};
   NodeOptions node;
   node.add_to(app);
   node.add_clock_to(app);
@@ -53,28 +53,28 @@ int main(int argc, char** argv) {
   std::string report;
   FailsafeConfig failsafe_config;
   std::string detector = "hog";
-  app.add_option("--drone", drone, "This drone's index in the team")->required()->check(CLI::Range(0, 15));
+  app.add_option("--drone", drone, "This drone's index in the team")->required()->check(Check::range(0, 15));
   app.add_option("--bebop", bebop, "The Bebop's discovery endpoint IPv4[:PORT]")->capture_default_str();
   app.add_option("--connect-timeout", connect_timeout, "Keep trying to reach the Bebop this long [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(Check::positive_number());
   app.add_option("--detector", detector, "The person detector: hog, haar[:CASCADE.xml] or onnx:NETWORK.onnx[@SIZE]")
       ->capture_default_str();
   app.add_option("--report", report,
                  "Write this drone's latency samples and rejected-sample counts here (JSON) when it ends");
   app.add_option("--plan-loss", failsafe_config.plan_loss_s,
                  "Failsafe: no new plan for this long while filming: fly the last shot, then hold [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(Check::positive_number())
       ->capture_default_str();
   app.add_option("--land-after", failsafe_config.land_after_s, "Failsafe: no new plan for this long: land [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(Check::positive_number())
       ->capture_default_str();
   app.add_option("--telemetry-loss", failsafe_config.telemetry_loss_s,
                  "Failsafe: no telemetry for this long: stop piloting (the Bebop brakes to a hover) [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(Check::positive_number())
       ->capture_default_str();
-  add_version_flag(app, "cinemesh-onboard");
-  set_example(&app, "cinemesh-onboard --scenario scenarios/soccer.yaml --drones 3 --drone 0 --bebop 192.168.42.1:44444 --domain 7");
-  if (const std::optional<int> stop = parse_command_line(app, argc, argv)) return *stop;
+  app.add_version_flag("cinemesh-onboard");
+  app.set_example("cinemesh-onboard --scenario scenarios/soccer.yaml --drones 3 --drone 0 --bebop 192.168.42.1:44444 --domain 7");
+  if (const std::optional<int> stop = app.parse(argc, argv)) return *stop;
   const std::string name = "onboard " + std::to_string(drone);
   try {
     node.apply();

@@ -4,9 +4,8 @@
 /// the scenario, the team size, the DDS domain and configuration, and how long
 /// to wait for the others.
 
+#include "cinemesh/common/command_line.hpp"
 #include "cinemesh/common/team.hpp"
-
-#include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <optional>
@@ -23,15 +22,15 @@ struct NodeOptions {
   bool sim_time = false;   ///< Follow the bench's simulated time (cinemesh/clock), not the wall clock.
   std::string team = kDefaultTeam;  ///< The team: its topics are in partition "team-NAME".
 
-  void add_to(CLI::App& app) {
-    app.add_option("--scenario", scenario, "Scenario file")->required()->check(CLI::ExistingFile);
-    app.add_option("--drones", drones, "Team size (default: the scenario's)")->check(CLI::Range(1, 16));
-    app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 230));
+  void add_to(CommandLine& app) {
+    app.add_option("--scenario", scenario, "Scenario file")->required()->check(Check::existing_file());
+    app.add_option("--drones", drones, "Team size (default: the scenario's)")->check(Check::range(1, 16));
+    app.add_option("--domain", domain, "DDS domain id")->check(Check::range(0, 230));
     app.add_option("--dds-config", dds_config, "Cyclone DDS configuration file (default: $CYCLONEDDS_URI)")
-        ->check(CLI::ExistingFile);
+        ->check(Check::existing_file());
     app.add_option("--keys", keys,
                    "Secure mode: DDS Security with this node's bundle of the team's keys (`cinemesh keys export DIR --for IDENTITY OUT`)")
-        ->check(CLI::ExistingDirectory);
+        ->check(Check::existing_directory());
     app.add_option("--team", team,
                    "The team this node is one of: every node of a team takes the same (`cinemesh run` gives each run "
                    "its own); a planner of another team is reported and never flown")
@@ -39,7 +38,7 @@ struct NodeOptions {
         ->capture_default_str();
   }
   /// --sim-time, for the nodes whose loop runs on ticks (master, onboard).
-  void add_clock_to(CLI::App& app) {
+  void add_clock_to(CommandLine& app) {
     app.add_flag("--sim-time", sim_time,
                  "Follow a bench's simulated time (cinemesh/clock, lock-step) instead of the wall clock");
   }
