@@ -497,14 +497,20 @@ void write_report(const std::filesystem::path& out, const nlohmann::json& m, con
   for (const Child& c : children) r << "| " << c.name << " | " << c.exit_code << " | [log](logs/" << c.log << ") |\n";
 }
 
+/// The JSON object in @p file; null when the file is missing, cut short or not an object
+/// (a node killed, or that failed, writes none or half of one: its log says why).
+nlohmann::json read_json_object(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  nlohmann::json object = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+  return object.is_object() ? object : nlohmann::json();
+}
+
 /// Each drone's --report file, parsed (null for a drone that wrote none: its log says why),
 /// its times on the bench's clock (a field rehearsal's nodes keep the mission clock, @p offset ahead).
 std::vector<nlohmann::json> read_drone_reports(const std::filesystem::path& logs, int drones, double offset) {
   std::vector<nlohmann::json> reports;
   for (int i = 0; i < drones; ++i) {
-    std::ifstream in(logs / fmt::format("onboard-{}.json", i));
-    nlohmann::json report = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
-    if (!report.is_object()) report = nlohmann::json();
+    nlohmann::json report = read_json_object(logs / fmt::format("onboard-{}.json", i));
     for (const char* events : {"planners", "failsafe"}) {
       if (!report.is_object() || !report.contains(events) || !report[events].is_array()) continue;
       for (auto& event : report[events]) {
@@ -537,9 +543,8 @@ void add_latency_figures(nlohmann::json& metrics, const std::vector<nlohmann::js
 /// report, or with one that is not the master's (said on stderr: the flight's figures stay).
 void add_planning_figures(nlohmann::json& metrics, const std::filesystem::path& master_report) {
   metrics["planning"] = nullptr;
-  std::ifstream in(master_report);
-  if (!in) return;
-  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  const nlohmann::json report = read_json_object(master_report);
+  if (report.is_null()) return;
   try {
     const std::vector<double> ms = report.at("planning_ms").get<std::vector<double>>();
     const std::vector<double> costs = report.at("plan_cost").get<std::vector<double>>();
@@ -718,11 +723,9 @@ void add_rogue(nlohmann::json& record, const nlohmann::json& metrics, const Faul
   std::vector<std::string> actions;
   const std::string team_partition = dds::team_partition(metrics.value("team", std::string()));
   std::optional<double> first_sample;  // from its report, written when it ended
-  if (std::ifstream in(fault.rogue_report); in.good()) {
-    const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-    if (report.is_object() && report.value("first_mission_wall", nlohmann::json()).is_number()) {
-      first_sample = report["first_mission_wall"].get<double>();
-    }
+  const nlohmann::json report = read_json_object(fault.rogue_report);
+  if (report.is_object() && report.value("first_mission_wall", nlohmann::json()).is_number()) {
+    first_sample = report["first_mission_wall"].get<double>();
   }
   for (const auto& r : metrics.value("reported_planners", nlohmann::json::array())) {
     // This fault's planner: a second standby of its drone in the team, or one of another team.
@@ -1168,9 +1171,8 @@ int run_distributed(const RunOptions& o) {
     children.push_back(*recorder);
   }
   const double wall = milliseconds_since(start) / 1000.0;
-  nlohmann::json metrics;
-  if (std::ifstream in(out / "metrics.json"); in.good()) metrics = nlohmann::json::parse(in, nullptr, false);
-  if (!metrics.is_object()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
+  nlohmann::json metrics = read_json_object(out / "metrics.json");
+  if (metrics.is_null()) throw std::runtime_error("the bench wrote no metrics; see " + (logs / "hil.log").string());
   const std::vector<nlohmann::json> reports = read_drone_reports(logs, n, metrics.value("stack_clock_offset_s", 0.0));
   add_latency_figures(metrics, reports);
   add_planning_figures(metrics, logs / "master.json");
