@@ -71,9 +71,10 @@ add_test(NAME mission.land-all COMMAND flight_suite_tests --gtest_filter=Mission
 add_test(NAME mission.no-go COMMAND flight_suite_tests --gtest_filter=Mission.ALowBatteryOrNoFix*)
 set_tests_properties(mission.no-go PROPERTIES LABELS faults TIMEOUT 300)
 # Field rehearsals (cinemesh run --field): every node on the wall clock, so each takes its
-# flight's real time, and no other flight runs beside one (it holds both slots of the
-# flights' resource, below): they time what the drones do, and a flight beside them on 2
-# cores slowed a landing past its bound (CI, 2026-12-17).
+# flight's real time, beside at most one lock-step flight (the resources, below): they time
+# what the drones do. On 2026-12-17 (a build twice as slow) a flight beside one on CI's 2
+# cores slowed a landing past its bound; beside a 3-drone lock-step flight of 2026-12-25,
+# field.kill-master's standby took over 1.0 s after the kill (its bound: 3 s).
 add_test(NAME field.rehearsal COMMAND flight_suite_tests --gtest_filter=Field.ARehearsal*)
 add_test(NAME field.kill-master COMMAND flight_suite_tests --gtest_filter=Field.AKilledMaster*)
 set_tests_properties(mission.land-all field.rehearsal field.kill-master PROPERTIES LABELS field TIMEOUT 300)
@@ -98,9 +99,11 @@ endforeach()
 add_test(NAME suite.soccer.cameras COMMAND flight_suite_tests --gtest_filter=Perception.TheFootballerOnTheCamerasIsFilmedWithoutTheOtherDrones)
 set_tests_properties(suite.soccer.cameras PROPERTIES LABELS suite TIMEOUT 600)
 # Flights share a resource of two slots (tests/flights.resources.json, named by the dev
-# and suite test presets): a lock-step flight takes one, so two fly at once; a flight on
-# the wall clock (the field rehearsals, the mesh) takes both, so no flight flies beside
-# it while unit tests still do (where RUN_SERIAL left a core idle).
+# and suite test presets): each takes one, so two fly at once. A flight on the wall clock
+# (the field rehearsals) also takes the one slot of `wall_clock`: it flies beside at most
+# one lock-step flight (about 1.4 cores) or a unit test, never beside another flight on
+# the wall clock nor two lock-step ones. The flights in network namespaces take the one
+# slot of `namespaces`: each checks that no namespace of the mesh is left behind at its end.
 foreach(flight secure.flight faults.kill-master faults.kill-master-no-standby faults.kill-restart-drone faults.link-loss
                faults.video-loss faults.freeze-telemetry mission.no-go suite.soccer.cameras)
   set_tests_properties(${flight} PROPERTIES RESOURCE_GROUPS "flights:1")
@@ -110,12 +113,13 @@ foreach(scenario open-field narrow-gap suburban forest soccer crossing crowd)
     set_tests_properties(suite.${scenario}.${drones} PROPERTIES RESOURCE_GROUPS "flights:1")
   endforeach()
 endforeach()
-set_tests_properties(mesh.namespaces faults.partition mesh.field mission.land-all field.rehearsal field.kill-master
-                     PROPERTIES RESOURCE_GROUPS "flights:2")
+set_tests_properties(mission.land-all field.rehearsal field.kill-master PROPERTIES RESOURCE_GROUPS "flights:1,wall_clock:1")
+set_tests_properties(mesh.field PROPERTIES RESOURCE_GROUPS "flights:1,wall_clock:1,namespaces:1")
+set_tests_properties(mesh.namespaces faults.partition PROPERTIES RESOURCE_GROUPS "flights:1,namespaces:1")
 # What each flight costs [s of one core, measured 2026-12-23]: ctest -j starts the
 # costliest first, so that on a fresh clone (no timing of an earlier run) two long
 # flights do not end the run alone. The wall-clock flights go first of all (their cost
-# raised by 100), while the unit tests are there to run beside them.
+# raised by 100): each flies beside the lock-step flights and unit tests.
 foreach(flight_cost IN ITEMS field.rehearsal:149 mesh.field:145 field.kill-master:136 mission.land-all:128
                              faults.partition:114 mesh.namespaces:113 suite.soccer.3:57 suite.soccer.cameras:52 suite.forest.3:49 secure.flight:43
                              suite.open-field.3:39 faults.link-loss:36 suite.suburban.3:34 faults.kill-restart-drone:33

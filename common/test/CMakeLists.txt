@@ -1,11 +1,12 @@
 add_executable(common_tests
   actor_script_test.cpp
+  command_line_test.cpp
   image_box_test.cpp
   occupancy_grid_test.cpp
   scenario_test.cpp
   signed_distance_field_test.cpp
   version_test.cpp)
-target_link_libraries(common_tests PRIVATE cinemesh_common cinemesh_version cinemesh_test_scratch GTest::gtest_main cinemesh_warnings)
+target_link_libraries(common_tests PRIVATE cinemesh_common cinemesh_command_line cinemesh_version cinemesh_test_scratch GTest::gtest_main cinemesh_warnings)
 target_compile_definitions(common_tests PRIVATE CINEMESH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 gtest_discover_tests(common_tests)
 
