@@ -59,7 +59,7 @@ CLI::Validator validator_of(const Check& check) {
     case Check::Kind::Function:
       break;
   }
-  return CLI::Validator([f = check.function()](const std::string& given) { return f(given); }, "");
+  return CLI::Validator(check.function(), "");
 }
 
 /// Every floating-point option of @p app and of its subcommands refuses a NaN or an
@@ -115,7 +115,7 @@ CommandOption* CommandOption::expected(int values) {
   return this;
 }
 CommandOption* CommandOption::each(std::function<void(const std::string&)> each) {
-  option_->each([each = std::move(each)](const std::string& value) { each(value); });
+  option_->each(std::move(each));
   return this;
 }
 std::size_t CommandOption::count() const { return option_->count(); }
